@@ -1,0 +1,43 @@
+cmake_minimum_required(VERSION 3.22)
+project(cdhm VERSION 0.1.0 DESCRIPTION "Operator console for a cable-driven hyper-redundant manipulator"
+        LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(CDHM_WERROR "Treat warnings as errors" OFF)
+option(CDHM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(CDHM_BUILD_TESTS "Build the tests and benchmarks" ON)
+
+# Every executable lands in <build>/bin.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(CDHM_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(CDHM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Qt6 6.4 REQUIRED COMPONENTS Core)
+qt_standard_project_setup()
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(mujoco REQUIRED)
+
+# The directory holding the shipped arm files and experiments, for tests and the CLI's defaults.
+set(CDHM_RESOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/resources)
+
+add_subdirectory(core)
+add_subdirectory(app)
+
+if(CDHM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,50 @@
+#include "cli_common.h"
+
+#include <QJsonDocument>
+#include <cmath>
+#include <cstdio>
+
+#include "core/io/arm_file.h"
+
+namespace cdhm::cli {
+
+bool parseArguments(QCommandLineParser& parser, const QStringList& args, int max_positional) {
+  parser.setSingleDashWordOptionMode(QCommandLineParser::ParseAsLongOptions);
+  const QCommandLineOption help = parser.addHelpOption();
+  if (!parser.parse(args)) throw UsageError{parser.errorText().toStdString()};
+  if (parser.isSet(help)) {
+    std::fputs(qPrintable(parser.helpText()), stdout);
+    return false;
+  }
+  if (parser.positionalArguments().size() > max_positional)
+    throw UsageError{"unexpected argument \"" +
+                     parser.positionalArguments().at(max_positional).toStdString() + "\""};
+  return true;
+}
+
+model::ArmModel loadArm(const QCommandLineParser& parser) {
+  const std::string path =
+      parser.isSet("arm") ? parser.value("arm").toStdString() : io::defaultArmFilePath();
+  return io::loadArmFile(path);
+}
+
+std::vector<double> parseNumberList(const QString& text, const char* option) {
+  std::vector<double> out;
+  const QStringList parts = text.split(',', Qt::KeepEmptyParts);
+  for (qsizetype k = 0; k < parts.size(); ++k) {
+    bool ok = false;
+    const double v = parts[k].trimmed().toDouble(&ok);
+    if (!ok || !std::isfinite(v))
+      throw UsageError{std::string("--") + option + ": entry " + std::to_string(k + 1) + " (\"" +
+                       parts[k].toStdString() + "\") is not a number"};
+    out.push_back(v);
+  }
+  return out;
+}
+
+void printJson(const QJsonObject& object) {
+  const QByteArray bytes = QJsonDocument(object).toJson(QJsonDocument::Indented);
+  std::fwrite(bytes.constData(), 1, static_cast<size_t>(bytes.size()), stdout);
+}
+
+}  // namespace cdhm::cli

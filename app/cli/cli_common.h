@@ -1,0 +1,34 @@
+#pragma once
+// Shared pieces of the `cdhm` subcommands: exit codes, argument parsing, JSON output.
+
+#include <QCommandLineParser>
+#include <QJsonObject>
+#include <QStringList>
+#include <string>
+
+#include "core/model/arm_model.h"
+
+namespace cdhm::cli {
+
+/// Exit statuses of every subcommand (docs/cli.md).
+enum ExitCode { kOk = 0, kFailure = 1, kBadInput = 2 };
+
+/// Bad command-line input: printed as "cdhm <command>: <message>" with exit status 2.
+struct UsageError {
+  std::string message;
+};
+
+/// Parses `args` (program name first) with `parser`; throws UsageError on unknown options or
+/// excess positional arguments, prints help and returns false for --help.
+bool parseArguments(QCommandLineParser& parser, const QStringList& args, int max_positional);
+
+/// Loads the arm given by --arm, or the default arm file.
+model::ArmModel loadArm(const QCommandLineParser& parser);
+
+/// Parses a list of comma-separated numbers; throws UsageError naming `option` on a bad entry.
+std::vector<double> parseNumberList(const QString& text, const char* option);
+
+/// Prints a JSON object on stdout, indented, with a trailing newline.
+void printJson(const QJsonObject& object);
+
+}  // namespace cdhm::cli

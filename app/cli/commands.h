@@ -1,0 +1,9 @@
+#pragma once
+// The subcommands of `cdhm`; each takes its arguments with the program name first and returns the
+// exit status. They throw UsageError or io::InputError for bad input (exit 2).
+
+#include <QStringList>
+
+namespace cdhm::cli {
+int kinematicsCommand(const QStringList& args);
+}  // namespace cdhm::cli

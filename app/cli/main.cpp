@@ -1,0 +1,64 @@
+// cdhm: headless tools for the cable-driven hyper-redundant manipulator (docs/cli.md).
+
+#include <QCoreApplication>
+#include <cstdio>
+#include <exception>
+#include <functional>
+#include <map>
+
+#include "cli_common.h"
+#include "commands.h"
+#include "core/io/json_reader.h"
+
+namespace {
+
+struct Command {
+  std::function<int(const QStringList&)> run;
+  const char* summary;
+};
+
+const std::map<QString, Command>& commands() {
+  static const std::map<QString, Command> table = {
+      {"kinematics", {cdhm::cli::kinematicsCommand, "cable path lengths, tip and joint centres for given angles"}},
+  };
+  return table;
+}
+
+void printUsage(FILE* out) {
+  std::fputs("usage: cdhm <command> [options]   (cdhm <command> --help for its options)\n\ncommands:\n", out);
+  for (const auto& [name, cmd] : commands()) std::fprintf(out, "  %-12s %s\n", qPrintable(name), cmd.summary);
+}
+
+}  // namespace
+
+int main(int argc, char* argv[]) {
+  QCoreApplication app(argc, argv);
+  QCoreApplication::setApplicationName("cdhm");
+  QCoreApplication::setApplicationVersion(CDHM_VERSION);
+  QStringList args = QCoreApplication::arguments();
+  if (args.size() < 2 || args[1] == "--help" || args[1] == "-h") {
+    printUsage(args.size() < 2 ? stderr : stdout);
+    return args.size() < 2 ? cdhm::cli::kBadInput : cdhm::cli::kOk;
+  }
+  const QString name = args[1];
+  const auto it = commands().find(name);
+  if (it == commands().end()) {
+    std::fprintf(stderr, "cdhm: unknown command \"%s\"\n", qPrintable(name));
+    printUsage(stderr);
+    return cdhm::cli::kBadInput;
+  }
+  args.removeAt(1);
+  args[0] = "cdhm " + name;
+  try {
+    return it->second.run(args);
+  } catch (const cdhm::cli::UsageError& e) {
+    std::fprintf(stderr, "cdhm %s: %s\n", qPrintable(name), e.message.c_str());
+    return cdhm::cli::kBadInput;
+  } catch (const cdhm::io::InputError& e) {
+    std::fprintf(stderr, "cdhm %s: %s\n", qPrintable(name), e.what());
+    return cdhm::cli::kBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "cdhm %s: error: %s\n", qPrintable(name), e.what());
+    return cdhm::cli::kFailure;
+  }
+}

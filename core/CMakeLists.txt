@@ -1,0 +1,3 @@
+# core/ never links QtWidgets or QtGui: the layering test (tests/layering_check.cmake) fails if it does.
+add_subdirectory(model)
+add_subdirectory(io)

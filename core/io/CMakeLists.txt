@@ -1,0 +1,8 @@
+# File formats read and written by the program (JSON via Qt's QJsonDocument). QtCore only.
+add_library(cdhm_io
+  json_reader.cpp
+  arm_file.cpp
+)
+add_library(cdhm::io ALIAS cdhm_io)
+target_link_libraries(cdhm_io PUBLIC cdhm::model Qt6::Core)
+target_compile_definitions(cdhm_io PRIVATE CDHM_RESOURCE_DIR="${CDHM_RESOURCE_DIR}")

@@ -1,0 +1,217 @@
+#include "core/io/arm_file.h"
+
+#include <QCoreApplication>
+#include <QDir>
+#include <QFileInfo>
+#include <cmath>
+#include <numbers>
+
+#include "core/io/json_reader.h"
+
+#ifndef CDHM_RESOURCE_DIR
+#define CDHM_RESOURCE_DIR ""
+#endif
+
+namespace cdhm::io {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// Refuses the model with its first problem, saying how many more there are.
+void throwFirst(const std::string& path, const std::vector<model::ModelError>& errors) {
+  if (errors.empty()) return;
+  std::string reason = errors.front().reason;
+  if (errors.size() > 1) reason += " (and " + std::to_string(errors.size() - 1) + " more problems)";
+  throw InputError(path, errors.front().field, reason);
+}
+
+void readGeometry(const JsonReader& r, model::Geometry& g) {
+  g.joints = r.integer("joints");
+  g.cables = r.integer("cables");
+  g.hole_radius_m = r.number("hole_radius_m");
+  g.disk_height_m = r.number("disk_height_m");
+  g.tube_length_m = r.number("tube_length_m");
+  g.base_tube_length_m = r.number("base_tube_length_m");
+  g.joint_limit_rad = r.number("joint_limit_deg") * kDeg;
+  const auto off = r.numbers("end_effector_offset_m", 3);
+  g.end_effector_offset_m = Eigen::Vector3d(off[0], off[1], off[2]);
+  r.finish();
+}
+
+void readCables(const JsonReader& r, model::CableParams& c) {
+  c.ea_N = r.number("ea_N");
+  c.routing_length_m = r.number("routing_length_m");
+  c.damping_time_s = r.number("damping_time_s");
+  c.pretension_N = r.number("pretension_N");
+  c.max_tension_N = r.number("max_tension_N");
+  r.finish();
+}
+
+void readLinks(const JsonReader& r, model::LinkParams& l) {
+  l.mass_kg = r.number("mass_kg");
+  const auto inertia = r.numbers("inertia_kg_m2", 3);
+  l.inertia_kg_m2 = Eigen::Vector3d(inertia[0], inertia[1], inertia[2]);
+  l.tube_outer_radius_m = r.number("tube_outer_radius_m");
+  l.base_mass_kg = r.number("base_mass_kg");
+  l.joint_damping_N_m_s = r.number("joint_damping_N_m_s");
+  l.joint_friction_N_m = r.number("joint_friction_N_m");
+  l.pin_friction_coefficient = r.number("pin_friction_coefficient");
+  l.pin_radius_m = r.number("pin_radius_m");
+  r.finish();
+}
+
+void readRange(const JsonReader& r, const char* key, double& lo, double& hi) {
+  const auto v = r.numbers(key, 2);
+  if (!(v[0] < v[1])) r.fail(key, "must be [min, max] with min < max");
+  lo = v[0];
+  hi = v[1];
+}
+
+void readMotors(const JsonReader& r, model::MotorParams& m) {
+  m.lead_m = r.number("lead_m");
+  m.gear_ratio = r.number("gear_ratio");
+  m.encoder_counts_per_rev = r.number("encoder_counts_per_rev");
+  m.max_speed_m_s = r.number("max_speed_m_s");
+  readRange(r, "travel_m", m.travel_min_m, m.travel_max_m);
+  m.servo_time_constant_s = r.number("servo_time_constant_s");
+  r.finish();
+}
+
+void readSensors(const JsonReader& r, int joints, model::SensorParams& s) {
+  s.adc_bits = r.integer("adc_bits");
+  s.noise_counts = r.number("noise_counts");
+  s.filter_cutoff_hz = r.number("filter_cutoff_hz");
+  const JsonReader nominal = r.object("nominal");
+  model::SensorCalibration nom;
+  nom.gain_counts_per_deg = nominal.number("gain_counts_per_deg");
+  nom.offset_counts = nominal.number("offset_counts");
+  nominal.finish();
+  // Every sensor starts at the nominal mapping; the calibration list overrides single sensors.
+  s.calibration.assign(std::max(0, 2 * joints), nom);
+  if (r.has("calibration")) {
+    std::vector<bool> seen(s.calibration.size(), false);
+    for (const JsonReader& e : r.objects("calibration")) {
+      const int joint = e.integer("joint");
+      if (joint < 1 || joint > joints)
+        e.fail("joint", "must be a joint of this arm (1.." + std::to_string(joints) + "), got " +
+                            std::to_string(joint));
+      const std::string axis = e.string("axis");
+      if (axis != "alpha" && axis != "beta") e.fail("axis", "must be \"alpha\" or \"beta\", got \"" + axis + "\"");
+      const size_t k = 2 * (joint - 1) + (axis == "beta" ? 1 : 0);
+      if (seen[k]) e.fail("joint", "sensor joint " + std::to_string(joint) + " " + axis + " is listed twice");
+      seen[k] = true;
+      s.calibration[k].gain_counts_per_deg = e.number("gain_counts_per_deg");
+      s.calibration[k].offset_counts = e.number("offset_counts");
+      e.finish();
+    }
+  }
+  r.finish();
+}
+
+void readFeed(const JsonReader& r, model::FeedParams& f) {
+  readRange(r, "travel_m", f.travel_min_m, f.travel_max_m);
+  f.max_speed_m_s = r.number("max_speed_m_s");
+  f.max_accel_m_s2 = r.number("max_accel_m_s2");
+  f.counts_per_m = r.number("counts_per_m");
+  f.servo_time_constant_s = r.number("servo_time_constant_s");
+  r.finish();
+}
+
+}  // namespace
+
+bool parseControllerType(const std::string& name, model::ControllerType& type) {
+  if (name == "puller-follower") type = model::ControllerType::kPullerFollower;
+  else if (name == "angle-only") type = model::ControllerType::kAngleOnly;
+  else if (name == "puller-follower-ff") type = model::ControllerType::kPullerFollowerFf;
+  else return false;
+  return true;
+}
+
+std::string controllerTypeName(model::ControllerType type) {
+  switch (type) {
+    case model::ControllerType::kPullerFollower: return "puller-follower";
+    case model::ControllerType::kAngleOnly: return "angle-only";
+    case model::ControllerType::kPullerFollowerFf: return "puller-follower-ff";
+  }
+  return "unknown";
+}
+
+void readControllerParams(const JsonReader& r, model::ControllerParams& c, bool all_required) {
+  auto num = [&](const char* key, double& out, double scale = 1.0) {
+    if (all_required || r.has(key)) out = r.number(key) * scale;
+  };
+  if (all_required || r.has("type")) {
+    const std::string t = r.string("type");
+    if (!parseControllerType(t, c.type))
+      r.fail("type", "unknown controller \"" + t + "\" (known: puller-follower, angle-only, puller-follower-ff)");
+  }
+  num("rate_hz", c.rate_hz);
+  num("k_theta_per_s", c.k_theta_per_s);
+  num("k_eps_per_s", c.k_eps_per_s);
+  if (all_required || r.has("dead_zone_deg")) {
+    const auto dz = r.numbers("dead_zone_deg", 2);
+    c.dead_zone_alpha_rad = dz[0] * kDeg;
+    c.dead_zone_beta_rad = dz[1] * kDeg;
+  }
+  num("eps_desired_m", c.eps_desired_m);
+  num("soft_limit_deg", c.soft_limit_rad, kDeg);
+  num("max_speed_m_s", c.max_speed_m_s);
+}
+
+void readSimParams(const JsonReader& r, model::SimParams& s, bool all_required) {
+  auto num = [&](const char* key, double& out) {
+    if (all_required || r.has(key)) out = r.number(key);
+  };
+  num("timestep_s", s.timestep_s);
+  num("gravity_m_s2", s.gravity_m_s2);
+  if (all_required || r.has("seed")) {
+    const int seed = r.integer("seed");
+    if (seed < 0) r.fail("seed", "must be >= 0");
+    s.seed = static_cast<unsigned>(seed);
+  }
+  num("sensor_gain_spread", s.sensor_gain_spread);
+  num("sensor_offset_spread_counts", s.sensor_offset_spread_counts);
+}
+
+model::ArmModel loadArmFile(const std::string& path) {
+  const JsonReader root(path, readJsonObjectFile(path));
+  model::ArmModel m;
+  m.source = path;
+  if (root.string("format") != "cdhm-arm") root.fail("format", "must be \"cdhm-arm\"");
+  if (root.integer("version") != 1) root.fail("version", "must be 1 (the only version this program reads)");
+  m.name = root.string("name");
+  if (root.has("notes")) root.array("notes");  // free text for people
+  readGeometry(root.object("geometry"), m.geometry);
+  throwFirst(path, model::validateGeometry(m.geometry));
+  readCables(root.object("cables"), m.cable);
+  readLinks(root.object("links"), m.links);
+  readMotors(root.object("motors"), m.motors);
+  readSensors(root.object("sensors"), m.geometry.joints, m.sensors);
+  readFeed(root.object("feed"), m.feed);
+  {
+    const JsonReader c = root.object("controller");
+    readControllerParams(c, m.controller, true);
+    c.finish();
+  }
+  {
+    const JsonReader s = root.object("sim");
+    readSimParams(s, m.sim, true);
+    s.finish();
+  }
+  root.finish();
+  throwFirst(path, model::validate(m));
+  m.finalize();
+  return m;
+}
+
+std::string defaultArmFilePath() {
+  // Installed next to the binaries (share/cdhm), or the source tree's resources at build time.
+  const QString app_dir = QCoreApplication::instance() ? QCoreApplication::applicationDirPath() : QString();
+  for (const QString& dir : {app_dir + "/../share/cdhm", QString::fromUtf8(CDHM_RESOURCE_DIR)}) {
+    const QString p = dir + "/arms/sjtu-cdhm12.json";
+    if (!dir.isEmpty() && QFileInfo::exists(p)) return QDir::cleanPath(p).toStdString();
+  }
+  return std::string(CDHM_RESOURCE_DIR) + "/arms/sjtu-cdhm12.json";
+}
+
+}  // namespace cdhm::io

@@ -1,0 +1,34 @@
+#pragma once
+// The arm file (JSON): the one description of an arm that every part of the program uses.
+// Format: docs/arm-file.md. Example: resources/arms/sjtu-cdhm12.json.
+
+#include <string>
+
+#include "core/model/arm_model.h"
+
+namespace cdhm::io {
+
+/// Loads, validates and finalizes an arm file. Throws InputError naming the file, the field and the
+/// reason for anything missing, of the wrong type, out of range, inconsistent or unknown.
+model::ArmModel loadArmFile(const std::string& path);
+
+/// The shipped default arm file (the paper's arm); the CLI and console fall back to it.
+std::string defaultArmFilePath();
+
+/// Controller type names as in files and on the command line: "puller-follower", "angle-only",
+/// "puller-follower-ff". Returns false for an unknown name.
+bool parseControllerType(const std::string& name, model::ControllerType& type);
+std::string controllerTypeName(model::ControllerType type);
+
+}  // namespace cdhm::io
+
+namespace cdhm::io {
+class JsonReader;
+/// Reads controller parameters; with `all_required` false only the keys present override `params`
+/// (experiment files). Keys: type, rate_hz, k_theta_per_s, k_eps_per_s, dead_zone_deg [α, β],
+/// eps_desired_m, soft_limit_deg, max_speed_m_s. Does not call finish().
+void readControllerParams(const JsonReader& r, model::ControllerParams& params, bool all_required);
+/// Reads simulator parameters likewise: timestep_s, gravity_m_s2, seed, sensor_gain_spread,
+/// sensor_offset_spread_counts.
+void readSimParams(const JsonReader& r, model::SimParams& params, bool all_required);
+}  // namespace cdhm::io

@@ -1,0 +1,7 @@
+add_library(cdhm_model
+  arm_model.cpp
+  kinematics.cpp
+)
+add_library(cdhm::model ALIAS cdhm_model)
+target_include_directories(cdhm_model PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(cdhm_model PUBLIC Eigen3::Eigen)

@@ -1,0 +1,160 @@
+#pragma once
+// The constant description of one arm, loaded once from an arm file (core/io/arm_file.h).
+// Every value comes from the arm file: the members default to 0 only so that nothing is left
+// uninitialised. Units are SI throughout (m, rad, s, N, kg); names carry the unit where the type does not.
+// Geometry convention: ../../docs/kinematics.md (the project's copy of design/kinematics.md).
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+namespace cdhm::model {
+
+/// Which of a joint's two angles. Angle vectors are laid out [α1, β1, α2, β2, …].
+enum class Axis { kAlpha = 0, kBeta = 1 };
+
+/// The arm's fixed geometry (arm file section `geometry`).
+struct Geometry {
+  int joints = 0;                   ///< number of universal joints N (links 1..N)
+  int cables = 0;                   ///< number of cables, always 3·N
+  double hole_radius_m = 0;      ///< r: radius of the hole circle on every guiding disk
+  double disk_height_m = 0;      ///< h: disk centre to connection-block centre
+  double tube_length_m = 0;       ///< L_tube: distal disk to the next proximal disk
+  double base_tube_length_m = 0;   ///< link 0: box front plate to the proximal disk of joint 1
+  double joint_limit_rad = 0;   ///< mechanical limit of |α| and |β|
+  Eigen::Vector3d end_effector_offset_m = Eigen::Vector3d::Zero();  ///< in link N's frame, from P_{N+1}
+
+  /// Distance between consecutive joint centres: 2h + L_tube.
+  double linkPitch() const { return 2.0 * disk_height_m + tube_length_m; }
+};
+
+/// Steel wire rope cables (arm file section `cables`).
+struct CableParams {
+  double ea_N = 0;             ///< axial stiffness E·A of the rope
+  double routing_length_m = 0;     ///< constant run from the leadscrew to the box front plate
+  double damping_time_s = 0;      ///< Kelvin–Voigt damping: c_j = k_j · damping_time_s
+  double pretension_N = 0;        ///< target tension of the pretension step
+  double max_tension_N = 0;      ///< safe working load; above it the cable is over-stretched
+};
+
+/// Rigid links and universal joints (arm file section `links`).
+struct LinkParams {
+  double mass_kg = 0;              ///< one link: tube, two disks, connection block, sensors
+  Eigen::Vector3d inertia_kg_m2 = Eigen::Vector3d::Zero();  ///< principal inertia about the link's CoM
+  double tube_outer_radius_m = 0;  ///< for drawing and the inertia notes
+  double base_mass_kg = 0;          ///< link 0 with the actuation box carriage (moves with the feed)
+  double joint_damping_N_m_s = 0;  ///< viscous damping of each joint axis
+  double joint_friction_N_m = 0;  ///< constant dry friction of each joint axis
+  double pin_friction_coefficient = 0;  ///< friction of the cross pins, loaded by the cables
+  double pin_radius_m = 0;        ///< radius of the cross pins
+};
+
+/// Leadscrew servomotors, one per cable (arm file section `motors`).
+struct MotorParams {
+  double lead_m = 0;                 ///< leadscrew lead per revolution
+  double gear_ratio = 0;               ///< motor revolutions per leadscrew revolution
+  double encoder_counts_per_rev = 0;  ///< quadrature counts per motor revolution
+  double max_speed_m_s = 0;           ///< cable speed limit of the leadscrew
+  double travel_min_m = 0;           ///< travel of l_jm relative to the pretensioned status
+  double travel_max_m = 0;
+  double servo_time_constant_s = 0;   ///< first-order lag of the position servo
+
+  /// Encoder counts per metre of cable: counts/rev · gear / lead.
+  double countsPerMetre() const { return encoder_counts_per_rev * gear_ratio / lead_m; }
+};
+
+/// One potentiometer's ADC mapping: counts = offset + gain · angle_deg.
+struct SensorCalibration {
+  double gain_counts_per_deg = 0;
+  double offset_counts = 0;
+};
+
+/// Joint angle sensors (arm file section `sensors`).
+struct SensorParams {
+  int adc_bits = 0;
+  double noise_counts = 0;          ///< standard deviation of the analogue noise, in counts
+  double filter_cutoff_hz = 0;     ///< the board's first-order low-pass filter
+  /// Per sensor, index 2·(i−1) + axis: the calibration the controller uses to turn counts into angles.
+  std::vector<SensorCalibration> calibration;
+
+  int maxCount() const { return (1 << adc_bits) - 1; }
+};
+
+/// The linear actuator that feeds the arm (arm file section `feed`).
+struct FeedParams {
+  double travel_min_m = 0;
+  double travel_max_m = 0;
+  double max_speed_m_s = 0;
+  double max_accel_m_s2 = 0;
+  double counts_per_m = 0;
+  double servo_time_constant_s = 0;
+};
+
+/// Which control law runs (core/control).
+enum class ControllerType { kPullerFollower, kAngleOnly, kPullerFollowerFf };
+
+/// Controller defaults (arm file section `controller`; overridable per experiment and from the GUI).
+struct ControllerParams {
+  ControllerType type = ControllerType::kPullerFollowerFf;
+  double rate_hz = 0;
+  double k_theta_per_s = 0;        ///< angle gain k_θ (the paper's P_θ = k_θ·dt)
+  double k_eps_per_s = 0;           ///< elongation gain k_ε of the follower law
+  double dead_zone_alpha_rad = 0;
+  double dead_zone_beta_rad = 0;
+  double eps_desired_m = 0;         ///< ε_d of every cable (0: the pretensioned status)
+  double soft_limit_rad = 0;     ///< operator targets are clamped to ±this
+  double max_speed_m_s = 0;        ///< commanded cable speed limit (≤ the motors' limit)
+};
+
+/// The simulated arm (arm file section `sim`).
+struct SimParams {
+  double timestep_s = 0;
+  double gravity_m_s2 = 0;
+  unsigned seed = 0;
+  double sensor_gain_spread = 0;    ///< relative spread of the simulated sensors' true gains
+  double sensor_offset_spread_counts = 0;
+};
+
+/// Everything the program knows about one arm. Built by the loader, then `finalize()`d.
+struct ArmModel {
+  std::string name;
+  std::string source;  ///< the file it came from, for messages
+  Geometry geometry;
+  CableParams cable;
+  LinkParams links;
+  MotorParams motors;
+  SensorParams sensors;
+  FeedParams feed;
+  ControllerParams controller;
+  SimParams sim;
+
+  // Derived by finalize(); constant afterwards.
+  Eigen::Matrix3Xd hole_offset_m;   ///< d_j = r·(0, −sin φ_j, cos φ_j), one column per cable
+  std::vector<double> hole_angle_rad;  ///< φ_j
+  std::vector<int> cable_joint;     ///< J(j), 1-based joint that anchors cable j (0-based index j)
+  std::vector<double> cable_free_length_m;  ///< unstretched length at the straight assembled arm
+  std::vector<double> cable_stiffness_N_m;  ///< k_j = EA / free length
+
+  /// Computes the derived members. Call after the parameters are set and validated.
+  void finalize();
+
+  int joints() const { return geometry.joints; }
+  int cables() const { return geometry.cables; }
+  int angles() const { return 2 * geometry.joints; }
+  /// 0-based cable indices of joint i (0-based): i, i+N, i+2N (its local #1, #2, #3).
+  int jointCable(int joint, int local) const { return joint + local * geometry.joints; }
+};
+
+/// An error found while checking a model: the field (dotted path) and the reason.
+struct ModelError {
+  std::string field;
+  std::string reason;
+};
+
+/// Checks the geometry alone (the loader checks it before reading the sections sized by it).
+std::vector<ModelError> validateGeometry(const Geometry& geometry);
+
+/// Checks ranges and consistency; returns every problem found (empty when the model is usable).
+std::vector<ModelError> validate(const ArmModel& model);
+
+}  // namespace cdhm::model

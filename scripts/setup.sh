@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Installs the Debian packages the project needs (only those missing), then configures and builds.
+# Used by run.sh and test.sh; safe to run again. Usage: scripts/setup.sh [preset]   (default: default)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+# What each package is for (platform-notes: Debian bookworm, Qt 6.4).
+packages=(
+  cmake ninja-build g++            # build
+  qt6-base-dev                     # QtCore, QtGui, QtWidgets, QtOpenGL (console, CLI, JSON)
+  qt6-charts-dev                   # live charts
+  libqt6opengl6-dev                # QOpenGLWidget for the 3D view
+  qt6-serialbus-dev                # QCanBusDevice: socketcan and virtualcan
+  qt6-tools-dev qt6-tools-dev-tools qt6-l10n-tools  # Qt Linguist (translations)
+  libeigen3-dev                    # linear algebra
+  libmujoco-dev                    # physics of the simulated arm (MuJoCo 2.2.2)
+  libgtest-dev libgmock-dev        # tests
+  libbenchmark-dev                 # cdhm-bench
+  xvfb xauth libgl-dev             # OpenGL tests and screenshots under Xvfb
+  can-utils                        # canplayer, to replay the CAN logs
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing missing Debian packages: ${missing[*]}"
+  if [ "$(id -u)" -eq 0 ]; then sudo=(); else sudo=(sudo); fi
+  "${sudo[@]}" apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+  echo "setup: packages installed"
+fi
+
+preset="${1:-default}"
+cmake --preset "$preset" >/dev/null
+cmake --build --preset "$preset" -j "$(nproc)"

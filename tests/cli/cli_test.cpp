@@ -1,0 +1,88 @@
+// Runs the real `cdhm` binary and checks its output contract (docs/cli.md) and exit statuses.
+
+#include <gtest/gtest.h>
+
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QProcess>
+#include <QTemporaryDir>
+
+namespace {
+
+struct Result {
+  int code;
+  QByteArray out, err;
+};
+
+Result runCdhm(const QStringList& args) {
+  QProcess p;
+  p.start(QString(CDHM_BIN_DIR) + "/cdhm", args);
+  EXPECT_TRUE(p.waitForFinished(120000));
+  return {p.exitCode(), p.readAllStandardOutput(), p.readAllStandardError()};
+}
+
+TEST(CdhmKinematics, PrintsTheContractObject) {
+  const Result r = runCdhm({"kinematics", "--angles-deg", "10,0,0,5", "--feed-m", "0.1"});
+  ASSERT_EQ(r.code, 0) << r.err.toStdString();
+  const QJsonObject o = QJsonDocument::fromJson(r.out).object();
+  ASSERT_EQ(o["cable_path_m"].toArray().size(), 36);
+  ASSERT_EQ(o["tip_m"].toArray().size(), 3);
+  ASSERT_EQ(o["joint_centers_m"].toArray().size(), 12);
+  // Joint 1's first centre is on the feed axis: f_b + base tube + h.
+  EXPECT_NEAR(o["joint_centers_m"].toArray()[0].toArray()[0].toDouble(), 0.1 + 0.2 + 0.015, 1e-12);
+  // α1 = 10° yaws the tip toward +y.
+  EXPECT_GT(o["tip_m"].toArray()[1].toDouble(), 0.2);
+}
+
+TEST(CdhmKinematics, ZeroAnglesByDefault) {
+  const Result r = runCdhm({"kinematics"});
+  ASSERT_EQ(r.code, 0) << r.err.toStdString();
+  const QJsonObject o = QJsonDocument::fromJson(r.out).object();
+  EXPECT_NEAR(o["tip_m"].toArray()[0].toDouble(), 0.2 + 1.8, 1e-12);
+  EXPECT_NEAR(o["cable_path_m"].toArray()[0].toDouble(), 0.03, 1e-12);
+}
+
+TEST(CdhmKinematics, BadArgumentsExitWith2AndAMessage) {
+  struct Case {
+    QStringList args;
+    const char* message;
+  };
+  const Case cases[] = {
+      {{"kinematics", "--angles-deg", "10,x"}, "--angles-deg: entry 2 (\"x\") is not a number"},
+      {{"kinematics", "--angles-deg", "40"}, "beyond the joint limit"},
+      {{"kinematics", "--angles-deg", QString("1,").repeated(25) + "1"}, "26 angles given, the arm has 24"},
+      {{"kinematics", "--feed-m", "3"}, "outside the feed travel"},
+      {{"kinematics", "--bogus"}, "Unknown option 'bogus'"},
+      {{"kinematics", "--arm", "/nonexistent/arm.json"}, "/nonexistent/arm.json: cannot be read"},
+      {{"kinematics", "extra"}, "unexpected argument \"extra\""},
+      {{"frobnicate"}, "unknown command \"frobnicate\""},
+      {{}, "usage: cdhm"},
+  };
+  for (const Case& c : cases) {
+    const Result r = runCdhm(c.args);
+    EXPECT_EQ(r.code, 2) << c.args.join(' ').toStdString();
+    EXPECT_TRUE(r.err.contains(c.message)) << c.args.join(' ').toStdString() << " -> " << r.err.toStdString();
+    EXPECT_TRUE(r.out.isEmpty());
+  }
+}
+
+TEST(CdhmKinematics, BadArmFileNamesTheField) {
+  QTemporaryDir dir;
+  QFile src(QString(CDHM_RESOURCE_DIR) + "/arms/sjtu-cdhm12.json");
+  ASSERT_TRUE(src.open(QIODevice::ReadOnly));
+  QJsonObject o = QJsonDocument::fromJson(src.readAll()).object();
+  QJsonObject g = o["geometry"].toObject();
+  g["joints"] = 0;
+  o["geometry"] = g;
+  const QString path = dir.path() + "/bad.json";
+  QFile f(path);
+  ASSERT_TRUE(f.open(QIODevice::WriteOnly));
+  f.write(QJsonDocument(o).toJson());
+  f.close();
+  const Result r = runCdhm({"kinematics", "--arm", path});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(r.err.contains("geometry.joints: must be an integer in [1, 64], got 0")) << r.err.toStdString();
+}
+
+}  // namespace

@@ -30,6 +30,11 @@ find_package(Qt6 6.4 REQUIRED COMPONENTS Core)
 qt_standard_project_setup()
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(mujoco REQUIRED)
+# Debian's libmujoco-dev 2.2.2 names /usr/include/libqhull_r/ in its target without depending on the
+# qhull headers; MuJoCo's public headers do not need them, so drop the path rather than install qhull.
+get_target_property(_mujoco_includes mujoco::mujoco INTERFACE_INCLUDE_DIRECTORIES)
+list(FILTER _mujoco_includes EXCLUDE REGEX "libqhull_r")
+set_target_properties(mujoco::mujoco PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_mujoco_includes}")
 
 # The directory holding the shipped arm files and experiments, for tests and the CLI's defaults.
 set(CDHM_RESOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/resources)

@@ -69,6 +69,11 @@ struct SensorCalibration {
   double offset_counts = 0;
 };
 
+/// Angle in rad from ADC counts through a sensor's calibration.
+inline double countsToAngleRad(const SensorCalibration& c, double counts) {
+  return (counts - c.offset_counts) / c.gain_counts_per_deg * (3.14159265358979323846 / 180.0);
+}
+
 /// Joint angle sensors (arm file section `sensors`).
 struct SensorParams {
   int adc_bits = 0;

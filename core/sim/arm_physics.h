@@ -1,0 +1,58 @@
+#pragma once
+// The arm's rigid-body physics on MuJoCo with elastic one-way cables (docs/simulation.md).
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "core/model/arm_model.h"
+#include "core/sim/mujoco_model.h"
+
+namespace cdhm::sim {
+
+/// MuJoCo integrates the links (mass, inertia, gravity, joint damping, dry friction, limits); the
+/// cables are computed here from the analytic path lengths and Jacobian of core/model and applied
+/// as generalized forces, τ = −J_Lᵀ·T. A cable's stretch is δ_j = L_j(θ) − L_j(0) + l_j, with l_j
+/// its motor's pull-in from the assembled state (δ = 0 for the straight arm at l = 0); its tension
+/// is T_j = max(0, k_j·δ_j + c_j·δ̇_j) when δ_j > 0, else exactly 0 (slack).
+/// Cable load presses the cross pins: each joint axis gets a dry friction of
+/// joint_friction + μ_pin · r_pin · Σ T over the cables passing that joint, updated every step.
+/// Not thread-safe; one owner.
+class ArmPhysics {
+ public:
+  explicit ArmPhysics(const model::ArmModel& model);
+
+  /// Puts the arm at rest at `angles_rad` and `feed_m`, time 0.
+  void reset(const Eigen::Ref<const Eigen::VectorXd>& angles_rad, double feed_m);
+
+  /// One step of sim.timestep_s with motor pull-ins `pull_m` and their rates, and the feed position
+  /// and velocity (the slide is moved kinematically). Allocation-free.
+  void step(const Eigen::Ref<const Eigen::VectorXd>& pull_m,
+            const Eigen::Ref<const Eigen::VectorXd>& pull_rate_m_s, double feed_m,
+            double feed_rate_m_s);
+
+  /// Recomputes tensions for the present state and pull-ins without stepping (for reporting).
+  void updateCables(const Eigen::Ref<const Eigen::VectorXd>& pull_m,
+                    const Eigen::Ref<const Eigen::VectorXd>& pull_rate_m_s);
+
+  double time() const { return m_mj.data()->time; }
+  double timestep() const { return m_mj.model()->opt.timestep; }
+  const Eigen::VectorXd& angles() const { return m_angles; }       ///< true [α1, β1, …] rad
+  const Eigen::VectorXd& velocities() const { return m_rates; }    ///< rad/s
+  const Eigen::VectorXd& tensions() const { return m_tension; }    ///< N, ≥ 0
+  const Eigen::VectorXd& stretches() const { return m_stretch; }   ///< δ_j, m (negative: slack)
+  const Eigen::VectorXd& pathLengths() const { return m_path; }    ///< L_j(θ), m
+  double feed() const;
+  const MujocoModel& mujoco() const { return m_mj; }
+
+ private:
+  void readState();
+  const model::ArmModel& m_arm;
+  MujocoModel m_mj;
+  std::vector<int> m_qpos, m_dof;  // per angle index [α1, β1, …]
+  int m_feed_qpos = 0, m_feed_dof = 0;
+  Eigen::VectorXd m_path0, m_angles, m_rates, m_path, m_stretch, m_tension, m_torque, m_damping;
+  Eigen::MatrixXd m_jacobian;
+  std::vector<double> m_joint_load;
+};
+
+}  // namespace cdhm::sim

@@ -1,0 +1,65 @@
+#include "core/can/drive_pdo.h"
+
+#include "core/can/byte_order.h"
+#include "core/can/cob_id.h"
+#include "core/can/frame_check.h"
+
+namespace cdhm::can {
+
+namespace {
+constexpr std::uint8_t kSetpointLength = 4;
+constexpr std::uint8_t kFeedbackLength = 6;
+constexpr std::uint8_t kControlwordLength = 2;
+}  // namespace
+
+Frame encodePositionSetpoint(std::uint8_t node, std::int32_t position_counts) {
+  Frame frame;
+  frame.id = cobId(Function::kRpdo1, node);
+  frame.dlc = kSetpointLength;
+  writeLittleEndian(frame.data, 0, 4, static_cast<std::uint32_t>(position_counts));
+  return frame;
+}
+
+Result<PositionSetpoint> decodePositionSetpoint(const Frame& frame) {
+  const Result<std::uint8_t> node = detail::checkNodeFrame(
+      frame, Function::kRpdo1, kSetpointLength, "not an RPDO1 COB-ID (0x201..0x27F)",
+      "position setpoint RPDO1 must have 4 data bytes");
+  if (!node.ok()) return node.error();
+  return PositionSetpoint{*node, readI32(frame.data, 0)};
+}
+
+Frame encodeDriveFeedback(std::uint8_t node, std::uint16_t statusword,
+                          std::int32_t position_counts) {
+  Frame frame;
+  frame.id = cobId(Function::kTpdo1, node);
+  frame.dlc = kFeedbackLength;
+  writeLittleEndian(frame.data, 0, 2, statusword);
+  writeLittleEndian(frame.data, 2, 4, static_cast<std::uint32_t>(position_counts));
+  return frame;
+}
+
+Result<DriveFeedback> decodeDriveFeedback(const Frame& frame) {
+  const Result<std::uint8_t> node = detail::checkNodeFrame(
+      frame, Function::kTpdo1, kFeedbackLength, "not a TPDO1 COB-ID (0x181..0x1FF)",
+      "drive feedback TPDO1 must have 6 data bytes");
+  if (!node.ok()) return node.error();
+  return DriveFeedback{*node, readU16(frame.data, 0), readI32(frame.data, 2)};
+}
+
+Frame encodeControlword(std::uint8_t node, std::uint16_t controlword) {
+  Frame frame;
+  frame.id = cobId(Function::kRpdo2, node);
+  frame.dlc = kControlwordLength;
+  writeLittleEndian(frame.data, 0, 2, controlword);
+  return frame;
+}
+
+Result<ControlwordCommand> decodeControlword(const Frame& frame) {
+  const Result<std::uint8_t> node = detail::checkNodeFrame(
+      frame, Function::kRpdo2, kControlwordLength, "not an RPDO2 COB-ID (0x301..0x37F)",
+      "controlword RPDO2 must have 2 data bytes");
+  if (!node.ok()) return node.error();
+  return ControlwordCommand{*node, readU16(frame.data, 0)};
+}
+
+}  // namespace cdhm::can

@@ -1,0 +1,61 @@
+#pragma once
+// The process data of an EPOS2 drive as the console maps it (see epos2_config.h):
+//   RPDO1 `200+n#` 4 bytes: position setpoint 0x2062 (I32, encoder counts), applied at the next
+//   SYNC; RPDO2 `300+n#` 2 bytes: controlword 0x6040 (U16), applied on receipt; TPDO1 `180+n#` 6
+//   bytes: statusword 0x6041 (U16) + position actual 0x6064 (I32, counts).
+// All little-endian. Encoders do not allocate; decoders take any bytes.
+
+#include <cstdint>
+
+#include "core/can/frame.h"
+#include "core/can/result.h"
+
+namespace cdhm::can {
+
+/// A decoded RPDO1: the position setpoint of one drive.
+struct PositionSetpoint {
+  std::uint8_t node = 0;             ///< drive node id, 1..127
+  std::int32_t position_counts = 0;  ///< setpoint, encoder counts (object 0x2062)
+
+  bool operator==(const PositionSetpoint&) const = default;
+};
+
+/// A decoded TPDO1 of a drive: its per-SYNC feedback.
+struct DriveFeedback {
+  std::uint8_t node = 0;             ///< drive node id, 1..127
+  std::uint16_t statusword = 0;      ///< object 0x6041 (see cia402.h)
+  std::int32_t position_counts = 0;  ///< position actual value 0x6064, encoder counts
+
+  bool operator==(const DriveFeedback&) const = default;
+};
+
+/// A decoded RPDO2: a controlword for one drive.
+struct ControlwordCommand {
+  std::uint8_t node = 0;          ///< drive node id, 1..127
+  std::uint16_t controlword = 0;  ///< object 0x6040 (see cia402.h)
+
+  bool operator==(const ControlwordCommand&) const = default;
+};
+
+/// `200+n#` with the I32 setpoint. Precondition: node 1..127 (masked to 7 bits).
+/// @note real-time safe: no allocation, no blocking.
+Frame encodePositionSetpoint(std::uint8_t node, std::int32_t position_counts);
+
+/// Decodes an RPDO1 (0x201..0x27F, DLC 4).
+Result<PositionSetpoint> decodePositionSetpoint(const Frame& frame);
+
+/// `180+n#` with statusword and position actual. Precondition: node 1..127 (masked to 7 bits).
+Frame encodeDriveFeedback(std::uint8_t node, std::uint16_t statusword,
+                          std::int32_t position_counts);
+
+/// Decodes a drive TPDO1 (0x181..0x1FF, DLC 6; a sensor board's TPDO1 has 8 bytes and is refused).
+/// @note real-time safe: no allocation, no blocking.
+Result<DriveFeedback> decodeDriveFeedback(const Frame& frame);
+
+/// `300+n#` with the controlword. Precondition: node 1..127 (masked to 7 bits).
+Frame encodeControlword(std::uint8_t node, std::uint16_t controlword);
+
+/// Decodes an RPDO2 controlword (0x301..0x37F, DLC 2).
+Result<ControlwordCommand> decodeControlword(const Frame& frame);
+
+}  // namespace cdhm::can

@@ -1,0 +1,106 @@
+#include "core/can/epos2_config.h"
+
+#include <initializer_list>
+
+#include "core/can/cob_id.h"
+#include "core/can/heartbeat.h"
+
+namespace cdhm::can {
+
+namespace {
+
+// Appends the CiA 301 remapping procedure of one PDO: invalidate, type, clear, entries, count,
+// validate.
+void mapPdo(std::vector<SdoWrite>& writes, std::uint16_t communication, std::uint16_t mapping,
+            std::uint32_t cob_id, std::uint8_t transmission_type,
+            std::initializer_list<std::uint32_t> entries) {
+  writes.push_back({communication, 1, 4, cob_id | kPdoInvalid});
+  writes.push_back({communication, 2, 1, transmission_type});
+  writes.push_back({mapping, 0, 1, 0});
+  std::uint8_t subindex = 0;
+  for (std::uint32_t entry : entries) writes.push_back({mapping, ++subindex, 4, entry});
+  writes.push_back({mapping, 0, 1, subindex});
+  writes.push_back({communication, 1, 4, cob_id});
+}
+
+}  // namespace
+
+Result<std::vector<SdoWrite>> epos2Configuration(std::uint8_t node, const Epos2Config& config) {
+  using namespace epos2_object;
+  if (!isValidNodeId(node)) {
+    return DecodeError{ErrorKind::kInvalidArgument, "drive node id must be 1..127"};
+  }
+  if (config.max_following_error_counts == 0) {
+    return DecodeError{ErrorKind::kInvalidArgument, "max following error must be positive"};
+  }
+  if (config.continuous_current_limit_mA == 0) {
+    return DecodeError{ErrorKind::kInvalidArgument, "continuous current limit must be positive"};
+  }
+  if (config.output_current_limit_mA < config.continuous_current_limit_mA) {
+    return DecodeError{ErrorKind::kInvalidArgument,
+                       "output current limit must not be below the continuous current limit"};
+  }
+  if (config.min_position_counts >= config.max_position_counts) {
+    return DecodeError{ErrorKind::kInvalidArgument,
+                       "software position limits: min must be below max"};
+  }
+
+  std::vector<SdoWrite> writes;
+  writes.reserve(40);
+
+  // Position Mode: the drive follows 0x2062.
+  writes.push_back({kModesOfOperation, 0, 1, static_cast<std::uint8_t>(kEpos2PositionMode)});
+
+  // RPDO1: position setpoint, applied at the next SYNC.
+  mapPdo(writes, kRpdoCommunication, kRpdoMapping, cobId(Function::kRpdo1, node),
+         kTransmissionSynchronous, {pdoMappingEntry(kPositionSetpoint, 0, 32)});
+  // RPDO2: controlword, applied on receipt (the enable sequence).
+  mapPdo(writes, kRpdoCommunication + 1, kRpdoMapping + 1, cobId(Function::kRpdo2, node),
+         kTransmissionAsynchronous, {pdoMappingEntry(kControlword, 0, 16)});
+  // RPDO3 and RPDO4: off.
+  writes.push_back({kRpdoCommunication + 2, 1, 4, cobId(Function::kRpdo3, node) | kPdoInvalid});
+  writes.push_back({kRpdoCommunication + 3, 1, 4, cobId(Function::kRpdo4, node) | kPdoInvalid});
+
+  // TPDO1: statusword + position actual, on every SYNC.
+  mapPdo(writes, kTpdoCommunication, kTpdoMapping, cobId(Function::kTpdo1, node),
+         kTransmissionSynchronous,
+         {pdoMappingEntry(kStatusword, 0, 16), pdoMappingEntry(kPositionActual, 0, 32)});
+  // TPDO2..TPDO4: off.
+  writes.push_back({kTpdoCommunication + 1, 1, 4, cobId(Function::kTpdo2, node) | kPdoInvalid});
+  writes.push_back({kTpdoCommunication + 2, 1, 4, cobId(Function::kTpdo3, node) | kPdoInvalid});
+  writes.push_back({kTpdoCommunication + 3, 1, 4, cobId(Function::kTpdo4, node) | kPdoInvalid});
+
+  // Limits: following error, currents, software position limits.
+  writes.push_back({kMaxFollowingError, 0, 4, config.max_following_error_counts});
+  writes.push_back({kMotorData, 1, 2, config.continuous_current_limit_mA});
+  writes.push_back({kMotorData, 2, 2, config.output_current_limit_mA});
+  writes.push_back(
+      {kSoftwarePositionLimit, 1, 4, static_cast<std::uint32_t>(config.min_position_counts)});
+  writes.push_back(
+      {kSoftwarePositionLimit, 2, 4, static_cast<std::uint32_t>(config.max_position_counts)});
+
+  // Heartbeats: the drive produces one every 100 ms and faults 100 ms after the console's stops.
+  writes.push_back({kProducerHeartbeat, 0, 2, kDriveHeartbeatPeriodMs});
+  writes.push_back(
+      {kConsumerHeartbeat, 1, 4,
+       (static_cast<std::uint32_t>(kConsoleNodeId) << 16) | kConsoleHeartbeatTimeoutMs});
+  return writes;
+}
+
+std::vector<SdoWrite> finalObjectValues(const std::vector<SdoWrite>& writes) {
+  std::vector<SdoWrite> objects;
+  for (const SdoWrite& write : writes) {
+    bool seen = false;
+    for (SdoWrite& object : objects) {
+      if (object.index == write.index && object.subindex == write.subindex) {
+        object = write;
+        seen = true;
+        break;
+      }
+    }
+    if (!seen) objects.push_back(write);
+  }
+  return objects;
+}
+
+}  // namespace cdhm::can

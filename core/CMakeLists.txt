@@ -2,3 +2,7 @@
 add_subdirectory(model)
 add_subdirectory(io)
 add_subdirectory(sim)
+add_subdirectory(can)
+add_subdirectory(control)
+add_subdirectory(runtime)
+add_subdirectory(planning)

@@ -2,6 +2,7 @@ qt_add_executable(cdhm
   main.cpp
   cli_common.cpp
   kinematics_command.cpp
+  run_command.cpp
 )
-target_link_libraries(cdhm PRIVATE cdhm::io cdhm::model Qt6::Core)
+target_link_libraries(cdhm PRIVATE cdhm::runtime cdhm::io cdhm::model Qt6::Core)
 target_compile_definitions(cdhm PRIVATE CDHM_VERSION="${PROJECT_VERSION}")

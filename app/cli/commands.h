@@ -6,4 +6,5 @@
 
 namespace cdhm::cli {
 int kinematicsCommand(const QStringList& args);
+int runCommand(const QStringList& args);
 }  // namespace cdhm::cli

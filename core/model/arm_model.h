@@ -104,6 +104,7 @@ struct ControllerParams {
   double rate_hz = 0;
   double k_theta_per_s = 0;        ///< angle gain k_θ (the paper's P_θ = k_θ·dt)
   double k_eps_per_s = 0;           ///< elongation gain k_ε of the follower law
+  double k_damping = 0;             ///< puller-follower-ff only: path-rate (damping) gain, dimensionless
   double dead_zone_alpha_rad = 0;
   double dead_zone_beta_rad = 0;
   double eps_desired_m = 0;         ///< ε_d of every cable (0: the pretensioned status)

@@ -1,3 +1,5 @@
 add_subdirectory(model)
 add_subdirectory(io)
 add_subdirectory(sim)
+add_subdirectory(can)
+add_subdirectory(control)

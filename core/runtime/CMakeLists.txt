@@ -1,0 +1,12 @@
+# The control loop and everything around it: the Arm seam, the simulated arm adapter, the
+# operating states, experiments and telemetry. QtCore only (JSON, files).
+add_library(cdhm_runtime
+  arm.cpp
+  simulated_arm.cpp
+  control_cycle.cpp
+  experiment.cpp
+  telemetry.cpp
+  experiment_runner.cpp
+)
+add_library(cdhm::runtime ALIAS cdhm_runtime)
+target_link_libraries(cdhm_runtime PUBLIC cdhm::control cdhm::sim cdhm::io Qt6::Core)

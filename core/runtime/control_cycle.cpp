@@ -1,0 +1,151 @@
+#include "core/runtime/control_cycle.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace cdhm::runtime {
+
+const char* stateName(State s) {
+  switch (s) {
+    case State::kDisconnected: return "Disconnected";
+    case State::kConnected: return "Connected";
+    case State::kPretensioning: return "Pretensioning";
+    case State::kReady: return "Ready";
+    case State::kRunning: return "Running";
+    case State::kHolding: return "Holding";
+    case State::kFault: return "Fault";
+    case State::kEStopped: return "EStopped";
+  }
+  return "?";
+}
+
+ControlCycle::ControlCycle(const model::ArmModel& model, Arm& arm)
+    : m_arm(model), m_hw(arm), m_controller(model, model.controller), m_reading(model), m_command(model),
+      m_desired(Eigen::VectorXd::Zero(model.angles())), m_hold_angles(Eigen::VectorXd::Zero(model.angles())) {}
+
+bool ControlCycle::connect(std::string& error) {
+  if (m_state != State::kDisconnected) return false;
+  if (!m_hw.connect(error)) return false;
+  m_state = State::kConnected;
+  return true;
+}
+
+bool ControlCycle::beginPretension() {
+  if (m_state != State::kConnected && m_state != State::kReady) return false;
+  m_pretension_started = -1;
+  m_pretension_ok_since = -1;
+  m_state = State::kPretensioning;
+  return true;
+}
+
+bool ControlCycle::latchWithoutPretension() {
+  if (m_state != State::kConnected || m_first_read) return false;
+  m_controller.latch(m_reading.angles_rad, m_reading.motor_m);
+  m_state = State::kReady;
+  return true;
+}
+
+bool ControlCycle::start() {
+  if (m_state != State::kReady && m_state != State::kHolding) return false;
+  m_controller.resync(m_reading.motor_m);
+  m_state = State::kRunning;
+  return true;
+}
+
+bool ControlCycle::hold() {
+  if (m_state != State::kRunning) return false;
+  m_state = State::kHolding;
+  holdMotors();
+  return true;
+}
+
+void ControlCycle::emergencyStop() {
+  m_state = State::kEStopped;
+  holdMotors();
+}
+
+bool ControlCycle::acknowledge() {
+  if (m_state != State::kFault && m_state != State::kEStopped) return false;
+  m_fault = {};
+  m_controller.resync(m_reading.motor_m);
+  m_state = m_controller.latched() ? State::kReady : State::kConnected;
+  return true;
+}
+
+int ControlCycle::setDesired(const Eigen::Ref<const Eigen::VectorXd>& desired_rad) {
+  int clamped = 0;
+  const double lim = m_controller.params().soft_limit_rad;
+  for (int k = 0; k < m_arm.angles(); ++k) {
+    const double v = std::clamp(desired_rad[k], -lim, lim);
+    if (v != desired_rad[k]) ++clamped;
+    m_desired[k] = v;
+  }
+  return clamped;
+}
+
+void ControlCycle::setFeedSetpoint(double feed_m) {
+  m_command.feed_setpoint_m = std::clamp(feed_m, m_arm.feed.travel_min_m, m_arm.feed.travel_max_m);
+}
+
+void ControlCycle::holdMotors() {
+  // Hold = every motor's setpoint at its measured position: cable tension is kept.
+  m_command.motor_setpoint_m = m_reading.motor_m;
+}
+
+void ControlCycle::step(double t_s, double dt_s) {
+  if (m_state == State::kDisconnected) return;
+  m_hw.read(t_s, m_reading);
+  if (m_first_read) {
+    // Until the first command, the motors hold where they are.
+    m_command.motor_setpoint_m = m_reading.motor_m;
+    m_command.feed_setpoint_m = m_reading.feed_m;
+    m_first_read = false;
+  }
+  if (m_reading.fault.active() && m_state != State::kFault) {
+    m_fault = m_reading.fault;
+    m_state = State::kFault;
+    holdMotors();
+  }
+  switch (m_state) {
+    case State::kPretensioning: {
+      if (m_pretension_started < 0) {
+        // Provisional initial status; the angle loop holds the present targets meanwhile.
+        m_pretension_started = t_s;
+        m_controller.latch(m_reading.angles_rad, m_reading.motor_m);
+      }
+      const double worst = m_controller.updatePretension(dt_s, m_reading.angles_rad, m_desired, m_reading.motor_m,
+                                                         m_reading.tension_N, m_arm.cable.pretension_N);
+      m_command.motor_setpoint_m = m_controller.setpoints();
+      // Done when every joint's mean tension is within 2 % of the target for 0.3 s.
+      if (worst < 0.02 * m_arm.cable.pretension_N) {
+        if (m_pretension_ok_since < 0) m_pretension_ok_since = t_s;
+        if (t_s - m_pretension_ok_since >= 0.3) {
+          m_controller.latch(m_reading.angles_rad, m_reading.motor_m);
+          m_command.motor_setpoint_m = m_reading.motor_m;
+          m_state = State::kReady;
+        }
+      } else {
+        m_pretension_ok_since = -1;
+      }
+      if (m_state == State::kPretensioning && t_s - m_pretension_started > kPretensionTimeoutS) {
+        m_fault.kind = ArmFault::Kind::kOther;
+        std::snprintf(m_fault.text.data(), m_fault.text.size(), "pretension did not reach %.0f N within %.0f s",
+                      m_arm.cable.pretension_N, kPretensionTimeoutS);
+        m_state = State::kFault;
+        holdMotors();
+      }
+      break;
+    }
+    case State::kRunning:
+      m_controller.update(dt_s, m_reading.angles_rad, m_desired, m_reading.motor_m);
+      m_command.motor_setpoint_m = m_controller.setpoints();
+      break;
+    default:
+      // Connected, Ready, Holding, Fault, EStopped: the setpoints stay where they were put.
+      break;
+  }
+  m_hw.write(t_s, m_command);
+}
+
+}  // namespace cdhm::runtime

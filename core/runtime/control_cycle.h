@@ -1,0 +1,63 @@
+#pragma once
+// One control cycle, read → update → write, with the operating states of architecture.md. The
+// threaded ControlLoop and the lockstep experiment runner both drive this same code.
+
+#include <Eigen/Core>
+#include <cstdint>
+
+#include "core/control/cable_controller.h"
+#include "core/model/arm_model.h"
+#include "core/runtime/arm.h"
+
+namespace cdhm::runtime {
+
+enum class State : std::uint8_t { kDisconnected, kConnected, kPretensioning, kReady, kRunning, kHolding, kFault, kEStopped };
+const char* stateName(State s);
+
+/// Owns the controller and the state machine for one Arm. Not thread-safe: one thread drives it.
+class ControlCycle {
+ public:
+  ControlCycle(const model::ArmModel& model, Arm& arm);
+
+  // Operator actions; each returns false (and changes nothing) where the state does not allow it.
+  bool connect(std::string& error);          ///< Disconnected → Connected
+  bool beginPretension();                    ///< Connected/Ready → Pretensioning
+  bool start();                              ///< Ready/Holding → Running
+  bool hold();                               ///< Running → Holding (every motor where it is)
+  void emergencyStop();                      ///< any → EStopped, motors held
+  bool acknowledge();                        ///< Fault/EStopped → Ready (resynchronised)
+  /// Skips the pretension step: latches the present state as the initial status (Connected → Ready).
+  bool latchWithoutPretension();
+
+  /// Desired angles; each is clamped to ±soft limit. Returns how many were clamped.
+  int setDesired(const Eigen::Ref<const Eigen::VectorXd>& desired_rad);
+  void setParams(const model::ControllerParams& params) { m_controller.setParams(params); }
+  void setFeedSetpoint(double feed_m);
+
+  /// One cycle at time t with period dt. @note real-time safe.
+  void step(double t_s, double dt_s);
+
+  State state() const { return m_state; }
+  const ArmReading& reading() const { return m_reading; }
+  const ArmCommand& command() const { return m_command; }
+  const control::CableController& controller() const { return m_controller; }
+  const Eigen::VectorXd& desired() const { return m_desired; }
+  const ArmFault& lastFault() const { return m_fault; }
+  /// Seconds spent in the present pretension step; it faults after kPretensionTimeout.
+  static constexpr double kPretensionTimeoutS = 8.0;
+
+ private:
+  void holdMotors();
+  const model::ArmModel& m_arm;
+  Arm& m_hw;
+  control::CableController m_controller;
+  ArmReading m_reading;
+  ArmCommand m_command;
+  Eigen::VectorXd m_desired, m_hold_angles;
+  State m_state = State::kDisconnected;
+  ArmFault m_fault;
+  bool m_first_read = true;
+  double m_pretension_started = -1, m_pretension_ok_since = -1;
+};
+
+}  // namespace cdhm::runtime

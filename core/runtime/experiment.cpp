@@ -1,0 +1,160 @@
+#include "core/runtime/experiment.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <set>
+
+#include "core/io/arm_file.h"
+#include "core/io/json_reader.h"
+
+namespace cdhm::runtime {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+int readJoint(const io::JsonReader& r, const model::ArmModel& arm) {
+  const int joint = r.integer("joint");
+  if (joint < 1 || joint > arm.joints())
+    r.fail("joint", "unknown joint " + std::to_string(joint) + " (the arm has joints 1.." +
+                        std::to_string(arm.joints()) + ")");
+  return joint;
+}
+
+double readAngle(const io::JsonReader& r, const char* key, double soft_limit_rad) {
+  const double deg = r.number(key);
+  if (std::abs(deg) * kDeg > soft_limit_rad + 1e-12)
+    r.fail(key, std::to_string(deg) + " deg is beyond the soft limit of +-" +
+                    std::to_string(soft_limit_rad / kDeg) + " deg");
+  return deg * kDeg;
+}
+
+}  // namespace
+
+Experiment loadExperiment(const std::string& path, const model::ArmModel& arm) {
+  const io::JsonReader root(path, io::readJsonObjectFile(path));
+  Experiment e;
+  e.source = path;
+  e.name = root.string("name");
+  e.duration_s = root.number("duration_s");
+  if (!(e.duration_s > 0.0) || e.duration_s > 24 * 3600.0)
+    root.fail("duration_s", "must be > 0 and at most a day, got " + std::to_string(e.duration_s));
+  e.controller = arm.controller;
+  e.sim = arm.sim;
+  if (root.has("controller")) {
+    const io::JsonReader c = root.object("controller");
+    io::readControllerParams(c, e.controller, false);
+    c.finish();
+  }
+  if (root.has("sim")) {
+    const io::JsonReader s = root.object("sim");
+    io::readSimParams(s, e.sim, false);
+    s.finish();
+  }
+  // The overrides must still make a valid arm.
+  model::ArmModel check = arm;
+  check.controller = e.controller;
+  check.sim = e.sim;
+  for (const auto& err : model::validate(check))
+    throw io::InputError(path, err.field, err.reason);
+  e.pretension = root.boolean("pretension", true);
+  const double lim = e.controller.soft_limit_rad;
+  if (root.has("targets")) {
+    double last_t = -1;
+    for (const io::JsonReader& t : root.objects("targets")) {
+      TargetStep s;
+      s.t_s = t.number("t_s");
+      if (s.t_s < 0 || s.t_s > e.duration_s) t.fail("t_s", "must be within [0, duration_s]");
+      if (s.t_s < last_t) t.fail("t_s", "targets must be in time order");
+      last_t = s.t_s;
+      s.joint = readJoint(t, arm);
+      if (t.has("alpha_deg")) s.alpha_rad = readAngle(t, "alpha_deg", lim);
+      if (t.has("beta_deg")) s.beta_rad = readAngle(t, "beta_deg", lim);
+      if (!s.alpha_rad && !s.beta_rad) t.fail("needs alpha_deg or beta_deg");
+      t.finish();
+      e.targets.push_back(s);
+    }
+  }
+  if (root.has("waveforms")) {
+    for (const io::JsonReader& w : root.objects("waveforms")) {
+      Waveform f;
+      f.joint = readJoint(w, arm);
+      const std::string axis = w.string("axis");
+      if (axis != "alpha" && axis != "beta") w.fail("axis", "must be \"alpha\" or \"beta\", got \"" + axis + "\"");
+      f.axis = axis == "alpha" ? model::Axis::kAlpha : model::Axis::kBeta;
+      const std::string shape = w.string("shape");
+      if (shape == "sine") f.shape = Waveform::Shape::kSine;
+      else if (shape == "triangle") f.shape = Waveform::Shape::kTriangle;
+      else w.fail("shape", "unknown shape \"" + shape + "\" (known: sine, triangle)");
+      f.amplitude_rad = readAngle(w, "amplitude_deg", lim);
+      f.period_s = w.number("period_s");
+      if (!(f.period_s > 0)) w.fail("period_s", "must be > 0");
+      f.start_s = w.number("start_s", 0.0);
+      if (f.start_s < 0) w.fail("start_s", "must be >= 0");
+      f.cycles = w.number("cycles", 1.0);
+      if (!(f.cycles > 0)) w.fail("cycles", "must be > 0");
+      w.finish();
+      e.waveforms.push_back(f);
+    }
+  }
+  if (root.has("path")) {
+    const io::JsonReader p = root.object("path");
+    PathSpec spec;
+    const QJsonArray pts = p.array("waypoints_m");
+    for (qsizetype k = 0; k < pts.size(); ++k) {
+      const QJsonArray xyz = pts[k].toArray();
+      if (!pts[k].isArray() || xyz.size() != 3 || !xyz[0].isDouble() || !xyz[1].isDouble() || !xyz[2].isDouble())
+        throw io::InputError(path, p.fieldPath("waypoints_m") + "[" + std::to_string(k) + "]", "must be [x, y, z] in metres");
+      spec.waypoints_m.emplace_back(xyz[0].toDouble(), xyz[1].toDouble(), xyz[2].toDouble());
+    }
+    if (spec.waypoints_m.size() < 2) p.fail("waypoints_m", "needs at least 2 waypoints");
+    spec.feed_speed_m_s = p.number("feed_speed_mm_s") / 1000.0;
+    if (!(spec.feed_speed_m_s > 0) || spec.feed_speed_m_s > arm.feed.max_speed_m_s)
+      p.fail("feed_speed_mm_s", "must be > 0 and at most the feed's " + std::to_string(arm.feed.max_speed_m_s * 1000) + " mm/s");
+    p.finish();
+    e.path = spec;
+  }
+  // A target plus its waveform must stay inside the soft limit too.
+  for (const Waveform& f : e.waveforms) {
+    double base = 0;
+    for (const TargetStep& s : e.targets)
+      if (s.joint == f.joint) {
+        const auto& v = f.axis == model::Axis::kAlpha ? s.alpha_rad : s.beta_rad;
+        if (v) base = std::max(base, std::abs(*v));
+      }
+    if (base + f.amplitude_rad > lim + 1e-12)
+      throw io::InputError(path, "waveforms", "joint " + std::to_string(f.joint) +
+                                                  ": target plus amplitude exceeds the soft limit");
+  }
+  root.finish();
+  return e;
+}
+
+void Experiment::desiredAt(double t_s, Eigen::Ref<Eigen::VectorXd> out) const {
+  out.setZero();
+  for (const TargetStep& s : targets) {
+    if (s.t_s > t_s) break;
+    if (s.alpha_rad) out[2 * (s.joint - 1)] = *s.alpha_rad;
+    if (s.beta_rad) out[2 * (s.joint - 1) + 1] = *s.beta_rad;
+  }
+  for (const Waveform& f : waveforms) {
+    if (t_s < f.start_s || t_s > f.end_s()) continue;
+    const double phase = (t_s - f.start_s) / f.period_s;  // cycles since the start
+    double v = 0;
+    if (f.shape == Waveform::Shape::kSine) v = std::sin(2 * std::numbers::pi * phase);
+    else {
+      const double x = phase - std::floor(phase);  // 0 → 1 → 0 → −1 → 0 over a cycle
+      v = x < 0.25 ? 4 * x : x < 0.75 ? 2 - 4 * x : 4 * x - 4;
+    }
+    out[2 * (f.joint - 1) + static_cast<int>(f.axis)] += f.amplitude_rad * v;
+  }
+}
+
+std::vector<int> Experiment::movedJoints() const {
+  std::set<int> j;
+  for (const auto& s : targets) j.insert(s.joint);
+  for (const auto& f : waveforms) j.insert(f.joint);
+  return {j.begin(), j.end()};
+}
+
+}  // namespace cdhm::runtime

@@ -1,0 +1,57 @@
+#pragma once
+// EXPERIMENT.json (docs/cli.md, shared/design/experiments.md): what to run and what to ask of it.
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/model/arm_model.h"
+
+namespace cdhm::runtime {
+
+/// A step change of one joint's desired angles at a time; an axis not given keeps its target.
+struct TargetStep {
+  double t_s = 0;
+  int joint = 1;  ///< 1-based
+  std::optional<double> alpha_rad, beta_rad;
+};
+
+/// A smooth desired-angle trajectory of one axis, added to that axis's step target.
+struct Waveform {
+  enum class Shape { kSine, kTriangle };
+  int joint = 1;
+  model::Axis axis = model::Axis::kAlpha;
+  Shape shape = Shape::kSine;
+  double amplitude_rad = 0, period_s = 1, start_s = 0, cycles = 1;
+  double end_s() const { return start_s + cycles * period_s; }
+};
+
+/// A curved path to trace by tip following while feeding (core/planning).
+struct PathSpec {
+  std::vector<Eigen::Vector3d> waypoints_m;
+  double feed_speed_m_s = 0;
+};
+
+struct Experiment {
+  std::string name, source;
+  double duration_s = 0;
+  model::ControllerParams controller;  ///< the arm file's defaults with the file's overrides
+  model::SimParams sim;
+  bool pretension = true;               ///< run the pretension step first (default)
+  std::vector<TargetStep> targets;      ///< in time order
+  std::vector<Waveform> waveforms;
+  std::optional<PathSpec> path;
+
+  /// Desired angles at time t (rad, [α1, β1, …]), before soft-limit clamping.
+  void desiredAt(double t_s, Eigen::Ref<Eigen::VectorXd> out) const;
+  /// The joints the experiment moves (1-based, sorted).
+  std::vector<int> movedJoints() const;
+};
+
+/// Loads and checks an experiment file against `arm` (its joints and soft limits). Throws
+/// io::InputError naming the file, field and reason: unknown joint, target beyond the soft limit,
+/// negative duration, unknown controller, malformed JSON, unknown keys.
+Experiment loadExperiment(const std::string& path, const model::ArmModel& arm);
+
+}  // namespace cdhm::runtime

@@ -1,0 +1,34 @@
+#include "core/runtime/simulated_arm.h"
+
+namespace cdhm::runtime {
+
+SimulatedArm::SimulatedArm(const model::ArmModel& model) : m_arm(model), m_sim(model) {
+  m_truth.angles_rad.setZero(model.angles());
+  m_truth.tension_N.setZero(model.cables());
+  m_truth.stretch_m.setZero(model.cables());
+}
+
+bool SimulatedArm::connect(std::string&) { return true; }
+
+void SimulatedArm::read(double t_s, ArmReading& out) {
+  m_sim.advanceTo(t_s);
+  out.t_s = t_s;
+  m_sim.sampleSensors(out.sensor_counts);
+  // Counts to angles through the arm file's calibration, as the real sensor boards' readings are.
+  for (int k = 0; k < m_arm.angles(); ++k)
+    out.angles_rad[k] = model::countsToAngleRad(m_arm.sensors.calibration[k], out.sensor_counts[k]);
+  m_sim.motorPositions(out.motor_m);
+  out.feed_m = m_sim.feedPosition();
+  out.tension_N = m_sim.physics().tensions();
+  out.fault = {};
+  m_truth.angles_rad = m_sim.physics().angles();
+  m_truth.tension_N = m_sim.physics().tensions();
+  m_truth.stretch_m = m_sim.physics().stretches();
+}
+
+void SimulatedArm::write(double, const ArmCommand& command) {
+  m_sim.setMotorSetpoints(command.motor_setpoint_m);
+  m_sim.setFeedSetpoint(command.feed_setpoint_m);
+}
+
+}  // namespace cdhm::runtime

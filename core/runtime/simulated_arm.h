@@ -1,0 +1,28 @@
+#pragma once
+// The Arm on the in-process simulated arm (core/sim): the console's default and the tests'.
+
+#include <memory>
+
+#include "core/runtime/arm.h"
+#include "core/sim/arm_simulator.h"
+
+namespace cdhm::runtime {
+
+/// Reading at time t advances the physics to t first, so lockstep (t = simulated time) and
+/// real-time pacing (t = wall-clock time since start) are the same code.
+class SimulatedArm : public Arm {
+ public:
+  explicit SimulatedArm(const model::ArmModel& model);
+  bool connect(std::string& error) override;
+  void read(double t_s, ArmReading& out) override;
+  void write(double t_s, const ArmCommand& command) override;
+  const ArmTruth* truth() const override { return &m_truth; }
+  sim::ArmSimulator& simulator() { return m_sim; }
+
+ private:
+  const model::ArmModel& m_arm;
+  sim::ArmSimulator m_sim;
+  ArmTruth m_truth;
+};
+
+}  // namespace cdhm::runtime

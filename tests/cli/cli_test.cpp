@@ -86,3 +86,40 @@ TEST(CdhmKinematics, BadArmFileNamesTheField) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(CdhmRun, WritesSummaryAndTelemetry) {
+  QTemporaryDir dir;
+  QFile e(dir.path() + "/e.json");
+  ASSERT_TRUE(e.open(QIODevice::WriteOnly));
+  e.write(R"({"name": "cli", "duration_s": 0.5, "targets": [{"t_s": 0.1, "joint": 1, "alpha_deg": 1}]})");
+  e.close();
+  const Result r = runCdhm({"run", e.fileName(), "--out", dir.path() + "/out"});
+  ASSERT_EQ(r.code, 0) << r.err.toStdString();
+  const QJsonObject s = QJsonDocument::fromJson(r.out).object();
+  EXPECT_EQ(s["name"].toString(), "cli");
+  EXPECT_EQ(s["controller"].toString(), "puller-follower");
+  EXPECT_EQ(s["cables"].toArray().size(), 36);
+  EXPECT_EQ(s["loop"].toObject()["cycles"].toInt(), 51);
+  EXPECT_TRUE(QFile::exists(dir.path() + "/out/summary.json"));
+  QFile csv(dir.path() + "/out/telemetry.csv");
+  ASSERT_TRUE(csv.open(QIODevice::ReadOnly));
+  EXPECT_EQ(csv.readAll().count('\n'), 52);  // header + one row per cycle
+}
+
+TEST(CdhmRun, BadExperimentExitsWith2NamingFileAndField) {
+  QTemporaryDir dir;
+  QFile e(dir.path() + "/bad.json");
+  ASSERT_TRUE(e.open(QIODevice::WriteOnly));
+  e.write(R"({"name": "x", "duration_s": 5, "targets": [{"t_s": 1, "joint": 13, "alpha_deg": 5}]})");
+  e.close();
+  const Result r = runCdhm({"run", e.fileName(), "--out", dir.path() + "/out"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(r.err.contains((e.fileName() + ": targets[0].joint: unknown joint 13").toUtf8())) << r.err.toStdString();
+  EXPECT_FALSE(QFile::exists(dir.path() + "/out/summary.json")) << "nothing written for bad input";
+  EXPECT_EQ(runCdhm({"run", e.fileName()}).code, 2);  // missing --out
+  EXPECT_EQ(runCdhm({"run", "--out", dir.path()}).code, 2);  // missing file
+}
+
+}  // namespace

@@ -1,0 +1,12 @@
+# Curved paths, tip following and feed profiles: Eigen + std only (architecture.md: layers).
+add_library(cdhm_planning
+  feed_profile.cpp
+  path.cpp
+  path_check.cpp
+  path_csv.cpp
+  path_presets.cpp
+  path_spec.cpp
+  tip_following_planner.cpp
+)
+add_library(cdhm::planning ALIAS cdhm_planning)
+target_link_libraries(cdhm_planning PUBLIC cdhm::model)

@@ -1,0 +1,176 @@
+#include "core/planning/path_csv.h"
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <istream>
+#include <map>
+#include <ostream>
+#include <string_view>
+#include <vector>
+
+namespace cdhm::planning {
+
+namespace {
+
+constexpr const char* kColumnNames[] = {"x_m", "y_m", "z_m", "marker"};
+
+std::string_view trim(std::string_view s) {
+  const auto first = s.find_first_not_of(" \t\r");
+  if (first == std::string_view::npos) return {};
+  const auto last = s.find_last_not_of(" \t\r");
+  return s.substr(first, last - first + 1);
+}
+
+std::vector<std::string_view> splitFields(std::string_view line) {
+  std::vector<std::string_view> fields;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = line.find(',', start);
+    fields.push_back(trim(line.substr(start, comma - start)));
+    if (comma == std::string_view::npos) break;
+    start = comma + 1;
+  }
+  return fields;
+}
+
+bool equalsIgnoreCase(std::string_view a, std::string_view b) {
+  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
+           return std::tolower(static_cast<unsigned char>(x)) ==
+                  std::tolower(static_cast<unsigned char>(y));
+         });
+}
+
+// "file line 5, column 2 (y_m)"; the column part only when column > 0.
+std::string where(const std::string& source, int line, int column = 0) {
+  std::string w = source.empty() ? std::string() : source + " ";
+  w += "line " + std::to_string(line);
+  if (column > 0)
+    w += ", column " + std::to_string(column) + " (" + kColumnNames[column - 1] + ")";
+  return w;
+}
+
+std::string shortest(double v) {
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
+  return std::string(buffer, result.ptr);
+}
+
+}  // namespace
+
+PathSpec readPathCsv(std::istream& in, const std::string& source) {
+  PathSpec spec;
+  std::vector<int> waypoint_line;
+  std::map<std::string, int> marker_line;
+  bool first_data_line = true;
+  std::string raw;
+  for (int line_no = 1; std::getline(in, raw); ++line_no) {
+    const std::string_view line = trim(raw);
+    if (line.empty() || line.front() == '#') continue;
+    const std::vector<std::string_view> fields = splitFields(line);
+
+    // An optional header before the first waypoint.
+    if (first_data_line) {
+      first_data_line = false;
+      if (!fields.empty() && equalsIgnoreCase(fields[0], "x_m")) {
+        const bool header_ok = (fields.size() == 3 || fields.size() == 4) &&
+                               std::equal(fields.begin(), fields.end(), std::begin(kColumnNames),
+                                          [](std::string_view f, const char* name) {
+                                            return equalsIgnoreCase(f, name);
+                                          });
+        if (!header_ok)
+          throw PathError(where(source, line_no),
+                          "the header must be \"x_m,y_m,z_m\" or \"x_m,y_m,z_m,marker\"");
+        continue;
+      }
+    }
+
+    // Three coordinates and an optional marker name.
+    if (fields.size() != 3 && fields.size() != 4)
+      throw PathError(where(source, line_no),
+                      "expected 3 fields (x_m, y_m, z_m) or 4 (with a marker name), got " +
+                          std::to_string(fields.size()));
+    Eigen::Vector3d p;
+    for (int c = 0; c < 3; ++c) {
+      const std::string_view f = fields[c];
+      double v = 0.0;
+      const auto result = std::from_chars(f.data(), f.data() + f.size(), v);
+      if (f.empty() || result.ec != std::errc() || result.ptr != f.data() + f.size())
+        throw PathError(where(source, line_no, c + 1),
+                        f.empty() ? std::string("is empty, expected a number in metres")
+                                  : "\"" + std::string(f) + "\" is not a number");
+      if (!std::isfinite(v))
+        throw PathError(where(source, line_no, c + 1),
+                        "\"" + std::string(f) + "\" is not a finite number");
+      p[c] = v;
+    }
+    // The same point as the previous line cannot be splined through.
+    if (!spec.waypoints_m.empty() && (p - spec.waypoints_m.back()).norm() < 1e-9)
+      throw PathError(where(source, line_no), "same point as line " +
+                                                  std::to_string(waypoint_line.back()) +
+                                                  " (duplicate waypoint)");
+    spec.waypoints_m.push_back(p);
+    waypoint_line.push_back(line_no);
+    if (fields.size() == 4 && !fields[3].empty()) {
+      const std::string name(fields[3]);
+      const auto [it, inserted] = marker_line.emplace(name, line_no);
+      if (!inserted)
+        throw PathError(where(source, line_no, 4), "marker \"" + name +
+                                                       "\" is already on line " +
+                                                       std::to_string(it->second));
+      spec.markers.push_back(MarkerSpec{name, static_cast<int>(spec.waypoints_m.size()) - 1});
+    }
+  }
+  if (spec.waypoints_m.size() < 2)
+    throw PathError(source.empty() ? std::string("path") : source,
+                    "a path needs at least 2 waypoints, got " +
+                        std::to_string(spec.waypoints_m.size()));
+  return spec;
+}
+
+PathSpec readPathCsvFile(const std::string& file) {
+  std::ifstream in(file);
+  if (!in) throw PathError(file, "cannot be opened for reading");
+  return readPathCsv(in, file);
+}
+
+void writePathCsv(std::ostream& out, const PathSpec& spec) {
+  // One marker name per waypoint, and names CSV can hold.
+  std::vector<const std::string*> marker_of(spec.waypoints_m.size(), nullptr);
+  for (int m = 0; m < static_cast<int>(spec.markers.size()); ++m) {
+    const MarkerSpec& marker = spec.markers[m];
+    const std::string where_m = "markers[" + std::to_string(m) + "]";
+    if (marker.waypoint < 0 || marker.waypoint >= static_cast<int>(spec.waypoints_m.size()))
+      throw PathError(where_m, "is on a waypoint the path does not have");
+    if (marker.name.find_first_of(",\"\r\n") != std::string::npos || marker.name.empty() ||
+        trim(marker.name) != marker.name)
+      throw PathError(where_m, "name \"" + marker.name +
+                                   "\" cannot be written to CSV (empty, padded, or with a comma, "
+                                   "quote or line break)");
+    if (marker_of[marker.waypoint] != nullptr)
+      throw PathError(where_m, "CSV holds one marker per waypoint; waypoint " +
+                                   std::to_string(marker.waypoint) + " already has \"" +
+                                   *marker_of[marker.waypoint] + "\"");
+    marker_of[marker.waypoint] = &marker.name;
+  }
+  out << "# cdhm path: waypoints in m, base frame (x along the feed, y left, z up)\n";
+  out << (spec.markers.empty() ? "x_m,y_m,z_m\n" : "x_m,y_m,z_m,marker\n");
+  for (std::size_t k = 0; k < spec.waypoints_m.size(); ++k) {
+    const Eigen::Vector3d& p = spec.waypoints_m[k];
+    out << shortest(p.x()) << ',' << shortest(p.y()) << ',' << shortest(p.z());
+    if (!spec.markers.empty()) out << ',' << (marker_of[k] ? *marker_of[k] : std::string());
+    out << '\n';
+  }
+}
+
+void writePathCsvFile(const std::string& file, const PathSpec& spec) {
+  std::ofstream out(file);
+  if (!out) throw PathError(file, "cannot be opened for writing");
+  writePathCsv(out, spec);
+  out.flush();
+  if (!out) throw PathError(file, "could not be written");
+}
+
+}  // namespace cdhm::planning

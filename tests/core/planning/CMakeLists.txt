@@ -1,0 +1,9 @@
+cdhm_add_test(planning_test
+  SOURCES
+    feed_profile_test.cpp
+    path_check_test.cpp
+    path_csv_test.cpp
+    path_presets_test.cpp
+    path_test.cpp
+    tip_following_planner_test.cpp
+  LIBS cdhm::planning cdhm::io)

@@ -7,4 +7,5 @@
 namespace cdhm::cli {
 int kinematicsCommand(const QStringList& args);
 int runCommand(const QStringList& args);
+int simCheckCommand(const QStringList& args);
 }  // namespace cdhm::cli

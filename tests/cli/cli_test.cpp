@@ -123,3 +123,24 @@ TEST(CdhmRun, BadExperimentExitsWith2NamingFileAndField) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(CdhmSimCheck, PrintsTensionsElongationsAndDroop) {
+  const Result r = runCdhm({"sim-check", "--settle-s", "1"});
+  ASSERT_EQ(r.code, 0) << r.err.toStdString();
+  const QJsonObject o = QJsonDocument::fromJson(r.out).object();
+  const QJsonArray cables = o["cables"].toArray(), joints = o["joints"].toArray();
+  ASSERT_EQ(cables.size(), 36);
+  ASSERT_EQ(joints.size(), 12);
+  for (const auto& c : cables) {
+    EXPECT_GT(c.toObject()["tension_N"].toDouble(), 0.0) << "no slack cable after pretension";
+    EXPECT_LT(std::abs(c.toObject()["eps_mm"].toDouble()), 2.0);
+  }
+  // Gravity pulls the held arm down at joint 1 (β < 0), and nothing yaws.
+  EXPECT_LT(joints[0].toObject()["beta_deg"].toDouble(), 0.0);
+  EXPECT_NEAR(joints[0].toObject()["alpha_deg"].toDouble(), 0.0, 0.05);
+  EXPECT_EQ(runCdhm({"sim-check", "--settle-s", "-1"}).code, 2);
+}
+
+}  // namespace

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "core/io/arm_file.h"
+#include "core/io/json_reader.h"
 #include "core/model/kinematics.h"
 #include "core/runtime/control_cycle.h"
 #include "core/runtime/simulated_arm.h"
@@ -30,6 +31,8 @@ std::unique_ptr<QFile> openForWriting(const QString& path) {
 
 ExperimentResult runExperiment(const Experiment& e, const model::ArmModel& base_arm, const std::string& out_dir) {
   const auto wall_start = std::chrono::steady_clock::now();
+  // Never ignore part of a file silently: paths parse, but their execution is not built yet.
+  if (e.path) throw io::InputError(e.source, "path", "tracing a path by tip following is not available in this build yet");
   model::ArmModel arm = base_arm;
   arm.controller = e.controller;
   arm.sim = e.sim;

@@ -11,6 +11,7 @@
 #include <QTemporaryDir>
 #include <numbers>
 
+#include "core/io/json_reader.h"
 #include "core/model/kinematics.h"
 #include "tests/support/test_arm.h"
 
@@ -81,6 +82,12 @@ TEST(ExperimentRunner, SameSeedSameTelemetry) {
   for (size_t r = 0; r < a.rows.size(); ++r) {
     ASSERT_EQ(telemetryLine(a.rows[r], true), telemetryLine(b.rows[r], true)) << "row " << r;
   }
+}
+
+TEST(ExperimentRunner, APathIsRefusedUntilItsExecutionExists) {
+  Experiment e = shortStep();
+  e.path = PathSpec{{Eigen::Vector3d::Zero(), Eigen::Vector3d(0.5, 0.1, 0)}, 0.02};
+  EXPECT_THROW(runExperiment(e, test::defaultArm(), ""), io::InputError);
 }
 
 TEST(ExperimentRunner, UnwritableOutputIsAnError) {

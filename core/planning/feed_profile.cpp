@@ -11,7 +11,8 @@ FeedProfile::FeedProfile(double start_m, double end_m, double max_speed_m_s, dou
     throw std::invalid_argument("FeedProfile: start and end must be finite");
   if (!(max_speed_m_s > 0.0) || !std::isfinite(max_speed_m_s) || !(max_accel_m_s2 > 0.0) ||
       !std::isfinite(max_accel_m_s2))
-    throw std::invalid_argument("FeedProfile: speed and acceleration limits must be finite and > 0");
+    throw std::invalid_argument(
+        "FeedProfile: speed and acceleration limits must be finite and > 0");
   const double distance = std::abs(end_m - start_m);
   m_direction = end_m >= start_m ? 1.0 : -1.0;
   // Trapezoid if the two ramps to full speed fit into the distance, else a triangle.

@@ -26,11 +26,11 @@ class FeedProfile {
  private:
   double m_start_m = 0;
   double m_end_m = 0;
-  double m_direction = 1;        // +1 or −1
-  double m_accel_m_s2 = 0;       // the limit
+  double m_direction = 1;   // +1 or −1
+  double m_accel_m_s2 = 0;  // the limit
   double m_peak_speed_m_s = 0;
-  double m_ramp_s = 0;           // duration of each of the two ramps
-  double m_cruise_s = 0;         // duration at peak speed
+  double m_ramp_s = 0;    // duration of each of the two ramps
+  double m_cruise_s = 0;  // duration at peak speed
   double m_duration_s = 0;
 };
 

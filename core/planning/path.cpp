@@ -1,8 +1,8 @@
 #include "core/planning/path.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
-#include <Eigen/Geometry>
 #include <cmath>
 
 namespace cdhm::planning {

@@ -3,15 +3,16 @@
 //
 // The curve is a C² cubic spline in the chord-length parameter u (u grows by |q_k − q_{k−1}| from
 // waypoint to waypoint), with the end conditions of the PathSpec (by default it leaves the first
-// waypoint along +x, the feed direction, and ends naturally). A table of (s, u, du/ds) nodes, at most
-// 4 mm apart and aligned with the waypoints, maps arc length to u by cubic Hermite interpolation;
-// every point returned lies exactly on the spline, and s is its arc length to about 1e-10 m.
+// waypoint along +x, the feed direction, and ends naturally). A table of (s, u, du/ds) nodes, at
+// most 4 mm apart and aligned with the waypoints, maps arc length to u by cubic Hermite
+// interpolation; every point returned lies exactly on the spline, and s is its arc length to about
+// 1e-10 m.
 //
 // Outside [0, length()] the path continues straight, so that it is defined for every s:
 // - s < 0: the line through the first waypoint parallel to the feed axis, behind it:
 //   point(s) = q_0 + s·x̂ (the arm's base and the links not yet on the path lie on it);
-// - s > length(): the line along the end tangent: point(s) = q_n + (s − length())·tangent(length()).
-// On both lines the curvature is 0.
+// - s > length(): the line along the end tangent: point(s) = q_n + (s −
+// length())·tangent(length()). On both lines the curvature is 0.
 //
 // Immutable once built; every const member is safe to call from any thread and does not allocate.
 
@@ -70,7 +71,8 @@ class Path {
   std::vector<Eigen::Vector3d> polyline(double step_m) const;
 
  private:
-  // One spline segment between knots u_k and u_{k+1}: S(u) = c0 + c1·τ + c2·τ² + c3·τ³, τ = u − u_k.
+  // One spline segment between knots u_k and u_{k+1}: S(u) = c0 + c1·τ + c2·τ² + c3·τ³, τ = u −
+  // u_k.
   struct Segment {
     Eigen::Vector3d c0, c1, c2, c3;
     double u0 = 0, u1 = 0;

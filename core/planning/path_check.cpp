@@ -57,11 +57,17 @@ PathReport checkPathGeometry(const Path& path, const PathLimits& limits) {
   for (int k = 1; k < static_cast<int>(q.size()); ++k) {
     const double d = (q[k] - q[k - 1]).norm();
     if (d >= limits.min_spacing_m) continue;
-    PathIssue issue{PathIssue::Kind::kWaypointSpacing, true, path.waypointArcLength(k),
-                    path.waypointArcLength(k), k, 0.0, d, {}};
-    issue.message = format(
-        "waypoints %d and %d are %.3g mm apart at s = %.1f mm (at least %.3g mm needed)", k - 1, k,
-        mm(d), mm(issue.s_m), mm(limits.min_spacing_m));
+    PathIssue issue{PathIssue::Kind::kWaypointSpacing,
+                    true,
+                    path.waypointArcLength(k),
+                    path.waypointArcLength(k),
+                    k,
+                    0.0,
+                    d,
+                    {}};
+    issue.message =
+        format("waypoints %d and %d are %.3g mm apart at s = %.1f mm (at least %.3g mm needed)",
+               k - 1, k, mm(d), mm(issue.s_m), mm(limits.min_spacing_m));
     report.issues.push_back(issue);
   }
 
@@ -120,8 +126,8 @@ void checkTipFollowing(const TipFollowingPlanner& planner, double feed_begin_m, 
     // The first joint beyond the limit.
     if (!plan.withinLimits() && !limit_found) {
       limit_found = true;
-      PathIssue issue{PathIssue::Kind::kJointLimit, true, plan.limited_s_m, plan.limited_s_m,
-                      plan.limited_joint, feed, plan.limited_angle_rad, {}};
+      PathIssue issue{PathIssue::Kind::kJointLimit, true, plan.limited_s_m,       plan.limited_s_m,
+                      plan.limited_joint,           feed, plan.limited_angle_rad, {}};
       issue.message = format(
           "joint %d would need %.2f deg at s = %.1f mm (feed %.1f mm); the limit is %.2f deg",
           plan.limited_joint, deg(plan.limited_angle_rad), mm(plan.limited_s_m), mm(feed),
@@ -143,12 +149,12 @@ void checkTipFollowing(const TipFollowingPlanner& planner, double feed_begin_m, 
       PathIssue issue{PathIssue::Kind::kDeviation, true, s, s, joint, feed, dev, {}};
       const std::string what =
           joint > planner.joints() ? std::string("the tip") : "joint " + std::to_string(joint);
-      issue.message = format(
-          "%s is %.3g mm off the path at s = %.1f mm (feed %.1f mm)%s", what.c_str(), mm(dev),
-          mm(s), mm(feed),
-          plan.center_s_m[0] > 0.0
-              ? "; joint 1 is past the start of the path and cannot leave the feed axis"
-              : "");
+      issue.message =
+          format("%s is %.3g mm off the path at s = %.1f mm (feed %.1f mm)%s", what.c_str(),
+                 mm(dev), mm(s), mm(feed),
+                 plan.center_s_m[0] > 0.0
+                     ? "; joint 1 is past the start of the path and cannot leave the feed axis"
+                     : "");
       report.issues.push_back(issue);
     }
   }

@@ -23,10 +23,10 @@ namespace cdhm::planning {
 
 /// What a path is checked against.
 struct PathLimits {
-  double pitch_m = 0;               ///< joint centre spacing 2h + L_tube
-  double joint_limit_rad = 0;       ///< limit of |α| and |β|
-  double min_spacing_m = 0.001;     ///< consecutive waypoints must be at least this far apart
-  double max_deviation_m = 1e-6;    ///< tolerance of a joint centre's distance to its target
+  double pitch_m = 0;             ///< joint centre spacing 2h + L_tube
+  double joint_limit_rad = 0;     ///< limit of |α| and |β|
+  double min_spacing_m = 0.001;   ///< consecutive waypoints must be at least this far apart
+  double max_deviation_m = 1e-6;  ///< tolerance of a joint centre's distance to its target
 
   /// The arm's pitch and soft limit (arm.controller.soft_limit_rad), default spacing and tolerance.
   static PathLimits forArm(const model::ArmModel& arm);
@@ -39,11 +39,11 @@ double planarCurvatureLimit(double pitch_m, double joint_limit_rad);
 /// One finding.
 struct PathIssue {
   enum class Kind {
-    kWaypointSpacing,  ///< error: two consecutive waypoints closer than min_spacing_m
-    kStartOffFeedAxis, ///< error: the first waypoint is not on the feed axis (y = z = 0)
-    kCurvature,        ///< warning: curvature above planarCurvatureLimit over [s_m, s_end_m]
-    kJointLimit,       ///< error: a solved angle beyond the limit (exact)
-    kDeviation,        ///< error: a joint centre off the path by more than max_deviation_m (exact)
+    kWaypointSpacing,   ///< error: two consecutive waypoints closer than min_spacing_m
+    kStartOffFeedAxis,  ///< error: the first waypoint is not on the feed axis (y = z = 0)
+    kCurvature,         ///< warning: curvature above planarCurvatureLimit over [s_m, s_end_m]
+    kJointLimit,        ///< error: a solved angle beyond the limit (exact)
+    kDeviation,         ///< error: a joint centre off the path by more than max_deviation_m (exact)
   };
   Kind kind = Kind::kCurvature;
   bool error = false;
@@ -51,8 +51,9 @@ struct PathIssue {
   double s_end_m = 0;  ///< end of the stretch (kCurvature), else = s_m
   int index = -1;      ///< waypoint (kWaypointSpacing, 0-based) or joint (1-based) it concerns
   double feed_m = 0;   ///< feed at which it first fails (exact checks)
-  double value = 0;    ///< the offending value: spacing m, offset m, curvature 1/m, angle rad, deviation m
-  std::string message; ///< one sentence with the numbers and units, for the operator
+  double value =
+      0;  ///< the offending value: spacing m, offset m, curvature 1/m, angle rad, deviation m
+  std::string message;  ///< one sentence with the numbers and units, for the operator
 };
 
 /// Every finding about one path.
@@ -80,7 +81,8 @@ void checkTipFollowing(const TipFollowingPlanner& planner, double feed_begin_m, 
 /// 1 mm, with PathLimits::forArm.
 PathReport validatePath(const model::ArmModel& arm, const Path& path);
 
-/// Both checks over feeds [feed_begin_m, feed_end_m] every 1 mm, with the planner's pitch and limit.
+/// Both checks over feeds [feed_begin_m, feed_end_m] every 1 mm, with the planner's pitch and
+/// limit.
 PathReport validatePath(const TipFollowingPlanner& planner, double feed_begin_m, double feed_end_m,
                         double min_spacing_m = 0.001, double max_deviation_m = 1e-6);
 

@@ -47,8 +47,7 @@ bool equalsIgnoreCase(std::string_view a, std::string_view b) {
 std::string where(const std::string& source, int line, int column = 0) {
   std::string w = source.empty() ? std::string() : source + " ";
   w += "line " + std::to_string(line);
-  if (column > 0)
-    w += ", column " + std::to_string(column) + " (" + kColumnNames[column - 1] + ")";
+  if (column > 0) w += ", column " + std::to_string(column) + " (" + kColumnNames[column - 1] + ")";
   return w;
 }
 
@@ -108,25 +107,24 @@ PathSpec readPathCsv(std::istream& in, const std::string& source) {
     }
     // The same point as the previous line cannot be splined through.
     if (!spec.waypoints_m.empty() && (p - spec.waypoints_m.back()).norm() < 1e-9)
-      throw PathError(where(source, line_no), "same point as line " +
-                                                  std::to_string(waypoint_line.back()) +
-                                                  " (duplicate waypoint)");
+      throw PathError(
+          where(source, line_no),
+          "same point as line " + std::to_string(waypoint_line.back()) + " (duplicate waypoint)");
     spec.waypoints_m.push_back(p);
     waypoint_line.push_back(line_no);
     if (fields.size() == 4 && !fields[3].empty()) {
       const std::string name(fields[3]);
       const auto [it, inserted] = marker_line.emplace(name, line_no);
       if (!inserted)
-        throw PathError(where(source, line_no, 4), "marker \"" + name +
-                                                       "\" is already on line " +
-                                                       std::to_string(it->second));
+        throw PathError(where(source, line_no, 4),
+                        "marker \"" + name + "\" is already on line " + std::to_string(it->second));
       spec.markers.push_back(MarkerSpec{name, static_cast<int>(spec.waypoints_m.size()) - 1});
     }
   }
   if (spec.waypoints_m.size() < 2)
-    throw PathError(source.empty() ? std::string("path") : source,
-                    "a path needs at least 2 waypoints, got " +
-                        std::to_string(spec.waypoints_m.size()));
+    throw PathError(
+        source.empty() ? std::string("path") : source,
+        "a path needs at least 2 waypoints, got " + std::to_string(spec.waypoints_m.size()));
   return spec;
 }
 

@@ -1,6 +1,6 @@
 #pragma once
-// Paths as plain-text CSV (no Qt, so that core/planning stays Eigen + std only; the JSON form is read
-// in core/io into the same PathSpec).
+// Paths as plain-text CSV (no Qt, so that core/planning stays Eigen + std only; the JSON form is
+// read in core/io into the same PathSpec).
 //
 // Format, one waypoint a line, in metres in the base frame B:
 //     # comment lines start with '#'; blank lines are skipped
@@ -20,14 +20,15 @@ namespace cdhm::planning {
 
 /// Reads a path from CSV text. `source` (a file name) prefixes every error's `where`. Throws
 /// PathError naming the line and column and the reason for: a wrong number of fields, a field that
-/// is not a number, a non-finite number, a repeated marker name, two consecutive lines with the same
-/// point, fewer than 2 waypoints.
+/// is not a number, a non-finite number, a repeated marker name, two consecutive lines with the
+/// same point, fewer than 2 waypoints.
 PathSpec readPathCsv(std::istream& in, const std::string& source = {});
 /// Reads a CSV file; throws PathError also when it cannot be opened.
 PathSpec readPathCsvFile(const std::string& file);
 
-/// Writes the waypoints and markers (header line, shortest round-trip decimals). Throws PathError for
-/// what CSV cannot hold: a marker name with a comma, a quote or a line break, two markers on one waypoint.
+/// Writes the waypoints and markers (header line, shortest round-trip decimals). Throws PathError
+/// for what CSV cannot hold: a marker name with a comma, a quote or a line break, two markers on
+/// one waypoint.
 void writePathCsv(std::ostream& out, const PathSpec& spec);
 /// Writes a CSV file; throws PathError when it cannot be written.
 void writePathCsvFile(const std::string& file, const PathSpec& spec);

@@ -39,7 +39,8 @@ void requirePositive(double v, const char* what) {
 Path straightPath(double length_m, double start_x_m) {
   requirePositive(length_m, "straightPath: length_m");
   PathSpec spec;
-  spec.waypoints_m = {Eigen::Vector3d(start_x_m, 0, 0), Eigen::Vector3d(start_x_m + length_m, 0, 0)};
+  spec.waypoints_m = {Eigen::Vector3d(start_x_m, 0, 0),
+                      Eigen::Vector3d(start_x_m + length_m, 0, 0)};
   return Path(std::move(spec));
 }
 
@@ -62,9 +63,8 @@ Path sCurvePath(double length_m, double offset_m, double start_x_m) {
   if (!std::isfinite(offset_m)) throw std::invalid_argument("sCurvePath: offset_m must be finite");
   const double two_pi = 2.0 * std::numbers::pi;
   const auto curve = [=](double x) -> Eigen::Vector3d {
-    return Eigen::Vector3d(start_x_m + x,
-                           offset_m * (x / length_m - std::sin(two_pi * x / length_m) / two_pi),
-                           0.0);
+    return Eigen::Vector3d(
+        start_x_m + x, offset_m * (x / length_m - std::sin(two_pi * x / length_m) / two_pi), 0.0);
   };
   return sampled(curve, length_m, samples(0.0, length_m), Eigen::Vector3d::UnitX());
 }
@@ -98,11 +98,11 @@ Path paperLikePath(double start_x_m) {
   // Offsets from the start (x forward, y left, z up), in m; waypoints 1..6 carry the markers.
   const Eigen::Vector3d start(start_x_m, 0, 0);
   // Lateral y = 0.15·sin²(πx/1.25) (left, then back), climbing z = 0.11·(1 − cos(πx/1.1)).
-  constexpr double kOffsets[8][3] = {{0.000, 0.000, 0.000}, {0.155, 0.022, 0.011},
-                                     {0.310, 0.074, 0.040}, {0.465, 0.127, 0.084},
-                                     {0.620, 0.150, 0.132}, {0.775, 0.130, 0.176},
-                                     {0.925, 0.080, 0.207}, {1.090, 0.023, 0.220}};
-  for (const auto& d : kOffsets) spec.waypoints_m.push_back(start + Eigen::Vector3d(d[0], d[1], d[2]));
+  constexpr double kOffsets[8][3] = {
+      {0.000, 0.000, 0.000}, {0.155, 0.022, 0.011}, {0.310, 0.074, 0.040}, {0.465, 0.127, 0.084},
+      {0.620, 0.150, 0.132}, {0.775, 0.130, 0.176}, {0.925, 0.080, 0.207}, {1.090, 0.023, 0.220}};
+  for (const auto& d : kOffsets)
+    spec.waypoints_m.push_back(start + Eigen::Vector3d(d[0], d[1], d[2]));
   for (int m = 1; m <= 6; ++m) spec.markers.push_back(MarkerSpec{"M" + std::to_string(m), m});
   return Path(std::move(spec));
 }

@@ -1,7 +1,7 @@
 #pragma once
-// Ready-made paths. Every preset starts at (start_x_m, 0, 0) on the feed axis and leaves it along +x
-// (no corner where the arm's straight part meets the path); place it in front of the arm's tip with
-// `straightTipX` (tip_following_planner.h) to begin tip following from the straight arm.
+// Ready-made paths. Every preset starts at (start_x_m, 0, 0) on the feed axis and leaves it along
+// +x (no corner where the arm's straight part meets the path); place it in front of the arm's tip
+// with `straightTipX` (tip_following_planner.h) to begin tip following from the straight arm.
 // Curves that are not splines by nature (arc, helix, S-curve) are sampled at least every 1° of turn
 // and every 10 mm and splined with their exact end tangents: the spline is within about 1e-9 m of
 // the analytic curve.
@@ -24,16 +24,16 @@ Path arcPath(double radius_m, double angle_rad, double start_x_m = 0.0);
 Path sCurvePath(double length_m, double offset_m, double start_x_m = 0.0);
 
 /// A circular helix of radius `radius_m` rising `rise_per_turn_m` per turn over `turns` turns, its
-/// axis tilted in the x–z plane so that it leaves the start along +x, turning toward +y and climbing
-/// toward +z (both angles of every joint are used). Curvature R/(R² + c²), torsion c/(R² + c²) with
-/// c = rise/(2π).
+/// axis tilted in the x–z plane so that it leaves the start along +x, turning toward +y and
+/// climbing toward +z (both angles of every joint are used). Curvature R/(R² + c²), torsion c/(R² +
+/// c²) with c = rise/(2π).
 Path helixPath(double radius_m, double rise_per_turn_m, double turns, double start_x_m = 0.0);
 
 /// A 3D curve of 1.16 m like the trajectory of the paper's Fig. 12: from the start it bends left
 /// and up, then back to the right while still climbing (0.15 m to the left at most, 0.22 m up at
 /// the end), through six markers "M1".."M6" (waypoints 1..6) at arc lengths 0.16, 0.32, 0.49, 0.66,
-/// 0.82 and 0.98 m, so that a tip entering it at f_b = 0 visits all six within 1 m of feed. Curvature
-/// at most 2.4 1/m (at its start); the paper's arm follows it with every angle below 15°.
+/// 0.82 and 0.98 m, so that a tip entering it at f_b = 0 visits all six within 1 m of feed.
+/// Curvature at most 2.4 1/m (at its start); the paper's arm follows it with every angle below 15°.
 Path paperLikePath(double start_x_m = 0.0);
 
 }  // namespace cdhm::planning

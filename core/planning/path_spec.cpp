@@ -63,11 +63,21 @@ void throwPathSpecProblem(const PathSpecProblem& p) {
   using Subject = PathSpecProblem::Subject;
   std::string where;
   switch (p.subject) {
-    case Subject::kPath: where = "waypoints_m"; break;
-    case Subject::kWaypoint: where = "waypoints_m[" + std::to_string(p.index) + "]"; break;
-    case Subject::kMarker: where = "markers[" + std::to_string(p.index) + "]"; break;
-    case Subject::kStartTangent: where = "start_tangent"; break;
-    case Subject::kEndTangent: where = "end_tangent"; break;
+    case Subject::kPath:
+      where = "waypoints_m";
+      break;
+    case Subject::kWaypoint:
+      where = "waypoints_m[" + std::to_string(p.index) + "]";
+      break;
+    case Subject::kMarker:
+      where = "markers[" + std::to_string(p.index) + "]";
+      break;
+    case Subject::kStartTangent:
+      where = "start_tangent";
+      break;
+    case Subject::kEndTangent:
+      where = "end_tangent";
+      break;
   }
   throw PathError(where, p.reason);
 }

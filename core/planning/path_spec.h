@@ -1,7 +1,8 @@
 #pragma once
 // The plain data of a path, as a file or a GUI gives it: waypoints, markers and end conditions.
-// A loader of any format (CSV here, JSON in core/io) fills a PathSpec; `Path` turns it into a curve.
-// Positions are in metres in the base frame B of docs/kinematics.md (x along the feed, z up, y left).
+// A loader of any format (CSV here, JSON in core/io) fills a PathSpec; `Path` turns it into a
+// curve. Positions are in metres in the base frame B of docs/kinematics.md (x along the feed, z up,
+// y left).
 
 #include <Eigen/Core>
 #include <optional>
@@ -51,7 +52,8 @@ struct PathSpecProblem {
 
 /// Checks a spec: fewer than 2 waypoints, a non-finite coordinate, two consecutive waypoints at the
 /// same point (closer than 1e-9 m), a marker on a missing waypoint, an empty or repeated marker
-/// name, a zero or non-finite tangent. Returns the first problem, or nullopt when the spec is usable.
+/// name, a zero or non-finite tangent. Returns the first problem, or nullopt when the spec is
+/// usable.
 std::optional<PathSpecProblem> findPathSpecProblem(const PathSpec& spec);
 
 /// The problem as a PathError with `where` = "waypoints_m[k]", "markers[k]", "start_tangent", …

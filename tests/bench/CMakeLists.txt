@@ -3,3 +3,5 @@ add_executable(cdhm-bench bench_main.cpp kinematics_bench.cpp sim_bench.cpp cont
 target_link_libraries(cdhm-bench PRIVATE cdhm::model cdhm::io cdhm::sim cdhm::control benchmark::benchmark)
 target_include_directories(cdhm-bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(cdhm-bench PRIVATE CDHM_RESOURCE_DIR="${CDHM_RESOURCE_DIR}")
+target_sources(cdhm-bench PRIVATE planning_bench.cpp)
+target_link_libraries(cdhm-bench PRIVATE cdhm::planning)

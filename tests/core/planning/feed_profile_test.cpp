@@ -38,9 +38,9 @@ TEST(FeedProfile, TrapezoidOverTheFullTravel) {
   EXPECT_EQ(f.position(0.0), 0.0);
   EXPECT_EQ(f.position(f.duration()), 1.0);
   EXPECT_EQ(f.position(f.duration() + 5.0), 1.0);
-  EXPECT_NEAR(f.position(0.25), 0.5 * 0.2 * 0.25 * 0.25, 1e-15);   // end of the ramp
-  EXPECT_NEAR(f.velocity(10.0), 0.05, 1e-15);                       // cruising
-  EXPECT_NEAR(f.position(0.5 * f.duration()), 0.5, 1e-12);          // symmetric
+  EXPECT_NEAR(f.position(0.25), 0.5 * 0.2 * 0.25 * 0.25, 1e-15);  // end of the ramp
+  EXPECT_NEAR(f.velocity(10.0), 0.05, 1e-15);                     // cruising
+  EXPECT_NEAR(f.position(0.5 * f.duration()), 0.5, 1e-12);        // symmetric
   EXPECT_EQ(f.velocity(f.duration()), 0.0);
   expectWithinLimits(f, 0.05, 0.2);
 }

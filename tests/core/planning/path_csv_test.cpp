@@ -1,5 +1,5 @@
-// Tests of core/planning/path_csv: a round trip keeps every bit, and every bad input is refused with
-// its line, column and reason.
+// Tests of core/planning/path_csv: a round trip keeps every bit, and every bad input is refused
+// with its line, column and reason.
 
 #include "core/planning/path_csv.h"
 
@@ -89,7 +89,8 @@ TEST(PathCsv, RefusesEveryBadInputWithLineAndColumn) {
   EXPECT_EQ(refusal("x_m,y_m,z_m\n0,0,0\n1,abc,0\n"),
             "line 3, column 2 (y_m): \"abc\" is not a number");
   EXPECT_EQ(refusal("0,0,0\n1.0x,0,0\n"), "line 2, column 1 (x_m): \"1.0x\" is not a number");
-  EXPECT_EQ(refusal("0,0,0\n1,0,\n"), "line 2, column 3 (z_m): is empty, expected a number in metres");
+  EXPECT_EQ(refusal("0,0,0\n1,0,\n"),
+            "line 2, column 3 (z_m): is empty, expected a number in metres");
   EXPECT_EQ(refusal("0,0,0\n1,nan,0\n"), "line 2, column 2 (y_m): \"nan\" is not a finite number");
   EXPECT_EQ(refusal("0,0,0\n1,0,inf\n"), "line 2, column 3 (z_m): \"inf\" is not a finite number");
   EXPECT_EQ(refusal("0,0,0\n1,0\n"),
@@ -100,10 +101,13 @@ TEST(PathCsv, RefusesEveryBadInputWithLineAndColumn) {
             "line 1: the header must be \"x_m,y_m,z_m\" or \"x_m,y_m,z_m,marker\"");
   EXPECT_EQ(refusal("# only one\n0,0,0\n"), "path: a path needs at least 2 waypoints, got 1");
   EXPECT_EQ(refusal(""), "path: a path needs at least 2 waypoints, got 0");
-  EXPECT_EQ(refusal("0,0,0\n1,0,0\n\n1,0,0\n"), "line 4: same point as line 2 (duplicate waypoint)");
-  EXPECT_EQ(refusal("0,0,0,A\n1,0,0,A\n"), "line 2, column 4 (marker): marker \"A\" is already on line 1");
+  EXPECT_EQ(refusal("0,0,0\n1,0,0\n\n1,0,0\n"),
+            "line 4: same point as line 2 (duplicate waypoint)");
+  EXPECT_EQ(refusal("0,0,0,A\n1,0,0,A\n"),
+            "line 2, column 4 (marker): marker \"A\" is already on line 1");
   // A file name in front where known; the parts apart for a GUI.
-  EXPECT_EQ(refusal("0,0,0\n1,x,0\n", "p.csv"), "p.csv line 2, column 2 (y_m): \"x\" is not a number");
+  EXPECT_EQ(refusal("0,0,0\n1,x,0\n", "p.csv"),
+            "p.csv line 2, column 2 (y_m): \"x\" is not a number");
   try {
     read("0,0,0\n1,x,0\n", "p.csv");
     FAIL();

@@ -1,5 +1,5 @@
-// Tests of core/planning/path_presets: each preset is the curve it says (against the analytic curve),
-// leaves the feed axis along +x, and the paper-like curve carries its six markers.
+// Tests of core/planning/path_presets: each preset is the curve it says (against the analytic
+// curve), leaves the feed axis along +x, and the paper-like curve carries its six markers.
 
 #include "core/planning/path_presets.h"
 
@@ -46,9 +46,10 @@ TEST(PathPresets, ArcIsACircleOfItsRadius) {
       EXPECT_EQ(p.z(), 0.0);
       EXPECT_NEAR(path.curvature(s), 1.0 / R, 2e-4) << "s = " << s;
       // At arc length s the angle turned is s/R.
-      EXPECT_NEAR((p - Eigen::Vector3d(2.0 + R * std::sin(s / R), side * R * (1 - std::cos(s / R)),
-                                        0.0)).norm(),
-                  0.0, 1e-9)
+      EXPECT_NEAR(
+          (p - Eigen::Vector3d(2.0 + R * std::sin(s / R), side * R * (1 - std::cos(s / R)), 0.0))
+              .norm(),
+          0.0, 1e-9)
           << "s = " << s;
     }
   }

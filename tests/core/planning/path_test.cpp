@@ -123,7 +123,8 @@ TEST(Path, MarkersSitOnTheirWaypoints) {
 TEST(Path, FindsTheClosestPoint) {
   const Path path(wavySpec());
   for (double s : {-0.1, 0.05, 0.3, 0.61, path.length() + 0.05}) {
-    // Offset the point along a normal (z is normal enough on the feed axis; elsewhere use t × (t × z)).
+    // Offset the point along a normal (z is normal enough on the feed axis; elsewhere use t × (t ×
+    // z)).
     const Eigen::Vector3d t = path.tangent(s);
     Eigen::Vector3d n = Eigen::Vector3d::UnitZ() - t.dot(Eigen::Vector3d::UnitZ()) * t;
     n.normalize();

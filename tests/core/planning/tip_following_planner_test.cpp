@@ -1,7 +1,8 @@
 // Tests of core/planning/tip_following_planner. The real check: the solved angles, run through the
 // model's own forwardKinematics, put every joint centre on the path to 1e-6 m (and on the analytic
 // helix, independently of the spline). Also: zero angles on a straight path, the exact bend
-// 2·asin(p/2R) in an arc, the feed ↔ arc-length convention, reverse feeding, clamping, no allocation.
+// 2·asin(p/2R) in an arc, the feed ↔ arc-length convention, reverse feeding, clamping, no
+// allocation.
 
 #include "core/planning/tip_following_planner.h"
 
@@ -18,20 +19,32 @@
 #include "core/planning/path_presets.h"
 #include "tests/support/test_arm.h"
 
-// Every operator new of this binary is counted, to show that plan() allocates nothing.
+// Every operator new of this binary is counted, to show that plan() allocates nothing. All the
+// replaceable forms but the aligned ones go to malloc/free, so that they pair up (also under ASan).
 namespace {
 std::atomic<long> g_allocations{0};
-}
-void* operator new(std::size_t size) {
+void* countedAllocation(std::size_t size) noexcept {
   ++g_allocations;
-  if (void* p = std::malloc(size ? size : 1)) return p;
+  return std::malloc(size ? size : 1);
+}
+}  // namespace
+void* operator new(std::size_t size) {
+  if (void* p = countedAllocation(size)) return p;
   throw std::bad_alloc();
 }
 void* operator new[](std::size_t size) { return operator new(size); }
+void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
+  return countedAllocation(size);
+}
+void* operator new[](std::size_t size, const std::nothrow_t&) noexcept {
+  return countedAllocation(size);
+}
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete[](void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
+void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
 
 namespace cdhm::planning {
 namespace {
@@ -52,7 +65,8 @@ double checkWithForwardKinematics(const TipFollowingPlanner& planner, const TipF
   double worst = 0.0;
   for (int i = 0; i < arm.joints(); ++i) {
     // The planner's own chain is the model's.
-    EXPECT_NEAR((pose.joint_center[i] - plan.center_m.col(i)).norm(), 0.0, 1e-12) << "joint " << i + 1;
+    EXPECT_NEAR((pose.joint_center[i] - plan.center_m.col(i)).norm(), 0.0, 1e-12)
+        << "joint " << i + 1;
     // Distance to the path near where the centre should be (an independent closest-point search).
     const double s = plan.center_s_m[i];
     worst = std::max(worst, path.distanceTo(pose.joint_center[i], s - 0.05, s + 0.05));
@@ -98,9 +112,8 @@ TEST(TipFollowingPlanner, ArcBendsEveryJointInsideItByTheChordAngle) {
         const double s_next = i < arm.joints() ? plan.center_s_m[i] : plan.tip_s_m;
         if (i == 1 || s_prev < 0.0 || s_next > path.length()) continue;
         // The last link is a chord of h + L_tube to the tip, not of a pitch.
-        const double expected = i < arm.joints()
-                                    ? bend
-                                    : std::asin(p / (2 * R)) + std::asin(tip_chord / (2 * R));
+        const double expected =
+            i < arm.joints() ? bend : std::asin(p / (2 * R)) + std::asin(tip_chord / (2 * R));
         EXPECT_NEAR(alpha, side * expected, 1e-8) << "joint " << i << " at feed " << feed;
         ++checked;
       }
@@ -110,7 +123,8 @@ TEST(TipFollowingPlanner, ArcBendsEveryJointInsideItByTheChordAngle) {
 }
 
 // Distance from `point` to the analytic helix of helixPath(R, rise, turns, x0).
-double distanceToHelix(const Eigen::Vector3d& point, double R, double rise, double turns, double x0) {
+double distanceToHelix(const Eigen::Vector3d& point, double R, double rise, double turns,
+                       double x0) {
   const double c = rise / (2 * kPi), gamma = std::atan2(c, R);
   const Eigen::Matrix3d Q = Eigen::AngleAxisd(gamma, Eigen::Vector3d::UnitY()).toRotationMatrix();
   const Eigen::Vector3d v = Q.transpose() * (point - Eigen::Vector3d(x0, 0, 0));
@@ -146,7 +160,8 @@ TEST(TipFollowingPlanner, HelixUsesBothAnglesAndForwardKinematicsStaysOnIt) {
     model::forwardKinematics(arm, plan.angles_rad, feed, pose);
     for (int i = 1; i <= arm.joints(); ++i) {
       if (plan.center_s_m[i - 1] < 0.0) continue;  // still on the feed axis
-      EXPECT_LE(distanceToHelix(pose.joint_center[i - 1], R, rise, turns, x0), 1e-6) << "joint " << i;
+      EXPECT_LE(distanceToHelix(pose.joint_center[i - 1], R, rise, turns, x0), 1e-6)
+          << "joint " << i;
       if (i >= 2 && plan.center_s_m[i - 2] >= 0.0) {
         // Inside the helix both angles of every joint are used.
         EXPECT_GT(std::abs(plan.angles_rad[2 * (i - 1)]), 1.0 * kPi / 180) << "joint " << i;
@@ -174,9 +189,10 @@ TEST(TipFollowingPlanner, HelixUsesBothAnglesAndForwardKinematicsStaysOnIt) {
 TEST(TipFollowingPlanner, EveryPresetIsFollowedToAMicrometreOverTheFeedTravel) {
   const auto& arm = defaultArm();
   const double x0 = tipX();
-  const Path paths[] = {straightPath(1.5, x0), arcPath(0.6, 2.5, x0), arcPath(0.45, -2.0, x0),
-                        sCurvePath(1.2, 0.2, x0), helixPath(0.3, 1.2, 1.0, x0),
-                        helixPath(0.5, 0.4, 0.8, x0), paperLikePath(x0)};
+  const Path paths[] = {
+      straightPath(1.5, x0),    arcPath(0.6, 2.5, x0),        arcPath(0.45, -2.0, x0),
+      sCurvePath(1.2, 0.2, x0), helixPath(0.3, 1.2, 1.0, x0), helixPath(0.5, 0.4, 0.8, x0),
+      paperLikePath(x0)};
   for (const Path& path : paths) {
     const TipFollowingPlanner planner(arm, path);
     TipFollowingPlan plan;
@@ -202,7 +218,8 @@ TEST(TipFollowingPlanner, FeedMapsToArcLengthAsDocumented) {
   const double x0 = tipX();
   const TipFollowingPlanner planner(arm, paperLikePath(x0));
   // Joint 1 at s = f_b + base + h − x₀; the inverse undoes it.
-  EXPECT_NEAR(planner.jointOneArcLength(0.3), 0.3 + g.base_tube_length_m + g.disk_height_m - x0, 1e-15);
+  EXPECT_NEAR(planner.jointOneArcLength(0.3), 0.3 + g.base_tube_length_m + g.disk_height_m - x0,
+              1e-15);
   EXPECT_NEAR(planner.feedForJointOneAt(planner.jointOneArcLength(0.37)), 0.37, 1e-15);
   // With the path at the straight tip, the tip enters it at f_b = 0.
   EXPECT_NEAR(planner.feedAtTipEntry(), 0.0, 1e-12);
@@ -250,7 +267,8 @@ TEST(TipFollowingPlanner, ClampsAtTheLimitAndSaysWhere) {
   EXPECT_LE(plan.angles_rad.cwiseAbs().maxCoeff(), planner.jointLimit() + 1e-15);
   EXPECT_GT(plan.max_deviation_m, 1e-3);  // clamped joints cannot stay on the arc
   // An explicit limit: the mechanical one.
-  const TipFollowingPlanner mechanical(arm, arcPath(0.2, 1.5, tipX()), arm.geometry.joint_limit_rad);
+  const TipFollowingPlanner mechanical(arm, arcPath(0.2, 1.5, tipX()),
+                                       arm.geometry.joint_limit_rad);
   EXPECT_EQ(mechanical.jointLimit(), arm.geometry.joint_limit_rad);
   EXPECT_THROW(TipFollowingPlanner(arm, straightPath(1.0), 0.0), std::invalid_argument);
 }
@@ -264,7 +282,7 @@ TEST(TipFollowingPlanner, PlanDoesNotAllocate) {
   const long before = g_allocations.load();
   for (int k = 0; k <= 200; ++k) planner.plan(0.005 * k, plan);
   EXPECT_EQ(g_allocations.load(), before);
-  EXPECT_EQ(plan.angles_rad.data(), data);  // Eigen's own heap (malloc) was not touched either
+  EXPECT_EQ(plan.angles_rad.data(), data);  // the output was not reallocated (Eigen uses malloc)
 }
 
 }  // namespace

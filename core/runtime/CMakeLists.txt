@@ -1,3 +1,4 @@
+find_package(Threads REQUIRED)
 # The control loop and everything around it: the Arm seam, the simulated arm adapter, the
 # operating states, experiments and telemetry. QtCore only (JSON, files).
 add_library(cdhm_runtime
@@ -7,6 +8,8 @@ add_library(cdhm_runtime
   experiment.cpp
   telemetry.cpp
   experiment_runner.cpp
+  arm_snapshot.cpp
+  control_loop.cpp
 )
 add_library(cdhm::runtime ALIAS cdhm_runtime)
-target_link_libraries(cdhm_runtime PUBLIC cdhm::control cdhm::sim cdhm::io Qt6::Core)
+target_link_libraries(cdhm_runtime PUBLIC cdhm::control cdhm::sim cdhm::io Qt6::Core Threads::Threads)

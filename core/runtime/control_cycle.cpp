@@ -40,13 +40,16 @@ bool ControlCycle::beginPretension() {
 }
 
 bool ControlCycle::latchWithoutPretension() {
-  if (m_state != State::kConnected || m_first_read) return false;
-  m_controller.latch(m_reading.angles_rad, m_reading.motor_m);
-  m_state = State::kReady;
+  if (m_state != State::kConnected) return false;
+  m_latch_pending = true;  // done right after the next read, on fresh measurements
   return true;
 }
 
 bool ControlCycle::start() {
+  if (m_state == State::kConnected && m_latch_pending) {
+    m_start_pending = true;  // right after the pending latch
+    return true;
+  }
   if (m_state != State::kReady && m_state != State::kHolding) return false;
   m_controller.resync(m_reading.motor_m);
   m_state = State::kRunning;
@@ -62,6 +65,7 @@ bool ControlCycle::hold() {
 
 void ControlCycle::emergencyStop() {
   m_state = State::kEStopped;
+  m_latch_pending = m_start_pending = false;
   holdMotors();
 }
 
@@ -89,8 +93,10 @@ void ControlCycle::setFeedSetpoint(double feed_m) {
 }
 
 void ControlCycle::holdMotors() {
-  // Hold = every motor's setpoint at its measured position: cable tension is kept.
+  // Hold = every motor's setpoint at its measured position: cable tension is kept. The next read
+  // refreshes it to the position measured then (the motors may still be moving now).
   m_command.motor_setpoint_m = m_reading.motor_m;
+  m_hold_pending = true;
 }
 
 void ControlCycle::step(double t_s, double dt_s) {
@@ -106,6 +112,20 @@ void ControlCycle::step(double t_s, double dt_s) {
     m_fault = m_reading.fault;
     m_state = State::kFault;
     holdMotors();
+  }
+  if (m_hold_pending) {
+    m_command.motor_setpoint_m = m_reading.motor_m;
+    m_hold_pending = false;
+  }
+  if (m_latch_pending) {
+    m_latch_pending = false;
+    if (m_state == State::kConnected) {
+      m_controller.latch(m_reading.angles_rad, m_reading.motor_m);
+      m_command.motor_setpoint_m = m_reading.motor_m;
+      m_state = State::kReady;
+      if (m_start_pending) start();
+    }
+    m_start_pending = false;
   }
   switch (m_state) {
     case State::kPretensioning: {

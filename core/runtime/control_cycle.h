@@ -22,11 +22,12 @@ class ControlCycle {
   // Operator actions; each returns false (and changes nothing) where the state does not allow it.
   bool connect(std::string& error);          ///< Disconnected → Connected
   bool beginPretension();                    ///< Connected/Ready → Pretensioning
-  bool start();                              ///< Ready/Holding → Running
+  bool start();                              ///< Ready/Holding → Running (or right after a pending latch)
   bool hold();                               ///< Running → Holding (every motor where it is)
-  void emergencyStop();                      ///< any → EStopped, motors held
+  void emergencyStop();                      ///< any → EStopped, motors held where the next read finds them
   bool acknowledge();                        ///< Fault/EStopped → Ready (resynchronised)
-  /// Skips the pretension step: latches the present state as the initial status (Connected → Ready).
+  /// Skips the pretension step: latches the state measured at the next cycle as the initial status
+  /// (Connected → Ready at that cycle).
   bool latchWithoutPretension();
 
   /// Desired angles; each is clamped to ±soft limit. Returns how many were clamped.
@@ -57,6 +58,7 @@ class ControlCycle {
   State m_state = State::kDisconnected;
   ArmFault m_fault;
   bool m_first_read = true;
+  bool m_hold_pending = false, m_latch_pending = false, m_start_pending = false;
   double m_pretension_started = -1, m_pretension_ok_since = -1;
 };
 

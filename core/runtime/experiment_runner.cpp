@@ -66,6 +66,8 @@ ExperimentResult runExperiment(const Experiment& e, const model::ArmModel& base_
     pretension_s = k * dt;
   } else {
     cycle.latchWithoutPretension();
+    cycle.step(k * dt, dt);  // the latch takes this cycle's measurements
+    ++k;
   }
   ExperimentResult result;
   Eigen::VectorXd theta0 = Eigen::VectorXd::Zero(arm.angles());

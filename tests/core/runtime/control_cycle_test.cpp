@@ -51,13 +51,17 @@ TEST(ControlCycle, EStopHoldsEveryMotorWithinOneCycle) {
   long k = 0;
   c.step(k++ * dt, dt);
   ASSERT_TRUE(c.latchWithoutPretension());
+  c.step(k++ * dt, dt);
+  ASSERT_EQ(c.state(), State::kReady);
   ASSERT_TRUE(c.start());
   Eigen::VectorXd desired = Eigen::VectorXd::Zero(arm.angles());
   desired[0] = 0.15;
   c.setDesired(desired);
   for (int n = 0; n < 30; ++n) c.step(k++ * dt, dt);  // moving
   c.emergencyStop();
-  // The very next command is the measured position of every motor: nothing moves further.
+  EXPECT_EQ(c.command().motor_setpoint_m, c.reading().motor_m) << "held at once at the last measurement";
+  // The next cycle's command is every motor's position measured then, and it stays there.
+  c.step(k++ * dt, dt);
   EXPECT_EQ(c.command().motor_setpoint_m, c.reading().motor_m);
   const Eigen::VectorXd held = c.command().motor_setpoint_m;
   for (int n = 0; n < 20; ++n) c.step(k++ * dt, dt);

@@ -1,0 +1,138 @@
+#include "core/runtime/control_loop.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace cdhm::runtime {
+namespace {
+constexpr std::size_t kWindow = 1024;  // cycles in the timing window
+}
+
+ControlLoop::ControlLoop(const model::ArmModel& model, ControlCycle& cycle, double rate_hz)
+    : m_arm(model),
+      m_cycle(cycle),
+      m_period(1.0 / rate_hz),
+      m_targets(Eigen::VectorXd::Zero(model.angles())),
+      m_box(ArmSnapshot(model)),
+      m_lateness(kWindow, 0.0),
+      m_sorted(kWindow, 0.0) {
+  m_stats.period_s = m_period;
+}
+
+ControlLoop::~ControlLoop() { stop(); }
+
+void ControlLoop::start() {
+  if (m_thread.joinable()) return;
+  m_stop.store(false);
+  m_thread = std::thread([this] { threadMain(); });
+}
+
+void ControlLoop::stop() {
+  m_stop.store(true);
+  if (m_thread.joinable()) m_thread.join();
+}
+
+void ControlLoop::runLockstep(long cycles) {
+  for (long k = 0; k < cycles; ++k) {
+    cycleOnce(m_sim_cycle * m_period);
+    recordTiming(m_sim_cycle * m_period, 0.0, 0.0);
+    publish(m_sim_cycle * m_period);
+    ++m_sim_cycle;
+  }
+}
+
+void ControlLoop::threadMain() {
+  using clock = std::chrono::steady_clock;
+  const auto start = clock::now();
+  const auto period = std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(m_period));
+  auto deadline = start;
+  m_window_start_s = 0;
+  while (!m_stop.load(std::memory_order_acquire)) {
+    std::this_thread::sleep_until(deadline);
+    const auto begin = clock::now();
+    const double t = std::chrono::duration<double>(begin - start).count();
+    cycleOnce(t);
+    const auto end = clock::now();
+    recordTiming(t, std::chrono::duration<double>(begin - deadline).count(),
+                 std::chrono::duration<double>(end - begin).count());
+    publish(t);
+    deadline += period;
+    // An overrun: the next deadline has already passed. Skip the missed slots, never catch up in
+    // a burst (the arm would get several setpoints in one SYNC period).
+    if (clock::now() > deadline) {
+      ++m_stats.overruns;
+      while (deadline < clock::now()) deadline += period;
+    }
+  }
+}
+
+void ControlLoop::applyCommands() {
+  if (m_estop.exchange(false, std::memory_order_acq_rel)) m_cycle.emergencyStop();
+  while (m_commands.pop(m_scratch)) {
+    switch (m_scratch.kind) {
+      case Command::Kind::kPretension: m_cycle.beginPretension(); break;
+      case Command::Kind::kLatch: m_cycle.latchWithoutPretension(); break;
+      case Command::Kind::kStart: m_cycle.start(); break;
+      case Command::Kind::kHold: m_cycle.hold(); break;
+      case Command::Kind::kEStop: m_cycle.emergencyStop(); break;
+      case Command::Kind::kAcknowledge: m_cycle.acknowledge(); break;
+      case Command::Kind::kSetTargets:
+        for (int k = 0; k < m_arm.angles(); ++k) m_targets[k] = m_scratch.targets_rad[k];
+        m_cycle.setDesired(m_targets);
+        break;
+      case Command::Kind::kSetParams: m_cycle.setParams(m_scratch.params); break;
+      case Command::Kind::kSetFeed: m_cycle.setFeedSetpoint(m_scratch.feed_m); break;
+    }
+  }
+}
+
+void ControlLoop::cycleOnce(double t_s) {
+  applyCommands();
+  m_cycle.step(t_s, m_period);
+}
+
+void ControlLoop::publish(double t_s) {
+  ArmSnapshot& s = m_box.writeSlot();
+  const control::CableController& c = m_cycle.controller();
+  const ArmReading& r = m_cycle.reading();
+  s.t_s = t_s;
+  s.state = m_cycle.state();
+  s.desired_rad = m_cycle.desired();
+  s.angles_rad = r.angles_rad;
+  s.motor_m = c.motorActuation();
+  s.eps_m = c.elongations();
+  s.tension_N = r.tension_N;
+  std::copy(c.roles().begin(), c.roles().end(), s.roles.begin());
+  s.feed_m = r.feed_m;
+  s.fault = m_cycle.lastFault();
+  s.loop = m_stats;
+  s.sequence = ++m_sequence;
+  m_box.publish();
+}
+
+void ControlLoop::recordTiming(double t_s, double lateness_s, double cycle_time_s) {
+  ++m_stats.cycles;
+  m_lateness[m_window_pos] = std::abs(lateness_s);
+  m_window_pos = (m_window_pos + 1) % kWindow;
+  m_window_fill = std::min(m_window_fill + 1, kWindow);
+  m_stats.cycle_time_max_s = std::max(m_stats.cycle_time_max_s, cycle_time_s);
+  // Achieved rate over the cycles since the last evaluation.
+  if (m_window_cycles++ == 0) m_window_start_s = t_s;
+  // Percentiles every 64 cycles (nth_element on a preallocated copy: no allocation).
+  if (m_stats.cycles % 64 != 0) return;
+  if (t_s > m_window_start_s) m_stats.achieved_rate_hz = (m_window_cycles - 1) / (t_s - m_window_start_s);
+  m_window_cycles = 0;
+  const std::size_t n = m_window_fill;
+  std::copy(m_lateness.begin(), m_lateness.begin() + static_cast<long>(n), m_sorted.begin());
+  auto at = [&](double q) {
+    const std::size_t k = std::min(n - 1, static_cast<std::size_t>(q * static_cast<double>(n - 1)));
+    std::nth_element(m_sorted.begin(), m_sorted.begin() + static_cast<long>(k), m_sorted.begin() + static_cast<long>(n));
+    return m_sorted[k];
+  };
+  m_stats.jitter_p50_s = at(0.50);
+  m_stats.jitter_p99_s = at(0.99);
+  m_stats.jitter_max_s = *std::max_element(m_lateness.begin(), m_lateness.begin() + static_cast<long>(n));
+}
+
+}  // namespace cdhm::runtime

@@ -1,0 +1,74 @@
+#pragma once
+// The control thread (architecture.md): read → update → write at a fixed rate, sleeping to absolute
+// deadlines, counting overruns and measuring jitter; or the same loop on simulated time (lockstep).
+// Other threads talk to it only through a bounded command queue, an e-stop flag and the newest
+// snapshot.
+
+#include <atomic>
+#include <thread>
+#include <vector>
+
+#include "core/runtime/arm_snapshot.h"
+#include "core/runtime/control_cycle.h"
+#include "core/runtime/latest_value_box.h"
+#include "core/runtime/spsc_queue.h"
+
+namespace cdhm::runtime {
+
+class ControlLoop {
+ public:
+  /// The loop drives `cycle` (which owns the controller and talks to the Arm). Not started.
+  ControlLoop(const model::ArmModel& model, ControlCycle& cycle, double rate_hz);
+  /// Stops and joins the thread.
+  ~ControlLoop();
+  ControlLoop(const ControlLoop&) = delete;
+  ControlLoop& operator=(const ControlLoop&) = delete;
+
+  /// Starts the real-time thread: cycle k starts at start + k·period (steady clock).
+  void start();
+  /// Stops the thread (the arm keeps the last setpoints) and joins it.
+  void stop();
+  bool running() const { return m_thread.joinable(); }
+
+  /// Lockstep: runs `cycles` cycles on simulated time in the calling thread, as fast as the CPU
+  /// allows; deterministic. Not while the thread runs.
+  void runLockstep(long cycles);
+
+  /// Any thread except the loop's: queue a command. False when the queue is full (nothing blocks).
+  bool post(const Command& command) { return m_commands.push(command); }
+  /// Any thread: e-stop, seen at the start of the next cycle whatever is queued.
+  void emergencyStop() { m_estop.store(true, std::memory_order_release); }
+
+  /// One reader thread (the GUI's): takes the newest snapshot if there is one.
+  bool updateSnapshot() { return m_box.update(); }
+  const ArmSnapshot& snapshot() const { return m_box.read(); }
+
+  double period() const { return m_period; }
+
+ private:
+  void threadMain();
+  void cycleOnce(double t_s);
+  void applyCommands();
+  void publish(double t_s);
+  void recordTiming(double t_s, double lateness_s, double cycle_time_s);
+
+  const model::ArmModel& m_arm;
+  ControlCycle& m_cycle;
+  double m_period;
+  long m_sim_cycle = 0;
+  std::thread m_thread;
+  std::atomic<bool> m_stop{false}, m_estop{false};
+  SpscQueue<Command> m_commands{64};
+  Command m_scratch;
+  Eigen::VectorXd m_targets;
+  LatestValueBox<ArmSnapshot> m_box;
+  LoopStats m_stats;
+  // Timing window (preallocated ring) for the percentiles.
+  std::vector<double> m_lateness, m_sorted;
+  std::size_t m_window_pos = 0, m_window_fill = 0;
+  double m_window_start_s = 0;
+  std::uint64_t m_window_cycles = 0;
+  std::uint64_t m_sequence = 0;
+};
+
+}  // namespace cdhm::runtime

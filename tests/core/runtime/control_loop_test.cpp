@@ -1,0 +1,141 @@
+// The control thread's plumbing: newest-value box, bounded queue, commands, e-stop, real time.
+
+#include "core/runtime/control_loop.h"
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <chrono>
+#include <thread>
+
+#include "core/runtime/simulated_arm.h"
+#include "tests/support/test_arm.h"
+
+namespace cdhm::runtime {
+namespace {
+
+TEST(LatestValueBox, ReaderNeverSeesATornValue) {
+  struct Value {
+    std::array<std::uint64_t, 64> words{};
+  };
+  LatestValueBox<Value> box;
+  constexpr std::uint64_t kWrites = 200000;
+  std::thread writer([&] {
+    for (std::uint64_t n = 1; n <= kWrites; ++n) {
+      box.writeSlot().words.fill(n);
+      box.publish();
+    }
+  });
+  std::uint64_t last = 0, seen = 0;
+  while (last < kWrites) {
+    if (!box.update()) continue;
+    const Value& v = box.read();
+    for (auto w : v.words) ASSERT_EQ(w, v.words[0]) << "torn read";
+    ASSERT_GE(v.words[0], last) << "newest value goes backwards";
+    last = v.words[0];
+    ++seen;
+  }
+  writer.join();
+  EXPECT_GT(seen, 0u);
+}
+
+TEST(SpscQueue, BoundedAndInOrder) {
+  SpscQueue<int> q(4);
+  for (int k = 0; k < 4; ++k) EXPECT_TRUE(q.push(k));
+  EXPECT_FALSE(q.push(99)) << "full: refused, nothing blocks";
+  int v = -1;
+  for (int k = 0; k < 4; ++k) {
+    ASSERT_TRUE(q.pop(v));
+    EXPECT_EQ(v, k);
+  }
+  EXPECT_FALSE(q.pop(v));
+  // Across threads, every item arrives once and in order.
+  SpscQueue<int> big(64);
+  constexpr int kItems = 100000;
+  std::thread producer([&] {
+    for (int k = 0; k < kItems;)
+      if (big.push(k)) ++k;
+  });
+  int expected = 0;
+  while (expected < kItems) {
+    if (big.pop(v)) {
+      ASSERT_EQ(v, expected++);
+    }
+  }
+  producer.join();
+}
+
+struct LoopFixture {
+  const model::ArmModel& arm = test::defaultArm();
+  SimulatedArm hw{arm};
+  ControlCycle cycle{arm, hw};
+  ControlLoop loop{arm, cycle, arm.controller.rate_hz};
+  LoopFixture() {
+    std::string err;
+    EXPECT_TRUE(cycle.connect(err));
+  }
+};
+
+TEST(ControlLoop, CommandsReachTheCycleInOrderInLockstep) {
+  LoopFixture f;
+  f.loop.runLockstep(1);
+  EXPECT_TRUE(f.loop.post(Command::of(Command::Kind::kLatch)));
+  EXPECT_TRUE(f.loop.post(Command::of(Command::Kind::kStart)));
+  Command targets = Command::of(Command::Kind::kSetTargets);
+  targets.targets_rad[0] = 0.05;
+  targets.targets_rad[3] = 2.0;  // beyond the soft limit: clamped
+  EXPECT_TRUE(f.loop.post(targets));
+  f.loop.runLockstep(100);
+  ASSERT_TRUE(f.loop.updateSnapshot());
+  const ArmSnapshot& s = f.loop.snapshot();
+  EXPECT_EQ(s.state, State::kRunning);
+  EXPECT_EQ(s.sequence, 101u);
+  EXPECT_NEAR(s.t_s, 100 * f.loop.period(), 1e-12);
+  EXPECT_DOUBLE_EQ(s.desired_rad[0], 0.05);
+  EXPECT_DOUBLE_EQ(s.desired_rad[3], f.arm.controller.soft_limit_rad);
+  EXPECT_EQ(s.loop.cycles, 101u);
+  EXPECT_EQ(s.loop.overruns, 0u);
+  EXPECT_FALSE(f.loop.updateSnapshot()) << "nothing newer";
+}
+
+TEST(ControlLoop, EStopHoldsEveryMotorFromTheNextCycle) {
+  LoopFixture f;
+  f.loop.runLockstep(1);
+  f.loop.post(Command::of(Command::Kind::kLatch));
+  f.loop.post(Command::of(Command::Kind::kStart));
+  Command targets = Command::of(Command::Kind::kSetTargets);
+  targets.targets_rad[0] = 0.2;
+  f.loop.post(targets);
+  f.loop.runLockstep(20);
+  // Fill the queue with motion: the e-stop flag still wins at the next cycle.
+  while (f.loop.post(targets)) {
+  }
+  f.loop.emergencyStop();
+  f.loop.runLockstep(1);
+  EXPECT_EQ(f.cycle.state(), State::kEStopped);
+  EXPECT_EQ(f.cycle.command().motor_setpoint_m, f.cycle.reading().motor_m);
+  const Eigen::VectorXd held = f.cycle.command().motor_setpoint_m;
+  f.loop.post(Command::of(Command::Kind::kStart));  // refused until acknowledged
+  f.loop.runLockstep(10);
+  EXPECT_EQ(f.cycle.state(), State::kEStopped);
+  EXPECT_EQ(f.cycle.command().motor_setpoint_m, held);
+}
+
+TEST(ControlLoop, RealTimeThreadRunsAndStops) {
+  LoopFixture f;
+  f.loop.post(Command::of(Command::Kind::kLatch));
+  f.loop.start();
+  EXPECT_TRUE(f.loop.running());
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  f.loop.stop();
+  EXPECT_FALSE(f.loop.running());
+  ASSERT_TRUE(f.loop.updateSnapshot());
+  const ArmSnapshot& s = f.loop.snapshot();
+  EXPECT_EQ(s.state, State::kReady);
+  EXPECT_GT(s.loop.cycles, 5u);
+  EXPECT_GT(s.t_s, 0.05);
+  EXPECT_EQ(s.sequence, s.loop.cycles);
+}
+
+}  // namespace
+}  // namespace cdhm::runtime

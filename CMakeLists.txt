@@ -26,7 +26,7 @@ if(CDHM_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-find_package(Qt6 6.4 REQUIRED COMPONENTS Core)
+find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets Charts)
 qt_standard_project_setup()
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(mujoco REQUIRED)

@@ -144,3 +144,37 @@ TEST(CdhmSimCheck, PrintsTensionsElongationsAndDroop) {
 }
 
 }  // namespace
+
+namespace {
+
+Result runPlot(const QStringList& args) {
+  QProcess p;
+  p.start(QString(CDHM_BIN_DIR) + "/cdhm-plot", args);
+  EXPECT_TRUE(p.waitForFinished(120000));
+  return {p.exitCode(), p.readAllStandardOutput(), p.readAllStandardError()};
+}
+
+TEST(CdhmPlot, RendersTelemetryColumnsToAPng) {
+  QTemporaryDir dir;
+  QFile e(dir.path() + "/e.json");
+  ASSERT_TRUE(e.open(QIODevice::WriteOnly));
+  e.write(R"({"name": "plot", "duration_s": 0.3, "targets": [{"t_s": 0.1, "joint": 1, "alpha_deg": 1}]})");
+  e.close();
+  ASSERT_EQ(runCdhm({"run", e.fileName(), "--out", dir.path()}).code, 0);
+  const QString png = dir.path() + "/a.png";
+  const Result r = runPlot({dir.path() + "/telemetry.csv", "--out", png, "--columns", "alpha_des_deg_1,alpha_deg_1",
+                            "--size", "400x300"});
+  ASSERT_EQ(r.code, 0) << r.err.toStdString();
+  QFile f(png);
+  ASSERT_TRUE(f.open(QIODevice::ReadOnly));
+  EXPECT_TRUE(f.read(8).startsWith("\x89PNG")) << "a PNG file";
+  EXPECT_GT(f.size(), 2000);
+  // Bad input: exit 2 naming what is wrong.
+  const Result bad = runPlot({dir.path() + "/telemetry.csv", "--out", png, "--columns", "nope"});
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_TRUE(bad.err.contains("\"nope\" is not a column")) << bad.err.toStdString();
+  EXPECT_EQ(runPlot({dir.path() + "/missing.csv", "--out", png, "--columns", "t_s"}).code, 2);
+  EXPECT_EQ(runPlot({dir.path() + "/telemetry.csv", "--out", png, "--columns", "alpha_deg_1", "--size", "9x9"}).code, 2);
+}
+
+}  // namespace

@@ -26,7 +26,9 @@ if(CDHM_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets Charts)
+find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets Charts OpenGL OpenGLWidgets)
+# QCanBusDevice (socketcan for real buses, virtualcan for runs without hardware): core/can, app/armsim.
+find_package(Qt6 6.4 REQUIRED COMPONENTS SerialBus)
 qt_standard_project_setup()
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(mujoco REQUIRED)
@@ -40,6 +42,7 @@ set_target_properties(mujoco::mujoco PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "$
 set(CDHM_RESOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/resources)
 
 add_subdirectory(core)
+add_subdirectory(widgets)
 add_subdirectory(app)
 
 if(CDHM_BUILD_TESTS)

@@ -1,2 +1,3 @@
 add_subdirectory(cli)
 add_subdirectory(plot)
+add_subdirectory(console)

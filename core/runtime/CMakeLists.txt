@@ -10,6 +10,7 @@ add_library(cdhm_runtime
   experiment_runner.cpp
   arm_snapshot.cpp
   control_loop.cpp
+  session.cpp
 )
 add_library(cdhm::runtime ALIAS cdhm_runtime)
 target_link_libraries(cdhm_runtime PUBLIC cdhm::control cdhm::sim cdhm::io Qt6::Core Threads::Threads)

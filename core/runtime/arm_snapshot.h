@@ -21,6 +21,7 @@ struct LoopStats {
   double achieved_rate_hz = 0;       ///< cycles per second of the window
   double jitter_p50_s = 0, jitter_p99_s = 0, jitter_max_s = 0;  ///< |start − deadline|
   double cycle_time_max_s = 0;       ///< longest read → update → write of the window
+  bool realtime_priority = false;    ///< the thread runs under SCHED_FIFO
 };
 
 /// The newest state of the arm, for the GUI, the recorder and tests. Sized once; copying between
@@ -34,6 +35,7 @@ struct ArmSnapshot {
   Eigen::VectorXd tension_N;                ///< simulated truth, or the drives' estimate
   std::vector<control::CableRole> roles;
   double feed_m = 0;
+  Eigen::Vector3d tip_m = Eigen::Vector3d::Zero();  ///< from the measured angles (Eq. 8)
   ArmFault fault;
   LoopStats loop;
   std::uint64_t sequence = 0;               ///< increases by one per published snapshot

@@ -46,8 +46,8 @@ bool ControlCycle::latchWithoutPretension() {
 }
 
 bool ControlCycle::start() {
-  if (m_state == State::kConnected && m_latch_pending) {
-    m_start_pending = true;  // right after the pending latch
+  if ((m_state == State::kConnected && m_latch_pending) || m_state == State::kPretensioning) {
+    m_start_pending = true;  // right after the pending latch or the pretension
     return true;
   }
   if (m_state != State::kReady && m_state != State::kHolding) return false;
@@ -144,6 +144,8 @@ void ControlCycle::step(double t_s, double dt_s) {
           m_controller.latch(m_reading.angles_rad, m_reading.motor_m);
           m_command.motor_setpoint_m = m_reading.motor_m;
           m_state = State::kReady;
+          if (m_start_pending) start();
+          m_start_pending = false;
         }
       } else {
         m_pretension_ok_since = -1;
@@ -153,6 +155,7 @@ void ControlCycle::step(double t_s, double dt_s) {
         std::snprintf(m_fault.text.data(), m_fault.text.size(), "pretension did not reach %.0f N within %.0f s",
                       m_arm.cable.pretension_N, kPretensionTimeoutS);
         m_state = State::kFault;
+        m_start_pending = false;
         holdMotors();
       }
       break;

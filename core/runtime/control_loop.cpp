@@ -1,5 +1,8 @@
 #include "core/runtime/control_loop.h"
 
+#include <pthread.h>
+#include <sched.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -18,6 +21,7 @@ ControlLoop::ControlLoop(const model::ArmModel& model, ControlCycle& cycle, doub
       m_lateness(kWindow, 0.0),
       m_sorted(kWindow, 0.0) {
   m_stats.period_s = m_period;
+  m_pose.resize(model.joints());
 }
 
 ControlLoop::~ControlLoop() { stop(); }
@@ -43,6 +47,11 @@ void ControlLoop::runLockstep(long cycles) {
 }
 
 void ControlLoop::threadMain() {
+  // Real-time priority where the process may have it (a robot console usually may); otherwise
+  // the default scheduler, said in the statistics.
+  sched_param param{};
+  param.sched_priority = std::max(1, sched_get_priority_max(SCHED_FIFO) / 2);
+  m_stats.realtime_priority = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param) == 0;
   using clock = std::chrono::steady_clock;
   const auto start = clock::now();
   const auto period = std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(m_period));
@@ -105,6 +114,8 @@ void ControlLoop::publish(double t_s) {
   s.tension_N = r.tension_N;
   std::copy(c.roles().begin(), c.roles().end(), s.roles.begin());
   s.feed_m = r.feed_m;
+  model::forwardKinematics(m_arm, r.angles_rad, r.feed_m, m_pose);
+  s.tip_m = m_pose.tip_m;
   s.fault = m_cycle.lastFault();
   s.loop = m_stats;
   s.sequence = ++m_sequence;

@@ -8,6 +8,7 @@
 #include <thread>
 #include <vector>
 
+#include "core/model/kinematics.h"
 #include "core/runtime/arm_snapshot.h"
 #include "core/runtime/control_cycle.h"
 #include "core/runtime/latest_value_box.h"
@@ -62,6 +63,7 @@ class ControlLoop {
   Command m_scratch;
   Eigen::VectorXd m_targets;
   LatestValueBox<ArmSnapshot> m_box;
+  model::ArmPose m_pose;
   LoopStats m_stats;
   // Timing window (preallocated ring) for the percentiles.
   std::vector<double> m_lateness, m_sorted;

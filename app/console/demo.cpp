@@ -1,0 +1,53 @@
+#include "demo.h"
+
+#include <QCoreApplication>
+
+#include "main_window.h"
+#include "widgets/joint_target_panel.h"
+
+namespace cdhm::console {
+namespace {
+struct Stage {
+  const char* preset;  // JointTargetPanel preset, or nullptr
+  int seconds;
+  const char* caption;
+};
+// Captions are translated where they are shown (QCoreApplication::translate with this context).
+const Stage kStages[] = {
+    {nullptr, 3, QT_TRANSLATE_NOOP("Demo", "Pretension: each joint's three cables are pulled together to the target tension while the angle loop holds the arm straight.")},
+    {"alpha-step", 6, QT_TRANSLATE_NOOP("Demo", "Single joint, α1 0→10° (paper Fig. 10b): cables #1 and #3 pull, #2 follows and keeps its elongation, so its tension is held without a force sensor.")},
+    {"beta-step", 6, QT_TRANSLATE_NOOP("Demo", "Single joint, β1 0→10°: now #1 pulls and #2, #3 follow.")},
+    {"sine", 26, QT_TRANSLATE_NOOP("Demo", "Single-joint trajectory (Fig. 10c): as the motion reverses, pullers and followers switch roles (watch the P/F letters under the gauges).")},
+    {"six-joint", 14, QT_TRANSLATE_NOOP("Demo", "Six joints, each 0→10° in sequence (Fig. 11): a proximal joint's motion changes the paths of every distal cable; the law compensates it.")},
+};
+}  // namespace
+
+Demo::Demo(runtime::Session& session, MainWindow& window, QObject* parent) : QObject(parent), m_session(session), m_window(window) {
+  m_timer.setSingleShot(true);
+  connect(&m_timer, &QTimer::timeout, this, &Demo::next);
+}
+
+void Demo::start() {
+  m_stage = -1;
+  next();
+}
+
+void Demo::next() {
+  using K = runtime::Command::Kind;
+  m_stage = (m_stage + 1) % int(std::size(kStages));
+  const Stage& s = kStages[m_stage];
+  m_window.setCaption(tr("Demo %1/%2 — %3").arg(m_stage + 1).arg(int(std::size(kStages))).arg(QCoreApplication::translate("Demo", s.caption)));
+  if (m_stage == 0) {
+    // Back to straight, then pretension and run.
+    m_window.targets()->zeroAll();
+    m_session.post(runtime::Command::of(K::kHold));
+    m_session.post(runtime::Command::of(K::kPretension));
+    m_session.post(runtime::Command::of(K::kStart));
+  } else {
+    m_window.targets()->zeroAll();
+    m_window.targets()->startPreset(QString::fromUtf8(s.preset));
+  }
+  m_timer.start(s.seconds * 1000);
+}
+
+}  // namespace cdhm::console

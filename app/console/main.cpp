@@ -1,0 +1,91 @@
+// cdhm-console: the operator console. Starts on the embedded simulated arm (--sim, the default).
+//
+//   cdhm-console [--sim] [--arm FILE] [--demo] [--screenshot FILE [--after-s S] [--preset NAME]]
+
+#include <QApplication>
+#include <QCommandLineParser>
+#include <QPixmap>
+#include <QScreen>
+#include <QSurfaceFormat>
+#include <QTimer>
+#include <cstdio>
+
+#include "core/io/arm_file.h"
+#include "core/io/json_reader.h"
+#include "core/runtime/session.h"
+#include "demo.h"
+#include "main_window.h"
+#include "widgets/joint_target_panel.h"
+
+int main(int argc, char* argv[]) {
+  // GL 3.3 core for the 3D view, before the application exists (platform notes).
+  QSurfaceFormat format;
+  format.setVersion(3, 3);
+  format.setProfile(QSurfaceFormat::CoreProfile);
+  format.setDepthBufferSize(24);
+  format.setSamples(4);
+  QSurfaceFormat::setDefaultFormat(format);
+  QApplication app(argc, argv);
+  QApplication::setOrganizationName("cdhm");
+  QApplication::setApplicationName("cdhm-console");
+
+  QCommandLineParser parser;
+  parser.setApplicationDescription(QApplication::translate("main", "Operator console for the cable-driven snake arm."));
+  parser.addHelpOption();
+  parser.addOption({"sim", QApplication::translate("main", "Run on the embedded simulated arm (default).")});
+  parser.addOption({"arm", QApplication::translate("main", "Arm file (default: the shipped SJTU arm)."), "FILE"});
+  parser.addOption({"can", QApplication::translate("main", "Run on a CAN arm: PLUGIN:IFACES (not available in this build yet)."), "SPEC"});
+  parser.addOption({"demo", QApplication::translate("main", "Run the paper's experiments one after another with captions.")});
+  parser.addOption({"screenshot", QApplication::translate("main", "Save the whole window to FILE after --after-s seconds and exit."), "FILE"});
+  parser.addOption({"after-s", QApplication::translate("main", "Seconds to run before the screenshot (default 8)."), "S"});
+  parser.addOption({"preset", QApplication::translate("main", "Preset to run for the screenshot: %1.").arg(cdhm::widgets::JointTargetPanel::presetNames().join(", ")), "NAME"});
+  parser.process(app);
+  auto fail = [](const QString& message) {
+    std::fprintf(stderr, "cdhm-console: %s\n", qPrintable(message));
+    return 2;
+  };
+  if (parser.isSet("can")) return fail("--can: running on a CAN arm is not available in this build yet; use --sim");
+  double after_s = 8.0;
+  if (parser.isSet("after-s")) {
+    bool ok = false;
+    after_s = parser.value("after-s").toDouble(&ok);
+    if (!ok || after_s < 0 || after_s > 600) return fail("--after-s: expected seconds in [0, 600]");
+  }
+  const QString preset = parser.value("preset");
+  if (!preset.isEmpty() && !cdhm::widgets::JointTargetPanel::presetNames().contains(preset))
+    return fail("--preset: unknown preset \"" + preset + "\" (known: " + cdhm::widgets::JointTargetPanel::presetNames().join(", ") + ")");
+
+  cdhm::model::ArmModel arm;
+  try {
+    arm = cdhm::io::loadArmFile(parser.isSet("arm") ? parser.value("arm").toStdString() : cdhm::io::defaultArmFilePath());
+  } catch (const cdhm::io::InputError& e) {
+    return fail(QString::fromStdString(e.what()));
+  }
+  cdhm::runtime::Session session(arm, cdhm::runtime::Session::simulatedArm());
+  cdhm::console::MainWindow window(session);
+  std::string error;
+  const bool screenshot = parser.isSet("screenshot");
+  if (screenshot) window.setGeometry(QGuiApplication::primaryScreen()->availableGeometry());  // no window manager under Xvfb
+  window.show();
+  if (!session.start(error)) return fail(QString::fromStdString(error));
+  using K = cdhm::runtime::Command::Kind;
+  cdhm::console::Demo demo(session, window);
+  if (parser.isSet("demo")) {
+    demo.start();
+  } else if (screenshot) {
+    session.post(cdhm::runtime::Command::of(K::kPretension));
+    session.post(cdhm::runtime::Command::of(K::kStart));
+    if (!preset.isEmpty()) QTimer::singleShot(1000, &window, [&] { window.targets()->startPreset(preset); });
+  }
+  if (screenshot) {
+    const QString file = parser.value("screenshot");
+    QTimer::singleShot(int(after_s * 1000), &window, [&] {
+      const bool ok = window.grab().save(file, "PNG");
+      if (!ok) std::fprintf(stderr, "cdhm-console: %s: cannot be written\n", qPrintable(file));
+      QApplication::exit(ok ? 0 : 1);
+    });
+  }
+  const int rc = QApplication::exec();
+  session.stop();
+  return rc;
+}

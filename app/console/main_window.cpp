@@ -1,0 +1,169 @@
+#include "main_window.h"
+
+#include <QAction>
+#include <QCloseEvent>
+#include <QDockWidget>
+#include <QLabel>
+#include <QMenuBar>
+#include <QSettings>
+#include <QShortcut>
+#include <QStatusBar>
+#include <QVBoxLayout>
+
+#include "widgets/arm_view_widget.h"
+#include "widgets/cable_gauge_widget.h"
+#include "widgets/controller_panel.h"
+#include "widgets/event_log_widget.h"
+#include "widgets/joint_target_panel.h"
+#include "widgets/live_chart_widget.h"
+#include "widgets/operation_panel.h"
+#include "widgets/step_readout_widget.h"
+
+namespace cdhm::console {
+
+MainWindow::MainWindow(runtime::Session& session, QWidget* parent) : QMainWindow(parent), m_session(session) {
+  setWindowTitle(tr("CDHM operator console — %1").arg(QString::fromStdString(session.model().name)));
+  const model::ArmModel& arm = session.model();
+  // Central: the 3D view (or the reason it cannot be shown) under a caption line.
+  auto* central = new QWidget;
+  auto* layout = new QVBoxLayout(central);
+  layout->setContentsMargins(0, 0, 0, 0);
+  m_caption = new QLabel;
+  m_caption->setObjectName("caption");
+  m_caption->setWordWrap(true);
+  m_caption->setStyleSheet("QLabel { background: #1d2a3a; color: #e8eef5; padding: 6px; font-size: 14px; }");
+  m_caption->hide();
+  layout->addWidget(m_caption);
+  layout->addWidget(widgets::ArmViewWidget::create(arm, central, &m_view), 1);
+  setCentralWidget(central);
+
+  m_gauges = new widgets::CableGaugeWidget(arm);
+  m_chart = new widgets::LiveChartWidget(arm);
+  m_targets = new widgets::JointTargetPanel(arm);
+  m_controller = new widgets::ControllerPanel(arm);
+  m_operation = new widgets::OperationPanel;
+  m_log = new widgets::EventLogWidget;
+  m_steps = new widgets::StepReadoutWidget(arm);
+  buildDocks();
+  buildMenus();
+
+  m_status_state = new QLabel;
+  m_status_loop = new QLabel;
+  m_status_bus = new QLabel(tr("Bus load: n/a (simulated arm)"));
+  m_status_rec = new QLabel(tr("Not recording"));
+  for (QLabel* l : {m_status_state, m_status_loop, m_status_bus, m_status_rec}) statusBar()->addPermanentWidget(l);
+
+  // Snapshots flow to every panel; requests flow back to the session as commands.
+  using runtime::Session;
+  connect(&session, &Session::snapshotUpdated, m_gauges, &widgets::CableGaugeWidget::showSnapshot);
+  connect(&session, &Session::snapshotUpdated, m_chart, &widgets::LiveChartWidget::addSnapshot);
+  connect(&session, &Session::snapshotUpdated, m_targets, &widgets::JointTargetPanel::showSnapshot);
+  connect(&session, &Session::snapshotUpdated, m_operation, &widgets::OperationPanel::showSnapshot);
+  connect(&session, &Session::snapshotUpdated, m_steps, &widgets::StepReadoutWidget::addSnapshot);
+  connect(&session, &Session::snapshotUpdated, this, &MainWindow::showStatus);
+  connect(&session, &Session::event, m_log, &widgets::EventLogWidget::addEvent);
+  if (m_view) {
+    connect(&session, &Session::snapshotUpdated, m_view, &widgets::ArmViewWidget::showSnapshot);
+    connect(m_view, &widgets::ArmViewWidget::jointSelected, m_chart, &widgets::LiveChartWidget::selectJoint);
+  }
+  connect(m_targets, &widgets::JointTargetPanel::targetsRequested, &session, [&session](const Eigen::VectorXd& t) { session.setTargets(t); });
+  connect(m_targets, &widgets::JointTargetPanel::message, m_log, &widgets::EventLogWidget::addEvent);
+  connect(m_controller, &widgets::ControllerPanel::paramsRequested, &session, [&session](const model::ControllerParams& p) {
+    runtime::Command c = runtime::Command::of(runtime::Command::Kind::kSetParams);
+    c.params = p;
+    session.post(c);
+  });
+  connect(m_controller, &widgets::ControllerPanel::message, m_log, &widgets::EventLogWidget::addEvent);
+  connect(m_operation, &widgets::OperationPanel::commandRequested, &session,
+          [&session](runtime::Command::Kind k) { session.post(runtime::Command::of(k)); });
+  connect(m_operation, &widgets::OperationPanel::emergencyStopRequested, &session, &Session::emergencyStop);
+  // E-STOP from the keyboard, whatever has the focus.
+  auto* estop = new QShortcut(QKeySequence(Qt::Key_Escape), this);
+  estop->setContext(Qt::ApplicationShortcut);
+  connect(estop, &QShortcut::activated, &session, &Session::emergencyStop);
+
+  m_default_state = saveState();
+  QSettings settings;
+  restoreGeometry(settings.value("window/geometry").toByteArray());
+  restoreState(settings.value("window/state").toByteArray());
+  m_chart->setWindowSeconds(settings.value("chart/window_s", 30).toInt());
+  m_chart->setMode(static_cast<widgets::LiveChartWidget::Mode>(settings.value("chart/mode", 0).toInt()));
+  const double band = settings.value("gauges/safe_band_mm", 2.0).toDouble() / 1000.0;
+  m_gauges->setSafeBand(band);
+  if (m_view) m_view->setSafeBand(band);
+}
+
+MainWindow::~MainWindow() = default;
+
+void MainWindow::buildDocks() {
+  auto dock = [this](QWidget* w, const QString& title, const char* name, Qt::DockWidgetArea area) {
+    auto* d = new QDockWidget(title, this);
+    d->setObjectName(name);
+    d->setWidget(w);
+    addDockWidget(area, d);
+    return d;
+  };
+  dock(m_operation, tr("Operation"), "dockOperation", Qt::LeftDockWidgetArea);
+  auto* targets = dock(m_targets, tr("Joint targets"), "dockTargets", Qt::LeftDockWidgetArea);
+  auto* controller = dock(m_controller, tr("Controller"), "dockController", Qt::LeftDockWidgetArea);
+  tabifyDockWidget(targets, controller);
+  targets->raise();
+  dock(m_gauges, tr("Cable elongations"), "dockGauges", Qt::BottomDockWidgetArea);
+  auto* chart = dock(m_chart, tr("Live charts"), "dockCharts", Qt::RightDockWidgetArea);
+  auto* steps = dock(m_steps, tr("Step response"), "dockSteps", Qt::RightDockWidgetArea);
+  splitDockWidget(chart, steps, Qt::Vertical);
+  auto* log = dock(m_log, tr("Event log"), "dockLog", Qt::BottomDockWidgetArea);
+  tabifyDockWidget(findChild<QDockWidget*>("dockGauges"), log);
+  findChild<QDockWidget*>("dockGauges")->raise();
+}
+
+void MainWindow::buildMenus() {
+  QMenu* file = menuBar()->addMenu(tr("&File"));
+  file->addAction(tr("&Quit"), QKeySequence::Quit, this, &QWidget::close);
+  QMenu* view = menuBar()->addMenu(tr("&View"));
+  for (QDockWidget* d : findChildren<QDockWidget*>()) view->addAction(d->toggleViewAction());
+  view->addSeparator();
+  if (m_view) {
+    view->addAction(tr("Isometric view"), this, [this] { m_view->setPreset(widgets::ArmViewWidget::Preset::kIso); });
+    view->addAction(tr("Top view"), this, [this] { m_view->setPreset(widgets::ArmViewWidget::Preset::kTop); });
+    view->addAction(tr("Side view"), this, [this] { m_view->setPreset(widgets::ArmViewWidget::Preset::kSide); });
+    view->addSeparator();
+  }
+  QAction* restore = view->addAction(tr("Restore default layout"), this, &MainWindow::restoreDefaultLayout);
+  restore->setObjectName("restoreDefaultLayout");
+}
+
+void MainWindow::setCaption(const QString& text) {
+  m_caption->setText(text);
+  m_caption->setVisible(!text.isEmpty());
+}
+
+void MainWindow::restoreDefaultLayout() {
+  restoreState(m_default_state);
+  for (QDockWidget* d : findChildren<QDockWidget*>()) d->show();
+}
+
+void MainWindow::saveSettings() const {
+  QSettings settings;
+  settings.setValue("window/geometry", saveGeometry());
+  settings.setValue("window/state", saveState());
+  settings.setValue("chart/window_s", m_chart->windowSeconds());
+  settings.setValue("chart/mode", static_cast<int>(m_chart->mode()));
+  settings.setValue("gauges/safe_band_mm", m_gauges->safeBand() * 1000.0);
+}
+
+void MainWindow::closeEvent(QCloseEvent* event) {
+  saveSettings();
+  event->accept();
+}
+
+void MainWindow::showStatus(const runtime::ArmSnapshot& s) {
+  m_status_state->setText(tr("State: %1").arg(QString::fromUtf8(runtime::stateName(s.state))));
+  m_status_loop->setText(tr("Loop %1 Hz, jitter p99 %2 µs, overruns %3%4")
+                             .arg(s.loop.achieved_rate_hz, 0, 'f', 1)
+                             .arg(s.loop.jitter_p99_s * 1e6, 0, 'f', 0)
+                             .arg(s.loop.overruns)
+                             .arg(s.loop.realtime_priority ? tr(" (real-time priority)") : QString()));
+}
+
+}  // namespace cdhm::console

@@ -1,0 +1,66 @@
+#pragma once
+// The console's main window: composes the panels as docks around the 3D view, wires them to the
+// session's signals and commands, and keeps the layout and panel settings in QSettings. It owns
+// no device, thread or data (the session is owned by main()).
+
+#include <QMainWindow>
+
+#include "core/runtime/session.h"
+
+class QLabel;
+
+namespace cdhm::widgets {
+class ArmViewWidget;
+class CableGaugeWidget;
+class LiveChartWidget;
+class JointTargetPanel;
+class ControllerPanel;
+class OperationPanel;
+class EventLogWidget;
+class StepReadoutWidget;
+}  // namespace cdhm::widgets
+
+namespace cdhm::console {
+
+class MainWindow : public QMainWindow {
+  Q_OBJECT
+ public:
+  explicit MainWindow(runtime::Session& session, QWidget* parent = nullptr);
+  ~MainWindow() override;
+
+  widgets::JointTargetPanel* targets() const { return m_targets; }
+  widgets::CableGaugeWidget* gauges() const { return m_gauges; }
+  widgets::LiveChartWidget* chart() const { return m_chart; }
+  widgets::OperationPanel* operation() const { return m_operation; }
+  widgets::EventLogWidget* eventLog() const { return m_log; }
+  widgets::StepReadoutWidget* stepReadout() const { return m_steps; }
+  widgets::ControllerPanel* controllerPanel() const { return m_controller; }
+  /// Nullptr where OpenGL is unavailable (the placeholder is shown instead).
+  widgets::ArmViewWidget* armView() const { return m_view; }
+  /// A caption over the 3D view (the demo mode's explanation).
+  void setCaption(const QString& text);
+
+  void saveSettings() const;
+  void restoreDefaultLayout();
+
+ protected:
+  void closeEvent(QCloseEvent* event) override;
+
+ private:
+  void buildDocks();
+  void buildMenus();
+  void showStatus(const runtime::ArmSnapshot& s);
+  runtime::Session& m_session;
+  widgets::ArmViewWidget* m_view = nullptr;
+  widgets::CableGaugeWidget* m_gauges;
+  widgets::LiveChartWidget* m_chart;
+  widgets::JointTargetPanel* m_targets;
+  widgets::ControllerPanel* m_controller;
+  widgets::OperationPanel* m_operation;
+  widgets::EventLogWidget* m_log;
+  widgets::StepReadoutWidget* m_steps;
+  QLabel *m_caption, *m_status_state, *m_status_loop, *m_status_bus, *m_status_rec;
+  QByteArray m_default_state;
+};
+
+}  // namespace cdhm::console

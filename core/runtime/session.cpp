@@ -1,0 +1,69 @@
+#include "core/runtime/session.h"
+
+#include "core/runtime/simulated_arm.h"
+
+namespace cdhm::runtime {
+
+Session::Session(const model::ArmModel& model, const ArmFactory& make_arm, QObject* parent)
+    : QObject(parent),
+      m_model(model),
+      m_arm(make_arm(m_model)),
+      m_cycle(m_model, *m_arm),
+      m_loop(m_model, m_cycle, m_model.controller.rate_hz) {
+  connect(&m_timer, &QTimer::timeout, this, &Session::pull);
+}
+
+Session::ArmFactory Session::simulatedArm() {
+  return [](const model::ArmModel& m) { return std::make_unique<SimulatedArm>(m); };
+}
+
+Session::~Session() { stop(); }
+
+bool Session::start(std::string& error, double refresh_hz) {
+  if (m_loop.running()) return true;
+  if (m_cycle.state() == State::kDisconnected && !m_cycle.connect(error)) {
+    emit event(tr("Connection failed: %1").arg(QString::fromStdString(error)));
+    return false;
+  }
+  m_loop.start();
+  m_timer.start(static_cast<int>(1000.0 / refresh_hz));
+  return true;
+}
+
+void Session::stop() {
+  m_timer.stop();
+  m_loop.stop();
+}
+
+bool Session::post(const Command& command) {
+  if (m_loop.post(command)) return true;
+  emit event(tr("Command dropped: the control thread's queue is full"));
+  return false;
+}
+
+void Session::emergencyStop() {
+  m_loop.emergencyStop();
+  emit event(tr("E-STOP pressed"));
+}
+
+bool Session::setTargets(const Eigen::Ref<const Eigen::VectorXd>& targets_rad) {
+  Command c = Command::of(Command::Kind::kSetTargets);
+  for (int k = 0; k < m_model.angles() && k < static_cast<int>(c.targets_rad.size()); ++k) c.targets_rad[k] = targets_rad[k];
+  return post(c);
+}
+
+void Session::pull() {
+  if (!m_loop.updateSnapshot()) return;
+  const ArmSnapshot& s = m_loop.snapshot();
+  if (s.state != m_last_state) {
+    QString cause;
+    if (s.state == State::kFault && s.fault.active()) cause = QString::fromUtf8(s.fault.text.data());
+    emit event(tr("State %1 → %2%3")
+                   .arg(QString::fromUtf8(stateName(m_last_state)), QString::fromUtf8(stateName(s.state)),
+                        cause.isEmpty() ? QString() : tr(": %1").arg(cause)));
+    m_last_state = s.state;
+  }
+  emit snapshotUpdated(s);
+}
+
+}  // namespace cdhm::runtime

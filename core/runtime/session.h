@@ -1,0 +1,67 @@
+#pragma once
+// A running connection to one arm for a front end (the console, tests): owns the Arm, the control
+// cycle and the control thread, and turns snapshots into Qt signals on the owner's thread.
+// QtCore only. The GUI never calls the controller: it posts Commands and reads snapshots.
+
+#include <QObject>
+#include <QTimer>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "core/model/arm_model.h"
+#include "core/runtime/arm.h"
+#include "core/runtime/arm_snapshot.h"
+#include "core/runtime/control_cycle.h"
+#include "core/runtime/control_loop.h"
+
+namespace cdhm::runtime {
+
+class Session : public QObject {
+  Q_OBJECT
+ public:
+  /// Makes the session's Arm for the session's own copy of the model (the Arm may keep a reference).
+  using ArmFactory = std::function<std::unique_ptr<Arm>(const model::ArmModel&)>;
+  /// A session for `model` on the arm `make_arm` builds; nothing runs until start().
+  Session(const model::ArmModel& model, const ArmFactory& make_arm, QObject* parent = nullptr);
+  /// The factory of the in-process simulated arm.
+  static ArmFactory simulatedArm();
+  ~Session() override;
+
+  /// Connects the arm and starts the control thread; pulls snapshots at `refresh_hz` (GUI rate).
+  /// Returns false with a message when the arm does not connect.
+  bool start(std::string& error, double refresh_hz = 30.0);
+  void stop();
+
+  /// Queues a command for the control thread; false (and an event) when the queue is full.
+  bool post(const Command& command);
+  /// E-stop: seen by the control thread at its next cycle, whatever is queued.
+  void emergencyStop();
+  /// Convenience: desired angles (rad, [α1, β1, …]); clamped to the soft limits by the loop.
+  bool setTargets(const Eigen::Ref<const Eigen::VectorXd>& targets_rad);
+
+  const model::ArmModel& model() const { return m_model; }
+  /// The newest snapshot pulled (GUI thread).
+  const ArmSnapshot& snapshot() const { return m_loop.snapshot(); }
+  /// Ground truth of a simulated arm (nullptr on hardware). Read only from the GUI thread for
+  /// display; the values may be one cycle old.
+  const ArmTruth* truth() const { return m_arm->truth(); }
+
+ signals:
+  /// A newer snapshot is available (emitted at most at the refresh rate).
+  void snapshotUpdated(const cdhm::runtime::ArmSnapshot& snapshot);
+  /// A state transition or another event for the log, with its cause.
+  void event(const QString& text);
+
+ private:
+  void pull();
+  model::ArmModel m_model;
+  std::unique_ptr<Arm> m_arm;
+  ControlCycle m_cycle;
+  ControlLoop m_loop;
+  QTimer m_timer;
+  State m_last_state = State::kDisconnected;
+  int m_last_fault_kind = 0;
+};
+
+}  // namespace cdhm::runtime

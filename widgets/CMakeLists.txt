@@ -1,0 +1,17 @@
+# The console's panels (Qt Widgets, OpenGL, Charts). Each only shows snapshots and asks for
+# commands through signals; none calls the controller.
+add_library(cdhm_widgets
+  arm_scene.cpp
+  arm_view_widget.cpp
+  cable_gauge_widget.cpp
+  live_chart_widget.cpp
+  joint_target_panel.cpp
+  controller_panel.cpp
+  operation_panel.cpp
+  event_log_widget.cpp
+  step_readout_widget.cpp
+)
+add_library(cdhm::widgets ALIAS cdhm_widgets)
+target_link_libraries(cdhm_widgets PUBLIC cdhm::runtime Qt6::Widgets Qt6::OpenGL Qt6::OpenGLWidgets Qt6::Charts)
+qt_add_resources(cdhm_widgets shaders PREFIX "/" BASE ${PROJECT_SOURCE_DIR}/resources
+  FILES ${PROJECT_SOURCE_DIR}/resources/shaders/arm.vert ${PROJECT_SOURCE_DIR}/resources/shaders/arm.frag)

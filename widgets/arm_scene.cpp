@@ -1,0 +1,113 @@
+#include "widgets/arm_scene.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace cdhm::widgets {
+namespace {
+constexpr int kTubeSides = 12;
+constexpr size_t kTrailPoints = 600;
+
+SceneVertex vertex(const Eigen::Vector3d& p, const QColor& c) {
+  return {float(p.x()), float(p.y()), float(p.z()), float(c.redF()), float(c.greenF()), float(c.blueF()), float(c.alphaF())};
+}
+}  // namespace
+
+QColor elongationColor(double eps_m, double eps_desired_m, double band_m) {
+  // −1 (slack end of the band) … 0 (ε_d) … +1 (over-stretched end), clamped.
+  const double x = std::clamp((eps_m - eps_desired_m) / std::max(band_m, 1e-9), -1.0, 1.0);
+  if (x < 0) return QColor::fromRgbF(0.15f, float(0.8 + 0.2 * x), float(0.3 - 0.7 * x));  // toward blue
+  return QColor::fromRgbF(float(0.15 + 0.85 * x), float(0.8 - 0.6 * x), 0.15f);            // toward red
+}
+
+ArmScene::ArmScene(const model::ArmModel& model) : m_arm(model) {
+  m_pose.resize(model.joints());
+  m_target_pose.resize(model.joints());
+}
+
+void ArmScene::addLine(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const QColor& c) {
+  m_lines.push_back(vertex(a, c));
+  m_lines.push_back(vertex(b, c));
+}
+
+void ArmScene::addCircle(const Eigen::Vector3d& centre, const Eigen::Matrix3d& R, double radius, const QColor& c) {
+  for (int k = 0; k < 24; ++k) {
+    const double a0 = 2 * std::numbers::pi * k / 24, a1 = 2 * std::numbers::pi * (k + 1) / 24;
+    addLine(centre + radius * (R * Eigen::Vector3d(0, std::cos(a0), std::sin(a0))),
+            centre + radius * (R * Eigen::Vector3d(0, std::cos(a1), std::sin(a1))), c);
+  }
+}
+
+void ArmScene::addTube(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius, const QColor& c) {
+  const Eigen::Vector3d axis = b - a;
+  if (axis.norm() < 1e-9) return;
+  const Eigen::Vector3d u = axis.normalized();
+  const Eigen::Vector3d any = std::abs(u.z()) < 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d v = u.cross(any).normalized(), w = u.cross(v);
+  for (int k = 0; k < kTubeSides; ++k) {
+    const double a0 = 2 * std::numbers::pi * k / kTubeSides, a1 = 2 * std::numbers::pi * (k + 1) / kTubeSides;
+    const Eigen::Vector3d n0 = std::cos(a0) * v + std::sin(a0) * w, n1 = std::cos(a1) * v + std::sin(a1) * w;
+    // A little shading from the facet's normal, so the tube reads as round without lighting.
+    const float shade = float(0.75 + 0.25 * (0.5 * (n0 + n1)).dot(Eigen::Vector3d(0.3, 0.4, 0.86)));
+    const QColor s = QColor::fromRgbF(float(c.redF()) * shade, float(c.greenF()) * shade, float(c.blueF()) * shade, float(c.alphaF()));
+    const Eigen::Vector3d p00 = a + radius * n0, p01 = a + radius * n1, p10 = b + radius * n0, p11 = b + radius * n1;
+    for (const Eigen::Vector3d& p : {p00, p10, p11, p00, p11, p01}) m_triangles.push_back(vertex(p, s));
+  }
+}
+
+void ArmScene::update(const Eigen::Ref<const Eigen::VectorXd>& angles_rad, const Eigen::Ref<const Eigen::VectorXd>& target_rad,
+                      double feed_m, const Eigen::Ref<const Eigen::VectorXd>& eps_m, double band_m, int selected_joint) {
+  m_triangles.clear();
+  m_lines.clear();
+  model::forwardKinematics(m_arm, angles_rad, feed_m, m_pose);
+  model::forwardKinematics(m_arm, target_rad, feed_m, m_target_pose);
+  const model::Geometry& g = m_arm.geometry;
+  const double tube_r = m_arm.links.tube_outer_radius_m * 0.8;
+  // Floor grid 0.25 m below the feed axis, and the feed rail.
+  const QColor grid(90, 96, 110);
+  const double z0 = -0.25;
+  for (int k = -4; k <= 12; ++k) addLine({k * 0.25, -1.0, z0}, {k * 0.25, 1.0, z0}, grid);
+  for (int k = -4; k <= 4; ++k) addLine({-1.0, k * 0.25, z0}, {3.0, k * 0.25, z0}, grid);
+  addTube({m_arm.feed.travel_min_m - 0.3, 0, -0.12}, {m_arm.feed.travel_max_m + 0.1, 0, -0.12}, 0.015, QColor(120, 120, 130));
+  // Actuation box on the feed, base tube.
+  addTube({feed_m - 0.3, 0, 0}, {feed_m, 0, 0}, 0.09, QColor(70, 80, 100));
+  addTube(m_pose.base_m, m_pose.proximal_disk[0], tube_r, QColor(150, 150, 160));
+  // Links: distal disk of joint i to the proximal disk of joint i+1 (or the tip).
+  for (int i = 0; i < g.joints; ++i) {
+    const Eigen::Vector3d end = i + 1 < g.joints ? m_pose.proximal_disk[i + 1] : m_pose.tip_m;
+    const QColor link = (i + 1 == selected_joint) ? QColor(255, 200, 60) : QColor(185, 190, 200);
+    addTube(m_pose.distal_disk[i], end, tube_r, link);
+    // Connection block as a short fat tube, disks as circles.
+    addTube(m_pose.proximal_disk[i], m_pose.joint_center[i], tube_r * 0.45, QColor(90, 90, 100));
+    addTube(m_pose.joint_center[i], m_pose.distal_disk[i], tube_r * 0.45, QColor(90, 90, 100));
+    addCircle(m_pose.proximal_disk[i], m_pose.link_rotation[i], g.hole_radius_m * 1.15, QColor(200, 200, 210));
+    addCircle(m_pose.distal_disk[i], m_pose.link_rotation[i + 1], g.hole_radius_m * 1.15, QColor(200, 200, 210));
+  }
+  // Cables: through the hole of every disk up to the anchor, coloured by elongation.
+  for (int j = 0; j < m_arm.cables(); ++j) {
+    const QColor c = elongationColor(eps_m.size() > j ? eps_m[j] : 0.0, m_arm.controller.eps_desired_m, band_m);
+    const Eigen::Vector3d d = m_arm.hole_offset_m.col(j);
+    Eigen::Vector3d prev = m_pose.base_m + d;
+    for (int i = 0; i < m_arm.cable_joint[j]; ++i) {
+      const Eigen::Vector3d p = m_pose.proximal_disk[i] + m_pose.link_rotation[i] * d;
+      const Eigen::Vector3d q = m_pose.distal_disk[i] + m_pose.link_rotation[i + 1] * d;
+      addLine(prev, p, c);
+      addLine(p, q, c);
+      prev = q;
+    }
+  }
+  // Tip trail.
+  m_trail.push_back(m_pose.tip_m);
+  if (m_trail.size() > kTrailPoints) m_trail.pop_front();
+  for (size_t k = 1; k < m_trail.size(); ++k) addLine(m_trail[k - 1], m_trail[k], QColor(255, 140, 40));
+  // Target arm last (translucent), drawn after the opaque triangles.
+  const QColor target(80, 170, 255, 70);
+  for (int i = 0; i < g.joints; ++i) {
+    const Eigen::Vector3d end = i + 1 < g.joints ? m_target_pose.proximal_disk[i + 1] : m_target_pose.tip_m;
+    addTube(m_target_pose.proximal_disk[i], end, tube_r * 1.05, target);
+  }
+}
+
+}  // namespace cdhm::widgets

@@ -1,0 +1,50 @@
+#pragma once
+// The 3D scene of the arm as plain vertex data (no GL calls): links, disks, cables coloured by
+// elongation, a translucent target arm, the base and feed rail, a floor grid and the tip trail.
+// Kinematics come from core/model; the GL widget only uploads and draws what this builds.
+
+#include <QColor>
+#include <QVector3D>
+#include <deque>
+#include <vector>
+
+#include "core/model/arm_model.h"
+#include "core/model/kinematics.h"
+
+namespace cdhm::widgets {
+
+/// One vertex: position (m, base frame) and colour (RGBA 0..1).
+struct SceneVertex {
+  float x, y, z, r, g, b, a;
+};
+
+/// Colour of a cable for its elongation against the safe band: slack (blue) → ok (green) →
+/// over-stretched (red), with `band_m` the half-width of the safe band.
+QColor elongationColor(double eps_m, double eps_desired_m, double band_m);
+
+class ArmScene {
+ public:
+  explicit ArmScene(const model::ArmModel& model);
+
+  /// Rebuilds the vertex arrays for measured angles, target angles, feed and elongations.
+  void update(const Eigen::Ref<const Eigen::VectorXd>& angles_rad, const Eigen::Ref<const Eigen::VectorXd>& target_rad,
+              double feed_m, const Eigen::Ref<const Eigen::VectorXd>& eps_m, double band_m, int selected_joint);
+  void clearTrail() { m_trail.clear(); }
+
+  const std::vector<SceneVertex>& triangles() const { return m_triangles; }  ///< opaque, then translucent
+  const std::vector<SceneVertex>& lines() const { return m_lines; }
+  /// Joint centres of the measured arm (for picking), base frame.
+  const std::vector<Eigen::Vector3d>& jointCenters() const { return m_pose.joint_center; }
+  const Eigen::Vector3d& tip() const { return m_pose.tip_m; }
+
+ private:
+  void addTube(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius, const QColor& c);
+  void addLine(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const QColor& c);
+  void addCircle(const Eigen::Vector3d& centre, const Eigen::Matrix3d& R, double radius, const QColor& c);
+  const model::ArmModel& m_arm;
+  model::ArmPose m_pose, m_target_pose;
+  std::vector<SceneVertex> m_triangles, m_lines;
+  std::deque<Eigen::Vector3d> m_trail;
+};
+
+}  // namespace cdhm::widgets

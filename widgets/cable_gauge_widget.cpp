@@ -1,0 +1,119 @@
+#include "widgets/cable_gauge_widget.h"
+
+#include <QHelpEvent>
+#include <QPainter>
+#include <QToolTip>
+#include <cmath>
+#include <numbers>
+
+#include "widgets/arm_scene.h"
+
+namespace cdhm::widgets {
+
+CableGaugeWidget::CableGaugeWidget(const model::ArmModel& model, QWidget* parent)
+    : QWidget(parent),
+      m_arm(model),
+      m_eps_m(model.cables(), 0.0),
+      m_tension_N(model.cables(), std::nan("")),
+      m_motor_m(model.cables(), 0.0),
+      m_roles(model.cables(), control::CableRole::kPuller) {
+  setMinimumHeight(140);
+  setMouseTracking(true);
+}
+
+void CableGaugeWidget::setSafeBand(double band_m) {
+  m_band_m = band_m;
+  update();
+}
+
+void CableGaugeWidget::showSnapshot(const runtime::ArmSnapshot& s) {
+  for (int j = 0; j < m_arm.cables(); ++j) {
+    m_eps_m[j] = s.eps_m[j];
+    m_tension_N[j] = s.tension_N[j];
+    m_motor_m[j] = s.motor_m[j];
+    m_roles[j] = s.roles[j];
+  }
+  update();
+}
+
+QColor CableGaugeWidget::gaugeColor(int j) const { return elongationColor(m_eps_m[j], m_arm.controller.eps_desired_m, m_band_m); }
+
+CableGaugeWidget::Alarm CableGaugeWidget::alarm(int j) const {
+  const double d = m_eps_m[j] - m_arm.controller.eps_desired_m;
+  if (d < -m_band_m) return Alarm::kSlack;
+  if (d > m_band_m) return Alarm::kOverStretched;
+  return Alarm::kNone;
+}
+
+QChar CableGaugeWidget::roleLetter(int j) const { return m_roles[j] == control::CableRole::kPuller ? 'P' : 'F'; }
+
+QRect CableGaugeWidget::gaugeRect(int j) const {
+  // Joints side by side, the joint's three cables (local #1..#3) in its group.
+  const int joint = (j % m_arm.joints()), local = j / m_arm.joints();
+  const double group_w = double(width() - 10) / m_arm.joints();
+  const int bar_w = std::max(6, int(group_w / 3.0) - 4);
+  const int x = 5 + int(joint * group_w) + local * (bar_w + 3) + 2;
+  return QRect(x, 18, bar_w, height() - 40);
+}
+
+void CableGaugeWidget::paintEvent(QPaintEvent*) {
+  QPainter p(this);
+  p.fillRect(rect(), palette().window());
+  const double range = 1.5 * m_band_m;  // the bar spans ±1.5 × the safe band
+  for (int j = 0; j < m_arm.cables(); ++j) {
+    const QRect r = gaugeRect(j);
+    auto yOf = [&](double eps_rel) {
+      const double f = std::clamp((eps_rel + range) / (2 * range), 0.0, 1.0);
+      return r.bottom() - int(f * r.height());
+    };
+    p.fillRect(r, QColor(40, 42, 48));
+    // Safe band and the ε_d line.
+    p.fillRect(QRect(QPoint(r.left(), yOf(m_band_m)), QPoint(r.right(), yOf(-m_band_m))), QColor(60, 75, 60));
+    p.setPen(QColor(200, 200, 200));
+    p.drawLine(r.left(), yOf(0), r.right(), yOf(0));
+    // The value as a bar from ε_d.
+    const double rel = m_eps_m[j] - m_arm.controller.eps_desired_m;
+    const int y0 = yOf(0), y1 = yOf(rel);
+    p.fillRect(QRect(QPoint(r.left() + 1, std::min(y0, y1)), QPoint(r.right() - 1, std::max(y0, y1))), gaugeColor(j));
+    if (alarm(j) != Alarm::kNone) {
+      p.setPen(QPen(QColor(255, 60, 60), 2));
+      p.drawRect(r.adjusted(-1, -1, 1, 1));
+    }
+    p.setPen(palette().windowText().color());
+    p.drawText(QRect(r.left() - 2, r.bottom() + 2, r.width() + 4, 14), Qt::AlignHCenter, QString(roleLetter(j)));
+  }
+  // Joint labels.
+  for (int i = 0; i < m_arm.joints(); ++i) {
+    const QRect a = gaugeRect(i), c = gaugeRect(i + 2 * m_arm.joints());
+    p.drawText(QRect(a.left(), 2, c.right() - a.left(), 14), Qt::AlignHCenter, tr("J%1").arg(i + 1));
+  }
+}
+
+bool CableGaugeWidget::event(QEvent* e) {
+  if (e->type() == QEvent::ToolTip) {
+    auto* help = static_cast<QHelpEvent*>(e);
+    for (int j = 0; j < m_arm.cables(); ++j) {
+      if (!gaugeRect(j).adjusted(-1, 0, 1, 16).contains(help->pos())) continue;
+      const QString tension = std::isnan(m_tension_N[j]) ? tr("n/a") : tr("%1 N").arg(m_tension_N[j], 0, 'f', 1);
+      QToolTip::showText(help->globalPos(),
+                         tr("Cable %1 (joint %2, local #%3)\nHole angle %4°\nε %5 mm (ε_d %6 mm)\nRole: %7\nTension %8\nMotor %9 mm")
+                             .arg(j + 1)
+                             .arg(m_arm.cable_joint[j])
+                             .arg(j / m_arm.joints() + 1)
+                             .arg(m_arm.hole_angle_rad[j] * 180 / std::numbers::pi, 0, 'f', 0)
+                             .arg(m_eps_m[j] * 1000, 0, 'f', 3)
+                             .arg(m_arm.controller.eps_desired_m * 1000, 0, 'f', 2)
+                             .arg(m_roles[j] == control::CableRole::kPuller ? tr("puller") : tr("follower"))
+                             .arg(tension)
+                             .arg(m_motor_m[j] * 1000, 0, 'f', 3),
+                         this);
+      return true;
+    }
+    QToolTip::hideText();
+    e->ignore();
+    return true;
+  }
+  return QWidget::event(e);
+}
+
+}  // namespace cdhm::widgets

@@ -1,0 +1,101 @@
+#include "widgets/controller_panel.h"
+
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QFormLayout>
+#include <QLabel>
+#include <QPushButton>
+#include <numbers>
+
+#include "core/io/arm_file.h"
+
+namespace cdhm::widgets {
+namespace {
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+QDoubleSpinBox* spin(double lo, double hi, int decimals, const QString& suffix) {
+  auto* s = new QDoubleSpinBox;
+  s->setRange(lo, hi);
+  s->setDecimals(decimals);
+  s->setSuffix(suffix);
+  return s;
+}
+}  // namespace
+
+ControllerPanel::ControllerPanel(const model::ArmModel& model, QWidget* parent) : QWidget(parent), m_arm(model) {
+  m_type = new QComboBox;
+  for (auto t : {model::ControllerType::kPullerFollower, model::ControllerType::kAngleOnly, model::ControllerType::kPullerFollowerFf})
+    m_type->addItem(QString::fromStdString(io::controllerTypeName(t)), static_cast<int>(t));
+  m_k_theta = spin(0.01, 200, 2, tr(" 1/s"));
+  m_k_eps = spin(0, 200, 2, tr(" 1/s"));
+  m_k_damping = spin(0, 500, 2, QString());
+  m_dz_alpha = spin(0, 2, 3, tr(" °"));
+  m_dz_beta = spin(0, 2, 3, tr(" °"));
+  m_eps_d = spin(-5, 5, 3, tr(" mm"));
+  m_speed = spin(0.1, model.motors.max_speed_m_s * 1000, 2, tr(" mm/s"));
+  m_rate = new QLabel(tr("%1 Hz (set at connection)").arg(model.controller.rate_hz));
+  m_status = new QLabel;
+  m_status->setWordWrap(true);
+  auto* apply_btn = new QPushButton(tr("Apply"));
+  apply_btn->setObjectName("applyController");
+  connect(apply_btn, &QPushButton::clicked, this, &ControllerPanel::apply);
+  auto* form = new QFormLayout(this);
+  form->addRow(tr("Controller"), m_type);
+  form->addRow(tr("k_θ (angle gain)"), m_k_theta);
+  form->addRow(tr("k_ε (elongation gain)"), m_k_eps);
+  form->addRow(tr("k_d (improved type only)"), m_k_damping);
+  form->addRow(tr("Dead zone α"), m_dz_alpha);
+  form->addRow(tr("Dead zone β"), m_dz_beta);
+  form->addRow(tr("ε_d (desired elongation)"), m_eps_d);
+  form->addRow(tr("Cable speed limit"), m_speed);
+  form->addRow(tr("Control rate"), m_rate);
+  form->addRow(apply_btn);
+  form->addRow(m_status);
+  setParams(model.controller);
+}
+
+void ControllerPanel::setParams(const model::ControllerParams& p) {
+  m_type->setCurrentIndex(m_type->findData(static_cast<int>(p.type)));
+  m_k_theta->setValue(p.k_theta_per_s);
+  m_k_eps->setValue(p.k_eps_per_s);
+  m_k_damping->setValue(p.k_damping);
+  m_dz_alpha->setValue(p.dead_zone_alpha_rad / kDeg);
+  m_dz_beta->setValue(p.dead_zone_beta_rad / kDeg);
+  m_eps_d->setValue(p.eps_desired_m * 1000);
+  m_speed->setValue(p.max_speed_m_s * 1000);
+}
+
+model::ControllerParams ControllerPanel::edited(QString* error) const {
+  model::ControllerParams p = m_arm.controller;
+  p.type = static_cast<model::ControllerType>(m_type->currentData().toInt());
+  p.k_theta_per_s = m_k_theta->value();
+  p.k_eps_per_s = m_k_eps->value();
+  p.k_damping = m_k_damping->value();
+  p.dead_zone_alpha_rad = m_dz_alpha->value() * kDeg;
+  p.dead_zone_beta_rad = m_dz_beta->value() * kDeg;
+  p.eps_desired_m = m_eps_d->value() / 1000;
+  p.max_speed_m_s = m_speed->value() / 1000;
+  if (error) {
+    model::ArmModel check = m_arm;
+    check.controller = p;
+    const auto problems = model::validate(check);
+    *error = problems.empty() ? QString()
+                              : tr("%1: %2").arg(QString::fromStdString(problems[0].field), QString::fromStdString(problems[0].reason));
+  }
+  return p;
+}
+
+void ControllerPanel::apply() {
+  QString error;
+  const model::ControllerParams p = edited(&error);
+  if (!error.isEmpty()) {
+    m_status->setText(tr("Not applied: %1").arg(error));
+    emit message(m_status->text());
+    return;
+  }
+  m_status->setText(tr("Applied: %1").arg(m_type->currentText()));
+  emit paramsRequested(p);
+  emit message(m_status->text());
+}
+
+}  // namespace cdhm::widgets

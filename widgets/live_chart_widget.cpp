@@ -1,0 +1,291 @@
+#include "widgets/live_chart_widget.h"
+
+#include <QChart>
+#include <QChartView>
+#include <QCheckBox>
+#include <QComboBox>
+#include <QFile>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QLineSeries>
+#include <QMouseEvent>
+#include <QPushButton>
+#include <QTimer>
+#include <QValueAxis>
+#include <QVBoxLayout>
+#include <QFileDialog>
+#include <QTextStream>
+#include <cmath>
+#include <numbers>
+
+namespace cdhm::widgets {
+namespace {
+constexpr double kRad = 180.0 / std::numbers::pi;
+constexpr int kMaxWindowS = 120;
+}  // namespace
+
+LiveChartWidget::LiveChartWidget(const model::ArmModel& model, QWidget* parent) : QWidget(parent), m_arm(model) {
+  m_chart = new QChart();
+  m_chart->legend()->setAlignment(Qt::AlignTop);
+  m_x = new QValueAxis();
+  m_y = new QValueAxis();
+  m_x->setTitleText(tr("t (s, relative to now)"));
+  m_chart->addAxis(m_x, Qt::AlignBottom);
+  m_chart->addAxis(m_y, Qt::AlignLeft);
+  m_view = new QChartView(m_chart, this);
+  m_view->setRenderHint(QPainter::Antialiasing, false);
+  m_view->viewport()->installEventFilter(this);
+  m_mode_box = new QComboBox(this);
+  m_mode_box->addItems({tr("Angles (deg)"), tr("Elongations (mm)"), tr("Tip position (mm)")});
+  m_window_box = new QComboBox(this);
+  for (int s : {10, 30, 60, 120}) m_window_box->addItem(tr("%1 s").arg(s), s);
+  m_window_box->setCurrentIndex(1);
+  m_pause_box = new QCheckBox(tr("Pause"), this);
+  m_cursor_label = new QLabel(tr("Click: cursor A, Shift+click: cursor B"), this);
+  auto* csv = new QPushButton(tr("Export CSV…"), this);
+  auto* png = new QPushButton(tr("Export PNG…"), this);
+  auto* bar = new QHBoxLayout;
+  bar->addWidget(m_mode_box);
+  bar->addWidget(m_window_box);
+  bar->addWidget(m_pause_box);
+  bar->addWidget(m_cursor_label, 1);
+  bar->addWidget(csv);
+  bar->addWidget(png);
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(2, 2, 2, 2);
+  layout->addLayout(bar);
+  layout->addWidget(m_view, 1);
+  connect(m_mode_box, &QComboBox::currentIndexChanged, this, [this] { rebuildSeries(); });
+  connect(m_window_box, &QComboBox::currentIndexChanged, this, [this] { setWindowSeconds(m_window_box->currentData().toInt()); });
+  connect(m_pause_box, &QCheckBox::toggled, this, &LiveChartWidget::setPaused);
+  connect(csv, &QPushButton::clicked, this, [this] {
+    const QString f = QFileDialog::getSaveFileName(this, tr("Export the visible range"), {}, tr("CSV (*.csv)"));
+    QString err;
+    if (!f.isEmpty() && !exportCsv(f, err)) m_cursor_label->setText(err);
+  });
+  connect(png, &QPushButton::clicked, this, [this] {
+    const QString f = QFileDialog::getSaveFileName(this, tr("Export the chart"), {}, tr("PNG (*.png)"));
+    QString err;
+    if (!f.isEmpty() && !exportPng(f, err)) m_cursor_label->setText(err);
+  });
+  m_timer = new QTimer(this);
+  m_timer->setInterval(40);  // 25 Hz
+  connect(m_timer, &QTimer::timeout, this, &LiveChartWidget::refresh);
+  m_timer->start();
+  rebuildSeries();
+}
+
+void LiveChartWidget::setMode(Mode mode) { m_mode_box->setCurrentIndex(static_cast<int>(mode)); }
+LiveChartWidget::Mode LiveChartWidget::mode() const { return static_cast<Mode>(m_mode_box->currentIndex()); }
+
+void LiveChartWidget::setWindowSeconds(int seconds) {
+  m_window_s = std::clamp(seconds, 1, kMaxWindowS);
+  const int idx = m_window_box->findData(m_window_s);
+  if (idx >= 0 && idx != m_window_box->currentIndex()) m_window_box->setCurrentIndex(idx);
+  m_x->setRange(-m_window_s, 0);
+  m_dirty = true;
+}
+
+void LiveChartWidget::setPaused(bool paused) {
+  m_paused = paused;
+  if (m_pause_box->isChecked() != paused) m_pause_box->setChecked(paused);
+  // Paused: zoom with a rubber band, scroll with the wheel; live: the fixed relative window.
+  m_view->setRubberBand(paused ? QChartView::RectangleRubberBand : QChartView::NoRubberBand);
+  if (!paused) {
+    m_x->setRange(-m_window_s, 0);
+    m_dirty = true;
+  }
+}
+
+void LiveChartWidget::selectJoint(int joint) {
+  if (joint < 1 || joint > m_arm.joints()) return;
+  m_joint = joint;
+  rebuildSeries();
+}
+
+void LiveChartWidget::rebuildSeries() {
+  for (QLineSeries* s : m_series) {
+    m_chart->removeSeries(s);
+    delete s;
+  }
+  m_series.clear();
+  QStringList names;
+  const QString j = QString::number(m_joint);
+  switch (mode()) {
+    case Mode::kAngles:
+      names = {tr("α%1 desired").arg(j), tr("α%1").arg(j), tr("β%1 desired").arg(j), tr("β%1").arg(j)};
+      m_y->setTitleText(tr("angle (deg)"));
+      break;
+    case Mode::kElongations:
+      for (int local = 0; local < 3; ++local) names << tr("ε cable %1").arg(m_arm.jointCable(m_joint - 1, local) + 1);
+      m_y->setTitleText(tr("elongation (mm)"));
+      break;
+    case Mode::kTip:
+      names = {tr("tip x"), tr("tip y"), tr("tip z")};
+      m_y->setTitleText(tr("tip (mm)"));
+      break;
+  }
+  for (const QString& n : names) {
+    auto* s = new QLineSeries();
+    s->setName(n);
+    m_chart->addSeries(s);
+    s->attachAxis(m_x);
+    s->attachAxis(m_y);
+    m_series.push_back(s);
+  }
+  m_x->setRange(-m_window_s, 0);
+  m_dirty = true;
+  refresh();
+}
+
+void LiveChartWidget::addSnapshot(const runtime::ArmSnapshot& s) {
+  if (m_paused) return;
+  Sample sample;
+  sample.t = s.t_s;
+  sample.values.reserve(2 * s.angles_rad.size() + s.eps_m.size() + 3);
+  for (Eigen::Index k = 0; k < s.angles_rad.size(); ++k) {
+    sample.values.push_back(float(s.desired_rad[k] * kRad));
+    sample.values.push_back(float(s.angles_rad[k] * kRad));
+  }
+  for (Eigen::Index j = 0; j < s.eps_m.size(); ++j) sample.values.push_back(float(s.eps_m[j] * 1000));
+  for (int k = 0; k < 3; ++k) sample.values.push_back(float(s.tip_m[k] * 1000));
+  m_samples.push_back(std::move(sample));
+  m_newest_t = s.t_s;
+  while (!m_samples.empty() && m_samples.front().t < m_newest_t - kMaxWindowS) m_samples.pop_front();
+  m_dirty = true;
+}
+
+double LiveChartWidget::valueOf(const Sample& s, int series) const {
+  const int n = m_arm.angles();
+  switch (mode()) {
+    case Mode::kAngles: {
+      // series 0..3: α desired, α, β desired, β; values are [des0, act0, des1, act1, …].
+      const int axis = series / 2, measured = series % 2;
+      return s.values[2 * (2 * (m_joint - 1) + axis) + measured];
+    }
+    case Mode::kElongations: return s.values[2 * n + m_arm.jointCable(m_joint - 1, series)];
+    case Mode::kTip: return s.values[2 * n + m_arm.cables() + series];
+  }
+  return 0;
+}
+
+void LiveChartWidget::refresh() {
+  if (!m_dirty || m_paused) return;
+  m_dirty = false;
+  // Decimate to ≤ 2 points (min and max) per pixel column of the plot area.
+  const int columns = std::max(50, int(m_chart->plotArea().width()));
+  const double t0 = m_newest_t - m_window_s, per_column = double(m_window_s) / columns;
+  double lo = 1e300, hi = -1e300;
+  for (size_t k = 0; k < m_series.size(); ++k) {
+    QList<QPointF> pts;
+    pts.reserve(2 * columns + 2);
+    int column = -1;
+    QPointF cmin, cmax;
+    auto flush = [&] {
+      if (column < 0) return;
+      if (cmin.x() <= cmax.x()) {
+        pts.append(cmin);
+        if (cmax != cmin) pts.append(cmax);
+      } else {
+        pts.append(cmax);
+        pts.append(cmin);
+      }
+    };
+    for (const Sample& s : m_samples) {
+      if (s.t < t0) continue;
+      const QPointF p(s.t - m_newest_t, valueOf(s, int(k)));
+      const int c = int((s.t - t0) / per_column);
+      if (c != column) {
+        flush();
+        column = c;
+        cmin = cmax = p;
+      } else {
+        if (p.y() < cmin.y()) cmin = p;
+        if (p.y() > cmax.y()) cmax = p;
+      }
+      lo = std::min(lo, p.y());
+      hi = std::max(hi, p.y());
+    }
+    flush();
+    m_series[k]->replace(pts);
+  }
+  if (hi >= lo) {
+    const double pad = std::max(0.05, 0.08 * (hi - lo));
+    m_y->setRange(lo - pad, hi + pad);
+  }
+}
+
+int LiveChartWidget::seriesCount() const { return static_cast<int>(m_series.size()); }
+QList<QPointF> LiveChartWidget::seriesPoints(int k) const { return m_series[k]->points(); }
+
+void LiveChartWidget::setCursor(bool b, double t_rel_s) {
+  (b ? m_cursor_b : m_cursor_a) = t_rel_s;
+  m_cursor_label->setText(cursorText());
+}
+
+QString LiveChartWidget::cursorText() const {
+  auto valueAt = [&](double t_rel) {
+    // The first series' value at the sample nearest to the cursor.
+    const Sample* best = nullptr;
+    for (const Sample& s : m_samples)
+      if (!best || std::abs(s.t - m_newest_t - t_rel) < std::abs(best->t - m_newest_t - t_rel)) best = &s;
+    return best ? valueOf(*best, 0) : std::nan("");
+  };
+  if (std::isnan(m_cursor_a)) return tr("Click: cursor A, Shift+click: cursor B");
+  const double va = valueAt(m_cursor_a);
+  if (std::isnan(m_cursor_b)) return tr("A: t %1 s, %2").arg(m_cursor_a, 0, 'f', 2).arg(va, 0, 'f', 3);
+  const double vb = valueAt(m_cursor_b);
+  return tr("A: %1 s  B: %2 s  Δt %3 s  Δ %4 (%5)")
+      .arg(m_cursor_a, 0, 'f', 2)
+      .arg(m_cursor_b, 0, 'f', 2)
+      .arg(m_cursor_b - m_cursor_a, 0, 'f', 3)
+      .arg(vb - va, 0, 'f', 3)
+      .arg(m_series.empty() ? QString() : m_series[0]->name());
+}
+
+bool LiveChartWidget::eventFilter(QObject* watched, QEvent* event) {
+  if (watched == m_view->viewport()) {
+    if (event->type() == QEvent::MouseButtonPress && !m_paused) {
+      auto* e = static_cast<QMouseEvent*>(event);
+      const QPointF value = m_chart->mapToValue(e->position());
+      setCursor(e->modifiers() & Qt::ShiftModifier, value.x());
+      return true;
+    }
+    if (event->type() == QEvent::Wheel && m_paused) {
+      auto* e = static_cast<QWheelEvent*>(event);
+      m_chart->scroll(-e->angleDelta().y() / 4.0, 0);
+      return true;
+    }
+  }
+  return QWidget::eventFilter(watched, event);
+}
+
+bool LiveChartWidget::exportCsv(const QString& path, QString& error) const {
+  QFile f(path);
+  if (!f.open(QIODevice::WriteOnly | QIODevice::Truncate | QIODevice::Text)) {
+    error = tr("%1: cannot be written: %2").arg(path, f.errorString());
+    return false;
+  }
+  QTextStream out(&f);
+  out << "t_s";
+  for (QLineSeries* s : m_series) out << ',' << '"' << s->name() << '"';
+  out << '\n';
+  const double x0 = m_x->min() + m_newest_t, x1 = m_x->max() + m_newest_t;
+  for (const Sample& s : m_samples) {
+    if (s.t < x0 || s.t > x1) continue;
+    out << QString::number(s.t, 'f', 4);
+    for (size_t k = 0; k < m_series.size(); ++k) out << ',' << QString::number(valueOf(s, int(k)), 'g', 8);
+    out << '\n';
+  }
+  return true;
+}
+
+bool LiveChartWidget::exportPng(const QString& path, QString& error) {
+  if (!m_view->grab().save(path, "PNG")) {
+    error = tr("%1: cannot be written").arg(path);
+    return false;
+  }
+  return true;
+}
+
+}  // namespace cdhm::widgets

@@ -1,0 +1,83 @@
+#pragma once
+// Live charts (Qt Charts): desired vs measured angles of the selected joint, elongations of its
+// cables, or the tip position, over a 10/30/60/120 s window. A ring buffer holds the samples; a
+// 25 Hz timer hands each visible series its points with one replace(), decimated to at most two
+// points per pixel column. Pause to zoom (rubber band) and scroll (wheel); A/B cursors (click,
+// shift+click) give Δt and Δvalue; export the visible range to CSV or PNG.
+
+#include <QWidget>
+#include <deque>
+#include <vector>
+
+#include "core/runtime/arm_snapshot.h"
+
+class QChart;
+class QChartView;
+class QComboBox;
+class QCheckBox;
+class QLabel;
+class QLineSeries;
+class QTimer;
+class QValueAxis;
+
+namespace cdhm::widgets {
+
+class LiveChartWidget : public QWidget {
+  Q_OBJECT
+ public:
+  enum class Mode { kAngles = 0, kElongations = 1, kTip = 2 };
+  explicit LiveChartWidget(const model::ArmModel& model, QWidget* parent = nullptr);
+
+  void setMode(Mode mode);
+  Mode mode() const;
+  void setWindowSeconds(int seconds);
+  int windowSeconds() const { return m_window_s; }
+  void setPaused(bool paused);
+  bool paused() const { return m_paused; }
+  /// Sets cursor A or B at a time (s, relative to the newest sample: ≤ 0).
+  void setCursor(bool b, double t_rel_s);
+  QString cursorText() const;
+
+  /// Writes the visible range of the shown series as CSV (t_s, one column per series). Returns
+  /// false with `error` set when the file cannot be written.
+  bool exportCsv(const QString& path, QString& error) const;
+  bool exportPng(const QString& path, QString& error);
+
+  /// The points last handed to series k (for tests).
+  int seriesCount() const;
+  QList<QPointF> seriesPoints(int k) const;
+  int sampleCount() const { return static_cast<int>(m_samples.size()); }
+
+ public slots:
+  void addSnapshot(const cdhm::runtime::ArmSnapshot& snapshot);
+  void selectJoint(int joint);
+  /// Redraws now (the timer calls it at 25 Hz).
+  void refresh();
+
+ protected:
+  bool eventFilter(QObject* watched, QEvent* event) override;
+
+ private:
+  struct Sample {
+    double t;
+    std::vector<float> values;  // the quantities of every mode for the selected joint
+  };
+  void rebuildSeries();
+  double valueOf(const Sample& s, int series) const;
+  const model::ArmModel& m_arm;
+  std::deque<Sample> m_samples;
+  QChart* m_chart;
+  QChartView* m_view;
+  QValueAxis *m_x, *m_y;
+  std::vector<QLineSeries*> m_series;
+  QComboBox *m_mode_box, *m_window_box;
+  QCheckBox* m_pause_box;
+  QLabel* m_cursor_label;
+  QTimer* m_timer;
+  int m_window_s = 30, m_joint = 1;
+  bool m_paused = false, m_dirty = false;
+  double m_cursor_a = std::nan(""), m_cursor_b = std::nan("");
+  double m_newest_t = 0;
+};
+
+}  // namespace cdhm::widgets

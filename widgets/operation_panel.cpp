@@ -1,0 +1,81 @@
+#include "widgets/operation_panel.h"
+
+#include <QGridLayout>
+#include <QLabel>
+#include <QPushButton>
+#include <QVBoxLayout>
+
+namespace cdhm::widgets {
+
+OperationPanel::OperationPanel(QWidget* parent) : QWidget(parent) {
+  using K = runtime::Command::Kind;
+  auto make = [this](const QString& text, const char* name) {
+    auto* b = new QPushButton(text, this);
+    b->setObjectName(name);
+    b->setMinimumHeight(30);
+    return b;
+  };
+  m_pretension = make(tr("Pretension"), "pretension");
+  m_enable = make(tr("Enable without pretension"), "enable");
+  m_start = make(tr("Start"), "start");
+  m_hold = make(tr("Hold"), "hold");
+  m_ack = make(tr("Acknowledge"), "acknowledge");
+  m_estop = make(tr("E-STOP  (Esc)"), "estop");
+  m_estop->setMinimumHeight(56);
+  m_estop->setStyleSheet("QPushButton { background: #c0392b; color: white; font-weight: bold; font-size: 16px; }");
+  connect(m_pretension, &QPushButton::clicked, this, [this] { emit commandRequested(K::kPretension); });
+  connect(m_enable, &QPushButton::clicked, this, [this] { emit commandRequested(K::kLatch); });
+  connect(m_start, &QPushButton::clicked, this, [this] { emit commandRequested(K::kStart); });
+  connect(m_hold, &QPushButton::clicked, this, [this] { emit commandRequested(K::kHold); });
+  connect(m_ack, &QPushButton::clicked, this, [this] { emit commandRequested(K::kAcknowledge); });
+  connect(m_estop, &QPushButton::clicked, this, &OperationPanel::emergencyStopRequested);
+  m_state = new QLabel(tr("State: %1").arg(tr("Disconnected")), this);
+  m_state->setObjectName("stateLabel");
+  m_banner = new QLabel(this);
+  m_banner->setObjectName("faultBanner");
+  m_banner->setWordWrap(true);
+  m_banner->setStyleSheet("QLabel { background: #7b1f1f; color: white; padding: 6px; font-weight: bold; }");
+  m_banner->hide();
+  auto* grid = new QGridLayout;
+  grid->addWidget(m_pretension, 0, 0);
+  grid->addWidget(m_enable, 0, 1);
+  grid->addWidget(m_start, 1, 0);
+  grid->addWidget(m_hold, 1, 1);
+  grid->addWidget(m_ack, 2, 0, 1, 2);
+  auto* layout = new QVBoxLayout(this);
+  layout->addWidget(m_estop);
+  layout->addWidget(m_state);
+  layout->addWidget(m_banner);
+  layout->addLayout(grid);
+  layout->addStretch(1);
+  showSnapshot(runtime::ArmSnapshot());
+}
+
+QPushButton* OperationPanel::button(const QString& object_name) const { return findChild<QPushButton*>(object_name); }
+
+QString OperationPanel::bannerText() const { return m_banner->isVisible() || !m_banner->isHidden() ? m_banner->text() : QString(); }
+
+void OperationPanel::showSnapshot(const runtime::ArmSnapshot& s) {
+  using S = runtime::State;
+  m_state->setText(tr("State: %1").arg(QString::fromUtf8(runtime::stateName(s.state))));
+  m_pretension->setEnabled(s.state == S::kConnected || s.state == S::kReady);
+  m_enable->setEnabled(s.state == S::kConnected);
+  m_start->setEnabled(s.state == S::kReady || s.state == S::kHolding);
+  m_hold->setEnabled(s.state == S::kRunning);
+  m_ack->setEnabled(s.state == S::kFault || s.state == S::kEStopped);
+  if (s.state == S::kFault) {
+    QString where;
+    if (s.fault.node >= 0) where += tr("node %1 ").arg(s.fault.node);
+    if (s.fault.bus >= 0) where += tr("on bus %1 ").arg(s.fault.bus);
+    m_banner->setText(tr("FAULT %1— %2. Every motor is held; acknowledge to continue.").arg(where, QString::fromUtf8(s.fault.text.data())));
+    m_banner->show();
+  } else if (s.state == S::kEStopped) {
+    m_banner->setText(tr("E-STOP — every motor is held; acknowledge to continue."));
+    m_banner->show();
+  } else {
+    m_banner->hide();
+    m_banner->clear();
+  }
+}
+
+}  // namespace cdhm::widgets

@@ -1,0 +1,34 @@
+#pragma once
+// Operation and safety: Pretension, Enable (latch without pretension), Start, Hold, Acknowledge and
+// the red E-STOP, enabled by the state; the state and a fault banner naming node, bus and cause.
+
+#include <QWidget>
+
+#include "core/runtime/arm_snapshot.h"
+
+class QLabel;
+class QPushButton;
+
+namespace cdhm::widgets {
+
+class OperationPanel : public QWidget {
+  Q_OBJECT
+ public:
+  explicit OperationPanel(QWidget* parent = nullptr);
+  QPushButton* button(const QString& object_name) const;
+  /// The banner's text (empty when hidden).
+  QString bannerText() const;
+
+ public slots:
+  void showSnapshot(const cdhm::runtime::ArmSnapshot& snapshot);
+
+ signals:
+  void commandRequested(cdhm::runtime::Command::Kind kind);
+  void emergencyStopRequested();
+
+ private:
+  QLabel *m_state, *m_banner;
+  QPushButton *m_pretension, *m_enable, *m_start, *m_hold, *m_ack, *m_estop;
+};
+
+}  // namespace cdhm::widgets

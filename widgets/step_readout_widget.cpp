@@ -1,0 +1,91 @@
+#include "widgets/step_readout_widget.h"
+
+#include <QHeaderView>
+#include <QTableWidget>
+#include <QVBoxLayout>
+#include <cmath>
+#include <numbers>
+
+#include "core/control/step_analysis.h"
+
+namespace cdhm::widgets {
+namespace {
+constexpr double kRad = 180.0 / std::numbers::pi;
+constexpr double kKeepS = 15.0;
+}  // namespace
+
+StepReadoutWidget::StepReadoutWidget(const model::ArmModel& model, QWidget* parent)
+    : QWidget(parent), m_arm(model), m_desired(model.angles()), m_actual(model.angles()) {
+  m_table = new QTableWidget(0, 6, this);
+  m_table->setHorizontalHeaderLabels({tr("Joint"), tr("Axis"), tr("Target (°)"), tr("Settling (s)"), tr("Overshoot (°)"), tr("Steady error (°)")});
+  m_table->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
+  m_table->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(2, 2, 2, 2);
+  layout->addWidget(m_table);
+}
+
+int StepReadoutWidget::rowCount() const { return m_table->rowCount(); }
+QString StepReadoutWidget::cell(int row, int column) const { return m_table->item(row, column) ? m_table->item(row, column)->text() : QString(); }
+
+void StepReadoutWidget::addSnapshot(const runtime::ArmSnapshot& s) {
+  if (s.state != runtime::State::kRunning) return;
+  for (int k = 0; k < m_arm.angles(); ++k) {
+    const double d = s.desired_rad[k] * kRad;
+    // A new step on this axis: analyse the one before it first.
+    if (!m_desired[k].empty() && std::abs(d - m_desired[k].back()) > 0.2) {
+      for (size_t p = 0; p < m_pending.size(); ++p)
+        if (m_pending[p].index == k) {
+          analyse(m_pending[p]);
+          m_pending.erase(m_pending.begin() + long(p));
+          break;
+        }
+      m_pending.push_back({k, s.t_s});
+    }
+  }
+  m_t.push_back(s.t_s);
+  for (int k = 0; k < m_arm.angles(); ++k) {
+    m_desired[k].push_back(s.desired_rad[k] * kRad);
+    m_actual[k].push_back(s.angles_rad[k] * kRad);
+  }
+  while (!m_t.empty() && m_t.front() < s.t_s - kKeepS) {
+    m_t.pop_front();
+    for (int k = 0; k < m_arm.angles(); ++k) {
+      m_desired[k].pop_front();
+      m_actual[k].pop_front();
+    }
+  }
+  for (size_t p = 0; p < m_pending.size();) {
+    if (s.t_s - m_pending[p].t_start >= kWaitS) {
+      analyse(m_pending[p]);
+      m_pending.erase(m_pending.begin() + long(p));
+    } else {
+      ++p;
+    }
+  }
+}
+
+void StepReadoutWidget::analyse(const Pending& p) {
+  // From just before the step to now, on this axis alone.
+  std::vector<double> t, d, a;
+  for (size_t n = 0; n < m_t.size(); ++n) {
+    if (m_t[n] < p.t_start - 0.5) continue;
+    t.push_back(m_t[n]);
+    d.push_back(m_desired[p.index][n]);
+    a.push_back(m_actual[p.index][n]);
+  }
+  const auto steps = control::analyseSteps(t, d, a, 0.2, 0.5);
+  if (steps.empty()) return;
+  const control::StepFigures& f = steps.front();
+  m_table->insertRow(0);
+  const QStringList values = {QString::number(p.index / 2 + 1),
+                              p.index % 2 ? tr("β") : tr("α"),
+                              QString::number(f.target, 'f', 2),
+                              f.settling_time_s ? QString::number(*f.settling_time_s, 'f', 2) : tr("not settled"),
+                              QString::number(f.overshoot, 'f', 2),
+                              QString::number(f.steady_error, 'f', 3)};
+  for (int c = 0; c < values.size(); ++c) m_table->setItem(0, c, new QTableWidgetItem(values[c]));
+  while (m_table->rowCount() > 50) m_table->removeRow(m_table->rowCount() - 1);
+}
+
+}  // namespace cdhm::widgets

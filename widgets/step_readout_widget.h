@@ -1,0 +1,40 @@
+#pragma once
+// Step response readout: after a step of a joint's target, its settling time (0.2° band),
+// overshoot and steady error, from the snapshots the console receives (core/control/step_analysis).
+
+#include <QWidget>
+#include <deque>
+#include <vector>
+
+#include "core/runtime/arm_snapshot.h"
+
+class QTableWidget;
+
+namespace cdhm::widgets {
+
+class StepReadoutWidget : public QWidget {
+  Q_OBJECT
+ public:
+  explicit StepReadoutWidget(const model::ArmModel& model, QWidget* parent = nullptr);
+  /// Rows shown: one per analysed step, newest first.
+  int rowCount() const;
+  QString cell(int row, int column) const;
+
+ public slots:
+  void addSnapshot(const cdhm::runtime::ArmSnapshot& snapshot);
+
+ private:
+  struct Pending {
+    int index;       // angle index [α1, β1, …]
+    double t_start;  // when the target changed
+  };
+  void analyse(const Pending& p);
+  const model::ArmModel& m_arm;
+  std::deque<double> m_t;
+  std::vector<std::deque<double>> m_desired, m_actual;
+  std::vector<Pending> m_pending;
+  QTableWidget* m_table;
+  static constexpr double kWaitS = 4.0;  // analyse a step this long after it (or at the next one)
+};
+
+}  // namespace cdhm::widgets

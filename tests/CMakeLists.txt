@@ -19,3 +19,4 @@ add_subdirectory(bench)
 # core/ stays free of QtGui and QtWidgets (architecture.md: layers).
 add_test(NAME layering.core_has_no_gui
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/layering_check.cmake)
+add_subdirectory(widgets)

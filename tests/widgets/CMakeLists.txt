@@ -1,0 +1,21 @@
+# Widget and console tests, offscreen (one QApplication in qt_test_main.cpp).
+add_executable(widgets_test
+  cable_gauge_widget_test.cpp
+  arm_view_widget_test.cpp
+  live_chart_widget_test.cpp
+  panels_test.cpp
+  console_test.cpp
+  ${PROJECT_SOURCE_DIR}/tests/support/qt_test_main.cpp)
+target_link_libraries(widgets_test PRIVATE cdhm::console_ui cdhm::widgets GTest::gtest Qt6::Test)
+target_include_directories(widgets_test PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(widgets_test PRIVATE CDHM_RESOURCE_DIR="${CDHM_RESOURCE_DIR}")
+gtest_discover_tests(widgets_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300
+                     TEST_FILTER "-*OnDisplay*")
+
+# The OpenGL rendering test needs a display: run it under xvfb-run with the xcb platform.
+find_program(XVFB_RUN xvfb-run)
+if(XVFB_RUN)
+  add_test(NAME widgets.gl_renders_under_xvfb
+           COMMAND ${XVFB_RUN} -a -s "-screen 0 1920x1080x24" $<TARGET_FILE:widgets_test> --gtest_filter=*OnDisplay*)
+  set_tests_properties(widgets.gl_renders_under_xvfb PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=xcb;CDHM_REQUIRE_GL=1" TIMEOUT 300)
+endif()

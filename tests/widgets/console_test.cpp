@@ -1,0 +1,159 @@
+// The console as the operator uses it: the real MainWindow on a real Session (simulated arm, the
+// control thread running in real time), offscreen.
+
+#include <gtest/gtest.h>
+
+#include <QApplication>
+#include <QDoubleSpinBox>
+#include <QDockWidget>
+#include <QElapsedTimer>
+#include <QPushButton>
+#include <QTest>
+#include <functional>
+#include <numbers>
+
+#include "main_window.h"
+#include "tests/support/faulty_arm.h"
+#include "tests/support/test_arm.h"
+#include "widgets/cable_gauge_widget.h"
+#include "widgets/controller_panel.h"
+#include "widgets/event_log_widget.h"
+#include "widgets/joint_target_panel.h"
+#include "widgets/live_chart_widget.h"
+#include "widgets/operation_panel.h"
+
+namespace cdhm::console {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180;
+using K = runtime::Command::Kind;
+
+// Processes events until `done` or the timeout (seconds of wall time).
+bool waitFor(const std::function<bool()>& done, double timeout_s) {
+  QElapsedTimer t;
+  t.start();
+  while (!done()) {
+    if (t.elapsed() > timeout_s * 1000) return false;
+    QTest::qWait(10);
+  }
+  return true;
+}
+
+struct Console {
+  explicit Console(runtime::Session::ArmFactory factory = runtime::Session::simulatedArm())
+      : session(test::defaultArm(), factory), window(session) {
+    window.resize(1400, 900);
+    window.show();
+    std::string error;
+    EXPECT_TRUE(session.start(error)) << error;
+  }
+  const runtime::ArmSnapshot& snap() const { return session.snapshot(); }
+  runtime::Session session;
+  MainWindow window;
+};
+
+TEST(Console, TargetSetInThePanelMovesTheSimulatedArmAndTheDisplaysFollow) {
+  Console c;
+  // A gentle, stable law for this check: angle-only at k_θ = 3/s (docs/control.md).
+  model::ControllerParams p = test::defaultArm().controller;
+  p.type = model::ControllerType::kAngleOnly;
+  p.k_theta_per_s = 3;
+  c.window.controllerPanel()->setParams(p);
+  c.window.controllerPanel()->apply();
+  ASSERT_TRUE(waitFor([&] { return c.window.operation()->button("enable")->isEnabled(); }, 5));
+  QTest::mouseClick(c.window.operation()->button("enable"), Qt::LeftButton);
+  ASSERT_TRUE(waitFor([&] { return c.snap().state == runtime::State::kReady; }, 5));
+  QTest::mouseClick(c.window.operation()->button("start"), Qt::LeftButton);
+  ASSERT_TRUE(waitFor([&] { return c.snap().state == runtime::State::kRunning; }, 5));
+  c.window.targets()->spinBox(2, model::Axis::kAlpha)->setValue(3.0);
+  QTest::mouseClick(c.window.targets()->findChild<QPushButton*>("applyTargets"), Qt::LeftButton);
+  ASSERT_TRUE(waitFor([&] { return std::abs(c.snap().angles_rad[2] - 3 * kDeg) < 0.3 * kDeg; }, 15))
+      << "α2 = " << c.snap().angles_rad[2] / kDeg;
+  EXPECT_NEAR(c.snap().desired_rad[2], 3 * kDeg, 1e-12);
+  // The chart of joint 2 shows it, and the gauges show this snapshot's roles.
+  c.window.chart()->selectJoint(2);
+  QTest::qWait(100);
+  c.window.chart()->refresh();
+  ASSERT_FALSE(c.window.chart()->seriesPoints(1).isEmpty());
+  EXPECT_NEAR(c.window.chart()->seriesPoints(0).back().y(), 3.0, 1e-6);
+  EXPECT_NEAR(c.window.chart()->seriesPoints(1).back().y(), 3.0, 0.5);
+  const runtime::ArmSnapshot& s = c.snap();
+  for (int j = 0; j < 36; ++j)
+    EXPECT_EQ(c.window.gauges()->roleLetter(j), s.roles[j] == control::CableRole::kPuller ? QChar('P') : QChar('F'));
+}
+
+TEST(Console, EStopFromTheKeyboardHoldsTheArmWithinOneCycle) {
+  Console c;
+  c.session.post(runtime::Command::of(K::kLatch));
+  c.session.post(runtime::Command::of(K::kStart));
+  ASSERT_TRUE(waitFor([&] { return c.snap().state == runtime::State::kRunning; }, 5));
+  // Focus in a spin box, as an operator typing a target would have it.
+  QApplication::setActiveWindow(&c.window);
+  QDoubleSpinBox* focus = c.window.targets()->spinBox(1, model::Axis::kAlpha);
+  focus->setFocus();
+  const std::uint64_t before = c.snap().loop.cycles;
+  QTest::keyClick(focus, Qt::Key_Escape);
+  // The next cycle that starts after the key takes the e-stop: within one cycle of the press.
+  ASSERT_TRUE(waitFor([&] { return c.snap().loop.cycles >= before + 3; }, 5));
+  EXPECT_EQ(c.snap().state, runtime::State::kEStopped);
+  EXPECT_TRUE(c.window.operation()->bannerText().contains("E-STOP"));
+  EXPECT_TRUE(c.window.eventLog()->entries().join('\n').contains("EStopped"));
+}
+
+TEST(Console, AFaultShowsTheBannerAndBlocksMotionUntilAcknowledged) {
+  test::FaultyArm* arm = nullptr;
+  Console c([&arm](const model::ArmModel& m) {
+    auto a = std::make_unique<test::FaultyArm>(m);
+    arm = a.get();
+    return a;
+  });
+  c.session.post(runtime::Command::of(K::kLatch));
+  c.session.post(runtime::Command::of(K::kStart));
+  ASSERT_TRUE(waitFor([&] { return c.snap().state == runtime::State::kRunning; }, 5));
+  arm->injectFault(5, 1, "feedback of drive 5 missing for 3 cycles");
+  ASSERT_TRUE(waitFor([&] { return c.snap().state == runtime::State::kFault; }, 5));
+  QTest::qWait(100);
+  const QString banner = c.window.operation()->bannerText();
+  EXPECT_TRUE(banner.contains("node 5")) << banner.toStdString();
+  EXPECT_TRUE(banner.contains("bus 1"));
+  EXPECT_TRUE(banner.contains("feedback of drive 5 missing"));
+  EXPECT_FALSE(c.window.operation()->button("start")->isEnabled());
+  // Motion is refused while faulted, whatever is asked.
+  c.session.post(runtime::Command::of(K::kStart));
+  QTest::qWait(200);
+  EXPECT_EQ(c.snap().state, runtime::State::kFault);
+  QTest::mouseClick(c.window.operation()->button("acknowledge"), Qt::LeftButton);
+  ASSERT_TRUE(waitFor([&] { return c.snap().state == runtime::State::kReady; }, 5));
+  EXPECT_TRUE(c.window.operation()->bannerText().isEmpty());
+}
+
+TEST(Console, SettingsPersistAcrossARestart) {
+  {
+    Console c;
+    c.window.chart()->setWindowSeconds(60);
+    c.window.chart()->setMode(widgets::LiveChartWidget::Mode::kTip);
+    c.window.findChild<QDockWidget*>("dockLog")->hide();
+    c.window.close();  // saves, as an operator closing the console would
+  }
+  Console again;
+  EXPECT_EQ(again.window.chart()->windowSeconds(), 60);
+  EXPECT_EQ(again.window.chart()->mode(), widgets::LiveChartWidget::Mode::kTip);
+  EXPECT_TRUE(again.window.findChild<QDockWidget*>("dockLog")->isHidden());
+  again.window.restoreDefaultLayout();
+  EXPECT_FALSE(again.window.findChild<QDockWidget*>("dockLog")->isHidden());
+}
+
+TEST(Console, TheGuiNeverBlocksTheLoopAtFullRefresh) {
+  Console c;
+  c.session.post(runtime::Command::of(K::kLatch));
+  c.session.post(runtime::Command::of(K::kStart));
+  ASSERT_TRUE(c.window.targets()->startPreset("sine"));
+  QTest::qWait(3000);  // every panel refreshing, the generator sending targets at 50 Hz
+  const runtime::LoopStats& l = c.snap().loop;
+  EXPECT_GT(l.cycles, 250u);
+  EXPECT_EQ(l.overruns, 0u);
+  EXPECT_LT(l.jitter_p99_s, 1e-3) << "p99 jitter " << l.jitter_p99_s * 1e6 << " µs (real-time priority: " << l.realtime_priority << ")";
+}
+
+}  // namespace
+}  // namespace cdhm::console

@@ -27,7 +27,7 @@ ControlCycle::ControlCycle(const model::ArmModel& model, Arm& arm)
 bool ControlCycle::connect(std::string& error) {
   if (m_state != State::kDisconnected) return false;
   if (!m_hw.connect(error)) return false;
-  m_state = State::kConnected;
+  transition(State::kConnected, "arm connected");
   return true;
 }
 
@@ -35,7 +35,7 @@ bool ControlCycle::beginPretension() {
   if (m_state != State::kConnected && m_state != State::kReady) return false;
   m_pretension_started = -1;
   m_pretension_ok_since = -1;
-  m_state = State::kPretensioning;
+  transition(State::kPretensioning, "operator: pretension");
   return true;
 }
 
@@ -52,19 +52,19 @@ bool ControlCycle::start() {
   }
   if (m_state != State::kReady && m_state != State::kHolding) return false;
   m_controller.resync(m_reading.motor_m);
-  m_state = State::kRunning;
+  transition(State::kRunning, "operator: start");
   return true;
 }
 
 bool ControlCycle::hold() {
   if (m_state != State::kRunning) return false;
-  m_state = State::kHolding;
+  transition(State::kHolding, "operator: hold");
   holdMotors();
   return true;
 }
 
 void ControlCycle::emergencyStop() {
-  m_state = State::kEStopped;
+  transition(State::kEStopped, "E-STOP");
   m_latch_pending = m_start_pending = false;
   holdMotors();
 }
@@ -73,7 +73,7 @@ bool ControlCycle::acknowledge() {
   if (m_state != State::kFault && m_state != State::kEStopped) return false;
   m_fault = {};
   m_controller.resync(m_reading.motor_m);
-  m_state = m_controller.latched() ? State::kReady : State::kConnected;
+  transition(m_controller.latched() ? State::kReady : State::kConnected, "operator: acknowledge");
   return true;
 }
 
@@ -90,6 +90,25 @@ int ControlCycle::setDesired(const Eigen::Ref<const Eigen::VectorXd>& desired_ra
 
 void ControlCycle::setFeedSetpoint(double feed_m) {
   m_command.feed_setpoint_m = std::clamp(feed_m, m_arm.feed.travel_min_m, m_arm.feed.travel_max_m);
+}
+
+void ControlCycle::transition(State to, const char* cause) {
+  // Kept for the control thread to hand over (no allocation: a fixed ring, oldest dropped).
+  Transition& t = m_transitions[m_transition_count % m_transitions.size()];
+  t.from = m_state;
+  t.to = to;
+  t.t_s = m_reading.t_s;
+  std::snprintf(t.cause.data(), t.cause.size(), "%s", cause);
+  ++m_transition_count;
+  m_state = to;
+}
+
+bool ControlCycle::takeTransition(std::uint64_t& next, Transition& out) const {
+  if (next >= m_transition_count) return false;
+  if (m_transition_count - next > m_transitions.size()) next = m_transition_count - m_transitions.size();
+  out = m_transitions[next % m_transitions.size()];
+  ++next;
+  return true;
 }
 
 void ControlCycle::holdMotors() {
@@ -110,7 +129,7 @@ void ControlCycle::step(double t_s, double dt_s) {
   }
   if (m_reading.fault.active() && m_state != State::kFault) {
     m_fault = m_reading.fault;
-    m_state = State::kFault;
+    transition(State::kFault, m_fault.text.data());
     holdMotors();
   }
   if (m_hold_pending) {
@@ -122,7 +141,7 @@ void ControlCycle::step(double t_s, double dt_s) {
     if (m_state == State::kConnected) {
       m_controller.latch(m_reading.angles_rad, m_reading.motor_m);
       m_command.motor_setpoint_m = m_reading.motor_m;
-      m_state = State::kReady;
+      transition(State::kReady, "initial status latched without pretension");
       if (m_start_pending) start();
     }
     m_start_pending = false;
@@ -143,7 +162,7 @@ void ControlCycle::step(double t_s, double dt_s) {
         if (t_s - m_pretension_ok_since >= 0.3) {
           m_controller.latch(m_reading.angles_rad, m_reading.motor_m);
           m_command.motor_setpoint_m = m_reading.motor_m;
-          m_state = State::kReady;
+          transition(State::kReady, "pretension reached; initial status latched");
           if (m_start_pending) start();
           m_start_pending = false;
         }
@@ -154,7 +173,7 @@ void ControlCycle::step(double t_s, double dt_s) {
         m_fault.kind = ArmFault::Kind::kOther;
         std::snprintf(m_fault.text.data(), m_fault.text.size(), "pretension did not reach %.0f N within %.0f s",
                       m_arm.cable.pretension_N, kPretensionTimeoutS);
-        m_state = State::kFault;
+        transition(State::kFault, m_fault.text.data());
         m_start_pending = false;
         holdMotors();
       }

@@ -3,6 +3,7 @@
 // threaded ControlLoop and the lockstep experiment runner both drive this same code.
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 
 #include "core/control/cable_controller.h"
@@ -13,6 +14,13 @@ namespace cdhm::runtime {
 
 enum class State : std::uint8_t { kDisconnected, kConnected, kPretensioning, kReady, kRunning, kHolding, kFault, kEStopped };
 const char* stateName(State s);
+
+/// A change of state with its cause (architecture.md: every transition is an event).
+struct Transition {
+  State from = State::kDisconnected, to = State::kDisconnected;
+  double t_s = 0;
+  std::array<char, 120> cause{};
+};
 
 /// Owns the controller and the state machine for one Arm. Not thread-safe: one thread drives it.
 class ControlCycle {
@@ -44,11 +52,15 @@ class ControlCycle {
   const control::CableController& controller() const { return m_controller; }
   const Eigen::VectorXd& desired() const { return m_desired; }
   const ArmFault& lastFault() const { return m_fault; }
+  /// The transition numbered `next` (counting from 0), if there is one; advances `next`. Skips
+  /// ahead past transitions overwritten in the 32-entry ring.
+  bool takeTransition(std::uint64_t& next, Transition& out) const;
   /// Seconds spent in the present pretension step; it faults after kPretensionTimeout.
   static constexpr double kPretensionTimeoutS = 8.0;
 
  private:
   void holdMotors();
+  void transition(State to, const char* cause);
   const model::ArmModel& m_arm;
   Arm& m_hw;
   control::CableController m_controller;
@@ -60,6 +72,8 @@ class ControlCycle {
   bool m_first_read = true;
   bool m_hold_pending = false, m_latch_pending = false, m_start_pending = false;
   double m_pretension_started = -1, m_pretension_ok_since = -1;
+  std::array<Transition, 32> m_transitions{};
+  std::uint64_t m_transition_count = 0;
 };
 
 }  // namespace cdhm::runtime

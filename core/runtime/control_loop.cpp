@@ -102,6 +102,9 @@ void ControlLoop::cycleOnce(double t_s) {
 }
 
 void ControlLoop::publish(double t_s) {
+  // State transitions of this cycle, in order, for the event log (dropped only if nobody reads).
+  Transition tr;
+  while (m_cycle.takeTransition(m_next_transition, tr)) m_transitions.push(tr);
   ArmSnapshot& s = m_box.writeSlot();
   const control::CableController& c = m_cycle.controller();
   const ArmReading& r = m_cycle.reading();

@@ -40,6 +40,8 @@ class ControlLoop {
   /// Any thread: e-stop, seen at the start of the next cycle whatever is queued.
   void emergencyStop() { m_estop.store(true, std::memory_order_release); }
 
+  /// One reader thread (the GUI's): the next state transition, in order, if there is one.
+  bool takeTransition(Transition& out) { return m_transitions.pop(out); }
   /// One reader thread (the GUI's): takes the newest snapshot if there is one.
   bool updateSnapshot() { return m_box.update(); }
   const ArmSnapshot& snapshot() const { return m_box.read(); }
@@ -60,6 +62,8 @@ class ControlLoop {
   std::thread m_thread;
   std::atomic<bool> m_stop{false}, m_estop{false};
   SpscQueue<Command> m_commands{64};
+  SpscQueue<Transition> m_transitions{256};
+  std::uint64_t m_next_transition = 0;
   Command m_scratch;
   Eigen::VectorXd m_targets;
   LatestValueBox<ArmSnapshot> m_box;

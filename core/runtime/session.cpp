@@ -53,17 +53,15 @@ bool Session::setTargets(const Eigen::Ref<const Eigen::VectorXd>& targets_rad) {
 }
 
 void Session::pull() {
-  if (!m_loop.updateSnapshot()) return;
-  const ArmSnapshot& s = m_loop.snapshot();
-  if (s.state != m_last_state) {
-    QString cause;
-    if (s.state == State::kFault && s.fault.active()) cause = QString::fromUtf8(s.fault.text.data());
-    emit event(tr("State %1 → %2%3")
-                   .arg(QString::fromUtf8(stateName(m_last_state)), QString::fromUtf8(stateName(s.state)),
-                        cause.isEmpty() ? QString() : tr(": %1").arg(cause)));
-    m_last_state = s.state;
+  Transition t;
+  while (m_loop.takeTransition(t)) {
+    emit event(tr("t = %1 s: %2 → %3 (%4)")
+                   .arg(t.t_s, 0, 'f', 2)
+                   .arg(QString::fromUtf8(stateName(t.from)), QString::fromUtf8(stateName(t.to)),
+                        QString::fromUtf8(t.cause.data())));
   }
-  emit snapshotUpdated(s);
+  if (!m_loop.updateSnapshot()) return;
+  emit snapshotUpdated(m_loop.snapshot());
 }
 
 }  // namespace cdhm::runtime

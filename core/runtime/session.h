@@ -60,8 +60,6 @@ class Session : public QObject {
   ControlCycle m_cycle;
   ControlLoop m_loop;
   QTimer m_timer;
-  State m_last_state = State::kDisconnected;
-  int m_last_fault_kind = 0;
 };
 
 }  // namespace cdhm::runtime

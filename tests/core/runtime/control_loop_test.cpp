@@ -96,6 +96,18 @@ TEST(ControlLoop, CommandsReachTheCycleInOrderInLockstep) {
   EXPECT_EQ(s.loop.cycles, 101u);
   EXPECT_EQ(s.loop.overruns, 0u);
   EXPECT_FALSE(f.loop.updateSnapshot()) << "nothing newer";
+  // Every transition, in order, with its cause.
+  Transition t;
+  ASSERT_TRUE(f.loop.takeTransition(t));
+  EXPECT_EQ(t.to, State::kConnected);
+  ASSERT_TRUE(f.loop.takeTransition(t));
+  EXPECT_EQ(t.from, State::kConnected);
+  EXPECT_EQ(t.to, State::kReady);
+  EXPECT_NE(std::string(t.cause.data()).find("latched"), std::string::npos);
+  ASSERT_TRUE(f.loop.takeTransition(t));
+  EXPECT_EQ(t.to, State::kRunning);
+  EXPECT_STREQ(t.cause.data(), "operator: start");
+  EXPECT_FALSE(f.loop.takeTransition(t));
 }
 
 TEST(ControlLoop, EStopHoldsEveryMotorFromTheNextCycle) {

@@ -26,7 +26,7 @@ if(CDHM_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets Charts OpenGL OpenGLWidgets Test)
+find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets Charts OpenGL OpenGLWidgets Test LinguistTools)
 # QCanBusDevice (socketcan for real buses, virtualcan for runs without hardware): core/can, app/armsim.
 find_package(Qt6 6.4 REQUIRED COMPONENTS SerialBus)
 qt_standard_project_setup()

@@ -20,3 +20,9 @@ add_subdirectory(bench)
 add_test(NAME layering.core_has_no_gui
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/layering_check.cmake)
 add_subdirectory(widgets)
+
+# translations/cdhm_zh_CN.ts covers every string and has no unfinished entry (checked on a copy).
+find_program(CDHM_LUPDATE lupdate HINTS /usr/lib/qt6/bin ${QT6_INSTALL_PREFIX}/bin)
+if(CDHM_LUPDATE)
+  add_test(NAME translations.zh_CN_complete COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/translations_check.sh ${CDHM_LUPDATE} ${PROJECT_SOURCE_DIR})
+endif()

@@ -1,5 +1,6 @@
 #include "widgets/arm_view_widget.h"
 
+#include <QEvent>
 #include <QGuiApplication>
 #include <QLabel>
 #include <QMouseEvent>
@@ -36,11 +37,25 @@ QString ArmViewWidget::unavailableReason() {
   return {};
 }
 
+namespace {
+// The placeholder says why, in the operator's language.
+class GlUnavailableLabel : public QLabel {
+ public:
+  using QLabel::QLabel;
+
+ protected:
+  void changeEvent(QEvent* e) override {
+    if (e->type() == QEvent::LanguageChange) setText(ArmViewWidget::unavailableReason());
+    QLabel::changeEvent(e);
+  }
+};
+}  // namespace
+
 QWidget* ArmViewWidget::create(const model::ArmModel& model, QWidget* parent, ArmViewWidget** view_out) {
   *view_out = nullptr;
   const QString reason = unavailableReason();
   if (!reason.isEmpty()) {
-    auto* label = new QLabel(reason, parent);
+    auto* label = new GlUnavailableLabel(reason, parent);
     label->setObjectName("armViewPlaceholder");
     label->setAlignment(Qt::AlignCenter);
     label->setWordWrap(true);

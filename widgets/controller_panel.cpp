@@ -1,6 +1,7 @@
 #include "widgets/controller_panel.h"
 
 #include <QComboBox>
+#include <QEvent>
 #include <QDoubleSpinBox>
 #include <QFormLayout>
 #include <QLabel>
@@ -26,32 +27,48 @@ ControllerPanel::ControllerPanel(const model::ArmModel& model, QWidget* parent) 
   m_type = new QComboBox;
   for (auto t : {model::ControllerType::kPullerFollower, model::ControllerType::kAngleOnly, model::ControllerType::kPullerFollowerFf})
     m_type->addItem(QString::fromStdString(io::controllerTypeName(t)), static_cast<int>(t));
-  m_k_theta = spin(0.01, 200, 2, tr(" 1/s"));
-  m_k_eps = spin(0, 200, 2, tr(" 1/s"));
+  m_k_theta = spin(0.01, 200, 2, QString());
+  m_k_eps = spin(0, 200, 2, QString());
   m_k_damping = spin(0, 500, 2, QString());
-  m_dz_alpha = spin(0, 2, 3, tr(" °"));
-  m_dz_beta = spin(0, 2, 3, tr(" °"));
-  m_eps_d = spin(-5, 5, 3, tr(" mm"));
-  m_speed = spin(0.1, model.motors.max_speed_m_s * 1000, 2, tr(" mm/s"));
-  m_rate = new QLabel(tr("%1 Hz (set at connection)").arg(model.controller.rate_hz));
+  m_dz_alpha = spin(0, 2, 3, QString());
+  m_dz_beta = spin(0, 2, 3, QString());
+  m_eps_d = spin(-5, 5, 3, QString());
+  m_speed = spin(0.1, model.motors.max_speed_m_s * 1000, 2, QString());
+  m_rate = new QLabel;
   m_status = new QLabel;
   m_status->setWordWrap(true);
-  auto* apply_btn = new QPushButton(tr("Apply"));
+  auto* apply_btn = m_apply = new QPushButton;
   apply_btn->setObjectName("applyController");
   connect(apply_btn, &QPushButton::clicked, this, &ControllerPanel::apply);
-  auto* form = new QFormLayout(this);
-  form->addRow(tr("Controller"), m_type);
-  form->addRow(tr("k_θ (angle gain)"), m_k_theta);
-  form->addRow(tr("k_ε (elongation gain)"), m_k_eps);
-  form->addRow(tr("k_d (improved type only)"), m_k_damping);
-  form->addRow(tr("Dead zone α"), m_dz_alpha);
-  form->addRow(tr("Dead zone β"), m_dz_beta);
-  form->addRow(tr("ε_d (desired elongation)"), m_eps_d);
-  form->addRow(tr("Cable speed limit"), m_speed);
-  form->addRow(tr("Control rate"), m_rate);
-  form->addRow(apply_btn);
-  form->addRow(m_status);
+  m_form = new QFormLayout(this);
+  for (QWidget* w : std::initializer_list<QWidget*>{m_type, m_k_theta, m_k_eps, m_k_damping, m_dz_alpha, m_dz_beta, m_eps_d, m_speed, m_rate})
+    m_form->addRow(QString(), w);
+  m_form->addRow(apply_btn);
+  m_form->addRow(m_status);
+  retranslate();
   setParams(model.controller);
+}
+
+void ControllerPanel::retranslate() {
+  const QStringList labels = {tr("Controller"), tr("k_θ (angle gain)"), tr("k_ε (elongation gain)"),
+                              tr("k_d (improved type only)"), tr("Dead zone α"), tr("Dead zone β"),
+                              tr("ε_d (desired elongation)"), tr("Cable speed limit"), tr("Control rate")};
+  for (int row = 0; row < labels.size(); ++row)
+    if (auto* item = m_form->itemAt(row, QFormLayout::LabelRole))
+      if (auto* label = qobject_cast<QLabel*>(item->widget())) label->setText(labels[row]);
+  m_k_theta->setSuffix(tr(" 1/s"));
+  m_k_eps->setSuffix(tr(" 1/s"));
+  m_dz_alpha->setSuffix(tr(" °"));
+  m_dz_beta->setSuffix(tr(" °"));
+  m_eps_d->setSuffix(tr(" mm"));
+  m_speed->setSuffix(tr(" mm/s"));
+  m_rate->setText(tr("%1 Hz (set at connection)").arg(m_arm.controller.rate_hz));
+  m_apply->setText(tr("Apply"));
+}
+
+void ControllerPanel::changeEvent(QEvent* e) {
+  if (e->type() == QEvent::LanguageChange) retranslate();
+  QWidget::changeEvent(e);
 }
 
 void ControllerPanel::setParams(const model::ControllerParams& p) {

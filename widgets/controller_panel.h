@@ -10,6 +10,8 @@
 class QComboBox;
 class QDoubleSpinBox;
 class QLabel;
+class QFormLayout;
+class QPushButton;
 
 namespace cdhm::widgets {
 
@@ -28,8 +30,14 @@ class ControllerPanel : public QWidget {
   void paramsRequested(const cdhm::model::ControllerParams& params);
   void message(const QString& text);
 
+ protected:
+  void changeEvent(QEvent* e) override;
+
  private:
+  void retranslate();
   const model::ArmModel& m_arm;
+  QFormLayout* m_form;
+  QPushButton* m_apply;
   QComboBox* m_type;
   QDoubleSpinBox *m_k_theta, *m_k_eps, *m_k_damping, *m_dz_alpha, *m_dz_beta, *m_eps_d, *m_speed;
   QLabel *m_rate, *m_status;

@@ -1,6 +1,7 @@
 #include "widgets/joint_target_panel.h"
 
 #include <QComboBox>
+#include <QEvent>
 #include <QDoubleSpinBox>
 #include <QElapsedTimer>
 #include <QGridLayout>
@@ -24,18 +25,18 @@ JointTargetPanel::JointTargetPanel(const model::ArmModel& model, QWidget* parent
     : QWidget(parent), m_arm(model), m_measured(Eigen::VectorXd::Zero(model.angles())), m_base(Eigen::VectorXd::Zero(model.angles())) {
   const double lim_deg = model.controller.soft_limit_rad / kDeg;
   auto* grid = new QGridLayout;
-  grid->addWidget(new QLabel(tr("Joint")), 0, 0);
-  grid->addWidget(new QLabel(tr("α (deg)")), 0, 1, 1, 2);
-  grid->addWidget(new QLabel(tr("β (deg)")), 0, 3, 1, 2);
+  for (int c = 0; c < 3; ++c) m_headers.push_back(new QLabel);
+  grid->addWidget(m_headers[0], 0, 0);
+  grid->addWidget(m_headers[1], 0, 1, 1, 2);
+  grid->addWidget(m_headers[2], 0, 3, 1, 2);
   for (int i = 0; i < model.joints(); ++i) {
-    grid->addWidget(new QLabel(tr("J%1").arg(i + 1)), i + 1, 0);
+    m_joint_labels.push_back(new QLabel);
+    grid->addWidget(m_joint_labels.back(), i + 1, 0);
     for (int axis = 0; axis < 2; ++axis) {
       auto* spin = new QDoubleSpinBox;
       spin->setRange(-lim_deg, lim_deg);
       spin->setDecimals(2);
       spin->setSingleStep(0.5);
-      spin->setSuffix(tr(" °"));
-      spin->setToolTip(tr("Soft limit ±%1°").arg(lim_deg, 0, 'f', 1));
       spin->setObjectName(QString("target_%1_%2").arg(i + 1).arg(axis == 0 ? "alpha" : "beta"));
       auto* slider = new QSlider(Qt::Horizontal);
       slider->setRange(int(-lim_deg * 10), int(lim_deg * 10));
@@ -55,10 +56,10 @@ JointTargetPanel::JointTargetPanel(const model::ArmModel& model, QWidget* parent
   scroll->setWidget(table);
   scroll->setWidgetResizable(true);
 
-  auto* apply_btn = new QPushButton(tr("Apply"));
+  auto* apply_btn = m_apply = new QPushButton;
   apply_btn->setObjectName("applyTargets");
-  auto* zero_btn = new QPushButton(tr("Zero all"));
-  auto* hold_btn = new QPushButton(tr("Hold current"));
+  auto* zero_btn = m_zero = new QPushButton;
+  auto* hold_btn = m_hold = new QPushButton;
   connect(apply_btn, &QPushButton::clicked, this, &JointTargetPanel::apply);
   connect(zero_btn, &QPushButton::clicked, this, &JointTargetPanel::zeroAll);
   connect(hold_btn, &QPushButton::clicked, this, &JointTargetPanel::holdCurrent);
@@ -68,27 +69,26 @@ JointTargetPanel::JointTargetPanel(const model::ArmModel& model, QWidget* parent
   buttons->addWidget(hold_btn);
 
   // Presets and the generator.
-  auto* presets = new QComboBox;
-  presets->addItems({tr("Single-joint step (α1 0→10°)"), tr("Single-joint step (β1 0→10°)"),
-                     tr("Six-joint sequence (each 0→10°, 2 s apart)"), tr("Single-joint sine (α1 ±10°, 8 s)")});
-  auto* run_preset = new QPushButton(tr("Run preset"));
+  auto* presets = m_presets = new QComboBox;
+  for (int k = 0; k < 4; ++k) presets->addItem(QString());
+  auto* run_preset = m_run_preset = new QPushButton;
   connect(run_preset, &QPushButton::clicked, this, [this, presets] { startPreset(presetNames().at(presets->currentIndex())); });
   m_gen_joint = new QComboBox;
-  for (int i = 1; i <= model.joints(); ++i) m_gen_joint->addItem(tr("J%1").arg(i), i);
+  for (int i = 1; i <= model.joints(); ++i) m_gen_joint->addItem(QString(), i);
   m_gen_axis = new QComboBox;
-  m_gen_axis->addItems({tr("α"), tr("β")});
+  m_gen_axis->addItems({QString(), QString()});
   m_gen_shape = new QComboBox;
-  m_gen_shape->addItems({tr("Step"), tr("Sine")});
+  m_gen_shape->addItems({QString(), QString()});
   m_gen_amplitude = new QDoubleSpinBox;
   m_gen_amplitude->setRange(0, lim_deg);
   m_gen_amplitude->setValue(10);
-  m_gen_amplitude->setSuffix(tr(" °"));
+
   m_gen_period = new QDoubleSpinBox;
   m_gen_period->setRange(0.5, 120);
   m_gen_period->setValue(8);
-  m_gen_period->setSuffix(tr(" s"));
-  auto* gen_start = new QPushButton(tr("Start generator"));
-  auto* gen_stop = new QPushButton(tr("Stop"));
+
+  auto* gen_start = m_gen_start = new QPushButton;
+  auto* gen_stop = m_gen_stop = new QPushButton;
   connect(gen_start, &QPushButton::clicked, this, [this] {
     const QString shape = m_gen_shape->currentIndex() == 0 ? "gen-step" : "gen-sine";
     startPreset(shape);
@@ -108,7 +108,7 @@ JointTargetPanel::JointTargetPanel(const model::ArmModel& model, QWidget* parent
   gen->addWidget(m_gen_period, 1, 4);
   gen->addWidget(gen_start, 2, 3);
   gen->addWidget(gen_stop, 2, 4);
-  auto* gen_box = new QGroupBox(tr("Presets and generator"));
+  auto* gen_box = m_gen_box = new QGroupBox;
   gen_box->setLayout(gen);
   m_status = new QLabel;
   auto* layout = new QVBoxLayout(this);
@@ -119,6 +119,44 @@ JointTargetPanel::JointTargetPanel(const model::ArmModel& model, QWidget* parent
   m_timer = new QTimer(this);
   m_timer->setInterval(20);  // 50 Hz updates of a running sequence
   connect(m_timer, &QTimer::timeout, this, &JointTargetPanel::generatorTick);
+  retranslate();
+}
+
+void JointTargetPanel::retranslate() {
+  const double lim_deg = m_arm.controller.soft_limit_rad / kDeg;
+  m_headers[0]->setText(tr("Joint"));
+  m_headers[1]->setText(tr("α (deg)"));
+  m_headers[2]->setText(tr("β (deg)"));
+  for (size_t i = 0; i < m_joint_labels.size(); ++i) {
+    m_joint_labels[i]->setText(tr("J%1").arg(i + 1));
+    m_gen_joint->setItemText(int(i), tr("J%1").arg(i + 1));
+  }
+  for (QDoubleSpinBox* spin : m_spins) {
+    spin->setSuffix(tr(" °"));
+    spin->setToolTip(tr("Soft limit ±%1°").arg(lim_deg, 0, 'f', 1));
+  }
+  m_apply->setText(tr("Apply"));
+  m_zero->setText(tr("Zero all"));
+  m_hold->setText(tr("Hold current"));
+  m_presets->setItemText(0, tr("Single-joint step (α1 0→10°)"));
+  m_presets->setItemText(1, tr("Single-joint step (β1 0→10°)"));
+  m_presets->setItemText(2, tr("Six-joint sequence (each 0→10°, 2 s apart)"));
+  m_presets->setItemText(3, tr("Single-joint sine (α1 ±10°, 8 s)"));
+  m_run_preset->setText(tr("Run preset"));
+  m_gen_axis->setItemText(0, tr("α"));
+  m_gen_axis->setItemText(1, tr("β"));
+  m_gen_shape->setItemText(0, tr("Step"));
+  m_gen_shape->setItemText(1, tr("Sine"));
+  m_gen_amplitude->setSuffix(tr(" °"));
+  m_gen_period->setSuffix(tr(" s"));
+  m_gen_start->setText(tr("Start generator"));
+  m_gen_stop->setText(tr("Stop"));
+  m_gen_box->setTitle(tr("Presets and generator"));
+}
+
+void JointTargetPanel::changeEvent(QEvent* e) {
+  if (e->type() == QEvent::LanguageChange) retranslate();
+  QWidget::changeEvent(e);
 }
 
 QStringList JointTargetPanel::presetNames() { return {"alpha-step", "beta-step", "six-joint", "sine"}; }

@@ -14,6 +14,8 @@ class QSlider;
 class QComboBox;
 class QTimer;
 class QLabel;
+class QPushButton;
+class QGroupBox;
 
 namespace cdhm::widgets {
 
@@ -41,7 +43,11 @@ class JointTargetPanel : public QWidget {
   void targetsRequested(const Eigen::VectorXd& targets_rad);
   void message(const QString& text);
 
+ protected:
+  void changeEvent(QEvent* e) override;
+
  private:
+  void retranslate();
   void generatorTick();
   const model::ArmModel& m_arm;
   std::vector<QDoubleSpinBox*> m_spins;
@@ -51,6 +57,10 @@ class JointTargetPanel : public QWidget {
   QDoubleSpinBox *m_gen_amplitude, *m_gen_period;
   QTimer* m_timer;
   QLabel* m_status;
+  std::vector<QLabel*> m_headers, m_joint_labels;
+  QPushButton *m_apply, *m_zero, *m_hold, *m_run_preset, *m_gen_start, *m_gen_stop;
+  QComboBox* m_presets;
+  QGroupBox* m_gen_box;
   // The running sequence or generator: time since start and what it does.
   double m_t0 = 0, m_elapsed = 0;
   QString m_running;

@@ -3,6 +3,7 @@
 #include <QChart>
 #include <QChartView>
 #include <QCheckBox>
+#include <QEvent>
 #include <QComboBox>
 #include <QFile>
 #include <QHBoxLayout>
@@ -29,21 +30,21 @@ LiveChartWidget::LiveChartWidget(const model::ArmModel& model, QWidget* parent) 
   m_chart->legend()->setAlignment(Qt::AlignTop);
   m_x = new QValueAxis();
   m_y = new QValueAxis();
-  m_x->setTitleText(tr("t (s, relative to now)"));
+
   m_chart->addAxis(m_x, Qt::AlignBottom);
   m_chart->addAxis(m_y, Qt::AlignLeft);
   m_view = new QChartView(m_chart, this);
   m_view->setRenderHint(QPainter::Antialiasing, false);
   m_view->viewport()->installEventFilter(this);
   m_mode_box = new QComboBox(this);
-  m_mode_box->addItems({tr("Angles (deg)"), tr("Elongations (mm)"), tr("Tip position (mm)")});
+  m_mode_box->addItems({QString(), QString(), QString()});
   m_window_box = new QComboBox(this);
-  for (int s : {10, 30, 60, 120}) m_window_box->addItem(tr("%1 s").arg(s), s);
+  for (int s : {10, 30, 60, 120}) m_window_box->addItem(QString(), s);
   m_window_box->setCurrentIndex(1);
-  m_pause_box = new QCheckBox(tr("Pause"), this);
-  m_cursor_label = new QLabel(tr("Click: cursor A, Shift+click: cursor B"), this);
-  auto* csv = new QPushButton(tr("Export CSV…"), this);
-  auto* png = new QPushButton(tr("Export PNG…"), this);
+  m_pause_box = new QCheckBox(this);
+  m_cursor_label = new QLabel(this);
+  auto* csv = m_csv = new QPushButton(this);
+  auto* png = m_png = new QPushButton(this);
   auto* bar = new QHBoxLayout;
   bar->addWidget(m_mode_box);
   bar->addWidget(m_window_box);
@@ -72,7 +73,25 @@ LiveChartWidget::LiveChartWidget(const model::ArmModel& model, QWidget* parent) 
   m_timer->setInterval(40);  // 25 Hz
   connect(m_timer, &QTimer::timeout, this, &LiveChartWidget::refresh);
   m_timer->start();
-  rebuildSeries();
+  retranslate();
+}
+
+void LiveChartWidget::retranslate() {
+  m_x->setTitleText(tr("t (s, relative to now)"));
+  m_mode_box->setItemText(0, tr("Angles (deg)"));
+  m_mode_box->setItemText(1, tr("Elongations (mm)"));
+  m_mode_box->setItemText(2, tr("Tip position (mm)"));
+  for (int k = 0; k < m_window_box->count(); ++k) m_window_box->setItemText(k, tr("%1 s").arg(m_window_box->itemData(k).toInt()));
+  m_pause_box->setText(tr("Pause"));
+  m_csv->setText(tr("Export CSV…"));
+  m_png->setText(tr("Export PNG…"));
+  m_cursor_label->setText(cursorText());
+  rebuildSeries();  // series names and the axis title
+}
+
+void LiveChartWidget::changeEvent(QEvent* e) {
+  if (e->type() == QEvent::LanguageChange) retranslate();
+  QWidget::changeEvent(e);
 }
 
 void LiveChartWidget::setMode(Mode mode) { m_mode_box->setCurrentIndex(static_cast<int>(mode)); }

@@ -16,6 +16,7 @@ class QChartView;
 class QComboBox;
 class QCheckBox;
 class QLabel;
+class QPushButton;
 class QLineSeries;
 class QTimer;
 class QValueAxis;
@@ -56,6 +57,7 @@ class LiveChartWidget : public QWidget {
 
  protected:
   bool eventFilter(QObject* watched, QEvent* event) override;
+  void changeEvent(QEvent* e) override;
 
  private:
   struct Sample {
@@ -63,6 +65,7 @@ class LiveChartWidget : public QWidget {
     std::vector<float> values;  // the quantities of every mode for the selected joint
   };
   void rebuildSeries();
+  void retranslate();
   double valueOf(const Sample& s, int series) const;
   const model::ArmModel& m_arm;
   std::deque<Sample> m_samples;
@@ -73,6 +76,7 @@ class LiveChartWidget : public QWidget {
   QComboBox *m_mode_box, *m_window_box;
   QCheckBox* m_pause_box;
   QLabel* m_cursor_label;
+  QPushButton *m_csv, *m_png;
   QTimer* m_timer;
   int m_window_s = 30, m_joint = 1;
   bool m_paused = false, m_dirty = false;

@@ -1,5 +1,6 @@
 #include "widgets/operation_panel.h"
 
+#include <QEvent>
 #include <QGridLayout>
 #include <QLabel>
 #include <QPushButton>
@@ -15,12 +16,12 @@ OperationPanel::OperationPanel(QWidget* parent) : QWidget(parent) {
     b->setMinimumHeight(30);
     return b;
   };
-  m_pretension = make(tr("Pretension"), "pretension");
-  m_enable = make(tr("Enable without pretension"), "enable");
-  m_start = make(tr("Start"), "start");
-  m_hold = make(tr("Hold"), "hold");
-  m_ack = make(tr("Acknowledge"), "acknowledge");
-  m_estop = make(tr("E-STOP  (Esc)"), "estop");
+  m_pretension = make(QString(), "pretension");
+  m_enable = make(QString(), "enable");
+  m_start = make(QString(), "start");
+  m_hold = make(QString(), "hold");
+  m_ack = make(QString(), "acknowledge");
+  m_estop = make(QString(), "estop");
   m_estop->setMinimumHeight(56);
   m_estop->setStyleSheet("QPushButton { background: #c0392b; color: white; font-weight: bold; font-size: 16px; }");
   connect(m_pretension, &QPushButton::clicked, this, [this] { emit commandRequested(K::kPretension); });
@@ -29,7 +30,7 @@ OperationPanel::OperationPanel(QWidget* parent) : QWidget(parent) {
   connect(m_hold, &QPushButton::clicked, this, [this] { emit commandRequested(K::kHold); });
   connect(m_ack, &QPushButton::clicked, this, [this] { emit commandRequested(K::kAcknowledge); });
   connect(m_estop, &QPushButton::clicked, this, &OperationPanel::emergencyStopRequested);
-  m_state = new QLabel(tr("State: %1").arg(tr("Disconnected")), this);
+  m_state = new QLabel(this);
   m_state->setObjectName("stateLabel");
   m_banner = new QLabel(this);
   m_banner->setObjectName("faultBanner");
@@ -48,7 +49,22 @@ OperationPanel::OperationPanel(QWidget* parent) : QWidget(parent) {
   layout->addWidget(m_banner);
   layout->addLayout(grid);
   layout->addStretch(1);
-  showSnapshot(runtime::ArmSnapshot());
+  retranslate();
+}
+
+void OperationPanel::retranslate() {
+  m_pretension->setText(tr("Pretension"));
+  m_enable->setText(tr("Enable without pretension"));
+  m_start->setText(tr("Start"));
+  m_hold->setText(tr("Hold"));
+  m_ack->setText(tr("Acknowledge"));
+  m_estop->setText(tr("E-STOP  (Esc)"));
+  showSnapshot(m_last);
+}
+
+void OperationPanel::changeEvent(QEvent* e) {
+  if (e->type() == QEvent::LanguageChange) retranslate();
+  QWidget::changeEvent(e);
 }
 
 QPushButton* OperationPanel::button(const QString& object_name) const { return findChild<QPushButton*>(object_name); }
@@ -57,6 +73,8 @@ QString OperationPanel::bannerText() const { return m_banner->isVisible() || !m_
 
 void OperationPanel::showSnapshot(const runtime::ArmSnapshot& s) {
   using S = runtime::State;
+  m_last.state = s.state;
+  m_last.fault = s.fault;
   m_state->setText(tr("State: %1").arg(QString::fromUtf8(runtime::stateName(s.state))));
   m_pretension->setEnabled(s.state == S::kConnected || s.state == S::kReady);
   m_enable->setEnabled(s.state == S::kConnected);

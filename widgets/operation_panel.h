@@ -26,7 +26,12 @@ class OperationPanel : public QWidget {
   void commandRequested(cdhm::runtime::Command::Kind kind);
   void emergencyStopRequested();
 
+ protected:
+  void changeEvent(QEvent* e) override;
+
  private:
+  void retranslate();
+  runtime::ArmSnapshot m_last;  // state and fault only, to redraw in another language
   QLabel *m_state, *m_banner;
   QPushButton *m_pretension, *m_enable, *m_start, *m_hold, *m_ack, *m_estop;
 };

@@ -1,5 +1,6 @@
 #include "widgets/step_readout_widget.h"
 
+#include <QEvent>
 #include <QHeaderView>
 #include <QTableWidget>
 #include <QVBoxLayout>
@@ -17,12 +18,22 @@ constexpr double kKeepS = 15.0;
 StepReadoutWidget::StepReadoutWidget(const model::ArmModel& model, QWidget* parent)
     : QWidget(parent), m_arm(model), m_desired(model.angles()), m_actual(model.angles()) {
   m_table = new QTableWidget(0, 6, this);
-  m_table->setHorizontalHeaderLabels({tr("Joint"), tr("Axis"), tr("Target (°)"), tr("Settling (s)"), tr("Overshoot (°)"), tr("Steady error (°)")});
+
   m_table->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
   m_table->setEditTriggers(QAbstractItemView::NoEditTriggers);
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(2, 2, 2, 2);
   layout->addWidget(m_table);
+  retranslate();
+}
+
+void StepReadoutWidget::retranslate() {
+  m_table->setHorizontalHeaderLabels({tr("Joint"), tr("Axis"), tr("Target (°)"), tr("Settling (s)"), tr("Overshoot (°)"), tr("Steady error (°)")});
+}
+
+void StepReadoutWidget::changeEvent(QEvent* e) {
+  if (e->type() == QEvent::LanguageChange) retranslate();
+  QWidget::changeEvent(e);
 }
 
 int StepReadoutWidget::rowCount() const { return m_table->rowCount(); }

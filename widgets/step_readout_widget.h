@@ -23,7 +23,11 @@ class StepReadoutWidget : public QWidget {
  public slots:
   void addSnapshot(const cdhm::runtime::ArmSnapshot& snapshot);
 
+ protected:
+  void changeEvent(QEvent* e) override;
+
  private:
+  void retranslate();
   struct Pending {
     int index;       // angle index [α1, β1, …]
     double t_start;  // when the target changed

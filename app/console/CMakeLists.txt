@@ -1,8 +1,21 @@
-# The console's window and demo as a library, so that tests drive the real MainWindow.
-add_library(cdhm_console_ui STATIC main_window.cpp demo.cpp)
+# The console's window, demo and languages as a library, so that tests drive the real MainWindow.
+add_library(cdhm_console_ui STATIC main_window.cpp demo.cpp language.cpp)
 add_library(cdhm::console_ui ALIAS cdhm_console_ui)
 target_include_directories(cdhm_console_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cdhm_console_ui PUBLIC cdhm::widgets cdhm::runtime cdhm::io Qt6::Widgets)
+
+# Translations: every user-visible string of the console, its panels and the session.
+# `cmake --build … --target update_translations` rewrites the .ts files in the source tree (by
+# hand only, never in CI); the build compiles them into the resources under /i18n.
+file(GLOB cdhm_translated_sources
+  ${PROJECT_SOURCE_DIR}/widgets/*.cpp ${PROJECT_SOURCE_DIR}/widgets/*.h
+  ${PROJECT_SOURCE_DIR}/app/console/*.cpp ${PROJECT_SOURCE_DIR}/app/console/*.h
+  ${PROJECT_SOURCE_DIR}/core/runtime/session.cpp ${PROJECT_SOURCE_DIR}/core/runtime/session.h)
+qt_add_translations(cdhm_console_ui
+  TS_FILES ${PROJECT_SOURCE_DIR}/translations/cdhm_zh_CN.ts
+  SOURCES ${cdhm_translated_sources}
+  INCLUDE_DIRECTORIES ${PROJECT_SOURCE_DIR}
+  RESOURCE_PREFIX /i18n)
 
 qt_add_executable(cdhm-console main.cpp)
 target_link_libraries(cdhm-console PRIVATE cdhm::console_ui)

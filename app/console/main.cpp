@@ -1,11 +1,13 @@
 // cdhm-console: the operator console. Starts on the embedded simulated arm (--sim, the default).
 //
-//   cdhm-console [--sim] [--arm FILE] [--demo] [--screenshot FILE [--after-s S] [--preset NAME]]
+//   cdhm-console [--sim] [--arm FILE] [--lang en|zh_CN] [--demo]
+//                [--screenshot FILE [--after-s S] [--preset NAME]]
 
 #include <QApplication>
 #include <QCommandLineParser>
 #include <QPixmap>
 #include <QScreen>
+#include <QSettings>
 #include <QSurfaceFormat>
 #include <QTimer>
 #include <cstdio>
@@ -14,6 +16,7 @@
 #include "core/io/json_reader.h"
 #include "core/runtime/session.h"
 #include "demo.h"
+#include "language.h"
 #include "main_window.h"
 #include "widgets/joint_target_panel.h"
 
@@ -35,6 +38,7 @@ int main(int argc, char* argv[]) {
   parser.addOption({"sim", QApplication::translate("main", "Run on the embedded simulated arm (default).")});
   parser.addOption({"arm", QApplication::translate("main", "Arm file (default: the shipped SJTU arm)."), "FILE"});
   parser.addOption({"can", QApplication::translate("main", "Run on a CAN arm: PLUGIN:IFACES (not available in this build yet)."), "SPEC"});
+  parser.addOption({"lang", QApplication::translate("main", "Language: en or zh_CN (default: the system's, or the last chosen)."), "LANG"});
   parser.addOption({"demo", QApplication::translate("main", "Run the paper's experiments one after another with captions.")});
   parser.addOption({"screenshot", QApplication::translate("main", "Save the whole window to FILE after --after-s seconds and exit."), "FILE"});
   parser.addOption({"after-s", QApplication::translate("main", "Seconds to run before the screenshot (default 8)."), "S"});
@@ -61,8 +65,20 @@ int main(int argc, char* argv[]) {
   } catch (const cdhm::io::InputError& e) {
     return fail(QString::fromStdString(e.what()));
   }
+  // The language before any window exists: --lang, else the last one chosen, else the system's.
+  cdhm::console::Language language;
+  QSettings settings;
+  const QString lang = parser.isSet("lang") ? parser.value("lang")
+                                            : settings.value("ui/language", cdhm::console::Language::fromSystemLocale()).toString();
+  if (!language.set(lang)) {
+    if (parser.isSet("lang")) return fail("--lang: unknown language \"" + lang + "\" (known: " + cdhm::console::Language::available().join(", ") + ")");
+    language.set("en");
+  }
   cdhm::runtime::Session session(arm, cdhm::runtime::Session::simulatedArm());
   cdhm::console::MainWindow window(session);
+  QObject::connect(&window, &cdhm::console::MainWindow::languageRequested, &language, [&language](const QString& l) {
+    if (language.set(l)) QSettings().setValue("ui/language", l);
+  });
   std::string error;
   const bool screenshot = parser.isSet("screenshot");
   if (screenshot) window.setGeometry(QGuiApplication::primaryScreen()->availableGeometry());  // no window manager under Xvfb

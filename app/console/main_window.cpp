@@ -3,6 +3,8 @@
 #include <QAction>
 #include <QCloseEvent>
 #include <QDockWidget>
+#include <QEvent>
+#include <QMenu>
 #include <QLabel>
 #include <QMenuBar>
 #include <QSettings>
@@ -22,7 +24,6 @@
 namespace cdhm::console {
 
 MainWindow::MainWindow(runtime::Session& session, QWidget* parent) : QMainWindow(parent), m_session(session) {
-  setWindowTitle(tr("CDHM operator console — %1").arg(QString::fromStdString(session.model().name)));
   const model::ArmModel& arm = session.model();
   // Central: the 3D view (or the reason it cannot be shown) under a caption line.
   auto* central = new QWidget;
@@ -49,8 +50,8 @@ MainWindow::MainWindow(runtime::Session& session, QWidget* parent) : QMainWindow
 
   m_status_state = new QLabel;
   m_status_loop = new QLabel;
-  m_status_bus = new QLabel(tr("Bus load: n/a (simulated arm)"));
-  m_status_rec = new QLabel(tr("Not recording"));
+  m_status_bus = new QLabel;
+  m_status_rec = new QLabel;
   for (QLabel* l : {m_status_state, m_status_loop, m_status_bus, m_status_rec}) statusBar()->addPermanentWidget(l);
 
   // Snapshots flow to every panel; requests flow back to the session as commands.
@@ -82,6 +83,7 @@ MainWindow::MainWindow(runtime::Session& session, QWidget* parent) : QMainWindow
   estop->setContext(Qt::ApplicationShortcut);
   connect(estop, &QShortcut::activated, &session, &Session::emergencyStop);
 
+  retranslate();
   m_default_state = saveState();
   QSettings settings;
   restoreGeometry(settings.value("window/geometry").toByteArray());
@@ -103,34 +105,66 @@ void MainWindow::buildDocks() {
     addDockWidget(area, d);
     return d;
   };
-  dock(m_operation, tr("Operation"), "dockOperation", Qt::LeftDockWidgetArea);
-  auto* targets = dock(m_targets, tr("Joint targets"), "dockTargets", Qt::LeftDockWidgetArea);
-  auto* controller = dock(m_controller, tr("Controller"), "dockController", Qt::LeftDockWidgetArea);
+  dock(m_operation, QString(), "dockOperation", Qt::LeftDockWidgetArea);
+  auto* targets = dock(m_targets, QString(), "dockTargets", Qt::LeftDockWidgetArea);
+  auto* controller = dock(m_controller, QString(), "dockController", Qt::LeftDockWidgetArea);
   tabifyDockWidget(targets, controller);
   targets->raise();
-  dock(m_gauges, tr("Cable elongations"), "dockGauges", Qt::BottomDockWidgetArea);
-  auto* chart = dock(m_chart, tr("Live charts"), "dockCharts", Qt::RightDockWidgetArea);
-  auto* steps = dock(m_steps, tr("Step response"), "dockSteps", Qt::RightDockWidgetArea);
+  dock(m_gauges, QString(), "dockGauges", Qt::BottomDockWidgetArea);
+  auto* chart = dock(m_chart, QString(), "dockCharts", Qt::RightDockWidgetArea);
+  auto* steps = dock(m_steps, QString(), "dockSteps", Qt::RightDockWidgetArea);
   splitDockWidget(chart, steps, Qt::Vertical);
-  auto* log = dock(m_log, tr("Event log"), "dockLog", Qt::BottomDockWidgetArea);
+  auto* log = dock(m_log, QString(), "dockLog", Qt::BottomDockWidgetArea);
   tabifyDockWidget(findChild<QDockWidget*>("dockGauges"), log);
   findChild<QDockWidget*>("dockGauges")->raise();
 }
 
 void MainWindow::buildMenus() {
-  QMenu* file = menuBar()->addMenu(tr("&File"));
-  file->addAction(tr("&Quit"), QKeySequence::Quit, this, &QWidget::close);
-  QMenu* view = menuBar()->addMenu(tr("&View"));
-  for (QDockWidget* d : findChildren<QDockWidget*>()) view->addAction(d->toggleViewAction());
-  view->addSeparator();
+  m_file_menu = menuBar()->addMenu(QString());
+  m_quit = m_file_menu->addAction(QString(), QKeySequence::Quit, this, &QWidget::close);
+  m_view_menu = menuBar()->addMenu(QString());
+  m_view_menu->setObjectName("viewMenu");
+  for (QDockWidget* d : findChildren<QDockWidget*>()) m_view_menu->addAction(d->toggleViewAction());
+  m_view_menu->addSeparator();
   if (m_view) {
-    view->addAction(tr("Isometric view"), this, [this] { m_view->setPreset(widgets::ArmViewWidget::Preset::kIso); });
-    view->addAction(tr("Top view"), this, [this] { m_view->setPreset(widgets::ArmViewWidget::Preset::kTop); });
-    view->addAction(tr("Side view"), this, [this] { m_view->setPreset(widgets::ArmViewWidget::Preset::kSide); });
-    view->addSeparator();
+    m_iso = m_view_menu->addAction(QString(), this, [this] { m_view->setPreset(widgets::ArmViewWidget::Preset::kIso); });
+    m_top = m_view_menu->addAction(QString(), this, [this] { m_view->setPreset(widgets::ArmViewWidget::Preset::kTop); });
+    m_side = m_view_menu->addAction(QString(), this, [this] { m_view->setPreset(widgets::ArmViewWidget::Preset::kSide); });
+    m_view_menu->addSeparator();
   }
-  QAction* restore = view->addAction(tr("Restore default layout"), this, &MainWindow::restoreDefaultLayout);
-  restore->setObjectName("restoreDefaultLayout");
+  m_restore = m_view_menu->addAction(QString(), this, &MainWindow::restoreDefaultLayout);
+  m_restore->setObjectName("restoreDefaultLayout");
+  // Languages are named in their own language, so that anyone can find theirs.
+  m_language_menu = m_view_menu->addMenu(QString());
+  m_language_menu->addAction(QStringLiteral("English"), this, [this] { emit languageRequested("en"); });
+  m_language_menu->addAction(QStringLiteral("中文 (简体)"), this, [this] { emit languageRequested("zh_CN"); });
+}
+
+void MainWindow::retranslate() {
+  setWindowTitle(tr("CDHM operator console — %1").arg(QString::fromStdString(m_session.model().name)));
+  const std::pair<const char*, QString> titles[] = {
+      {"dockOperation", tr("Operation")},     {"dockTargets", tr("Joint targets")}, {"dockController", tr("Controller")},
+      {"dockGauges", tr("Cable elongations")}, {"dockCharts", tr("Live charts")},  {"dockSteps", tr("Step response")},
+      {"dockLog", tr("Event log")}};
+  for (const auto& [name, title] : titles)
+    if (auto* d = findChild<QDockWidget*>(name)) d->setWindowTitle(title);
+  m_file_menu->setTitle(tr("&File"));
+  m_quit->setText(tr("&Quit"));
+  m_view_menu->setTitle(tr("&View"));
+  if (m_iso) {
+    m_iso->setText(tr("Isometric view"));
+    m_top->setText(tr("Top view"));
+    m_side->setText(tr("Side view"));
+  }
+  m_restore->setText(tr("Restore default layout"));
+  m_language_menu->setTitle(tr("Language"));
+  m_status_bus->setText(tr("Bus load: n/a (simulated arm)"));
+  m_status_rec->setText(tr("Not recording"));
+}
+
+void MainWindow::changeEvent(QEvent* event) {
+  if (event->type() == QEvent::LanguageChange) retranslate();
+  QMainWindow::changeEvent(event);
 }
 
 void MainWindow::setCaption(const QString& text) {

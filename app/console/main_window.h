@@ -8,6 +8,8 @@
 #include "core/runtime/session.h"
 
 class QLabel;
+class QMenu;
+class QAction;
 
 namespace cdhm::widgets {
 class ArmViewWidget;
@@ -43,12 +45,18 @@ class MainWindow : public QMainWindow {
   void saveSettings() const;
   void restoreDefaultLayout();
 
+ signals:
+  /// The operator chose a language in View → Language ("en" or "zh_CN").
+  void languageRequested(const QString& language);
+
  protected:
   void closeEvent(QCloseEvent* event) override;
+  void changeEvent(QEvent* event) override;
 
  private:
   void buildDocks();
   void buildMenus();
+  void retranslate();
   void showStatus(const runtime::ArmSnapshot& s);
   runtime::Session& m_session;
   widgets::ArmViewWidget* m_view = nullptr;
@@ -61,6 +69,8 @@ class MainWindow : public QMainWindow {
   widgets::StepReadoutWidget* m_steps;
   QLabel *m_caption, *m_status_state, *m_status_loop, *m_status_bus, *m_status_rec;
   QByteArray m_default_state;
+  QMenu *m_file_menu = nullptr, *m_view_menu = nullptr, *m_language_menu = nullptr;
+  QAction *m_quit = nullptr, *m_iso = nullptr, *m_top = nullptr, *m_side = nullptr, *m_restore = nullptr;
 };
 
 }  // namespace cdhm::console

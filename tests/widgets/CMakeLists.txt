@@ -10,7 +10,12 @@ target_link_libraries(widgets_test PRIVATE cdhm::console_ui cdhm::widgets GTest:
 target_include_directories(widgets_test PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(widgets_test PRIVATE CDHM_RESOURCE_DIR="${CDHM_RESOURCE_DIR}")
 gtest_discover_tests(widgets_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300
-                     TEST_FILTER "-*OnDisplay*")
+                     TEST_FILTER "-*OnDisplay*:*NeverBlocks*")
+
+# The loop-timing test runs alone: other tests in parallel would measure the machine, not the GUI.
+add_test(NAME Console.TheGuiNeverBlocksTheLoopAtFullRefresh
+         COMMAND widgets_test --gtest_filter=Console.TheGuiNeverBlocksTheLoopAtFullRefresh)
+set_tests_properties(Console.TheGuiNeverBlocksTheLoopAtFullRefresh PROPERTIES RUN_SERIAL TRUE TIMEOUT 120)
 
 # The OpenGL rendering test needs a display: run it under xvfb-run with the xcb platform.
 find_program(XVFB_RUN xvfb-run)

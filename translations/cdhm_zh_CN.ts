@@ -1,0 +1,614 @@
+<?xml version="1.0" encoding="utf-8"?>
+<!DOCTYPE TS>
+<TS version="2.1" language="zh_CN">
+<context>
+    <name>Demo</name>
+    <message>
+        <source>Pretension: each joint&apos;s three cables are pulled together to the target tension while the angle loop holds the arm straight.</source>
+        <translation>预紧：每个关节的三根绳索同时收紧到目标张力，同时角度闭环保持机械臂伸直。</translation>
+    </message>
+    <message>
+        <source>Single joint, α1 0→10° (paper Fig. 10b): cables #1 and #3 pull, #2 follows and keeps its elongation, so its tension is held without a force sensor.</source>
+        <translation>单关节 α1 0→10°（论文图 10b）：#1 和 #3 绳为主动绳，#2 为从动绳并保持其伸长量，因此无需力传感器即可保持其张力。</translation>
+    </message>
+    <message>
+        <source>Single joint, β1 0→10°: now #1 pulls and #2, #3 follow.</source>
+        <translation>单关节 β1 0→10°：此时 #1 为主动绳，#2、#3 为从动绳。</translation>
+    </message>
+    <message>
+        <source>Single-joint trajectory (Fig. 10c): as the motion reverses, pullers and followers switch roles (watch the P/F letters under the gauges).</source>
+        <translation>单关节轨迹（图 10c）：运动反向时主动绳与从动绳互换角色（请看仪表下方的 P/F 字母）。</translation>
+    </message>
+    <message>
+        <source>Six joints, each 0→10° in sequence (Fig. 11): a proximal joint&apos;s motion changes the paths of every distal cable; the law compensates it.</source>
+        <translation>六个关节依次 0→10°（图 11）：近端关节的运动会改变所有远端绳索的路径，控制律对此进行补偿。</translation>
+    </message>
+</context>
+<context>
+    <name>cdhm::console::Demo</name>
+    <message>
+        <source>Demo %1/%2 — %3</source>
+        <translation>演示 %1/%2 — %3</translation>
+    </message>
+</context>
+<context>
+    <name>cdhm::console::MainWindow</name>
+    <message>
+        <source>CDHM operator console — %1</source>
+        <translation>CDHM 操作控制台 — %1</translation>
+    </message>
+    <message>
+        <source>Operation</source>
+        <translation>操作</translation>
+    </message>
+    <message>
+        <source>Joint targets</source>
+        <translation>关节目标</translation>
+    </message>
+    <message>
+        <source>Controller</source>
+        <translation>控制器</translation>
+    </message>
+    <message>
+        <source>Cable elongations</source>
+        <translation>绳索伸长量</translation>
+    </message>
+    <message>
+        <source>Live charts</source>
+        <translation>实时曲线</translation>
+    </message>
+    <message>
+        <source>Step response</source>
+        <translation>阶跃响应</translation>
+    </message>
+    <message>
+        <source>Event log</source>
+        <translation>事件日志</translation>
+    </message>
+    <message>
+        <source>&amp;File</source>
+        <translation>文件(&amp;F)</translation>
+    </message>
+    <message>
+        <source>&amp;Quit</source>
+        <translation>退出(&amp;Q)</translation>
+    </message>
+    <message>
+        <source>&amp;View</source>
+        <translation>视图(&amp;V)</translation>
+    </message>
+    <message>
+        <source>Isometric view</source>
+        <translation>等轴测视图</translation>
+    </message>
+    <message>
+        <source>Top view</source>
+        <translation>俯视图</translation>
+    </message>
+    <message>
+        <source>Side view</source>
+        <translation>侧视图</translation>
+    </message>
+    <message>
+        <source>Restore default layout</source>
+        <translation>恢复默认布局</translation>
+    </message>
+    <message>
+        <source>Language</source>
+        <translation>语言</translation>
+    </message>
+    <message>
+        <source>Bus load: n/a (simulated arm)</source>
+        <translation>总线负载：无（仿真机械臂）</translation>
+    </message>
+    <message>
+        <source>Not recording</source>
+        <translation>未记录</translation>
+    </message>
+    <message>
+        <source>State: %1</source>
+        <translation>状态：%1</translation>
+    </message>
+    <message>
+        <source>Loop %1 Hz, jitter p99 %2 µs, overruns %3%4</source>
+        <translation>控制环 %1 Hz，抖动 p99 %2 µs，超时 %3%4</translation>
+    </message>
+    <message>
+        <source> (real-time priority)</source>
+        <translation>（实时优先级）</translation>
+    </message>
+</context>
+<context>
+    <name>cdhm::runtime::Session</name>
+    <message>
+        <source>Connection failed: %1</source>
+        <translation>连接失败：%1</translation>
+    </message>
+    <message>
+        <source>Command dropped: the control thread&apos;s queue is full</source>
+        <translation>命令被丢弃：控制线程的队列已满</translation>
+    </message>
+    <message>
+        <source>E-STOP pressed</source>
+        <translation>已按下急停</translation>
+    </message>
+    <message>
+        <source>t = %1 s: %2 → %3 (%4)</source>
+        <translation>t = %1 s：%2 → %3（%4）</translation>
+    </message>
+</context>
+<context>
+    <name>cdhm::widgets::ArmViewWidget</name>
+    <message>
+        <source>3D view unavailable: the &quot;%1&quot; display platform has no OpenGL (run under a display or xvfb-run).</source>
+        <translation>三维视图不可用：“%1”显示平台没有 OpenGL（请在有显示器的环境或 xvfb-run 下运行）。</translation>
+    </message>
+    <message>
+        <source>3D view unavailable: no OpenGL context could be created.</source>
+        <translation>三维视图不可用：无法创建 OpenGL 上下文。</translation>
+    </message>
+    <message>
+        <source>3D view unavailable: OpenGL %1.%2 found, 3.3 core needed.</source>
+        <translation>三维视图不可用：检测到 OpenGL %1.%2，需要 3.3 核心模式。</translation>
+    </message>
+</context>
+<context>
+    <name>cdhm::widgets::CableGaugeWidget</name>
+    <message>
+        <source>J%1</source>
+        <translation>J%1</translation>
+    </message>
+    <message>
+        <source>n/a</source>
+        <translation>无</translation>
+    </message>
+    <message>
+        <source>%1 N</source>
+        <translation>%1 N</translation>
+    </message>
+    <message>
+        <source>Cable %1 (joint %2, local #%3)
+Hole angle %4°
+ε %5 mm (ε_d %6 mm)
+Role: %7
+Tension %8
+Motor %9 mm</source>
+        <translation>绳索 %1（关节 %2，局部 #%3）
+孔位角 %4°
+ε %5 mm（ε_d %6 mm）
+角色：%7
+张力 %8
+电机 %9 mm</translation>
+    </message>
+    <message>
+        <source>puller</source>
+        <translation>主动绳</translation>
+    </message>
+    <message>
+        <source>follower</source>
+        <translation>从动绳</translation>
+    </message>
+</context>
+<context>
+    <name>cdhm::widgets::ControllerPanel</name>
+    <message>
+        <source>Controller</source>
+        <translation>控制器</translation>
+    </message>
+    <message>
+        <source>k_θ (angle gain)</source>
+        <translation>k_θ（角度增益）</translation>
+    </message>
+    <message>
+        <source>k_ε (elongation gain)</source>
+        <translation>k_ε（伸长增益）</translation>
+    </message>
+    <message>
+        <source>k_d (improved type only)</source>
+        <translation>k_d（仅改进型）</translation>
+    </message>
+    <message>
+        <source>Dead zone α</source>
+        <translation>死区 α</translation>
+    </message>
+    <message>
+        <source>Dead zone β</source>
+        <translation>死区 β</translation>
+    </message>
+    <message>
+        <source>ε_d (desired elongation)</source>
+        <translation>ε_d（期望伸长量）</translation>
+    </message>
+    <message>
+        <source>Cable speed limit</source>
+        <translation>绳索速度限制</translation>
+    </message>
+    <message>
+        <source>Control rate</source>
+        <translation>控制频率</translation>
+    </message>
+    <message>
+        <source> 1/s</source>
+        <translation> 1/s</translation>
+    </message>
+    <message>
+        <source> °</source>
+        <translation> °</translation>
+    </message>
+    <message>
+        <source> mm</source>
+        <translation> mm</translation>
+    </message>
+    <message>
+        <source> mm/s</source>
+        <translation> mm/s</translation>
+    </message>
+    <message>
+        <source>%1 Hz (set at connection)</source>
+        <translation>%1 Hz（连接时设定）</translation>
+    </message>
+    <message>
+        <source>Apply</source>
+        <translation>应用</translation>
+    </message>
+    <message>
+        <source>%1: %2</source>
+        <translation>%1：%2</translation>
+    </message>
+    <message>
+        <source>Not applied: %1</source>
+        <translation>未应用：%1</translation>
+    </message>
+    <message>
+        <source>Applied: %1</source>
+        <translation>已应用：%1</translation>
+    </message>
+</context>
+<context>
+    <name>cdhm::widgets::JointTargetPanel</name>
+    <message>
+        <source>Generator stopped</source>
+        <translation>信号发生器已停止</translation>
+    </message>
+    <message>
+        <source>Joint</source>
+        <translation>关节</translation>
+    </message>
+    <message>
+        <source>α (deg)</source>
+        <translation>α（度）</translation>
+    </message>
+    <message>
+        <source>β (deg)</source>
+        <translation>β（度）</translation>
+    </message>
+    <message>
+        <source>J%1</source>
+        <translation>J%1</translation>
+    </message>
+    <message>
+        <source> °</source>
+        <translation> °</translation>
+    </message>
+    <message>
+        <source>Soft limit ±%1°</source>
+        <translation>软限位 ±%1°</translation>
+    </message>
+    <message>
+        <source>Apply</source>
+        <translation>应用</translation>
+    </message>
+    <message>
+        <source>Zero all</source>
+        <translation>全部归零</translation>
+    </message>
+    <message>
+        <source>Hold current</source>
+        <translation>保持当前位置</translation>
+    </message>
+    <message>
+        <source>Single-joint step (α1 0→10°)</source>
+        <translation>单关节阶跃（α1 0→10°）</translation>
+    </message>
+    <message>
+        <source>Single-joint step (β1 0→10°)</source>
+        <translation>单关节阶跃（β1 0→10°）</translation>
+    </message>
+    <message>
+        <source>Six-joint sequence (each 0→10°, 2 s apart)</source>
+        <translation>六关节序列（依次 0→10°，间隔 2 s）</translation>
+    </message>
+    <message>
+        <source>Single-joint sine (α1 ±10°, 8 s)</source>
+        <translation>单关节正弦（α1 ±10°，周期 8 s）</translation>
+    </message>
+    <message>
+        <source>Run preset</source>
+        <translation>运行预设</translation>
+    </message>
+    <message>
+        <source>α</source>
+        <translation>α</translation>
+    </message>
+    <message>
+        <source>β</source>
+        <translation>β</translation>
+    </message>
+    <message>
+        <source>Step</source>
+        <translation>阶跃</translation>
+    </message>
+    <message>
+        <source>Sine</source>
+        <translation>正弦</translation>
+    </message>
+    <message>
+        <source> s</source>
+        <translation> s</translation>
+    </message>
+    <message>
+        <source>Start generator</source>
+        <translation>启动信号发生器</translation>
+    </message>
+    <message>
+        <source>Stop</source>
+        <translation>停止</translation>
+    </message>
+    <message>
+        <source>Presets and generator</source>
+        <translation>预设与信号发生器</translation>
+    </message>
+    <message>
+        <source>Targets applied</source>
+        <translation>目标已应用</translation>
+    </message>
+    <message>
+        <source>Running: %1</source>
+        <translation>正在运行：%1</translation>
+    </message>
+    <message>
+        <source>%1 done</source>
+        <translation>%1 已完成</translation>
+    </message>
+</context>
+<context>
+    <name>cdhm::widgets::LiveChartWidget</name>
+    <message>
+        <source>Export the visible range</source>
+        <translation>导出可见范围</translation>
+    </message>
+    <message>
+        <source>CSV (*.csv)</source>
+        <translation>CSV（*.csv）</translation>
+    </message>
+    <message>
+        <source>Export the chart</source>
+        <translation>导出图表</translation>
+    </message>
+    <message>
+        <source>PNG (*.png)</source>
+        <translation>PNG（*.png）</translation>
+    </message>
+    <message>
+        <source>t (s, relative to now)</source>
+        <translation>t（s，相对当前时刻）</translation>
+    </message>
+    <message>
+        <source>Angles (deg)</source>
+        <translation>角度（度）</translation>
+    </message>
+    <message>
+        <source>Elongations (mm)</source>
+        <translation>伸长量（mm）</translation>
+    </message>
+    <message>
+        <source>Tip position (mm)</source>
+        <translation>末端位置（mm）</translation>
+    </message>
+    <message>
+        <source>%1 s</source>
+        <translation>%1 s</translation>
+    </message>
+    <message>
+        <source>Pause</source>
+        <translation>暂停</translation>
+    </message>
+    <message>
+        <source>Export CSV…</source>
+        <translation>导出 CSV…</translation>
+    </message>
+    <message>
+        <source>Export PNG…</source>
+        <translation>导出 PNG…</translation>
+    </message>
+    <message>
+        <source>α%1 desired</source>
+        <translation>α%1 期望值</translation>
+    </message>
+    <message>
+        <source>α%1</source>
+        <translation>α%1</translation>
+    </message>
+    <message>
+        <source>β%1 desired</source>
+        <translation>β%1 期望值</translation>
+    </message>
+    <message>
+        <source>β%1</source>
+        <translation>β%1</translation>
+    </message>
+    <message>
+        <source>angle (deg)</source>
+        <translation>角度（度）</translation>
+    </message>
+    <message>
+        <source>ε cable %1</source>
+        <translation>绳索 %1 的 ε</translation>
+    </message>
+    <message>
+        <source>elongation (mm)</source>
+        <translation>伸长量（mm）</translation>
+    </message>
+    <message>
+        <source>tip x</source>
+        <translation>末端 x</translation>
+    </message>
+    <message>
+        <source>tip y</source>
+        <translation>末端 y</translation>
+    </message>
+    <message>
+        <source>tip z</source>
+        <translation>末端 z</translation>
+    </message>
+    <message>
+        <source>tip (mm)</source>
+        <translation>末端（mm）</translation>
+    </message>
+    <message>
+        <source>Click: cursor A, Shift+click: cursor B</source>
+        <translation>单击：光标 A，Shift+单击：光标 B</translation>
+    </message>
+    <message>
+        <source>A: t %1 s, %2</source>
+        <translation>A：t %1 s，%2</translation>
+    </message>
+    <message>
+        <source>A: %1 s  B: %2 s  Δt %3 s  Δ %4 (%5)</source>
+        <translation>A：%1 s  B：%2 s  Δt %3 s  Δ %4（%5）</translation>
+    </message>
+    <message>
+        <source>%1: cannot be written: %2</source>
+        <translation>%1：无法写入：%2</translation>
+    </message>
+    <message>
+        <source>%1: cannot be written</source>
+        <translation>%1：无法写入</translation>
+    </message>
+</context>
+<context>
+    <name>cdhm::widgets::OperationPanel</name>
+    <message>
+        <source>Pretension</source>
+        <translation>预紧</translation>
+    </message>
+    <message>
+        <source>Enable without pretension</source>
+        <translation>不预紧直接使能</translation>
+    </message>
+    <message>
+        <source>Start</source>
+        <translation>开始</translation>
+    </message>
+    <message>
+        <source>Hold</source>
+        <translation>保持</translation>
+    </message>
+    <message>
+        <source>Acknowledge</source>
+        <translation>确认</translation>
+    </message>
+    <message>
+        <source>E-STOP  (Esc)</source>
+        <translation>急停  (Esc)</translation>
+    </message>
+    <message>
+        <source>State: %1</source>
+        <translation>状态：%1</translation>
+    </message>
+    <message>
+        <source>node %1 </source>
+        <translation>节点 %1 </translation>
+    </message>
+    <message>
+        <source>on bus %1 </source>
+        <translation>总线 %1 上 </translation>
+    </message>
+    <message>
+        <source>FAULT %1— %2. Every motor is held; acknowledge to continue.</source>
+        <translation>故障 %1— %2。所有电机保持不动；确认后方可继续。</translation>
+    </message>
+    <message>
+        <source>E-STOP — every motor is held; acknowledge to continue.</source>
+        <translation>急停 — 所有电机保持不动；确认后方可继续。</translation>
+    </message>
+</context>
+<context>
+    <name>cdhm::widgets::StepReadoutWidget</name>
+    <message>
+        <source>Joint</source>
+        <translation>关节</translation>
+    </message>
+    <message>
+        <source>Axis</source>
+        <translation>轴</translation>
+    </message>
+    <message>
+        <source>Target (°)</source>
+        <translation>目标（°）</translation>
+    </message>
+    <message>
+        <source>Settling (s)</source>
+        <translation>调节时间（s）</translation>
+    </message>
+    <message>
+        <source>Overshoot (°)</source>
+        <translation>超调（°）</translation>
+    </message>
+    <message>
+        <source>Steady error (°)</source>
+        <translation>稳态误差（°）</translation>
+    </message>
+    <message>
+        <source>β</source>
+        <translation>β</translation>
+    </message>
+    <message>
+        <source>α</source>
+        <translation>α</translation>
+    </message>
+    <message>
+        <source>not settled</source>
+        <translation>未稳定</translation>
+    </message>
+</context>
+<context>
+    <name>main</name>
+    <message>
+        <source>Operator console for the cable-driven snake arm.</source>
+        <translation>绳驱蛇形机械臂的操作控制台。</translation>
+    </message>
+    <message>
+        <source>Run on the embedded simulated arm (default).</source>
+        <translation>在内置仿真机械臂上运行（默认）。</translation>
+    </message>
+    <message>
+        <source>Arm file (default: the shipped SJTU arm).</source>
+        <translation>机械臂文件（默认：随附的上海交大机械臂）。</translation>
+    </message>
+    <message>
+        <source>Run on a CAN arm: PLUGIN:IFACES (not available in this build yet).</source>
+        <translation>在 CAN 机械臂上运行：PLUGIN:IFACES（此版本尚不可用）。</translation>
+    </message>
+    <message>
+        <source>Language: en or zh_CN (default: the system&apos;s, or the last chosen).</source>
+        <translation>语言：en 或 zh_CN（默认：系统语言或上次选择的语言）。</translation>
+    </message>
+    <message>
+        <source>Run the paper&apos;s experiments one after another with captions.</source>
+        <translation>依次运行论文中的实验，并附说明文字。</translation>
+    </message>
+    <message>
+        <source>Save the whole window to FILE after --after-s seconds and exit.</source>
+        <translation>在 --after-s 秒后将整个窗口保存到 FILE 并退出。</translation>
+    </message>
+    <message>
+        <source>Seconds to run before the screenshot (default 8).</source>
+        <translation>截图前运行的秒数（默认 8）。</translation>
+    </message>
+    <message>
+        <source>Preset to run for the screenshot: %1.</source>
+        <translation>截图时运行的预设：%1。</translation>
+    </message>
+</context>
+</TS>

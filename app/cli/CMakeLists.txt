@@ -4,6 +4,7 @@ qt_add_executable(cdhm
   kinematics_command.cpp
   run_command.cpp
   sim_check_command.cpp
+  record_command.cpp
 )
 target_link_libraries(cdhm PRIVATE cdhm::runtime cdhm::io cdhm::model Qt6::Core)
 target_compile_definitions(cdhm PRIVATE CDHM_VERSION="${PROJECT_VERSION}")

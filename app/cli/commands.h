@@ -8,4 +8,5 @@ namespace cdhm::cli {
 int kinematicsCommand(const QStringList& args);
 int runCommand(const QStringList& args);
 int simCheckCommand(const QStringList& args);
+int recordCommand(const QStringList& args);
 }  // namespace cdhm::cli

@@ -21,6 +21,7 @@ const std::map<QString, Command>& commands() {
   static const std::map<QString, Command> table = {
       {"kinematics", {cdhm::cli::kinematicsCommand, "cable path lengths, tip and joint centres for given angles"}},
       {"sim-check", {cdhm::cli::simCheckCommand, "the simulated arm's static state after pretension (tensions, droop)"}},
+      {"record", {cdhm::cli::recordCommand, "record the simulated arm in real time (telemetry, events, header)"}},
       {"run", {cdhm::cli::runCommand, "run an experiment file on the simulated arm (summary.json, telemetry.csv)"}},
   };
   return table;

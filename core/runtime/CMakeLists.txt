@@ -11,6 +11,8 @@ add_library(cdhm_runtime
   arm_snapshot.cpp
   control_loop.cpp
   session.cpp
+  recorder.cpp
 )
 add_library(cdhm::runtime ALIAS cdhm_runtime)
 target_link_libraries(cdhm_runtime PUBLIC cdhm::control cdhm::sim cdhm::io Qt6::Core Threads::Threads)
+target_compile_definitions(cdhm_runtime PRIVATE CDHM_PROGRAM_VERSION="${PROJECT_VERSION}")

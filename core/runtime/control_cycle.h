@@ -52,6 +52,8 @@ class ControlCycle {
   const control::CableController& controller() const { return m_controller; }
   const Eigen::VectorXd& desired() const { return m_desired; }
   const ArmFault& lastFault() const { return m_fault; }
+  /// Whether the arm reports ground truth (a simulated arm): tensions are true values then.
+  bool hasTruth() const { return m_hw.truth() != nullptr; }
   /// The transition numbered `next` (counting from 0), if there is one; advances `next`. Skips
   /// ahead past transitions overwritten in the 32-entry ring.
   bool takeTransition(std::uint64_t& next, Transition& out) const;

@@ -7,6 +7,8 @@
 #include <chrono>
 #include <cmath>
 
+#include "core/runtime/recorder.h"
+
 namespace cdhm::runtime {
 namespace {
 constexpr std::size_t kWindow = 1024;  // cycles in the timing window
@@ -22,9 +24,16 @@ ControlLoop::ControlLoop(const model::ArmModel& model, ControlCycle& cycle, doub
       m_sorted(kWindow, 0.0) {
   m_stats.period_s = m_period;
   m_pose.resize(model.joints());
+  m_record = std::make_unique<RecordSample>();
 }
 
 ControlLoop::~ControlLoop() { stop(); }
+
+void ControlLoop::detachRecorder() {
+  m_recorder.store(nullptr);
+  // Any cycle that took the old pointer finishes with it; later ones see nullptr.
+  while (m_recorder_users.load() != 0) std::this_thread::yield();
+}
 
 void ControlLoop::start() {
   if (m_thread.joinable()) return;
@@ -122,6 +131,26 @@ void ControlLoop::publish(double t_s) {
   s.fault = m_cycle.lastFault();
   s.loop = m_stats;
   s.sequence = ++m_sequence;
+  m_recorder_users.fetch_add(1);
+  if (Recorder* rec = m_recorder.load()) {
+    RecordSample& r = *m_record;
+    r.t_s = t_s;
+    for (int k = 0; k < m_arm.angles(); ++k) {
+      r.desired_rad[k] = s.desired_rad[k];
+      r.angles_rad[k] = s.angles_rad[k];
+    }
+    for (int j = 0; j < m_arm.cables(); ++j) {
+      r.motor_m[j] = s.motor_m[j];
+      r.eps_m[j] = s.eps_m[j];
+      r.tension_N[j] = s.tension_N[j];
+      r.role[j] = s.roles[j] == control::CableRole::kPuller ? 'P' : 'F';
+    }
+    r.feed_m = s.feed_m;
+    for (int d = 0; d < 3; ++d) r.tip_m[d] = s.tip_m[d];
+    r.has_truth = m_cycle.hasTruth();
+    rec->push(r);
+  }
+  m_recorder_users.fetch_sub(1);
   m_box.publish();
 }
 

@@ -5,6 +5,7 @@
 // snapshot.
 
 #include <atomic>
+#include <memory>
 #include <thread>
 #include <vector>
 
@@ -15,6 +16,9 @@
 #include "core/runtime/spsc_queue.h"
 
 namespace cdhm::runtime {
+
+class Recorder;
+struct RecordSample;
 
 class ControlLoop {
  public:
@@ -48,6 +52,12 @@ class ControlLoop {
 
   double period() const { return m_period; }
 
+  /// Any thread: from the next cycle on, every cycle is queued to `recorder`.
+  void setRecorder(Recorder* recorder) { m_recorder.store(recorder); }
+  /// Any thread but the loop's: stops recording and returns once the loop no longer uses the
+  /// recorder (it may then be destroyed).
+  void detachRecorder();
+
  private:
   void threadMain();
   void cycleOnce(double t_s);
@@ -68,6 +78,9 @@ class ControlLoop {
   Eigen::VectorXd m_targets;
   LatestValueBox<ArmSnapshot> m_box;
   model::ArmPose m_pose;
+  std::atomic<Recorder*> m_recorder{nullptr};
+  std::atomic<int> m_recorder_users{0};
+  std::unique_ptr<RecordSample> m_record;  // preallocated (it is large)
   LoopStats m_stats;
   // Timing window (preallocated ring) for the percentiles.
   std::vector<double> m_lateness, m_sorted;

@@ -2,6 +2,8 @@
 
 #include "core/runtime/simulated_arm.h"
 
+#include <QJsonObject>
+
 namespace cdhm::runtime {
 
 Session::Session(const model::ArmModel& model, const ArmFactory& make_arm, QObject* parent)
@@ -17,7 +19,36 @@ Session::ArmFactory Session::simulatedArm() {
   return [](const model::ArmModel& m) { return std::make_unique<SimulatedArm>(m); };
 }
 
-Session::~Session() { stop(); }
+Session::~Session() {
+  stop();
+  stopRecording();
+}
+
+bool Session::startRecording(const std::string& dir, std::string& error) {
+  stopRecording();
+  m_recorder = std::make_unique<Recorder>(m_model);
+  const QJsonObject extra{{"controller", QJsonObject{{"k_theta_per_s", m_model.controller.k_theta_per_s},
+                                                     {"k_eps_per_s", m_model.controller.k_eps_per_s},
+                                                     {"rate_hz", m_model.controller.rate_hz}}},
+                          {"simulated", m_arm->truth() != nullptr}};
+  if (!m_recorder->start(dir, extra, error)) {
+    emit event(tr("Recording not started: %1").arg(QString::fromStdString(error)));
+    m_recorder.reset();
+    return false;
+  }
+  m_loop.setRecorder(m_recorder.get());
+  emit event(tr("Recording to %1").arg(QString::fromStdString(dir)));
+  return true;
+}
+
+void Session::stopRecording() {
+  if (!m_recorder) return;
+  m_loop.detachRecorder();
+  m_recorder->stop();
+  const auto rows = m_recorder->rowsWritten(), dropped = m_recorder->dropped();
+  emit event(tr("Recording stopped: %1 rows written, %2 dropped").arg(rows).arg(dropped));
+  m_recorder.reset();
+}
 
 bool Session::start(std::string& error, double refresh_hz) {
   if (m_loop.running()) return true;
@@ -55,10 +86,18 @@ bool Session::setTargets(const Eigen::Ref<const Eigen::VectorXd>& targets_rad) {
 void Session::pull() {
   Transition t;
   while (m_loop.takeTransition(t)) {
-    emit event(tr("t = %1 s: %2 → %3 (%4)")
-                   .arg(t.t_s, 0, 'f', 2)
-                   .arg(QString::fromUtf8(stateName(t.from)), QString::fromUtf8(stateName(t.to)),
-                        QString::fromUtf8(t.cause.data())));
+    const QString text = tr("t = %1 s: %2 → %3 (%4)")
+                             .arg(t.t_s, 0, 'f', 2)
+                             .arg(QString::fromUtf8(stateName(t.from)), QString::fromUtf8(stateName(t.to)),
+                                  QString::fromUtf8(t.cause.data()));
+    if (m_recorder) m_recorder->event(text.toStdString());
+    emit event(text);
+  }
+  // A recording that failed (disk full, unwritable) says so once, and the loop goes on.
+  if (m_recorder && !m_recorder->recording() && !m_recorder->error().empty()) {
+    emit event(tr("Recording error: %1").arg(QString::fromStdString(m_recorder->error())));
+    m_loop.detachRecorder();
+    m_recorder.reset();
   }
   if (!m_loop.updateSnapshot()) return;
   emit snapshotUpdated(m_loop.snapshot());

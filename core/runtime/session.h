@@ -14,6 +14,7 @@
 #include "core/runtime/arm_snapshot.h"
 #include "core/runtime/control_cycle.h"
 #include "core/runtime/control_loop.h"
+#include "core/runtime/recorder.h"
 
 namespace cdhm::runtime {
 
@@ -40,6 +41,13 @@ class Session : public QObject {
   /// Convenience: desired angles (rad, [α1, β1, …]); clamped to the soft limits by the loop.
   bool setTargets(const Eigen::Ref<const Eigen::VectorXd>& targets_rad);
 
+  /// Records every cycle to `dir` (recorder.h) until stopRecording(). False with `error` when the
+  /// directory or its files cannot be written; the loop is not affected either way.
+  bool startRecording(const std::string& dir, std::string& error);
+  void stopRecording();
+  /// The recorder while recording (rows written, dropped, a write error), else nullptr.
+  const Recorder* recorder() const { return m_recorder && m_recorder->recording() ? m_recorder.get() : nullptr; }
+
   const model::ArmModel& model() const { return m_model; }
   /// The newest snapshot pulled (GUI thread).
   const ArmSnapshot& snapshot() const { return m_loop.snapshot(); }
@@ -56,6 +64,7 @@ class Session : public QObject {
  private:
   void pull();
   model::ArmModel m_model;
+  std::unique_ptr<Recorder> m_recorder;  // before the loop: it outlives the loop's use of it
   std::unique_ptr<Arm> m_arm;
   ControlCycle m_cycle;
   ControlLoop m_loop;

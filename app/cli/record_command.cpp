@@ -1,0 +1,69 @@
+// `cdhm record --out DIR [--seconds S] [--arm ARM.json]`: runs the simulated arm in real time on
+// the control thread (a slow sine on joint 1) and records it as the console does (recorder.h):
+// DIR/telemetry.csv, DIR/events.log, DIR/header.json. For recording tests and data to replay.
+
+#include <QJsonObject>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <thread>
+
+#include "cli_common.h"
+#include "commands.h"
+#include "core/runtime/control_loop.h"
+#include "core/runtime/recorder.h"
+#include "core/runtime/simulated_arm.h"
+
+namespace cdhm::cli {
+
+int recordCommand(const QStringList& args) {
+  QCommandLineParser parser;
+  parser.setApplicationDescription("Records the simulated arm running a slow sine on joint 1, in real time.");
+  parser.addOption({"out", "Recording directory (created if missing).", "DIR"});
+  parser.addOption({"seconds", "How long to record (default 10, at most 3600).", "S"});
+  parser.addOption({"arm", "Arm file (default: the shipped SJTU arm).", "ARM.json"});
+  if (!parseArguments(parser, args, 0)) return kOk;
+  if (!parser.isSet("out")) throw UsageError{"missing --out DIR"};
+  double seconds = 10;
+  if (parser.isSet("seconds")) {
+    const auto v = parseNumberList(parser.value("seconds"), "seconds");
+    if (v.size() != 1 || !(v[0] > 0 && v[0] <= 3600)) throw UsageError{"--seconds takes one number in (0, 3600]"};
+    seconds = v[0];
+  }
+  const model::ArmModel arm = loadArm(parser);
+  runtime::SimulatedArm hw(arm);
+  runtime::ControlCycle cycle(arm, hw);
+  runtime::ControlLoop loop(arm, cycle, arm.controller.rate_hz);
+  runtime::Recorder recorder(arm);
+  std::string error;
+  if (!cycle.connect(error)) throw std::runtime_error(error);
+  if (!recorder.start(parser.value("out").toStdString(), QJsonObject{{"command", args.join(' ')}}, error))
+    throw UsageError{"--out: " + error};
+  loop.setRecorder(&recorder);
+  using K = runtime::Command::Kind;
+  loop.post(runtime::Command::of(K::kLatch));
+  loop.post(runtime::Command::of(K::kStart));
+  loop.start();
+  const auto start = std::chrono::steady_clock::now();
+  runtime::Command targets = runtime::Command::of(K::kSetTargets);
+  for (;;) {
+    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (t >= seconds) break;
+    targets.targets_rad[0] = 2.0 * std::numbers::pi / 180 * std::sin(2 * std::numbers::pi * t / 4.0);
+    loop.post(targets);
+    runtime::Transition tr;
+    while (loop.takeTransition(tr))
+      recorder.event(std::string(runtime::stateName(tr.from)) + " -> " + runtime::stateName(tr.to) + " (" + tr.cause.data() + ")");
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  loop.detachRecorder();
+  loop.stop();
+  recorder.stop();
+  printJson(QJsonObject{{"directory", parser.value("out")},
+                        {"rows", static_cast<double>(recorder.rowsWritten())},
+                        {"dropped", static_cast<double>(recorder.dropped())},
+                        {"error", QString::fromStdString(recorder.error())}});
+  return recorder.error().empty() ? kOk : kFailure;
+}
+
+}  // namespace cdhm::cli

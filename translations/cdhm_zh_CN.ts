@@ -117,6 +117,18 @@
         <source> (real-time priority)</source>
         <translation>（实时优先级）</translation>
     </message>
+    <message>
+        <source>&amp;Record</source>
+        <translation>记录(&amp;R)</translation>
+    </message>
+    <message>
+        <source>Recording not started: %1</source>
+        <translation>未开始记录：%1</translation>
+    </message>
+    <message>
+        <source>Recording to %1: %2 rows, %3 dropped</source>
+        <translation>正在记录到 %1：%2 行，丢弃 %3</translation>
+    </message>
 </context>
 <context>
     <name>cdhm::runtime::Session</name>
@@ -135,6 +147,22 @@
     <message>
         <source>t = %1 s: %2 → %3 (%4)</source>
         <translation>t = %1 s：%2 → %3（%4）</translation>
+    </message>
+    <message>
+        <source>Recording not started: %1</source>
+        <translation>未开始记录：%1</translation>
+    </message>
+    <message>
+        <source>Recording to %1</source>
+        <translation>正在记录到 %1</translation>
+    </message>
+    <message>
+        <source>Recording stopped: %1 rows written, %2 dropped</source>
+        <translation>记录已停止：写入 %1 行，丢弃 %2</translation>
+    </message>
+    <message>
+        <source>Recording error: %1</source>
+        <translation>记录错误：%1</translation>
     </message>
 </context>
 <context>
@@ -609,6 +637,10 @@ Motor %9 mm</source>
     <message>
         <source>Preset to run for the screenshot: %1.</source>
         <translation>截图时运行的预设：%1。</translation>
+    </message>
+    <message>
+        <source>Record the session to DIR (telemetry, events, header).</source>
+        <translation>将会话记录到 DIR（遥测、事件、文件头）。</translation>
     </message>
 </context>
 </TS>

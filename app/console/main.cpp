@@ -1,6 +1,6 @@
 // cdhm-console: the operator console. Starts on the embedded simulated arm (--sim, the default).
 //
-//   cdhm-console [--sim] [--arm FILE] [--lang en|zh_CN] [--demo]
+//   cdhm-console [--sim] [--arm FILE] [--lang en|zh_CN] [--record DIR] [--demo]
 //                [--screenshot FILE [--after-s S] [--preset NAME]]
 
 #include <QApplication>
@@ -39,6 +39,7 @@ int main(int argc, char* argv[]) {
   parser.addOption({"arm", QApplication::translate("main", "Arm file (default: the shipped SJTU arm)."), "FILE"});
   parser.addOption({"can", QApplication::translate("main", "Run on a CAN arm: PLUGIN:IFACES (not available in this build yet)."), "SPEC"});
   parser.addOption({"lang", QApplication::translate("main", "Language: en or zh_CN (default: the system's, or the last chosen)."), "LANG"});
+  parser.addOption({"record", QApplication::translate("main", "Record the session to DIR (telemetry, events, header)."), "DIR"});
   parser.addOption({"demo", QApplication::translate("main", "Run the paper's experiments one after another with captions.")});
   parser.addOption({"screenshot", QApplication::translate("main", "Save the whole window to FILE after --after-s seconds and exit."), "FILE"});
   parser.addOption({"after-s", QApplication::translate("main", "Seconds to run before the screenshot (default 8)."), "S"});
@@ -84,6 +85,8 @@ int main(int argc, char* argv[]) {
   if (screenshot) window.setGeometry(QGuiApplication::primaryScreen()->availableGeometry());  // no window manager under Xvfb
   window.show();
   if (!session.start(error)) return fail(QString::fromStdString(error));
+  if (parser.isSet("record") && !session.startRecording(parser.value("record").toStdString(), error))
+    return fail("--record: " + QString::fromStdString(error));
   using K = cdhm::runtime::Command::Kind;
   cdhm::console::Demo demo(session, window);
   if (parser.isSet("demo")) {

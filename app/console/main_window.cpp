@@ -2,6 +2,8 @@
 
 #include <QAction>
 #include <QCloseEvent>
+#include <QDateTime>
+#include <QDir>
 #include <QDockWidget>
 #include <QEvent>
 #include <QMenu>
@@ -121,6 +123,11 @@ void MainWindow::buildDocks() {
 
 void MainWindow::buildMenus() {
   m_file_menu = menuBar()->addMenu(QString());
+  m_record = m_file_menu->addAction(QString());
+  m_record->setObjectName("record");
+  m_record->setCheckable(true);
+  m_record->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_R));
+  connect(m_record, &QAction::toggled, this, &MainWindow::toggleRecording);
   m_quit = m_file_menu->addAction(QString(), QKeySequence::Quit, this, &QWidget::close);
   m_view_menu = menuBar()->addMenu(QString());
   m_view_menu->setObjectName("viewMenu");
@@ -150,6 +157,7 @@ void MainWindow::retranslate() {
     if (auto* d = findChild<QDockWidget*>(name)) d->setWindowTitle(title);
   m_file_menu->setTitle(tr("&File"));
   m_quit->setText(tr("&Quit"));
+  m_record->setText(tr("&Record"));
   m_view_menu->setTitle(tr("&View"));
   if (m_iso) {
     m_iso->setText(tr("Isometric view"));
@@ -160,6 +168,22 @@ void MainWindow::retranslate() {
   m_language_menu->setTitle(tr("Language"));
   m_status_bus->setText(tr("Bus load: n/a (simulated arm)"));
   m_status_rec->setText(tr("Not recording"));
+}
+
+void MainWindow::toggleRecording(bool on) {
+  if (!on) {
+    m_session.stopRecording();
+    return;
+  }
+  // Each recording in a directory of its own, named by its start time.
+  const QString dir = QSettings().value("recording/directory", QDir::homePath() + "/cdhm-recordings").toString() + "/" +
+                      QDateTime::currentDateTime().toString("yyyyMMdd-HHmmss");
+  std::string error;
+  if (!m_session.startRecording(dir.toStdString(), error)) {
+    const QSignalBlocker block(m_record);
+    m_record->setChecked(false);
+    statusBar()->showMessage(tr("Recording not started: %1").arg(QString::fromStdString(error)), 10000);
+  }
 }
 
 void MainWindow::changeEvent(QEvent* event) {
@@ -192,6 +216,18 @@ void MainWindow::closeEvent(QCloseEvent* event) {
 }
 
 void MainWindow::showStatus(const runtime::ArmSnapshot& s) {
+  if (const runtime::Recorder* r = m_session.recorder()) {
+    m_status_rec->setText(tr("Recording to %1: %2 rows, %3 dropped")
+                              .arg(QString::fromStdString(r->directory()))
+                              .arg(r->rowsWritten())
+                              .arg(r->dropped()));
+  } else {
+    m_status_rec->setText(tr("Not recording"));
+    if (m_record->isChecked()) {
+      const QSignalBlocker block(m_record);
+      m_record->setChecked(false);  // stopped by an error: the event log says why
+    }
+  }
   m_status_state->setText(tr("State: %1").arg(QString::fromUtf8(runtime::stateName(s.state))));
   m_status_loop->setText(tr("Loop %1 Hz, jitter p99 %2 µs, overruns %3%4")
                              .arg(s.loop.achieved_rate_hz, 0, 'f', 1)

@@ -57,6 +57,7 @@ class MainWindow : public QMainWindow {
   void buildDocks();
   void buildMenus();
   void retranslate();
+  void toggleRecording(bool on);
   void showStatus(const runtime::ArmSnapshot& s);
   runtime::Session& m_session;
   widgets::ArmViewWidget* m_view = nullptr;
@@ -70,6 +71,7 @@ class MainWindow : public QMainWindow {
   QLabel *m_caption, *m_status_state, *m_status_loop, *m_status_bus, *m_status_rec;
   QByteArray m_default_state;
   QMenu *m_file_menu = nullptr, *m_view_menu = nullptr, *m_language_menu = nullptr;
+  QAction* m_record = nullptr;
   QAction *m_quit = nullptr, *m_iso = nullptr, *m_top = nullptr, *m_side = nullptr, *m_restore = nullptr;
 };
 

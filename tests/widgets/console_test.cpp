@@ -187,3 +187,41 @@ TEST(Console, ChineseTranslationSwitchesLiveAndBack) {
 
 }  // namespace
 }  // namespace cdhm::console
+
+#include <QAction>
+#include <QDir>
+#include <QSettings>
+#include <QTemporaryDir>
+
+namespace cdhm::console {
+namespace {
+
+TEST(Console, RecordFromTheMenuAndAnUnwritableDirectoryIsAnEvent) {
+  Console c;
+  c.session.post(runtime::Command::of(K::kLatch));
+  c.session.post(runtime::Command::of(K::kStart));
+  QTemporaryDir dir;
+  QSettings().setValue("recording/directory", dir.path());
+  QAction* record = c.window.findChild<QAction*>("record");
+  ASSERT_NE(record, nullptr);
+  record->trigger();
+  ASSERT_TRUE(record->isChecked());
+  ASSERT_TRUE(waitFor([&] { return c.session.recorder() && c.session.recorder()->rowsWritten() > 20; }, 10));
+  record->trigger();
+  EXPECT_EQ(c.session.recorder(), nullptr);
+  const QStringList runs = QDir(dir.path()).entryList(QDir::Dirs | QDir::NoDotAndDotDot);
+  ASSERT_EQ(runs.size(), 1);
+  EXPECT_TRUE(QFile::exists(dir.path() + "/" + runs[0] + "/telemetry.csv"));
+  EXPECT_TRUE(c.window.eventLog()->entries().join('\n').contains("Recording stopped"));
+  // Unwritable: the action stays off, the log says why, and the loop keeps running.
+  QSettings().setValue("recording/directory", "/proc/no-such-dir");
+  const std::uint64_t before = c.snap().loop.cycles;
+  record->trigger();
+  EXPECT_FALSE(record->isChecked());
+  EXPECT_TRUE(c.window.eventLog()->entries().join('\n').contains("Recording not started"));
+  ASSERT_TRUE(waitFor([&] { return c.snap().loop.cycles > before + 20; }, 5));
+  EXPECT_EQ(c.snap().state, runtime::State::kRunning);
+}
+
+}  // namespace
+}  // namespace cdhm::console

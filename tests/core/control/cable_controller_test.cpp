@@ -1,14 +1,33 @@
-// The control law of docs/control.md on hand-computable cases.
+// The control law of docs/control.md on hand-computable cases, and the distinctive behaviour of
+// puller-follower-ff: its reference profile, the torque balance of its feedforward, the common-mode
+// elongation loop, role holding, rate independence, restart on a type switch, no allocation.
 
 #include "core/control/cable_controller.h"
 
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <cstdlib>
 #include <numbers>
 #include <random>
 
 #include "core/model/kinematics.h"
 #include "tests/support/test_arm.h"
+
+// Counts malloc calls (Eigen's matrices and operator new both end there on glibc) while enabled,
+// to show that update() allocates nothing. Not under AddressSanitizer, which owns malloc.
+#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
+#define CDHM_COUNT_MALLOC 1
+extern "C" void* __libc_malloc(std::size_t size);
+namespace {
+std::atomic<bool> g_count_malloc{false};
+std::atomic<long> g_mallocs{0};
+}  // namespace
+extern "C" void* malloc(std::size_t size) {
+  if (g_count_malloc.load(std::memory_order_relaxed)) ++g_mallocs;
+  return __libc_malloc(size);
+}
+#endif
 
 namespace cdhm::control {
 namespace {
@@ -197,6 +216,229 @@ TEST(CableController, SoftLimitBoundsTheTarget) {
   at_limit.update(kDt, s.zero_angles, limit, s.motors);
   EXPECT_EQ(c.increments(), at_limit.increments());
 }
+
+// ---- puller-follower-ff ---------------------------------------------------------------------
+
+struct FfSetup : LawSetup {
+  FfSetup() { params.type = model::ControllerType::kPullerFollowerFf; }
+};
+
+// An ideal arm: it shows the angles the controller expected, and the motors are at their setpoints.
+struct IdealArm {
+  explicit IdealArm(CableController& c, const Eigen::VectorXd& motors, int angles)
+      : ctl(c), q(Eigen::VectorXd::Zero(angles)), m(motors) {}
+  void step(double dt, const Eigen::VectorXd& desired) {
+    ctl.update(dt, q, desired, m);
+    q = ctl.expectedAngles();
+    m = ctl.setpoints();
+  }
+  CableController& ctl;
+  Eigen::VectorXd q, m;
+};
+
+double fastestCableSpeed(const model::ArmModel& arm, const Eigen::VectorXd& a, const Eigen::VectorXd& b, double dt) {
+  Eigen::VectorXd la(arm.cables()), lb(arm.cables());
+  model::cablePathLengths(arm, a, la);
+  model::cablePathLengths(arm, b, lb);
+  return (la - lb).cwiseAbs().maxCoeff() / dt;
+}
+
+TEST(PullerFollowerFf, ReferenceReachesAStepAtTheCableSpeedAcceleratingOverTa) {
+  FfSetup s;
+  CableController c(s.arm, s.params);
+  c.latch(s.zero_angles, s.motors);
+  IdealArm arm(c, s.motors, s.arm.angles());
+  Eigen::VectorXd desired = s.zero_angles;
+  desired[0] = 10 * kDeg;
+  Eigen::VectorXd path0(s.arm.cables()), path1(s.arm.cables());
+  model::cablePathLengths(s.arm, s.zero_angles, path0);
+  model::cablePathLengths(s.arm, desired, path1);
+  const double distance = (path1 - path0).cwiseAbs().maxCoeff();  // the fastest cable's travel
+  const double v = s.params.ref_speed_m_s, t_a = s.params.ref_accel_time_s;
+  double top = 0, arrived = -1;
+  Eigen::VectorXd prev = s.zero_angles;
+  for (int k = 1; k <= 300; ++k) {
+    arm.step(kDt, desired);
+    const double speed = fastestCableSpeed(s.arm, c.referenceAngles(), prev, kDt);
+    top = std::max(top, speed);
+    // Accelerating over T_a: after half of it, about half the speed.
+    if (k == static_cast<int>(std::lround(0.5 * t_a / kDt))) {
+      EXPECT_NEAR(speed, 0.5 * v, 0.06 * v);
+    }
+    if (arrived < 0 && c.referenceAngles() == desired) arrived = k * kDt;
+    prev = c.referenceAngles();
+  }
+  EXPECT_LE(top, v * 1.01) << "limited through the Jacobian at the reference: to first order";
+  EXPECT_GT(top, 0.98 * v);
+  // A trapezoid: distance / v + T_a, to a cycle or two.
+  EXPECT_NEAR(arrived, distance / v + t_a, 2.5 * kDt);
+  EXPECT_EQ(c.referenceRates().cwiseAbs().maxCoeff(), 0.0) << "at rest on the target";
+}
+
+TEST(PullerFollowerFf, AShortMoveStillAcceleratesAndBrakesOverTa) {
+  FfSetup s;
+  CableController c(s.arm, s.params);
+  c.latch(s.zero_angles, s.motors);
+  IdealArm arm(c, s.motors, s.arm.angles());
+  Eigen::VectorXd desired = s.zero_angles;
+  desired[1] = 1 * kDeg;  // far too short to reach the cable speed
+  double arrived = -1;
+  for (int k = 1; k <= 200 && arrived < 0; ++k) {
+    arm.step(kDt, desired);
+    if (c.referenceAngles() == desired) arrived = k * kDt;
+  }
+  EXPECT_NEAR(arrived, 2 * s.params.ref_accel_time_s, 2.5 * kDt) << "a triangle of 2·T_a, arrived at " << arrived;
+}
+
+TEST(PullerFollowerFf, TheReferenceDoesNotDependOnTheControlRate) {
+  FfSetup s;
+  double arrival[2] = {-1, -1};
+  const double dts[2] = {0.01, 0.002};
+  for (int r = 0; r < 2; ++r) {
+    model::ControllerParams p = s.params;
+    p.rate_hz = 1.0 / dts[r];
+    CableController c(s.arm, p);
+    c.latch(s.zero_angles, s.motors);
+    IdealArm arm(c, s.motors, s.arm.angles());
+    Eigen::VectorXd desired = s.zero_angles;
+    desired[2] = 8 * kDeg;
+    desired[5] = -4 * kDeg;
+    for (int k = 1; k <= static_cast<int>(2.0 / dts[r]) && arrival[r] < 0; ++k) {
+      arm.step(dts[r], desired);
+      if (c.referenceAngles() == desired) arrival[r] = k * dts[r];
+    }
+  }
+  ASSERT_GT(arrival[0], 0.0);
+  EXPECT_NEAR(arrival[0], arrival[1], 0.015);
+}
+
+TEST(PullerFollowerFf, FeedforwardBalancesTheGeometricStiffnessAndKeepsEveryCableTensioned) {
+  FfSetup s;
+  s.params.k_eps_per_s = 0;  // the actuation is then the feedforward's alone
+  s.params.k_theta_per_s = 1e-9;
+  CableController c(s.arm, s.params);
+  c.latch(s.zero_angles, s.motors);  // no pretension cycle: T_0 is the nominal pretension
+  IdealArm arm(c, s.motors, s.arm.angles());
+  Eigen::VectorXd desired = s.zero_angles;
+  desired[0] = 10 * kDeg;
+  for (int k = 0; k < 200; ++k) arm.step(kDt, desired);
+  ASSERT_EQ(c.referenceAngles(), desired);
+  // J(θ_r)ᵀ(T_0 + K·ε_ff) = J(θ_0)ᵀ·T_0: the generalized torques of the pretensioned straight arm.
+  const int n = s.arm.angles(), nc = s.arm.cables();
+  Eigen::VectorXd L(nc), t0 = Eigen::VectorXd::Constant(nc, s.arm.cable.pretension_N), t = t0;
+  Eigen::MatrixXd j0(nc, n), jr(nc, n);
+  model::cablePathJacobian(s.arm, s.zero_angles, L, j0);
+  model::cablePathJacobian(s.arm, desired, L, jr);
+  for (int j = 0; j < nc; ++j) t[j] += s.arm.cable_stiffness_N_m[j] * c.feedforwardStretch()[j];
+  const Eigen::VectorXd uncompensated = jr.transpose() * t0 - j0.transpose() * t0;
+  const Eigen::VectorXd residual = jr.transpose() * t - j0.transpose() * t0;
+  EXPECT_GT(uncompensated.cwiseAbs().maxCoeff(), 2.0) << "−T·h/2 per cable and joint: about 2.4 N·m at 10°";
+  EXPECT_LT(residual.cwiseAbs().maxCoeff(), 0.02 * uncompensated.cwiseAbs().maxCoeff());
+  // Holding the bend needs the follower (local #2) tighter and the puller #3 looser...
+  EXPECT_GT(c.feedforwardStretch()[12], c.feedforwardStretch()[24] + 0.001);
+  // ...and no cable below the feedforward's least tension (by Hooke's law from the elongations).
+  for (int j = 0; j < nc; ++j)
+    EXPECT_GE(s.arm.cable.pretension_N + s.arm.cable_stiffness_N_m[j] * c.elongations()[j],
+              s.params.ff_min_tension_N - 0.1);
+  // The motors hold the arm at θ_r: rigid kinematics plus ε_ff.
+  Eigen::VectorXd path0(nc), path(nc);
+  model::cablePathLengths(s.arm, s.zero_angles, path0);
+  model::cablePathLengths(s.arm, desired, path);
+  const Eigen::VectorXd actuation = c.setpoints() - s.motors;
+  EXPECT_LT((actuation - (path0 - path + c.feedforwardStretch())).cwiseAbs().maxCoeff(), 1e-6);
+}
+
+TEST(PullerFollowerFf, ElongationIsRegulatedInTheTriplesCommonModeOnly) {
+  FfSetup s;
+  s.params.max_speed_m_s = 10.0;  // no speed clamping
+  s.params.k_eps_per_s = 20.0;
+  CableController c(s.arm, s.params);
+  c.latch(s.zero_angles, s.motors);
+  Eigen::VectorXd desired = s.zero_angles;
+  desired[0] = 10 * kDeg;
+  Eigen::VectorXd tight = s.motors;
+  tight[12] += 0.001;  // the follower of joint 1 stretched by 1 mm
+  c.update(kDt, s.zero_angles, desired, tight);  // starts the reference
+  c.update(kDt, s.zero_angles, desired, tight);
+  ASSERT_EQ(c.roles()[12], CableRole::kFollower);
+  const double common = c.increments()[12] - c.drivingLengths()[12];
+  EXPECT_LT(common, 0.0) << "a tight triple pays out";
+  for (int local = 0; local < 3; ++local) {
+    const int j = s.arm.jointCable(0, local);
+    EXPECT_NEAR(c.increments()[j] - c.drivingLengths()[j], common, 1e-15) << "the same on all three cables";
+  }
+  // The follower still pays out at least half of what the kinematics asks.
+  EXPECT_LE(c.increments()[12], 0.5 * c.drivingLengths()[12] + 1e-15);
+}
+
+TEST(PullerFollowerFf, RolesDoNotChatterAtRest) {
+  FfSetup s;
+  CableController c(s.arm, s.params);
+  c.latch(s.zero_angles, s.motors);
+  std::mt19937 rng(3);
+  std::normal_distribution<double> noise(0.0, 0.02 * kDeg);  // one potentiometer count
+  Eigen::VectorXd q = s.zero_angles, m = s.motors;
+  std::vector<CableRole> last;
+  int switches = 0;
+  for (int k = 0; k < 400; ++k) {
+    if (k > 10) {
+      for (int i = 0; i < s.arm.angles(); ++i) q[i] = noise(rng);
+    }
+    c.update(kDt, q, s.zero_angles, m);
+    m = c.setpoints();
+    if (k > 10)
+      for (int j = 0; j < s.arm.cables(); ++j) switches += c.roles()[j] != last[j];
+    last = c.roles();
+  }
+  EXPECT_EQ(switches, 0) << "the paper's law switches on every sign change of the noise";
+}
+
+TEST(PullerFollowerFf, SwitchingToItRestartsTheReferenceWhereTheArmIs) {
+  FfSetup s;
+  model::ControllerParams paper = s.params;
+  paper.type = model::ControllerType::kPullerFollower;
+  CableController c(s.arm, paper);
+  c.latch(s.zero_angles, s.motors);
+  Eigen::VectorXd q = s.zero_angles, l0(s.arm.cables()), l(s.arm.cables());
+  q[0] = 3 * kDeg;
+  model::cablePathLengths(s.arm, s.zero_angles, l0);
+  model::cablePathLengths(s.arm, q, l);
+  const Eigen::VectorXd m = s.motors + (l0 - l);  // the motors that hold the arm there
+  c.update(kDt, q, q, m);
+  c.setParams(s.params);
+  c.update(kDt, q, q, m);
+  EXPECT_NEAR((c.referenceAngles() - q).cwiseAbs().maxCoeff(), 0.0, 1e-12);
+  EXPECT_LT(c.increments().cwiseAbs().maxCoeff(), 1e-9) << "nothing jumps";
+}
+
+#ifdef CDHM_COUNT_MALLOC
+TEST(CableController, UpdateAllocatesNothing) {
+  FfSetup s;
+  for (auto type : {model::ControllerType::kPullerFollowerFf, model::ControllerType::kPullerFollower,
+                    model::ControllerType::kAngleOnly}) {
+    model::ControllerParams p = s.params;
+    p.type = type;
+    CableController c(s.arm, p);
+    Eigen::VectorXd tension = Eigen::VectorXd::Constant(s.arm.cables(), 50.0);
+    c.latch(s.zero_angles, s.motors);
+    Eigen::VectorXd q = s.zero_angles, d = s.zero_angles, m = s.motors;
+    g_mallocs = 0;
+    g_count_malloc = true;
+    c.updatePretension(kDt, q, d, m, tension, 50.0);
+    c.latch(q, m);
+    for (int k = 0; k < 200; ++k) {
+      if (k == 20) d[0] = 10 * kDeg;  // a step
+      if (k == 60) d[3] = -5 * kDeg;  // another while moving
+      if (k > 100) d[2] = 0.1 * std::sin(0.05 * k);  // a moving target
+      c.update(kDt, q, d, m);
+      q = 0.5 * (q + c.referenceAngles());
+      m = c.setpoints();
+    }
+    g_count_malloc = false;
+    EXPECT_EQ(g_mallocs.load(), 0) << io::controllerTypeName(type);
+  }
+}
+#endif
 
 }  // namespace
 }  // namespace cdhm::control

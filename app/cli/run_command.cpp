@@ -1,35 +1,161 @@
-// `cdhm run EXPERIMENT.json --out DIR [--arm ARM.json]`: an experiment on the simulated arm in
-// lockstep; writes DIR/summary.json and DIR/telemetry.csv and prints the summary (docs/cli.md).
+// `cdhm run EXPERIMENT.json --out DIR [--arm ARM.json] [--hardware PLUGIN[:IFACES] [--can-log
+// FILE]]`: an experiment on the simulated arm in lockstep, or with --hardware on a CAN arm in real
+// time (the real arm on socketcan, or cdhm-armsim on virtualcan); writes DIR/summary.json and
+// DIR/telemetry.csv and prints the summary (docs/cli.md).
 
+#include <QJsonArray>
 #include <QJsonDocument>
 #include <cstdio>
+#include <memory>
 
 #include "cli_common.h"
 #include "commands.h"
+#include "core/can/can_bus.h"
+#include "core/can/can_transport.h"
+#include "core/can/interface_spec.h"
+#include "core/io/arm_file.h"
+#include "core/runtime/can_arm.h"
 #include "core/runtime/experiment.h"
 #include "core/runtime/experiment_runner.h"
 
 namespace cdhm::cli {
+namespace {
+
+// The bus figures of a hardware run, for summary.json.
+QJsonObject canSummary(const runtime::CanArm& arm, const can::BusLayout& layout,
+                       const can::BusMap& map) {
+  QJsonArray interfaces;
+  const auto& loads = arm.busLoads();
+  for (std::size_t i = 0; i < layout.interfaces.size(); ++i) {
+    QJsonArray buses;
+    for (int b : layout.interfaces[i].buses)
+      buses.append(QString::fromStdString(map.buses[static_cast<std::size_t>(b)].name));
+    const can::BusCounters c =
+        const_cast<runtime::CanArm&>(arm).transport().counters(static_cast<int>(i));
+    interfaces.append(QJsonObject{{"name", QString::fromStdString(layout.interfaces[i].log_name)},
+                                  {"buses", buses},
+                                  {"load_percent", 100.0 * loads[i].load_fraction},
+                                  {"max_rate_hz", loads[i].max_rate_hz},
+                                  {"tx_frames", static_cast<double>(c.tx_frames)},
+                                  {"rx_frames", static_cast<double>(c.rx_frames)},
+                                  {"tx_errors", static_cast<double>(c.tx_errors)}});
+  }
+  const runtime::CanArmCounters& k = arm.counters();
+  return QJsonObject{{"plugin", QString::fromStdString(layout.plugin)},
+                     {"interfaces", interfaces},
+                     {"syncs", static_cast<double>(k.cycles)},
+                     {"feedback_missed", static_cast<double>(k.missed)},
+                     {"frames_rejected", static_cast<double>(k.rejected)},
+                     {"frames_duplicated", static_cast<double>(k.duplicates)},
+                     {"frames_late", static_cast<double>(k.late)},
+                     {"frames_unexpected", static_cast<double>(k.unexpected)},
+                     {"setpoints_limited", static_cast<double>(k.limited)}};
+}
+
+}  // namespace
 
 int runCommand(const QStringList& args) {
   QCommandLineParser parser;
   parser.setApplicationDescription(
-      "Runs an experiment file on the simulated arm in lockstep (simulated time, deterministic for a "
-      "seed), writes DIR/summary.json and DIR/telemetry.csv, and prints the summary.");
+      "Runs an experiment file on the simulated arm in lockstep (simulated time, deterministic for "
+      "a "
+      "seed), or with --hardware on a CAN arm in real time, writes DIR/summary.json and "
+      "DIR/telemetry.csv, and prints the summary.");
   parser.addPositionalArgument("EXPERIMENT.json", "The experiment file (docs/cli.md).");
   parser.addOption({"out", "Output directory (created if missing).", "DIR"});
   parser.addOption({"arm", "Arm file (default: the shipped SJTU arm).", "ARM.json"});
-  parser.addOption({"hardware", "Run on a CAN arm in real time (not available yet).", "PLUGIN:IFACES"});
+  parser.addOption({"hardware",
+                    "Run on a CAN arm in real time: socketcan (the arm file's interfaces), "
+                    "socketcan:can0,can1,..., "
+                    "or virtualcan:can0,can1 against cdhm-armsim.",
+                    "PLUGIN[:IFACES]"});
+  parser.addOption({"can-log",
+                    "With --hardware: every CAN frame sent and received, in candump format.",
+                    "FILE"});
+  parser.addOption(
+      {"connect-timeout", "With --hardware: seconds to wait for the interfaces (default 2).", "S"});
   if (!parseArguments(parser, args, 1)) return kOk;
   if (parser.positionalArguments().isEmpty()) throw UsageError{"missing EXPERIMENT.json"};
   if (!parser.isSet("out")) throw UsageError{"missing --out DIR"};
-  if (parser.isSet("hardware"))
-    throw UsageError{"--hardware: running on a CAN arm is not available in this build yet"};
-  const model::ArmModel arm = loadArm(parser);
-  const runtime::Experiment e = runtime::loadExperiment(parser.positionalArguments().first().toStdString(), arm);
-  const runtime::ExperimentResult r = runtime::runExperiment(e, arm, parser.value("out").toStdString());
-  const QByteArray bytes = QJsonDocument(r.summary).toJson(QJsonDocument::Indented);
-  std::fwrite(bytes.constData(), 1, static_cast<size_t>(bytes.size()), stdout);
+  if (!parser.isSet("hardware") && (parser.isSet("can-log") || parser.isSet("connect-timeout")))
+    throw UsageError{"--can-log and --connect-timeout need --hardware"};
+  const std::string experiment_path = parser.positionalArguments().first().toStdString();
+  const std::string out_dir = parser.value("out").toStdString();
+
+  if (!parser.isSet("hardware")) {
+    const model::ArmModel arm = loadArm(parser);
+    const runtime::Experiment e = runtime::loadExperiment(experiment_path, arm);
+    const runtime::ExperimentResult r = runtime::runExperiment(e, arm, out_dir);
+    printJson(r.summary);
+    return kOk;
+  }
+
+  // On a CAN arm: the arm file's bus map placed on the given interfaces.
+  can::quietCanPluginLogging();
+  const io::ArmFile file = io::loadArmFileWithBusMap(
+      parser.isSet("arm") ? parser.value("arm").toStdString() : io::defaultArmFilePath());
+  if (!file.bus_map)
+    throw UsageError{"--hardware: " + file.model.source +
+                     " has no can section (the buses, drives and boards)"};
+  const can::BusMap& map = *file.bus_map;
+  can::BusLayout layout;
+  std::string error;
+  if (!can::parseBusLayout(parser.value("hardware").toStdString(), map, layout, error))
+    throw UsageError{"--hardware " + error};
+  const runtime::Experiment e = runtime::loadExperiment(experiment_path, file.model);
+  model::ArmModel arm = file.model;
+  arm.controller = e.controller;
+  arm.sim = e.sim;
+  std::string report;
+  if (!runtime::CanArm::checkBusLoad(map, layout, e.controller.rate_hz, 0.70, report))
+    throw UsageError{"--hardware: the control rate " +
+                     std::to_string(static_cast<int>(e.controller.rate_hz)) +
+                     " Hz would load the buses beyond 70 %: " + report};
+  double timeout_s = 2.0;
+  if (parser.isSet("connect-timeout")) {
+    bool ok = false;
+    timeout_s = parser.value("connect-timeout").toDouble(&ok);
+    if (!ok || !(timeout_s > 0 && timeout_s <= 60))
+      throw UsageError{"--connect-timeout must be in (0, 60] s"};
+  }
+  can::QtCanTransport::Options t;
+  t.plugin = layout.plugin;
+  t.interfaces = layout.interfaces;
+  t.connect_timeout_s = timeout_s;
+  t.log_path = parser.value("can-log").toStdString();
+  runtime::CanArmOptions o;
+  o.rate_hz = e.controller.rate_hz;
+  runtime::CanArm hw(arm, map, layout, std::make_unique<can::QtCanTransport>(t), o);
+  std::fprintf(stderr, "cdhm run: CAN bus load: %s\n", report.c_str());
+  std::fprintf(stderr,
+               "cdhm run: connecting %zu drives and %zu boards on %s, then running \"%s\" for %g s "
+               "in real time\n",
+               map.drives.size(), map.boards.size(), layout.plugin.c_str(), e.name.c_str(),
+               e.duration_s);
+  runtime::RunSetup setup;
+  setup.real_time = true;
+  setup.can_pretension = false;
+  setup.annotate = [&](QJsonObject& summary) { summary["can"] = canSummary(hw, layout, map); };
+  setup.on_start = [] {
+    std::fputs("cdhm run: connected; running\n", stderr);
+    std::fflush(stderr);
+  };
+  if (e.pretension)
+    std::fprintf(stderr,
+                 "cdhm run: the CAN protocol carries no cable tension, so the pretension step is "
+                 "skipped: the arm "
+                 "is latched as found and must be pretensioned beforehand\n");
+  const runtime::ExperimentResult r = runtime::runExperimentOn(e, arm, hw, setup, out_dir);
+  hw.disconnect();  // drives disabled, nodes pre-operational, interfaces closed
+  std::uint64_t tx = 0, rx = 0;
+  for (int b = 0; b < hw.transport().busCount(); ++b) {
+    tx += hw.transport().counters(b).tx_frames;
+    rx += hw.transport().counters(b).rx_frames;
+  }
+  std::fprintf(stderr, "cdhm run: CAN: %llu frames sent, %llu received%s\n",
+               static_cast<unsigned long long>(tx), static_cast<unsigned long long>(rx),
+               t.log_path.empty() ? "" : ", every one in the CAN log");
+  printJson(r.summary);
   return kOk;
 }
 

@@ -94,7 +94,13 @@ int main(int argc, char* argv[]) {
   } else if (screenshot) {
     session.post(cdhm::runtime::Command::of(K::kPretension));
     session.post(cdhm::runtime::Command::of(K::kStart));
-    if (!preset.isEmpty()) QTimer::singleShot(1000, &window, [&] { window.targets()->startPreset(preset); });
+    // The preset starts once the arm runs (after the pretension), not at a guessed time.
+    if (!preset.isEmpty())
+      QObject::connect(&session, &cdhm::runtime::Session::snapshotUpdated, &window, [&, started = false](const cdhm::runtime::ArmSnapshot& s) mutable {
+        if (started || s.state != cdhm::runtime::State::kRunning) return;
+        started = true;
+        window.targets()->startPreset(preset);
+      });
   }
   if (screenshot) {
     const QString file = parser.value("screenshot");

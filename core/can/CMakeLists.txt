@@ -14,8 +14,38 @@ add_library(cdhm_can_codec
   epos2_config.cpp
   candump.cpp
   bus_load.cpp
+  bus_map.cpp
+  interface_spec.cpp
 )
 add_library(cdhm::can_codec ALIAS cdhm_can_codec)
 target_include_directories(cdhm_can_codec PUBLIC ${PROJECT_SOURCE_DIR})
 # Plain C++: nothing for Qt's code generators to do.
 set_target_properties(cdhm_can_codec PROPERTIES AUTOMOC OFF AUTOUIC OFF AUTORCC OFF)
+
+# Emulated CANopen nodes (EPOS2-like drives, sensor boards), the node set of a bus map with fault
+# injection, and an in-process loopback transport: the far side of the bus for cdhm-armsim and the
+# tests. Pure C++ like the codec: frames in, frames out, the caller's clock.
+add_library(cdhm_can_emulation
+  emulation/emulated_drive.cpp
+  emulation/emulated_sensor_board.cpp
+  emulation/node_set.cpp
+  emulation/loopback_transport.cpp
+)
+add_library(cdhm::can_emulation ALIAS cdhm_can_emulation)
+target_link_libraries(cdhm_can_emulation PUBLIC cdhm::can_codec)
+set_target_properties(cdhm_can_emulation PROPERTIES AUTOMOC OFF AUTOUIC OFF AUTORCC OFF)
+
+
+# The transport on QtSerialBus: several QCanBusDevice at once in an I/O thread of their own,
+# connect timeouts, bus events, counters, the candump log. QtCore + QtSerialBus only.
+add_library(cdhm_can_bus
+  can_bus.cpp
+  can_log.cpp
+  can_transport.cpp
+  connect_errors.cpp
+  virtual_bus_host.cpp
+)
+add_library(cdhm::can_bus ALIAS cdhm_can_bus)
+# QtNetwork (a dependency of QtSerialBus anyway): TCP_NODELAY on virtualcan's sockets, the relay.
+find_package(Qt6 6.4 REQUIRED COMPONENTS Network)
+target_link_libraries(cdhm_can_bus PUBLIC cdhm::can_codec Qt6::Core Qt6::SerialBus Qt6::Network)

@@ -117,6 +117,90 @@ void readFeed(const JsonReader& r, model::FeedParams& f) {
   r.finish();
 }
 
+// The `can` section. Per-entry checks that need the entry's own field path are done here; the
+// map-wide ones (duplicates, missing drives and sensors) by can::validateBusMap.
+can::BusMap readCan(const JsonReader& r, int joints) {
+  can::BusMap map;
+  auto nodeId = [](const JsonReader& e) {
+    const int node = e.integer("node");
+    if (node < 1 || node > 127)
+      e.fail("node", "must be a node id 1..127, got " + std::to_string(node));
+    return static_cast<std::uint8_t>(node);
+  };
+  const std::vector<JsonReader> buses = r.objects("buses");
+  for (std::size_t b = 0; b < buses.size(); ++b) {
+    const JsonReader& br = buses[b];
+    can::BusSpec bus;
+    bus.name = br.string("name");
+    const int bitrate = br.integer("bitrate");
+    if (bitrate <= 0) br.fail("bitrate", "must be > 0 bit/s");
+    bus.bitrate_bit_s = static_cast<std::uint32_t>(bitrate);
+    map.buses.push_back(bus);
+    for (const JsonReader& e : br.objects("drives")) {
+      can::DriveSpec d;
+      d.bus = static_cast<int>(b);
+      d.node = nodeId(e);
+      const bool feed = e.boolean("feed", false);
+      if (feed && e.has("cable"))
+        e.fail(
+            "cable",
+            "a drive moves either a cable (\"cable\": n) or the feed (\"feed\": true), not both");
+      if (!feed) d.cable = e.integer("cable") - 1;
+      e.finish();
+      map.drives.push_back(d);
+    }
+    if (br.has("boards")) {
+      for (const JsonReader& e : br.objects("boards")) {
+        can::BoardSpec board;
+        board.bus = static_cast<int>(b);
+        board.node = nodeId(e);
+        const QJsonArray channels = e.array("channels");
+        const std::string field = e.fieldPath("channels");
+        if (channels.size() != static_cast<qsizetype>(can::kSensorChannels))
+          e.fail("channels", "must list the board's 4 channels (null for an unused one), got " +
+                                 std::to_string(channels.size()));
+        for (qsizetype c = 0; c < channels.size(); ++c) {
+          if (channels[c].isNull()) continue;
+          const std::string cf = field + "[" + std::to_string(c) + "]";
+          if (!channels[c].isObject())
+            throw InputError(e.file(), cf,
+                             "must be {\"joint\": j, \"axis\": \"alpha\" | \"beta\"} or null");
+          const JsonReader ch(e.file(), channels[c].toObject(), cf);
+          const int joint = ch.integer("joint");
+          if (joint < 1 || joint > joints)
+            ch.fail("joint", "must be a joint of this arm (1.." + std::to_string(joints) +
+                                 "), got " + std::to_string(joint));
+          const std::string axis = ch.string("axis");
+          if (axis != "alpha" && axis != "beta")
+            ch.fail("axis", "must be \"alpha\" or \"beta\", got \"" + axis + "\"");
+          ch.finish();
+          board.angle[static_cast<std::size_t>(c)] = 2 * (joint - 1) + (axis == "beta" ? 1 : 0);
+        }
+        e.finish();
+        map.boards.push_back(board);
+      }
+    }
+    br.finish();
+  }
+  const JsonReader d = r.object("drive");
+  map.drive.max_following_error_m = d.number("max_following_error_m");
+  auto milliamps = [&](const char* key) {
+    const int mA = d.integer(key);
+    if (mA <= 0 || mA > 65535) d.fail(key, "must be 1..65535 mA, got " + std::to_string(mA));
+    return static_cast<std::uint16_t>(mA);
+  };
+  map.drive.continuous_current_mA = milliamps("continuous_current_mA");
+  map.drive.peak_current_mA = milliamps("peak_current_mA");
+  readRange(d, "cable_software_limits_m", map.drive.cable_software_limit_min_m,
+            map.drive.cable_software_limit_max_m);
+  d.finish();
+  r.finish();
+  return map;
+}
+
+// The whole file; the bus map goes to `bus_map` when asked for.
+model::ArmModel loadArm(const std::string& path, std::optional<can::BusMap>* bus_map);
+
 }  // namespace
 
 bool parseControllerType(const std::string& name, model::ControllerType& type) {
@@ -157,6 +241,11 @@ void readControllerParams(const JsonReader& r, model::ControllerParams& c, bool 
   num("eps_desired_m", c.eps_desired_m);
   num("soft_limit_deg", c.soft_limit_rad, kDeg);
   num("max_speed_m_s", c.max_speed_m_s);
+  num("ref_speed_m_s", c.ref_speed_m_s);
+  num("ref_accel_time_s", c.ref_accel_time_s);
+  num("ff_min_tension_N", c.ff_min_tension_N);
+  num("ff_friction", c.ff_friction);
+  num("fb_filter_time_s", c.fb_filter_time_s);
 }
 
 void readSimParams(const JsonReader& r, model::SimParams& s, bool all_required) {
@@ -174,7 +263,23 @@ void readSimParams(const JsonReader& r, model::SimParams& s, bool all_required) 
   num("sensor_offset_spread_counts", s.sensor_offset_spread_counts);
 }
 
-model::ArmModel loadArmFile(const std::string& path) {
+model::ArmModel loadArmFile(const std::string& path) { return loadArm(path, nullptr); }
+
+ArmFile loadArmFileWithBusMap(const std::string& path) {
+  ArmFile f;
+  f.model = loadArm(path, &f.bus_map);
+  return f;
+}
+
+can::BusMap loadBusMap(const std::string& path) {
+  ArmFile f = loadArmFileWithBusMap(path);
+  if (!f.bus_map)
+    throw InputError(path, "can", "is missing: the arm file says nothing about the CAN buses");
+  return *f.bus_map;
+}
+
+namespace {
+model::ArmModel loadArm(const std::string& path, std::optional<can::BusMap>* bus_map) {
   const JsonReader root(path, readJsonObjectFile(path));
   model::ArmModel m;
   m.source = path;
@@ -199,11 +304,22 @@ model::ArmModel loadArmFile(const std::string& path) {
     readSimParams(s, m.sim, true);
     s.finish();
   }
+  std::optional<can::BusMap> bus;
+  if (root.has("can")) {
+    bus = readCan(root.object("can"), m.geometry.joints);
+    std::vector<model::ModelError> errors;
+    for (const can::BusMapError& e :
+         can::validateBusMap(*bus, m.geometry.cables, 2 * m.geometry.joints))
+      errors.push_back({"can." + e.field, e.reason});
+    throwFirst(path, errors);
+  }
   root.finish();
   throwFirst(path, model::validate(m));
   m.finalize();
+  if (bus_map) *bus_map = std::move(bus);
   return m;
 }
+}  // namespace
 
 std::string defaultArmFilePath() {
   // Installed next to the binaries (share/cdhm), or the source tree's resources at build time.

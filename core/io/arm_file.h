@@ -2,8 +2,10 @@
 // The arm file (JSON): the one description of an arm that every part of the program uses.
 // Format: docs/arm-file.md. Example: resources/arms/sjtu-cdhm12.json.
 
+#include <optional>
 #include <string>
 
+#include "core/can/bus_map.h"
 #include "core/model/arm_model.h"
 
 namespace cdhm::io {
@@ -11,6 +13,23 @@ namespace cdhm::io {
 /// Loads, validates and finalizes an arm file. Throws InputError naming the file, the field and the
 /// reason for anything missing, of the wrong type, out of range, inconsistent or unknown.
 model::ArmModel loadArmFile(const std::string& path);
+
+/// An arm file with its CAN bus map (section `can`: buses, drives, boards; protocol.md).
+struct ArmFile {
+  model::ArmModel model;
+  std::optional<can::BusMap> bus_map;  ///< absent when the file has no `can` section
+};
+
+/// Like loadArmFile, and also returns the bus map. The `can` section is optional (an arm file
+/// without it only runs simulated); when present it is checked as strictly as the rest:
+/// can.buses[i].{name, bitrate, drives[k].{cable | feed, node}, boards[k].{node, channels[4]}} and
+/// can.drive.{max_following_error_m, continuous_current_mA, peak_current_mA,
+/// cable_software_limits_m}. A node id used twice on a bus, a cable or the feed without a drive or
+/// with two, a sensor on no channel or on two are refused with the field that says where.
+ArmFile loadArmFileWithBusMap(const std::string& path);
+
+/// The bus map of an arm file; throws InputError (field "can") when the file has no `can` section.
+can::BusMap loadBusMap(const std::string& path);
 
 /// The shipped default arm file (the paper's arm); the CLI and console fall back to it.
 std::string defaultArmFilePath();

@@ -138,7 +138,7 @@ std::vector<ModelError> validate(const ArmModel& m) {
   c.range("controller.rate_hz", m.controller.rate_hz, 1.0, 2000.0);
   c.positive("controller.k_theta_per_s", m.controller.k_theta_per_s);
   c.nonNegative("controller.k_eps_per_s", m.controller.k_eps_per_s);
-  c.range("controller.k_damping", m.controller.k_damping, 0.0, 5.0);
+  c.range("controller.k_damping", m.controller.k_damping, 0.0, 500.0);
   c.nonNegative("controller.dead_zone_deg[0]", m.controller.dead_zone_alpha_rad);
   c.nonNegative("controller.dead_zone_deg[1]", m.controller.dead_zone_beta_rad);
   if (!std::isfinite(m.controller.eps_desired_m) || std::abs(m.controller.eps_desired_m) > 0.005)
@@ -146,6 +146,13 @@ std::vector<ModelError> validate(const ArmModel& m) {
   if (!(m.controller.soft_limit_rad > 0.0 && m.controller.soft_limit_rad <= g.joint_limit_rad))
     c.fail("controller.soft_limit_deg", "must be > 0 and <= geometry.joint_limit_deg");
   c.positive("controller.max_speed_m_s", m.controller.max_speed_m_s);
+  c.positive("controller.ref_speed_m_s", m.controller.ref_speed_m_s);
+  if (m.controller.ref_speed_m_s > m.motors.max_speed_m_s)
+    c.fail("controller.ref_speed_m_s", "must not exceed motors.max_speed_m_s");
+  c.range("controller.ref_accel_time_s", m.controller.ref_accel_time_s, 0.01, 2.0);
+  c.range("controller.fb_filter_time_s", m.controller.fb_filter_time_s, 0.0, 1.0);
+  c.range("controller.ff_friction", m.controller.ff_friction, 0.0, 2.0);
+  c.range("controller.ff_min_tension_N", m.controller.ff_min_tension_N, 0.0, m.cable.pretension_N);
   if (m.controller.max_speed_m_s > m.motors.max_speed_m_s)
     c.fail("controller.max_speed_m_s", "must not exceed motors.max_speed_m_s");
   // simulation

@@ -104,7 +104,13 @@ struct ControllerParams {
   double rate_hz = 0;
   double k_theta_per_s = 0;        ///< angle gain k_θ (the paper's P_θ = k_θ·dt)
   double k_eps_per_s = 0;           ///< elongation gain k_ε of the follower law
-  double k_damping = 0;             ///< puller-follower-ff only: path-rate (damping) gain, dimensionless
+  double k_damping = 0;             ///< not used by any controller type (kept so files and the console load)
+  double ref_speed_m_s = 0;         ///< puller-follower-ff: path speed of the fastest cable along the
+                                    ///< reference (at most 0.9 · max_speed_m_s is used)
+  double ref_accel_time_s = 0;      ///< puller-follower-ff: time over which it accelerates and brakes
+  double fb_filter_time_s = 0;      ///< puller-follower-ff: low-pass of the feedback's angle error
+  double ff_friction = 0;           ///< puller-follower-ff: fraction of the pin friction fed forward
+  double ff_min_tension_N = 0;      ///< puller-follower-ff: least tension the feedforward leaves a cable
   double dead_zone_alpha_rad = 0;
   double dead_zone_beta_rad = 0;
   double eps_desired_m = 0;         ///< ε_d of every cable (0: the pretensioned status)

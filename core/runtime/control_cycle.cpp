@@ -35,6 +35,8 @@ bool ControlCycle::beginPretension() {
   if (m_state != State::kConnected && m_state != State::kReady) return false;
   m_pretension_started = -1;
   m_pretension_ok_since = -1;
+  // The pose held while pretensioning is the one asked for now; targets set meanwhile wait.
+  m_pretension_pose = m_desired;
   transition(State::kPretensioning, "operator: pretension");
   return true;
 }
@@ -153,7 +155,7 @@ void ControlCycle::step(double t_s, double dt_s) {
         m_pretension_started = t_s;
         m_controller.latch(m_reading.angles_rad, m_reading.motor_m);
       }
-      const double worst = m_controller.updatePretension(dt_s, m_reading.angles_rad, m_desired, m_reading.motor_m,
+      const double worst = m_controller.updatePretension(dt_s, m_reading.angles_rad, m_pretension_pose, m_reading.motor_m,
                                                          m_reading.tension_N, m_arm.cable.pretension_N);
       m_command.motor_setpoint_m = m_controller.setpoints();
       // Done when every joint's mean tension is within 2 % of the target for 0.3 s.

@@ -68,7 +68,7 @@ class ControlCycle {
   control::CableController m_controller;
   ArmReading m_reading;
   ArmCommand m_command;
-  Eigen::VectorXd m_desired, m_hold_angles;
+  Eigen::VectorXd m_desired, m_hold_angles, m_pretension_pose;
   State m_state = State::kDisconnected;
   ArmFault m_fault;
   bool m_first_read = true;

@@ -3,10 +3,12 @@
 // deterministic for a seed): pretension, latch, then the experiment's desired trajectory.
 
 #include <QJsonObject>
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "core/model/arm_model.h"
+#include "core/runtime/arm.h"
 #include "core/runtime/experiment.h"
 #include "core/runtime/telemetry.h"
 
@@ -23,5 +25,26 @@ struct ExperimentResult {
 /// out_dir/summary.json. Throws std::runtime_error when the run cannot complete (a fault, an
 /// unwritable directory).
 ExperimentResult runExperiment(const Experiment& experiment, const model::ArmModel& arm, const std::string& out_dir);
+
+/// How runExperimentOn paces the cycles.
+struct RunSetup {
+  /// Lockstep: cycle k at simulated time k·dt, as fast as the CPU allows. Real time: cycle k starts
+  /// at start + k·dt on the steady clock (sleeping to the deadline); a late cycle skips the slots
+  /// it missed (counted as overruns), so the experiment's clock stays the wall clock.
+  bool real_time = false;
+  /// False on an arm without tension feedback (CAN: the protocol carries none): the pretension step
+  /// is skipped and the arm latched as found, which summary.json says under "pretension.skipped".
+  bool can_pretension = true;
+  /// Adds to summary.json before it is written (e.g. the CAN bus figures).
+  std::function<void(QJsonObject& summary)> annotate;
+  /// Called once, when the experiment's own clock starts (the arm is Running).
+  std::function<void()> on_start;
+};
+
+/// The same run on any Arm: `hw` is already built for `arm` (whose controller section is the
+/// experiment's), not yet connected. runExperiment() is this on a SimulatedArm in lockstep;
+/// `cdhm run --hardware` calls it on a CanArm in real time.
+ExperimentResult runExperimentOn(const Experiment& experiment, const model::ArmModel& arm, Arm& hw,
+                                 const RunSetup& setup, const std::string& out_dir);
 
 }  // namespace cdhm::runtime

@@ -99,7 +99,7 @@ TEST(CdhmRun, WritesSummaryAndTelemetry) {
   ASSERT_EQ(r.code, 0) << r.err.toStdString();
   const QJsonObject s = QJsonDocument::fromJson(r.out).object();
   EXPECT_EQ(s["name"].toString(), "cli");
-  EXPECT_EQ(s["controller"].toString(), "puller-follower");
+  EXPECT_EQ(s["controller"].toString(), "puller-follower-ff");
   EXPECT_EQ(s["cables"].toArray().size(), 36);
   EXPECT_EQ(s["loop"].toObject()["cycles"].toInt(), 51);
   EXPECT_TRUE(QFile::exists(dir.path() + "/out/summary.json"));

@@ -10,3 +10,13 @@ cdhm_add_test(can_codec_test
     fuzz_test.cpp
   LIBS cdhm::can_codec
 )
+# The bus map and its layout on interfaces, and the emulated nodes behind cdhm-armsim (pure C++).
+cdhm_add_test(can_emulation_test
+  SOURCES bus_map_test.cpp emulated_drive_test.cpp node_set_test.cpp
+  LIBS cdhm::can_emulation
+)
+# The transport on QtSerialBus with fake devices, the plugins' messages, the CAN log (Qt main).
+add_executable(can_transport_test can_transport_test.cpp ${PROJECT_SOURCE_DIR}/tests/support/qt_core_test_main.cpp)
+target_link_libraries(can_transport_test PRIVATE cdhm::can_bus GTest::gtest)
+target_include_directories(can_transport_test PRIVATE ${PROJECT_SOURCE_DIR})
+gtest_discover_tests(can_transport_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)

@@ -10,6 +10,7 @@
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QTemporaryDir>
+#include <array>
 #include <functional>
 
 #include "core/io/json_reader.h"
@@ -73,7 +74,9 @@ TEST_F(ArmFileTest, LoadsTheShippedArm) {
   EXPECT_EQ(arm.cables(), 36);
   EXPECT_NEAR(arm.geometry.joint_limit_rad, 30.0 * M_PI / 180, 1e-12);
   EXPECT_EQ(arm.sensors.calibration.size(), 24u);
-  EXPECT_EQ(arm.controller.type, model::ControllerType::kPullerFollower);
+  EXPECT_EQ(arm.controller.type, model::ControllerType::kPullerFollowerFf);
+  EXPECT_GT(arm.controller.ref_speed_m_s, 0.0);
+  EXPECT_GT(arm.controller.ref_accel_time_s, 0.0);
 }
 
 TEST_F(ArmFileTest, RefusesMissingFields) {
@@ -107,6 +110,10 @@ TEST_F(ArmFileTest, RefusesInconsistentValues) {
   expectEditRefused("geometry.cables", 30, "geometry.cables", "must be 3 x geometry.joints");
   expectEditRefused("controller.soft_limit_deg", 35, "controller.soft_limit_deg", "geometry.joint_limit_deg");
   expectEditRefused("controller.max_speed_m_s", 0.05, "controller.max_speed_m_s", "motors.max_speed_m_s");
+  expectEditRefused("controller.ref_speed_m_s", 0.011, "controller.ref_speed_m_s", "motors.max_speed_m_s");
+  expectEditRefused("controller.ff_min_tension_N", 60, "controller.ff_min_tension_N", "must be in [0, 50]");
+  expectEditRefused("controller.ref_accel_time_s", 0, "controller.ref_accel_time_s", "must be in");
+  expectEditRefused("controller.fb_filter_time_s", QJsonValue::Undefined, "controller.fb_filter_time_s", "is missing");
   expectEditRefused("cables.pretension_N", 500, "cables.pretension_N", "max_tension_N");
   expectEditRefused("links.inertia_kg_m2", QJsonArray{1e-3, 1e-5, 1e-5}, "links.inertia_kg_m2", "triangle");
   // A sensor of joint 13 on a 12-joint arm, and a sensor listed twice.
@@ -167,6 +174,165 @@ TEST(ControllerTypeNames, RoundTrip) {
   }
   model::ControllerType x{};
   EXPECT_FALSE(parseControllerType("PID", x));
+}
+
+// ---- the `can` section: the bus map (protocol.md) -------------------------------------------------
+
+class BusMapFileTest : public ArmFileTest {
+ protected:
+  // buses[b].<list>[k] as an object, changed by `change`.
+  static void entry(QJsonObject& can, int b, const char* list, int k, const std::function<void(QJsonObject&)>& change) {
+    QJsonArray buses = can["buses"].toArray();
+    QJsonObject bus = buses[b].toObject();
+    QJsonArray items = bus[list].toArray();
+    QJsonObject item = items[k].toObject();
+    change(item);
+    items[k] = item;
+    bus[list] = items;
+    buses[b] = bus;
+    can["buses"] = buses;
+  }
+  void expectCanRefused(const std::function<void(QJsonObject&)>& change, const std::string& field, const std::string& reason) {
+    QJsonObject o = defaultJson();
+    QJsonObject can = o["can"].toObject();
+    change(can);
+    o["can"] = can;
+    const std::string path = write(o);
+    try {
+      loadArmFileWithBusMap(path);
+      ADD_FAILURE() << "accepted; expected a refusal of " << field;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.field(), field) << e.what();
+      EXPECT_NE(e.reason().find(reason), std::string::npos) << e.what();
+    }
+    // The plain loader refuses it as well: a bad bus map is a bad arm file.
+    EXPECT_THROW(loadArmFile(path), InputError);
+  }
+};
+
+TEST_F(BusMapFileTest, TheShippedArmCarriesThePapersFourBusLayout) {
+  const ArmFile f = loadArmFileWithBusMap(test::resourcePath("arms/sjtu-cdhm12.json"));
+  ASSERT_TRUE(f.bus_map);
+  const can::BusMap& m = *f.bus_map;
+  ASSERT_EQ(m.buses.size(), 4u);
+  for (const can::BusSpec& b : m.buses) EXPECT_EQ(b.bitrate_bit_s, 1000000u);
+  ASSERT_EQ(m.drives.size(), 37u);
+  ASSERT_EQ(m.boards.size(), 6u);
+  // Cable 10 is node 10 on can1; the feed is node 37 on can3; board 0x41 reads joints 1 and 2.
+  const can::DriveSpec& c10 = m.drives[static_cast<std::size_t>(m.driveIndex(9))];
+  EXPECT_EQ(c10.node, 10);
+  EXPECT_EQ(m.buses[static_cast<std::size_t>(c10.bus)].name, "can1");
+  const can::DriveSpec& feed = m.drives[static_cast<std::size_t>(m.driveIndex(can::DriveSpec::kFeed))];
+  EXPECT_EQ(feed.node, 37);
+  EXPECT_EQ(m.buses[static_cast<std::size_t>(feed.bus)].name, "can3");
+  EXPECT_EQ(m.boards[0].node, 0x41);
+  EXPECT_EQ(m.boards[0].angle, (std::array<int, 4>{0, 1, 2, 3}));
+  EXPECT_EQ(m.boards[5].angle, (std::array<int, 4>{20, 21, 22, 23}));
+  EXPECT_DOUBLE_EQ(m.drive.max_following_error_m, 0.002);
+  EXPECT_TRUE(can::validateBusMap(m, 36, 24).empty());
+  // The encoder scale the bus map relies on: counts per metre of cable from the motors section.
+  EXPECT_NEAR(f.model.motors.countsPerMetre(), 2048 * 4.4 / 0.001, 1e-6);
+}
+
+TEST_F(BusMapFileTest, RefusesANodeIdUsedTwiceOnABus) {
+  expectCanRefused([](QJsonObject& c) { entry(c, 0, "drives", 1, [](QJsonObject& d) { d["node"] = 1; }); },
+                   "can.buses[0].drives[1].node", "node id 1 is used twice on bus \"can0\"");
+  expectCanRefused([](QJsonObject& c) { entry(c, 2, "boards", 0, [](QJsonObject& b) { b["node"] = 20; }); },
+                   "can.buses[2].boards[0].node", "node id 20 is used twice on bus \"can2\"");
+  expectCanRefused([](QJsonObject& c) { entry(c, 0, "drives", 0, [](QJsonObject& d) { d["node"] = 0; }); },
+                   "can.buses[0].drives[0].node", "must be a node id 1..127, got 0");
+}
+
+TEST_F(BusMapFileTest, RefusesACableWithoutADriveOrTheFeedWithTwo) {
+  expectCanRefused(
+      [](QJsonObject& c) {
+        QJsonArray buses = c["buses"].toArray();
+        QJsonObject bus = buses[0].toObject();
+        QJsonArray drives = bus["drives"].toArray();
+        drives.removeAt(4);  // cable 5
+        bus["drives"] = drives;
+        buses[0] = bus;
+        c["buses"] = buses;
+      },
+      "can.buses", "cable 5 has no drive");
+  expectCanRefused([](QJsonObject& c) { entry(c, 1, "drives", 0, [](QJsonObject& d) { d["cable"] = 1; }); },
+                   "can.buses[1].drives[0].cable", "cable 1 has a second drive");
+  expectCanRefused([](QJsonObject& c) { entry(c, 0, "drives", 0, [](QJsonObject& d) { d["feed"] = true; }); },
+                   "can.buses[0].drives[0].cable", "either a cable");
+  expectCanRefused([](QJsonObject& c) { entry(c, 0, "drives", 0, [](QJsonObject& d) { d["cable"] = 37; }); },
+                   "can.buses[0].drives[0].cable", "must be a cable of this arm (1..36), got 37");
+}
+
+TEST_F(BusMapFileTest, RefusesASensorChannelMappedTwice) {
+  expectCanRefused(
+      [](QJsonObject& c) {
+        entry(c, 0, "boards", 1, [](QJsonObject& b) {
+          QJsonArray ch = b["channels"].toArray();
+          ch[0] = QJsonObject{{"joint", 1}, {"axis", "alpha"}};
+          b["channels"] = ch;
+        });
+      },
+      "can.buses[0].boards[1].channels[0]", "the sensor of joint 1 alpha is mapped twice");
+  expectCanRefused(
+      [](QJsonObject& c) {
+        entry(c, 0, "boards", 0, [](QJsonObject& b) { b["channels"] = QJsonArray{QJsonValue::Null, QJsonValue::Null}; });
+      },
+      "can.buses[0].boards[0].channels", "must list the board's 4 channels");
+  expectCanRefused(
+      [](QJsonObject& c) {
+        entry(c, 0, "boards", 0, [](QJsonObject& b) {
+          QJsonArray ch = b["channels"].toArray();
+          ch[1] = QJsonObject{{"joint", 1}, {"axis", "gamma"}};
+          b["channels"] = ch;
+        });
+      },
+      "can.buses[0].boards[0].channels[1].axis", "must be \"alpha\" or \"beta\"");
+  // An unused channel (null) leaves its sensor unread: refused by name.
+  expectCanRefused(
+      [](QJsonObject& c) {
+        entry(c, 3, "boards", 0, [](QJsonObject& b) {
+          QJsonArray ch = b["channels"].toArray();
+          ch[3] = QJsonValue::Null;
+          b["channels"] = ch;
+        });
+      },
+      "can.buses", "the sensor of joint 12 beta is on no board channel");
+}
+
+TEST_F(BusMapFileTest, RefusesBadBusesSettingsAndUnknownKeys) {
+  expectCanRefused(
+      [](QJsonObject& c) {
+        QJsonArray buses = c["buses"].toArray();
+        QJsonObject b = buses[1].toObject();
+        b["bitrate"] = 900000;
+        buses[1] = b;
+        c["buses"] = buses;
+      },
+      "can.buses[1].bitrate", "got 900000");
+  expectCanRefused([](QJsonObject& c) { c.remove("drive"); }, "can.drive", "is missing");
+  expectCanRefused(
+      [](QJsonObject& c) {
+        QJsonObject d = c["drive"].toObject();
+        d["peak_current_mA"] = 1000;
+        c["drive"] = d;
+      },
+      "can.drive.peak_current_mA", ">= drive.continuous_current_mA");
+  expectCanRefused([](QJsonObject& c) { c["gateways"] = 4; }, "can.gateways", "not a known field");
+}
+
+TEST_F(BusMapFileTest, AnArmFileWithoutCanSectionOnlyRunsSimulated) {
+  QJsonObject o = defaultJson();
+  o.remove("can");
+  const std::string path = write(o);
+  EXPECT_NO_THROW(loadArmFile(path));
+  EXPECT_FALSE(loadArmFileWithBusMap(path).bus_map.has_value());
+  try {
+    loadBusMap(path);
+    ADD_FAILURE() << "a bus map from a file without one";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "can");
+    EXPECT_NE(e.reason().find("is missing"), std::string::npos);
+  }
 }
 
 }  // namespace

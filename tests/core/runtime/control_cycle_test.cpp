@@ -82,3 +82,30 @@ TEST(ControlCycle, OperatorTargetsBeyondTheSoftLimitAreClamped) {
 
 }  // namespace
 }  // namespace cdhm::runtime
+
+namespace cdhm::runtime {
+namespace {
+
+TEST(ControlCycle, TargetsSetDuringPretensionWaitUntilItIsDone) {
+  const auto& arm = test::defaultArm();
+  SimulatedArm hw(arm);
+  ControlCycle c(arm, hw);
+  std::string err;
+  ASSERT_TRUE(c.connect(err));
+  const double dt = 0.01;
+  long k = 0;
+  c.step(k++ * dt, dt);
+  ASSERT_TRUE(c.beginPretension());
+  for (int n = 0; n < 20; ++n) c.step(k++ * dt, dt);
+  Eigen::VectorXd d = Eigen::VectorXd::Zero(arm.angles());
+  d[0] = 0.17;  // an operator target arriving mid-pretension
+  c.setDesired(d);
+  while (c.state() == State::kPretensioning && k < 1500) c.step(k++ * dt, dt);
+  ASSERT_EQ(c.state(), State::kReady) << c.lastFault().text.data();
+  // The pose held was the one at the start: the arm is still straight, the target kept for later.
+  EXPECT_LT(std::abs(c.reading().angles_rad[0]), 0.01);
+  EXPECT_DOUBLE_EQ(c.desired()[0], 0.17);
+}
+
+}  // namespace
+}  // namespace cdhm::runtime

@@ -1,0 +1,232 @@
+// cdhm-armsim --can <plugin>:<interfaces> [--arm FILE] [--rate HZ] [--log FILE] [--fault SPEC]...
+// The simulated arm as CAN nodes: 36 cable drives and the feed drive (EPOS2-like), six sensor
+// boards, on the buses of the arm file placed on the given interfaces (the console's --can syntax).
+// The physics advances one control period per SYNC of the console, so it runs in real time when the
+// console does. Prints "cdhm-armsim: ready ..." once the interfaces are up, then one line per
+// injected fault and per EMCY; stops cleanly on SIGINT/SIGTERM. Exit status 2 for bad input.
+
+#include <QCommandLineParser>
+#include <QCoreApplication>
+#include <QTimer>
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <string>
+
+#include "app/armsim/simulator_plant.h"
+#include "core/can/can_bus.h"
+#include "core/can/can_log.h"
+#include "core/can/emulation/node_set.h"
+#include "core/can/interface_spec.h"
+#include "core/can/virtual_bus_host.h"
+#include "core/io/arm_file.h"
+#include "core/io/json_reader.h"
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+void onSignal(int) { g_stop.store(true); }
+
+int badInput(const std::string& message) {
+  std::fprintf(stderr, "cdhm-armsim: %s\n", message.c_str());
+  return 2;
+}
+
+// The nodes' clock: the steady clock, except that a stretch of more than 20 ms in which this
+// process did not run (a loaded machine) counts as 20 ms. A drive's firmware is never starved; the
+// emulator can be, and must not then see the console's heartbeat as lost (it is in a socket
+// buffer).
+std::int64_t nowUs() {
+  static std::int64_t last_real = cdhm::can::steadyMicros(cdhm::can::SteadyClock::now());
+  static std::int64_t emulated = last_real;
+  const std::int64_t real = cdhm::can::steadyMicros(cdhm::can::SteadyClock::now());
+  emulated += std::min<std::int64_t>(real - last_real, 20000);
+  last_real = real;
+  return emulated;
+}
+
+}  // namespace
+
+int main(int argc, char* argv[]) {
+  using namespace cdhm;
+  QCoreApplication app(argc, argv);
+  QCoreApplication::setApplicationName("cdhm-armsim");
+  can::quietCanPluginLogging();
+  QCommandLineParser parser;
+  parser.setApplicationDescription(
+      "The simulated arm as CANopen nodes (EPOS2-like drives, potentiometer boards) on CAN "
+      "interfaces, "
+      "paced by the console's SYNCs.");
+  parser.addHelpOption();
+  parser.addOption(
+      {"can",
+       "Plugin and interfaces, as the console's: socketcan[:can0,...], virtualcan:can0,can1.",
+       "PLUGIN:IFACES"});
+  parser.addOption(
+      {"arm", "Arm file with its can section (default: the shipped SJTU arm).", "ARM.json"});
+  parser.addOption(
+      {"rate", "The console's SYNC rate (default: the arm file's controller.rate_hz).", "HZ"});
+  parser.addOption(
+      {"log", "Write every frame sent and received to FILE in candump format.", "FILE"});
+  parser.addOption({"fault",
+                    "Inject a fault (repeatable): "
+                    "KIND,node=N[,at=SYNC][,count=N][,code=0x8611][,ms=20][,mode=dlc|range]; "
+                    "KIND: silence, power-off, reboot, emcy, drop, delay, duplicate, corrupt.",
+                    "SPEC"});
+  parser.addOption({"connect-timeout", "Seconds to wait for the interfaces (default 2).", "S"});
+  if (!parser.parse(QCoreApplication::arguments()))
+    return badInput(parser.errorText().toStdString());
+  if (parser.isSet("help")) {
+    std::fputs(qPrintable(parser.helpText()), stdout);
+    return 0;
+  }
+  if (!parser.positionalArguments().isEmpty())
+    return badInput("unexpected argument \"" + parser.positionalArguments().first().toStdString() +
+                    "\"");
+  if (!parser.isSet("can"))
+    return badInput("missing --can PLUGIN:IFACES (e.g. --can virtualcan:can0,can1)");
+
+  // The arm and its bus map.
+  io::ArmFile file;
+  try {
+    file = io::loadArmFileWithBusMap(parser.isSet("arm") ? parser.value("arm").toStdString()
+                                                         : io::defaultArmFilePath());
+  } catch (const io::InputError& e) {
+    return badInput(e.what());
+  }
+  if (!file.bus_map)
+    return badInput(file.model.source + ": the arm file has no can section (the bus map)");
+  const model::ArmModel& arm = file.model;
+  const can::BusMap& map = *file.bus_map;
+  can::BusLayout layout;
+  std::string error;
+  if (!can::parseBusLayout(parser.value("can").toStdString(), map, layout, error))
+    return badInput("--can " + error);
+  double rate_hz = arm.controller.rate_hz;
+  if (parser.isSet("rate")) {
+    bool ok = false;
+    rate_hz = parser.value("rate").toDouble(&ok);
+    if (!ok || !(rate_hz >= 1 && rate_hz <= 2000))
+      return badInput("--rate must be a number in [1, 2000] Hz");
+  }
+  double timeout_s = 2.0;
+  if (parser.isSet("connect-timeout")) {
+    bool ok = false;
+    timeout_s = parser.value("connect-timeout").toDouble(&ok);
+    if (!ok || !(timeout_s > 0 && timeout_s <= 60))
+      return badInput("--connect-timeout must be in (0, 60] s");
+  }
+
+  // The plant behind the nodes, and the faults to inject.
+  armsim::SimulatorPlant plant(arm, map);
+  can::emulation::NodeSet nodes(map, layout.interface_of_bus, plant, 1.0 / rate_hz);
+  for (const QString& spec : parser.values("fault")) {
+    can::emulation::FaultSpec fault;
+    if (!can::emulation::parseFaultSpec(spec.toStdString(), fault, error) ||
+        !nodes.addFault(fault, error))
+      return badInput("--fault " + error);
+  }
+  can::CandumpLog log;
+  if (parser.isSet("log") && !log.open(parser.value("log").toStdString(), error))
+    return badInput("--log " + error);
+
+  // virtualcan: host the bus here, on a relay without Nagle's delays (virtual_bus_host.h).
+  can::VirtualBusHost host;
+  if (layout.plugin == "virtualcan") {
+    const quint16 port = can::virtualCanPort(layout.interfaces.front().name);
+    if (!host.listen(port, error))
+      std::printf(
+          "cdhm-armsim: warning: not hosting the virtual bus (%s): another process hosts it\n",
+          error.c_str());
+  }
+  // The interfaces, on this thread.
+  can::CanBusSet buses({layout.plugin, layout.interfaces, timeout_s, {}});
+  if (!buses.open(error)) {
+    std::fprintf(stderr, "cdhm-armsim: %s\n", error.c_str());
+    return 1;
+  }
+  if (log.isOpen()) buses.setLog(&log);
+
+  std::vector<can::emulation::BusFrame> out;
+  out.reserve(256);
+  auto sendAndReport = [&] {
+    for (const can::emulation::BusFrame& f : out) buses.write(f.bus, f.frame);
+    out.clear();
+    for (const std::string& e : nodes.takeEvents()) std::printf("cdhm-armsim: %s\n", e.c_str());
+    std::fflush(stdout);
+  };
+  // The SYNC rate the physics assumes, checked once against the wall clock.
+  std::int64_t first_sync_us = -1;
+  bool rate_checked = false;
+  buses.setFrameHandler([&](int bus, const can::Frame& f, std::int64_t) {
+    const std::int64_t now = nowUs();
+    nodes.receive(bus, f, now, out);
+    sendAndReport();
+    if (bus == 0 && f.id == 0x080 && f.dlc == 0 && !rate_checked) {
+      const std::int64_t syncs = nodes.syncCount(0);
+      if (syncs == 1) first_sync_us = now;
+      if (syncs == 201 && first_sync_us > 0) {
+        rate_checked = true;
+        const double measured_hz = 200.0 / ((now - first_sync_us) * 1e-6);
+        if (std::abs(measured_hz / rate_hz - 1.0) > 0.25)
+          std::printf(
+              "cdhm-armsim: warning: SYNCs come at %.0f Hz but the physics assumes %.0f Hz "
+              "(--rate): "
+              "simulated time runs at %.2fx real time\n",
+              measured_hz, rate_hz, measured_hz / rate_hz);
+      }
+    }
+  });
+  buses.setEventHandler([](const can::BusEvent& e) {
+    std::printf("cdhm-armsim: bus: %s\n", e.text.data());
+    std::fflush(stdout);
+  });
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+  QTimer tick;
+  tick.setTimerType(Qt::PreciseTimer);
+  bool in_tick = false;
+  QObject::connect(&tick, &QTimer::timeout, [&] {
+    if (g_stop.load()) {
+      app.quit();
+      return;
+    }
+    if (in_tick) return;
+    in_tick = true;
+    // Frames that waited in the sockets while this process was not scheduled come first (through
+    // the relay and on to the devices: a few rounds): a heartbeat in a buffer is not a lost one.
+    for (int round = 0; round < 3; ++round)
+      QCoreApplication::processEvents(QEventLoop::ExcludeUserInputEvents);
+    nodes.tick(nowUs(), out);
+    sendAndReport();
+    in_tick = false;
+  });
+  tick.start(2);
+
+  nodes.powerOnAll(nowUs(), out);
+  sendAndReport();
+  std::string where;
+  for (const can::InterfaceSpec& i : layout.interfaces)
+    where += (where.empty() ? "" : ", ") + i.name;
+  std::printf("cdhm-armsim: ready: %d drives and %d boards on %s:%s at %.0f Hz\n",
+              nodes.driveCount(), nodes.boardCount(), layout.plugin.c_str(), where.c_str(),
+              rate_hz);
+  std::fflush(stdout);
+  app.exec();
+  buses.close();
+  log.flush();
+  int enabled = 0, in_fault = 0;
+  for (int i = 0; i < nodes.driveCount(); ++i) {
+    enabled += nodes.drive(i).motorEnabled();
+    in_fault += nodes.drive(i).driveState() == can::DriveState::kFault;
+  }
+  std::printf(
+      "cdhm-armsim: stopped after %lld SYNCs; drives: %d enabled, %d in fault; %llu frames "
+      "logged\n",
+      static_cast<long long>(nodes.syncCount(0)), enabled, in_fault,
+      static_cast<unsigned long long>(log.lines()));
+  std::fflush(stdout);
+  return 0;
+}

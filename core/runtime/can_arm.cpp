@@ -1,0 +1,691 @@
+#include "core/runtime/can_arm.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+
+#include "core/can/cia402.h"
+#include "core/can/cob_id.h"
+#include "core/can/drive_pdo.h"
+#include "core/can/emcy.h"
+#include "core/can/epos2_config.h"
+#include "core/can/heartbeat.h"
+#include "core/can/nmt.h"
+#include "core/can/sdo_abort.h"
+#include "core/can/sensor_pdo.h"
+
+namespace cdhm::runtime {
+namespace {
+
+using can::SteadyClock;
+
+SteadyClock::time_point after(double s) {
+  return SteadyClock::now() +
+         std::chrono::duration_cast<SteadyClock::duration>(std::chrono::duration<double>(s));
+}
+
+std::string percent(double fraction) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.1f %%", 100.0 * fraction);
+  return b;
+}
+
+std::string hex(std::uint32_t v, int digits) {
+  char b[16];
+  std::snprintf(b, sizeof b, "0x%0*X", digits, v);
+  return b;
+}
+
+}  // namespace
+
+CanArm::CanArm(const model::ArmModel& arm, const can::BusMap& map, const can::BusLayout& layout,
+               std::unique_ptr<can::FrameTransport> transport, CanArmOptions options)
+    : m_arm(arm), m_map(map), m_layout(layout), m_transport(std::move(transport)), m_opt(options) {
+  m_period_s = 1.0 / m_opt.rate_hz;
+  m_loads = can::interfaceLoads(map, layout, m_opt.rate_hz, m_opt.max_bus_load);
+  m_heartbeat_timeout_cycles =
+      static_cast<std::uint64_t>(std::ceil(m_opt.heartbeat_timeout_s * m_opt.rate_hz - 1e-9));
+  m_lookup.resize(layout.interfaces.size());
+  for (auto& l : m_lookup) l.fill(-1);
+  // Drives first (in bus-map order), then boards.
+  for (const can::DriveSpec& d : map.drives) {
+    CanNodeStatus s;
+    s.is_drive = true;
+    s.cable = d.cable;
+    s.node = d.node;
+    s.bus = d.bus;
+    s.interface = layout.interface_of_bus[static_cast<std::size_t>(d.bus)];
+    m_nodes.push_back(s);
+    const double cpm = d.isFeed() ? arm.feed.counts_per_m : arm.motors.countsPerMetre();
+    const double lo = d.isFeed() ? arm.feed.travel_min_m : map.drive.cable_software_limit_min_m;
+    const double hi = d.isFeed() ? arm.feed.travel_max_m : map.drive.cable_software_limit_max_m;
+    const double v = d.isFeed() ? arm.feed.max_speed_m_s : arm.motors.max_speed_m_s;
+    m_cpm.push_back(cpm);
+    m_limit_min.push_back(static_cast<std::int32_t>(std::ceil(lo * cpm)));
+    m_limit_max.push_back(static_cast<std::int32_t>(std::floor(hi * cpm)));
+    m_step.push_back(
+        std::max<std::int32_t>(0, static_cast<std::int32_t>(std::floor(v * m_period_s * cpm))));
+  }
+  for (std::size_t b = 0; b < map.boards.size(); ++b) {
+    CanNodeStatus s;
+    s.is_drive = false;
+    s.board = static_cast<int>(b);
+    s.node = map.boards[b].node;
+    s.bus = map.boards[b].bus;
+    s.interface = layout.interface_of_bus[static_cast<std::size_t>(s.bus)];
+    m_nodes.push_back(s);
+  }
+  for (std::size_t i = 0; i < m_nodes.size(); ++i)
+    m_lookup[static_cast<std::size_t>(m_nodes[i].interface)][m_nodes[i].node] =
+        static_cast<std::int16_t>(i);
+  m_last_sent.assign(map.drives.size(), 0);
+  m_got.assign(m_nodes.size(), false);
+  m_booted.assign(m_nodes.size(), false);
+  m_expected = static_cast<int>(m_nodes.size());
+  m_events.reserve(256);
+  // Every node's description, once: fault texts in the loop are formatted without allocating.
+  for (std::size_t i = 0; i < m_nodes.size(); ++i) m_desc.push_back(describe(static_cast<int>(i)));
+}
+
+CanArm::~CanArm() { disconnect(); }
+
+void CanArm::disconnect() {
+  if (!m_transport) return;
+  if (m_running) {
+    m_running = false;
+    // Disable every drive: the leadscrews hold where they are.
+    for (std::size_t i = 0; i < m_map.drives.size(); ++i)
+      m_transport->send(m_nodes[i].interface,
+                        can::encodeControlword(m_nodes[i].node, can::controlword::kShutdown));
+    m_transport->flush();
+    // No heartbeat monitoring, then pre-operational: nothing faults when the console goes away.
+    std::vector<std::vector<Sdo>> off(m_map.drives.size());
+    for (std::size_t i = 0; i < m_map.drives.size(); ++i) {
+      const can::SdoWrite w{can::epos2_object::kConsumerHeartbeat, 1, 4, 0};
+      off[i].push_back({can::sdoDownload(m_nodes[i].node, w), false, w});
+    }
+    std::string ignored;
+    const double timeout = m_opt.response_timeout_s;
+    m_opt.response_timeout_s = std::min(timeout, 0.2);
+    runSdo(off, ignored);
+    m_opt.response_timeout_s = timeout;
+    for (const CanNodeStatus& s : m_nodes)
+      m_transport->send(s.interface, can::encodeNmt(can::NmtCommand::kEnterPreOperational, s.node));
+    m_transport->flush();
+    m_transport->setHeartbeat(can::kConsoleNodeId, can::NmtState::kOperational, 0);
+  }
+  m_transport->close();
+}
+
+int CanArm::nodeIndex(int interface, std::uint8_t node) const {
+  if (interface < 0 || interface >= static_cast<int>(m_lookup.size()) || node > 127) return -1;
+  return m_lookup[static_cast<std::size_t>(interface)][node];
+}
+
+std::string CanArm::describe(int i) const {
+  const CanNodeStatus& s = m_nodes[static_cast<std::size_t>(i)];
+  std::string who = s.is_drive ? (s.cable < 0 ? "feed drive " + std::to_string(s.node)
+                                              : "drive " + std::to_string(s.node) + " (cable " +
+                                                    std::to_string(s.cable + 1) + ")")
+                               : "sensor board " + hex(s.node, 2);
+  const std::string& bus = m_map.buses[static_cast<std::size_t>(s.bus)].name;
+  const std::string& iface = m_layout.interfaces[static_cast<std::size_t>(s.interface)].log_name;
+  return who + " on " + bus + (bus == iface ? "" : " (interface " + iface + ")");
+}
+
+bool CanArm::checkBusLoad(const can::BusMap& map, const can::BusLayout& layout, double rate_hz,
+                          double max_load, std::string& report) {
+  const std::vector<can::InterfaceLoad> loads = can::interfaceLoads(map, layout, rate_hz, max_load);
+  report.clear();
+  bool ok = true;
+  char rate[32], best[32];
+  std::snprintf(rate, sizeof rate, "%.0f Hz", rate_hz);
+  for (std::size_t i = 0; i < loads.size(); ++i) {
+    const can::InterfaceSpec& iface = layout.interfaces[i];
+    std::string buses;
+    for (int b : iface.buses)
+      buses += (buses.empty() ? "" : ", ") + map.buses[static_cast<std::size_t>(b)].name;
+    std::snprintf(best, sizeof best, "%.0f Hz", loads[i].max_rate_hz);
+    report += (report.empty() ? "" : "; ") + iface.log_name + " (" +
+              (iface.buses.size() > 1 ? "buses " : "bus ") + buses +
+              "): " + percent(loads[i].load_fraction) + " at " + rate + " (up to " + best +
+              " within " + percent(max_load) + ")";
+    if (loads[i].load_fraction > max_load) ok = false;
+  }
+  return ok;
+}
+
+std::string CanArm::busLoadReport() const {
+  std::string r;
+  checkBusLoad(m_map, m_layout, m_opt.rate_hz, m_opt.max_bus_load, r);
+  return r;
+}
+
+// ---- faults and events
+// ---------------------------------------------------------------------------
+
+void CanArm::record(const ArmFault& f) {
+  if (m_events.size() < m_events.capacity()) m_events.push_back({m_counters.cycles, f});
+}
+
+void CanArm::note(ArmFault::Kind kind, int node_index, int interface, const char* fmt, ...) {
+  ArmFault f;
+  f.kind = kind;
+  f.node = node_index >= 0 ? m_nodes[static_cast<std::size_t>(node_index)].node : -1;
+  f.bus = node_index >= 0 ? m_nodes[static_cast<std::size_t>(node_index)].bus : -1;
+  (void)interface;
+  va_list args;
+  va_start(args, fmt);
+  std::vsnprintf(f.text.data(), f.text.size(), fmt, args);
+  va_end(args);
+  record(f);
+}
+
+void CanArm::raise(ArmFault::Kind kind, int node_index, int interface, const char* fmt, ...) {
+  ArmFault f;
+  f.kind = kind;
+  f.node = node_index >= 0 ? m_nodes[static_cast<std::size_t>(node_index)].node : -1;
+  f.bus = node_index >= 0
+              ? m_nodes[static_cast<std::size_t>(node_index)].bus
+              : (interface >= 0 &&
+                         !m_layout.interfaces[static_cast<std::size_t>(interface)].buses.empty()
+                     ? m_layout.interfaces[static_cast<std::size_t>(interface)].buses.front()
+                     : -1);
+  va_list args;
+  va_start(args, fmt);
+  std::vsnprintf(f.text.data(), f.text.size(), fmt, args);
+  va_end(args);
+  record(f);
+  if (!m_fault.active()) {
+    m_fault = f;
+    m_fault_cycle = m_counters.cycles;
+  }
+}
+
+// ---- frames in
+// ------------------------------------------------------------------------------------
+
+void CanArm::handleFeedback(int i, const can::Frame& f, bool in_window, std::int64_t t_us) {
+  CanNodeStatus& s = m_nodes[static_cast<std::size_t>(i)];
+  // Decode first: a malformed frame is rejected whenever it comes.
+  can::DriveFeedback fb;
+  can::SensorCounts sc;
+  if (s.is_drive) {
+    const can::Result<can::DriveFeedback> r = can::decodeDriveFeedback(f);
+    if (!r.ok()) {
+      ++s.rejected;
+      ++m_counters.rejected;
+      return;
+    }
+    fb = *r;
+  } else {
+    const can::Result<can::SensorCounts> r = can::decodeSensorCounts(f);
+    if (!r.ok()) {
+      ++s.rejected;
+      ++m_counters.rejected;
+      return;
+    }
+    sc = *r;
+  }
+  if (!in_window) {
+    ++s.late;
+    ++m_counters.late;
+    return;
+  }
+  if (m_got[static_cast<std::size_t>(i)]) {
+    ++s.duplicates;
+    ++m_counters.duplicates;
+    return;
+  }
+  m_got[static_cast<std::size_t>(i)] = true;
+  --m_remaining;
+  ++s.feedback;
+  ++m_counters.feedback;
+  m_last_feedback_us = std::max(m_last_feedback_us, t_us);
+  if (s.is_drive) {
+    s.statusword = fb.statusword;
+    s.position_counts = fb.position_counts;
+  } else {
+    s.adc = sc.counts;
+  }
+}
+
+void CanArm::handle(const can::ReceivedFrame& rf, bool in_window) {
+  const can::Frame& f = rf.frame;
+  const can::Result<can::CobId> cob = can::classifyCobId(f.id);
+  if (!cob.ok() || can::checkFrame(f)) {
+    ++m_counters.unexpected;
+    return;
+  }
+  const int i = cob->node ? nodeIndex(rf.bus, cob->node) : -1;
+  switch (cob->function) {
+    case can::Function::kTpdo1:
+      if (i < 0) break;
+      handleFeedback(i, f, in_window, rf.t_us);
+      return;
+    case can::Function::kHeartbeat: {
+      if (i < 0) break;
+      const can::Result<can::Heartbeat> hb = can::decodeHeartbeat(f);
+      CanNodeStatus& s = m_nodes[static_cast<std::size_t>(i)];
+      if (!hb.ok()) {
+        ++s.rejected;
+        ++m_counters.rejected;
+        return;
+      }
+      ++m_counters.heartbeats;
+      s.last_heartbeat_cycle = m_counters.cycles;
+      if (hb->state == can::NmtState::kBootUp) {
+        if (!m_running) {
+          m_booted[static_cast<std::size_t>(i)] = true;
+        } else {
+          raise(ArmFault::Kind::kBootUp, i, s.interface,
+                "boot-up of %s mid-run: it restarted and lost its configuration",
+                m_desc[static_cast<std::size_t>(i)].c_str());
+        }
+      } else if (m_running && hb->state != can::NmtState::kOperational) {
+        const std::string_view state = can::nmtStateName(hb->state);
+        raise(ArmFault::Kind::kOther, i, s.interface, "%s left operational (NMT %.*s)",
+              m_desc[static_cast<std::size_t>(i)].c_str(), static_cast<int>(state.size()),
+              state.data());
+      }
+      return;
+    }
+    case can::Function::kEmcy: {
+      if (i < 0) break;
+      const can::Result<can::Emergency> e = can::decodeEmergency(f);
+      CanNodeStatus& s = m_nodes[static_cast<std::size_t>(i)];
+      if (!e.ok()) {
+        ++s.rejected;
+        ++m_counters.rejected;
+        return;
+      }
+      ++m_counters.emergencies;
+      const std::string_view meaning = can::emcyMeaning(e->error_code);
+      const int ml = static_cast<int>(meaning.size());
+      if (e->error_code == can::emcy_code::kNoError) {
+        note(ArmFault::Kind::kEmergency, i, s.interface, "%s: error reset (EMCY 0x0000)",
+             m_desc[static_cast<std::size_t>(i)].c_str());
+      } else if (m_running) {
+        raise(ArmFault::Kind::kEmergency, i, s.interface,
+              "EMCY 0x%04X (%.*s) from %s, error register 0x%02X", e->error_code, ml,
+              meaning.data(), m_desc[static_cast<std::size_t>(i)].c_str(), e->error_register);
+      } else {
+        note(ArmFault::Kind::kEmergency, i, s.interface,
+             "EMCY 0x%04X (%.*s) from %s before the run", e->error_code, ml, meaning.data(),
+             m_desc[static_cast<std::size_t>(i)].c_str());
+      }
+      return;
+    }
+    default:
+      break;
+  }
+  ++m_counters.unexpected;
+}
+
+void CanArm::drain() {
+  can::ReceivedFrame rf;
+  const SteadyClock::time_point now = SteadyClock::now();
+  while (m_transport->receive(rf, now)) handle(rf, false);
+}
+
+void CanArm::sendSync() {
+  for (int b = 0; b < m_transport->busCount(); ++b) m_transport->send(b, can::encodeSync());
+  m_transport->flush();
+  ++m_flush_calls;
+  ++m_counters.cycles;
+  std::fill(m_got.begin(), m_got.end(), false);
+  m_remaining = m_expected;
+  m_last_feedback_us = 0;
+}
+
+int CanArm::collect(double timeout_s) {
+  const SteadyClock::time_point deadline = after(timeout_s);
+  can::ReceivedFrame rf;
+  while (m_remaining > 0 && m_transport->receive(rf, deadline)) handle(rf, true);
+  return m_remaining;
+}
+
+std::string CanArm::missingList() const {
+  std::string s;
+  int n = 0;
+  for (std::size_t i = 0; i < m_nodes.size(); ++i) {
+    if (m_got[i]) continue;
+    if (n++ < 4) s += (s.empty() ? "" : ", ") + describe(static_cast<int>(i));
+  }
+  if (n > 4) s += " and " + std::to_string(n - 4) + " more";
+  return s;
+}
+
+// ---- the cycle
+// ------------------------------------------------------------------------------------
+
+void CanArm::read(double t_s, ArmReading& out) {
+  out.t_s = t_s;
+  if (!m_running) {
+    out.fault = m_fault;
+    return;
+  }
+  // The previous cycle's latency: its last feedback frame to its setpoints on the wire.
+  const std::int64_t written_us = m_transport->lastFlushWrittenUs(nullptr);
+  const std::int64_t prev_feedback_us = m_last_feedback_us;
+  // 1. What came since the last cycle: heartbeats, EMCYs, and late feedback (rejected).
+  drain();
+  // Valid when the I/O thread finished writing after the previous write() handed it the setpoints.
+  m_latency_us = (m_write_flush_us > 0 && written_us >= m_write_flush_us && prev_feedback_us > 0)
+                     ? double(written_us - prev_feedback_us)
+                     : -1.0;
+  m_write_flush_us = 0;
+  // 2. SYNC, then this cycle's feedback.
+  sendSync();
+  collect(m_opt.feedback_wait_fraction * m_period_s);
+  // 3. Watchdogs, in cycles.
+  for (std::size_t i = 0; i < m_nodes.size(); ++i) {
+    CanNodeStatus& s = m_nodes[i];
+    if (m_got[i]) {
+      s.missed_in_a_row = 0;
+    } else {
+      ++s.missed;
+      ++m_counters.missed;
+      if (++s.missed_in_a_row == m_opt.missed_cycles_fault)
+        raise(ArmFault::Kind::kFeedbackLost, static_cast<int>(i), s.interface,
+              "no feedback from %s for %d cycles", m_desc[i].c_str(), s.missed_in_a_row);
+    }
+    if (!s.heartbeat_lost &&
+        m_counters.cycles - s.last_heartbeat_cycle > m_heartbeat_timeout_cycles) {
+      s.heartbeat_lost = true;
+      raise(ArmFault::Kind::kHeartbeatLost, static_cast<int>(i), s.interface,
+            "no heartbeat from %s for %llu cycles (%.0f ms)", m_desc[i].c_str(),
+            static_cast<unsigned long long>(m_counters.cycles - s.last_heartbeat_cycle),
+            1000.0 * static_cast<double>(m_counters.cycles - s.last_heartbeat_cycle) * m_period_s);
+    }
+    if (s.is_drive && m_got[i] &&
+        can::driveState(s.statusword) != can::DriveState::kOperationEnabled) {
+      const std::string_view state_name = can::driveStateName(can::driveState(s.statusword));
+      raise(ArmFault::Kind::kOther, static_cast<int>(i), s.interface,
+            "%s is no longer enabled: statusword 0x%04X (%.*s)", m_desc[i].c_str(), s.statusword,
+            static_cast<int>(state_name.size()), state_name.data());
+    }
+  }
+  // 4. Bus events.
+  can::BusEvent e;
+  while (m_transport->pollEvent(e)) {
+    ++m_counters.bus_events;
+    raise(ArmFault::Kind::kBus, -1, e.bus, "%s", e.text.data());
+  }
+  // 5. The reading: counts to metres and calibrated angles.
+  for (std::size_t i = 0; i < m_nodes.size(); ++i) {
+    const CanNodeStatus& s = m_nodes[i];
+    if (s.is_drive) {
+      const double m = s.position_counts / m_cpm[i];
+      if (s.cable < 0)
+        out.feed_m = m;
+      else
+        out.motor_m[s.cable] = m;
+      continue;
+    }
+    const can::BoardSpec& b = m_map.boards[static_cast<std::size_t>(s.board)];
+    for (std::size_t c = 0; c < can::kSensorChannels; ++c) {
+      const int a = b.angle[c];
+      if (a < 0 || a >= out.sensor_counts.size()) continue;
+      out.sensor_counts[a] = s.adc[c];
+      out.angles_rad[a] =
+          model::countsToAngleRad(m_arm.sensors.calibration[static_cast<std::size_t>(a)], s.adc[c]);
+    }
+  }
+  out.tension_N.setZero();  // not measured over this protocol
+  out.fault = m_fault;
+}
+
+void CanArm::write(double, const ArmCommand& command) {
+  if (!m_running) return;
+  for (std::size_t i = 0; i < m_map.drives.size(); ++i) {
+    const CanNodeStatus& s = m_nodes[i];
+    const double target_m =
+        s.cable < 0 ? command.feed_setpoint_m : command.motor_setpoint_m[s.cable];
+    // The output guard: at most one speed-limited step from the last setpoint, inside the drive's
+    // software limits; a non-finite command keeps the last setpoint.
+    const std::int64_t last = m_last_sent[i];
+    std::int64_t want = last;
+    if (std::isfinite(target_m)) {
+      const double c = std::clamp(target_m * m_cpm[i], double(INT32_MIN), double(INT32_MAX));
+      want = std::llround(c);
+    }
+    std::int64_t sp = std::clamp<std::int64_t>(want, last - m_step[i], last + m_step[i]);
+    sp = std::clamp<std::int64_t>(sp, m_limit_min[i], m_limit_max[i]);
+    if (std::abs(sp - want) > 1) ++m_counters.limited;  // not the rounding of a full-speed step
+    m_last_sent[i] = static_cast<std::int32_t>(sp);
+    m_transport->send(s.interface, can::encodePositionSetpoint(s.node, m_last_sent[i]));
+    ++m_counters.setpoints;
+  }
+  m_write_flush_us = can::steadyMicros(SteadyClock::now());
+  m_transport->flush();
+  ++m_flush_calls;
+}
+
+// ---- connect
+// --------------------------------------------------------------------------------------
+
+bool CanArm::waitBootUps(std::string& error) {
+  std::fill(m_booted.begin(), m_booted.end(), false);
+  // Reset every node's communication: it forgets its PDO setup and answers with a boot-up.
+  for (const CanNodeStatus& s : m_nodes)
+    m_transport->send(s.interface, can::encodeNmt(can::NmtCommand::kResetCommunication, s.node));
+  m_transport->flush();
+  ++m_flush_calls;
+  const SteadyClock::time_point deadline = after(m_opt.response_timeout_s * 2);
+  can::ReceivedFrame rf;
+  auto all = [&] {
+    return std::all_of(m_booted.begin(), m_booted.end(), [](bool b) { return b; });
+  };
+  while (!all() && m_transport->receive(rf, deadline)) handle(rf, false);
+  if (all()) return true;
+  std::string missing;
+  int n = 0;
+  for (std::size_t i = 0; i < m_nodes.size(); ++i)
+    if (!m_booted[i] && n++ < 4)
+      missing += (missing.empty() ? "" : ", ") + describe(static_cast<int>(i));
+  if (n > 4) missing += " and " + std::to_string(n - 4) + " more";
+  char t[32];
+  std::snprintf(t, sizeof t, "%.1f s", m_opt.response_timeout_s * 2);
+  error = "no boot-up within " + std::string(t) + " after NMT reset communication from " + missing +
+          (m_layout.plugin == "virtualcan"
+               ? ": is cdhm-armsim running on the same virtual interfaces (and started first, so "
+                 "that it hosts the bus)?"
+               : ": is it powered and wired, with the node id and the bitrate of the arm file?");
+  return false;
+}
+
+bool CanArm::runSdo(std::vector<std::vector<Sdo>>& per_drive, std::string& error) {
+  const std::size_t n = per_drive.size();
+  std::vector<std::size_t> next(n, 0);
+  std::vector<SteadyClock::time_point> sent(n);
+  auto sendNext = [&](std::size_t d) {
+    if (next[d] >= per_drive[d].size()) return;
+    const can::Result<can::Frame> f = can::encodeSdoRequest(per_drive[d][next[d]].request);
+    if (f.ok()) m_transport->send(m_nodes[d].interface, *f);
+    sent[d] = SteadyClock::now();
+  };
+  for (std::size_t d = 0; d < n; ++d) sendNext(d);
+  m_transport->flush();
+  ++m_flush_calls;
+  can::ReceivedFrame rf;
+  while (true) {
+    // The oldest outstanding request decides the deadline.
+    std::size_t oldest = n;
+    for (std::size_t d = 0; d < n; ++d)
+      if (next[d] < per_drive[d].size() && (oldest == n || sent[d] < sent[oldest])) oldest = d;
+    if (oldest == n) return true;
+    const SteadyClock::time_point deadline =
+        sent[oldest] + std::chrono::duration_cast<SteadyClock::duration>(
+                           std::chrono::duration<double>(m_opt.response_timeout_s));
+    if (!m_transport->receive(rf, deadline)) {
+      const Sdo& s = per_drive[oldest][next[oldest]];
+      error = describe(static_cast<int>(oldest)) + ": no answer to SDO " +
+              (s.request.kind == can::SdoRequestKind::kUpload ? "read of " : "write of ") +
+              hex(s.request.index, 4) + ":" + hex(s.request.subindex, 2).substr(2);
+      return false;
+    }
+    const can::Result<can::CobId> cob = can::classifyCobId(rf.frame.id);
+    const int i = cob.ok() && cob->function == can::Function::kSdoResponse
+                      ? nodeIndex(rf.bus, cob->node)
+                      : -1;
+    if (i < 0 || static_cast<std::size_t>(i) >= n ||
+        next[static_cast<std::size_t>(i)] >= per_drive[static_cast<std::size_t>(i)].size()) {
+      handle(rf, false);
+      continue;
+    }
+    const std::size_t d = static_cast<std::size_t>(i);
+    const Sdo& s = per_drive[d][next[d]];
+    const std::string what =
+        (s.request.kind == can::SdoRequestKind::kUpload ? "read of " : "write of ") +
+        hex(s.request.index, 4) + ":" + hex(s.request.subindex, 2).substr(2);
+    const can::Result<can::SdoResponse> r = can::decodeSdoResponse(rf.frame, s.request);
+    if (!r.ok()) {
+      error = describe(i) + ": SDO " + what + ": " + std::string(r.reason());
+      return false;
+    }
+    if (r->kind == can::SdoResponseKind::kAbort) {
+      error = describe(i) + ": SDO " + what +
+              (s.request.kind == can::SdoRequestKind::kDownload
+                   ? " = " + std::to_string(s.request.value)
+                   : "") +
+              " refused: abort " + hex(r->abort_code, 8) + " (" +
+              std::string(can::sdoAbortMeaning(r->abort_code)) + ")";
+      return false;
+    }
+    if (s.read_back && !can::readBackMatches(s.written, *r)) {
+      error = describe(i) + ": " + hex(s.request.index, 4) + ":" +
+              hex(s.request.subindex, 2).substr(2) + " reads back " + hex(r->value, 8) +
+              " after writing " + hex(s.written.value, 8) +
+              ": the drive did not take its configuration";
+      return false;
+    }
+    ++next[d];
+    sendNext(d);
+    m_transport->flush();
+    ++m_flush_calls;
+  }
+}
+
+bool CanArm::stepControlword(std::uint16_t cw, std::uint16_t expect, const char* what,
+                             std::string& error) {
+  // Preload every setpoint with the actual position, then the controlword (applied on receipt).
+  for (std::size_t i = 0; i < m_map.drives.size(); ++i) {
+    m_last_sent[i] = m_nodes[i].position_counts;
+    m_transport->send(m_nodes[i].interface,
+                      can::encodePositionSetpoint(m_nodes[i].node, m_last_sent[i]));
+    m_transport->send(m_nodes[i].interface, can::encodeControlword(m_nodes[i].node, cw));
+  }
+  m_transport->flush();
+  ++m_flush_calls;
+  sendSync();
+  if (collect(m_opt.response_timeout_s) > 0) {
+    error = "no feedback after " + std::string(what) + " from " + missingList();
+    return false;
+  }
+  if (expect == 0xFFFF) return true;
+  for (std::size_t i = 0; i < m_map.drives.size(); ++i) {
+    const std::uint16_t sw = m_nodes[i].statusword;
+    if ((sw & 0x6F) != expect) {
+      error = describe(static_cast<int>(i)) + ": after " + what + " the statusword is " +
+              hex(sw, 4) + " (" + std::string(can::driveStateName(can::driveState(sw))) +
+              "), expected " + hex(expect, 2) + " under mask 0x6F";
+      return false;
+    }
+  }
+  return true;
+}
+
+bool CanArm::enableDrives(std::string& error) {
+  // One SYNC: every node answers, and the actual positions are known.
+  sendSync();
+  if (collect(m_opt.response_timeout_s) > 0) {
+    error = "no feedback after NMT start from " + missingList();
+    return false;
+  }
+  // Drives in Fault: fault reset (0x00, then the rising edge 0x80).
+  bool any_fault = false;
+  for (std::size_t i = 0; i < m_map.drives.size(); ++i)
+    any_fault |= can::driveState(m_nodes[i].statusword) == can::DriveState::kFault;
+  if (any_fault) {
+    if (!stepControlword(can::controlword::kDisableVoltage, 0xFFFF, "disable voltage", error))
+      return false;
+    if (!stepControlword(can::controlword::kFaultReset, 0xFFFF, "fault reset", error)) return false;
+    for (std::size_t i = 0; i < m_map.drives.size(); ++i)
+      if (can::driveState(m_nodes[i].statusword) == can::DriveState::kFault) {
+        error = describe(static_cast<int>(i)) + " stays in Fault after a fault reset (statusword " +
+                hex(m_nodes[i].statusword, 4) + "): its cause persists";
+        return false;
+      }
+  }
+  // Shutdown → switch on → enable operation, each step with the setpoint preloaded at the actual
+  // position so that enabling moves nothing.
+  return stepControlword(can::controlword::kShutdown, 0x21, "shutdown (0x06)", error) &&
+         stepControlword(can::controlword::kSwitchOn, 0x23, "switch on (0x07)", error) &&
+         stepControlword(can::controlword::kEnableOperation, 0x27, "enable operation (0x0F)",
+                         error);
+}
+
+bool CanArm::connect(std::string& error) {
+  if (m_running) return true;
+  if (m_transport->busCount() != static_cast<int>(m_layout.interfaces.size())) {
+    error = "the transport has " + std::to_string(m_transport->busCount()) +
+            " interfaces, the layout " + std::to_string(m_layout.interfaces.size());
+    return false;
+  }
+  // The bus budget first: nothing is sent at a rate the buses cannot carry.
+  std::string report;
+  if (!checkBusLoad(m_map, m_layout, m_opt.rate_hz, m_opt.max_bus_load, report)) {
+    char rate[32];
+    std::snprintf(rate, sizeof rate, "%.0f Hz", m_opt.rate_hz);
+    error = std::string("refused: the control rate ") + rate + " exceeds " +
+            percent(m_opt.max_bus_load) + " worst-case bus load on some interface: " + report +
+            ". Lower the rate or spread the buses over more interfaces.";
+    return false;
+  }
+  if (!m_transport->open(error)) return false;
+  m_transport->setHeartbeat(can::kConsoleNodeId, can::NmtState::kOperational,
+                            can::kConsoleHeartbeatPeriodS);
+  drain();
+  if (!waitBootUps(error)) return false;
+
+  // Configure every drive, then read every object back.
+  std::vector<std::vector<Sdo>> per_drive(m_map.drives.size());
+  for (std::size_t i = 0; i < m_map.drives.size(); ++i) {
+    can::Epos2Config c;
+    c.max_following_error_counts =
+        static_cast<std::uint32_t>(std::llround(m_map.drive.max_following_error_m * m_cpm[i]));
+    c.continuous_current_limit_mA = m_map.drive.continuous_current_mA;
+    c.output_current_limit_mA = m_map.drive.peak_current_mA;
+    c.min_position_counts = m_limit_min[i];
+    c.max_position_counts = m_limit_max[i];
+    const can::Result<std::vector<can::SdoWrite>> writes =
+        can::epos2Configuration(m_nodes[i].node, c);
+    if (!writes.ok()) {
+      error = describe(static_cast<int>(i)) +
+              ": cannot build its configuration: " + std::string(writes.reason());
+      return false;
+    }
+    for (const can::SdoWrite& w : *writes)
+      per_drive[i].push_back({can::sdoDownload(m_nodes[i].node, w), false, w});
+    for (const can::SdoWrite& w : can::finalObjectValues(*writes))
+      per_drive[i].push_back({can::sdoUpload(m_nodes[i].node, w.index, w.subindex), true, w});
+  }
+  if (!runSdo(per_drive, error)) return false;
+
+  // Start every node, then enable the drives without a jump.
+  for (const CanNodeStatus& s : m_nodes)
+    m_transport->send(s.interface, can::encodeNmt(can::NmtCommand::kStart, s.node));
+  m_transport->flush();
+  ++m_flush_calls;
+  if (!enableDrives(error)) return false;
+  for (CanNodeStatus& s : m_nodes) {
+    s.last_heartbeat_cycle = std::max(s.last_heartbeat_cycle, m_counters.cycles);
+    s.missed_in_a_row = 0;
+  }
+  m_running = true;
+  return true;
+}
+
+}  // namespace cdhm::runtime

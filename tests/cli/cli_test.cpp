@@ -15,12 +15,15 @@ struct Result {
   QByteArray out, err;
 };
 
-Result runCdhm(const QStringList& args) {
+// Runs one of the project's programs from the build's bin directory to completion.
+Result runProgram(const char* program, const QStringList& args) {
   QProcess p;
-  p.start(QString(CDHM_BIN_DIR) + "/cdhm", args);
+  p.start(QString(CDHM_BIN_DIR) + "/" + program, args);
   EXPECT_TRUE(p.waitForFinished(120000));
   return {p.exitCode(), p.readAllStandardOutput(), p.readAllStandardError()};
 }
+
+Result runCdhm(const QStringList& args) { return runProgram("cdhm", args); }
 
 TEST(CdhmKinematics, PrintsTheContractObject) {
   const Result r = runCdhm({"kinematics", "--angles-deg", "10,0,0,5", "--feed-m", "0.1"});
@@ -147,12 +150,7 @@ TEST(CdhmSimCheck, PrintsTensionsElongationsAndDroop) {
 
 namespace {
 
-Result runPlot(const QStringList& args) {
-  QProcess p;
-  p.start(QString(CDHM_BIN_DIR) + "/cdhm-plot", args);
-  EXPECT_TRUE(p.waitForFinished(120000));
-  return {p.exitCode(), p.readAllStandardOutput(), p.readAllStandardError()};
-}
+Result runPlot(const QStringList& args) { return runProgram("cdhm-plot", args); }
 
 TEST(CdhmPlot, RendersTelemetryColumnsToAPng) {
   QTemporaryDir dir;

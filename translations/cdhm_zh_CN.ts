@@ -232,10 +232,6 @@ Motor %9 mm</source>
         <translation>k_ε（伸长增益）</translation>
     </message>
     <message>
-        <source>k_d (improved type only)</source>
-        <translation>k_d（仅改进型）</translation>
-    </message>
-    <message>
         <source>Dead zone α</source>
         <translation>死区 α</translation>
     </message>

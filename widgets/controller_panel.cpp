@@ -29,7 +29,6 @@ ControllerPanel::ControllerPanel(const model::ArmModel& model, QWidget* parent) 
     m_type->addItem(QString::fromStdString(io::controllerTypeName(t)), static_cast<int>(t));
   m_k_theta = spin(0.01, 200, 2, QString());
   m_k_eps = spin(0, 200, 2, QString());
-  m_k_damping = spin(0, 500, 2, QString());
   m_dz_alpha = spin(0, 2, 3, QString());
   m_dz_beta = spin(0, 2, 3, QString());
   m_eps_d = spin(-5, 5, 3, QString());
@@ -41,7 +40,7 @@ ControllerPanel::ControllerPanel(const model::ArmModel& model, QWidget* parent) 
   apply_btn->setObjectName("applyController");
   connect(apply_btn, &QPushButton::clicked, this, &ControllerPanel::apply);
   m_form = new QFormLayout(this);
-  for (QWidget* w : std::initializer_list<QWidget*>{m_type, m_k_theta, m_k_eps, m_k_damping, m_dz_alpha, m_dz_beta, m_eps_d, m_speed, m_rate})
+  for (QWidget* w : std::initializer_list<QWidget*>{m_type, m_k_theta, m_k_eps, m_dz_alpha, m_dz_beta, m_eps_d, m_speed, m_rate})
     m_form->addRow(QString(), w);
   m_form->addRow(apply_btn);
   m_form->addRow(m_status);
@@ -51,7 +50,7 @@ ControllerPanel::ControllerPanel(const model::ArmModel& model, QWidget* parent) 
 
 void ControllerPanel::retranslate() {
   const QStringList labels = {tr("Controller"), tr("k_θ (angle gain)"), tr("k_ε (elongation gain)"),
-                              tr("k_d (improved type only)"), tr("Dead zone α"), tr("Dead zone β"),
+                              tr("Dead zone α"), tr("Dead zone β"),
                               tr("ε_d (desired elongation)"), tr("Cable speed limit"), tr("Control rate")};
   for (int row = 0; row < labels.size(); ++row)
     if (auto* item = m_form->itemAt(row, QFormLayout::LabelRole))
@@ -75,7 +74,6 @@ void ControllerPanel::setParams(const model::ControllerParams& p) {
   m_type->setCurrentIndex(m_type->findData(static_cast<int>(p.type)));
   m_k_theta->setValue(p.k_theta_per_s);
   m_k_eps->setValue(p.k_eps_per_s);
-  m_k_damping->setValue(p.k_damping);
   m_dz_alpha->setValue(p.dead_zone_alpha_rad / kDeg);
   m_dz_beta->setValue(p.dead_zone_beta_rad / kDeg);
   m_eps_d->setValue(p.eps_desired_m * 1000);
@@ -87,7 +85,6 @@ model::ControllerParams ControllerPanel::edited(QString* error) const {
   p.type = static_cast<model::ControllerType>(m_type->currentData().toInt());
   p.k_theta_per_s = m_k_theta->value();
   p.k_eps_per_s = m_k_eps->value();
-  p.k_damping = m_k_damping->value();
   p.dead_zone_alpha_rad = m_dz_alpha->value() * kDeg;
   p.dead_zone_beta_rad = m_dz_beta->value() * kDeg;
   p.eps_desired_m = m_eps_d->value() / 1000;

@@ -39,7 +39,7 @@ class ControllerPanel : public QWidget {
   QFormLayout* m_form;
   QPushButton* m_apply;
   QComboBox* m_type;
-  QDoubleSpinBox *m_k_theta, *m_k_eps, *m_k_damping, *m_dz_alpha, *m_dz_beta, *m_eps_d, *m_speed;
+  QDoubleSpinBox *m_k_theta, *m_k_eps, *m_dz_alpha, *m_dz_beta, *m_eps_d, *m_speed;
   QLabel *m_rate, *m_status;
 };
 

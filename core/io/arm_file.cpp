@@ -232,7 +232,6 @@ void readControllerParams(const JsonReader& r, model::ControllerParams& c, bool 
   num("rate_hz", c.rate_hz);
   num("k_theta_per_s", c.k_theta_per_s);
   num("k_eps_per_s", c.k_eps_per_s);
-  num("k_damping", c.k_damping);
   if (all_required || r.has("dead_zone_deg")) {
     const auto dz = r.numbers("dead_zone_deg", 2);
     c.dead_zone_alpha_rad = dz[0] * kDeg;

@@ -138,7 +138,6 @@ std::vector<ModelError> validate(const ArmModel& m) {
   c.range("controller.rate_hz", m.controller.rate_hz, 1.0, 2000.0);
   c.positive("controller.k_theta_per_s", m.controller.k_theta_per_s);
   c.nonNegative("controller.k_eps_per_s", m.controller.k_eps_per_s);
-  c.range("controller.k_damping", m.controller.k_damping, 0.0, 500.0);
   c.nonNegative("controller.dead_zone_deg[0]", m.controller.dead_zone_alpha_rad);
   c.nonNegative("controller.dead_zone_deg[1]", m.controller.dead_zone_beta_rad);
   if (!std::isfinite(m.controller.eps_desired_m) || std::abs(m.controller.eps_desired_m) > 0.005)

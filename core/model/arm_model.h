@@ -104,7 +104,6 @@ struct ControllerParams {
   double rate_hz = 0;
   double k_theta_per_s = 0;        ///< angle gain k_θ (the paper's P_θ = k_θ·dt)
   double k_eps_per_s = 0;           ///< elongation gain k_ε of the follower law
-  double k_damping = 0;             ///< not used by any controller type (kept so files and the console load)
   double ref_speed_m_s = 0;         ///< puller-follower-ff: path speed of the fastest cable along the
                                     ///< reference (at most 0.9 · max_speed_m_s is used)
   double ref_accel_time_s = 0;      ///< puller-follower-ff: time over which it accelerates and brakes

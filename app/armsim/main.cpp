@@ -5,8 +5,6 @@
 // console does. Prints "cdhm-armsim: ready ..." once the interfaces are up, then one line per
 // injected fault and per EMCY; stops cleanly on SIGINT/SIGTERM. Exit status 2 for bad input.
 
-#include <sys/prctl.h>
-#include <unistd.h>
 #include <QCommandLineParser>
 #include <QCoreApplication>
 #include <QTimer>
@@ -22,7 +20,6 @@
 #include "core/can/can_log.h"
 #include "core/can/emulation/node_set.h"
 #include "core/can/interface_spec.h"
-#include "core/can/thread_priority.h"
 #include "core/can/virtual_bus_host.h"
 #include "core/io/arm_file.h"
 #include "core/io/json_reader.h"
@@ -79,9 +76,6 @@ int main(int argc, char* argv[]) {
                     "KIND: silence, power-off, reboot, emcy, drop, delay, duplicate, corrupt.",
                     "SPEC"});
   parser.addOption({"connect-timeout", "Seconds to wait for the interfaces (default 2).", "S"});
-  parser.addOption(
-      {"exit-with-parent",
-       "Stop when the process that started this one ends (tests: no orphan if the test crashes)."});
   if (!parser.parse(QCoreApplication::arguments()))
     return badInput(parser.errorText().toStdString());
   if (parser.isSet("help")) {
@@ -191,10 +185,6 @@ int main(int argc, char* argv[]) {
   });
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
-  if (parser.isSet("exit-with-parent")) {
-    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
-    if (::getppid() == 1) g_stop.store(true);  // the parent is already gone
-  }
   QTimer tick;
   tick.setTimerType(Qt::PreciseTimer);
   bool in_tick = false;
@@ -215,16 +205,14 @@ int main(int argc, char* argv[]) {
   });
   tick.start(2);
 
-  // The drives' firmware is never late: real-time priority where the process may have it.
-  const bool realtime = can::setRealtimePriority(can::kIoThreadPriority);
   nodes.powerOnAll(nowUs(), out);
   sendAndReport();
   std::string where;
   for (const can::InterfaceSpec& i : layout.interfaces)
     where += (where.empty() ? "" : ", ") + i.name;
-  std::printf("cdhm-armsim: ready: %d drives and %d boards on %s:%s at %.0f Hz%s\n",
-              nodes.driveCount(), nodes.boardCount(), layout.plugin.c_str(), where.c_str(), rate_hz,
-              realtime ? " (real-time priority)" : "");
+  std::printf("cdhm-armsim: ready: %d drives and %d boards on %s:%s at %.0f Hz\n",
+              nodes.driveCount(), nodes.boardCount(), layout.plugin.c_str(), where.c_str(),
+              rate_hz);
   std::fflush(stdout);
   app.exec();
   buses.close();

@@ -44,7 +44,6 @@ add_library(cdhm_can_bus
   can_transport.cpp
   connect_errors.cpp
   virtual_bus_host.cpp
-  thread_priority.cpp
 )
 add_library(cdhm::can_bus ALIAS cdhm_can_bus)
 # QtNetwork (a dependency of QtSerialBus anyway): TCP_NODELAY on virtualcan's sockets, the relay.

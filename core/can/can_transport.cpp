@@ -11,7 +11,6 @@
 #include <cstring>
 
 #include "core/can/heartbeat.h"
-#include "core/can/thread_priority.h"
 
 namespace cdhm::can {
 
@@ -53,8 +52,6 @@ bool QtCanTransport::open(std::string& error) {
   QMetaObject::invokeMethod(
       m_io,
       [&] {
-        // Frames are moved as soon as they arrive, ahead of the control thread, where allowed.
-        m_realtime = setRealtimePriority(kIoThreadPriority);
         // Everything Qt of the transport is created here, in the I/O thread.
         if (!m_options.log_path.empty() && !m_io->log.open(m_options.log_path, error)) return;
         CanBusSet::Options o;

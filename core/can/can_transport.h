@@ -49,8 +49,6 @@ class QtCanTransport : public FrameTransport {
 
   /// Runs `fn` in the I/O thread with the devices and waits for it (tests: fake devices).
   void runInIoThread(const std::function<void(CanBusSet&)>& fn);
-  /// True when the I/O thread runs under SCHED_FIFO (thread_priority.h).
-  bool realtimePriority() const { return m_realtime; }
   /// Lines written to the CAN log so far (after close(): all of them).
   std::uint64_t logLines() const { return m_log_lines.load(); }
 
@@ -77,7 +75,6 @@ class QtCanTransport : public FrameTransport {
   std::atomic<std::uint64_t> m_flushes{0};
   std::atomic<std::uint64_t> m_log_lines{0};
   bool m_open = false;
-  bool m_realtime = false;
 };
 
 }  // namespace cdhm::can

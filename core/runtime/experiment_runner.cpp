@@ -7,11 +7,9 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
-#include <optional>
 #include <stdexcept>
 #include <thread>
 
-#include "core/can/thread_priority.h"
 #include "core/io/arm_file.h"
 #include "core/io/json_reader.h"
 #include "core/model/kinematics.h"
@@ -95,9 +93,6 @@ ExperimentResult runExperimentOn(const Experiment& e, const model::ArmModel& arm
     throw std::runtime_error(std::string(hw.truth() ? "the simulated arm" : "the arm") +
                              " did not connect: " + error);
   Pacer pacer(setup.real_time, dt);  // the clock starts once connected
-  // Real time: this thread is the control thread for the run, under SCHED_FIFO where allowed.
-  std::optional<can::ScopedRealtimePriority> priority;
-  if (setup.real_time) priority.emplace(can::kControlThreadPriority);
   long k = pacer.wait(0);
   cycle.step(k * dt, dt);
   ++k;

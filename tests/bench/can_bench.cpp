@@ -14,7 +14,6 @@
 
 #include "core/can/can_bus.h"
 #include "core/can/can_transport.h"
-#include "core/can/thread_priority.h"
 #include "core/io/arm_file.h"
 #include "core/runtime/can_arm.h"
 #include "core/runtime/control_cycle.h"
@@ -45,8 +44,7 @@ void BM_CanFeedbackToSetpoint(benchmark::State& state) {
     const std::string spec = "virtualcan:" + base + "/can0," + base + "/can1";
     QProcess sim;
     sim.setProcessChannelMode(QProcess::MergedChannels);
-    sim.start(QString(CDHM_BIN_DIR) + "/cdhm-armsim",
-              {"--can", QString::fromStdString(spec), "--exit-with-parent"});
+    sim.start(QString(CDHM_BIN_DIR) + "/cdhm-armsim", {"--can", QString::fromStdString(spec)});
     QByteArray said;
     while (!said.contains("ready") && sim.waitForReadyRead(10000)) said += sim.readAll();
     if (!said.contains("ready")) {
@@ -65,9 +63,6 @@ void BM_CanFeedbackToSetpoint(benchmark::State& state) {
       state.SkipWithError(error.c_str());
       return;
     }
-    // This thread is the control thread, as ControlLoop's: SCHED_FIFO where allowed.
-    const can::ScopedRealtimePriority priority(can::kControlThreadPriority);
-    state.counters["realtime"] = priority.active() ? 1 : 0;
     // 5 s at 100 Hz, latched as found, joint 1 stepping to 5°: the controller works every cycle.
     const double dt = 0.01;
     Eigen::VectorXd desired = Eigen::VectorXd::Zero(f.model.angles());

@@ -15,7 +15,6 @@
 
 #include "core/can/can_transport.h"
 #include "core/can/interface_spec.h"
-#include "core/can/thread_priority.h"
 #include "core/io/arm_file.h"
 #include "core/runtime/can_arm.h"
 #include "core/runtime/control_cycle.h"
@@ -51,9 +50,8 @@ class Armsim {
   /// Starts it with `extra` arguments and waits for its "ready" line.
   bool start(const QStringList& extra = {}) {
     m_process.setProcessChannelMode(QProcess::MergedChannels);
-    m_process.start(
-        binPath("cdhm-armsim"),
-        QStringList{"--can", QString::fromStdString(spec()), "--exit-with-parent"} + extra);
+    m_process.start(binPath("cdhm-armsim"),
+                    QStringList{"--can", QString::fromStdString(spec())} + extra);
     if (!m_process.waitForStarted(10000)) return false;
     return waitFor("cdhm-armsim: ready", 15000);
   }
@@ -110,8 +108,6 @@ struct Console {
     cycle = std::make_unique<runtime::ControlCycle>(arm, *can_arm);
     period_s = 1.0 / rate_hz;
   }
-  // This thread is the console's control thread: SCHED_FIFO where allowed, as ControlLoop's.
-  can::ScopedRealtimePriority priority{can::kControlThreadPriority};
   /// Connects, latches the arm as found and starts holding the latched angles (`run`), or only
   /// connects: every motor then holds where the first reading found it.
   bool start(std::string& error, bool run = true) {

@@ -81,8 +81,7 @@ TEST(CanIntegration, AnExperimentThroughCanArmBehavesLikeTheLockstepRun) {
   // (On a loaded machine the real-time loop may fall behind and skip slots: the rows then skip
   // them.)
   const double overruns = can.summary["loop"].toObject()["overruns"].toDouble();
-  EXPECT_LE(can.rows.back().t_s, lockstep.rows.back().t_s + 1e-9);
-  EXPECT_GT(can.rows.back().t_s, lockstep.rows.back().t_s - 0.2);
+  EXPECT_NEAR(can.rows.back().t_s, lockstep.rows.back().t_s, 0.0101);
   EXPECT_GE(static_cast<double>(can.rows.size()), static_cast<double>(lockstep.rows.size()) / 2)
       << overruns << " overruns";
   EXPECT_EQ(console.can_arm->counters().missed, 0u);
@@ -202,8 +201,7 @@ TEST(CdhmRunHardware, WritesTheSameSummaryAndTelemetryAsTheLockstepRun) {
                                               shippedArm().model);
   // One row a cycle up to the end of the experiment (a late cycle skips the slots it missed).
   ASSERT_FALSE(rows.empty());
-  EXPECT_LE(rows.back().t_s, 1.0 + 1e-9);
-  EXPECT_GT(rows.back().t_s, 0.8);
+  EXPECT_NEAR(rows.back().t_s, 1.0, 0.0101);
   EXPECT_EQ(static_cast<double>(rows.size()), b["loop"].toObject()["cycles"].toDouble());
   EXPECT_TRUE(std::isnan(rows.back().tension_N[0]));
   // The CAN log: strict lines, as many as the interfaces counted.

@@ -94,20 +94,22 @@ void CableController::feedforwardAtReference() {
     m_dT.noalias() = m_tension_pinv * m_err;
     m_eps_ff += m_dT.cwiseProduct(m_stiff_inv);
     // That least-norm stretch leaves every triple's mean tension at T_0. Its common mode, which
-    // changes no torque at the straight arm, is chosen as the paper's follower objective asks: the
-    // triple's tightest cable (the follower that holds the bend) at ε_d, unless that would take a
-    // cable of the triple below T_min by Hooke's law, T_j ≈ T_0j + k_j·(ε_ff,j + the stretch measured
-    // beyond what the feedforward intended). At 10° on joint 1 the least-norm stretch is ±0.7 mm, so
-    // under gravity the cable on the inside of the bend would slacken without the T_min bound.
+    // changes no torque at the straight arm, puts the triple's tightest cable (the follower that
+    // holds the bend) at ε_d, as the paper's follower objective asks, as far as that keeps every
+    // cable of the triple within ε_d ± ff_eps_band_m (commonModeShift), and never takes a cable
+    // below T_min by Hooke's law, T_j ≈ T_0j + k_j·(ε_ff,j + the stretch measured beyond what the
+    // feedforward intended). At 10° on joint 1 the balance needs ≈ 80 N between the follower and the
+    // inside cable, so the T_min bound binds there and the follower stays ≈ +1.1 mm.
     for (int i = 0; i < m_arm.joints(); ++i) {
-      double tightest = -1e300, floor = -1e300;
+      double tightest = -1e300, loosest = 1e300, floor = -1e300;
       for (int local = 0; local < 3; ++local) {
         const int j = m_arm.jointCable(i, local);
         tightest = std::max(tightest, m_eps_ff[j]);
+        loosest = std::min(loosest, m_eps_ff[j]);
         floor = std::max(floor, (m_params.ff_min_tension_N - m_tension0[j]) * m_stiff_inv[j] - m_eps_unintended[j] -
                                     m_eps_ff[j]);
       }
-      const double shift = std::max(m_params.eps_desired_m - tightest, floor);
+      const double shift = std::max(commonModeShift(tightest, loosest, m_params.eps_desired_m - tightest), floor);
       for (int local = 0; local < 3; ++local) m_eps_ff[m_arm.jointCable(i, local)] += shift;
     }
   }
@@ -198,6 +200,17 @@ void CableController::updateReference(double dt_s, const Eigen::Ref<const Eigen:
   m_dl_ff = m_l_ff - m_dl_ff;
 }
 
+double CableController::commonModeShift(double eps_hi, double eps_lo, double wanted) const {
+  // The shifts that keep the triple within ε_d ± band; where its range is wider than the band, the
+  // one that centres it (the smallest largest |ε − ε_d| the torque balance allows).
+  const double band = m_params.ff_eps_band_m;
+  const double lower = m_params.eps_desired_m - band - eps_lo;
+  const double upper = m_params.eps_desired_m + band - eps_hi;
+  if (band <= 0.0) return wanted;
+  if (lower > upper) return m_params.eps_desired_m - 0.5 * (eps_hi + eps_lo);
+  return std::clamp(wanted, lower, upper);
+}
+
 void CableController::update(double dt_s, const Eigen::Ref<const Eigen::VectorXd>& angles_rad,
                              const Eigen::Ref<const Eigen::VectorXd>& desired_rad,
                              const Eigen::Ref<const Eigen::VectorXd>& motor_m) {
@@ -242,16 +255,20 @@ void CableController::update(double dt_s, const Eigen::Ref<const Eigen::VectorXd
   // 3 and 5. Roles and motor increments, Eq. (10)–(11).
   const bool angle_only = p.type == model::ControllerType::kAngleOnly;
   if (ff) {
-    // puller-follower-ff: pullers and followers take their driving lengths. While a triple has a
-    // follower, its elongation is regulated in the triple's common mode, the one motion of its
-    // three cables that changes their tension but not the joint's torque (so this loop cannot fight
-    // the angle loop): toward the followers' ε = ε_d, as in the paper, unless that would take a
-    // cable of the triple below T_min by Hooke's law. The differences between the three
-    // elongations are the torque balance's (a joint held against the geometric stiffness or gravity
-    // needs a tighter follower and a looser puller). A follower still pays out at least half of
-    // what the kinematics asks.
+    // puller-follower-ff: pullers and followers take their driving lengths. Each triple's
+    // elongation is regulated in its common mode, the one motion of its three cables that changes
+    // their tension but not the joint's torque (so this loop cannot fight the angle loop). The
+    // differences between the three elongations are the torque balance's (a joint held against the
+    // geometric stiffness or gravity needs a tighter follower and a looser puller); the common mode
+    // takes the followers' mean ε to ε_d, as the paper asks, as far as that keeps every cable of the
+    // triple within ε_d ± ff_eps_band_m (commonModeShift), and never takes a cable below T_min by
+    // Hooke's law. While a follower pays out it still pays out at least half of what the kinematics
+    // asks (Eq. 11). At rest the regulation goes on with the roles the motion left: regulating only
+    // while a follower moves, as the paper's law does, left joint 6's follower at −1.4 mm after the
+    // six-joint sequence.
     for (int i = 0; i < n_joints; ++i) {
-      double follower_eps = 0.0, floor = -1e300, bound = 1e300;
+      double floor = -1e300, bound = 1e300, follower_eps = 0.0;
+      double eps_lo = 1e300, eps_hi = -1e300;
       int followers = 0;
       for (int local = 0; local < 3; ++local) {
         const int j = m_arm.jointCable(i, local);
@@ -261,17 +278,18 @@ void CableController::update(double dt_s, const Eigen::Ref<const Eigen::VectorXd
         if (dl > kRoleHoldSpeedMS * dt_s) m_roles[j] = CableRole::kPuller;
         else if (dl < -kRoleHoldSpeedMS * dt_s) m_roles[j] = CableRole::kFollower;
         floor = std::max(floor, (p.ff_min_tension_N - m_tension0[j]) * m_stiff_inv[j] - m_eps[j]);
-        if (m_roles[j] == CableRole::kFollower && dl < 0.0) {
+        eps_lo = std::min(eps_lo, m_eps[j]);
+        eps_hi = std::max(eps_hi, m_eps[j]);
+        if (m_roles[j] == CableRole::kFollower) {
           follower_eps += m_eps[j];
-          bound = std::min(bound, -0.5 * dl);
           ++followers;
+          if (dl < 0.0) bound = std::min(bound, -0.5 * dl);
         }
       }
-      double common = 0.0;
-      if (followers) {
-        const double error = std::max(p.eps_desired_m - follower_eps / followers, floor);
-        common = std::min(p.k_eps_per_s * dt_s * error, bound);
-      }
+      const double wanted = followers ? p.eps_desired_m - follower_eps / followers
+                                      : p.eps_desired_m - 0.5 * (eps_lo + eps_hi);
+      const double error = std::max(commonModeShift(eps_hi, eps_lo, wanted), floor);
+      const double common = std::min(p.k_eps_per_s * dt_s * error, bound);
       for (int local = 0; local < 3; ++local) {
         const int j = m_arm.jointCable(i, local);
         m_dl_m[j] = m_dl_theta[j] + common;

@@ -96,6 +96,10 @@ class CableController {
 
   /// puller-follower-ff: below this path speed (m/s) a cable keeps the role it had.
   static constexpr double kRoleHoldSpeedMS = 1e-4;
+  /// puller-follower-ff: the common-mode shift of a triple whose elongations span [eps_lo, eps_hi]:
+  /// `wanted` (the follower objective) clamped to keep the triple inside ε_d ± ff_eps_band_m, or the
+  /// centring shift where the span is wider than the band. The caller applies the T_min floor.
+  double commonModeShift(double eps_hi, double eps_lo, double wanted) const;
   /// puller-follower-ff: the rate (rad/s) over which the friction feedforward changes sign.
   static constexpr double kFrictionRateRadS = 0.1;
   /// puller-follower-ff: averaging time (s) of the stretch measured beyond what was intended.

@@ -243,6 +243,7 @@ void readControllerParams(const JsonReader& r, model::ControllerParams& c, bool 
   num("ref_speed_m_s", c.ref_speed_m_s);
   num("ref_accel_time_s", c.ref_accel_time_s);
   num("ff_min_tension_N", c.ff_min_tension_N);
+  num("ff_eps_band_m", c.ff_eps_band_m);
   num("ff_friction", c.ff_friction);
   num("fb_filter_time_s", c.fb_filter_time_s);
 }

@@ -152,6 +152,7 @@ std::vector<ModelError> validate(const ArmModel& m) {
   c.range("controller.fb_filter_time_s", m.controller.fb_filter_time_s, 0.0, 1.0);
   c.range("controller.ff_friction", m.controller.ff_friction, 0.0, 2.0);
   c.range("controller.ff_min_tension_N", m.controller.ff_min_tension_N, 0.0, m.cable.pretension_N);
+  c.range("controller.ff_eps_band_m", m.controller.ff_eps_band_m, 0.0, 0.01);
   if (m.controller.max_speed_m_s > m.motors.max_speed_m_s)
     c.fail("controller.max_speed_m_s", "must not exceed motors.max_speed_m_s");
   // simulation

@@ -110,6 +110,7 @@ struct ControllerParams {
   double fb_filter_time_s = 0;      ///< puller-follower-ff: low-pass of the feedback's angle error
   double ff_friction = 0;           ///< puller-follower-ff: fraction of the pin friction fed forward
   double ff_min_tension_N = 0;      ///< puller-follower-ff: least tension the feedforward leaves a cable
+  double ff_eps_band_m = 0;         ///< puller-follower-ff: |ε − ε_d| the follower objective may not push a cable beyond
   double dead_zone_alpha_rad = 0;
   double dead_zone_beta_rad = 0;
   double eps_desired_m = 0;         ///< ε_d of every cable (0: the pretensioned status)

@@ -107,4 +107,16 @@ Path paperLikePath(double start_x_m) {
   return Path(std::move(spec));
 }
 
+std::optional<Path> namedPreset(const std::string& name, double start_x_m) {
+  if (name == "straight") return straightPath(1.0, start_x_m);
+  if (name == "arc") return arcPath(1.5, 35.0 * std::numbers::pi / 180.0, start_x_m);
+  if (name == "s-curve") return sCurvePath(1.0, 0.1, start_x_m);
+  if (name == "helix") return helixPath(1.0, 2.0, 0.2, start_x_m);
+  if (name == "paper-like") return paperLikePath(start_x_m);
+  return std::nullopt;
+}
+
+std::string presetNames() { return "straight, arc, s-curve, helix, paper-like"; }
+
 }  // namespace cdhm::planning
+

@@ -6,6 +6,9 @@
 // and every 10 mm and splined with their exact end tangents: the spline is within about 1e-9 m of
 // the analytic curve.
 
+#include <optional>
+#include <string>
+
 #include "core/planning/path.h"
 
 namespace cdhm::planning {
@@ -35,5 +38,13 @@ Path helixPath(double radius_m, double rise_per_turn_m, double turns, double sta
 /// 0.82 and 0.98 m, so that a tip entering it at f_b = 0 visits all six within 1 m of feed.
 /// Curvature at most 2.4 1/m (at its start); the paper's arm follows it with every angle below 15°.
 Path paperLikePath(double start_x_m = 0.0);
+
+/// The presets by name, with fixed sizes an operator can start from (the console's list, the
+/// experiment files' `"preset"`): "straight" (1 m), "arc" (R 1.5 m turning 35° to the left),
+/// "s-curve" (1 m long, 0.1 m sideways), "helix" (R 1 m, 2 m rise per turn, 0.2 turns),
+/// "paper-like" (paperLikePath). nullopt for an unknown name.
+std::optional<Path> namedPreset(const std::string& name, double start_x_m = 0.0);
+/// The names namedPreset knows, comma-separated.
+std::string presetNames();
 
 }  // namespace cdhm::planning

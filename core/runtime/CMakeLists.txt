@@ -12,9 +12,10 @@ add_library(cdhm_runtime
   control_loop.cpp
   session.cpp
   recorder.cpp
+  path_execution.cpp
 )
 add_library(cdhm::runtime ALIAS cdhm_runtime)
-target_link_libraries(cdhm_runtime PUBLIC cdhm::control cdhm::sim cdhm::io Qt6::Core Threads::Threads)
+target_link_libraries(cdhm_runtime PUBLIC cdhm::control cdhm::sim cdhm::io cdhm::planning Qt6::Core Threads::Threads)
 target_compile_definitions(cdhm_runtime PRIVATE CDHM_PROGRAM_VERSION="${PROJECT_VERSION}")
 # The Arm over CAN (CanArm): the CANopen master of the drives and sensor boards on cdhm::can_bus.
 target_sources(cdhm_runtime PRIVATE can_arm.cpp)

@@ -5,8 +5,15 @@
 #include <numbers>
 #include <set>
 
+#include <QDir>
+#include <QFileInfo>
+#include <QJsonArray>
+
 #include "core/io/arm_file.h"
 #include "core/io/json_reader.h"
+#include "core/planning/path_csv.h"
+#include "core/planning/path_presets.h"
+#include "core/planning/tip_following_planner.h"
 
 namespace cdhm::runtime {
 namespace {
@@ -27,6 +34,82 @@ double readAngle(const io::JsonReader& r, const char* key, double soft_limit_rad
     r.fail(key, std::to_string(deg) + " deg is beyond the soft limit of +-" +
                     std::to_string(soft_limit_rad / kDeg) + " deg");
   return deg * kDeg;
+}
+
+// The `path` section (docs/cli.md): the curve (waypoints, a CSV file or a preset), its markers,
+// where its coordinates start, and how it is fed.
+PathSpec readPathSection(const io::JsonReader& p, const model::ArmModel& arm) {
+  PathSpec out;
+  const int sources = p.has("waypoints_m") + p.has("file") + p.has("preset");
+  if (sources != 1) p.fail("give exactly one of waypoints_m, file and preset");
+  // "tip" (default): the origin is the straight arm's tip at feed 0, where the feed starts, so the
+  // tip enters the path as soon as the arm is fed. "base": the coordinates are the base frame B.
+  const std::string origin = p.string("origin", "tip");
+  if (origin != "tip" && origin != "base") p.fail("origin", "must be \"tip\" or \"base\", got \"" + origin + "\"");
+  const Eigen::Vector3d shift(origin == "tip" ? planning::straightTipX(arm) : 0.0, 0.0, 0.0);
+  if (p.has("waypoints_m")) {
+    const QJsonArray pts = p.array("waypoints_m");
+    for (qsizetype k = 0; k < pts.size(); ++k) {
+      const QJsonArray xyz = pts[k].toArray();
+      if (!pts[k].isArray() || xyz.size() != 3 || !xyz[0].isDouble() || !xyz[1].isDouble() || !xyz[2].isDouble())
+        throw io::InputError(p.file(), p.fieldPath("waypoints_m") + "[" + std::to_string(k) + "]",
+                             "must be [x, y, z] in metres");
+      out.spec.waypoints_m.emplace_back(xyz[0].toDouble(), xyz[1].toDouble(), xyz[2].toDouble());
+    }
+    if (out.spec.waypoints_m.size() < 2) p.fail("waypoints_m", "needs at least 2 waypoints");
+  } else if (p.has("file")) {
+    const std::string name = p.string("file");
+    const std::string file = QFileInfo(QString::fromStdString(p.file())).absoluteDir().filePath(QString::fromStdString(name)).toStdString();
+    try {
+      out.spec = planning::readPathCsvFile(file);
+    } catch (const planning::PathError& err) {
+      p.fail("file", err.what());
+    }
+  } else {
+    out.preset = p.string("preset");
+    const std::optional<planning::Path> preset = planning::namedPreset(out.preset);
+    if (!preset)
+      p.fail("preset", "unknown preset \"" + out.preset + "\" (known: " + planning::presetNames() + ")");
+    out.spec = preset->spec();
+  }
+  if (p.has("markers")) {
+    out.spec.markers.clear();
+    const std::vector<io::JsonReader> markers = p.objects("markers");
+    for (const io::JsonReader& m : markers) {
+      planning::MarkerSpec ms;
+      ms.name = m.string("name");
+      ms.waypoint = m.integer("waypoint");
+      m.finish();
+      out.spec.markers.push_back(ms);
+    }
+  }
+  for (Eigen::Vector3d& w : out.spec.waypoints_m) w += shift;
+  if (const auto problem = planning::findPathSpecProblem(out.spec)) {
+    try {
+      planning::throwPathSpecProblem(*problem);
+    } catch (const planning::PathError& err) {
+      throw io::InputError(p.file(), p.fieldPath(err.where().c_str()), err.reason());
+    }
+  }
+  out.feed_speed_m_s = p.number("feed_speed_mm_s") / 1000.0;
+  if (!(out.feed_speed_m_s > 0) || out.feed_speed_m_s > arm.feed.max_speed_m_s + 1e-12)
+    p.fail("feed_speed_mm_s", "must be > 0 and at most the feed's " + std::to_string(arm.feed.max_speed_m_s * 1000) + " mm/s");
+  out.feed_accel_m_s2 = p.number("feed_accel_mm_s2", 0.0) / 1000.0;
+  if (out.feed_accel_m_s2 < 0 || out.feed_accel_m_s2 > arm.feed.max_accel_m_s2 + 1e-12)
+    p.fail("feed_accel_mm_s2", "must be > 0 and at most the feed's " + std::to_string(arm.feed.max_accel_m_s2 * 1000) + " mm/s2");
+  if (p.has("feed_mm")) {
+    out.feed_m = p.number("feed_mm") / 1000.0;
+    if (!(*out.feed_m > 0) || *out.feed_m > arm.feed.travel_max_m - arm.feed.travel_min_m)
+      p.fail("feed_mm", "must be > 0 and within the feed's travel");
+  }
+  out.start_s = p.number("start_s", 1.0);
+  if (out.start_s < 0) p.fail("start_s", "must be >= 0");
+  out.reverse = p.boolean("reverse", false);
+  out.dwell_s = p.number("dwell_s", 1.0);
+  if (out.dwell_s < 0) p.fail("dwell_s", "must be >= 0");
+  out.move_to_start = p.boolean("move_to_start", false);
+  p.finish();
+  return out;
 }
 
 }  // namespace
@@ -97,23 +180,7 @@ Experiment loadExperiment(const std::string& path, const model::ArmModel& arm) {
       e.waveforms.push_back(f);
     }
   }
-  if (root.has("path")) {
-    const io::JsonReader p = root.object("path");
-    PathSpec spec;
-    const QJsonArray pts = p.array("waypoints_m");
-    for (qsizetype k = 0; k < pts.size(); ++k) {
-      const QJsonArray xyz = pts[k].toArray();
-      if (!pts[k].isArray() || xyz.size() != 3 || !xyz[0].isDouble() || !xyz[1].isDouble() || !xyz[2].isDouble())
-        throw io::InputError(path, p.fieldPath("waypoints_m") + "[" + std::to_string(k) + "]", "must be [x, y, z] in metres");
-      spec.waypoints_m.emplace_back(xyz[0].toDouble(), xyz[1].toDouble(), xyz[2].toDouble());
-    }
-    if (spec.waypoints_m.size() < 2) p.fail("waypoints_m", "needs at least 2 waypoints");
-    spec.feed_speed_m_s = p.number("feed_speed_mm_s") / 1000.0;
-    if (!(spec.feed_speed_m_s > 0) || spec.feed_speed_m_s > arm.feed.max_speed_m_s)
-      p.fail("feed_speed_mm_s", "must be > 0 and at most the feed's " + std::to_string(arm.feed.max_speed_m_s * 1000) + " mm/s");
-    p.finish();
-    e.path = spec;
-  }
+  if (root.has("path")) e.path = readPathSection(root.object("path"), arm);
   // A target plus its waveform must stay inside the soft limit too.
   for (const Waveform& f : e.waveforms) {
     double base = 0;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/model/arm_model.h"
+#include "core/planning/path_spec.h"
 
 namespace cdhm::runtime {
 
@@ -27,10 +28,17 @@ struct Waveform {
   double end_s() const { return start_s + cycles * period_s; }
 };
 
-/// A curved path to trace by tip following while feeding (core/planning).
+/// A curved path to trace by tip following while feeding (core/planning, PathExecution).
 struct PathSpec {
-  std::vector<Eigen::Vector3d> waypoints_m;
-  double feed_speed_m_s = 0;
+  planning::PathSpec spec;       ///< waypoints in the base frame B (after the origin shift), markers
+  std::string preset;            ///< the preset it came from ("paper-like", …), or empty
+  double feed_speed_m_s = 0;     ///< cruise speed of the feed
+  double feed_accel_m_s2 = 0;    ///< 0: the feed's own limit
+  std::optional<double> feed_m;  ///< how far to feed; nullopt: until the tip reaches the path's end
+  double start_s = 1.0;          ///< when feeding starts on the experiment's clock
+  bool reverse = false;          ///< back out along the path after the end
+  double dwell_s = 1.0;          ///< at the end before backing out
+  bool move_to_start = false;    ///< move to the first pose first instead of refusing a far one
 };
 
 struct Experiment {

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 
@@ -14,12 +15,121 @@
 #include "core/io/json_reader.h"
 #include "core/model/kinematics.h"
 #include "core/runtime/control_cycle.h"
+#include "core/runtime/path_execution.h"
 #include "core/runtime/simulated_arm.h"
 
 namespace cdhm::runtime {
 namespace {
 
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+// With "move_to_start", how long the arm may take to reach the path's first pose.
+constexpr double kMoveToStartTimeoutS = 20.0;
+
+// The shape against the path, per phase of the run (summary.json's "path").
+struct PathFigures {
+  struct Stats {
+    double tip_sq_sum = 0, tip_max = 0, center_max = 0;
+    int center_worst_joint = 0;
+    long n = 0;
+    void add(const PathDeviation& d) {
+      tip_sq_sum += d.tip_m * d.tip_m;
+      tip_max = std::max(tip_max, d.tip_m);
+      if (d.max_center_m > center_max) {
+        center_max = d.max_center_m;
+        center_worst_joint = d.worst_joint;
+      }
+      ++n;
+    }
+    QJsonObject json() const {
+      return {{"tip_rms_error_mm", n ? 1000.0 * std::sqrt(tip_sq_sum / n) : 0.0},
+              {"tip_max_error_mm", 1000.0 * tip_max},
+              {"joint_center_max_error_mm", 1000.0 * center_max},
+              {"worst_joint", center_worst_joint},
+              {"cycles", static_cast<double>(n)}};
+    }
+  };
+  Stats all, in, out, truth_all;
+  bool has_truth = false;
+  double started_s = -1, at_end_s = -1, done_s = -1;
+  struct MarkerPass {
+    std::string name;
+    double s_m = 0, t_s = -1, tip_error_m = 0;
+  };
+  std::vector<MarkerPass> markers;
+  bool markers_ready = false;
+  // The tip (true where known) when feeding starts and when the reverse-out ends.
+  Eigen::Vector3d tip_at_start = Eigen::Vector3d::Zero(), tip_at_done = Eigen::Vector3d::Zero();
+  bool have_done_tip = false;
+
+  void add(const PathExecution& exec, const Eigen::VectorXd& angles, const Eigen::VectorXd* truth, double feed_m,
+           double t_s) {
+    if (!markers_ready) {
+      for (const planning::Marker& m : exec.path().markers()) markers.push_back({m.name, m.s_m});
+      markers_ready = true;
+    }
+    const PathDeviation d = exec.deviation(angles, feed_m);
+    const Eigen::VectorXd& shape = truth ? *truth : angles;
+    all.add(d);
+    (exec.phase() == PathPhase::kReversing || exec.phase() == PathPhase::kDone ? out : in).add(d);
+    if (truth) {
+      has_truth = true;
+      truth_all.add(exec.deviation(*truth, feed_m));
+    }
+    if (all.n == 1) tip_at_start = exec.tipOf(shape, feed_m);
+    if (exec.phase() == PathPhase::kDone && !have_done_tip) {
+      tip_at_done = exec.tipOf(shape, feed_m);
+      have_done_tip = true;
+    }
+    // The first cycle the tip's target reaches a marker, feeding in.
+    for (MarkerPass& m : markers)
+      if (m.t_s < 0 && exec.phase() != PathPhase::kReversing && exec.tipArcLength() >= m.s_m) {
+        m.t_s = t_s;
+        m.tip_error_m = d.tip_m;
+      }
+  }
+
+  QJsonObject toJson(const PathExecution& exec, const PathSpec& spec) const {
+    QJsonObject o = all.json();
+    o["from"] = "sensors";
+    o["length_m"] = exec.path().length();
+    if (!spec.preset.empty()) o["preset"] = QString::fromStdString(spec.preset);
+    o["feed_begin_mm"] = 1000.0 * exec.feedBegin();
+    o["feed_end_mm"] = 1000.0 * exec.feedEnd();
+    o["feed_speed_mm_s"] = 1000.0 * spec.feed_speed_m_s;
+    o["final_phase"] = pathPhaseName(exec.phase());
+    o["progress"] = exec.progress();
+    o["completed"] = spec.reverse ? exec.phase() == PathPhase::kDone : at_end_s >= 0;
+    o["started_s"] = started_s;
+    o["at_end_s"] = at_end_s;
+    if (spec.reverse) o["done_s"] = done_s;
+    if (have_done_tip) o["return_tip_error_mm"] = 1000.0 * (tip_at_done - tip_at_start).norm();
+    o["feeding_in"] = in.json();
+    if (spec.reverse) o["reverse_out"] = out.json();
+    if (has_truth) {
+      QJsonObject t = truth_all.json();
+      t["from"] = "the simulator's true angles";
+      o["truth"] = t;
+    }
+    QJsonArray ms;
+    for (const MarkerPass& m : markers) {
+      QJsonObject j{{"name", QString::fromStdString(m.name)}, {"s_m", m.s_m}};
+      if (m.t_s >= 0) {
+        j["t_s"] = m.t_s;
+        j["tip_error_mm"] = 1000.0 * m.tip_error_m;
+      } else {
+        j["t_s"] = QJsonValue();
+      }
+      ms.append(j);
+    }
+    o["markers"] = ms;
+    if (!exec.warnings().empty()) {
+      QJsonArray w;
+      for (const std::string& s : exec.warnings()) w.append(QString::fromStdString(s));
+      o["warnings"] = w;
+    }
+    return o;
+  }
+};
 
 std::unique_ptr<QFile> openForWriting(const QString& path) {
   auto f = std::make_unique<QFile>(path);
@@ -61,8 +171,6 @@ class Pacer {
 }  // namespace
 
 ExperimentResult runExperiment(const Experiment& e, const model::ArmModel& base_arm, const std::string& out_dir) {
-  // Never ignore part of a file silently: paths parse, but their execution is not built yet.
-  if (e.path) throw io::InputError(e.source, "path", "tracing a path by tip following is not available in this build yet");
   model::ArmModel arm = base_arm;
   arm.controller = e.controller;
   arm.sim = e.sim;
@@ -73,9 +181,20 @@ ExperimentResult runExperiment(const Experiment& e, const model::ArmModel& base_
 ExperimentResult runExperimentOn(const Experiment& e, const model::ArmModel& arm, Arm& hw,
                                  const RunSetup& setup, const std::string& out_dir) {
   const auto wall_start = std::chrono::steady_clock::now();
-  if (e.path)
-    throw io::InputError(e.source, "path",
-                         "tracing a path by tip following is not available in this build yet");
+  // A path is checked whole before anything moves (PathExecution's constructor).
+  std::optional<PathExecution> exec;
+  if (e.path) {
+    try {
+      FeedSettings feed;
+      feed.speed_m_s = e.path->feed_speed_m_s;
+      feed.accel_m_s2 = e.path->feed_accel_m_s2;
+      feed.begin_m = arm.feed.travel_min_m;
+      if (e.path->feed_m) feed.end_m = feed.begin_m + *e.path->feed_m;
+      exec.emplace(arm, planning::Path(e.path->spec), feed);
+    } catch (const planning::PathError& err) {
+      throw io::InputError(e.source, "path", err.what());
+    }
+  }
   ControlCycle cycle(arm, hw);
   const double dt = 1.0 / e.controller.rate_hz;
 
@@ -136,11 +255,43 @@ ExperimentResult runExperimentOn(const Experiment& e, const model::ArmModel& arm
   int clamped = 0;
   result.rows.reserve(static_cast<size_t>(cycles) + 1);
   long rows = 0;
+  PathFigures path_figures;
+  double at_end_since = -1;
   for (long c = 0; c <= cycles; ++c, ++rows) {
     c = pacer.wait(k0 + c) - k0;  // a late real-time cycle skips the slots it missed
     if (c > cycles) break;
     const double t = c * dt;
     e.desiredAt(t, desired);
+    if (exec) {
+      const PathSpec& ps = *e.path;
+      if (exec->phase() == PathPhase::kIdle) {
+        if (ps.move_to_start) desired = exec->firstPose();
+        if (t >= ps.start_s) {
+          std::string why;
+          if (exec->start(cycle.reading().angles_rad, why)) {
+            path_figures.started_s = t;
+          } else if (!ps.move_to_start || t > ps.start_s + kMoveToStartTimeoutS) {
+            throw io::InputError(e.source, "path",
+                                 "cannot start at t = " + std::to_string(t) + " s: " + why +
+                                     (ps.move_to_start ? " (not reached within the move-to-start time)"
+                                                       : " (or set \"move_to_start\": true)"));
+          }
+        }
+      }
+      if (exec->phase() != PathPhase::kIdle) {
+        if (exec->phase() == PathPhase::kAtEnd) {
+          if (at_end_since < 0) {
+            at_end_since = t;
+            path_figures.at_end_s = t;
+          }
+          if (ps.reverse && t - at_end_since >= ps.dwell_s) exec->reverse();
+        }
+        double feed_sp = 0;
+        exec->step(dt, desired, feed_sp);
+        cycle.setFeedSetpoint(feed_sp);
+        if (exec->phase() == PathPhase::kDone && path_figures.done_s < 0) path_figures.done_s = t;
+      }
+    }
     clamped += cycle.setDesired(desired);
     cycle.step((k0 + c) * dt, dt);
     if (cycle.state() != State::kRunning)
@@ -160,6 +311,8 @@ ExperimentResult runExperimentOn(const Experiment& e, const model::ArmModel& arm
     row.feed_mm = rd.feed_m * 1000.0;
     model::forwardKinematics(arm, rd.angles_rad, rd.feed_m, pose);
     row.tip_mm = pose.tip_m * 1000.0;
+    if (exec && exec->phase() != PathPhase::kIdle)
+      path_figures.add(*exec, rd.angles_rad, hw.truth() ? &hw.truth()->angles_rad : nullptr, rd.feed_m, t);
     if (csv) csv->write((telemetryLine(row, hw.truth() != nullptr) + "\n").c_str());
     result.rows.push_back(std::move(row));
   }
@@ -190,6 +343,7 @@ ExperimentResult runExperimentOn(const Experiment& e, const model::ArmModel& arm
         "pretensioned beforehand";
     out["pretension"] = p;
   }
+  if (exec) out["path"] = path_figures.toJson(*exec, *e.path);
   if (setup.annotate) setup.annotate(out);
   result.summary = out;
   if (csv) {

@@ -84,12 +84,6 @@ TEST(ExperimentRunner, SameSeedSameTelemetry) {
   }
 }
 
-TEST(ExperimentRunner, APathIsRefusedUntilItsExecutionExists) {
-  Experiment e = shortStep();
-  e.path = PathSpec{{Eigen::Vector3d::Zero(), Eigen::Vector3d(0.5, 0.1, 0)}, 0.02};
-  EXPECT_THROW(runExperiment(e, test::defaultArm(), ""), io::InputError);
-}
-
 TEST(ExperimentRunner, UnwritableOutputIsAnError) {
   EXPECT_THROW(runExperiment(shortStep(), test::defaultArm(), "/proc/no-such-dir/out"), std::runtime_error);
 }

@@ -41,7 +41,7 @@ class ExperimentFile : public ::testing::Test {
 
 TEST_F(ExperimentFile, ShippedExperimentsLoad) {
   for (const char* name : {"single-joint-alpha-step", "single-joint-beta-step", "single-joint-trajectory",
-                           "angle-only-slackness", "six-joint-sequence"}) {
+                           "angle-only-slackness", "six-joint-sequence", "curved-trajectory"}) {
     EXPECT_NO_THROW(loadExperiment(test::resourcePath(std::string("experiments/") + name + ".json"), test::defaultArm()))
         << name;
   }

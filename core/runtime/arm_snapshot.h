@@ -10,6 +10,7 @@
 #include "core/model/arm_model.h"
 #include "core/runtime/arm.h"
 #include "core/runtime/control_cycle.h"
+#include "core/runtime/path_execution.h"
 
 namespace cdhm::runtime {
 
@@ -38,6 +39,19 @@ struct ArmSnapshot {
   Eigen::Vector3d tip_m = Eigen::Vector3d::Zero();  ///< from the measured angles (Eq. 8)
   ArmFault fault;
   LoopStats loop;
+  /// The path being traced (ControlLoop::setPath), if any.
+  struct PathState {
+    bool loaded = false;
+    PathPhase phase = PathPhase::kIdle;
+    double progress = 0;           ///< 0..1 of the feed range
+    double tip_s_m = 0;            ///< arc length of the tip's target
+    double feed_ref_m = 0;         ///< the feed reference
+    double tip_error_m = 0;        ///< the measured tip's distance from the path
+    double max_center_error_m = 0;  ///< the worst joint centre's distance from the path
+    int worst_joint = 0;
+    std::uint32_t refusals = 0;    ///< counts refused starts; `refusal` is the latest reason
+    std::array<char, 200> refusal{};
+  } path;
   std::uint64_t sequence = 0;               ///< increases by one per published snapshot
 
   explicit ArmSnapshot(const model::ArmModel& arm = {});
@@ -45,7 +59,10 @@ struct ArmSnapshot {
 
 /// A request to the control thread. Fixed size: no allocation when queued.
 struct Command {
-  enum class Kind : std::uint8_t { kPretension, kLatch, kStart, kHold, kEStop, kAcknowledge, kSetTargets, kSetParams, kSetFeed };
+  enum class Kind : std::uint8_t {
+    kPretension, kLatch, kStart, kHold, kEStop, kAcknowledge, kSetTargets, kSetParams, kSetFeed,
+    kPathStart, kPathPause, kPathResume, kPathReverse, kPathStop  ///< the path of ControlLoop::setPath
+  };
   Kind kind = Kind::kHold;
   std::array<double, 128> targets_rad{};  ///< kSetTargets: [α1, β1, …] for the arm's joints
   model::ControllerParams params;          ///< kSetParams

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 
 #include "core/runtime/recorder.h"
 
@@ -101,12 +102,77 @@ void ControlLoop::applyCommands() {
         break;
       case Command::Kind::kSetParams: m_cycle.setParams(m_scratch.params); break;
       case Command::Kind::kSetFeed: m_cycle.setFeedSetpoint(m_scratch.feed_m); break;
+      case Command::Kind::kPathStart:
+        if (m_path) {
+          std::string why;  // allocates only to say why a start is refused (not a cycle's work)
+          if (m_cycle.state() != State::kRunning) {
+            why = "the arm is not running: pretension and start it first";
+          } else if (!m_path->start(m_cycle.reading().angles_rad, why)) {
+          } else {
+            break;
+          }
+          ++m_path_state.refusals;
+          std::snprintf(m_path_state.refusal.data(), m_path_state.refusal.size(), "%s", why.c_str());
+        }
+        break;
+      case Command::Kind::kPathPause: if (m_path) m_path->pause(); break;
+      case Command::Kind::kPathResume: if (m_path) m_path->resume(); break;
+      case Command::Kind::kPathReverse: if (m_path) m_path->reverse(); break;
+      case Command::Kind::kPathStop: if (m_path) m_path->stop(); break;
     }
   }
 }
 
+std::unique_ptr<PathExecution> ControlLoop::setPath(std::unique_ptr<PathExecution> path) {
+  if (!running()) {
+    // No loop thread: swap here (lockstep use, or before start()).
+    std::unique_ptr<PathExecution> old = std::move(m_path_owner);
+    m_path_owner = std::move(path);
+    m_path = m_path_owner.get();
+    return old;
+  }
+  // Hand the new one over and wait for the loop to take it (one cycle); it hands the old one back.
+  m_path_next.store(path.release(), std::memory_order_release);
+  m_path_swap.store(true, std::memory_order_release);
+  while (m_path_swap.load(std::memory_order_acquire) && running()) std::this_thread::yield();
+  if (m_path_swap.exchange(false)) {  // the loop stopped meanwhile: swap here
+    PathExecution* next = m_path_next.exchange(nullptr);
+    std::unique_ptr<PathExecution> old = std::move(m_path_owner);
+    m_path_owner.reset(next);
+    m_path = next;
+    return old;
+  }
+  return std::move(m_retired_path);
+}
+
+void ControlLoop::stepPath() {
+  if (m_path_swap.load(std::memory_order_acquire)) {
+    m_retired_path = std::move(m_path_owner);
+    m_path_owner.reset(m_path_next.exchange(nullptr, std::memory_order_acq_rel));
+    m_path = m_path_owner.get();
+    m_path_state = {};
+    m_path_swap.store(false, std::memory_order_release);
+  }
+  if (!m_path) return;
+  const PathPhase ph = m_path->phase();
+  const bool moving = ph == PathPhase::kFeedingIn || ph == PathPhase::kReversing;
+  if (m_cycle.state() != State::kRunning) {
+    // Holding, a fault or an e-stop: the feed reference brakes (the arm is held by the cycle).
+    if (moving) m_path->pause();
+    return;
+  }
+  // Idle, done, or stopped and braked to rest: the operator's targets rule again.
+  if (ph == PathPhase::kIdle || ph == PathPhase::kDone || (ph == PathPhase::kStopped && m_path->feedSpeed() == 0.0))
+    return;
+  double feed = 0;
+  m_path->step(m_period, m_targets, feed);
+  m_cycle.setDesired(m_targets);
+  m_cycle.setFeedSetpoint(feed);
+}
+
 void ControlLoop::cycleOnce(double t_s) {
   applyCommands();
+  stepPath();
   m_cycle.step(t_s, m_period);
 }
 
@@ -130,6 +196,21 @@ void ControlLoop::publish(double t_s) {
   s.tip_m = m_pose.tip_m;
   s.fault = m_cycle.lastFault();
   s.loop = m_stats;
+  if (m_path) {
+    ArmSnapshot::PathState& p = m_path_state;
+    p.loaded = true;
+    p.phase = m_path->phase();
+    p.progress = m_path->progress();
+    p.tip_s_m = m_path->tipArcLength();
+    p.feed_ref_m = m_path->feedReference();
+    const PathDeviation d = m_path->deviation(r.angles_rad, r.feed_m);
+    p.tip_error_m = d.tip_m;
+    p.max_center_error_m = d.max_center_m;
+    p.worst_joint = d.worst_joint;
+    s.path = p;
+  } else {
+    s.path = {};
+  }
   s.sequence = ++m_sequence;
   m_recorder_users.fetch_add(1);
   if (Recorder* rec = m_recorder.load()) {

@@ -52,6 +52,13 @@ class ControlLoop {
 
   double period() const { return m_period; }
 
+  /// Any thread but the loop's: the path to trace from the next cycle on (built and checked by the
+  /// caller: PathExecution's constructor is not real-time), or nullptr to drop it. The previous one
+  /// is returned once the loop no longer uses it (the caller destroys it, off the loop's thread).
+  /// While the arm is not Running a moving path is paused; kPathStart starts it from the arm's
+  /// present angles (refused far from its first pose: snapshot().path.refusal says why).
+  std::unique_ptr<PathExecution> setPath(std::unique_ptr<PathExecution> path);
+
   /// Any thread: from the next cycle on, every cycle is queued to `recorder`.
   void setRecorder(Recorder* recorder) { m_recorder.store(recorder); }
   /// Any thread but the loop's: stops recording and returns once the loop no longer uses the
@@ -78,6 +85,13 @@ class ControlLoop {
   Eigen::VectorXd m_targets;
   LatestValueBox<ArmSnapshot> m_box;
   model::ArmPose m_pose;
+  void stepPath();
+  std::atomic<PathExecution*> m_path_next{nullptr};
+  std::atomic<bool> m_path_swap{false};
+  std::atomic<int> m_path_users{0};
+  PathExecution* m_path = nullptr;  // the loop's; owned by m_path_owner
+  std::unique_ptr<PathExecution> m_path_owner, m_retired_path;
+  ArmSnapshot::PathState m_path_state;
   std::atomic<Recorder*> m_recorder{nullptr};
   std::atomic<int> m_recorder_users{0};
   std::unique_ptr<RecordSample> m_record;  // preallocated (it is large)

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <thread>
 
+#include "core/planning/path_presets.h"
 #include "core/runtime/simulated_arm.h"
 #include "tests/support/test_arm.h"
 
@@ -110,6 +111,81 @@ TEST(ControlLoop, CommandsReachTheCycleInOrderInLockstep) {
   EXPECT_FALSE(f.loop.takeTransition(t));
 }
 
+TEST(ControlLoop, TracesAPathFeedingTheArmAndPausesItWhenTheArmIsHeld) {
+  LoopFixture f;
+  f.loop.runLockstep(1);
+  f.loop.post(Command::of(Command::Kind::kLatch));
+  f.loop.post(Command::of(Command::Kind::kStart));
+  f.loop.runLockstep(50);
+  FeedSettings feed;
+  feed.speed_m_s = 0.05;
+  EXPECT_EQ(f.loop.setPath(std::make_unique<PathExecution>(
+                f.arm, planning::paperLikePath(planning::straightTipX(f.arm)), feed)),
+            nullptr);
+  f.loop.runLockstep(1);
+  ASSERT_TRUE(f.loop.updateSnapshot());
+  EXPECT_TRUE(f.loop.snapshot().path.loaded);
+  EXPECT_EQ(f.loop.snapshot().path.phase, PathPhase::kIdle);
+  f.loop.post(Command::of(Command::Kind::kPathStart));
+  f.loop.runLockstep(300);  // 3 s at up to 50 mm/s
+  ASSERT_TRUE(f.loop.updateSnapshot());
+  const ArmSnapshot& s = f.loop.snapshot();
+  EXPECT_EQ(s.path.phase, PathPhase::kFeedingIn);
+  EXPECT_GT(s.path.feed_ref_m, 0.1);
+  EXPECT_NEAR(s.path.progress, s.path.feed_ref_m / f.arm.feed.travel_max_m, 1e-9);
+  EXPECT_NEAR(s.feed_m, s.path.feed_ref_m, 0.01);  // the feed actuator follows the reference
+  EXPECT_GT(s.path.tip_s_m, 0.1);
+  EXPECT_LT(s.path.tip_error_m, 0.01);
+  EXPECT_LT(s.path.max_center_error_m, 0.01);
+  EXPECT_NE(s.desired_rad.cwiseAbs().maxCoeff(), 0.0);  // the planner's targets reach the cycle
+  // Holding the arm pauses the path: the feed reference brakes and stays.
+  f.loop.post(Command::of(Command::Kind::kHold));
+  f.loop.runLockstep(100);
+  ASSERT_TRUE(f.loop.updateSnapshot());
+  const double held = f.loop.snapshot().path.feed_ref_m;
+  EXPECT_EQ(f.loop.snapshot().path.phase, PathPhase::kPaused);
+  f.loop.runLockstep(50);
+  ASSERT_TRUE(f.loop.updateSnapshot());
+  EXPECT_EQ(f.loop.snapshot().path.feed_ref_m, held);
+  // Running again and resuming goes on; reversing backs out to the start.
+  f.loop.post(Command::of(Command::Kind::kStart));
+  f.loop.post(Command::of(Command::Kind::kPathResume));
+  f.loop.runLockstep(50);
+  ASSERT_TRUE(f.loop.updateSnapshot());
+  EXPECT_GT(f.loop.snapshot().path.feed_ref_m, held);
+  f.loop.post(Command::of(Command::Kind::kPathReverse));
+  f.loop.runLockstep(800);
+  ASSERT_TRUE(f.loop.updateSnapshot());
+  EXPECT_EQ(f.loop.snapshot().path.phase, PathPhase::kDone);
+  EXPECT_EQ(f.loop.snapshot().path.feed_ref_m, 0.0);
+  // Dropping it hands it back.
+  EXPECT_NE(f.loop.setPath(nullptr), nullptr);
+  f.loop.runLockstep(1);
+  ASSERT_TRUE(f.loop.updateSnapshot());
+  EXPECT_FALSE(f.loop.snapshot().path.loaded);
+}
+
+TEST(ControlLoop, APathStartFarFromItsFirstPoseIsRefusedWithTheReason) {
+  LoopFixture f;
+  f.loop.runLockstep(1);
+  f.loop.post(Command::of(Command::Kind::kLatch));
+  f.loop.post(Command::of(Command::Kind::kStart));
+  Command targets = Command::of(Command::Kind::kSetTargets);
+  targets.targets_rad[4] = 0.1;  // joint 3 α ≈ 5.7°
+  f.loop.post(targets);
+  f.loop.runLockstep(300);
+  FeedSettings feed;
+  f.loop.setPath(std::make_unique<PathExecution>(f.arm, planning::paperLikePath(planning::straightTipX(f.arm)), feed));
+  f.loop.post(Command::of(Command::Kind::kPathStart));
+  f.loop.runLockstep(5);
+  ASSERT_TRUE(f.loop.updateSnapshot());
+  const ArmSnapshot& s = f.loop.snapshot();
+  EXPECT_EQ(s.path.phase, PathPhase::kIdle);
+  EXPECT_EQ(s.path.refusals, 1u);
+  EXPECT_NE(std::string(s.path.refusal.data()).find("joint 3 α"), std::string::npos) << s.path.refusal.data();
+  EXPECT_EQ(s.feed_m, 0.0);
+}
+
 TEST(ControlLoop, EStopHoldsEveryMotorFromTheNextCycle) {
   LoopFixture f;
   f.loop.runLockstep(1);
@@ -138,6 +214,12 @@ TEST(ControlLoop, RealTimeThreadRunsAndStops) {
   f.loop.post(Command::of(Command::Kind::kLatch));
   f.loop.start();
   EXPECT_TRUE(f.loop.running());
+  // A path handed over while the thread runs is taken within a cycle; the old one comes back.
+  FeedSettings feed;
+  auto first = std::make_unique<PathExecution>(f.arm, planning::straightPath(0.5, planning::straightTipX(f.arm)), feed);
+  const PathExecution* first_ptr = first.get();
+  EXPECT_EQ(f.loop.setPath(std::move(first)), nullptr);
+  EXPECT_EQ(f.loop.setPath(nullptr).get(), first_ptr);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   f.loop.stop();
   EXPECT_FALSE(f.loop.running());

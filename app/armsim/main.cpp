@@ -5,6 +5,9 @@
 // console does. Prints "cdhm-armsim: ready ..." once the interfaces are up, then one line per
 // injected fault and per EMCY; stops cleanly on SIGINT/SIGTERM. Exit status 2 for bad input.
 
+#include <sys/prctl.h>
+#include <unistd.h>
+
 #include <QCommandLineParser>
 #include <QCoreApplication>
 #include <QTimer>
@@ -76,6 +79,9 @@ int main(int argc, char* argv[]) {
                     "KIND: silence, power-off, reboot, emcy, drop, delay, duplicate, corrupt.",
                     "SPEC"});
   parser.addOption({"connect-timeout", "Seconds to wait for the interfaces (default 2).", "S"});
+  parser.addOption(
+      {"exit-with-parent",
+       "Stop when the process that started this one ends (tests: no orphan if the test crashes)."});
   if (!parser.parse(QCoreApplication::arguments()))
     return badInput(parser.errorText().toStdString());
   if (parser.isSet("help")) {
@@ -185,6 +191,10 @@ int main(int argc, char* argv[]) {
   });
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
+  if (parser.isSet("exit-with-parent")) {
+    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (::getppid() == 1) g_stop.store(true);  // the parent is already gone
+  }
   QTimer tick;
   tick.setTimerType(Qt::PreciseTimer);
   bool in_tick = false;

@@ -51,7 +51,7 @@ class Armsim {
   bool start(const QStringList& extra = {}) {
     m_process.setProcessChannelMode(QProcess::MergedChannels);
     m_process.start(binPath("cdhm-armsim"),
-                    QStringList{"--can", QString::fromStdString(spec())} + extra);
+                    QStringList{"--can", QString::fromStdString(spec()), "--exit-with-parent"} + extra);
     if (!m_process.waitForStarted(10000)) return false;
     return waitFor("cdhm-armsim: ready", 15000);
   }

@@ -55,11 +55,10 @@ Stats statsOf(const std::vector<runtime::TelemetryRow>& rows, int axis, double f
 
 TEST(CanIntegration, AnExperimentThroughCanArmBehavesLikeTheLockstepRun) {
   const io::ArmFile& f = shippedArm();
-  // The paper's six-joint sequence, cut to its first two steps (4 s; CI has two cores). The arm is
-  // latched as found in both runs: the CAN protocol carries no tension for the pretension step.
+  // The paper's six-joint sequence, whole (16 s in real time). The arm is latched as found in both
+  // runs: the CAN protocol carries no tension for the pretension step.
   runtime::Experiment e = runtime::loadExperiment(
       std::string(CDHM_RESOURCE_DIR) + "/experiments/six-joint-sequence.json", f.model);
-  e.duration_s = 4.0;
   e.pretension = false;
   const runtime::ExperimentResult lockstep = runtime::runExperiment(e, f.model, "");
 
@@ -84,20 +83,30 @@ TEST(CanIntegration, AnExperimentThroughCanArmBehavesLikeTheLockstepRun) {
   EXPECT_NEAR(can.rows.back().t_s, lockstep.rows.back().t_s, 0.0101);
   EXPECT_GE(static_cast<double>(can.rows.size()), static_cast<double>(lockstep.rows.size()) / 2)
       << overruns << " overruns";
-  EXPECT_EQ(console.can_arm->counters().missed, 0u);
+  // A feedback frame late for its cycle is counted, not a fault (protocol.md); on a loaded
+  // machine a few are: at most 1 % of the cycles here.
+  EXPECT_LE(static_cast<double>(console.can_arm->counters().missed), 0.01 * static_cast<double>(can.rows.size()));
   EXPECT_FALSE(console.can_arm->fault().active()) << console.can_arm->fault().text.data();
-  // Behaviour: over the second half (joints 1 and 2 stepped to 10°), every axis's mean angle within
-  // a degree of the lockstep run's, give or take half its oscillation (the CAN path adds one cycle
-  // of delay: setpoints apply at the next SYNC).
-  for (int a = 0; a < arm.angles(); ++a) {
-    const Stats l = statsOf(lockstep.rows, a, 3.3), c = statsOf(can.rows, a, 3.3);
-    EXPECT_NEAR(c.mean, l.mean, 1.0 + 0.5 * l.sd)
-        << "joint " << a / 2 + 1 << (a % 2 ? " beta" : " alpha") << ": lockstep " << l.mean << " ± "
-        << l.sd << ", CAN " << c.mean << " ± " << c.sd;
+  // The bars of the lockstep run (tests/core/runtime/experiment_bars_test.cpp), reached over CAN:
+  // every stepped joint at 10° ± 0.1° at the end, the others at 0 ± 0.1°, every cable within the
+  // paper's ±2 mm.
+  const QJsonArray joints = can.summary["joints"].toArray();
+  ASSERT_EQ(joints.size(), lockstep.summary["joints"].toArray().size());
+  for (const QJsonValue& j : joints) {
+    const QJsonObject o = j.toObject();
+    EXPECT_NEAR(o["final_alpha_deg"].toDouble(), o["target_alpha_deg"].toDouble(), 0.1) << "joint " << o["joint"].toInt();
+    EXPECT_NEAR(o["final_beta_deg"].toDouble(), o["target_beta_deg"].toDouble(), 0.1) << "joint " << o["joint"].toInt();
   }
-  // And the step was taken at all (not two arms that both stayed put).
-  EXPECT_GT(statsOf(lockstep.rows, 0, 3.3).mean, 3.0) << "joint 1 did not move in the lockstep run";
-  EXPECT_EQ(lockstep.summary["joints"].toArray().size(), can.summary["joints"].toArray().size());
+  for (const QJsonValue& c : can.summary["cables"].toArray()) {
+    EXPECT_GE(c.toObject()["eps_min_mm"].toDouble(), -2.0) << "cable " << c.toObject()["cable"].toInt();
+    EXPECT_LE(c.toObject()["eps_max_mm"].toDouble(), 2.0) << "cable " << c.toObject()["cable"].toInt();
+  }
+  // And like the lockstep run over the last second: every axis's mean angle within 0.1°.
+  for (int a = 0; a < arm.angles(); ++a) {
+    const Stats l = statsOf(lockstep.rows, a, e.duration_s - 1.0), c = statsOf(can.rows, a, e.duration_s - 1.0);
+    EXPECT_NEAR(c.mean, l.mean, 0.1) << "joint " << a / 2 + 1 << (a % 2 ? " beta" : " alpha") << ": lockstep "
+                                     << l.mean << " ± " << l.sd << ", CAN " << c.mean << " ± " << c.sd;
+  }
 
   // The console's CAN log of the run: every line strict candump, one per frame counted.
   console.can_arm->disconnect();

@@ -25,6 +25,49 @@
     </message>
 </context>
 <context>
+    <name>cdhm::console::ArmConnection</name>
+    <message>
+        <source>The arm file has no can section (the buses, drives and boards): this arm runs simulated only.</source>
+        <translation>机械臂文件没有 can 部分（总线、驱动器和采集板）：该机械臂只能仿真运行。</translation>
+    </message>
+    <message>
+        <source>Not connected: %1</source>
+        <translation>未连接：%1</translation>
+    </message>
+    <message>
+        <source>Connecting to the CAN arm on %1 (bus load: %2)</source>
+        <translation>正在连接 %1 上的 CAN 机械臂（总线负载：%2）</translation>
+    </message>
+    <message>
+        <source>Connected to the CAN arm on %1</source>
+        <translation>已连接 %1 上的 CAN 机械臂</translation>
+    </message>
+    <message>
+        <source>Not connected to %1: %2</source>
+        <translation>未能连接 %1：%2</translation>
+    </message>
+    <message>
+        <source>Back on the simulated arm</source>
+        <translation>已切回仿真机械臂</translation>
+    </message>
+    <message>
+        <source>The simulated arm did not start either: %1</source>
+        <translation>仿真机械臂也未能启动：%1</translation>
+    </message>
+    <message>
+        <source>Disconnected from the CAN arm; on the simulated arm</source>
+        <translation>已断开 CAN 机械臂；现在运行在仿真机械臂上</translation>
+    </message>
+    <message>
+        <source>Simulated arm restarted</source>
+        <translation>仿真机械臂已重新启动</translation>
+    </message>
+    <message>
+        <source>The simulated arm did not start: %1</source>
+        <translation>仿真机械臂未能启动：%1</translation>
+    </message>
+</context>
+<context>
     <name>cdhm::console::Demo</name>
     <message>
         <source>Demo %1/%2 — %3</source>
@@ -129,6 +172,44 @@
         <source>Recording to %1: %2 rows, %3 dropped</source>
         <translation>正在记录到 %1：%2 行，丢弃 %3</translation>
     </message>
+    <message>
+        <source>&amp;Arm</source>
+        <translation>机械臂(&amp;A)</translation>
+    </message>
+    <message>
+        <source>Connect to CAN arm…</source>
+        <translation>连接 CAN 机械臂…</translation>
+    </message>
+    <message>
+        <source>The arm file has no can section: this arm runs simulated only.</source>
+        <translation>机械臂文件没有 can 部分：该机械臂只能仿真运行。</translation>
+    </message>
+    <message>
+        <source>Simulated arm</source>
+        <translation>仿真机械臂</translation>
+    </message>
+    <message>
+        <source>CAN arm — bus load %1</source>
+        <translation>CAN 机械臂 — 总线负载 %1</translation>
+    </message>
+    <message>
+        <source>%1
+Bus load: %2</source>
+        <translation>%1
+总线负载：%2</translation>
+    </message>
+    <message>
+        <source>Connected to the CAN arm on %1. Bus load: %2</source>
+        <translation>已连接 %1 上的 CAN 机械臂。总线负载：%2</translation>
+    </message>
+    <message>
+        <source>Not connected to the CAN arm: see the connection dialog</source>
+        <translation>未连接 CAN 机械臂：详见连接对话框</translation>
+    </message>
+    <message>
+        <source>On the simulated arm.</source>
+        <translation>现在运行在仿真机械臂上。</translation>
+    </message>
 </context>
 <context>
     <name>cdhm::runtime::Session</name>
@@ -215,6 +296,85 @@ Motor %9 mm</source>
     <message>
         <source>follower</source>
         <translation>从动绳</translation>
+    </message>
+</context>
+<context>
+    <name>cdhm::widgets::ConnectionDialog</name>
+    <message>
+        <source>Connect to a CAN arm</source>
+        <translation>连接 CAN 机械臂</translation>
+    </message>
+    <message>
+        <source>Plugin</source>
+        <translation>插件</translation>
+    </message>
+    <message>
+        <source>Interfaces</source>
+        <translation>接口</translation>
+    </message>
+    <message>
+        <source>Connect timeout</source>
+        <translation>连接超时</translation>
+    </message>
+    <message>
+        <source>socketcan (Linux SocketCAN: the real arm)</source>
+        <translation>socketcan（Linux SocketCAN：真实机械臂）</translation>
+    </message>
+    <message>
+        <source>virtualcan (Qt&apos;s virtual bus: cdhm-armsim)</source>
+        <translation>virtualcan（Qt 虚拟总线：cdhm-armsim）</translation>
+    </message>
+    <message>
+        <source>e.g. can0,can1,can2,can3</source>
+        <translation>例如 can0,can1,can2,can3</translation>
+    </message>
+    <message>
+        <source> s</source>
+        <translation> s</translation>
+    </message>
+    <message>
+        <source>The arm file&apos;s buses %1 go on the interfaces in order; a shorter list takes them in blocks (can0,can1: buses 1–2 on can0, 3–4 on can1); bus=interface maps each one. virtualcan has only can0 and can1; start cdhm-armsim on the same interfaces first.</source>
+        <translation>机械臂文件的总线 %1 按顺序分配到各接口；接口较少时按块分配（can0,can1：总线 1–2 在 can0 上，3–4 在 can1 上）；总线=接口 可逐一指定。virtualcan 只有 can0 和 can1；请先在相同接口上启动 cdhm-armsim。</translation>
+    </message>
+    <message>
+        <source>Connect</source>
+        <translation>连接</translation>
+    </message>
+    <message>
+        <source>Simulated arm</source>
+        <translation>仿真机械臂</translation>
+    </message>
+    <message>
+        <source>Close</source>
+        <translation>关闭</translation>
+    </message>
+    <message>
+        <source>No CAN plugin is available in this Qt installation.</source>
+        <translation>此 Qt 安装中没有可用的 CAN 插件。</translation>
+    </message>
+    <message>
+        <source>Enter the interfaces the arm&apos;s buses run on, e.g. %1.</source>
+        <translation>请输入机械臂总线所用的接口，例如 %1。</translation>
+    </message>
+    <message>
+        <source>An empty interface name in &quot;%1&quot;: separate the names by single commas.</source>
+        <translation>“%1”中有空的接口名：请用单个逗号分隔各名称。</translation>
+    </message>
+    <message>
+        <source>&quot;%1&quot; is not an interface name (it contains a space).</source>
+        <translation>“%1”不是接口名（其中含有空格）。</translation>
+    </message>
+    <message>
+        <source>Connecting to %1 (every node is reset and configured; this takes a few seconds)…</source>
+        <translation>正在连接 %1（每个节点都将复位并配置，需要几秒钟）…</translation>
+    </message>
+    <message>
+        <source>The console runs on the simulated arm.</source>
+        <translation>控制台正运行在仿真机械臂上。</translation>
+    </message>
+    <message>
+        <source>The console runs on the CAN arm on %1.</source>
+        <translation>控制台正运行在 %1 上的 CAN 机械臂上。</translation>
     </message>
 </context>
 <context>
@@ -556,6 +716,10 @@ Motor %9 mm</source>
         <source>E-STOP — every motor is held; acknowledge to continue.</source>
         <translation>急停 — 所有电机保持不动；确认后方可继续。</translation>
     </message>
+    <message>
+        <source>This arm reports no cable tension (the CAN protocol carries none): pretension it beforehand, then use Enable without pretension.</source>
+        <translation>该机械臂不报告绳索张力（CAN 协议不传输张力）：请事先完成预紧，然后使用“不预紧直接使能”。</translation>
+    </message>
 </context>
 <context>
     <name>cdhm::widgets::StepReadoutWidget</name>
@@ -611,10 +775,6 @@ Motor %9 mm</source>
         <translation>机械臂文件（默认：随附的上海交大机械臂）。</translation>
     </message>
     <message>
-        <source>Run on a CAN arm: PLUGIN:IFACES (not available in this build yet).</source>
-        <translation>在 CAN 机械臂上运行：PLUGIN:IFACES（此版本尚不可用）。</translation>
-    </message>
-    <message>
         <source>Language: en or zh_CN (default: the system&apos;s, or the last chosen).</source>
         <translation>语言：en 或 zh_CN（默认：系统语言或上次选择的语言）。</translation>
     </message>
@@ -637,6 +797,14 @@ Motor %9 mm</source>
     <message>
         <source>Record the session to DIR (telemetry, events, header).</source>
         <translation>将会话记录到 DIR（遥测、事件、文件头）。</translation>
+    </message>
+    <message>
+        <source>Run on a CAN arm instead: socketcan (the arm file&apos;s interfaces), socketcan:can0,can1,..., or virtualcan:can0,can1 against cdhm-armsim.</source>
+        <translation>改为在 CAN 机械臂上运行：socketcan（机械臂文件中的接口）、socketcan:can0,can1,...，或 virtualcan:can0,can1（连接 cdhm-armsim）。</translation>
+    </message>
+    <message>
+        <source>With --can: seconds to wait for each interface (default 2).</source>
+        <translation>与 --can 一起使用：等待每个接口的秒数（默认 2）。</translation>
     </message>
 </context>
 </TS>

@@ -10,8 +10,9 @@ add_library(cdhm_widgets
   operation_panel.cpp
   event_log_widget.cpp
   step_readout_widget.cpp
+  connection_dialog.cpp
 )
 add_library(cdhm::widgets ALIAS cdhm_widgets)
-target_link_libraries(cdhm_widgets PUBLIC cdhm::runtime Qt6::Widgets Qt6::OpenGL Qt6::OpenGLWidgets Qt6::Charts)
+target_link_libraries(cdhm_widgets PUBLIC cdhm::runtime Qt6::Widgets Qt6::OpenGL Qt6::OpenGLWidgets Qt6::Charts Qt6::SerialBus)
 qt_add_resources(cdhm_widgets shaders PREFIX "/" BASE ${PROJECT_SOURCE_DIR}/resources
   FILES ${PROJECT_SOURCE_DIR}/resources/shaders/arm.vert ${PROJECT_SOURCE_DIR}/resources/shaders/arm.frag)

@@ -159,6 +159,8 @@ void LiveChartWidget::rebuildSeries() {
 
 void LiveChartWidget::addSnapshot(const runtime::ArmSnapshot& s) {
   if (m_paused) return;
+  // Time going back: a new run (the console switched arms, its loop starts at 0 again).
+  if (s.t_s < m_newest_t) m_samples.clear();
   Sample sample;
   sample.t = s.t_s;
   sample.values.reserve(2 * s.angles_rad.size() + s.eps_m.size() + 3);

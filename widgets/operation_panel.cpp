@@ -59,7 +59,15 @@ void OperationPanel::retranslate() {
   m_hold->setText(tr("Hold"));
   m_ack->setText(tr("Acknowledge"));
   m_estop->setText(tr("E-STOP  (Esc)"));
+  m_pretension->setToolTip(m_pretension_available ? QString()
+                                                  : tr("This arm reports no cable tension (the CAN protocol carries none): pretension it "
+                                                       "beforehand, then use Enable without pretension."));
   showSnapshot(m_last);
+}
+
+void OperationPanel::setPretensionAvailable(bool available) {
+  m_pretension_available = available;
+  retranslate();
 }
 
 void OperationPanel::changeEvent(QEvent* e) {
@@ -76,7 +84,7 @@ void OperationPanel::showSnapshot(const runtime::ArmSnapshot& s) {
   m_last.state = s.state;
   m_last.fault = s.fault;
   m_state->setText(tr("State: %1").arg(QString::fromUtf8(runtime::stateName(s.state))));
-  m_pretension->setEnabled(s.state == S::kConnected || s.state == S::kReady);
+  m_pretension->setEnabled(m_pretension_available && (s.state == S::kConnected || s.state == S::kReady));
   m_enable->setEnabled(s.state == S::kConnected);
   m_start->setEnabled(s.state == S::kReady || s.state == S::kHolding);
   m_hold->setEnabled(s.state == S::kRunning);

@@ -1,6 +1,7 @@
 #pragma once
 // Operation and safety: Pretension, Enable (latch without pretension), Start, Hold, Acknowledge and
-// the red E-STOP, enabled by the state; the state and a fault banner naming node, bus and cause.
+// the red E-STOP, enabled by the state (Pretension only on an arm that measures tension); the state
+// and a fault banner naming node, bus and cause.
 
 #include <QWidget>
 
@@ -18,6 +19,9 @@ class OperationPanel : public QWidget {
   QPushButton* button(const QString& object_name) const;
   /// The banner's text (empty when hidden).
   QString bannerText() const;
+  /// Whether the arm measures cable tension, which the pretension step needs (not over CAN: the
+  /// protocol carries none). Without it Pretension stays disabled and says why.
+  void setPretensionAvailable(bool available);
 
  public slots:
   void showSnapshot(const cdhm::runtime::ArmSnapshot& snapshot);
@@ -32,6 +36,7 @@ class OperationPanel : public QWidget {
  private:
   void retranslate();
   runtime::ArmSnapshot m_last;  // state and fault only, to redraw in another language
+  bool m_pretension_available = true;
   QLabel *m_state, *m_banner;
   QPushButton *m_pretension, *m_enable, *m_start, *m_hold, *m_ack, *m_estop;
 };

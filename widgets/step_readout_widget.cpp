@@ -41,6 +41,13 @@ QString StepReadoutWidget::cell(int row, int column) const { return m_table->ite
 
 void StepReadoutWidget::addSnapshot(const runtime::ArmSnapshot& s) {
   if (s.state != runtime::State::kRunning) return;
+  // Time going back: a new run (the console switched arms); the steps analysed so far stay listed.
+  if (!m_t.empty() && s.t_s < m_t.back()) {
+    m_t.clear();
+    for (auto& d : m_desired) d.clear();
+    for (auto& a : m_actual) a.clear();
+    m_pending.clear();
+  }
   for (int k = 0; k < m_arm.angles(); ++k) {
     const double d = s.desired_rad[k] * kRad;
     // A new step on this axis: analyse the one before it first.

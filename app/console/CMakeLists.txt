@@ -1,8 +1,8 @@
 # The console's window, demo and languages as a library, so that tests drive the real MainWindow.
-add_library(cdhm_console_ui STATIC main_window.cpp demo.cpp language.cpp)
+add_library(cdhm_console_ui STATIC main_window.cpp demo.cpp language.cpp arm_connection.cpp)
 add_library(cdhm::console_ui ALIAS cdhm_console_ui)
 target_include_directories(cdhm_console_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(cdhm_console_ui PUBLIC cdhm::widgets cdhm::runtime cdhm::io Qt6::Widgets)
+target_link_libraries(cdhm_console_ui PUBLIC cdhm::widgets cdhm::runtime cdhm::can_bus cdhm::io Qt6::Widgets)
 
 # Translations: every user-visible string of the console, its panels and the session.
 # `cmake --build … --target update_translations` rewrites the .ts files in the source tree (by

@@ -23,13 +23,28 @@ const Stage kStages[] = {
 }  // namespace
 
 Demo::Demo(runtime::Session& session, MainWindow& window, QObject* parent) : QObject(parent), m_session(session), m_window(window) {
-  m_timer.setSingleShot(true);
-  connect(&m_timer, &QTimer::timeout, this, &Demo::next);
+  connect(&m_session, &runtime::Session::snapshotUpdated, this, &Demo::onSnapshot);
 }
 
+int Demo::stageCount() { return int(std::size(kStages)); }
+
 void Demo::start() {
+  m_running = true;
   m_stage = -1;
   next();
+}
+
+void Demo::stop() {
+  if (!m_running) return;
+  m_running = false;
+  m_window.setCaption(QString());
+}
+
+void Demo::onSnapshot(const runtime::ArmSnapshot& s) {
+  if (!m_running) return;
+  // The stage's clock starts with its first snapshot, and starts over if the loop's does.
+  if (m_stage_start_s < 0 || s.t_s < m_stage_start_s) m_stage_start_s = s.t_s;
+  if (s.t_s - m_stage_start_s >= kStages[m_stage].seconds) next();
 }
 
 void Demo::next() {
@@ -47,7 +62,7 @@ void Demo::next() {
     m_window.targets()->zeroAll();
     m_window.targets()->startPreset(QString::fromUtf8(s.preset));
   }
-  m_timer.start(s.seconds * 1000);
+  m_stage_start_s = -1;
 }
 
 }  // namespace cdhm::console

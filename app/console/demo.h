@@ -1,9 +1,10 @@
 #pragma once
 // The simulated-arm demo (--demo): the paper's experiments one after another, each with a caption
-// saying what it shows, until the console is closed.
+// saying what it shows, until the console is closed or stop(). Each stage lasts its seconds of the
+// control loop's time (the snapshots'), so a busy GUI thread neither cuts a stage short nor lets
+// the next one start before the arm had its time.
 
 #include <QObject>
-#include <QTimer>
 
 #include "core/runtime/session.h"
 
@@ -16,14 +17,21 @@ class Demo : public QObject {
  public:
   Demo(runtime::Session& session, MainWindow& window, QObject* parent = nullptr);
   void start();
+  /// Stops after the present stage's commands (the caption goes; the arm is left as it is).
+  void stop();
+  bool running() const { return m_running; }
+  /// The stage shown (0-based), -1 before start().
   int stage() const { return m_stage; }
+  static int stageCount();
 
  private:
   void next();
+  void onSnapshot(const runtime::ArmSnapshot& s);
   runtime::Session& m_session;
   MainWindow& m_window;
-  QTimer m_timer;
+  bool m_running = false;
   int m_stage = -1;
+  double m_stage_start_s = -1;  // loop time of the stage's first snapshot, -1 until it arrives
 };
 
 }  // namespace cdhm::console

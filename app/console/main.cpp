@@ -1,6 +1,8 @@
-// cdhm-console: the operator console. Starts on the embedded simulated arm (--sim, the default).
+// cdhm-console: the operator console. Starts on the embedded simulated arm (--sim, the default),
+// or on a CAN arm (--can PLUGIN[:IFACES], the syntax of `cdhm run --hardware`).
 //
-//   cdhm-console [--sim] [--arm FILE] [--lang en|zh_CN] [--record DIR] [--demo]
+//   cdhm-console [--sim | --can PLUGIN[:IFACES] [--connect-timeout S]] [--arm FILE]
+//                [--lang en|zh_CN] [--record DIR] [--demo]
 //                [--screenshot FILE [--after-s S] [--preset NAME]]
 
 #include <QApplication>
@@ -12,6 +14,8 @@
 #include <QTimer>
 #include <cstdio>
 
+#include "arm_connection.h"
+#include "core/can/can_bus.h"
 #include "core/io/arm_file.h"
 #include "core/io/json_reader.h"
 #include "core/runtime/session.h"
@@ -37,7 +41,8 @@ int main(int argc, char* argv[]) {
   parser.addHelpOption();
   parser.addOption({"sim", QApplication::translate("main", "Run on the embedded simulated arm (default).")});
   parser.addOption({"arm", QApplication::translate("main", "Arm file (default: the shipped SJTU arm)."), "FILE"});
-  parser.addOption({"can", QApplication::translate("main", "Run on a CAN arm: PLUGIN:IFACES (not available in this build yet)."), "SPEC"});
+  parser.addOption({"can", QApplication::translate("main", "Run on a CAN arm instead: socketcan (the arm file's interfaces), socketcan:can0,can1,..., or virtualcan:can0,can1 against cdhm-armsim."), "PLUGIN[:IFACES]"});
+  parser.addOption({"connect-timeout", QApplication::translate("main", "With --can: seconds to wait for each interface (default 2)."), "S"});
   parser.addOption({"lang", QApplication::translate("main", "Language: en or zh_CN (default: the system's, or the last chosen)."), "LANG"});
   parser.addOption({"record", QApplication::translate("main", "Record the session to DIR (telemetry, events, header)."), "DIR"});
   parser.addOption({"demo", QApplication::translate("main", "Run the paper's experiments one after another with captions.")});
@@ -49,7 +54,15 @@ int main(int argc, char* argv[]) {
     std::fprintf(stderr, "cdhm-console: %s\n", qPrintable(message));
     return 2;
   };
-  if (parser.isSet("can")) return fail("--can: running on a CAN arm is not available in this build yet; use --sim");
+  const bool on_can = parser.isSet("can");  // wins over --sim (scripts/run.sh always passes --sim)
+  if (!on_can && parser.isSet("connect-timeout")) return fail("--connect-timeout needs --can");
+  if (on_can && parser.isSet("demo")) return fail("--demo runs on the simulated arm only (its pretension needs the cable tension, which CAN does not carry)");
+  double connect_timeout_s = 2.0;
+  if (parser.isSet("connect-timeout")) {
+    bool ok = false;
+    connect_timeout_s = parser.value("connect-timeout").toDouble(&ok);
+    if (!ok || !(connect_timeout_s > 0 && connect_timeout_s <= 60)) return fail("--connect-timeout: expected seconds in (0, 60]");
+  }
   double after_s = 8.0;
   if (parser.isSet("after-s")) {
     bool ok = false;
@@ -60,11 +73,25 @@ int main(int argc, char* argv[]) {
   if (!preset.isEmpty() && !cdhm::widgets::JointTargetPanel::presetNames().contains(preset))
     return fail("--preset: unknown preset \"" + preset + "\" (known: " + cdhm::widgets::JointTargetPanel::presetNames().join(", ") + ")");
 
-  cdhm::model::ArmModel arm;
+  cdhm::io::ArmFile arm_file;
   try {
-    arm = cdhm::io::loadArmFile(parser.isSet("arm") ? parser.value("arm").toStdString() : cdhm::io::defaultArmFilePath());
+    arm_file = cdhm::io::loadArmFileWithBusMap(parser.isSet("arm") ? parser.value("arm").toStdString() : cdhm::io::defaultArmFilePath());
   } catch (const cdhm::io::InputError& e) {
     return fail(QString::fromStdString(e.what()));
+  }
+  const cdhm::model::ArmModel& arm = arm_file.model;
+  // On a CAN arm: the arm file's bus map placed on the given interfaces, checked before anything opens.
+  cdhm::console::CanTarget can_target;
+  cdhm::runtime::Session::ArmFactory factory = cdhm::runtime::Session::simulatedArm();
+  const QString can_spec = parser.value("can");
+  if (on_can) {
+    if (!arm_file.bus_map)
+      return fail("--can: " + QString::fromStdString(arm.source) + " has no can section (the buses, drives and boards)");
+    std::string error;
+    if (!cdhm::console::parseCanTarget(arm, *arm_file.bus_map, can_spec.toStdString(), connect_timeout_s, can_target, error))
+      return fail("--can " + QString::fromStdString(error));
+    cdhm::can::quietCanPluginLogging();
+    factory = cdhm::console::canArmFactory(*arm_file.bus_map, can_target);
   }
   // The language before any window exists: --lang, else the last one chosen, else the system's.
   cdhm::console::Language language;
@@ -75,8 +102,9 @@ int main(int argc, char* argv[]) {
     if (parser.isSet("lang")) return fail("--lang: unknown language \"" + lang + "\" (known: " + cdhm::console::Language::available().join(", ") + ")");
     language.set("en");
   }
-  cdhm::runtime::Session session(arm, cdhm::runtime::Session::simulatedArm());
-  cdhm::console::MainWindow window(session);
+  cdhm::runtime::Session session(arm, factory);
+  cdhm::console::ArmConnection connection(session, arm_file.bus_map, on_can ? &can_target : nullptr);
+  cdhm::console::MainWindow window(session, &connection);
   QObject::connect(&window, &cdhm::console::MainWindow::languageRequested, &language, [&language](const QString& l) {
     if (language.set(l)) QSettings().setValue("ui/language", l);
   });
@@ -84,15 +112,19 @@ int main(int argc, char* argv[]) {
   const bool screenshot = parser.isSet("screenshot");
   if (screenshot) window.setGeometry(QGuiApplication::primaryScreen()->availableGeometry());  // no window manager under Xvfb
   window.show();
-  if (!session.start(error)) return fail(QString::fromStdString(error));
+  if (on_can) std::fprintf(stderr, "cdhm-console: connecting to the CAN arm on %s (bus load: %s)\n", qPrintable(can_spec), can_target.bus_load_report.c_str());
+  if (!session.start(error)) return fail(on_can ? "--can " + can_spec + ": " + QString::fromStdString(error) : QString::fromStdString(error));
+  if (on_can) std::fputs("cdhm-console: connected to the CAN arm\n", stderr);
   if (parser.isSet("record") && !session.startRecording(parser.value("record").toStdString(), error))
     return fail("--record: " + QString::fromStdString(error));
   using K = cdhm::runtime::Command::Kind;
   cdhm::console::Demo demo(session, window);
+  QObject::connect(&connection, &cdhm::console::ArmConnection::aboutToSwitch, &demo, &cdhm::console::Demo::stop);
   if (parser.isSet("demo")) {
     demo.start();
   } else if (screenshot) {
-    session.post(cdhm::runtime::Command::of(K::kPretension));
+    // No tension over CAN: the arm is latched as found there (pretensioned beforehand).
+    session.post(cdhm::runtime::Command::of(on_can ? K::kLatch : K::kPretension));
     session.post(cdhm::runtime::Command::of(K::kStart));
     // The preset starts once the arm runs (after the pretension), not at a guessed time.
     if (!preset.isEmpty())

@@ -6,6 +6,7 @@
 #include <QDir>
 #include <QDockWidget>
 #include <QEvent>
+#include <QGuiApplication>
 #include <QMenu>
 #include <QLabel>
 #include <QMenuBar>
@@ -14,8 +15,10 @@
 #include <QStatusBar>
 #include <QVBoxLayout>
 
+#include "arm_connection.h"
 #include "widgets/arm_view_widget.h"
 #include "widgets/cable_gauge_widget.h"
+#include "widgets/connection_dialog.h"
 #include "widgets/controller_panel.h"
 #include "widgets/event_log_widget.h"
 #include "widgets/joint_target_panel.h"
@@ -25,7 +28,8 @@
 
 namespace cdhm::console {
 
-MainWindow::MainWindow(runtime::Session& session, QWidget* parent) : QMainWindow(parent), m_session(session) {
+MainWindow::MainWindow(runtime::Session& session, ArmConnection* connection, QWidget* parent)
+    : QMainWindow(parent), m_session(session), m_connection(connection) {
   const model::ArmModel& arm = session.model();
   // Central: the 3D view (or the reason it cannot be shown) under a caption line.
   auto* central = new QWidget;
@@ -47,6 +51,7 @@ MainWindow::MainWindow(runtime::Session& session, QWidget* parent) : QMainWindow
   m_operation = new widgets::OperationPanel;
   m_log = new widgets::EventLogWidget;
   m_steps = new widgets::StepReadoutWidget(arm);
+  if (m_connection) m_connection_dialog = new widgets::ConnectionDialog(m_connection->busNames(), {}, this);
   buildDocks();
   buildMenus();
 
@@ -85,7 +90,17 @@ MainWindow::MainWindow(runtime::Session& session, QWidget* parent) : QMainWindow
   estop->setContext(Qt::ApplicationShortcut);
   connect(estop, &QShortcut::activated, &session, &Session::emergencyStop);
 
+  // Another arm: the panels back to the startup state first, then what the console runs on now.
+  if (m_connection) {
+    connect(m_connection, &ArmConnection::aboutToSwitch, this, &MainWindow::prepareArmSwitch);
+    connect(m_connection, &ArmConnection::switched, this, &MainWindow::showArm);
+    connect(m_connection, &ArmConnection::message, m_log, &widgets::EventLogWidget::addEvent);
+    connect(m_connection_dialog, &widgets::ConnectionDialog::connectRequested, this, &MainWindow::connectCan);
+    connect(m_connection_dialog, &widgets::ConnectionDialog::simulatedArmRequested, this, &MainWindow::useSimulatedArm);
+  }
+
   retranslate();
+  showArm();
   m_default_state = saveState();
   QSettings settings;
   restoreGeometry(settings.value("window/geometry").toByteArray());
@@ -145,6 +160,14 @@ void MainWindow::buildMenus() {
   m_language_menu = m_view_menu->addMenu(QString());
   m_language_menu->addAction(QStringLiteral("English"), this, [this] { emit languageRequested("en"); });
   m_language_menu->addAction(QStringLiteral("中文 (简体)"), this, [this] { emit languageRequested("zh_CN"); });
+  if (!m_connection) return;
+  m_arm_menu = menuBar()->addMenu(QString());
+  m_arm_menu->setObjectName("armMenu");
+  m_connect_can = m_arm_menu->addAction(QString(), this, &MainWindow::showConnectionDialog);
+  m_connect_can->setObjectName("connectCan");
+  m_connect_can->setEnabled(m_connection->canAvailable());
+  m_use_simulated = m_arm_menu->addAction(QString(), this, &MainWindow::useSimulatedArm);
+  m_use_simulated->setObjectName("useSimulatedArm");
 }
 
 void MainWindow::retranslate() {
@@ -166,8 +189,69 @@ void MainWindow::retranslate() {
   }
   m_restore->setText(tr("Restore default layout"));
   m_language_menu->setTitle(tr("Language"));
-  m_status_bus->setText(tr("Bus load: n/a (simulated arm)"));
+  if (m_arm_menu) {
+    m_arm_menu->setTitle(tr("&Arm"));
+    m_connect_can->setText(tr("Connect to CAN arm…"));
+    m_connect_can->setToolTip(m_connection->canAvailable() ? QString() : tr("The arm file has no can section: this arm runs simulated only."));
+    m_use_simulated->setText(tr("Simulated arm"));
+  }
+  if (m_connection && m_connection->onCan()) {
+    m_status_bus->setText(tr("CAN arm — bus load %1").arg(m_connection->busLoadSummary()));
+    m_status_bus->setToolTip(tr("%1\nBus load: %2").arg(m_connection->spec(), m_connection->busLoadReport()));
+  } else {
+    m_status_bus->setText(tr("Bus load: n/a (simulated arm)"));
+    m_status_bus->setToolTip(QString());
+  }
   m_status_rec->setText(tr("Not recording"));
+}
+
+void MainWindow::showConnectionDialog() {
+  if (!m_connection_dialog) return;
+  m_connection_dialog->show();
+  m_connection_dialog->raise();
+  m_connection_dialog->activateWindow();
+}
+
+void MainWindow::prepareArmSwitch() {
+  // Nothing of the old arm's run goes on to the next: no running preset or generator, no edited
+  // targets, the controller as the arm file sets it (the new control cycle starts from it). The
+  // editors only: the old arm gets no new target in its last cycles.
+  {
+    const QSignalBlocker quiet(m_targets);
+    m_targets->zeroAll();
+  }
+  m_controller->setParams(m_session.model().controller);
+}
+
+void MainWindow::showArm() {
+  const bool on_can = m_connection && m_connection->onCan();
+  // The CAN protocol carries no tension: no pretension step there (it would pull blind).
+  m_operation->setPretensionAvailable(!on_can);
+  if (m_connection_dialog) m_connection_dialog->setArm(on_can ? m_connection->spec() : QString());
+  if (m_use_simulated) m_use_simulated->setEnabled(on_can);
+  retranslate();
+}
+
+void MainWindow::connectCan(const QString& spec, double connect_timeout_s) {
+  QGuiApplication::setOverrideCursor(Qt::WaitCursor);
+  QString error;
+  const bool ok = m_connection->connectCan(spec, connect_timeout_s, error);
+  QGuiApplication::restoreOverrideCursor();
+  if (ok) {
+    m_connection_dialog->showResult(true, tr("Connected to the CAN arm on %1. Bus load: %2")
+                                              .arg(m_connection->spec(), m_connection->busLoadReport()));
+  } else {
+    m_connection_dialog->showResult(false, error);
+    statusBar()->showMessage(tr("Not connected to the CAN arm: see the connection dialog"), 10000);
+  }
+}
+
+void MainWindow::useSimulatedArm() {
+  if (!m_connection) return;
+  QString error;
+  const bool ok = m_connection->useSimulatedArm(error);
+  if (m_connection_dialog) m_connection_dialog->showResult(ok, ok ? tr("On the simulated arm.") : error);
+  if (!ok) statusBar()->showMessage(error, 10000);
 }
 
 void MainWindow::toggleRecording(bool on) {

@@ -1,7 +1,8 @@
 #pragma once
 // The console's main window: composes the panels as docks around the 3D view, wires them to the
 // session's signals and commands, and keeps the layout and panel settings in QSettings. It owns
-// no device, thread or data (the session is owned by main()).
+// no device, thread or data (the session and the arm connection are owned by main()); it owns the
+// connection dialog (Arm → Connect to CAN arm…) and wires it to the arm connection.
 
 #include <QMainWindow>
 
@@ -13,6 +14,7 @@ class QAction;
 
 namespace cdhm::widgets {
 class ArmViewWidget;
+class ConnectionDialog;
 class CableGaugeWidget;
 class LiveChartWidget;
 class JointTargetPanel;
@@ -24,10 +26,14 @@ class StepReadoutWidget;
 
 namespace cdhm::console {
 
+class ArmConnection;
+
 class MainWindow : public QMainWindow {
   Q_OBJECT
  public:
-  explicit MainWindow(runtime::Session& session, QWidget* parent = nullptr);
+  /// With `connection`, the Arm menu switches the session between the simulated arm and a CAN arm;
+  /// without it (tests of the panels) the console stays on the session's arm.
+  explicit MainWindow(runtime::Session& session, ArmConnection* connection = nullptr, QWidget* parent = nullptr);
   ~MainWindow() override;
 
   widgets::JointTargetPanel* targets() const { return m_targets; }
@@ -39,6 +45,10 @@ class MainWindow : public QMainWindow {
   widgets::ControllerPanel* controllerPanel() const { return m_controller; }
   /// Nullptr where OpenGL is unavailable (the placeholder is shown instead).
   widgets::ArmViewWidget* armView() const { return m_view; }
+  /// The dialog of Arm → Connect to CAN arm… (nullptr without an arm connection).
+  widgets::ConnectionDialog* connectionDialog() const { return m_connection_dialog; }
+  /// Arm → Connect to CAN arm…: shows the dialog.
+  void showConnectionDialog();
   /// A caption over the 3D view (the demo mode's explanation).
   void setCaption(const QString& text);
 
@@ -59,7 +69,13 @@ class MainWindow : public QMainWindow {
   void retranslate();
   void toggleRecording(bool on);
   void showStatus(const runtime::ArmSnapshot& s);
+  void prepareArmSwitch();
+  void showArm();
+  void connectCan(const QString& spec, double connect_timeout_s);
+  void useSimulatedArm();
   runtime::Session& m_session;
+  ArmConnection* m_connection;
+  widgets::ConnectionDialog* m_connection_dialog = nullptr;
   widgets::ArmViewWidget* m_view = nullptr;
   widgets::CableGaugeWidget* m_gauges;
   widgets::LiveChartWidget* m_chart;
@@ -70,7 +86,8 @@ class MainWindow : public QMainWindow {
   widgets::StepReadoutWidget* m_steps;
   QLabel *m_caption, *m_status_state, *m_status_loop, *m_status_bus, *m_status_rec;
   QByteArray m_default_state;
-  QMenu *m_file_menu = nullptr, *m_view_menu = nullptr, *m_language_menu = nullptr;
+  QMenu *m_file_menu = nullptr, *m_view_menu = nullptr, *m_language_menu = nullptr, *m_arm_menu = nullptr;
+  QAction *m_connect_can = nullptr, *m_use_simulated = nullptr;
   QAction* m_record = nullptr;
   QAction *m_quit = nullptr, *m_iso = nullptr, *m_top = nullptr, *m_side = nullptr, *m_restore = nullptr;
 };

@@ -10,9 +10,21 @@ Session::Session(const model::ArmModel& model, const ArmFactory& make_arm, QObje
     : QObject(parent),
       m_model(model),
       m_arm(make_arm(m_model)),
-      m_cycle(m_model, *m_arm),
-      m_loop(m_model, m_cycle, m_model.controller.rate_hz) {
+      m_cycle(std::make_unique<ControlCycle>(m_model, *m_arm)),
+      m_loop(std::make_unique<ControlLoop>(m_model, *m_cycle, m_model.controller.rate_hz)) {
   connect(&m_timer, &QTimer::timeout, this, &Session::pull);
+}
+
+void Session::replaceArm(const ArmFactory& make_arm) {
+  stop();
+  pull();  // the old arm's last transitions, for the log
+  stopRecording();
+  m_loop.reset();
+  m_cycle.reset();
+  m_arm.reset();  // before the new one: both may want the same interfaces
+  m_arm = make_arm(m_model);
+  m_cycle = std::make_unique<ControlCycle>(m_model, *m_arm);
+  m_loop = std::make_unique<ControlLoop>(m_model, *m_cycle, m_model.controller.rate_hz);
 }
 
 Session::ArmFactory Session::simulatedArm() {
@@ -36,14 +48,14 @@ bool Session::startRecording(const std::string& dir, std::string& error) {
     m_recorder.reset();
     return false;
   }
-  m_loop.setRecorder(m_recorder.get());
+  m_loop->setRecorder(m_recorder.get());
   emit event(tr("Recording to %1").arg(QString::fromStdString(dir)));
   return true;
 }
 
 void Session::stopRecording() {
   if (!m_recorder) return;
-  m_loop.detachRecorder();
+  m_loop->detachRecorder();
   m_recorder->stop();
   const auto rows = m_recorder->rowsWritten(), dropped = m_recorder->dropped();
   emit event(tr("Recording stopped: %1 rows written, %2 dropped").arg(rows).arg(dropped));
@@ -51,29 +63,29 @@ void Session::stopRecording() {
 }
 
 bool Session::start(std::string& error, double refresh_hz) {
-  if (m_loop.running()) return true;
-  if (m_cycle.state() == State::kDisconnected && !m_cycle.connect(error)) {
+  if (m_loop->running()) return true;
+  if (m_cycle->state() == State::kDisconnected && !m_cycle->connect(error)) {
     emit event(tr("Connection failed: %1").arg(QString::fromStdString(error)));
     return false;
   }
-  m_loop.start();
+  m_loop->start();
   m_timer.start(static_cast<int>(1000.0 / refresh_hz));
   return true;
 }
 
 void Session::stop() {
   m_timer.stop();
-  m_loop.stop();
+  m_loop->stop();
 }
 
 bool Session::post(const Command& command) {
-  if (m_loop.post(command)) return true;
+  if (m_loop->post(command)) return true;
   emit event(tr("Command dropped: the control thread's queue is full"));
   return false;
 }
 
 void Session::emergencyStop() {
-  m_loop.emergencyStop();
+  m_loop->emergencyStop();
   emit event(tr("E-STOP pressed"));
 }
 
@@ -85,7 +97,7 @@ bool Session::setTargets(const Eigen::Ref<const Eigen::VectorXd>& targets_rad) {
 
 void Session::pull() {
   Transition t;
-  while (m_loop.takeTransition(t)) {
+  while (m_loop->takeTransition(t)) {
     const QString text = tr("t = %1 s: %2 → %3 (%4)")
                              .arg(t.t_s, 0, 'f', 2)
                              .arg(QString::fromUtf8(stateName(t.from)), QString::fromUtf8(stateName(t.to)),
@@ -96,11 +108,11 @@ void Session::pull() {
   // A recording that failed (disk full, unwritable) says so once, and the loop goes on.
   if (m_recorder && !m_recorder->recording() && !m_recorder->error().empty()) {
     emit event(tr("Recording error: %1").arg(QString::fromStdString(m_recorder->error())));
-    m_loop.detachRecorder();
+    m_loop->detachRecorder();
     m_recorder.reset();
   }
-  if (!m_loop.updateSnapshot()) return;
-  emit snapshotUpdated(m_loop.snapshot());
+  if (!m_loop->updateSnapshot()) return;
+  emit snapshotUpdated(m_loop->snapshot());
 }
 
 }  // namespace cdhm::runtime

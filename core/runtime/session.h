@@ -29,6 +29,13 @@ class Session : public QObject {
   static ArmFactory simulatedArm();
   ~Session() override;
 
+  /// Another arm for the same model (the console's Arm menu): stops the control thread and any
+  /// recording, destroys the present arm (a CanArm disables its drives and closes its interfaces),
+  /// and builds the one `make_arm` makes. Everything starts over as at construction: Disconnected,
+  /// no target, gain, latch or motion carried over; start() connects the new arm. `make_arm` must
+  /// not throw.
+  void replaceArm(const ArmFactory& make_arm);
+
   /// Connects the arm and starts the control thread; pulls snapshots at `refresh_hz` (GUI rate).
   /// Returns false with a message when the arm does not connect.
   bool start(std::string& error, double refresh_hz = 30.0);
@@ -50,7 +57,7 @@ class Session : public QObject {
 
   const model::ArmModel& model() const { return m_model; }
   /// The newest snapshot pulled (GUI thread).
-  const ArmSnapshot& snapshot() const { return m_loop.snapshot(); }
+  const ArmSnapshot& snapshot() const { return m_loop->snapshot(); }
   /// Ground truth of a simulated arm (nullptr on hardware). Read only from the GUI thread for
   /// display; the values may be one cycle old.
   const ArmTruth* truth() const { return m_arm->truth(); }
@@ -65,9 +72,10 @@ class Session : public QObject {
   void pull();
   model::ArmModel m_model;
   std::unique_ptr<Recorder> m_recorder;  // before the loop: it outlives the loop's use of it
+  // The arm and what drives it, rebuilt together by replaceArm() (destroyed loop first).
   std::unique_ptr<Arm> m_arm;
-  ControlCycle m_cycle;
-  ControlLoop m_loop;
+  std::unique_ptr<ControlCycle> m_cycle;
+  std::unique_ptr<ControlLoop> m_loop;
   QTimer m_timer;
 };
 

@@ -5,6 +5,8 @@ add_executable(widgets_test
   live_chart_widget_test.cpp
   panels_test.cpp
   console_test.cpp
+  connection_dialog_test.cpp
+  demo_test.cpp
   ${PROJECT_SOURCE_DIR}/tests/support/qt_test_main.cpp)
 target_link_libraries(widgets_test PRIVATE cdhm::console_ui cdhm::widgets GTest::gtest Qt6::Test)
 target_include_directories(widgets_test PRIVATE ${PROJECT_SOURCE_DIR})
@@ -24,3 +26,17 @@ if(XVFB_RUN)
            COMMAND ${XVFB_RUN} -a -s "-screen 0 1920x1080x24" $<TARGET_FILE:widgets_test> --gtest_filter=*OnDisplay*)
   set_tests_properties(widgets.gl_renders_under_xvfb PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=xcb;CDHM_REQUIRE_GL=1" TIMEOUT 300)
 endif()
+
+# The console on a CAN arm: cdhm-armsim over virtualcan (and cdhm-console --can as a process). Like
+# the integration tests: one virtualcan user at a time (RESOURCE_LOCK), both CI cores.
+find_package(Qt6 6.4 REQUIRED COMPONENTS Network)
+add_executable(console_can_test
+  console_can_test.cpp
+  ${PROJECT_SOURCE_DIR}/tests/support/qt_test_main.cpp)
+target_link_libraries(console_can_test PRIVATE cdhm::console_ui cdhm::widgets Qt6::Network GTest::gtest Qt6::Test)
+target_include_directories(console_can_test PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(console_can_test PRIVATE CDHM_RESOURCE_DIR="${CDHM_RESOURCE_DIR}"
+                                                    CDHM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+add_dependencies(console_can_test cdhm-console cdhm-armsim)
+gtest_discover_tests(console_can_test DISCOVERY_TIMEOUT 30
+                     PROPERTIES TIMEOUT 180 RESOURCE_LOCK cdhm_virtualcan PROCESSORS 2 LABELS can)

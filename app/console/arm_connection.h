@@ -1,0 +1,80 @@
+#pragma once
+// Which arm the console's session runs on: the embedded simulated arm, or a CAN arm (CanArm on
+// QtSerialBus) given as `PLUGIN[:IFACES]` like `cdhm run --hardware` (`cdhm-console --can`, Arm →
+// Connect to CAN arm…). Switching stops the session cleanly (a CAN arm's drives are disabled, its
+// nodes left pre-operational and its interfaces closed), builds the other arm and connects it from
+// the startup state: nothing of the old arm's state, targets or motion carries over. A CAN arm that
+// does not connect leaves the console back on the simulated arm, with the reason.
+
+#include <QObject>
+#include <QString>
+#include <QStringList>
+#include <optional>
+#include <string>
+
+#include "core/can/bus_map.h"
+#include "core/can/interface_spec.h"
+#include "core/runtime/session.h"
+
+namespace cdhm::console {
+
+/// A CAN arm to connect: the spec, where its buses go and what that loads them with.
+struct CanTarget {
+  std::string spec;                ///< "virtualcan:can0,can1", as given
+  can::BusLayout layout;           ///< the arm file's buses placed on the spec's interfaces
+  double connect_timeout_s = 2.0;  ///< per interface, to reach the connected state
+  std::string bus_load_report;     ///< CanArm::busLoadReport() at the model's control rate
+  std::string bus_load_summary;    ///< the same in short: "can0 45.5 %, can1 44.8 %"
+};
+
+/// Parses `spec` for `map` and checks the bus load at the model's control rate (70 % at most).
+/// False with a message that begins with the quoted spec (or the offending part of it) and says
+/// what is expected.
+bool parseCanTarget(const model::ArmModel& model, const can::BusMap& map, const std::string& spec,
+                    double connect_timeout_s, CanTarget& target, std::string& error);
+
+/// The session's factory of a CAN arm on `target` (QtCanTransport, CanArm at the model's rate).
+/// The arm keeps its own copies of the map and the layout.
+runtime::Session::ArmFactory canArmFactory(const can::BusMap& map, const CanTarget& target);
+
+class ArmConnection : public QObject {
+  Q_OBJECT
+ public:
+  /// For `session`, whose arm is the simulated one, or the CAN arm of `initial` when given (built
+  /// with canArmFactory). `bus_map` is the arm file's `can` section (none: simulated only).
+  ArmConnection(runtime::Session& session, std::optional<can::BusMap> bus_map,
+                const CanTarget* initial = nullptr, QObject* parent = nullptr);
+
+  /// Whether the arm file says where the arm's CAN nodes are (without it, simulated only).
+  bool canAvailable() const { return m_bus_map.has_value(); }
+  /// The arm file's bus names (the interfaces the buses normally run on), in file order.
+  QStringList busNames() const;
+  bool onCan() const { return m_can.has_value(); }
+  /// The CAN arm's spec and bus load, in full and in short (empty on the simulated arm).
+  QString spec() const;
+  QString busLoadReport() const;
+  QString busLoadSummary() const;
+
+  /// Switches to the CAN arm of `spec`, connecting within `connect_timeout_s` per interface. A bad
+  /// spec changes nothing; a CAN arm that does not connect leaves the session back on the
+  /// simulated arm. Either way false with the reason in `error`. Blocks while connecting.
+  bool connectCan(const QString& spec, double connect_timeout_s, QString& error);
+  /// Back to the simulated arm (from its startup state). False with `error` if it does not start.
+  bool useSimulatedArm(QString& error);
+
+ signals:
+  /// Right before the session is stopped for another arm (stop what would post to it).
+  void aboutToSwitch();
+  /// The session runs on another arm now (onCan(), spec()), from the startup state.
+  void switched();
+  /// A line for the event log.
+  void message(const QString& text);
+
+ private:
+  bool switchTo(const runtime::Session::ArmFactory& factory, std::string& error);
+  runtime::Session& m_session;
+  std::optional<can::BusMap> m_bus_map;
+  std::optional<CanTarget> m_can;
+};
+
+}  // namespace cdhm::console

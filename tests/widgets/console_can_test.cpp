@@ -1,0 +1,254 @@
+// The console on a CAN arm, end to end over Qt's virtualcan: cdhm-armsim as a separate process on a
+// port of its own, the real MainWindow, Session and ArmConnection in this one, offscreen.
+//  - Arm → Connect to CAN arm…: the dialog switches the running session from the simulated arm to
+//    the CAN arm (startup state, nothing carried over), the boards' joint angles arrive and follow a
+//    target, and Simulated arm switches back with the drives released cleanly (no EMCY).
+//  - A CAN arm that does not answer: the reason in the dialog, the console back on the simulated arm.
+//  - `cdhm-console --can`: runs on cdhm-armsim; an unknown plugin, a missing interface and no
+//    arm on the bus are exit status 2 with a message naming what and where.
+// Every test here uses virtualcan: ctest runs them under the integration tests' RESOURCE_LOCK.
+
+#include <gtest/gtest.h>
+
+#include <QAction>
+#include <QElapsedTimer>
+#include <QFileInfo>
+#include <QLabel>
+#include <QProcess>
+#include <QProcessEnvironment>
+#include <QPushButton>
+#include <QStatusBar>
+#include <QTemporaryDir>
+#include <QTest>
+#include <cmath>
+#include <functional>
+#include <numbers>
+
+#include "arm_connection.h"
+#include "main_window.h"
+#include "tests/integration/armsim_process.h"
+#include "widgets/connection_dialog.h"
+#include "widgets/event_log_widget.h"
+#include "widgets/joint_target_panel.h"
+#include "widgets/operation_panel.h"
+
+namespace cdhm::console {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180;
+using K = runtime::Command::Kind;
+
+bool waitUntil(const std::function<bool()>& done, double timeout_s) {
+  QElapsedTimer t;
+  t.start();
+  while (!done()) {
+    if (t.elapsed() > timeout_s * 1000) return false;
+    QTest::qWait(10);
+  }
+  return true;
+}
+
+// The interfaces part of a virtualcan spec ("virtualcan:IFACES").
+QString interfacesOf(const std::string& spec) { return QString::fromStdString(spec).section(':', 1); }
+
+// The console as main() builds it, on the simulated arm, with the Arm menu.
+struct Console {
+  Console()
+      : session(test::shippedArm().model, runtime::Session::simulatedArm()),
+        connection(session, test::shippedArm().bus_map),
+        window(session, &connection) {
+    window.resize(1400, 900);
+    window.show();
+    std::string error;
+    EXPECT_TRUE(session.start(error)) << error;
+  }
+  const runtime::ArmSnapshot& snap() const { return session.snapshot(); }
+  QString busStatus() const {
+    QStringList texts;
+    for (const QLabel* l : window.statusBar()->findChildren<QLabel*>()) texts << l->text();
+    return texts.join(" | ");
+  }
+  /// Arm → Connect to CAN arm…, virtualcan on `interfaces`, Connect.
+  widgets::ConnectionDialog* connectThroughTheDialog(const QString& interfaces, double timeout_s = 5) {
+    window.findChild<QAction*>("connectCan")->trigger();
+    widgets::ConnectionDialog* d = window.connectionDialog();
+    EXPECT_TRUE(d->isVisible());
+    d->setPlugin("virtualcan");
+    d->setInterfaces(interfaces);
+    d->setConnectTimeout(timeout_s);
+    QTest::mouseClick(d->button("connect"), Qt::LeftButton);  // returns once connected or refused
+    return d;
+  }
+  runtime::Session session;
+  ArmConnection connection;
+  MainWindow window;
+};
+
+TEST(ConsoleOnCan, TheDialogSwitchesToArmsimFromTheStartupStateAndBackToTheSimulatedArm) {
+  test::Armsim sim;
+  ASSERT_TRUE(sim.start()) << sim.output().toStdString();
+  Console c;
+  // On the simulated arm first, running towards α1 = 4°: none of this may carry over.
+  c.session.post(runtime::Command::of(K::kLatch));
+  c.session.post(runtime::Command::of(K::kStart));
+  ASSERT_TRUE(waitUntil([&] { return c.snap().state == runtime::State::kRunning; }, 10));
+  c.window.targets()->setEdited(1, model::Axis::kAlpha, 4.0);
+  c.window.targets()->apply();
+  ASSERT_TRUE(waitUntil([&] { return c.snap().angles_rad[0] > 1 * kDeg; }, 20)) << c.snap().angles_rad[0] / kDeg;
+  ASSERT_NE(c.session.truth(), nullptr);
+
+  widgets::ConnectionDialog* d = c.connectThroughTheDialog(interfacesOf(sim.spec()));
+  ASSERT_TRUE(c.connection.onCan()) << d->statusText().toStdString() << "\n" << sim.output().toStdString();
+  EXPECT_TRUE(d->statusText().contains("Connected to the CAN arm on " + QString::fromStdString(sim.spec())))
+      << d->statusText().toStdString();
+  EXPECT_TRUE(d->armText().contains("CAN arm")) << d->armText().toStdString();
+  EXPECT_EQ(c.session.truth(), nullptr) << "a CAN arm has no simulator truth";
+  EXPECT_TRUE(c.busStatus().contains("CAN arm — bus load can0 45.5 %, can1 44.8 %")) << c.busStatus().toStdString();
+  EXPECT_TRUE(d->statusText().contains("can0 (buses can0, can1): 45.5 % at 100 Hz")) << d->statusText().toStdString();
+  EXPECT_TRUE(c.window.findChild<QAction*>("useSimulatedArm")->isEnabled());
+
+  // Snapshots of the CAN arm: from the startup state (connected, nothing latched, no target), with
+  // the joint angles the sensor boards measure.
+  const std::uint64_t first = c.snap().sequence;
+  ASSERT_TRUE(waitUntil([&] { return c.snap().sequence > first + 10 && c.snap().state == runtime::State::kConnected; }, 10))
+      << runtime::stateName(c.snap().state);
+  EXPECT_LT(c.snap().t_s, 5.0) << "a new loop, not the old one's time";
+  EXPECT_EQ(c.snap().desired_rad.norm(), 0.0) << "the old target did not carry over";
+  EXPECT_EQ(c.window.targets()->editedTargets().norm(), 0.0);
+  EXPECT_LT(std::abs(c.snap().angles_rad[0]), 1 * kDeg) << "armsim's arm is straight, not the old one at 4°";
+  for (int k = 0; k < c.snap().angles_rad.size(); ++k) EXPECT_TRUE(std::isfinite(c.snap().angles_rad[k]));
+  EXPECT_FALSE(c.window.operation()->button("pretension")->isEnabled()) << "no tension over CAN";
+  ASSERT_TRUE(c.window.operation()->button("enable")->isEnabled());
+
+  // The operator's path on the CAN arm: enable without pretension, start, a target; the boards'
+  // angles follow it to within 0.5° (budget in control cycles: 8 s of the loop).
+  QTest::mouseClick(c.window.operation()->button("enable"), Qt::LeftButton);
+  ASSERT_TRUE(waitUntil([&] { return c.snap().state == runtime::State::kReady; }, 10));
+  QTest::mouseClick(c.window.operation()->button("start"), Qt::LeftButton);
+  ASSERT_TRUE(waitUntil([&] { return c.snap().state == runtime::State::kRunning; }, 10));
+  const std::uint64_t started = c.snap().loop.cycles;
+  c.window.targets()->setEdited(1, model::Axis::kAlpha, 3.0);
+  c.window.targets()->apply();
+  ASSERT_TRUE(waitUntil([&] { return c.snap().angles_rad[0] > 2.5 * kDeg || c.snap().loop.cycles > started + 800; }, 60));
+  EXPECT_GT(c.snap().angles_rad[0], 2.5 * kDeg) << "α1 = " << c.snap().angles_rad[0] / kDeg << "° after "
+                                                 << c.snap().loop.cycles - started << " cycles";
+  EXPECT_EQ(c.snap().state, runtime::State::kRunning) << c.snap().fault.text.data();
+
+  // Simulated arm: the CAN arm released cleanly, the simulated arm from its startup state.
+  QTest::mouseClick(d->button("simulatedArm"), Qt::LeftButton);
+  EXPECT_FALSE(c.connection.onCan());
+  EXPECT_NE(c.session.truth(), nullptr);
+  EXPECT_TRUE(d->armText().contains("simulated arm")) << d->armText().toStdString();
+  EXPECT_TRUE(c.busStatus().contains("n/a (simulated arm)")) << c.busStatus().toStdString();
+  const std::uint64_t back = c.snap().sequence;
+  ASSERT_TRUE(waitUntil([&] { return c.snap().sequence > back + 10; }, 10));
+  EXPECT_EQ(c.snap().state, runtime::State::kConnected);
+  EXPECT_EQ(c.snap().desired_rad.norm(), 0.0);
+  EXPECT_TRUE(c.window.operation()->button("pretension")->isEnabled());
+  // The drives were disabled and told to stop watching the console's heartbeat before it stopped:
+  // none faults, none is left enabled.
+  EXPECT_FALSE(sim.waitFor("EMCY", 600)) << sim.output().toStdString();
+  EXPECT_TRUE(sim.stop().contains("drives: 0 enabled, 0 in fault")) << sim.output().toStdString();
+  const QString log = c.window.eventLog()->entries().join('\n');
+  EXPECT_TRUE(log.contains("Connected to the CAN arm")) << log.toStdString();
+  EXPECT_TRUE(log.contains("Disconnected from the CAN arm")) << log.toStdString();
+}
+
+TEST(ConsoleOnCan, AnArmThatDoesNotAnswerLeavesTheConsoleOnTheSimulatedArmWithTheReason) {
+  Console c;  // no cdhm-armsim on this port: the bus is there, no node answers
+  const std::string base = "tcp://127.0.0.1:" + std::to_string(test::freePort());
+  widgets::ConnectionDialog* d = c.connectThroughTheDialog(QString::fromStdString(base + "/can0," + base + "/can1"));
+  EXPECT_FALSE(c.connection.onCan());
+  const QString status = d->statusText();
+  EXPECT_TRUE(status.contains("Not connected to virtualcan:" + QString::fromStdString(base))) << status.toStdString();
+  EXPECT_TRUE(status.contains("no boot-up")) << status.toStdString();
+  EXPECT_TRUE(status.contains("drive 1 (cable 1) on can0")) << status.toStdString();
+  EXPECT_TRUE(status.contains("cdhm-armsim")) << "says what to do: " << status.toStdString();
+  EXPECT_TRUE(c.window.eventLog()->entries().join('\n').contains("Back on the simulated arm"));
+  EXPECT_NE(c.session.truth(), nullptr);
+  const std::uint64_t seq = c.snap().sequence;
+  ASSERT_TRUE(waitUntil([&] { return c.snap().sequence > seq + 10; }, 10)) << "the simulated arm runs";
+  EXPECT_EQ(c.snap().state, runtime::State::kConnected);
+
+  // A channel virtualcan does not have (three interfaces for four buses: can0, can0, can1, can2).
+  d = c.connectThroughTheDialog(QString::fromStdString(base + "/can0," + base + "/can1," + base + "/can2"));
+  EXPECT_FALSE(c.connection.onCan());
+  EXPECT_TRUE(d->statusText().contains("virtualcan:" + QString::fromStdString(base) + "/can2")) << d->statusText().toStdString();
+  EXPECT_TRUE(d->statusText().contains("only the channels can0 and can1")) << d->statusText().toStdString();
+}
+
+// ---- cdhm-console --can, as a process -------------------------------------------------------------
+
+struct Proc {
+  int code = -1;
+  QString err;
+};
+
+Proc runConsole(const QStringList& args, int timeout_ms = 60000) {
+  QTemporaryDir home;  // settings of its own
+  QProcess p;
+  QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+  env.insert("QT_QPA_PLATFORM", "offscreen");
+  env.insert("HOME", home.path());
+  env.insert("XDG_CONFIG_HOME", home.path());
+  p.setProcessEnvironment(env);
+  p.start(test::binPath("cdhm-console"), args);
+  EXPECT_TRUE(p.waitForFinished(timeout_ms)) << args.join(' ').toStdString();
+  return {p.exitCode(), QString::fromUtf8(p.readAllStandardError())};
+}
+
+TEST(ConsoleCommandLine, RunsOnArmsimWithCan) {
+  test::Armsim sim;
+  ASSERT_TRUE(sim.start()) << sim.output().toStdString();
+  QTemporaryDir dir;
+  const QString png = dir.path() + "/console.png";
+  // The screenshot mode ends the run by itself: enable (no pretension over CAN), start, 3 s.
+  const Proc p = runConsole({"--can", QString::fromStdString(sim.spec()), "--screenshot", png, "--after-s", "3"});
+  ASSERT_EQ(p.code, 0) << p.err.toStdString() << sim.output().toStdString();
+  EXPECT_TRUE(p.err.contains("connected to the CAN arm")) << p.err.toStdString();
+  EXPECT_TRUE(p.err.contains("45.5 % at 100 Hz")) << p.err.toStdString();
+  EXPECT_GT(QFileInfo(png).size(), 0);
+  EXPECT_FALSE(sim.waitFor("EMCY", 600)) << "the console left the drives cleanly: " << sim.output().toStdString();
+  EXPECT_TRUE(sim.stop().contains("drives: 0 enabled, 0 in fault")) << sim.output().toStdString();
+}
+
+TEST(ConsoleCommandLine, CanErrorsAreExitStatus2NamingWhatAndWhere) {
+  // An unknown plugin.
+  Proc p = runConsole({"--can", "nosuchcan:can0,can1"});
+  EXPECT_EQ(p.code, 2) << p.err.toStdString();
+  EXPECT_TRUE(p.err.contains("--can nosuchcan:can0,can1")) << p.err.toStdString();
+  EXPECT_TRUE(p.err.contains("nosuchcan:can0: No such plugin")) << p.err.toStdString();
+  EXPECT_TRUE(p.err.contains("socketcan and virtualcan")) << "says which there are: " << p.err.toStdString();
+  // A spec that does not fit the arm file: nothing is opened.
+  p = runConsole({"--can", "virtualcan:can0,can1,can2,can3,can4"});
+  EXPECT_EQ(p.code, 2) << p.err.toStdString();
+  EXPECT_TRUE(p.err.contains("5 interfaces for the arm file's 4 buses")) << p.err.toStdString();
+  // A missing interface (virtualcan has two channels), on a port of its own.
+  const std::string base = "tcp://127.0.0.1:" + std::to_string(test::freePort());
+  p = runConsole({"--can", QString::fromStdString("virtualcan:" + base + "/can0," + base + "/can1," + base + "/can2")});
+  EXPECT_EQ(p.code, 2) << p.err.toStdString();
+  EXPECT_TRUE(p.err.contains(QString::fromStdString("virtualcan:" + base + "/can2"))) << p.err.toStdString();
+  // No arm on the bus: the nodes that did not answer, and what to do.
+  p = runConsole({"--can", QString::fromStdString("virtualcan:" + base + "/can0," + base + "/can1"), "--connect-timeout", "3"});
+  EXPECT_EQ(p.code, 2) << p.err.toStdString();
+  EXPECT_TRUE(p.err.contains("no boot-up")) << p.err.toStdString();
+  EXPECT_TRUE(p.err.contains("drive 1 (cable 1) on can0")) << p.err.toStdString();
+  // Nothing answers at the bus's address within the connect timeout (TEST-NET-1: never routed;
+  // where the network says so at once, that is the message instead).
+  p = runConsole({"--can", "virtualcan:tcp://192.0.2.1:35468/can0,tcp://192.0.2.1:35468/can1", "--connect-timeout", "1"});
+  EXPECT_EQ(p.code, 2) << p.err.toStdString();
+  EXPECT_TRUE(p.err.contains("virtualcan:tcp://192.0.2.1:35468/can0: ")) << p.err.toStdString();
+  // Options that need --can, or that --can excludes.
+  p = runConsole({"--connect-timeout", "3"});
+  EXPECT_EQ(p.code, 2) << p.err.toStdString();
+  EXPECT_TRUE(p.err.contains("--connect-timeout needs --can")) << p.err.toStdString();
+  p = runConsole({"--can", "virtualcan:can0,can1", "--demo"});
+  EXPECT_EQ(p.code, 2) << p.err.toStdString();
+  EXPECT_TRUE(p.err.contains("--demo runs on the simulated arm only")) << p.err.toStdString();
+  p = runConsole({"--can", "virtualcan:can0,can1", "--connect-timeout", "0"});
+  EXPECT_EQ(p.code, 2) << p.err.toStdString();
+  EXPECT_TRUE(p.err.contains("--connect-timeout")) << p.err.toStdString();
+}
+
+}  // namespace
+}  // namespace cdhm::console

@@ -9,4 +9,5 @@ int kinematicsCommand(const QStringList& args);
 int runCommand(const QStringList& args);
 int simCheckCommand(const QStringList& args);
 int recordCommand(const QStringList& args);
+int calibrateCommand(const QStringList& args);
 }  // namespace cdhm::cli

@@ -23,6 +23,7 @@ const std::map<QString, Command>& commands() {
       {"sim-check", {cdhm::cli::simCheckCommand, "the simulated arm's static state after pretension (tensions, droop)"}},
       {"record", {cdhm::cli::recordCommand, "record the simulated arm in real time (telemetry, events, header)"}},
       {"run", {cdhm::cli::runCommand, "run an experiment file on the simulated arm (summary.json, telemetry.csv)"}},
+      {"calibrate", {cdhm::cli::calibrateCommand, "fit the joint sensors' ADC mappings and write the calibration file"}},
   };
   return table;
 }

@@ -2,6 +2,7 @@
 add_library(cdhm_io
   json_reader.cpp
   arm_file.cpp
+  calibration_file.cpp
 )
 add_library(cdhm::io ALIAS cdhm_io)
 target_link_libraries(cdhm_io PUBLIC cdhm::model Qt6::Core)

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/io/calibration_file.h"
 #include "core/io/json_reader.h"
 
 #ifndef CDHM_RESOURCE_DIR
@@ -77,7 +78,9 @@ void readMotors(const JsonReader& r, model::MotorParams& m) {
   r.finish();
 }
 
-void readSensors(const JsonReader& r, int joints, model::SensorParams& s) {
+// Returns the calibration file that `calibration_file` names, if any, already applied.
+std::optional<CalibrationFile> readSensors(const JsonReader& r, int joints,
+                                           const std::string& arm_name, model::SensorParams& s) {
   s.adc_bits = r.integer("adc_bits");
   s.noise_counts = r.number("noise_counts");
   s.filter_cutoff_hz = r.number("filter_cutoff_hz");
@@ -105,7 +108,23 @@ void readSensors(const JsonReader& r, int joints, model::SensorParams& s) {
       e.finish();
     }
   }
+  // A calibration file (docs/calibration.md), relative to the arm file, replaces every mapping.
+  std::optional<CalibrationFile> cal;
+  if (r.has("calibration_file")) {
+    if (r.has("calibration"))
+      r.fail("calibration_file", "cannot be combined with sensors.calibration: keep one of the two");
+    const QString rel = QString::fromStdString(r.string("calibration_file"));
+    const QDir arm_dir = QFileInfo(QString::fromStdString(r.file())).dir();
+    const std::string cal_path = QDir::cleanPath(arm_dir.filePath(rel)).toStdString();
+    cal = loadCalibrationFile(cal_path, joints);
+    if (cal->arm != arm_name)
+      throw InputError(cal_path, "arm",
+                       "is \"" + cal->arm + "\" but the arm file " + r.file() + " is \"" +
+                           arm_name + "\": a calibration of another arm");
+    applyCalibrationFile(*cal, s);
+  }
   r.finish();
+  return cal;
 }
 
 void readFeed(const JsonReader& r, model::FeedParams& f) {
@@ -292,7 +311,8 @@ model::ArmModel loadArm(const std::string& path, std::optional<can::BusMap>* bus
   readCables(root.object("cables"), m.cable);
   readLinks(root.object("links"), m.links);
   readMotors(root.object("motors"), m.motors);
-  readSensors(root.object("sensors"), m.geometry.joints, m.sensors);
+  const std::optional<CalibrationFile> cal =
+      readSensors(root.object("sensors"), m.geometry.joints, m.name, m.sensors);
   readFeed(root.object("feed"), m.feed);
   {
     const JsonReader c = root.object("controller");
@@ -312,6 +332,7 @@ model::ArmModel loadArm(const std::string& path, std::optional<can::BusMap>* bus
          can::validateBusMap(*bus, m.geometry.cables, 2 * m.geometry.joints))
       errors.push_back({"can." + e.field, e.reason});
     throwFirst(path, errors);
+    if (cal) checkCalibrationAgainstBusMap(*cal, *bus);
   }
   root.finish();
   throwFirst(path, model::validate(m));

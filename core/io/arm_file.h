@@ -11,7 +11,10 @@
 namespace cdhm::io {
 
 /// Loads, validates and finalizes an arm file. Throws InputError naming the file, the field and the
-/// reason for anything missing, of the wrong type, out of range, inconsistent or unknown.
+/// reason for anything missing, of the wrong type, out of range, inconsistent or unknown. An optional
+/// `sensors.calibration_file` (relative to the arm file; not with `sensors.calibration`) names the
+/// arm's calibration file (calibration_file.h), whose mappings replace the sensors'; its problems
+/// are refused naming that file (docs/calibration.md).
 model::ArmModel loadArmFile(const std::string& path);
 
 /// An arm file with its CAN bus map (section `can`: buses, drives, boards; protocol.md).

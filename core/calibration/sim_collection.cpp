@@ -1,0 +1,112 @@
+#include "core/calibration/sim_collection.h"
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <stdexcept>
+
+#include "core/runtime/control_cycle.h"
+#include "core/runtime/simulated_arm.h"
+
+namespace cdhm::calibration {
+namespace {
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+constexpr double kReachedDeg = 0.5;  // the swept joint's measured angle this near its target
+}  // namespace
+
+SimCollection collectOnSimulatedArm(const model::ArmModel& arm, const SimCollectionOptions& o) {
+  const double soft_deg = arm.controller.soft_limit_rad * kRadToDeg;
+  if (!(o.amplitude_deg > 0.0 && o.amplitude_deg <= soft_deg + 1e-9))
+    throw std::invalid_argument("the sweep amplitude must be in (0, " + std::to_string(soft_deg) +
+                                "]° (the soft limit)");
+  if (o.levels < 2) throw std::invalid_argument("a sweep needs at least 2 levels");
+  if (o.samples_per_pose < 1) throw std::invalid_argument("at least one sample per pose");
+  std::vector<int> sweep = o.sensors;
+  if (sweep.empty())
+    for (int s = 0; s < arm.angles(); ++s) sweep.push_back(s);
+  for (int s : sweep)
+    if (s < 0 || s >= arm.angles())
+      throw std::invalid_argument("no sensor " + std::to_string(s) + " on an arm of " +
+                                  std::to_string(arm.angles()));
+
+  runtime::SimulatedArm hw(arm);
+  runtime::ControlCycle cycle(arm, hw);
+  std::string error;
+  if (!cycle.connect(error))
+    throw std::runtime_error("the simulated arm did not connect: " + error);
+  const double dt = 1.0 / arm.controller.rate_hz;
+  long k = 0;
+  auto step = [&] {
+    cycle.step(k * dt, dt);
+    ++k;
+  };
+  auto fault = [&](const std::string& what) {
+    return std::runtime_error(what + " (state " + runtime::stateName(cycle.state()) +
+                              "): " + cycle.lastFault().text.data());
+  };
+  // Pretension as `cdhm run` does, then run the controller.
+  step();
+  cycle.beginPretension();
+  while (cycle.state() == runtime::State::kPretensioning) step();
+  if (cycle.state() != runtime::State::kReady) throw fault("pretension failed");
+  if (!cycle.start()) throw fault("the controller did not start");
+
+  SimCollection out;
+  out.points.resize(static_cast<size_t>(arm.angles()));
+  for (int s = 0; s < arm.angles(); ++s) out.truth.push_back(hw.simulator().sensorTruth(s));
+  const auto& physics = hw.simulator().physics();
+  Eigen::VectorXd desired = Eigen::VectorXd::Zero(arm.angles());
+  const long settle_cycles = std::max(1L, std::lround(o.settle_s / dt));
+  const long max_wait = std::lround(o.max_wait_s / dt);
+
+  // Moves to `desired` and waits until the swept axis is near its target and the arm is still.
+  auto settle = [&](int sensor, double target_deg) {
+    cycle.setDesired(desired);
+    long still = 0;
+    for (long waited = 0; still < settle_cycles; ++waited) {
+      if (waited > max_wait) {
+        char buf[200];
+        std::snprintf(
+            buf, sizeof buf,
+            ": the pose at %g° did not settle within %g s (it reads %.3f° and moves at %.2f°/s)",
+            target_deg, o.max_wait_s, cycle.reading().angles_rad[sensor] * kRadToDeg,
+            physics.velocities()[sensor] * kRadToDeg);
+        throw std::runtime_error(io::sensorName(sensor) + buf);
+      }
+      step();
+      if (cycle.state() != runtime::State::kRunning)
+        throw fault("the arm stopped during the calibration");
+      const bool reached =
+          std::abs(cycle.reading().angles_rad[sensor] * kRadToDeg - target_deg) < kReachedDeg;
+      const bool quiet = std::abs(physics.velocities()[sensor]) * kRadToDeg < o.max_rate_deg_s;
+      still = reached && quiet ? still + 1 : 0;
+    }
+  };
+
+  for (int sensor : sweep) {
+    for (int level = 0; level < o.levels; ++level) {
+      const double target_deg = -o.amplitude_deg + 2.0 * o.amplitude_deg * level / (o.levels - 1);
+      desired.setZero();
+      desired[sensor] = target_deg / kRadToDeg;
+      settle(sensor, target_deg);
+      // The pairs: this cycle's raw count and the simulator's true angle at the same instant.
+      for (int n = 0; n < o.samples_per_pose; ++n) {
+        step();
+        if (cycle.state() != runtime::State::kRunning)
+          throw fault("the arm stopped during the calibration");
+        if (std::abs(physics.velocities()[sensor]) * kRadToDeg >= o.max_rate_deg_s) continue;
+        out.points[static_cast<size_t>(sensor)].push_back(
+            {hw.truth()->angles_rad[sensor] * kRadToDeg,
+             static_cast<double>(cycle.reading().sensor_counts[sensor]), out.poses});
+      }
+      ++out.poses;
+    }
+    // Back to straight before the next axis.
+    desired.setZero();
+    settle(sensor, 0.0);
+  }
+  out.sim_time_s = k * dt;
+  return out;
+}
+
+}  // namespace cdhm::calibration

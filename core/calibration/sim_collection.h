@@ -1,0 +1,41 @@
+#pragma once
+// Collecting calibration pairs on the simulated arm: the arm is pretensioned and moved in lockstep
+// (ControlCycle on SimulatedArm, as `cdhm run` does), one sensor axis at a time across its range
+// like the paper's one-by-one calibration (Section IV.A), and at every settled pose each cycle's
+// (true angle from the simulator, raw ADC count) of the swept sensor is a pair.
+
+#include <vector>
+
+#include "core/calibration/arm_calibration.h"
+#include "core/model/arm_model.h"
+
+namespace cdhm::calibration {
+
+struct SimCollectionOptions {
+  double amplitude_deg = 20.0;  ///< each axis is swept over ±this (at most the soft limit)
+  int levels = 9;               ///< poses per sweep, evenly spaced, both ends included (≥ 2)
+  int samples_per_pose = 20;    ///< control cycles recorded at each pose
+  double settle_s = 0.3;        ///< the swept joint near its target and slower than
+                                ///< max_rate_deg_s for this long first
+  double max_rate_deg_s = 0.5;  ///< and a sample only while it is this still (filter lag)
+  double max_wait_s = 8.0;      ///< longest wait for a pose to settle; then it is a failure
+  std::vector<int> sensors;     ///< the axes to sweep, [α1, β1, …] indices; empty: all of them
+};
+
+/// What a collection gives: the pairs and, for checking, the simulator's true sensor mappings.
+struct SimCollection {
+  ArmPoints points;  ///< index [α1, β1, …] (empty for an axis not swept); pose = running number
+  std::vector<model::SensorCalibration> truth;  ///< the simulated sensors' true mappings
+  int poses = 0;
+  double sim_time_s = 0;
+};
+
+/// Pretensions a SimulatedArm of `arm` (its sim section: seed, sensor_gain_spread,
+/// sensor_offset_spread_counts give the true mappings) and sweeps every axis. The controller sees
+/// angles through `arm.sensors.calibration`, so with sensor errors the true poses differ from the
+/// targets; the pairs use the true angles. Throws std::invalid_argument for bad options and
+/// std::runtime_error if the arm faults or a pose does not settle.
+SimCollection collectOnSimulatedArm(const model::ArmModel& arm,
+                                    const SimCollectionOptions& options = {});
+
+}  // namespace cdhm::calibration

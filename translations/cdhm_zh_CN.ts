@@ -210,6 +210,10 @@ Bus load: %2</source>
         <source>On the simulated arm.</source>
         <translation>现在运行在仿真机械臂上。</translation>
     </message>
+    <message>
+        <source>Trajectory</source>
+        <translation>轨迹</translation>
+    </message>
 </context>
 <context>
     <name>cdhm::runtime::Session</name>
@@ -758,6 +762,189 @@ Motor %9 mm</source>
     <message>
         <source>not settled</source>
         <translation>未稳定</translation>
+    </message>
+</context>
+<context>
+    <name>cdhm::widgets::TrajectoryPanel</name>
+    <message>
+        <source>Load path</source>
+        <translation>加载路径</translation>
+    </message>
+    <message>
+        <source>Path CSV (*.csv);;All files (*)</source>
+        <translation>路径 CSV（*.csv）;;所有文件（*）</translation>
+    </message>
+    <message>
+        <source>Save path</source>
+        <translation>保存路径</translation>
+    </message>
+    <message>
+        <source>Path CSV (*.csv)</source>
+        <translation>路径 CSV（*.csv）</translation>
+    </message>
+    <message>
+        <source>Path</source>
+        <translation>路径</translation>
+    </message>
+    <message>
+        <source>Feed and trace</source>
+        <translation>进给与跟踪</translation>
+    </message>
+    <message>
+        <source>Preset</source>
+        <translation>预设</translation>
+    </message>
+    <message>
+        <source>Load CSV…</source>
+        <translation>加载 CSV…</translation>
+    </message>
+    <message>
+        <source>Save CSV…</source>
+        <translation>保存 CSV…</translation>
+    </message>
+    <message>
+        <source>x (mm)</source>
+        <translation>x（mm）</translation>
+    </message>
+    <message>
+        <source>y (mm)</source>
+        <translation>y（mm）</translation>
+    </message>
+    <message>
+        <source>z (mm)</source>
+        <translation>z（mm）</translation>
+    </message>
+    <message>
+        <source>marker</source>
+        <translation>标记</translation>
+    </message>
+    <message>
+        <source>Waypoints in millimetres from the arm&apos;s tip at feed 0 (x along the feed, y left, z up)</source>
+        <translation>路径点，以进给为 0 时机械臂末端为原点，单位毫米（x 沿进给方向，y 向左，z 向上）</translation>
+    </message>
+    <message>
+        <source>Add waypoint</source>
+        <translation>添加路径点</translation>
+    </message>
+    <message>
+        <source>Remove waypoint</source>
+        <translation>删除路径点</translation>
+    </message>
+    <message>
+        <source>Check path</source>
+        <translation>检查路径</translation>
+    </message>
+    <message>
+        <source>Preview</source>
+        <translation>预览</translation>
+    </message>
+    <message>
+        <source>The planned arm along the path, from the first feed to the last</source>
+        <translation>沿路径规划的机械臂形状，从起始进给到最终进给</translation>
+    </message>
+    <message>
+        <source>Feed speed</source>
+        <translation>进给速度</translation>
+    </message>
+    <message>
+        <source>Move to start</source>
+        <translation>移动到起点</translation>
+    </message>
+    <message>
+        <source>Start</source>
+        <translation>开始</translation>
+    </message>
+    <message>
+        <source>Resume</source>
+        <translation>继续</translation>
+    </message>
+    <message>
+        <source>Pause</source>
+        <translation>暂停</translation>
+    </message>
+    <message>
+        <source>Reverse out</source>
+        <translation>沿原路退出</translation>
+    </message>
+    <message>
+        <source>Stop</source>
+        <translation>停止</translation>
+    </message>
+    <message>
+        <source>%p %</source>
+        <translation>%p %</translation>
+    </message>
+    <message>
+        <source>No path checked yet.</source>
+        <translation>尚未检查路径。</translation>
+    </message>
+    <message>
+        <source>Cannot load %1: %2</source>
+        <translation>无法加载 %1：%2</translation>
+    </message>
+    <message>
+        <source>Cannot save %1: %2</source>
+        <translation>无法保存 %1：%2</translation>
+    </message>
+    <message>
+        <source>Saved %1.</source>
+        <translation>已保存 %1。</translation>
+    </message>
+    <message>
+        <source>Waypoint %1, %2: &quot;%3&quot; is not a number of millimetres</source>
+        <translation>路径点 %1，%2：“%3”不是以毫米为单位的数字</translation>
+    </message>
+    <message>
+        <source>Path of %1 mm checked: the tip traces it over %2 mm of feed.</source>
+        <translation>已检查长度 %1 mm 的路径：末端在 %2 mm 的进给内完成跟踪。</translation>
+    </message>
+    <message>
+        <source>Warning: %1</source>
+        <translation>警告：%1</translation>
+    </message>
+    <message>
+        <source>Refused: %1</source>
+        <translation>已拒绝：%1</translation>
+    </message>
+    <message>
+        <source>Feed %1 mm: tip at %2 mm along the path</source>
+        <translation>进给 %1 mm：末端位于路径上 %2 mm 处</translation>
+    </message>
+    <message>
+        <source>Tip at %1 mm along the path, feed %2 mm</source>
+        <translation>末端位于路径上 %1 mm 处，进给 %2 mm</translation>
+    </message>
+    <message>
+        <source>Deviation: tip %1 mm, worst joint centre %2 mm (joint %3)</source>
+        <translation>偏差：末端 %1 mm，最大关节中心偏差 %2 mm（关节 %3）</translation>
+    </message>
+    <message>
+        <source>Start refused: %1</source>
+        <translation>启动被拒绝：%1</translation>
+    </message>
+    <message>
+        <source>Feeding in.</source>
+        <translation>正在进给。</translation>
+    </message>
+    <message>
+        <source>Backing out along the path.</source>
+        <translation>正在沿路径退出。</translation>
+    </message>
+    <message>
+        <source>Paused.</source>
+        <translation>已暂停。</translation>
+    </message>
+    <message>
+        <source>At the end of the path.</source>
+        <translation>已到达路径终点。</translation>
+    </message>
+    <message>
+        <source>Back at the start.</source>
+        <translation>已回到起点。</translation>
+    </message>
+    <message>
+        <source>Stopped.</source>
+        <translation>已停止。</translation>
     </message>
 </context>
 <context>

@@ -102,6 +102,17 @@ void ArmScene::update(const Eigen::Ref<const Eigen::VectorXd>& angles_rad, const
   m_trail.push_back(m_pose.tip_m);
   if (m_trail.size() > kTrailPoints) m_trail.pop_front();
   for (size_t k = 1; k < m_trail.size(); ++k) addLine(m_trail[k - 1], m_trail[k], QColor(255, 140, 40));
+  // The path, its markers, the swept shape and the previewed shape.
+  const PathOverlay& o = m_overlay;
+  for (size_t k = 1; k < o.polyline.size(); ++k) addLine(o.polyline[k - 1], o.polyline[k], QColor(230, 80, 200));
+  const Eigen::Matrix3d facing = Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  for (const Eigen::Vector3d& m : o.markers) {
+    addCircle(m, facing, 0.018, QColor(255, 230, 60));
+    addCircle(m, Eigen::Matrix3d::Identity(), 0.018, QColor(255, 230, 60));
+  }
+  for (const auto& shape : o.swept)
+    for (size_t k = 1; k < shape.size(); ++k) addLine(shape[k - 1], shape[k], QColor(160, 120, 220, 110));
+  for (size_t k = 1; k < o.preview.size(); ++k) addTube(o.preview[k - 1], o.preview[k], tube_r * 0.6, QColor(200, 120, 255, 90));
   // Target arm last (translucent), drawn after the opaque triangles.
   const QColor target(80, 170, 255, 70);
   for (int i = 0; i < g.joints; ++i) {

@@ -31,6 +31,17 @@ class ArmScene {
               double feed_m, const Eigen::Ref<const Eigen::VectorXd>& eps_m, double band_m, int selected_joint);
   void clearTrail() { m_trail.clear(); }
 
+  /// A path to draw with the arm (base frame): its polyline, its markers, the planned arm shapes
+  /// along it (joint centres and tip, a few feeds: the swept shape) and one highlighted planned
+  /// shape (the preview scrubber's). Empty vectors draw nothing; taken at the next update().
+  struct PathOverlay {
+    std::vector<Eigen::Vector3d> polyline, markers;
+    std::vector<std::vector<Eigen::Vector3d>> swept;
+    std::vector<Eigen::Vector3d> preview;
+  };
+  void setPathOverlay(PathOverlay overlay) { m_overlay = std::move(overlay); }
+  const PathOverlay& pathOverlay() const { return m_overlay; }
+
   const std::vector<SceneVertex>& triangles() const { return m_triangles; }  ///< opaque, then translucent
   const std::vector<SceneVertex>& lines() const { return m_lines; }
   /// Joint centres of the measured arm (for picking), base frame.
@@ -45,6 +56,7 @@ class ArmScene {
   model::ArmPose m_pose, m_target_pose;
   std::vector<SceneVertex> m_triangles, m_lines;
   std::deque<Eigen::Vector3d> m_trail;
+  PathOverlay m_overlay;
 };
 
 }  // namespace cdhm::widgets

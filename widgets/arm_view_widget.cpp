@@ -1,5 +1,7 @@
 #include "widgets/arm_view_widget.h"
 
+#include <Eigen/Geometry>
+
 #include <QEvent>
 #include <QGuiApplication>
 #include <QLabel>
@@ -133,6 +135,19 @@ void ArmViewWidget::paintGL() {
 
 void ArmViewWidget::showSnapshot(const runtime::ArmSnapshot& s) {
   m_scene.update(s.angles_rad, s.desired_rad, s.feed_m, s.eps_m, m_band_m, m_selected);
+  update();
+}
+
+void ArmViewWidget::setPathOverlay(const ArmScene::PathOverlay& overlay) {
+  // A new path: frame the feed rail and the whole path.
+  if (!overlay.polyline.empty() && overlay.polyline != m_scene.pathOverlay().polyline) {
+    Eigen::AlignedBox3d box(Eigen::Vector3d(-0.3, 0, 0));
+    for (const Eigen::Vector3d& p : overlay.polyline) box.extend(p);
+    const Eigen::Vector3d c = box.center();
+    m_target = QVector3D(float(c.x()), float(c.y()), float(c.z()));
+    m_distance = std::clamp(float(box.diagonal().norm() * 1.25), 2.6f, 20.0f);
+  }
+  m_scene.setPathOverlay(overlay);
   update();
 }
 

@@ -37,6 +37,9 @@ class ArmViewWidget : public QOpenGLWidget, protected QOpenGLFunctions_3_3_Core 
  public slots:
   void showSnapshot(const cdhm::runtime::ArmSnapshot& snapshot);
   void selectJoint(int joint);
+  /// The path, its markers and the planned shapes to draw with the arm (TrajectoryPanel).
+  void setPathOverlay(const cdhm::widgets::ArmScene::PathOverlay& overlay);
+  const ArmScene& scene() const { return m_scene; }
 
  signals:
   void jointSelected(int joint);

@@ -41,6 +41,11 @@ QString StepReadoutWidget::cell(int row, int column) const { return m_table->ite
 
 void StepReadoutWidget::addSnapshot(const runtime::ArmSnapshot& s) {
   if (s.state != runtime::State::kRunning) return;
+  // While a path is traced the targets move every cycle: those are not steps. The data of that
+  // time is kept (a step after it is analysed from its own start).
+  using P = runtime::PathPhase;
+  const bool tracing = s.path.loaded && s.path.phase != P::kIdle && s.path.phase != P::kDone &&
+                       !(s.path.phase == P::kStopped && s.path.feed_ref_m == s.feed_m);
   // Time going back: a new run (the console switched arms); the steps analysed so far stay listed.
   if (!m_t.empty() && s.t_s < m_t.back()) {
     m_t.clear();
@@ -51,7 +56,7 @@ void StepReadoutWidget::addSnapshot(const runtime::ArmSnapshot& s) {
   for (int k = 0; k < m_arm.angles(); ++k) {
     const double d = s.desired_rad[k] * kRad;
     // A new step on this axis: analyse the one before it first.
-    if (!m_desired[k].empty() && std::abs(d - m_desired[k].back()) > 0.2) {
+    if (!tracing && !m_desired[k].empty() && std::abs(d - m_desired[k].back()) > 0.2) {
       for (size_t p = 0; p < m_pending.size(); ++p)
         if (m_pending[p].index == k) {
           analyse(m_pending[p]);

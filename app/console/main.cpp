@@ -3,7 +3,7 @@
 //
 //   cdhm-console [--sim | --can PLUGIN[:IFACES] [--connect-timeout S]] [--arm FILE]
 //                [--lang en|zh_CN] [--record DIR] [--demo]
-//                [--screenshot FILE [--after-s S] [--preset NAME]]
+//                [--screenshot FILE [--after-s S] [--preset NAME] [--path NAME]]
 
 #include <QApplication>
 #include <QCommandLineParser>
@@ -13,16 +13,19 @@
 #include <QSurfaceFormat>
 #include <QTimer>
 #include <cstdio>
+#include <numbers>
 
 #include "arm_connection.h"
 #include "core/can/can_bus.h"
 #include "core/io/arm_file.h"
 #include "core/io/json_reader.h"
+#include "core/planning/path_presets.h"
 #include "core/runtime/session.h"
 #include "demo.h"
 #include "language.h"
 #include "main_window.h"
 #include "widgets/joint_target_panel.h"
+#include "widgets/trajectory_panel.h"
 
 int main(int argc, char* argv[]) {
   // GL 3.3 core for the 3D view, before the application exists (platform notes).
@@ -49,6 +52,7 @@ int main(int argc, char* argv[]) {
   parser.addOption({"screenshot", QApplication::translate("main", "Save the whole window to FILE after --after-s seconds and exit."), "FILE"});
   parser.addOption({"after-s", QApplication::translate("main", "Seconds to run before the screenshot (default 8)."), "S"});
   parser.addOption({"preset", QApplication::translate("main", "Preset to run for the screenshot: %1.").arg(cdhm::widgets::JointTargetPanel::presetNames().join(", ")), "NAME"});
+  parser.addOption({"path", QApplication::translate("main", "Path preset to load in the trajectory panel (%1); with --screenshot it is traced once the arm runs.").arg(QString::fromStdString(cdhm::planning::presetNames())), "NAME"});
   parser.process(app);
   auto fail = [](const QString& message) {
     std::fprintf(stderr, "cdhm-console: %s\n", qPrintable(message));
@@ -70,6 +74,9 @@ int main(int argc, char* argv[]) {
     if (!ok || after_s < 0 || after_s > 600) return fail("--after-s: expected seconds in [0, 600]");
   }
   const QString preset = parser.value("preset");
+  const QString path_preset = parser.value("path");
+  if (!path_preset.isEmpty() && !cdhm::planning::namedPreset(path_preset.toStdString()))
+    return fail("--path: unknown path preset \"" + path_preset + "\" (known: " + QString::fromStdString(cdhm::planning::presetNames()) + ")");
   if (!preset.isEmpty() && !cdhm::widgets::JointTargetPanel::presetNames().contains(preset))
     return fail("--preset: unknown preset \"" + preset + "\" (known: " + cdhm::widgets::JointTargetPanel::presetNames().join(", ") + ")");
 
@@ -120,6 +127,11 @@ int main(int argc, char* argv[]) {
   using K = cdhm::runtime::Command::Kind;
   cdhm::console::Demo demo(session, window);
   QObject::connect(&connection, &cdhm::console::ArmConnection::aboutToSwitch, &demo, &cdhm::console::Demo::stop);
+  if (!path_preset.isEmpty()) {
+    window.showTrajectoryPanel();
+    if (!window.trajectoryPanel()->selectPreset(path_preset))
+      return fail("--path " + path_preset + ": " + window.trajectoryPanel()->statusText());
+  }
   if (parser.isSet("demo")) {
     demo.start();
   } else if (screenshot) {
@@ -132,6 +144,19 @@ int main(int argc, char* argv[]) {
         if (started || s.state != cdhm::runtime::State::kRunning) return;
         started = true;
         window.targets()->startPreset(preset);
+      });
+    // Likewise the path: moved to its first pose, then traced.
+    if (!path_preset.isEmpty())
+      QObject::connect(&session, &cdhm::runtime::Session::snapshotUpdated, &window, [&, stage = 0](const cdhm::runtime::ArmSnapshot& s) mutable {
+        if (s.state != cdhm::runtime::State::kRunning) return;
+        cdhm::widgets::TrajectoryPanel* panel = window.trajectoryPanel();
+        if (stage == 0) {
+          session.setTargets(panel->firstPose());
+          stage = 1;
+        } else if (stage == 1 && (s.angles_rad - panel->firstPose()).cwiseAbs().maxCoeff() < 0.2 * std::numbers::pi / 180) {
+          session.post(cdhm::runtime::Command::of(K::kPathStart));
+          stage = 2;
+        }
       });
   }
   if (screenshot) {

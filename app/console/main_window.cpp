@@ -25,6 +25,7 @@
 #include "widgets/live_chart_widget.h"
 #include "widgets/operation_panel.h"
 #include "widgets/step_readout_widget.h"
+#include "widgets/trajectory_panel.h"
 
 namespace cdhm::console {
 
@@ -51,6 +52,7 @@ MainWindow::MainWindow(runtime::Session& session, ArmConnection* connection, QWi
   m_operation = new widgets::OperationPanel;
   m_log = new widgets::EventLogWidget;
   m_steps = new widgets::StepReadoutWidget(arm);
+  m_trajectory = new widgets::TrajectoryPanel(arm);
   if (m_connection) m_connection_dialog = new widgets::ConnectionDialog(m_connection->busNames(), {}, this);
   buildDocks();
   buildMenus();
@@ -68,6 +70,7 @@ MainWindow::MainWindow(runtime::Session& session, ArmConnection* connection, QWi
   connect(&session, &Session::snapshotUpdated, m_targets, &widgets::JointTargetPanel::showSnapshot);
   connect(&session, &Session::snapshotUpdated, m_operation, &widgets::OperationPanel::showSnapshot);
   connect(&session, &Session::snapshotUpdated, m_steps, &widgets::StepReadoutWidget::addSnapshot);
+  connect(&session, &Session::snapshotUpdated, m_trajectory, &widgets::TrajectoryPanel::showSnapshot);
   connect(&session, &Session::snapshotUpdated, this, &MainWindow::showStatus);
   connect(&session, &Session::event, m_log, &widgets::EventLogWidget::addEvent);
   if (m_view) {
@@ -85,6 +88,19 @@ MainWindow::MainWindow(runtime::Session& session, ArmConnection* connection, QWi
   connect(m_operation, &widgets::OperationPanel::commandRequested, &session,
           [&session](runtime::Command::Kind k) { session.post(runtime::Command::of(k)); });
   connect(m_operation, &widgets::OperationPanel::emergencyStopRequested, &session, &Session::emergencyStop);
+  // A checked path goes to the control thread; the path commands follow it.
+  connect(m_trajectory, &widgets::TrajectoryPanel::pathPrepared, &session, [this] { m_session.setPath(m_trajectory->takePrepared()); });
+  const std::pair<void (widgets::TrajectoryPanel::*)(), runtime::Command::Kind> path_commands[] = {
+      {&widgets::TrajectoryPanel::startRequested, runtime::Command::Kind::kPathStart},
+      {&widgets::TrajectoryPanel::pauseRequested, runtime::Command::Kind::kPathPause},
+      {&widgets::TrajectoryPanel::resumeRequested, runtime::Command::Kind::kPathResume},
+      {&widgets::TrajectoryPanel::reverseRequested, runtime::Command::Kind::kPathReverse},
+      {&widgets::TrajectoryPanel::stopRequested, runtime::Command::Kind::kPathStop}};
+  for (const auto& [signal, kind] : path_commands)
+    connect(m_trajectory, signal, &session, [&session, kind = kind] { session.post(runtime::Command::of(kind)); });
+  connect(m_trajectory, &widgets::TrajectoryPanel::moveToStartRequested, &session,
+          [&session](const Eigen::VectorXd& t) { session.setTargets(t); });
+  if (m_view) connect(m_trajectory, &widgets::TrajectoryPanel::overlayChanged, m_view, &widgets::ArmViewWidget::setPathOverlay);
   // E-STOP from the keyboard, whatever has the focus.
   auto* estop = new QShortcut(QKeySequence(Qt::Key_Escape), this);
   estop->setContext(Qt::ApplicationShortcut);
@@ -126,6 +142,9 @@ void MainWindow::buildDocks() {
   auto* targets = dock(m_targets, QString(), "dockTargets", Qt::LeftDockWidgetArea);
   auto* controller = dock(m_controller, QString(), "dockController", Qt::LeftDockWidgetArea);
   tabifyDockWidget(targets, controller);
+  auto* trajectory = dock(m_trajectory, QString(), "dockTrajectory", Qt::LeftDockWidgetArea);
+  tabifyDockWidget(controller, trajectory);
+  targets->raise();
   targets->raise();
   dock(m_gauges, QString(), "dockGauges", Qt::BottomDockWidgetArea);
   auto* chart = dock(m_chart, QString(), "dockCharts", Qt::RightDockWidgetArea);
@@ -173,7 +192,7 @@ void MainWindow::buildMenus() {
 void MainWindow::retranslate() {
   setWindowTitle(tr("CDHM operator console — %1").arg(QString::fromStdString(m_session.model().name)));
   const std::pair<const char*, QString> titles[] = {
-      {"dockOperation", tr("Operation")},     {"dockTargets", tr("Joint targets")}, {"dockController", tr("Controller")},
+      {"dockOperation", tr("Operation")},     {"dockTargets", tr("Joint targets")}, {"dockController", tr("Controller")}, {"dockTrajectory", tr("Trajectory")},
       {"dockGauges", tr("Cable elongations")}, {"dockCharts", tr("Live charts")},  {"dockSteps", tr("Step response")},
       {"dockLog", tr("Event log")}};
   for (const auto& [name, title] : titles)
@@ -203,6 +222,13 @@ void MainWindow::retranslate() {
     m_status_bus->setToolTip(QString());
   }
   m_status_rec->setText(tr("Not recording"));
+}
+
+void MainWindow::showTrajectoryPanel() {
+  if (auto* d = findChild<QDockWidget*>("dockTrajectory")) {
+    d->show();
+    d->raise();
+  }
 }
 
 void MainWindow::showConnectionDialog() {

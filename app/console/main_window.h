@@ -22,6 +22,7 @@ class ControllerPanel;
 class OperationPanel;
 class EventLogWidget;
 class StepReadoutWidget;
+class TrajectoryPanel;
 }  // namespace cdhm::widgets
 
 namespace cdhm::console {
@@ -43,6 +44,9 @@ class MainWindow : public QMainWindow {
   widgets::EventLogWidget* eventLog() const { return m_log; }
   widgets::StepReadoutWidget* stepReadout() const { return m_steps; }
   widgets::ControllerPanel* controllerPanel() const { return m_controller; }
+  widgets::TrajectoryPanel* trajectoryPanel() const { return m_trajectory; }
+  /// Shows and raises the trajectory dock.
+  void showTrajectoryPanel();
   /// Nullptr where OpenGL is unavailable (the placeholder is shown instead).
   widgets::ArmViewWidget* armView() const { return m_view; }
   /// The dialog of Arm → Connect to CAN arm… (nullptr without an arm connection).
@@ -84,6 +88,7 @@ class MainWindow : public QMainWindow {
   widgets::OperationPanel* m_operation;
   widgets::EventLogWidget* m_log;
   widgets::StepReadoutWidget* m_steps;
+  widgets::TrajectoryPanel* m_trajectory = nullptr;
   QLabel *m_caption, *m_status_state, *m_status_loop, *m_status_bus, *m_status_rec;
   QByteArray m_default_state;
   QMenu *m_file_menu = nullptr, *m_view_menu = nullptr, *m_language_menu = nullptr, *m_arm_menu = nullptr;

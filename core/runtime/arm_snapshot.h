@@ -49,7 +49,7 @@ struct ArmSnapshot {
     double tip_error_m = 0;        ///< the measured tip's distance from the path
     double max_center_error_m = 0;  ///< the worst joint centre's distance from the path
     int worst_joint = 0;
-    std::uint32_t refusals = 0;    ///< counts refused starts; `refusal` is the latest reason
+    std::uint32_t refusals = 0;    ///< counts refused starts (over every path); `refusal` is the latest reason
     std::array<char, 200> refusal{};
   } path;
   std::uint64_t sequence = 0;               ///< increases by one per published snapshot

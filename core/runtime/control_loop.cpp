@@ -150,7 +150,9 @@ void ControlLoop::stepPath() {
     m_retired_path = std::move(m_path_owner);
     m_path_owner.reset(m_path_next.exchange(nullptr, std::memory_order_acq_rel));
     m_path = m_path_owner.get();
+    const std::uint32_t refusals = m_path_state.refusals;  // counts on across paths: readers compare it
     m_path_state = {};
+    m_path_state.refusals = refusals;
     m_path_swap.store(false, std::memory_order_release);
   }
   if (!m_path) return;
@@ -210,6 +212,7 @@ void ControlLoop::publish(double t_s) {
     s.path = p;
   } else {
     s.path = {};
+    s.path.refusals = m_path_state.refusals;
   }
   s.sequence = ++m_sequence;
   m_recorder_users.fetch_add(1);

@@ -95,6 +95,8 @@ bool Session::setTargets(const Eigen::Ref<const Eigen::VectorXd>& targets_rad) {
   return post(c);
 }
 
+void Session::setPath(std::unique_ptr<PathExecution> path) { m_loop->setPath(std::move(path)); }
+
 void Session::pull() {
   Transition t;
   while (m_loop->takeTransition(t)) {

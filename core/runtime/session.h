@@ -47,6 +47,10 @@ class Session : public QObject {
   void emergencyStop();
   /// Convenience: desired angles (rad, [α1, β1, …]); clamped to the soft limits by the loop.
   bool setTargets(const Eigen::Ref<const Eigen::VectorXd>& targets_rad);
+  /// The path the control thread traces on the path commands (ControlLoop::setPath): built for
+  /// model() and checked by the caller; nullptr drops it. The previous one is destroyed here, on the
+  /// caller's thread. A new arm (replaceArm) starts without a path.
+  void setPath(std::unique_ptr<PathExecution> path);
 
   /// Records every cycle to `dir` (recorder.h) until stopRecording(). False with `error` when the
   /// directory or its files cannot be written; the loop is not affected either way.

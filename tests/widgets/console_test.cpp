@@ -21,6 +21,7 @@
 #include "widgets/joint_target_panel.h"
 #include "widgets/live_chart_widget.h"
 #include "widgets/operation_panel.h"
+#include "widgets/trajectory_panel.h"
 
 namespace cdhm::console {
 namespace {
@@ -51,6 +52,45 @@ struct Console {
   runtime::Session session;
   MainWindow window;
 };
+
+TEST(Console, APathPresetFeedsTheArmAndThePanelShowsProgressAndDeviation) {
+  Console c;
+  widgets::TrajectoryPanel* panel = c.window.trajectoryPanel();
+  ASSERT_NE(panel, nullptr);
+  ASSERT_TRUE(waitFor([&] { return c.window.operation()->button("enable")->isEnabled(); }, 5));
+  QTest::mouseClick(c.window.operation()->button("enable"), Qt::LeftButton);
+  ASSERT_TRUE(waitFor([&] { return c.snap().state == runtime::State::kReady; }, 5));
+  QTest::mouseClick(c.window.operation()->button("start"), Qt::LeftButton);
+  ASSERT_TRUE(waitFor([&] { return c.snap().state == runtime::State::kRunning; }, 5));
+  panel->setFeedSpeed(0.05);
+  ASSERT_TRUE(panel->selectPreset("paper-like")) << panel->statusText().toStdString();
+  ASSERT_TRUE(waitFor([&] { return c.snap().path.loaded; }, 5)) << "the checked path reaches the control thread";
+  // Enabled without pretension, the arm hangs under gravity: a start here is refused with the
+  // joint that is off, and "Move to start" takes it to the path's first pose first.
+  QTest::mouseClick(panel->findChild<QPushButton*>("pathStart"), Qt::LeftButton);
+  ASSERT_TRUE(waitFor([&] { return c.snap().path.refusals > 0; }, 5));
+  ASSERT_TRUE(waitFor([&] { return panel->statusText().contains("move the arm there first"); }, 5))
+      << panel->statusText().toStdString();
+  QTest::mouseClick(panel->findChild<QPushButton*>("pathToStart"), Qt::LeftButton);
+  ASSERT_TRUE(waitFor([&] { return (c.snap().angles_rad - panel->firstPose()).cwiseAbs().maxCoeff() < 0.2 * kDeg; }, 15));
+  QTest::mouseClick(panel->findChild<QPushButton*>("pathStart"), Qt::LeftButton);
+  ASSERT_TRUE(waitFor([&] { return panel->progressPercent() > 5.0; }, 15))
+      << panel->statusText().toStdString() << " / phase " << runtime::pathPhaseName(c.snap().path.phase);
+  EXPECT_EQ(c.snap().path.phase, runtime::PathPhase::kFeedingIn);
+  EXPECT_GT(c.snap().feed_m, 0.03);  // the linear actuator moves with the path
+  EXPECT_TRUE(panel->statusText().contains("Feeding in")) << panel->statusText().toStdString();
+  EXPECT_TRUE(panel->deviationText().contains("worst joint centre")) << panel->deviationText().toStdString();
+  const double first = panel->progressPercent();
+  ASSERT_TRUE(waitFor([&] { return panel->progressPercent() > first + 2.0; }, 10)) << "progress goes on";
+  EXPECT_LT(c.snap().path.tip_error_m, 0.02);
+  // Pause from the panel: the feed reference stops.
+  QTest::mouseClick(panel->findChild<QPushButton*>("pathPause"), Qt::LeftButton);
+  ASSERT_TRUE(waitFor([&] { return c.snap().path.phase == runtime::PathPhase::kPaused; }, 5));
+  QTest::qWait(500);
+  const double held = c.snap().path.feed_ref_m;
+  QTest::qWait(300);
+  EXPECT_EQ(c.snap().path.feed_ref_m, held);
+}
 
 TEST(Console, TargetSetInThePanelMovesTheSimulatedArmAndTheDisplaysFollow) {
   Console c;

@@ -1,0 +1,108 @@
+// The trajectory panel offscreen: presets, editing and checking a path (refusals with the arc
+// length), the preview, files, and what it shows from snapshots.
+
+#include "widgets/trajectory_panel.h"
+
+#include <gtest/gtest.h>
+
+#include <QTableWidget>
+#include <QTemporaryDir>
+
+#include "core/io/arm_file.h"
+#include "tests/support/test_arm.h"
+
+namespace cdhm::widgets {
+namespace {
+
+TEST(TrajectoryPanel, APresetIsCheckedAndDrawnWithItsMarkersAndSweptShape) {
+  TrajectoryPanel p(test::defaultArm());
+  int prepared = 0, overlays = 0;
+  QObject::connect(&p, &TrajectoryPanel::pathPrepared, [&] { ++prepared; });
+  QObject::connect(&p, &TrajectoryPanel::overlayChanged, [&](const ArmScene::PathOverlay&) { ++overlays; });
+  ASSERT_TRUE(p.selectPreset("paper-like")) << p.statusText().toStdString();
+  EXPECT_EQ(prepared, 1);
+  EXPECT_GE(overlays, 1);
+  EXPECT_EQ(p.waypointCount(), 8);
+  EXPECT_TRUE(p.statusText().contains("checked")) << p.statusText().toStdString();
+  EXPECT_GT(p.overlay().polyline.size(), 100u);
+  EXPECT_EQ(p.overlay().markers.size(), 6u);
+  EXPECT_EQ(p.overlay().swept.size(), 9u);
+  ASSERT_EQ(p.overlay().preview.size(), 13u);  // 12 joint centres and the tip
+  const Eigen::Vector3d tip_at_start = p.overlay().preview.back();
+  p.setPreviewFraction(1.0);
+  EXPECT_GT((p.overlay().preview.back() - tip_at_start).norm(), 0.5);  // the previewed arm moved along
+  EXPECT_EQ(p.firstPose().size(), 24);
+  auto run = p.takePrepared();
+  ASSERT_TRUE(run);
+  EXPECT_EQ(run->phase(), runtime::PathPhase::kIdle);
+  EXPECT_NEAR(run->feedBegin(), 0.0, 1e-12);
+  EXPECT_FALSE(p.takePrepared()) << "handed over once";
+  EXPECT_FALSE(p.selectPreset("spiral"));
+}
+
+TEST(TrajectoryPanel, BadEntriesAndImpossiblePathsAreRefusedSayingWhere) {
+  TrajectoryPanel p(test::defaultArm());
+  ASSERT_TRUE(p.selectPreset("straight"));
+  auto* table = p.findChild<QTableWidget*>();
+  ASSERT_NE(table, nullptr);
+  table->item(1, 1)->setText("abc");
+  EXPECT_FALSE(p.check());
+  EXPECT_TRUE(p.statusText().contains("Waypoint 2")) << p.statusText().toStdString();
+  EXPECT_TRUE(p.statusText().contains("abc")) << p.statusText().toStdString();
+  EXPECT_FALSE(p.takePrepared());
+  // A corner of 90° after 400 mm: no joint can follow it; the refusal gives the arc length.
+  table->setRowCount(0);
+  const double rows[][3] = {{0, 0, 0}, {400, 0, 0}, {410, 200, 0}, {800, 200, 0}};
+  for (const auto& r : rows) {
+    const int row = table->rowCount();
+    table->insertRow(row);
+    for (int c = 0; c < 3; ++c) table->setItem(row, c, new QTableWidgetItem(QString::number(r[c])));
+    table->setItem(row, 3, new QTableWidgetItem());
+  }
+  EXPECT_FALSE(p.check());
+  EXPECT_TRUE(p.statusText().contains("Refused: s = ")) << p.statusText().toStdString();
+  EXPECT_TRUE(p.overlay().polyline.empty());
+}
+
+TEST(TrajectoryPanel, SavesAndLoadsTheBaseFrameCsv) {
+  TrajectoryPanel p(test::defaultArm());
+  ASSERT_TRUE(p.selectPreset("paper-like"));
+  QTemporaryDir dir;
+  const QString file = dir.path() + "/p.csv";
+  ASSERT_TRUE(p.saveFile(file)) << p.statusText().toStdString();
+  TrajectoryPanel q(test::defaultArm());
+  ASSERT_TRUE(q.loadFile(file)) << q.statusText().toStdString();
+  EXPECT_EQ(q.waypointCount(), 8);
+  ASSERT_EQ(q.overlay().markers.size(), 6u);
+  for (size_t k = 0; k < 6; ++k) EXPECT_LT((q.overlay().markers[k] - p.overlay().markers[k]).norm(), 1e-4);
+  EXPECT_FALSE(q.loadFile(dir.path() + "/missing.csv"));
+  EXPECT_TRUE(q.statusText().contains("missing.csv")) << q.statusText().toStdString();
+}
+
+TEST(TrajectoryPanel, ShowsProgressDeviationAndWhyAStartWasRefused) {
+  const model::ArmModel& arm = test::defaultArm();
+  TrajectoryPanel p(arm);
+  ASSERT_TRUE(p.selectPreset("paper-like"));
+  runtime::ArmSnapshot s(arm);
+  s.path.loaded = true;
+  s.path.phase = runtime::PathPhase::kFeedingIn;
+  s.path.progress = 0.425;
+  s.path.tip_s_m = 0.43;
+  s.path.feed_ref_m = 0.425;
+  s.path.tip_error_m = 0.0021;
+  s.path.max_center_error_m = 0.0034;
+  s.path.worst_joint = 12;
+  p.showSnapshot(s);
+  EXPECT_DOUBLE_EQ(p.progressPercent(), 42.5);
+  EXPECT_TRUE(p.deviationText().contains("tip 2.1 mm")) << p.deviationText().toStdString();
+  EXPECT_TRUE(p.deviationText().contains("3.4 mm (joint 12)")) << p.deviationText().toStdString();
+  EXPECT_TRUE(p.statusText().contains("Feeding in")) << p.statusText().toStdString();
+  s.path.phase = runtime::PathPhase::kIdle;
+  s.path.refusals = 1;
+  std::snprintf(s.path.refusal.data(), s.path.refusal.size(), "joint 3 α is 5.70° from the path's first pose");
+  p.showSnapshot(s);
+  EXPECT_TRUE(p.statusText().contains("Start refused: joint 3")) << p.statusText().toStdString();
+}
+
+}  // namespace
+}  // namespace cdhm::widgets

@@ -214,6 +214,29 @@ Bus load: %2</source>
         <source>Trajectory</source>
         <translation>轨迹</translation>
     </message>
+    <message>
+        <source>&amp;Open recording…</source>
+        <translation type="unfinished"></translation>
+    </message>
+</context>
+<context>
+    <name>cdhm::console::ReplayMode</name>
+    <message>
+        <source>Cannot open the recording %1: %2</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <source>Replaying the recording %1 (%2 cycles, %3 s); Back to live arm returns to the arm</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <source>Open recording</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <source>Back to the live arm</source>
+        <translation type="unfinished"></translation>
+    </message>
 </context>
 <context>
     <name>cdhm::runtime::Session</name>
@@ -248,6 +271,10 @@ Bus load: %2</source>
     <message>
         <source>Recording error: %1</source>
         <translation>记录错误：%1</translation>
+    </message>
+    <message>
+        <source>CAN log of the recording: %1 frames</source>
+        <translation type="unfinished"></translation>
     </message>
 </context>
 <context>
@@ -726,6 +753,45 @@ Motor %9 mm</source>
     </message>
 </context>
 <context>
+    <name>cdhm::widgets::ReplayBar</name>
+    <message>
+        <source>%1×</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <source>%1 s / %2 s — %3</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <source>Replay: %1</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <source>The 3D view, the cable gauges and the charts show the recording; the other panels still act on the live arm.</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <source>Pause</source>
+        <translation>暂停</translation>
+    </message>
+    <message>
+        <source>Play</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <source>Drag to scrub through the recording</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <source>Playback speed</source>
+        <translation type="unfinished"></translation>
+    </message>
+    <message>
+        <source>Back to live arm</source>
+        <translation type="unfinished"></translation>
+    </message>
+</context>
+<context>
     <name>cdhm::widgets::StepReadoutWidget</name>
     <message>
         <source>Joint</source>
@@ -771,16 +837,8 @@ Motor %9 mm</source>
         <translation>加载路径</translation>
     </message>
     <message>
-        <source>Path CSV (*.csv);;All files (*)</source>
-        <translation>路径 CSV（*.csv）;;所有文件（*）</translation>
-    </message>
-    <message>
         <source>Save path</source>
         <translation>保存路径</translation>
-    </message>
-    <message>
-        <source>Path CSV (*.csv)</source>
-        <translation>路径 CSV（*.csv）</translation>
     </message>
     <message>
         <source>Path</source>
@@ -793,14 +851,6 @@ Motor %9 mm</source>
     <message>
         <source>Preset</source>
         <translation>预设</translation>
-    </message>
-    <message>
-        <source>Load CSV…</source>
-        <translation>加载 CSV…</translation>
-    </message>
-    <message>
-        <source>Save CSV…</source>
-        <translation>保存 CSV…</translation>
     </message>
     <message>
         <source>x (mm)</source>
@@ -946,6 +996,22 @@ Motor %9 mm</source>
         <source>Stopped.</source>
         <translation>已停止。</translation>
     </message>
+    <message>
+        <source>Paths (*.json *.csv);;All files (*)</source>
+        <translation>路径文件（*.json *.csv）;;所有文件（*）</translation>
+    </message>
+    <message>
+        <source>Path JSON (*.json);;Path CSV (*.csv)</source>
+        <translation>路径 JSON（*.json）;;路径 CSV（*.csv）</translation>
+    </message>
+    <message>
+        <source>Load…</source>
+        <translation>加载…</translation>
+    </message>
+    <message>
+        <source>Save…</source>
+        <translation>保存…</translation>
+    </message>
 </context>
 <context>
     <name>main</name>
@@ -992,6 +1058,10 @@ Motor %9 mm</source>
     <message>
         <source>With --can: seconds to wait for each interface (default 2).</source>
         <translation>与 --can 一起使用：等待每个接口的秒数（默认 2）。</translation>
+    </message>
+    <message>
+        <source>Path preset to load in the trajectory panel (%1); with --screenshot it is traced once the arm runs.</source>
+        <translation>在轨迹面板中加载的路径预设（%1）；与 --screenshot 一起使用时，机械臂运行后即沿该路径跟踪。</translation>
     </message>
 </context>
 </TS>

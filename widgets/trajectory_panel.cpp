@@ -16,6 +16,7 @@
 #include <QVBoxLayout>
 #include <cmath>
 
+#include "core/io/path_file.h"
 #include "core/planning/path_csv.h"
 #include "core/planning/path_presets.h"
 #include "core/planning/tip_following_planner.h"
@@ -112,11 +113,11 @@ TrajectoryPanel::TrajectoryPanel(const model::ArmModel& model, QWidget* parent)
   connect(m_preset, &QComboBox::activated, this, [this](int index) { selectPreset(m_preset->itemData(index).toString()); });
   connect(m_check, &QPushButton::clicked, this, [this] { check(); });
   connect(m_load, &QPushButton::clicked, this, [this] {
-    const QString f = QFileDialog::getOpenFileName(this, tr("Load path"), QString(), tr("Path CSV (*.csv);;All files (*)"));
+    const QString f = QFileDialog::getOpenFileName(this, tr("Load path"), QString(), tr("Paths (*.json *.csv);;All files (*)"));
     if (!f.isEmpty()) loadFile(f);
   });
   connect(m_save, &QPushButton::clicked, this, [this] {
-    const QString f = QFileDialog::getSaveFileName(this, tr("Save path"), QString(), tr("Path CSV (*.csv)"));
+    const QString f = QFileDialog::getSaveFileName(this, tr("Save path"), QString(), tr("Path JSON (*.json);;Path CSV (*.csv)"));
     if (!f.isEmpty()) saveFile(f);
   });
   connect(m_add, &QPushButton::clicked, this, [this] {
@@ -155,8 +156,8 @@ void TrajectoryPanel::retranslate() {
   m_path_box->setTitle(tr("Path"));
   m_run_box->setTitle(tr("Feed and trace"));
   m_preset_label->setText(tr("Preset"));
-  m_load->setText(tr("Load CSV…"));
-  m_save->setText(tr("Save CSV…"));
+  m_load->setText(tr("Load…"));
+  m_save->setText(tr("Save…"));
   m_table->setHorizontalHeaderLabels({tr("x (mm)"), tr("y (mm)"), tr("z (mm)"), tr("marker")});
   m_table->setToolTip(tr("Waypoints in millimetres from the arm's tip at feed 0 (x along the feed, y left, z up)"));
   m_add->setText(tr("Add waypoint"));
@@ -185,7 +186,8 @@ bool TrajectoryPanel::selectPreset(const QString& name) {
 
 bool TrajectoryPanel::loadFile(const QString& file) {
   try {
-    fillTable(planning::readPathCsvFile(file.toStdString()));
+    fillTable(file.endsWith(".json", Qt::CaseInsensitive) ? io::loadPathFile(file.toStdString())
+                                                          : planning::readPathCsvFile(file.toStdString()));
   } catch (const std::exception& e) {
     setStatus(tr("Cannot load %1: %2").arg(file, QString::fromStdString(e.what())), true);
     return false;
@@ -201,7 +203,8 @@ bool TrajectoryPanel::saveFile(const QString& file) {
     return false;
   }
   try {
-    planning::writePathCsvFile(file.toStdString(), spec);
+    if (file.endsWith(".json", Qt::CaseInsensitive)) io::savePathFile(file.toStdString(), spec);
+    else planning::writePathCsvFile(file.toStdString(), spec);
   } catch (const std::exception& e) {
     setStatus(tr("Cannot save %1: %2").arg(file, QString::fromStdString(e.what())), true);
     return false;

@@ -37,9 +37,10 @@ class TrajectoryPanel : public QWidget {
 
   /// Fills the table from a preset (namedPreset's names) and checks it. False for an unknown name.
   bool selectPreset(const QString& name);
-  /// Loads a path CSV (base frame); false with the reason shown when it cannot be read.
+  /// Loads a path file (*.json: io/path_file.h, else CSV: planning/path_csv.h; base frame); false
+  /// with the reason shown when it cannot be read.
   bool loadFile(const QString& file);
-  /// Writes the table's path as CSV (base frame); false with the reason shown.
+  /// Writes the table's path (JSON for *.json, else CSV; base frame); false with the reason shown.
   bool saveFile(const QString& file);
   /// Builds the path from the table and checks it against the arm at the set feed speed. True
   /// when it can be run; the reason (with the arc length) is shown otherwise.

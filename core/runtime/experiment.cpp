@@ -11,6 +11,7 @@
 
 #include "core/io/arm_file.h"
 #include "core/io/json_reader.h"
+#include "core/io/path_file.h"
 #include "core/planning/path_csv.h"
 #include "core/planning/path_presets.h"
 #include "core/planning/tip_following_planner.h"
@@ -61,8 +62,11 @@ PathSpec readPathSection(const io::JsonReader& p, const model::ArmModel& arm) {
     const std::string name = p.string("file");
     const std::string file = QFileInfo(QString::fromStdString(p.file())).absoluteDir().filePath(QString::fromStdString(name)).toStdString();
     try {
-      out.spec = planning::readPathCsvFile(file);
+      out.spec = QString::fromStdString(file).endsWith(".json", Qt::CaseInsensitive) ? io::loadPathFile(file)
+                                                                                     : planning::readPathCsvFile(file);
     } catch (const planning::PathError& err) {
+      p.fail("file", err.what());
+    } catch (const io::InputError& err) {
       p.fail("file", err.what());
     }
   } else {

@@ -64,7 +64,7 @@ TEST(TrajectoryPanel, BadEntriesAndImpossiblePathsAreRefusedSayingWhere) {
   EXPECT_TRUE(p.overlay().polyline.empty());
 }
 
-TEST(TrajectoryPanel, SavesAndLoadsTheBaseFrameCsv) {
+TEST(TrajectoryPanel, SavesAndLoadsTheBaseFrameAsCsvAndJson) {
   TrajectoryPanel p(test::defaultArm());
   ASSERT_TRUE(p.selectPreset("paper-like"));
   QTemporaryDir dir;
@@ -75,6 +75,12 @@ TEST(TrajectoryPanel, SavesAndLoadsTheBaseFrameCsv) {
   EXPECT_EQ(q.waypointCount(), 8);
   ASSERT_EQ(q.overlay().markers.size(), 6u);
   for (size_t k = 0; k < 6; ++k) EXPECT_LT((q.overlay().markers[k] - p.overlay().markers[k]).norm(), 1e-4);
+  // And as JSON.
+  ASSERT_TRUE(p.saveFile(dir.path() + "/p.json")) << p.statusText().toStdString();
+  TrajectoryPanel j(test::defaultArm());
+  ASSERT_TRUE(j.loadFile(dir.path() + "/p.json")) << j.statusText().toStdString();
+  ASSERT_EQ(j.overlay().markers.size(), 6u);
+  for (size_t k = 0; k < 6; ++k) EXPECT_LT((j.overlay().markers[k] - p.overlay().markers[k]).norm(), 1e-4);
   EXPECT_FALSE(q.loadFile(dir.path() + "/missing.csv"));
   EXPECT_TRUE(q.statusText().contains("missing.csv")) << q.statusText().toStdString();
 }

@@ -216,26 +216,26 @@ Bus load: %2</source>
     </message>
     <message>
         <source>&amp;Open recording…</source>
-        <translation type="unfinished"></translation>
+        <translation>打开记录(&amp;O)…</translation>
     </message>
 </context>
 <context>
     <name>cdhm::console::ReplayMode</name>
     <message>
         <source>Cannot open the recording %1: %2</source>
-        <translation type="unfinished"></translation>
+        <translation>无法打开记录 %1：%2</translation>
     </message>
     <message>
         <source>Replaying the recording %1 (%2 cycles, %3 s); Back to live arm returns to the arm</source>
-        <translation type="unfinished"></translation>
+        <translation>正在回放记录 %1（%2 个周期，%3 秒）；点击“返回实时机械臂”回到机械臂</translation>
     </message>
     <message>
         <source>Open recording</source>
-        <translation type="unfinished"></translation>
+        <translation>打开记录</translation>
     </message>
     <message>
         <source>Back to the live arm</source>
-        <translation type="unfinished"></translation>
+        <translation>已返回实时机械臂</translation>
     </message>
 </context>
 <context>
@@ -274,7 +274,7 @@ Bus load: %2</source>
     </message>
     <message>
         <source>CAN log of the recording: %1 frames</source>
-        <translation type="unfinished"></translation>
+        <translation>本次记录的 CAN 日志：%1 帧</translation>
     </message>
 </context>
 <context>
@@ -756,19 +756,19 @@ Motor %9 mm</source>
     <name>cdhm::widgets::ReplayBar</name>
     <message>
         <source>%1×</source>
-        <translation type="unfinished"></translation>
+        <translation>%1×</translation>
     </message>
     <message>
         <source>%1 s / %2 s — %3</source>
-        <translation type="unfinished"></translation>
+        <translation>%1 秒 / %2 秒 — %3</translation>
     </message>
     <message>
         <source>Replay: %1</source>
-        <translation type="unfinished"></translation>
+        <translation>回放：%1</translation>
     </message>
     <message>
         <source>The 3D view, the cable gauges and the charts show the recording; the other panels still act on the live arm.</source>
-        <translation type="unfinished"></translation>
+        <translation>三维视图、绳索仪表和曲线图显示的是记录；其他面板仍然作用于实时机械臂。</translation>
     </message>
     <message>
         <source>Pause</source>
@@ -776,19 +776,19 @@ Motor %9 mm</source>
     </message>
     <message>
         <source>Play</source>
-        <translation type="unfinished"></translation>
+        <translation>播放</translation>
     </message>
     <message>
         <source>Drag to scrub through the recording</source>
-        <translation type="unfinished"></translation>
+        <translation>拖动以在记录中定位</translation>
     </message>
     <message>
         <source>Playback speed</source>
-        <translation type="unfinished"></translation>
+        <translation>回放速度</translation>
     </message>
     <message>
         <source>Back to live arm</source>
-        <translation type="unfinished"></translation>
+        <translation>返回实时机械臂</translation>
     </message>
 </context>
 <context>

@@ -12,6 +12,7 @@ add_library(cdhm_widgets
   step_readout_widget.cpp
   connection_dialog.cpp
   trajectory_panel.cpp
+  replay_bar.cpp
 )
 add_library(cdhm::widgets ALIAS cdhm_widgets)
 target_link_libraries(cdhm_widgets PUBLIC cdhm::runtime Qt6::Widgets Qt6::OpenGL Qt6::OpenGLWidgets Qt6::Charts Qt6::SerialBus)

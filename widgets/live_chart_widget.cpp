@@ -176,6 +176,12 @@ void LiveChartWidget::addSnapshot(const runtime::ArmSnapshot& s) {
   m_dirty = true;
 }
 
+void LiveChartWidget::clear() {
+  m_samples.clear();
+  m_newest_t = 0;
+  m_dirty = true;
+}
+
 double LiveChartWidget::valueOf(const Sample& s, int series) const {
   const int n = m_arm.angles();
   switch (mode()) {

@@ -51,6 +51,8 @@ class LiveChartWidget : public QWidget {
 
  public slots:
   void addSnapshot(const cdhm::runtime::ArmSnapshot& snapshot);
+  /// Forgets every sample (another source of snapshots: a replay, the live arm again).
+  void clear();
   void selectJoint(int joint);
   /// Redraws now (the timer calls it at 25 Hz).
   void refresh();

@@ -6,6 +6,7 @@ qt_add_executable(cdhm
   sim_check_command.cpp
   record_command.cpp
   calibrate_command.cpp
+  replay_command.cpp
 )
 target_link_libraries(cdhm PRIVATE cdhm::calibration_sim cdhm::runtime cdhm::io cdhm::model Qt6::Core)
 target_compile_definitions(cdhm PRIVATE CDHM_VERSION="${PROJECT_VERSION}")

@@ -10,4 +10,5 @@ int runCommand(const QStringList& args);
 int simCheckCommand(const QStringList& args);
 int recordCommand(const QStringList& args);
 int calibrateCommand(const QStringList& args);
+int replayCommand(const QStringList& args);
 }  // namespace cdhm::cli

@@ -16,6 +16,7 @@
 #include <QVBoxLayout>
 
 #include "arm_connection.h"
+#include "replay_mode.h"
 #include "widgets/arm_view_widget.h"
 #include "widgets/cable_gauge_widget.h"
 #include "widgets/connection_dialog.h"
@@ -24,6 +25,7 @@
 #include "widgets/joint_target_panel.h"
 #include "widgets/live_chart_widget.h"
 #include "widgets/operation_panel.h"
+#include "widgets/replay_bar.h"
 #include "widgets/step_readout_widget.h"
 #include "widgets/trajectory_panel.h"
 
@@ -43,6 +45,8 @@ MainWindow::MainWindow(runtime::Session& session, ArmConnection* connection, QWi
   m_caption->hide();
   layout->addWidget(m_caption);
   layout->addWidget(widgets::ArmViewWidget::create(arm, central, &m_view), 1);
+  m_replay = new ReplayMode(session, this);  // its bar under the 3D view, shown while replaying
+  layout->addWidget(m_replay->bar());
   setCentralWidget(central);
 
   m_gauges = new widgets::CableGaugeWidget(arm);
@@ -77,6 +81,8 @@ MainWindow::MainWindow(runtime::Session& session, ArmConnection* connection, QWi
     connect(&session, &Session::snapshotUpdated, m_view, &widgets::ArmViewWidget::showSnapshot);
     connect(m_view, &widgets::ArmViewWidget::jointSelected, m_chart, &widgets::LiveChartWidget::selectJoint);
   }
+  m_replay->setPanels(m_view, m_gauges, m_chart);
+  connect(m_replay, &ReplayMode::message, m_log, &widgets::EventLogWidget::addEvent);
   connect(m_targets, &widgets::JointTargetPanel::targetsRequested, &session, [&session](const Eigen::VectorXd& t) { session.setTargets(t); });
   connect(m_targets, &widgets::JointTargetPanel::message, m_log, &widgets::EventLogWidget::addEvent);
   connect(m_controller, &widgets::ControllerPanel::paramsRequested, &session, [&session](const model::ControllerParams& p) {
@@ -162,6 +168,8 @@ void MainWindow::buildMenus() {
   m_record->setCheckable(true);
   m_record->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_R));
   connect(m_record, &QAction::toggled, this, &MainWindow::toggleRecording);
+  m_open_recording = m_file_menu->addAction(QString(), QKeySequence::Open, this, [this] { m_replay->chooseAndOpen(this); });
+  m_open_recording->setObjectName("openRecording");
   m_quit = m_file_menu->addAction(QString(), QKeySequence::Quit, this, &QWidget::close);
   m_view_menu = menuBar()->addMenu(QString());
   m_view_menu->setObjectName("viewMenu");
@@ -200,6 +208,7 @@ void MainWindow::retranslate() {
   m_file_menu->setTitle(tr("&File"));
   m_quit->setText(tr("&Quit"));
   m_record->setText(tr("&Record"));
+  m_open_recording->setText(tr("&Open recording…"));
   m_view_menu->setTitle(tr("&View"));
   if (m_iso) {
     m_iso->setText(tr("Isometric view"));

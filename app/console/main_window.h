@@ -28,6 +28,7 @@ class TrajectoryPanel;
 namespace cdhm::console {
 
 class ArmConnection;
+class ReplayMode;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -51,6 +52,8 @@ class MainWindow : public QMainWindow {
   widgets::ArmViewWidget* armView() const { return m_view; }
   /// The dialog of Arm → Connect to CAN arm… (nullptr without an arm connection).
   widgets::ConnectionDialog* connectionDialog() const { return m_connection_dialog; }
+  /// File → Open recording…: the replay of a recording in the 3D view, gauges and charts.
+  ReplayMode* replay() const { return m_replay; }
   /// Arm → Connect to CAN arm…: shows the dialog.
   void showConnectionDialog();
   /// A caption over the 3D view (the demo mode's explanation).
@@ -94,6 +97,8 @@ class MainWindow : public QMainWindow {
   QMenu *m_file_menu = nullptr, *m_view_menu = nullptr, *m_language_menu = nullptr, *m_arm_menu = nullptr;
   QAction *m_connect_can = nullptr, *m_use_simulated = nullptr;
   QAction* m_record = nullptr;
+  ReplayMode* m_replay = nullptr;
+  QAction* m_open_recording = nullptr;
   QAction *m_quit = nullptr, *m_iso = nullptr, *m_top = nullptr, *m_side = nullptr, *m_restore = nullptr;
 };
 

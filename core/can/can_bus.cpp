@@ -154,7 +154,11 @@ bool CanBusSet::write(int bus, const Frame& frame) {
     return false;
   }
   b.counters.tx.fetch_add(1, std::memory_order_relaxed);
-  if (m_log) m_log->write(logName(bus), frame);
+  if (m_logs[0] || m_logs[1]) {
+    const std::int64_t unix_us = CandumpLog::unixMicrosNow();
+    for (CandumpLog* log : m_logs)
+      if (log) log->write(logName(bus), frame, unix_us);
+  }
   return true;
 }
 
@@ -211,7 +215,8 @@ void CanBusSet::onFramesReceived(int bus) {
     f.dlc = static_cast<std::uint8_t>(payload.size());
     std::memcpy(f.data.data(), payload.constData(), f.dlc);
     b.counters.rx.fetch_add(1, std::memory_order_relaxed);
-    if (m_log) m_log->write(logName(bus), f, unix_us);
+    for (CandumpLog* log : m_logs)
+      if (log) log->write(logName(bus), f, unix_us);
     if (m_on_frame) m_on_frame(bus, f, t_us);
   }
 }

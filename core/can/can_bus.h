@@ -59,8 +59,9 @@ class CanBusSet : public QObject {
 
   /// Writes one frame now; false (counted, and a kWriteError event) when the device refuses it.
   bool write(int bus, const Frame& frame);
-  /// Every frame written or received from now on goes to `log` (not owned; nullptr: none).
-  void setLog(CandumpLog* log) { m_log = log; }
+  /// Every frame written or received from now on goes to `log` (not owned; nullptr: none). Two
+  /// logs can be attached at once (slot 0 and 1: the transport's own and a recording's).
+  void setLog(CandumpLog* log, int slot = 0) { m_logs[static_cast<std::size_t>(slot)] = log; }
   void setFrameHandler(FrameHandler handler) { m_on_frame = std::move(handler); }
   void setEventHandler(EventHandler handler) { m_on_event = std::move(handler); }
   /// Counters of interface `bus`; any thread.
@@ -85,7 +86,7 @@ class CanBusSet : public QObject {
 
   Options m_options;
   std::vector<std::unique_ptr<Bus>> m_buses;
-  CandumpLog* m_log = nullptr;
+  std::array<CandumpLog*, 2> m_logs{};
   bool m_in_write =
       false;  // a refusal inside write() is reported there, not again by errorOccurred
   FrameHandler m_on_frame;

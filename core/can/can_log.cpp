@@ -53,6 +53,8 @@ void CandumpLog::flush() {
   if (m_file) std::fflush(m_file);
 }
 
+bool CandumpLog::failed() const { return m_file && std::ferror(m_file) != 0; }
+
 void CandumpLog::close() {
   if (!m_file) return;
   std::fclose(m_file);

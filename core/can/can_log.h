@@ -29,6 +29,8 @@ class CandumpLog {
   void write(std::string_view interface_name, const Frame& frame, std::int64_t unix_us);
   void flush();
   void close();
+  /// Whether a write or flush to the file has failed (a full disk, a lost file system).
+  bool failed() const;
 
   std::uint64_t lines() const { return m_lines; }
   std::uint64_t skipped() const { return m_skipped; }

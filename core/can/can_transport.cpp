@@ -21,6 +21,11 @@ class QtCanTransport::Io : public QObject {
   QTimer* heartbeat = nullptr;
   QTimer* log_flush = nullptr;
   CandumpLog log;
+  // The traffic log (startTrafficLog), flushed every 100 ms while attached, and the interfaces'
+  // frame counts when it was attached.
+  QTimer* traffic_flush = nullptr;
+  CandumpLog traffic;
+  std::uint64_t traffic_tx0 = 0, traffic_rx0 = 0;
   Frame heartbeat_frame;
 };
 
@@ -97,6 +102,11 @@ bool QtCanTransport::open(std::string& error) {
           m_log_lines.store(m_io->log.lines());
         });
         m_io->log_flush->start(200);
+        m_io->traffic_flush = new QTimer(m_io);
+        QObject::connect(m_io->traffic_flush, &QTimer::timeout, m_io, [this] {
+          m_io->traffic.flush();
+          if (m_io->traffic.failed()) m_traffic_failed.store(true);
+        });
         ok = true;
       },
       Qt::BlockingQueuedConnection);
@@ -121,9 +131,12 @@ void QtCanTransport::close() {
           delete m_io->wake;
           delete m_io->heartbeat;
           delete m_io->log_flush;
+          delete m_io->traffic_flush;
+          m_io->traffic_flush = nullptr;
           m_io->wake = nullptr;
           m_io->heartbeat = nullptr;
           m_io->log_flush = nullptr;
+          if (m_io->traffic.isOpen()) finishTrafficLog();
           m_set.reset();
           m_io->log.flush();
           m_log_lines.store(m_io->log.lines());
@@ -205,6 +218,65 @@ void QtCanTransport::setHeartbeat(std::uint8_t node, NmtState state, double peri
         m_io->heartbeat->start(static_cast<int>(period_s * 1000));
       },
       Qt::BlockingQueuedConnection);
+}
+
+bool QtCanTransport::startTrafficLog(const std::string& path, std::string& error) {
+  if (!m_open || !m_io) {
+    error = path + ": the CAN interfaces are not open";
+    return false;
+  }
+  bool ok = false;
+  QMetaObject::invokeMethod(
+      m_io,
+      [&] {
+        // In the I/O thread, between two frames: the log and the counters start together.
+        if (!m_set) {
+          error = path + ": the CAN interfaces are not open";
+          return;
+        }
+        if (m_io->traffic.isOpen()) finishTrafficLog();
+        if (!m_io->traffic.open(path, error)) return;
+        m_traffic_failed.store(false);
+        m_io->traffic_tx0 = m_io->traffic_rx0 = 0;
+        for (int b = 0; b < m_set->count(); ++b) {
+          m_io->traffic_tx0 += m_set->counters(b).tx_frames;
+          m_io->traffic_rx0 += m_set->counters(b).rx_frames;
+        }
+        m_set->setLog(&m_io->traffic, 1);
+        m_io->traffic_flush->start(100);  // a recording loses at most 100 ms of its can.log
+        ok = true;
+      },
+      Qt::BlockingQueuedConnection);
+  return ok;
+}
+
+void QtCanTransport::finishTrafficLog() {
+  // I/O thread: detach, count and close (the last frame logged is the last one counted).
+  TrafficLogTotals t;
+  if (m_set) {
+    m_set->setLog(nullptr, 1);
+    for (int b = 0; b < m_set->count(); ++b) {
+      t.tx_frames += m_set->counters(b).tx_frames;
+      t.rx_frames += m_set->counters(b).rx_frames;
+    }
+    t.tx_frames -= m_io->traffic_tx0;
+    t.rx_frames -= m_io->traffic_rx0;
+  }
+  if (m_io->traffic_flush) m_io->traffic_flush->stop();
+  m_io->traffic.flush();
+  t.lines = m_io->traffic.lines();
+  t.failed = m_io->traffic.failed() || m_traffic_failed.load();
+  m_io->traffic.close();
+  m_traffic_final = t;
+}
+
+TrafficLogTotals QtCanTransport::stopTrafficLog() {
+  if (m_thread.isRunning() && m_io)
+    QMetaObject::invokeMethod(
+        m_io, [this] { if (m_io->traffic.isOpen()) finishTrafficLog(); }, Qt::BlockingQueuedConnection);
+  TrafficLogTotals t = m_traffic_final;
+  m_traffic_final = {};
+  return t;
 }
 
 std::int64_t QtCanTransport::lastFlushWrittenUs(std::uint64_t* flushes) const {

@@ -5,7 +5,9 @@
 // queues. Frames queued by send() go out together when flush() wakes the I/O thread (one eventfd
 // write); received frames wait in a ring with a semaphore, so receive() blocks at most until its
 // deadline. The console's heartbeat is produced by a timer of the I/O thread. Every frame in and
-// out is counted and, optionally, logged in candump format.
+// out is counted and, optionally, logged in candump format: from the start (Options::log_path,
+// flushed every 200 ms), and to a traffic log attached and detached while open (a recording's
+// can.log, flushed every 100 ms). The I/O thread writes and flushes both.
 
 #include <QThread>
 #include <atomic>
@@ -46,6 +48,9 @@ class QtCanTransport : public FrameTransport {
   BusCounters counters(int bus) const override;
   void setHeartbeat(std::uint8_t node, NmtState state, double period_s) override;
   std::int64_t lastFlushWrittenUs(std::uint64_t* flushes) const override;
+  bool startTrafficLog(const std::string& path, std::string& error) override;
+  TrafficLogTotals stopTrafficLog() override;
+  bool trafficLogFailed() const override { return m_traffic_failed.load(); }
 
   /// Runs `fn` in the I/O thread with the devices and waits for it (tests: fake devices).
   void runInIoThread(const std::function<void(CanBusSet&)>& fn);
@@ -59,6 +64,7 @@ class QtCanTransport : public FrameTransport {
   };
   class Io;
   void drainTx();
+  void finishTrafficLog();  // I/O thread
 
   Options m_options;
   QThread m_thread;
@@ -74,6 +80,8 @@ class QtCanTransport : public FrameTransport {
   std::atomic<std::int64_t> m_last_flush_us{0};
   std::atomic<std::uint64_t> m_flushes{0};
   std::atomic<std::uint64_t> m_log_lines{0};
+  std::atomic<bool> m_traffic_failed{false};
+  TrafficLogTotals m_traffic_final;  // what the traffic log had when close() detached it
   bool m_open = false;
 };
 

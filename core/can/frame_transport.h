@@ -44,6 +44,15 @@ struct BusEvent {
   std::array<char, 160> text{};  ///< what the device said, in words
 };
 
+/// What a traffic log (FrameTransport::startTrafficLog) wrote: its lines, and the frames the
+/// interfaces counted while it was attached (taken by the thread that logs and counts them, so
+/// lines == tx_frames + rx_frames unless the file failed).
+struct TrafficLogTotals {
+  std::uint64_t lines = 0;
+  std::uint64_t tx_frames = 0, rx_frames = 0;  ///< summed over the interfaces
+  bool failed = false;                         ///< a write or flush of the file failed
+};
+
 /// Per-interface counters since open. Every frame written is a line in the CAN log, and so is
 /// every frame received: log lines = Σ (tx_frames + rx_frames).
 struct BusCounters {
@@ -84,6 +93,19 @@ class FrameTransport {
   /// Produces the heartbeat `700+node#state` on every interface every `period_s` (0 stops it),
   /// independently of the control thread, so that it stops exactly when the process does.
   virtual void setHeartbeat(std::uint8_t node, NmtState state, double period_s) = 0;
+
+  /// Any thread but the control thread's, while open: from now on every frame in and out is also
+  /// written to the candump log `path` (beside any log the transport keeps anyway), e.g. a
+  /// recording's can.log; flushed at least every 100 ms. The control thread is never involved.
+  /// False with the reason (the default: this transport keeps no traffic log).
+  virtual bool startTrafficLog(const std::string& path, std::string& error) {
+    error = path + ": this CAN transport cannot log its traffic";
+    return false;
+  }
+  /// Detaches, flushes and closes the traffic log; what it wrote (also after close()).
+  virtual TrafficLogTotals stopTrafficLog() { return {}; }
+  /// Whether writing the traffic log has failed (a full disk); any thread.
+  virtual bool trafficLogFailed() const { return false; }
 
   /// Steady clock (µs) at which the last frame of the latest flush went to the device, and how
   /// many flushes were written so far: the latency benchmark's "setpoint on the bus".

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <type_traits>
 
 #include "core/model/kinematics.h"
 
@@ -34,6 +35,78 @@ CableController::CableController(const model::ArmModel& model, const model::Cont
   m_tension_pinv = m_jac0 * jtj.ldlt().solve(Eigen::MatrixXd::Identity(n, n));
   m_roles.assign(c, CableRole::kPuller);
   m_limits.assign(model.joints(), kLimitNone);
+}
+
+template <typename Self, typename F>
+void CableController::forEachState(Self& s, F&& f) {
+  // Flags and scalars, then every vector and matrix that a cycle writes, then roles and limits.
+  // Not here: the parameters (they come with the commands) and the model's constants
+  // (m_stiff_inv, m_tension_pinv), which the constructor computes the same way every time.
+  f(s.m_latched);
+  f(s.m_tension_seen_valid);
+  f(s.m_tension_avg_valid);
+  f(s.m_ref_valid);
+  f(s.m_move_accel);
+  for (auto* v : {&s.m_motor_zero, &s.m_path0, &s.m_path, &s.m_path_star, &s.m_theta_star, &s.m_lm, &s.m_eps,
+                  &s.m_dl_theta, &s.m_dl_m, &s.m_command, &s.m_setpoint, &s.m_tension_seen, &s.m_tension_avg,
+                  &s.m_ref, &s.m_ref_rate, &s.m_ref_cmd, &s.m_desired_prev, &s.m_servo_state, &s.m_expected,
+                  &s.m_err_filtered, &s.m_tension0, &s.m_gen0, &s.m_gen, &s.m_path_ref, &s.m_eps_ff, &s.m_l_ff,
+                  &s.m_dl_ff, &s.m_eps_unintended, &s.m_friction, &s.m_friction_max, &s.m_rate_des, &s.m_err,
+                  &s.m_step, &s.m_dT, &s.m_tmp_c})
+    f(*v);
+  f(s.m_jac);
+  f(s.m_jac0);
+  f(s.m_roles);
+  f(s.m_limits);
+}
+
+std::size_t CableController::stateSize() const {
+  std::size_t n = 0;
+  forEachState(*this, [&n](const auto& m) {
+    using T = std::decay_t<decltype(m)>;
+    if constexpr (std::is_same_v<T, bool> || std::is_same_v<T, double>) n += 1;
+    else n += static_cast<std::size_t>(m.size());
+  });
+  return n;
+}
+
+std::size_t CableController::stateSize(const model::ArmModel& model) {
+  return CableController(model, model.controller).stateSize();
+}
+
+void CableController::saveState(std::span<double> out) const {
+  if (out.size() != stateSize()) return;
+  std::size_t k = 0;
+  forEachState(*this, [&](const auto& m) {
+    using T = std::decay_t<decltype(m)>;
+    if constexpr (std::is_same_v<T, bool>) {
+      out[k++] = m ? 1.0 : 0.0;
+    } else if constexpr (std::is_same_v<T, double>) {
+      out[k++] = m;
+    } else if constexpr (std::is_same_v<T, Eigen::VectorXd> || std::is_same_v<T, Eigen::MatrixXd>) {
+      for (Eigen::Index i = 0; i < m.size(); ++i) out[k++] = m.data()[i];
+    } else {
+      for (const auto& e : m) out[k++] = static_cast<double>(e);
+    }
+  });
+}
+
+bool CableController::restoreState(std::span<const double> in) {
+  if (in.size() != stateSize()) return false;
+  std::size_t k = 0;
+  forEachState(*this, [&](auto& m) {
+    using T = std::decay_t<decltype(m)>;
+    if constexpr (std::is_same_v<T, bool>) {
+      m = in[k++] != 0.0;
+    } else if constexpr (std::is_same_v<T, double>) {
+      m = in[k++];
+    } else if constexpr (std::is_same_v<T, Eigen::VectorXd> || std::is_same_v<T, Eigen::MatrixXd>) {
+      for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = in[k++];
+    } else {
+      for (auto& e : m) e = static_cast<typename T::value_type>(static_cast<int>(in[k++]));
+    }
+  });
+  return true;
 }
 
 void CableController::setParams(const model::ControllerParams& params) {

@@ -5,7 +5,9 @@
 // The law with its signs: docs/control.md. Eigen + std only.
 
 #include <Eigen/Core>
+#include <cstddef>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "core/model/arm_model.h"
@@ -75,6 +77,20 @@ class CableController {
   /// L_j(θ_0), the path lengths at the initial status (m).
   const Eigen::VectorXd& initialPaths() const { return m_path0; }
   bool latched() const { return m_latched; }
+  /// The absolute motor positions latched as l_jm = 0 (m; zero before the first latch).
+  const Eigen::VectorXd& motorZero() const { return m_motor_zero; }
+
+  /// The number of values saveState() writes: every member that update(), latch(), resync() and
+  /// updatePretension() change (not the parameters, not the model's constants).
+  std::size_t stateSize() const;
+  /// stateSize() for a controller of `model`, without one at hand.
+  static std::size_t stateSize(const model::ArmModel& model);
+  /// Writes the whole mutable state into `out` (stateSize() values; flags as 0/1, roles as 0/1),
+  /// so that restoreState() on a controller of the same model makes it continue bit for bit as
+  /// this one would (a recording's start, for its replay). @note real-time safe: no allocation.
+  void saveState(std::span<double> out) const;
+  /// The state saveState() wrote. False (and nothing changed) when `in` has not stateSize() values.
+  bool restoreState(std::span<const double> in);
 
   /// `puller-follower-ff`: the reference θ_r the feedforward follows (rad), its rate (rad/s), the
   /// response the feedback expects to measure (θ_r through the servo lag, the sensor filter and
@@ -89,6 +105,10 @@ class CableController {
   /// m_dl_ff (the feedforward increment of this cycle) and m_eps_ff.
   void updateReference(double dt_s, const Eigen::Ref<const Eigen::VectorXd>& angles_rad,
                        const Eigen::Ref<const Eigen::VectorXd>& desired_rad);
+  /// Calls `f` on every member of the mutable state, in the order of saveState() (Self is
+  /// CableController or const CableController).
+  template <typename Self, typename F>
+  static void forEachState(Self& self, F&& f);
   /// max_j |(∂L_j/∂θ)(θ_r) · w|: the fastest cable's path rate for an angle rate w.
   double cableNorm(const Eigen::VectorXd& w);
   /// ε_ff and l_ff at the reference (m_jac must be the Jacobian at m_ref).

@@ -116,6 +116,8 @@ struct ControllerParams {
   double eps_desired_m = 0;         ///< ε_d of every cable (0: the pretensioned status)
   double soft_limit_rad = 0;     ///< operator targets are clamped to ±this
   double max_speed_m_s = 0;        ///< commanded cable speed limit (≤ the motors' limit)
+
+  bool operator==(const ControllerParams&) const = default;
 };
 
 /// The simulated arm (arm file section `sim`).

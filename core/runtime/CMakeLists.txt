@@ -12,6 +12,9 @@ add_library(cdhm_runtime
   control_loop.cpp
   session.cpp
   recorder.cpp
+  recording.cpp
+  replay.cpp
+  replay_source.cpp
   path_execution.cpp
 )
 add_library(cdhm::runtime ALIAS cdhm_runtime)

@@ -54,6 +54,7 @@ bool ControlCycle::start() {
   }
   if (m_state != State::kReady && m_state != State::kHolding) return false;
   m_controller.resync(m_reading.motor_m);
+  noteCall(m_in_step ? 'R' : 'r');
   transition(State::kRunning, "operator: start");
   return true;
 }
@@ -75,6 +76,7 @@ bool ControlCycle::acknowledge() {
   if (m_state != State::kFault && m_state != State::kEStopped) return false;
   m_fault = {};
   m_controller.resync(m_reading.motor_m);
+  noteCall(m_in_step ? 'R' : 'r');
   transition(m_controller.latched() ? State::kReady : State::kConnected, "operator: acknowledge");
   return true;
 }
@@ -113,6 +115,12 @@ bool ControlCycle::takeTransition(std::uint64_t& next, Transition& out) const {
   return true;
 }
 
+void ControlCycle::noteCall(char call) {
+  // Kept in a fixed buffer (no allocation); a step with more calls than that is marked '!'.
+  if (m_calls_count + 1 < m_calls_pending.size()) m_calls_pending[m_calls_count++] = call;
+  else m_calls_pending[m_calls_pending.size() - 2] = '!';
+}
+
 void ControlCycle::holdMotors() {
   // Hold = every motor's setpoint at its measured position: cable tension is kept. The next read
   // refreshes it to the position measured then (the motors may still be moving now).
@@ -123,6 +131,8 @@ void ControlCycle::holdMotors() {
 void ControlCycle::step(double t_s, double dt_s) {
   if (m_state == State::kDisconnected) return;
   m_hw.read(t_s, m_reading);
+  m_in_step = true;
+  m_controller_desired = &m_desired;
   if (m_first_read) {
     // Until the first command, the motors hold where they are.
     m_command.motor_setpoint_m = m_reading.motor_m;
@@ -142,6 +152,7 @@ void ControlCycle::step(double t_s, double dt_s) {
     m_latch_pending = false;
     if (m_state == State::kConnected) {
       m_controller.latch(m_reading.angles_rad, m_reading.motor_m);
+      noteCall('L');
       m_command.motor_setpoint_m = m_reading.motor_m;
       transition(State::kReady, "initial status latched without pretension");
       if (m_start_pending) start();
@@ -154,15 +165,19 @@ void ControlCycle::step(double t_s, double dt_s) {
         // Provisional initial status; the angle loop holds the present targets meanwhile.
         m_pretension_started = t_s;
         m_controller.latch(m_reading.angles_rad, m_reading.motor_m);
+        noteCall('L');
       }
       const double worst = m_controller.updatePretension(dt_s, m_reading.angles_rad, m_pretension_pose, m_reading.motor_m,
                                                          m_reading.tension_N, m_arm.cable.pretension_N);
+      noteCall('T');
+      m_controller_desired = &m_pretension_pose;
       m_command.motor_setpoint_m = m_controller.setpoints();
       // Done when every joint's mean tension is within 2 % of the target for 0.3 s.
       if (worst < 0.02 * m_arm.cable.pretension_N) {
         if (m_pretension_ok_since < 0) m_pretension_ok_since = t_s;
         if (t_s - m_pretension_ok_since >= 0.3) {
           m_controller.latch(m_reading.angles_rad, m_reading.motor_m);
+          noteCall('L');
           m_command.motor_setpoint_m = m_reading.motor_m;
           transition(State::kReady, "pretension reached; initial status latched");
           if (m_start_pending) start();
@@ -183,6 +198,7 @@ void ControlCycle::step(double t_s, double dt_s) {
     }
     case State::kRunning:
       m_controller.update(dt_s, m_reading.angles_rad, m_desired, m_reading.motor_m);
+      noteCall('U');
       m_command.motor_setpoint_m = m_controller.setpoints();
       break;
     default:
@@ -190,6 +206,12 @@ void ControlCycle::step(double t_s, double dt_s) {
       break;
   }
   m_hw.write(t_s, m_command);
+  // This step's controller calls, with those made since the step before; then start afresh.
+  m_calls = m_calls_pending;
+  m_calls[m_calls_count] = '\0';
+  m_calls_pending.fill('\0');
+  m_calls_count = 0;
+  m_in_step = false;
 }
 
 }  // namespace cdhm::runtime

@@ -52,6 +52,14 @@ class ControlCycle {
   const control::CableController& controller() const { return m_controller; }
   const Eigen::VectorXd& desired() const { return m_desired; }
   const ArmFault& lastFault() const { return m_fault; }
+  /// The controller calls of the last step, in order, with those made between it and the step
+  /// before (start, acknowledge): 'r' resync on the previous step's reading, 'R' resync on this
+  /// step's reading, 'L' latch on this step's reading, 'T' pretension cycle, 'U' control cycle.
+  /// NUL-terminated; "" when the step left the controller alone. For recordings and their replay.
+  const char* controllerCalls() const { return m_calls.data(); }
+  /// The desired angles the last step passed to the controller ('T': the pretension pose; 'U':
+  /// the targets), or the targets when it made neither call.
+  const Eigen::VectorXd& controllerDesired() const { return *m_controller_desired; }
   /// Whether the arm reports ground truth (a simulated arm): tensions are true values then.
   bool hasTruth() const { return m_hw.truth() != nullptr; }
   /// The transition numbered `next` (counting from 0), if there is one; advances `next`. Skips
@@ -63,6 +71,7 @@ class ControlCycle {
  private:
   void holdMotors();
   void transition(State to, const char* cause);
+  void noteCall(char call);
   const model::ArmModel& m_arm;
   Arm& m_hw;
   control::CableController m_controller;
@@ -74,6 +83,11 @@ class ControlCycle {
   bool m_first_read = true;
   bool m_hold_pending = false, m_latch_pending = false, m_start_pending = false;
   double m_pretension_started = -1, m_pretension_ok_since = -1;
+  // Controller calls (controllerCalls()): those since the last step, and the last step's.
+  std::array<char, 16> m_calls_pending{}, m_calls{};
+  std::size_t m_calls_count = 0;
+  bool m_in_step = false;  // between this step's read and its end
+  const Eigen::VectorXd* m_controller_desired = &m_desired;
   std::array<Transition, 32> m_transitions{};
   std::uint64_t m_transition_count = 0;
 };

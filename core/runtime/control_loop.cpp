@@ -26,6 +26,7 @@ ControlLoop::ControlLoop(const model::ArmModel& model, ControlCycle& cycle, doub
   m_stats.period_s = m_period;
   m_pose.resize(model.joints());
   m_record = std::make_unique<RecordSample>();
+  m_controller_state.resize(m_cycle.controller().stateSize());
 }
 
 ControlLoop::~ControlLoop() { stop(); }
@@ -232,6 +233,11 @@ void ControlLoop::publish(double t_s) {
     r.feed_m = s.feed_m;
     for (int d = 0; d < 3; ++d) r.tip_m[d] = s.tip_m[d];
     r.has_truth = m_cycle.hasTruth();
+    captureControlSide(r, m_cycle, m_stats.cycles);
+    if (m_capture_state.exchange(false)) {
+      c.saveState(m_controller_state);
+      rec->setControllerState(m_stats.cycles, m_controller_state);
+    }
     rec->push(r);
   }
   m_recorder_users.fetch_sub(1);

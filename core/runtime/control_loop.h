@@ -59,8 +59,12 @@ class ControlLoop {
   /// present angles (refused far from its first pose: snapshot().path.refusal says why).
   std::unique_ptr<PathExecution> setPath(std::unique_ptr<PathExecution> path);
 
-  /// Any thread: from the next cycle on, every cycle is queued to `recorder`.
-  void setRecorder(Recorder* recorder) { m_recorder.store(recorder); }
+  /// Any thread: from the next cycle on, every cycle is queued to `recorder` (the first one with
+  /// the controller's state after it, for the replay).
+  void setRecorder(Recorder* recorder) {
+    m_capture_state.store(true);
+    m_recorder.store(recorder);
+  }
   /// Any thread but the loop's: stops recording and returns once the loop no longer uses the
   /// recorder (it may then be destroyed).
   void detachRecorder();
@@ -95,6 +99,8 @@ class ControlLoop {
   std::atomic<Recorder*> m_recorder{nullptr};
   std::atomic<int> m_recorder_users{0};
   std::unique_ptr<RecordSample> m_record;  // preallocated (it is large)
+  std::vector<double> m_controller_state;  // preallocated: CableController::saveState's
+  std::atomic<bool> m_capture_state{false};
   LoopStats m_stats;
   // Timing window (preallocated ring) for the percentiles.
   std::vector<double> m_lateness, m_sorted;

@@ -2,22 +2,62 @@
 
 #include <QDateTime>
 #include <QDir>
+#include <QFile>
 #include <QJsonDocument>
 #include <chrono>
 #include <cstring>
 
+#include "core/control/cable_controller.h"
+#include "core/runtime/can_arm.h"
+#include "core/runtime/control_cycle.h"
+#include "core/runtime/recording.h"
 #include "core/runtime/telemetry.h"
 
 namespace cdhm::runtime {
 namespace {
 constexpr auto kFlushPeriod = std::chrono::milliseconds(100);
+
+// Writes `h` to dir/header.json through a temporary file, so that a crash leaves the old or the new
+// header, never half of one.
+bool writeHeader(const std::string& dir, const QJsonObject& h) {
+  const QString path = QString::fromStdString(dir + "/header.json"), tmp = path + ".tmp";
+  QFile f(tmp);
+  if (!f.open(QIODevice::WriteOnly | QIODevice::Truncate)) return false;
+  const QByteArray bytes = QJsonDocument(h).toJson(QJsonDocument::Indented);
+  if (f.write(bytes) != bytes.size() || !f.flush()) return false;
+  f.close();
+  QFile::remove(path);
+  return QFile::rename(tmp, path);
+}
+}  // namespace
+
+void captureControlSide(RecordSample& r, const ControlCycle& control, std::uint64_t cycle) {
+  const control::CableController& c = control.controller();
+  const int n = static_cast<int>(control.desired().size()),
+            m = static_cast<int>(c.setpoints().size());
+  r.cycle = cycle;
+  r.state = control.state();
+  std::memcpy(r.calls.data(), control.controllerCalls(), r.calls.size() - 1);
+  r.calls.back() = '\0';
+  const Eigen::VectorXd& desired = control.controllerDesired();
+  for (int k = 0; k < n; ++k) r.ctl_desired_rad[k] = desired[k];
+  const Eigen::VectorXd& motor = control.reading().motor_m;
+  const Eigen::VectorXd& setpoint = control.command().motor_setpoint_m;
+  const Eigen::VectorXd& zero = c.motorZero();
+  for (int j = 0; j < m; ++j) {
+    r.ctl_motor_m[j] = motor[j];
+    r.setpoint_m[j] = setpoint[j];
+    r.cmd_m[j] = setpoint[j] - zero[j];
+  }
+  r.params = c.params();
 }
 
 Recorder::Recorder(const model::ArmModel& model) : m_arm(model) {}
 
 Recorder::~Recorder() { stop(); }
 
-bool Recorder::start(const std::string& dir, const QJsonObject& extra, std::string& error) {
+bool Recorder::start(const std::string& dir, const QJsonObject& extra, std::string& error,
+                     CanArm* can) {
   if (m_running.load()) return true;
   if (m_arm.angles() > RecordSample::kMaxAngles || m_arm.cables() > RecordSample::kMaxCables) {
     error = "the arm has more joints or cables than a recording can hold";
@@ -30,35 +70,54 @@ bool Recorder::start(const std::string& dir, const QJsonObject& extra, std::stri
   m_dir = dir;
   m_csv.open(dir + "/telemetry.csv", std::ios::out | std::ios::trunc);
   m_events.open(dir + "/events.log", std::ios::out | std::ios::trunc);
-  std::ofstream header(dir + "/header.json", std::ios::out | std::ios::trunc);
-  if (!m_csv || !m_events || !header) {
-    error = dir + ": cannot write the recording files (" + std::strerror(errno) + ")";
+  m_controller.open(dir + "/controller.jsonl", std::ios::out | std::ios::trunc);
+  auto close_all = [this] {
     m_csv.close();
     m_events.close();
+    m_controller.close();
+  };
+  if (!m_csv || !m_events || !m_controller) {
+    error = dir + ": cannot write the recording files (" + std::strerror(errno) + ")";
+    close_all();
     return false;
   }
   // The header says what was recorded with what: enough to read the CSV and redo the run.
-  const QJsonObject h{{"format", "cdhm-recording"},
-                      {"version", 1},
-                      {"started", QDateTime::currentDateTimeUtc().toString(Qt::ISODateWithMs)},
-                      {"arm_file", QString::fromStdString(m_arm.source)},
-                      {"arm", QString::fromStdString(m_arm.name)},
-                      {"program_version", CDHM_PROGRAM_VERSION},
-                      {"rate_hz", m_arm.controller.rate_hz},
-                      {"files", QJsonObject{{"telemetry", "telemetry.csv"}, {"events", "events.log"}}},
-                      {"extra", extra}};
-  header << QJsonDocument(h).toJson(QJsonDocument::Indented).toStdString();
-  header.close();
-  if (!header) {
+  QJsonObject files{
+      {"telemetry", "telemetry.csv"}, {"events", "events.log"}, {"controller", "controller.jsonl"}};
+  if (can) files["can"] = "can.log";
+  m_header = QJsonObject{{"format", "cdhm-recording"},
+                         {"version", kRecordingFormatVersion},
+                         {"started", QDateTime::currentDateTimeUtc().toString(Qt::ISODateWithMs)},
+                         {"arm_file", QString::fromStdString(m_arm.source)},
+                         {"arm", QString::fromStdString(m_arm.name)},
+                         {"program_version", CDHM_PROGRAM_VERSION},
+                         {"rate_hz", m_arm.controller.rate_hz},
+                         {"arm_controller", controllerParamsToJson(m_arm.controller)},
+                         {"files", files},
+                         {"extra", extra}};
+  if (!writeHeader(dir, m_header)) {
     error = dir + "/header.json: cannot be written";
+    close_all();
     return false;
   }
-  m_csv << telemetryHeader(m_arm) << '\n';
+  // The CAN side: its I/O thread writes can.log from now on.
+  m_can_totals = {};
+  if (can && !can->transport().startTrafficLog(dir + "/can.log", error)) {
+    close_all();
+    return false;
+  }
+  m_can = can;
+  m_csv << telemetryHeader(m_arm) << ',' << recordingColumnsHeader(m_arm) << '\n';
   m_csv.flush();
   {
     std::lock_guard lock(m_mutex);
     m_error.clear();
   }
+  m_state.assign(control::CableController::stateSize(m_arm), 0.0);
+  m_state_ready = false;
+  m_state_taken = false;
+  m_state_written = false;
+  m_params_written = false;
   m_rows = 0;
   m_dropped = 0;
   m_stop = false;
@@ -71,6 +130,23 @@ void Recorder::stop() {
   m_stop = true;
   if (m_thread.joinable()) m_thread.join();
   m_running = false;
+  if (m_dir.empty() || m_header.isEmpty()) return;
+  // The CAN log ends with the recording; the header gets the totals.
+  if (m_can) {
+    m_can_totals = m_can->transport().stopTrafficLog();
+    m_can = nullptr;
+    m_header["can"] = QJsonObject{{"file", "can.log"},
+                                  {"frames", static_cast<double>(m_can_totals.lines)},
+                                  {"tx_frames", static_cast<double>(m_can_totals.tx_frames)},
+                                  {"rx_frames", static_cast<double>(m_can_totals.rx_frames)},
+                                  {"write_failed", m_can_totals.failed}};
+  }
+  m_header["stopped"] = QDateTime::currentDateTimeUtc().toString(Qt::ISODateWithMs);
+  m_header["rows"] = static_cast<double>(m_rows.load());
+  m_header["dropped"] = static_cast<double>(m_dropped.load());
+  m_header["error"] = QString::fromStdString(error());
+  writeHeader(m_dir, m_header);  // best effort: the start's header stays otherwise
+  m_header = {};
 }
 
 bool Recorder::push(const RecordSample& sample) {
@@ -80,9 +156,18 @@ bool Recorder::push(const RecordSample& sample) {
   return false;
 }
 
+void Recorder::setControllerState(std::uint64_t cycle, std::span<const double> state) {
+  if (!m_running.load(std::memory_order_acquire) || m_state_taken.exchange(true)) return;
+  if (state.size() != m_state.size()) return;
+  std::copy(state.begin(), state.end(), m_state.begin());
+  m_state_cycle = cycle;
+  m_state_ready.store(true, std::memory_order_release);
+}
+
 void Recorder::event(const std::string& text) {
   std::lock_guard lock(m_mutex);
-  m_pending_events.push_back(QDateTime::currentDateTime().toString(Qt::ISODateWithMs).toStdString() + "  " + text);
+  m_pending_events.push_back(
+      QDateTime::currentDateTime().toString(Qt::ISODateWithMs).toStdString() + "  " + text);
 }
 
 std::string Recorder::error() const {
@@ -98,6 +183,37 @@ void Recorder::fail(const std::string& what) {
   m_running = false;
 }
 
+void Recorder::writeControllerLines(const RecordSample& s) {
+  // The state first (it comes with the first sample), then the parameters at the first row and at
+  // every change. Numbers as appendExact writes them: they read back as the same doubles.
+  if (!m_state_written && m_state_ready.load(std::memory_order_acquire)) {
+    std::string line =
+        "{\"kind\":\"state\",\"cycle\":" + std::to_string(m_state_cycle) + ",\"state\":[";
+    std::string number;
+    for (std::size_t k = 0; k < m_state.size(); ++k) {
+      number.clear();
+      appendExact(number, m_state[k]);
+      const std::string_view v = std::string_view(number).substr(1);
+      if (k) line += ',';
+      if (v == "nan" || v == "inf" || v == "-inf")
+        line += "\"" + std::string(v) + "\"";
+      else
+        line += v;
+    }
+    line += "]}";
+    m_controller << line << '\n';
+    m_state_written = true;
+  }
+  if (!m_params_written || !(s.params == m_last_params)) {
+    const QJsonObject o{{"kind", "params"},
+                        {"cycle", static_cast<double>(s.cycle)},
+                        {"params", controllerParamsToJson(s.params)}};
+    m_controller << QJsonDocument(o).toJson(QJsonDocument::Compact).toStdString() << '\n';
+    m_last_params = s.params;
+    m_params_written = true;
+  }
+}
+
 void Recorder::writerMain() {
   RecordSample s;
   TelemetryRow row;
@@ -108,6 +224,7 @@ void Recorder::writerMain() {
   row.eps_mm.resize(c);
   row.tension_N.resize(c);
   row.role.resize(c);
+  std::string line;
   auto last_flush = std::chrono::steady_clock::now();
   constexpr double kDeg = 180.0 / 3.14159265358979323846;
   bool done = false;
@@ -128,9 +245,36 @@ void Recorder::writerMain() {
       }
       row.feed_mm = s.feed_m * 1000;
       for (int d = 0; d < 3; ++d) row.tip_mm[d] = s.tip_m[d] * 1000;
-      m_csv << telemetryLine(row, s.has_truth) << '\n';
-      if (!m_csv) {
-        fail("telemetry.csv: write failed");
+      // experiments.md's columns, then the control cycle's (recording.h).
+      line = telemetryLine(row, s.has_truth);
+      line += ',';
+      line += stateName(s.state);
+      line += ',';
+      line += s.calls.data();
+      line += ',';
+      line += std::to_string(s.cycle);
+      for (int i = 0; i < n / 2; ++i) {
+        appendExact(line, s.ctl_desired_rad[2 * i]);
+        appendExact(line, s.angles_rad[2 * i]);
+        appendExact(line, s.ctl_desired_rad[2 * i + 1]);
+        appendExact(line, s.angles_rad[2 * i + 1]);
+      }
+      const bool pretension = std::strchr(s.calls.data(), 'T') != nullptr;
+      char buf[32];
+      for (int j = 0; j < c; ++j) {
+        std::snprintf(buf, sizeof buf, ",%.10g", s.cmd_m[j] * 1000);
+        line += buf;
+        appendExact(line, s.ctl_motor_m[j]);
+        appendExact(line, s.setpoint_m[j]);
+        if (pretension)
+          appendExact(line, s.tension_N[j]);
+        else
+          line += ',';
+      }
+      m_csv << line << '\n';
+      writeControllerLines(s);
+      if (!m_csv || !m_controller) {
+        fail(!m_csv ? "telemetry.csv: write failed" : "controller.jsonl: write failed");
         break;
       }
       m_rows.fetch_add(1, std::memory_order_relaxed);
@@ -146,13 +290,17 @@ void Recorder::writerMain() {
     if (now - last_flush >= kFlushPeriod || done) {
       m_csv.flush();
       m_events.flush();
-      if (m_running.load() && (!m_csv || !m_events)) fail("flush failed");
+      m_controller.flush();
+      if (m_running.load() && (!m_csv || !m_events || !m_controller)) fail("flush failed");
+      if (m_running.load() && m_can && m_can->transport().trafficLogFailed())
+        fail("can.log: write failed");
       last_flush = now;
     }
     if (!wrote && !done) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   m_csv.close();
   m_events.close();
+  m_controller.close();
   m_running = false;
 }
 

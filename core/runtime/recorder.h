@@ -1,9 +1,12 @@
 #pragma once
 // Recording a run (issue: recording and replay): the telemetry CSV of experiments.md at the control
-// rate, the events, and a JSON header (arm, gains, versions), written by a thread of its own from
-// a bounded queue. The control thread never waits for the disk: a full queue drops samples (counted)
-// and a write error stops the recording with an error, while the loop keeps its rate. Files are
-// flushed to the operating system at least every 100 ms, so a crash or kill loses at most that.
+// rate with the control cycle's own exact columns, the controller's state and parameters, the
+// events, a JSON header (arm, gains, versions) and, on a CAN arm, the CAN traffic in candump format
+// (recording.h, docs/recording.md). Written by a thread of its own from a bounded queue (the CAN log
+// by the CAN I/O thread). The control thread never waits for the disk: a full queue drops samples
+// (counted) and a write error stops the recording with an error, while the loop keeps its rate.
+// Files are flushed to the operating system at least every 100 ms, so a crash or kill loses at most
+// that.
 
 #include <QJsonObject>
 #include <QString>
@@ -12,15 +15,20 @@
 #include <cstdint>
 #include <fstream>
 #include <mutex>
+#include <span>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "core/can/frame_transport.h"
 #include "core/model/arm_model.h"
 #include "core/runtime/arm_snapshot.h"
 #include "core/runtime/spsc_queue.h"
 
 namespace cdhm::runtime {
+
+class CanArm;
+class ControlCycle;
 
 /// One control cycle as recorded. Fixed size: copying it does not allocate.
 struct RecordSample {
@@ -32,24 +40,43 @@ struct RecordSample {
   double feed_m = 0;
   std::array<double, 3> tip_m{};
   bool has_truth = true;
+  // The control cycle's side (captureControlSide), for the exact replay of the controller.
+  std::uint64_t cycle = 0;
+  State state = State::kDisconnected;
+  std::array<char, 16> calls{};                         ///< ControlCycle::controllerCalls()
+  std::array<double, kMaxAngles> ctl_desired_rad{};     ///< ControlCycle::controllerDesired()
+  std::array<double, kMaxCables> ctl_motor_m{};         ///< the reading's absolute motor positions
+  std::array<double, kMaxCables> setpoint_m{}, cmd_m{};  ///< setpoints sent; the same − the latched zero
+  model::ControllerParams params;
 };
+
+/// Fills the control cycle's side of `sample` after the step of cycle number `cycle`.
+/// @note real-time safe.
+void captureControlSide(RecordSample& sample, const ControlCycle& control, std::uint64_t cycle);
 
 class Recorder {
  public:
   explicit Recorder(const model::ArmModel& model);
   ~Recorder();
 
-  /// Creates `dir` and its files (telemetry.csv, events.log, header.json) and starts the writer
-  /// thread. `extra` goes into the header (gains, calibration, the command line, …). Returns false
-  /// with `error` naming the file and the reason; nothing is started then.
-  bool start(const std::string& dir, const QJsonObject& extra, std::string& error);
-  /// Writes what is queued, closes the files and joins the thread.
+  /// Creates `dir` and its files (telemetry.csv, controller.jsonl, events.log, header.json) and
+  /// starts the writer thread. `extra` goes into the header (gains, calibration, the command line,
+  /// …). With `can` (a connected CAN arm), can.log gets every frame its transport sends and
+  /// receives from now on (written by the transport's I/O thread). Returns false with `error`
+  /// naming the file and the reason; nothing is started then.
+  bool start(const std::string& dir, const QJsonObject& extra, std::string& error, CanArm* can = nullptr);
+  /// Writes what is queued, closes the files (can.log too) and joins the thread; header.json then
+  /// also says when it stopped, the rows, the drops and the CAN log's totals.
   void stop();
   bool recording() const { return m_running.load(); }
 
   /// Control thread: queue one cycle. False when the queue is full (the sample is dropped and
   /// counted). @note real-time safe: no allocation, no blocking.
   bool push(const RecordSample& sample);
+  /// Control thread, once, with the first sample: the controller's state after cycle `cycle`
+  /// (CableController::saveState) for controller.jsonl. @note real-time safe (copies into a
+  /// buffer sized by start()).
+  void setControllerState(std::uint64_t cycle, std::span<const double> state);
   /// Any thread: an event line for events.log (allocates; not for the control thread).
   void event(const std::string& text);
 
@@ -58,17 +85,29 @@ class Recorder {
   /// The write error that stopped the recording, or empty.
   std::string error() const;
   const std::string& directory() const { return m_dir; }
+  /// What the CAN log wrote, after stop() (all zero without a CAN arm).
+  const can::TrafficLogTotals& canLogTotals() const { return m_can_totals; }
 
  private:
   void writerMain();
   void fail(const std::string& what);
+  void writeControllerLines(const RecordSample& s);
   const model::ArmModel& m_arm;
   SpscQueue<RecordSample> m_queue{2048};
   std::thread m_thread;
   std::atomic<bool> m_running{false}, m_stop{false};
   std::atomic<std::uint64_t> m_rows{0}, m_dropped{0};
-  std::ofstream m_csv, m_events;
+  std::ofstream m_csv, m_events, m_controller;
   std::string m_dir;
+  QJsonObject m_header;  // as written at the start; completed at the stop
+  CanArm* m_can = nullptr;
+  can::TrafficLogTotals m_can_totals;
+  // The controller's state at the start: filled once by the control thread, then written.
+  std::vector<double> m_state;
+  std::uint64_t m_state_cycle = 0;
+  std::atomic<bool> m_state_ready{false}, m_state_taken{false};
+  bool m_state_written = false, m_params_written = false;
+  model::ControllerParams m_last_params;  // writer thread
   mutable std::mutex m_mutex;  // guards m_error and the pending events (not used by push)
   std::string m_error;
   std::vector<std::string> m_pending_events;

@@ -1,5 +1,6 @@
 #include "core/runtime/session.h"
 
+#include "core/runtime/can_arm.h"
 #include "core/runtime/simulated_arm.h"
 
 #include <QJsonObject>
@@ -43,7 +44,8 @@ bool Session::startRecording(const std::string& dir, std::string& error) {
                                                      {"k_eps_per_s", m_model.controller.k_eps_per_s},
                                                      {"rate_hz", m_model.controller.rate_hz}}},
                           {"simulated", m_arm->truth() != nullptr}};
-  if (!m_recorder->start(dir, extra, error)) {
+  // On a CAN arm the recording also gets the CAN traffic (can.log, from the transport's I/O thread).
+  if (!m_recorder->start(dir, extra, error, dynamic_cast<CanArm*>(m_arm.get()))) {
     emit event(tr("Recording not started: %1").arg(QString::fromStdString(error)));
     m_recorder.reset();
     return false;
@@ -59,6 +61,8 @@ void Session::stopRecording() {
   m_recorder->stop();
   const auto rows = m_recorder->rowsWritten(), dropped = m_recorder->dropped();
   emit event(tr("Recording stopped: %1 rows written, %2 dropped").arg(rows).arg(dropped));
+  if (const auto& can = m_recorder->canLogTotals(); can.lines > 0)
+    emit event(tr("CAN log of the recording: %1 frames").arg(can.lines));
   m_recorder.reset();
 }
 

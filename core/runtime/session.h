@@ -52,8 +52,9 @@ class Session : public QObject {
   /// caller's thread. A new arm (replaceArm) starts without a path.
   void setPath(std::unique_ptr<PathExecution> path);
 
-  /// Records every cycle to `dir` (recorder.h) until stopRecording(). False with `error` when the
-  /// directory or its files cannot be written; the loop is not affected either way.
+  /// Records every cycle to `dir` (recorder.h) until stopRecording(), on a CAN arm with its CAN
+  /// traffic (can.log). False with `error` when the directory or its files cannot be written; the
+  /// loop is not affected either way.
   bool startRecording(const std::string& dir, std::string& error);
   void stopRecording();
   /// The recorder while recording (rows written, dropped, a write error), else nullptr.

@@ -67,8 +67,11 @@ std::vector<TelemetryRow> readTelemetryCsv(const std::string& path, const model:
   QFile f(QString::fromStdString(path));
   if (!f.open(QIODevice::ReadOnly | QIODevice::Text)) throw io::InputError(path, "", "cannot be read");
   QTextStream in(&f);
-  const std::string header = in.readLine().toStdString();
-  if (header != telemetryHeader(arm)) throw io::InputError(path, "line 1", "not the telemetry header of this arm");
+  const std::string header = in.readLine().toStdString(), base = telemetryHeader(arm);
+  // experiments.md's columns, possibly followed by more (a recording's: recording.h), not read here.
+  if (header != base && header.rfind(base + ",", 0) != 0)
+    throw io::InputError(path, "line 1", "not the telemetry header of this arm");
+  const qsizetype extra = QString::fromStdString(header).count(',') - QString::fromStdString(base).count(',');
   const int n = arm.angles(), c = arm.cables();
   std::vector<TelemetryRow> rows;
   int line_no = 1;
@@ -76,7 +79,7 @@ std::vector<TelemetryRow> readTelemetryCsv(const std::string& path, const model:
     const QStringList cells = in.readLine().split(',');
     ++line_no;
     const auto where = "line " + std::to_string(line_no);
-    if (cells.size() != 1 + 2 * n + 4 * c + 4) throw io::InputError(path, where, "wrong number of columns");
+    if (cells.size() != 1 + 2 * n + 4 * c + 4 + extra) throw io::InputError(path, where, "wrong number of columns");
     auto num = [&](int k) {
       bool ok = false;
       const double v = cells[k].toDouble(&ok);

@@ -28,7 +28,8 @@ struct TelemetryRow {
 std::string telemetryHeader(const model::ArmModel& arm);
 /// One CSV line (no newline). `tension` empty on hardware: pass has_truth = false.
 std::string telemetryLine(const TelemetryRow& row, bool has_truth);
-/// Parses a telemetry CSV written by the above; throws io::InputError naming the line.
+/// Parses a telemetry CSV written by the above (a recording's too: its further columns are skipped;
+/// recording.h reads them); throws io::InputError naming the line.
 std::vector<TelemetryRow> readTelemetryCsv(const std::string& path, const model::ArmModel& arm);
 
 /// The figures of summary.json's "joints", "cables" and "path" from the rows.

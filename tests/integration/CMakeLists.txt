@@ -6,12 +6,23 @@ find_package(Qt6 6.4 REQUIRED COMPONENTS Network)
 add_executable(can_integration_test
   can_integration_test.cpp
   can_fault_test.cpp
+  recording_can_test.cpp
   ${PROJECT_SOURCE_DIR}/tests/support/qt_core_test_main.cpp
 )
 target_link_libraries(can_integration_test PRIVATE cdhm::runtime cdhm::can_emulation Qt6::Network GTest::gtest)
 target_include_directories(can_integration_test PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(can_integration_test PRIVATE CDHM_RESOURCE_DIR="${CDHM_RESOURCE_DIR}"
                                                         CDHM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
-add_dependencies(can_integration_test cdhm cdhm-armsim)
+add_dependencies(can_integration_test cdhm cdhm-armsim cdhm_fake_socketcan)
+
+# canplayer (can-utils) on a kernel without SocketCAN: a preloaded shim fakes the kernel's socket
+# calls only (tests/support/fake_socketcan.c), never sanitized (canplayer is not).
+enable_language(C)
+add_library(cdhm_fake_socketcan MODULE ${PROJECT_SOURCE_DIR}/tests/support/fake_socketcan.c)
+set_target_properties(cdhm_fake_socketcan PROPERTIES C_STANDARD 11 AUTOMOC OFF AUTOUIC OFF AUTORCC OFF)
+target_compile_options(cdhm_fake_socketcan PRIVATE -fno-sanitize=all)
+target_link_options(cdhm_fake_socketcan PRIVATE -fno-sanitize=all)
+target_link_libraries(cdhm_fake_socketcan PRIVATE ${CMAKE_DL_LIBS})
+target_compile_definitions(can_integration_test PRIVATE CDHM_FAKE_SOCKETCAN="$<TARGET_FILE:cdhm_fake_socketcan>")
 gtest_discover_tests(can_integration_test DISCOVERY_TIMEOUT 30
                      PROPERTIES TIMEOUT 120 RESOURCE_LOCK cdhm_virtualcan PROCESSORS 2 LABELS can)

@@ -8,6 +8,7 @@ add_executable(widgets_test
   connection_dialog_test.cpp
   demo_test.cpp
   trajectory_panel_test.cpp
+  replay_test.cpp
   ${PROJECT_SOURCE_DIR}/tests/support/qt_test_main.cpp)
 target_link_libraries(widgets_test PRIVATE cdhm::console_ui cdhm::widgets GTest::gtest Qt6::Test)
 target_include_directories(widgets_test PRIVATE ${PROJECT_SOURCE_DIR})

@@ -1,0 +1,89 @@
+// `cdhm replay RECORDING_DIR --out DIR [--gains K=V,...] [--controller TYPE] [--arm ARM.json]`:
+// runs a recording's sensor data through a fresh controller with the recorded parameters, or with
+// these replaced, and writes the setpoints it would have sent next to the recorded ones
+// (DIR/replay.csv) and their differences per cable (DIR/summary.json, also printed). Offline
+// tuning: docs/recording.md.
+
+#include <QDir>
+#include <QFile>
+#include <QFileInfo>
+#include <QJsonDocument>
+
+#include "cli_common.h"
+#include "commands.h"
+#include "core/io/arm_file.h"
+#include "core/io/json_reader.h"
+#include "core/runtime/recording.h"
+#include "core/runtime/replay.h"
+
+namespace cdhm::cli {
+
+int replayCommand(const QStringList& args) {
+  QCommandLineParser parser;
+  parser.setApplicationDescription(
+      "Replays a recording's sensor data through the controller with other gains and compares the "
+      "setpoints.");
+  parser.addPositionalArgument("RECORDING_DIR",
+                               "A recording directory (File > Record, --record, cdhm record).");
+  parser.addOption(
+      {"out", "Directory for replay.csv and summary.json (created if missing).", "DIR"});
+  parser.addOption({"gains",
+                    "Parameters to replace, KEY=VALUE,...: k_theta, k_eps (1/s), dead_zone_deg, "
+                    "dead_zone_alpha_deg, "
+                    "dead_zone_beta_deg, eps_desired_m, soft_limit_deg, max_speed_m_s, "
+                    "ref_speed_m_s, ref_accel_time_s, "
+                    "fb_filter_time_s, ff_friction, ff_min_tension_N, ff_eps_band_m.",
+                    "LIST"});
+  parser.addOption(
+      {"controller",
+       "Controller type to replay with: puller-follower, angle-only, puller-follower-ff.", "TYPE"});
+  parser.addOption(
+      {"arm", "Arm file (default: the one the recording's header names).", "ARM.json"});
+  if (!parseArguments(parser, args, 1)) return kOk;
+  if (parser.positionalArguments().isEmpty()) throw UsageError{"missing RECORDING_DIR"};
+  if (!parser.isSet("out")) throw UsageError{"missing --out DIR"};
+  runtime::ParamOverrides overrides;
+  if (parser.isSet("gains")) {
+    std::string error;
+    if (!runtime::parseGains(parser.value("gains").toStdString(), overrides, error))
+      throw UsageError{"--gains: " + error};
+  }
+  if (parser.isSet("controller")) {
+    model::ControllerType type{};
+    const std::string name = parser.value("controller").toStdString();
+    if (!io::parseControllerType(name, type))
+      throw UsageError{"--controller: unknown controller \"" + name +
+                       "\" (known: puller-follower, angle-only, puller-follower-ff)"};
+    overrides.type = type;
+  }
+  // The recording names its arm file; --arm gives another copy of it.
+  const std::string dir = QDir::cleanPath(parser.positionalArguments().front()).toStdString();
+  const QJsonObject header = runtime::readRecordingHeader(dir);
+  std::string arm_path = parser.value("arm").toStdString();
+  if (arm_path.empty()) {
+    arm_path = header.value("arm_file").toString().toStdString();
+    if (arm_path.empty())
+      throw io::InputError(dir + "/header.json", "arm_file", "is missing: give --arm");
+    if (!QFileInfo::exists(QString::fromStdString(arm_path)))
+      throw io::InputError(dir + "/header.json", "arm_file",
+                           "\"" + arm_path + "\" does not exist here: give --arm");
+  }
+  const model::ArmModel arm = io::loadArmFile(arm_path);
+  const runtime::Recording recording = runtime::loadRecording(dir, arm);
+  const runtime::ReplayResult result = runtime::replayController(recording, arm, overrides);
+
+  const QString out = parser.value("out");
+  if (!QDir().mkpath(out)) throw UsageError{"--out: cannot create " + out.toStdString()};
+  std::string error;
+  if (!runtime::writeReplayCsv((out + "/replay.csv").toStdString(), recording, result, error))
+    throw std::runtime_error(error);
+  const QJsonObject summary = runtime::replaySummary(recording, arm, overrides, result);
+  QFile f(out + "/summary.json");
+  if (!f.open(QIODevice::WriteOnly | QIODevice::Truncate) ||
+      f.write(QJsonDocument(summary).toJson(QJsonDocument::Indented)) < 0)
+    throw std::runtime_error((out + "/summary.json: cannot be written").toStdString());
+  printJson(summary);
+  return kOk;
+}
+
+}  // namespace cdhm::cli

@@ -1,0 +1,65 @@
+#pragma once
+// The console's replay (File → Open recording…): a runtime::ReplaySource feeds the panels that show
+// the arm (3D view, cable gauges, charts) instead of the live session, under the ReplayBar's
+// control (scrub, play/pause, speed), until Back to live arm reconnects them to the session. The
+// panels that command the arm (operation, targets, controller, trajectory) stay on the live arm
+// throughout, so E-STOP and the rest keep working. MainWindow only composes this.
+
+#include <QObject>
+#include <QPointer>
+#include <QString>
+
+#include "core/runtime/replay_source.h"
+#include "core/runtime/session.h"
+
+class QWidget;
+
+namespace cdhm::widgets {
+class ArmViewWidget;
+class CableGaugeWidget;
+class LiveChartWidget;
+class ReplayBar;
+}  // namespace cdhm::widgets
+
+namespace cdhm::console {
+
+class ReplayMode : public QObject {
+  Q_OBJECT
+ public:
+  /// For `session`'s arm; the bar is created hidden (parent it into a layout).
+  explicit ReplayMode(runtime::Session& session, QObject* parent = nullptr);
+  ~ReplayMode() override;
+
+  /// The panels the replay feeds while active (`view` may be null: no OpenGL). They must already
+  /// be connected to the session's snapshotUpdated as MainWindow connects them.
+  void setPanels(widgets::ArmViewWidget* view, widgets::CableGaugeWidget* gauges,
+                 widgets::LiveChartWidget* chart);
+  widgets::ReplayBar* bar() const;
+  runtime::ReplaySource& source() { return m_source; }
+  bool active() const { return m_active; }
+
+  /// Opens the recording in `dir` and shows it in the panels (its first cycle, paused). False
+  /// with `error` (file, line, reason) when it cannot; the console stays as it was.
+  bool open(const QString& dir, QString& error);
+  /// Asks for a recording directory (under `parent`), opens it, reports a failure in a message box.
+  void chooseAndOpen(QWidget* parent);
+  /// The panels back on the live arm.
+  void backToLive();
+
+ signals:
+  /// A line for the event log.
+  void message(const QString& text);
+  void activeChanged(bool active);
+
+ private:
+  void route(bool replay);
+  runtime::Session& m_session;
+  runtime::ReplaySource m_source;
+  QPointer<widgets::ReplayBar> m_bar;  // owned by the layout it is put in (deleted with us otherwise)
+  QPointer<widgets::ArmViewWidget> m_view;
+  QPointer<widgets::CableGaugeWidget> m_gauges;
+  QPointer<widgets::LiveChartWidget> m_chart;
+  bool m_active = false;
+};
+
+}  // namespace cdhm::console

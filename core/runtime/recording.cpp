@@ -1,0 +1,388 @@
+#include "core/runtime/recording.h"
+
+#include <QDir>
+#include <QFileInfo>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <numbers>
+
+#include "core/io/arm_file.h"
+#include "core/io/json_reader.h"
+#include "core/runtime/telemetry.h"
+
+namespace cdhm::runtime {
+namespace {
+
+constexpr double kRad = std::numbers::pi / 180.0;
+
+// Splits a CSV line at commas (no quoting in these files).
+void splitCells(std::string_view line, std::vector<std::string_view>& cells) {
+  cells.clear();
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t comma = line.find(',', start);
+    if (comma == std::string_view::npos) {
+      cells.push_back(line.substr(start));
+      return;
+    }
+    cells.push_back(line.substr(start, comma - start));
+    start = comma + 1;
+  }
+}
+
+bool parseStateName(std::string_view name, State& out) {
+  for (State s : {State::kDisconnected, State::kConnected, State::kPretensioning, State::kReady,
+                  State::kRunning, State::kHolding, State::kFault, State::kEStopped})
+    if (name == stateName(s)) {
+      out = s;
+      return true;
+    }
+  return false;
+}
+
+// A JSON number, or the strings appendExact writes for the others.
+bool jsonToDouble(const QJsonValue& v, double& out) {
+  if (v.isDouble()) {
+    out = v.toDouble();
+    return true;
+  }
+  if (!v.isString()) return false;
+  const std::string s = v.toString().toStdString();
+  return parseExact(s, out);
+}
+
+// Reads the lines of a text file; the last one is flagged when no newline ends it (a recording cut
+// by a crash or a kill).
+struct Lines {
+  std::vector<std::string> lines;
+  bool last_complete = true;
+};
+Lines readLines(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw io::InputError(path, "", "cannot be read");
+  Lines l;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    l.lines.push_back(line);
+  }
+  // getline sets eof without fail on a last line without '\n'.
+  in.clear();
+  in.seekg(0, std::ios::end);
+  const auto size = static_cast<long long>(in.tellg());
+  if (size > 0) {
+    in.seekg(size - 1);
+    char c = 0;
+    in.get(c);
+    l.last_complete = c == '\n';
+  }
+  return l;
+}
+
+}  // namespace
+
+std::string recordingColumnsHeader(const model::ArmModel& arm) {
+  std::string h = "state,calls,cycle";
+  for (int i = 1; i <= arm.joints(); ++i) {
+    const std::string n = std::to_string(i);
+    h += ",ctl_alpha_des_rad_" + n + ",ctl_alpha_rad_" + n + ",ctl_beta_des_rad_" + n +
+         ",ctl_beta_rad_" + n;
+  }
+  for (int j = 1; j <= arm.cables(); ++j) {
+    const std::string n = std::to_string(j);
+    h += ",cmd_mm_" + n + ",ctl_motor_m_" + n + ",ctl_setpoint_m_" + n + ",ctl_tension_N_" + n;
+  }
+  return h;
+}
+
+void appendExact(std::string& s, double v) {
+  s += ',';
+  if (std::isnan(v)) {
+    s += "nan";
+    return;
+  }
+  if (std::isinf(v)) {
+    s += v > 0 ? "inf" : "-inf";
+    return;
+  }
+  char buf[32];
+  // Without a precision, to_chars writes the shortest form that reads back as exactly `v`.
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  s.append(buf, r.ptr);
+}
+
+bool parseExact(std::string_view text, double& out) {
+  if (text == "nan") {
+    out = std::numeric_limits<double>::quiet_NaN();
+    return true;
+  }
+  if (text == "inf" || text == "-inf") {
+    out = text[0] == '-' ? -std::numeric_limits<double>::infinity()
+                         : std::numeric_limits<double>::infinity();
+    return true;
+  }
+  if (text.empty()) return false;
+  const char* first = text.data();
+  if (*first == '+') ++first;
+  const auto r = std::from_chars(first, text.data() + text.size(), out);
+  return r.ec == std::errc() && r.ptr == text.data() + text.size();
+}
+
+QJsonObject controllerParamsToJson(const model::ControllerParams& p) {
+  return QJsonObject{{"type", QString::fromStdString(io::controllerTypeName(p.type))},
+                     {"rate_hz", p.rate_hz},
+                     {"k_theta_per_s", p.k_theta_per_s},
+                     {"k_eps_per_s", p.k_eps_per_s},
+                     {"ref_speed_m_s", p.ref_speed_m_s},
+                     {"ref_accel_time_s", p.ref_accel_time_s},
+                     {"fb_filter_time_s", p.fb_filter_time_s},
+                     {"ff_friction", p.ff_friction},
+                     {"ff_min_tension_N", p.ff_min_tension_N},
+                     {"ff_eps_band_m", p.ff_eps_band_m},
+                     {"dead_zone_alpha_rad", p.dead_zone_alpha_rad},
+                     {"dead_zone_beta_rad", p.dead_zone_beta_rad},
+                     {"eps_desired_m", p.eps_desired_m},
+                     {"soft_limit_rad", p.soft_limit_rad},
+                     {"max_speed_m_s", p.max_speed_m_s}};
+}
+
+model::ControllerParams controllerParamsFromJson(const QJsonObject& o, const std::string& file,
+                                                 const std::string& field) {
+  const io::JsonReader r(file, o, field);
+  model::ControllerParams p;
+  const std::string type = r.string("type");
+  if (!io::parseControllerType(type, p.type)) r.fail("type", "unknown controller \"" + type + "\"");
+  p.rate_hz = r.number("rate_hz");
+  p.k_theta_per_s = r.number("k_theta_per_s");
+  p.k_eps_per_s = r.number("k_eps_per_s");
+  p.ref_speed_m_s = r.number("ref_speed_m_s");
+  p.ref_accel_time_s = r.number("ref_accel_time_s");
+  p.fb_filter_time_s = r.number("fb_filter_time_s");
+  p.ff_friction = r.number("ff_friction");
+  p.ff_min_tension_N = r.number("ff_min_tension_N");
+  p.ff_eps_band_m = r.number("ff_eps_band_m");
+  p.dead_zone_alpha_rad = r.number("dead_zone_alpha_rad");
+  p.dead_zone_beta_rad = r.number("dead_zone_beta_rad");
+  p.eps_desired_m = r.number("eps_desired_m");
+  p.soft_limit_rad = r.number("soft_limit_rad");
+  p.max_speed_m_s = r.number("max_speed_m_s");
+  r.finish();
+  return p;
+}
+
+const model::ControllerParams* Recording::paramsAt(std::uint64_t cycle) const {
+  const model::ControllerParams* p = nullptr;
+  for (const RecordedParams& rp : params) {
+    if (rp.cycle > cycle) break;
+    p = &rp.params;
+  }
+  return p;
+}
+
+QJsonObject readRecordingHeader(const std::string& dir) {
+  const QFileInfo info(QString::fromStdString(dir));
+  if (!info.exists()) throw io::InputError(dir, "", "no such directory");
+  if (!info.isDir())
+    throw io::InputError(dir, "", "not a directory (a recording is a directory with header.json)");
+  const std::string path = dir + "/header.json";
+  if (!QFileInfo::exists(QString::fromStdString(path)))
+    throw io::InputError(path, "", "missing: " + dir + " is not a recording directory");
+  const QJsonObject h = io::readJsonObjectFile(path);
+  if (h.value("format").toString() != "cdhm-recording")
+    throw io::InputError(path, "format", "is not \"cdhm-recording\"");
+  return h;
+}
+
+Recording loadRecording(const std::string& dir, const model::ArmModel& arm) {
+  Recording rec;
+  rec.dir = dir;
+  rec.header = readRecordingHeader(dir);
+  rec.version = rec.header.value("version").toInt(1);
+  rec.arm_file = rec.header.value("arm_file").toString().toStdString();
+  rec.rate_hz = rec.header.value("rate_hz").toDouble(arm.controller.rate_hz);
+
+  // telemetry.csv: experiments.md's columns, then (format 2) the control cycle's.
+  const std::string csv = dir + "/" +
+                          rec.header.value("files")
+                              .toObject()
+                              .value("telemetry")
+                              .toString("telemetry.csv")
+                              .toStdString();
+  const Lines file = readLines(csv);
+  if (file.lines.empty()) throw io::InputError(csv, "line 1", "empty: no telemetry header");
+  const std::string base = telemetryHeader(arm), full = base + "," + recordingColumnsHeader(arm);
+  bool exact = false;
+  if (file.lines[0] == full)
+    exact = true;
+  else if (file.lines[0] != base)
+    throw io::InputError(csv, "line 1",
+                         "not the telemetry header of the arm \"" + arm.name + "\" (" +
+                             std::to_string(arm.joints()) + " joints, " +
+                             std::to_string(arm.cables()) +
+                             " cables): recorded with another arm file?");
+  const int n = arm.angles(), c = arm.cables(), joints = arm.joints();
+  const std::size_t base_cells = static_cast<std::size_t>(1 + 2 * n + 4 * c + 4);
+  const std::size_t cells_wanted =
+      base_cells + (exact ? static_cast<std::size_t>(3 + 2 * n + 4 * c) : 0);
+  std::vector<std::string_view> cells;
+  rec.rows.reserve(file.lines.size());
+  for (std::size_t k = 1; k < file.lines.size(); ++k) {
+    const int line_no = static_cast<int>(k) + 1;
+    const bool cut = k + 1 == file.lines.size() && !file.last_complete;
+    const std::string where = "line " + std::to_string(line_no);
+    splitCells(file.lines[k], cells);
+    if (cells.size() != cells_wanted) {
+      if (cut) break;  // the line a kill cut short: the only loss
+      throw io::InputError(csv, where,
+                           "has " + std::to_string(cells.size()) + " columns, the header " +
+                               std::to_string(cells_wanted));
+    }
+    std::size_t at = 0;
+    bool bad = false;
+    std::string bad_where;
+    auto num = [&](bool allow_empty = false) {
+      const std::size_t col = at++;
+      double v = std::numeric_limits<double>::quiet_NaN();
+      if (allow_empty && cells[col].empty()) return v;
+      if (!parseExact(cells[col], v) && !bad) {
+        bad = true;
+        bad_where = where + ", column " + std::to_string(col + 1) + " (\"" +
+                    std::string(cells[col]) + "\")";
+      }
+      return v;
+    };
+    RecordedCycle r;
+    r.line = line_no;
+    r.desired_rad.resize(n);
+    r.angles_rad.resize(n);
+    r.motor_m.resize(c);
+    r.eps_m.resize(c);
+    r.tension_N.resize(c);
+    r.roles.resize(static_cast<std::size_t>(c));
+    r.t_s = num();
+    for (int i = 0; i < joints; ++i) {
+      r.desired_rad[2 * i] = num() * kRad;
+      r.angles_rad[2 * i] = num() * kRad;
+      r.desired_rad[2 * i + 1] = num() * kRad;
+      r.angles_rad[2 * i + 1] = num() * kRad;
+    }
+    for (int j = 0; j < c; ++j) {
+      r.motor_m[j] = num() / 1000;
+      r.eps_m[j] = num() / 1000;
+      const std::string_view role = cells[at++];
+      if (role != "P" && role != "F" && !bad) {
+        bad = true;
+        bad_where = where + ", column " + std::to_string(at) + " (role \"" + std::string(role) +
+                    "\", not P or F)";
+      }
+      r.roles[static_cast<std::size_t>(j)] =
+          role == "F" ? control::CableRole::kFollower : control::CableRole::kPuller;
+      r.tension_N[j] = num(true);
+    }
+    r.feed_m = num() / 1000;
+    for (int d = 0; d < 3; ++d) r.tip_m[d] = num() / 1000;
+    if (exact) {
+      const std::string_view state = cells[at++];
+      if (!parseStateName(state, r.state) && !bad) {
+        bad = true;
+        bad_where =
+            where + ", column " + std::to_string(at) + " (state \"" + std::string(state) + "\")";
+      }
+      r.calls = std::string(cells[at++]);
+      if (r.calls.find_first_not_of("rRLTU!") != std::string::npos && !bad) {
+        bad = true;
+        bad_where = where + ", column " + std::to_string(at) + " (calls \"" + r.calls +
+                    "\": letters of rRLTU)";
+      }
+      const double cycle = num();
+      r.cycle = cycle >= 0 ? static_cast<std::uint64_t>(cycle) : 0;
+      r.ctl_desired_rad.resize(n);
+      r.ctl_angles_rad.resize(n);
+      for (int i = 0; i < joints; ++i) {
+        r.ctl_desired_rad[2 * i] = num();
+        r.ctl_angles_rad[2 * i] = num();
+        r.ctl_desired_rad[2 * i + 1] = num();
+        r.ctl_angles_rad[2 * i + 1] = num();
+      }
+      r.cmd_mm.resize(c);
+      r.ctl_motor_m.resize(c);
+      r.ctl_setpoint_m.resize(c);
+      r.ctl_tension_N.resize(c);
+      for (int j = 0; j < c; ++j) {
+        r.cmd_mm[j] = num();
+        r.ctl_motor_m[j] = num();
+        r.ctl_setpoint_m[j] = num();
+        r.ctl_tension_N[j] = num(true);
+      }
+      r.angles_rad = r.ctl_angles_rad;  // the exact values rather than the printed degrees
+    }
+    if (bad) {
+      if (cut) break;
+      throw io::InputError(csv, bad_where, "not a number");
+    }
+    rec.rows.push_back(std::move(r));
+  }
+
+  // controller.jsonl: the controller's state at the start, its parameters at every change.
+  const QString ctl_name = rec.header.value("files").toObject().value("controller").toString();
+  if (exact && !ctl_name.isEmpty()) {
+    const std::string path = dir + "/" + ctl_name.toStdString();
+    const Lines ctl = readLines(path);
+    for (std::size_t k = 0; k < ctl.lines.size(); ++k) {
+      const bool cut = k + 1 == ctl.lines.size() && !ctl.last_complete;
+      const std::string where = "line " + std::to_string(k + 1);
+      if (ctl.lines[k].empty()) continue;
+      QJsonParseError err{};
+      const QJsonDocument doc =
+          QJsonDocument::fromJson(QByteArray::fromStdString(ctl.lines[k]), &err);
+      if (!doc.isObject()) {
+        if (cut) break;
+        throw io::InputError(path, where,
+                             "not a JSON object (" + err.errorString().toStdString() + ")");
+      }
+      const QJsonObject o = doc.object();
+      const QString kind = o.value("kind").toString();
+      const double cycle = o.value("cycle").toDouble(-1);
+      if (cycle < 0) throw io::InputError(path, where + ".cycle", "missing or negative");
+      if (kind == "state") {
+        const QJsonArray a = o.value("state").toArray();
+        rec.state.resize(static_cast<std::size_t>(a.size()));
+        for (qsizetype i = 0; i < a.size(); ++i)
+          if (!jsonToDouble(a[i], rec.state[static_cast<std::size_t>(i)]))
+            throw io::InputError(path, where + ".state[" + std::to_string(i) + "]", "not a number");
+        rec.state_cycle = static_cast<std::uint64_t>(cycle);
+        rec.has_controller = true;
+      } else if (kind == "params") {
+        RecordedParams p;
+        p.cycle = static_cast<std::uint64_t>(cycle);
+        p.params = controllerParamsFromJson(o.value("params").toObject(), path, where + ".params");
+        rec.params.push_back(p);
+      } else {
+        throw io::InputError(path, where + ".kind",
+                             "unknown (\"" + kind.toStdString() + "\"; known: state, params)");
+      }
+    }
+  }
+  return rec;
+}
+
+void snapshotOf(const RecordedCycle& row, ArmSnapshot& s) {
+  s.t_s = row.t_s;
+  s.state = row.state;
+  s.desired_rad = row.desired_rad;
+  s.angles_rad = row.angles_rad;
+  s.motor_m = row.motor_m;
+  s.eps_m = row.eps_m;
+  s.tension_N = row.tension_N;
+  s.roles = row.roles;
+  s.feed_m = row.feed_m;
+  s.tip_m = row.tip_m;
+  s.fault = {};
+  s.path = {};
+}
+
+}  // namespace cdhm::runtime

@@ -1,0 +1,181 @@
+// The console's replay (File → Open recording…): a recording made in the test on the live
+// simulated arm, opened, scrubbed to a time: the gauges, the charts and (on a display) the 3D view
+// show that recorded cycle, not the live arm; play at 4×; back to the live arm.
+
+#include <gtest/gtest.h>
+
+#include <QComboBox>
+#include <QElapsedTimer>
+#include <QPushButton>
+#include <QSlider>
+#include <QTemporaryDir>
+#include <QTest>
+#include <functional>
+#include <numbers>
+
+#include "main_window.h"
+#include "replay_mode.h"
+#include "tests/support/test_arm.h"
+#include "widgets/arm_scene.h"
+#include "widgets/arm_view_widget.h"
+#include "widgets/cable_gauge_widget.h"
+#include "widgets/live_chart_widget.h"
+#include "widgets/operation_panel.h"
+#include "widgets/replay_bar.h"
+
+namespace cdhm::console {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180;
+
+bool waitFor(const std::function<bool()>& done, double timeout_s) {
+  QElapsedTimer t;
+  t.start();
+  while (!done()) {
+    if (t.elapsed() > timeout_s * 1000) return false;
+    QTest::qWait(10);
+  }
+  return true;
+}
+
+// The live console on the simulated arm, running, and a 2.5 s recording of joint 1 stepping.
+struct Replaying {
+  Replaying() : session(test::defaultArm(), runtime::Session::simulatedArm()), window(session) {
+    window.resize(1400, 900);
+    window.show();
+    std::string error;
+    EXPECT_TRUE(session.start(error)) << error;
+    EXPECT_TRUE(waitFor([&] { return window.operation()->button("enable")->isEnabled(); }, 5));
+    QTest::mouseClick(window.operation()->button("enable"), Qt::LeftButton);
+    EXPECT_TRUE(waitFor([&] { return session.snapshot().state == runtime::State::kReady; }, 5));
+    QTest::mouseClick(window.operation()->button("start"), Qt::LeftButton);
+    EXPECT_TRUE(waitFor([&] { return session.snapshot().state == runtime::State::kRunning; }, 5));
+    dir = tmp.path() + "/rec";
+    EXPECT_TRUE(session.startRecording(dir.toStdString(), error)) << error;
+    Eigen::VectorXd t = Eigen::VectorXd::Zero(session.model().angles());
+    t[0] = 6 * kDeg;
+    session.setTargets(t);
+    QTest::qWait(2500);
+    session.stopRecording();
+  }
+  runtime::Session session;
+  MainWindow window;
+  QTemporaryDir tmp;
+  QString dir;
+};
+
+TEST(ConsoleReplay, ScrubbingToATimeShowsThatRecordedCycleInTheGaugesAndCharts) {
+  Replaying c;
+  ReplayMode* replay = c.window.replay();
+  ASSERT_NE(replay, nullptr);
+  EXPECT_FALSE(replay->bar()->isVisible());
+  QString error;
+  ASSERT_TRUE(replay->open(c.dir, error)) << error.toStdString();
+  EXPECT_TRUE(replay->active());
+  EXPECT_TRUE(replay->bar()->isVisible());
+  const runtime::Recording& rec = replay->source().recording();
+  ASSERT_GT(rec.rows.size(), 100u);
+
+  // The operator drags the slider to 1.20 s.
+  replay->bar()->slider()->setValue(120);
+  const std::size_t k = replay->source().row();
+  const runtime::RecordedCycle& row = rec.rows[k];
+  EXPECT_LE(row.t_s - rec.rows.front().t_s, 1.20 + 1e-9);
+  EXPECT_GT(rec.rows[k + 1].t_s - rec.rows.front().t_s, 1.20 - 1e-9);
+  EXPECT_TRUE(replay->bar()->timeText().startsWith("1."))
+      << replay->bar()->timeText().toStdString();
+  EXPECT_TRUE(replay->bar()->timeText().endsWith("Running"))
+      << replay->bar()->timeText().toStdString();
+  // The joint is moving then: that row differs from the live arm's present (settled) one.
+  widgets::CableGaugeWidget* gauges = c.window.gauges();
+  const double band = 0.002;
+  gauges->setSafeBand(band);
+  auto showsRow = [&](const runtime::RecordedCycle& r) {
+    for (int j = 0; j < c.session.model().cables(); ++j) {
+      if (gauges->roleLetter(j) !=
+          (r.roles[j] == control::CableRole::kPuller ? QChar('P') : QChar('F')))
+        return false;
+      if (gauges->gaugeColor(j) !=
+          widgets::elongationColor(r.eps_m[j], c.session.model().controller.eps_desired_m, band))
+        return false;
+    }
+    return true;
+  };
+  EXPECT_TRUE(showsRow(row));
+  // The live arm keeps running, but its snapshots no longer reach the panels that show the replay.
+  QTest::qWait(300);
+  EXPECT_EQ(replay->source().row(), k);
+  EXPECT_TRUE(showsRow(row)) << "the gauges still show the recorded cycle";
+  // The charts hold the recorded history up to that cycle.
+  widgets::LiveChartWidget* chart = c.window.chart();
+  EXPECT_EQ(chart->sampleCount(), static_cast<int>(k + 1));
+  // The 3D view (only with OpenGL: offscreen it is a placeholder) shows the recorded pose.
+  if (widgets::ArmViewWidget* view = c.window.armView()) {
+    EXPECT_LT((view->scene().tip() - row.tip_m).norm(), 1e-6);
+  }
+
+  // Play at 4× from 0.2 s: 0.4 s of wall time is about 1.6 s of the recording.
+  replay->bar()->slider()->setValue(20);
+  replay->bar()->speedBox()->setCurrentIndex(4);
+  EXPECT_EQ(replay->source().speed(), 4.0);
+  const double from = replay->source().position();
+  QTest::mouseClick(replay->bar()->playButton(), Qt::LeftButton);
+  EXPECT_TRUE(replay->source().playing());
+  EXPECT_EQ(replay->bar()->playButton()->text(), "Pause");
+  QTest::qWait(400);
+  const double played = replay->source().position() - from;
+  EXPECT_GT(played, 0.8) << "at 4× for 0.4 s";
+  EXPECT_LT(played, 3.0);
+  EXPECT_TRUE(waitFor([&] { return !replay->source().playing(); }, 5)) << "it stops at the end";
+  EXPECT_EQ(replay->source().row(), rec.rows.size() - 1);
+  EXPECT_TRUE(showsRow(rec.rows.back()));
+  EXPECT_EQ(replay->bar()->playButton()->text(), "Play");
+
+  // Back to the live arm: the panels follow the session again.
+  QTest::mouseClick(replay->bar()->liveButton(), Qt::LeftButton);
+  EXPECT_FALSE(replay->active());
+  EXPECT_FALSE(replay->bar()->isVisible());
+  ASSERT_TRUE(waitFor([&] { return chart->sampleCount() > 0; }, 3));
+  const std::uint64_t seen = c.session.snapshot().sequence;
+  ASSERT_TRUE(waitFor([&] { return c.session.snapshot().sequence > seen; }, 3));
+  for (int j = 0; j < c.session.model().cables(); ++j)
+    EXPECT_EQ(gauges->gaugeColor(j),
+              widgets::elongationColor(c.session.snapshot().eps_m[j],
+                                       c.session.model().controller.eps_desired_m, band));
+}
+
+TEST(ConsoleReplay, ARecordingThatDoesNotLoadLeavesTheConsoleLive) {
+  runtime::Session session(test::defaultArm(), runtime::Session::simulatedArm());
+  MainWindow window(session);
+  QTemporaryDir tmp;
+  QString error;
+  EXPECT_FALSE(window.replay()->open(tmp.path() + "/none", error));
+  EXPECT_TRUE(error.contains("no such directory")) << error.toStdString();
+  EXPECT_FALSE(window.replay()->active());
+  EXPECT_FALSE(window.replay()->bar()->isVisible());
+}
+
+TEST(ConsoleReplay, ShowsTheRecordedPoseInThe3DViewOnDisplay) {
+  const QString reason = widgets::ArmViewWidget::unavailableReason();
+  if (!reason.isEmpty() && qEnvironmentVariableIsSet("CDHM_REQUIRE_GL"))
+    FAIL() << reason.toStdString();
+  if (!reason.isEmpty()) GTEST_SKIP() << reason.toStdString();
+  Replaying c;
+  ASSERT_NE(c.window.armView(), nullptr);
+  QString error;
+  ASSERT_TRUE(c.window.replay()->open(c.dir, error)) << error.toStdString();
+  c.window.replay()->bar()->slider()->setValue(80);
+  const runtime::RecordedCycle& row =
+      c.window.replay()->source().recording().rows[c.window.replay()->source().row()];
+  QTest::qWait(300);  // the live arm keeps sending snapshots meanwhile
+  EXPECT_LT((c.window.armView()->scene().tip() - row.tip_m).norm(), 1e-6);
+  const std::vector<Eigen::Vector3d>& centres = c.window.armView()->scene().jointCenters();
+  model::ArmPose pose;
+  pose.resize(c.session.model().joints());
+  model::forwardKinematics(c.session.model(), row.angles_rad, row.feed_m, pose);
+  for (std::size_t i = 0; i < centres.size(); ++i)
+    EXPECT_LT((centres[i] - pose.joint_center[i]).norm(), 1e-9) << "joint " << i + 1;
+}
+
+}  // namespace
+}  // namespace cdhm::console

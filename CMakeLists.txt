@@ -13,6 +13,13 @@ endif()
 option(CDHM_WERROR "Treat warnings as errors" OFF)
 option(CDHM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(CDHM_BUILD_TESTS "Build the tests and benchmarks" ON)
+# The sanitizer builds leave cdhm-bench out: its figures mean nothing under a sanitizer, and CI
+# builds the sanitize preset on top of the default one (scripts/test.sh ci).
+option(CDHM_BUILD_BENCH "Build cdhm-bench (with the tests)" ON)
+option(CDHM_TSAN "Build with ThreadSanitizer (the threading tests: ctest -L threads)" OFF)
+# libFuzzer targets (tests/fuzz, scripts/fuzz.sh): clang only. The libraries are instrumented with
+# fuzzer-no-link (coverage, no main), the targets link the fuzzer's main; both carry ASan + UBSan.
+option(CDHM_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only)" OFF)
 
 # Every executable lands in <build>/bin.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
@@ -23,6 +30,25 @@ if(CDHM_WERROR)
 endif()
 if(CDHM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(CDHM_TSAN)
+  if(CDHM_SANITIZE)
+    message(FATAL_ERROR "CDHM_TSAN and CDHM_SANITIZE cannot be combined (TSan excludes ASan)")
+  endif()
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+endif()
+if(CDHM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "CDHM_FUZZ needs clang (libFuzzer), not ${CMAKE_CXX_COMPILER_ID}: "
+                        "cmake --preset fuzz, or -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  if(CDHM_SANITIZE OR CDHM_TSAN)
+    message(FATAL_ERROR "CDHM_FUZZ brings its own sanitizers: leave CDHM_SANITIZE and CDHM_TSAN off")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -42,6 +68,11 @@ set_target_properties(mujoco::mujoco PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "$
 set(CDHM_RESOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/resources)
 
 add_subdirectory(core)
+if(CDHM_FUZZ)
+  # Only the libraries the loaders and decoders live in, and the fuzz targets.
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 add_subdirectory(widgets)
 add_subdirectory(app)
 

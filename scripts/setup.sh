@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian packages the project needs (only those missing), then configures and builds.
-# Used by run.sh and test.sh; safe to run again. Usage: scripts/setup.sh [preset]   (default: default)
+# Used by run.sh, test.sh and fuzz.sh; safe to run again. Usage: scripts/setup.sh [preset]
+# (default: default)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -19,6 +20,12 @@ packages=(
   xvfb xauth libgl-dev             # OpenGL tests and screenshots under Xvfb
   can-utils                        # canplayer, to replay the CAN logs
 )
+preset="${1:-default}"
+# The fuzz preset (scripts/fuzz.sh) builds with clang and links libFuzzer, which Debian ships in
+# libclang-rt-14-dev; llvm-14 has the llvm-symbolizer that names the lines of a sanitizer report.
+if [ "$preset" = fuzz ]; then
+  packages+=(clang libclang-rt-14-dev llvm-14)
+fi
 
 missing=()
 for p in "${packages[@]}"; do
@@ -32,6 +39,6 @@ if [ ${#missing[@]} -gt 0 ]; then
   echo "setup: packages installed"
 fi
 
-preset="${1:-default}"
 cmake --preset "$preset" >/dev/null
-cmake --build --preset "$preset" -j "$(nproc)"
+# CDHM_JOBS=N builds with N jobs (default: one per core).
+cmake --build --preset "$preset" -j "${CDHM_JOBS:-$(nproc)}"

@@ -14,7 +14,21 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(cli)
-add_subdirectory(bench)
+if(CDHM_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
+# What the sanitize preset's ctest leaves out (CMakePresets.json, testPresets "sanitize"), because
+# it is real-time by nature and ASan + UBSan slow every process 2-5x on 2 cores (measured,
+# docs/reliability.md); the code they run is covered under the sanitizers by deterministic tests:
+# - label `can`: the end-to-end runs over virtualcan against cdhm-armsim in real time at 100 Hz
+#   (tests/integration, tests/widgets/console_can_test). Instrumented, the armsim's answers miss the
+#   cycle deadline and the console faults on "no feedback for 3 cycles" before the fault under
+#   test. CanArm, the codec, the watchdogs and the transport run under the sanitizers in can_arm_test
+#   (emulated nodes, simulated time), can_codec_test, can_emulation_test and can_transport_test.
+# - label `no_sanitize`: any test added later for the same reason.
+# - Console.TheGuiNeverBlocksTheLoopAtFullRefresh (by name: tests/widgets): asserts the loop's p99
+#   jitter < 1 ms while every panel refreshes, a figure of the optimised build.
 
 # core/ stays free of QtGui and QtWidgets (architecture.md: layers).
 add_test(NAME layering.core_has_no_gui
@@ -27,3 +41,4 @@ if(CDHM_LUPDATE)
   add_test(NAME translations.zh_CN_complete COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/translations_check.sh ${CDHM_LUPDATE} ${PROJECT_SOURCE_DIR})
 endif()
 add_subdirectory(integration)
+add_subdirectory(soak)

@@ -21,6 +21,9 @@ ArmViewWidget::ArmViewWidget(const model::ArmModel& model, QWidget* parent) : QO
 }
 
 ArmViewWidget::~ArmViewWidget() {
+  // ~QOpenGLWidget destroys the context after this destructor has run: the lambda connected to
+  // aboutToBeDestroyed would then call releaseGl() on a destroyed object (UBSan found it).
+  if (context() != nullptr) disconnect(context(), &QOpenGLContext::aboutToBeDestroyed, this, nullptr);
   makeCurrent();
   releaseGl();
   doneCurrent();

@@ -217,8 +217,9 @@ can::BusMap readCan(const JsonReader& r, int joints) {
   return map;
 }
 
-// The whole file; the bus map goes to `bus_map` when asked for.
-model::ArmModel loadArm(const std::string& path, std::optional<can::BusMap>* bus_map);
+// The whole file (`json`, read from `path`); the bus map goes to `bus_map` when asked for.
+model::ArmModel loadArm(const std::string& path, const QJsonObject& json,
+                        std::optional<can::BusMap>* bus_map);
 
 }  // namespace
 
@@ -282,11 +283,20 @@ void readSimParams(const JsonReader& r, model::SimParams& s, bool all_required) 
   num("sensor_offset_spread_counts", s.sensor_offset_spread_counts);
 }
 
-model::ArmModel loadArmFile(const std::string& path) { return loadArm(path, nullptr); }
+model::ArmModel loadArmFile(const std::string& path) {
+  return loadArm(path, readJsonObjectFile(path), nullptr);
+}
 
 ArmFile loadArmFileWithBusMap(const std::string& path) {
   ArmFile f;
-  f.model = loadArm(path, &f.bus_map);
+  f.model = loadArm(path, readJsonObjectFile(path), &f.bus_map);
+  return f;
+}
+
+ArmFile loadArmFileFromBytes(const std::string& name, std::string_view bytes) {
+  ArmFile f;
+  const QByteArray json(bytes.data(), static_cast<qsizetype>(bytes.size()));
+  f.model = loadArm(name, parseJsonObject(name, json), &f.bus_map);
   return f;
 }
 
@@ -298,8 +308,9 @@ can::BusMap loadBusMap(const std::string& path) {
 }
 
 namespace {
-model::ArmModel loadArm(const std::string& path, std::optional<can::BusMap>* bus_map) {
-  const JsonReader root(path, readJsonObjectFile(path));
+model::ArmModel loadArm(const std::string& path, const QJsonObject& json,
+                        std::optional<can::BusMap>* bus_map) {
+  const JsonReader root(path, json);
   model::ArmModel m;
   m.source = path;
   if (root.string("format") != "cdhm-arm") root.fail("format", "must be \"cdhm-arm\"");

@@ -4,6 +4,7 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "core/can/bus_map.h"
 #include "core/model/arm_model.h"
@@ -30,6 +31,11 @@ struct ArmFile {
 /// cable_software_limits_m}. A node id used twice on a bus, a cable or the feed without a drive or
 /// with two, a sensor on no channel or on two are refused with the field that says where.
 ArmFile loadArmFileWithBusMap(const std::string& path);
+
+/// Like loadArmFileWithBusMap, from the bytes of an arm file in memory (the loaders' fuzz entry).
+/// `name` is the file that errors name and the one `sensors.calibration_file` is relative to (that
+/// file is still read from disk). The path versions read the file and run the same loader.
+ArmFile loadArmFileFromBytes(const std::string& name, std::string_view bytes);
 
 /// The bus map of an arm file; throws InputError (field "can") when the file has no `can` section.
 can::BusMap loadBusMap(const std::string& path);

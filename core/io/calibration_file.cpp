@@ -105,8 +105,23 @@ std::string sensorName(int index) {
   return sensorName(index / 2 + 1, index % 2 ? model::Axis::kBeta : model::Axis::kAlpha);
 }
 
+namespace {
+// The whole file (`raw`, read from `path`).
+CalibrationFile loadCalibration(const std::string& path, const QJsonObject& raw, int joints);
+}  // namespace
+
 CalibrationFile loadCalibrationFile(const std::string& path, int joints) {
-  const QJsonObject raw = readJsonObjectFile(path);
+  return loadCalibration(path, readJsonObjectFile(path), joints);
+}
+
+CalibrationFile loadCalibrationFromBytes(const std::string& name, std::string_view bytes,
+                                         int joints) {
+  const QByteArray json(bytes.data(), static_cast<qsizetype>(bytes.size()));
+  return loadCalibration(name, parseJsonObject(name, json), joints);
+}
+
+namespace {
+CalibrationFile loadCalibration(const std::string& path, const QJsonObject& raw, int joints) {
   const JsonReader root(path, raw);
   CalibrationFile f;
   f.source = path;
@@ -150,6 +165,7 @@ CalibrationFile loadCalibrationFile(const std::string& path, int joints) {
   root.finish();
   return f;
 }
+}  // namespace
 
 QJsonObject calibrationToJson(const CalibrationFile& file) {
   QJsonObject criteria;

@@ -7,6 +7,7 @@
 #include <QJsonObject>
 #include <map>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/can/bus_map.h"
@@ -65,6 +66,11 @@ std::string sensorName(int index);
 /// 2·joints sensors exactly once. Throws InputError naming the file, the dotted field and the
 /// reason for anything missing, of the wrong type, out of range, inconsistent or unknown.
 CalibrationFile loadCalibrationFile(const std::string& path, int joints = 0);
+
+/// The same from the bytes of a calibration file in memory (the loader's fuzz entry); `name` is the
+/// file that errors name. loadCalibrationFile reads the file and runs the same loader.
+CalibrationFile loadCalibrationFromBytes(const std::string& name, std::string_view bytes,
+                                         int joints = 0);
 
 /// The file's JSON (what saveCalibrationFile writes).
 QJsonObject calibrationToJson(const CalibrationFile& file);

@@ -18,7 +18,17 @@ QJsonObject readJsonObjectFile(const std::string& path) {
   QFile f(QString::fromStdString(path));
   if (!f.open(QIODevice::ReadOnly))
     throw InputError(path, "", "cannot be read: " + f.errorString().toStdString());
-  const QByteArray bytes = f.readAll();
+  // Read at most one byte past the limit: a name such as /dev/zero or /dev/urandom (an arm file's
+  // calibration_file, an experiment) would otherwise be read until memory runs out. Pipes
+  // (`cdhm run <(...)`) still work.
+  const QByteArray bytes = f.read(kMaxJsonFileBytes + 1);
+  if (bytes.size() > kMaxJsonFileBytes)
+    throw InputError(path, "", "is larger than " + std::to_string(kMaxJsonFileBytes >> 20) +
+                                   " MiB: not a file this program writes");
+  return parseJsonObject(path, bytes);
+}
+
+QJsonObject parseJsonObject(const std::string& path, const QByteArray& bytes) {
   QJsonParseError err;
   const QJsonDocument doc = QJsonDocument::fromJson(bytes, &err);
   if (err.error != QJsonParseError::NoError) {

@@ -23,8 +23,17 @@ class InputError : public std::runtime_error {
   std::string m_file, m_field, m_reason;
 };
 
-/// Parses a whole JSON file into an object; throws InputError for unreadable or malformed files.
+/// The largest JSON file readJsonObjectFile reads (16 MiB; the shipped arm file is a few kB).
+inline constexpr qint64 kMaxJsonFileBytes = qint64{16} << 20;
+
+/// Parses a whole JSON file into an object; throws InputError for unreadable or malformed files and
+/// for files larger than kMaxJsonFileBytes (an endless device such as /dev/zero included).
 QJsonObject readJsonObjectFile(const std::string& path);
+
+/// Parses JSON text into an object; `name` (a file name) is what errors name. Throws InputError for
+/// malformed JSON (with its line and column) or a top level that is not an object. What
+/// readJsonObjectFile does with the bytes it read; also the in-memory loaders' (and fuzzers') entry.
+QJsonObject parseJsonObject(const std::string& name, const QByteArray& bytes);
 
 /// A view of one JSON object that knows its dotted path, so that every error names its field.
 /// Unknown keys are errors too (a typo must not become a silent default): call `finish()`.

@@ -64,8 +64,11 @@ std::vector<ModelError> validateGeometry(const Geometry& g) {
   std::vector<ModelError> errors;
   Checker c(errors);
   if (g.joints < 1 || g.joints > 64) c.fail("geometry.joints", "must be an integer in [1, 64], got " + std::to_string(g.joints));
-  if (g.cables != 3 * g.joints)
-    c.fail("geometry.cables", "must be 3 x geometry.joints (" + std::to_string(3 * g.joints) +
+  // In 64 bits: a file's joints may be anything up to ±1e9 here (found by fuzzing: 3 × 999999999
+  // overflowed int, undefined behaviour).
+  const long long three_per_joint = 3LL * g.joints;
+  if (g.cables != three_per_joint)
+    c.fail("geometry.cables", "must be 3 x geometry.joints (" + std::to_string(three_per_joint) +
                                   ": three cables drive each universal joint), got " + std::to_string(g.cables));
   c.positive("geometry.hole_radius_m", g.hole_radius_m);
   c.positive("geometry.disk_height_m", g.disk_height_m);

@@ -114,6 +114,11 @@ PathSpec readPathCsv(std::istream& in, const std::string& source) {
     waypoint_line.push_back(line_no);
     if (fields.size() == 4 && !fields[3].empty()) {
       const std::string name(fields[3]);
+      // What writePathCsv cannot write back is refused here already (found by fuzzing: a name
+      // with a carriage return inside was read, so the path could not be saved again).
+      if (name.find_first_of("\"\r\n") != std::string::npos)
+        throw PathError(where(source, line_no, 4),
+                        "a marker name cannot hold a quote or a line break");
       const auto [it, inserted] = marker_line.emplace(name, line_no);
       if (!inserted)
         throw PathError(where(source, line_no, 4),
@@ -125,6 +130,18 @@ PathSpec readPathCsv(std::istream& in, const std::string& source) {
     throw PathError(
         source.empty() ? std::string("path") : source,
         "a path needs at least 2 waypoints, got " + std::to_string(spec.waypoints_m.size()));
+  // Whatever else makes a spec unusable (a waypoint beyond reach, a path too long: found by
+  // fuzzing, see findPathSpecProblem), named by the line it is on.
+  if (const auto problem = findPathSpecProblem(spec)) {
+    using Subject = PathSpecProblem::Subject;
+    int line = 0;
+    if (problem->subject == Subject::kWaypoint && problem->index >= 0)
+      line = waypoint_line[static_cast<std::size_t>(problem->index)];
+    if (problem->subject == Subject::kMarker && problem->index >= 0)
+      line = marker_line[spec.markers[static_cast<std::size_t>(problem->index)].name];
+    throw PathError(line > 0 ? where(source, line) : (source.empty() ? std::string("path") : source),
+                    problem->reason);
+  }
   return spec;
 }
 

@@ -24,13 +24,27 @@ PathError::PathError(std::string where, std::string reason)
 std::optional<PathSpecProblem> findPathSpecProblem(const PathSpec& spec) {
   using Subject = PathSpecProblem::Subject;
   const int n = static_cast<int>(spec.waypoints_m.size());
-  // Every coordinate finite, no two consecutive waypoints at the same point.
+  // Every coordinate finite and within reach, no two consecutive waypoints at the same point, the
+  // whole polyline within kMaxPathExtent_m (found by fuzzing: a waypoint 1e40 m away overflowed
+  // the arc-length table's node count, one 1e6 m away made it allocate 250 million nodes).
+  double polyline_m = 0;
   for (int k = 0; k < n; ++k) {
-    if (!spec.waypoints_m[k].allFinite())
-      return problem(Subject::kWaypoint, k, "coordinate is not a finite number");
-    if (k > 0 && (spec.waypoints_m[k] - spec.waypoints_m[k - 1]).norm() < kSamePoint_m)
+    const Eigen::Vector3d& w = spec.waypoints_m[k];
+    if (!w.allFinite()) return problem(Subject::kWaypoint, k, "coordinate is not a finite number");
+    if (w.cwiseAbs().maxCoeff() > kMaxPathExtent_m)
+      return problem(Subject::kWaypoint, k,
+                     "is more than " + std::to_string(static_cast<int>(kMaxPathExtent_m)) +
+                         " m from the base (coordinates in metres?)");
+    if (k == 0) continue;
+    const double chord = (w - spec.waypoints_m[k - 1]).norm();
+    if (chord < kSamePoint_m)
       return problem(Subject::kWaypoint, k,
                      "same point as waypoint " + std::to_string(k - 1) + " (duplicate)");
+    polyline_m += chord;
+    if (polyline_m > kMaxPathExtent_m)
+      return problem(Subject::kWaypoint, k,
+                     "the path up to this waypoint is longer than " +
+                         std::to_string(static_cast<int>(kMaxPathExtent_m)) + " m");
   }
   if (n < 2)
     return problem(Subject::kPath, -1,

@@ -50,10 +50,16 @@ struct PathSpecProblem {
   std::string reason;
 };
 
-/// Checks a spec: fewer than 2 waypoints, a non-finite coordinate, two consecutive waypoints at the
-/// same point (closer than 1e-9 m), a marker on a missing waypoint, an empty or repeated marker
-/// name, a zero or non-finite tangent. Returns the first problem, or nullopt when the spec is
-/// usable.
+/// How far from the base a waypoint may be and how long the polyline through the waypoints may be,
+/// in m: far beyond any arm's reach, and what bounds the spline's arc-length table (a node every
+/// 4 mm) so that a bad file cannot make it allocate without end.
+inline constexpr double kMaxPathExtent_m = 100.0;
+
+/// Checks a spec: fewer than 2 waypoints, a non-finite coordinate or one beyond ±kMaxPathExtent_m,
+/// two consecutive waypoints at the same point (closer than 1e-9 m), a polyline through the
+/// waypoints longer than kMaxPathExtent_m, a marker on a missing waypoint, an empty or repeated
+/// marker name, a zero or non-finite tangent. Returns the first problem, or nullopt when the spec
+/// is usable.
 std::optional<PathSpecProblem> findPathSpecProblem(const PathSpec& spec);
 
 /// The problem as a PathError with `where` = "waypoints_m[k]", "markers[k]", "start_tangent", …

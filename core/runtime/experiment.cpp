@@ -116,10 +116,10 @@ PathSpec readPathSection(const io::JsonReader& p, const model::ArmModel& arm) {
   return out;
 }
 
-}  // namespace
-
-Experiment loadExperiment(const std::string& path, const model::ArmModel& arm) {
-  const io::JsonReader root(path, io::readJsonObjectFile(path));
+// The whole file (`json`, read from `path`).
+Experiment loadExperimentJson(const std::string& path, const QJsonObject& json,
+                              const model::ArmModel& arm) {
+  const io::JsonReader root(path, json);
   Experiment e;
   e.source = path;
   e.name = root.string("name");
@@ -185,7 +185,10 @@ Experiment loadExperiment(const std::string& path, const model::ArmModel& arm) {
     }
   }
   if (root.has("path")) e.path = readPathSection(root.object("path"), arm);
-  // A target plus its waveform must stay inside the soft limit too.
+  // A target plus the waveforms on its axis must stay inside the soft limit too: the largest
+  // target of the axis plus the |amplitudes| of every waveform of the axis running at the same
+  // time (found by fuzzing: a negative amplitude, or two overlapping waveforms, passed a check of
+  // one signed amplitude at a time and asked for 40 deg of a 28 deg limit).
   for (const Waveform& f : e.waveforms) {
     double base = 0;
     for (const TargetStep& s : e.targets)
@@ -193,12 +196,32 @@ Experiment loadExperiment(const std::string& path, const model::ArmModel& arm) {
         const auto& v = f.axis == model::Axis::kAlpha ? s.alpha_rad : s.beta_rad;
         if (v) base = std::max(base, std::abs(*v));
       }
-    if (base + f.amplitude_rad > lim + 1e-12)
-      throw io::InputError(path, "waveforms", "joint " + std::to_string(f.joint) +
-                                                  ": target plus amplitude exceeds the soft limit");
+    double amplitudes = 0;  // of the waveforms of this axis running when f starts
+    for (const Waveform& g : e.waveforms)
+      if (g.joint == f.joint && g.axis == f.axis && g.start_s <= f.start_s && f.start_s <= g.end_s())
+        amplitudes += std::abs(g.amplitude_rad);
+    if (base + amplitudes > lim + 1e-12)
+      throw io::InputError(path, "waveforms",
+                           "joint " + std::to_string(f.joint) +
+                               (f.axis == model::Axis::kAlpha ? " alpha" : " beta") +
+                               ": target plus amplitude exceeds the soft limit (" +
+                               std::to_string((base + amplitudes) / kDeg) + " deg at t = " +
+                               std::to_string(f.start_s) + " s)");
   }
   root.finish();
   return e;
+}
+
+}  // namespace
+
+Experiment loadExperiment(const std::string& path, const model::ArmModel& arm) {
+  return loadExperimentJson(path, io::readJsonObjectFile(path), arm);
+}
+
+Experiment loadExperimentFromBytes(const std::string& name, std::string_view bytes,
+                                   const model::ArmModel& arm) {
+  const QByteArray json(bytes.data(), static_cast<qsizetype>(bytes.size()));
+  return loadExperimentJson(name, io::parseJsonObject(name, json), arm);
 }
 
 void Experiment::desiredAt(double t_s, Eigen::Ref<Eigen::VectorXd> out) const {

@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/model/arm_model.h"
@@ -61,5 +62,11 @@ struct Experiment {
 /// io::InputError naming the file, field and reason: unknown joint, target beyond the soft limit,
 /// negative duration, unknown controller, malformed JSON, unknown keys.
 Experiment loadExperiment(const std::string& path, const model::ArmModel& arm);
+
+/// The same from the bytes of an experiment file in memory (the loader's fuzz entry). `name` is the
+/// file that errors name and the one a path section's `file` is relative to (that CSV is still read
+/// from disk). loadExperiment reads the file and runs the same loader.
+Experiment loadExperimentFromBytes(const std::string& name, std::string_view bytes,
+                                   const model::ArmModel& arm);
 
 }  // namespace cdhm::runtime

@@ -179,6 +179,27 @@ TEST_F(CalibrationFileTest, RoundTripKeepsEverything) {
   EXPECT_EQ(o["version"].toInt(), 1);
 }
 
+// The in-memory entry (what the fuzz target calls) is the file loader without the file.
+TEST_F(CalibrationFileTest, LoadsFromBytesAsFromTheFile) {
+  const QJsonObject json = fileJson();
+  const std::string p = writeJson("cal.json", json);
+  const QByteArray bytes = QJsonDocument(json).toJson();
+  const io::CalibrationFile from_file = io::loadCalibrationFile(p, 12);
+  const io::CalibrationFile from_bytes =
+      io::loadCalibrationFromBytes("mem.json", std::string_view(bytes.constData(), bytes.size()), 12);
+  EXPECT_EQ(from_bytes.source, "mem.json");
+  EXPECT_EQ(io::calibrationToJson(from_bytes), io::calibrationToJson(from_file));
+  QJsonObject bad = json;
+  edit(bad, "sensors[3].gain_counts_per_deg", 0.0);
+  const QByteArray bad_bytes = QJsonDocument(bad).toJson();
+  expectRefused(
+      [&] {
+        io::loadCalibrationFromBytes("mem.json",
+                                     std::string_view(bad_bytes.constData(), bad_bytes.size()), 12);
+      },
+      "mem.json", "sensors[3].gain_counts_per_deg", "non-zero");
+}
+
 TEST_F(CalibrationFileTest, TheLoaderRefusesEveryBadField) {
   expectEditRefused("format", "cdhm-arm", "format", "must be \"cdhm-calibration\"");
   expectEditRefused("version", 2, "version", "must be 1");

@@ -165,6 +165,40 @@ TEST_F(ArmFileTest, MessageNamesFileFieldAndReason) {
   }
 }
 
+// The in-memory entry (what the fuzz target calls) is the file loader without the file: the same
+// arm, the same bus map, the same refusals naming the name it was given.
+TEST_F(ArmFileTest, LoadsFromBytesAsFromTheFile) {
+  const std::string path = test::resourcePath("arms/sjtu-cdhm12.json");
+  QFile f(QString::fromStdString(path));
+  ASSERT_TRUE(f.open(QIODevice::ReadOnly));
+  const QByteArray bytes = f.readAll();
+  const ArmFile from_file = loadArmFileWithBusMap(path);
+  const ArmFile from_bytes = loadArmFileFromBytes(path, std::string_view(bytes.constData(), bytes.size()));
+  EXPECT_EQ(from_bytes.model.source, path);
+  EXPECT_EQ(from_bytes.model.name, from_file.model.name);
+  EXPECT_EQ(from_bytes.model.joints(), from_file.model.joints());
+  EXPECT_EQ(from_bytes.model.cable_free_length_m, from_file.model.cable_free_length_m);
+  EXPECT_EQ(from_bytes.model.cable_stiffness_N_m, from_file.model.cable_stiffness_N_m);
+  ASSERT_TRUE(from_bytes.bus_map && from_file.bus_map);
+  EXPECT_EQ(from_bytes.bus_map->buses.size(), from_file.bus_map->buses.size());
+  try {
+    loadArmFileFromBytes("in-memory.json", "{\n  \"format\": \"cdhm-arm\",,\n}");
+    FAIL() << "accepted malformed JSON";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "in-memory.json");
+    EXPECT_NE(e.reason().find("malformed JSON at line 2"), std::string::npos) << e.what();
+  }
+  try {
+    QJsonObject o = defaultJson();
+    edit(o, "cables.ea_N", -1);
+    const QByteArray edited = QJsonDocument(o).toJson();
+    loadArmFileFromBytes("in-memory.json", std::string_view(edited.constData(), edited.size()));
+    FAIL() << "accepted a negative EA";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "in-memory.json: cables.ea_N: must be a finite number > 0, got -1");
+  }
+}
+
 TEST(ControllerTypeNames, RoundTrip) {
   for (auto t : {model::ControllerType::kPullerFollower, model::ControllerType::kAngleOnly,
                  model::ControllerType::kPullerFollowerFf}) {

@@ -28,5 +28,29 @@ TEST(JsonReader, OptionalValuesAndUnknownKeys) {
   EXPECT_THROW(r.finish(), InputError);
 }
 
+// Regression (found writing the arm-file fuzz target): a file name such as /dev/zero (an arm
+// file's sensors.calibration_file, an experiment) was read until memory ran out. It is refused
+// after kMaxJsonFileBytes, naming the file.
+TEST(JsonReader, AnEndlessFileIsRefusedNotReadUntilMemoryRunsOut) {
+  try {
+    readJsonObjectFile("/dev/zero");
+    FAIL() << "accepted /dev/zero";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "/dev/zero");
+    EXPECT_NE(e.reason().find("larger than 16 MiB"), std::string::npos) << e.what();
+  }
+}
+
+TEST(JsonReader, ParsesBytesWithTheNameItIsGiven) {
+  EXPECT_EQ(parseJsonObject("m.json", "{\"a\": 1}").value("a").toInt(), 1);
+  try {
+    parseJsonObject("m.json", "[1]");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "m.json");
+    EXPECT_EQ(e.reason(), "the top level must be a JSON object");
+  }
+}
+
 }  // namespace
 }  // namespace cdhm::io

@@ -49,5 +49,20 @@ TEST(ArmModel, ValidationNamesTheField) {
   EXPECT_EQ(errors[0].field, "cables.ea_N");
 }
 
+// Regression (fuzz_arm_file): geometry.joints of 999999999 made the cables check compute
+// 3 x joints in int, a signed overflow (undefined behaviour; the sanitize build aborts on it).
+TEST(ArmModel, AJointCountFarOutOfRangeIsRefusedWithoutOverflow) {
+  for (const int joints : {999999999, -999999999}) {
+    Geometry g = test::defaultArm().geometry;
+    g.joints = joints;
+    const std::vector<ModelError> errors = validateGeometry(g);
+    ASSERT_GE(errors.size(), 2u);
+    EXPECT_EQ(errors[0].field, "geometry.joints");
+    EXPECT_EQ(errors[1].field, "geometry.cables");
+    EXPECT_NE(errors[1].reason.find(std::to_string(3LL * joints)), std::string::npos)
+        << errors[1].reason;
+  }
+}
+
 }  // namespace
 }  // namespace cdhm::model

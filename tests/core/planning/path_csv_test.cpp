@@ -117,6 +117,32 @@ TEST(PathCsv, RefusesEveryBadInputWithLineAndColumn) {
   }
 }
 
+// Regression (fuzz_path_csv): "0,0,0\n1,099999…992.2,0" was read, and splining it overflowed the
+// arc-length table's node count. The reader refuses what findPathSpecProblem refuses, on its line.
+TEST(PathCsv, AWaypointBeyondReachIsRefusedOnItsLine) {
+  EXPECT_EQ(refusal("2.0,0,0\n3.1,5.00,0\n.03,099999999999999999999999999999999999992.2,0.03\n"),
+            "line 3: is more than 100 m from the base (coordinates in metres?)");
+  EXPECT_EQ(refusal("x_m,y_m,z_m\n0,0,0\n60,0,0\n0,0.1,0\n", "far.csv"),
+            "far.csv line 4: the path up to this waypoint is longer than 100 m");
+}
+
+// Regression (fuzz_path_csv): a marker name with a carriage return inside ("0,0,06,;00\r ee") was
+// read, and writePathCsv then refused it: a path loaded from CSV could not be saved again. The
+// reader refuses what the writer cannot hold.
+TEST(PathCsv, AMarkerNameTheWriterCannotHoldIsRefusedOnRead) {
+  EXPECT_EQ(refusal("0,0,0,0\n0,0,06,;00eee\r eee\n"),
+            "line 2, column 4 (marker): a marker name cannot hold a quote or a line break");
+  EXPECT_EQ(refusal("0,0,0\n1,0,0,\"M1\"\n"),
+            "line 2, column 4 (marker): a marker name cannot hold a quote or a line break");
+  // A trailing carriage return (CRLF files) is no part of the name.
+  std::istringstream in("0,0,0,A\r\n1,0,0,B\r\n");
+  PathSpec spec = readPathCsv(in);
+  std::ostringstream out;
+  writePathCsv(out, spec);
+  std::istringstream back(out.str());
+  EXPECT_EQ(readPathCsv(back).markers[1].name, "B");
+}
+
 TEST(PathCsv, FileErrors) {
   EXPECT_THROW(readPathCsvFile("/nonexistent/dir/path.csv"), PathError);
   try {

@@ -152,6 +152,27 @@ std::string refusal(const PathSpec& spec) {
   return "";
 }
 
+// Regression (fuzz_path_csv): a waypoint 1e40 m away overflowed the int node count of the
+// arc-length table (undefined behaviour), one 1e6 m away made it allocate 250 million nodes. Both
+// are refused before the spline is built, naming the waypoint.
+TEST(Path, AWaypointFarBeyondAnyReachIsRefusedNotTabulatedWithoutEnd) {
+  PathSpec far = wavySpec();
+  far.waypoints_m[3].y() = 1e40;
+  EXPECT_EQ(refusal(far), "waypoints_m[3]: is more than 100 m from the base (coordinates in metres?)");
+  PathSpec very_far = wavySpec();
+  very_far.waypoints_m[2].x() = -1e6;
+  EXPECT_EQ(refusal(very_far),
+            "waypoints_m[2]: is more than 100 m from the base (coordinates in metres?)");
+  // Within reach everywhere, but zigzagging over more than 100 m in all.
+  PathSpec long_way;
+  for (int k = 0; k < 30; ++k) long_way.waypoints_m.emplace_back(k % 2 ? 4.0 : 0.0, 0.01 * k, 0.0);
+  EXPECT_EQ(refusal(long_way), "waypoints_m[25]: the path up to this waypoint is longer than 100 m");
+  // The largest path allowed is built.
+  PathSpec longest;
+  longest.waypoints_m = {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(99.0, 0, 0)};
+  EXPECT_NEAR(Path(longest).length(), 99.0, 1e-6);
+}
+
 TEST(Path, RefusesUnusableSpecsNamingTheWaypoint) {
   PathSpec one;
   one.waypoints_m = {Eigen::Vector3d(0, 0, 0)};

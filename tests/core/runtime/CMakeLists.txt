@@ -3,3 +3,11 @@ cdhm_add_test(runtime_test SOURCES experiment_test.cpp experiment_runner_test.cp
 # test of the setpoints it sends.
 cdhm_add_test(can_arm_test SOURCES can_arm_test.cpp LIBS cdhm::runtime cdhm::armsim_plant)
 add_dependencies(runtime_test cdhm)
+# The threading tests under ThreadSanitizer (the tsan preset: ctest --preset tsan runs label
+# `threads` only): the newest-value box and the command queue between threads, the real-time
+# ControlLoop thread, the recorder's writer thread.
+if(CDHM_TSAN)
+  add_test(NAME tsan.runtime_threads
+           COMMAND runtime_test --gtest_filter=LatestValueBox.*:SpscQueue.*:ControlLoop.*:Recorder.*)
+  set_tests_properties(tsan.runtime_threads PROPERTIES LABELS threads TIMEOUT 900)
+endif()

@@ -70,6 +70,52 @@ TEST_F(ExperimentFile, DesiredAnglesFollowTargetsAndWaveforms) {
   EXPECT_EQ(d[1], 0.0);  // after its last cycle
 }
 
+// The in-memory entry (what the fuzz target calls) is the file loader without the file.
+TEST_F(ExperimentFile, LoadsFromBytesAsFromTheFile) {
+  const char* text = R"({"name": "x", "duration_s": 10,
+      "targets": [{"t_s": 1, "joint": 2, "alpha_deg": 5}],
+      "waveforms": [{"joint": 1, "axis": "beta", "shape": "sine", "amplitude_deg": 4, "period_s": 2}]})";
+  const Experiment from_file = loadExperiment(write(text), test::defaultArm());
+  const Experiment from_bytes = loadExperimentFromBytes("mem.json", text, test::defaultArm());
+  EXPECT_EQ(from_bytes.source, "mem.json");
+  EXPECT_EQ(from_bytes.name, from_file.name);
+  EXPECT_EQ(from_bytes.movedJoints(), from_file.movedJoints());
+  Eigen::VectorXd a(24), b(24);
+  from_file.desiredAt(1.5, a);
+  from_bytes.desiredAt(1.5, b);
+  EXPECT_EQ(a, b);
+  try {
+    loadExperimentFromBytes("mem.json", R"({"name": "x", "duration_s": -1})", test::defaultArm());
+    FAIL() << "accepted a negative duration";
+  } catch (const io::InputError& e) {
+    EXPECT_EQ(e.file(), "mem.json");
+    EXPECT_EQ(e.field(), "duration_s");
+  }
+}
+
+// Regression (fuzz_experiment's soft-limit property): a negative amplitude, or two waveforms on one
+// axis at the same time, passed the check of one signed amplitude at a time and asked for 40 deg
+// of the 28 deg soft limit. Waveforms one after the other on the same axis are still fine.
+TEST_F(ExperimentFile, OverlappingOrNegativeWaveformsBeyondTheSoftLimitAreRefused) {
+  expectRefused(R"({"name": "x", "duration_s": 10, "waveforms": [
+      {"joint": 1, "axis": "alpha", "shape": "sine", "amplitude_deg": 20, "period_s": 2},
+      {"joint": 1, "axis": "alpha", "shape": "sine", "amplitude_deg": 20, "period_s": 2}]})",
+                "waveforms", "joint 1 alpha: target plus amplitude exceeds the soft limit (40");
+  expectRefused(R"({"name": "x", "duration_s": 10, "targets": [{"t_s": 0, "joint": 1, "alpha_deg": 20}],
+      "waveforms": [{"joint": 1, "axis": "alpha", "shape": "sine", "amplitude_deg": -20, "period_s": 2}]})",
+                "waveforms", "joint 1 alpha: target plus amplitude exceeds the soft limit (40");
+  const Experiment one_after_the_other = loadExperiment(write(R"({"name": "x", "duration_s": 10, "waveforms": [
+      {"joint": 1, "axis": "alpha", "shape": "sine", "amplitude_deg": 20, "period_s": 2},
+      {"joint": 1, "axis": "alpha", "shape": "triangle", "amplitude_deg": 20, "period_s": 2, "start_s": 3},
+      {"joint": 1, "axis": "beta", "shape": "sine", "amplitude_deg": 20, "period_s": 2}]})"),
+                                                        test::defaultArm());
+  Eigen::VectorXd d(24);
+  for (double t = 0; t <= 10; t += 0.01) {
+    one_after_the_other.desiredAt(t, d);
+    ASSERT_LE(d.cwiseAbs().maxCoeff(), 28 * kDeg + 1e-12) << t;
+  }
+}
+
 TEST_F(ExperimentFile, RefusesBadFiles) {
   expectRefused(R"({"name": "x", "duration_s": 5, "targets": [{"t_s": 1, "joint": 13, "alpha_deg": 5}]})",
                 "targets[0].joint", "unknown joint 13");

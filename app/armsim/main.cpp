@@ -8,6 +8,7 @@
 #include <sys/prctl.h>
 #include <unistd.h>
 
+#include <QCanBus>
 #include <QCommandLineParser>
 #include <QCoreApplication>
 #include <QTimer>
@@ -110,6 +111,10 @@ int main(int argc, char* argv[]) {
   std::string error;
   if (!can::parseBusLayout(parser.value("can").toStdString(), map, layout, error))
     return badInput("--can " + error);
+  if (!QCanBus::instance()->plugins().contains(QString::fromStdString(layout.plugin)))
+    return badInput("--can " + parser.value("can").toStdString() + ": no CAN plugin \"" +
+                    layout.plugin + "\" (plugins here: " +
+                    QCanBus::instance()->plugins().join(", ").toStdString() + ")");
   double rate_hz = arm.controller.rate_hz;
   if (parser.isSet("rate")) {
     bool ok = false;

@@ -1,5 +1,8 @@
 #include "cli_common.h"
 
+#include <QCanBus>
+#include <QDir>
+#include <QFileInfo>
 #include <QJsonDocument>
 #include <cmath>
 #include <cstdio>
@@ -40,6 +43,24 @@ std::vector<double> parseNumberList(const QString& text, const char* option) {
     out.push_back(v);
   }
   return out;
+}
+
+void checkOutputDirectory(const QString& dir, const char* option) {
+  // The nearest part of the path that exists must be a directory this process may write into.
+  QFileInfo at(QDir::cleanPath(QDir::current().absoluteFilePath(dir)));
+  while (!at.exists() && !at.isRoot() && at.absoluteFilePath() != at.absolutePath())
+    at = QFileInfo(at.absolutePath());
+  const std::string name = std::string("--") + option + " " + dir.toStdString();
+  if (at.exists() && !at.isDir())
+    throw UsageError{name + ": cannot be created: " + at.filePath().toStdString() + " is a file, not a directory"};
+  if (at.exists() && !at.isWritable())
+    throw UsageError{name + ": cannot be created: " + at.filePath().toStdString() + " is not writable"};
+}
+
+void checkCanPlugin(const std::string& plugin, const std::string& option) {
+  const QStringList known = QCanBus::instance()->plugins();
+  if (!known.contains(QString::fromStdString(plugin)))
+    throw UsageError{option + ": no CAN plugin \"" + plugin + "\" (plugins here: " + known.join(", ").toStdString() + ")"};
 }
 
 void printJson(const QJsonObject& object) {

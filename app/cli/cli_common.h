@@ -28,6 +28,13 @@ model::ArmModel loadArm(const QCommandLineParser& parser);
 /// Parses a list of comma-separated numbers; throws UsageError naming `option` on a bad entry.
 std::vector<double> parseNumberList(const QString& text, const char* option);
 
+/// Throws UsageError naming `option` when the directory `dir` could not be created or written
+/// (a file in its place or on its way, an unwritable parent), without creating anything.
+void checkOutputDirectory(const QString& dir, const char* option);
+
+/// Throws UsageError naming `option` when no CAN plugin `plugin` is installed (QCanBus::plugins()).
+void checkCanPlugin(const std::string& plugin, const std::string& option);
+
 /// Prints a JSON object on stdout, indented, with a trailing newline.
 void printJson(const QJsonObject& object);
 

@@ -81,6 +81,7 @@ int runCommand(const QStringList& args) {
     throw UsageError{"--can-log and --connect-timeout need --hardware"};
   const std::string experiment_path = parser.positionalArguments().first().toStdString();
   const std::string out_dir = parser.value("out").toStdString();
+  checkOutputDirectory(parser.value("out"), "out");
 
   if (!parser.isSet("hardware")) {
     const model::ArmModel arm = loadArm(parser);
@@ -102,6 +103,7 @@ int runCommand(const QStringList& args) {
   std::string error;
   if (!can::parseBusLayout(parser.value("hardware").toStdString(), map, layout, error))
     throw UsageError{"--hardware " + error};
+  checkCanPlugin(layout.plugin, "--hardware " + parser.value("hardware").toStdString());
   const runtime::Experiment e = runtime::loadExperiment(experiment_path, file.model);
   model::ArmModel arm = file.model;
   arm.controller = e.controller;

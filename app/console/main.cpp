@@ -53,11 +53,17 @@ int main(int argc, char* argv[]) {
   parser.addOption({"after-s", QApplication::translate("main", "Seconds to run before the screenshot (default 8)."), "S"});
   parser.addOption({"preset", QApplication::translate("main", "Preset to run for the screenshot: %1.").arg(cdhm::widgets::JointTargetPanel::presetNames().join(", ")), "NAME"});
   parser.addOption({"path", QApplication::translate("main", "Path preset to load in the trajectory panel (%1); with --screenshot it is traced once the arm runs.").arg(QString::fromStdString(cdhm::planning::presetNames())), "NAME"});
-  parser.process(app);
   auto fail = [](const QString& message) {
     std::fprintf(stderr, "cdhm-console: %s\n", qPrintable(message));
     return 2;
   };
+  // parse(), not process(): an unknown option or a missing value is bad input (exit status 2).
+  if (!parser.parse(QApplication::arguments())) return fail(parser.errorText());
+  if (parser.isSet("help")) {
+    std::fputs(qPrintable(parser.helpText()), stdout);
+    return 0;
+  }
+  if (!parser.positionalArguments().isEmpty()) return fail("unexpected argument \"" + parser.positionalArguments().first() + "\"");
   const bool on_can = parser.isSet("can");  // wins over --sim (scripts/run.sh always passes --sim)
   if (!on_can && parser.isSet("connect-timeout")) return fail("--connect-timeout needs --can");
   if (on_can && parser.isSet("demo")) return fail("--demo runs on the simulated arm only (its pretension needs the cable tension, which CAN does not carry)");

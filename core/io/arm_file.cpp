@@ -116,6 +116,8 @@ std::optional<CalibrationFile> readSensors(const JsonReader& r, int joints,
     const QString rel = QString::fromStdString(r.string("calibration_file"));
     const QDir arm_dir = QFileInfo(QString::fromStdString(r.file())).dir();
     const std::string cal_path = QDir::cleanPath(arm_dir.filePath(rel)).toStdString();
+    if (!QFileInfo::exists(QString::fromStdString(cal_path)))
+      r.fail("calibration_file", "\"" + cal_path + "\" does not exist (relative to the arm file's directory)");
     cal = loadCalibrationFile(cal_path, joints);
     if (cal->arm != arm_name)
       throw InputError(cal_path, "arm",

@@ -198,6 +198,12 @@ ExperimentResult runExperimentOn(const Experiment& e, const model::ArmModel& arm
   ControlCycle cycle(arm, hw);
   const double dt = 1.0 / e.controller.rate_hz;
 
+  // Connect, then pretension (or latch at once), on the same clock. An arm that does not connect
+  // leaves nothing on disk: the output directory is created once it has.
+  std::string error;
+  if (!cycle.connect(error))
+    throw std::runtime_error(std::string(hw.truth() ? "the simulated arm" : "the arm") +
+                             " did not connect: " + error);
   std::unique_ptr<QFile> csv;
   if (!out_dir.empty()) {
     if (!QDir().mkpath(QString::fromStdString(out_dir)))
@@ -205,12 +211,6 @@ ExperimentResult runExperimentOn(const Experiment& e, const model::ArmModel& arm
     csv = openForWriting(QString::fromStdString(out_dir) + "/telemetry.csv");
     csv->write((telemetryHeader(arm) + "\n").c_str());
   }
-
-  // Connect, then pretension (or latch at once), on the same clock.
-  std::string error;
-  if (!cycle.connect(error))
-    throw std::runtime_error(std::string(hw.truth() ? "the simulated arm" : "the arm") +
-                             " did not connect: " + error);
   Pacer pacer(setup.real_time, dt);  // the clock starts once connected
   long k = pacer.wait(0);
   cycle.step(k * dt, dt);

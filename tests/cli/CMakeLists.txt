@@ -1,3 +1,8 @@
 # The cdhm command line, run as a process: output contract and exit statuses.
 cdhm_add_test(cli_test SOURCES cli_test.cpp calibrate_test.cpp replay_test.cpp LIBS Qt6::Core)
 add_dependencies(cli_test cdhm cdhm-plot)
+
+# Bad input everywhere: every file the programs read and every argument, as a process; exit status
+# 2, the message, and nothing changed on disk (tests/support/run_program.h).
+cdhm_add_test(bad_input_test SOURCES bad_input_test.cpp LIBS Qt6::Core)
+add_dependencies(bad_input_test cdhm cdhm-plot cdhm-console cdhm-armsim)

@@ -16,6 +16,7 @@ add_library(cdhm_runtime
   replay.cpp
   replay_source.cpp
   path_execution.cpp
+  sensor_consistency.cpp
 )
 add_library(cdhm::runtime ALIAS cdhm_runtime)
 target_link_libraries(cdhm_runtime PUBLIC cdhm::control cdhm::sim cdhm::io cdhm::planning Qt6::Core Threads::Threads)

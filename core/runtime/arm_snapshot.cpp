@@ -8,6 +8,10 @@ ArmSnapshot::ArmSnapshot(const model::ArmModel& arm)
       motor_m(Eigen::VectorXd::Zero(arm.cables())),
       eps_m(Eigen::VectorXd::Zero(arm.cables())),
       tension_N(Eigen::VectorXd::Zero(arm.cables())),
-      roles(arm.cables(), control::CableRole::kPuller) {}
+      roles(arm.cables(), control::CableRole::kPuller) {
+  consistency.implied_rad.setZero(arm.angles());
+  consistency.residual_rad.setZero(arm.angles());
+  consistency.status.assign(arm.angles(), SensorStatus::kOk);
+}
 
 }  // namespace cdhm::runtime

@@ -52,6 +52,14 @@ struct ArmSnapshot {
     std::uint32_t refusals = 0;    ///< counts refused starts (over every path); `refusal` is the latest reason
     std::array<char, 200> refusal{};
   } path;
+  /// Sensor-model consistency (sensor_consistency.h), while Running: the angles the motors imply
+  /// (rad), the filtered residual measured − implied per sensor (rad) and each sensor's status.
+  /// `valid` is false until the first evaluation; the values then stay the last ones.
+  struct Consistency {
+    bool valid = false;
+    Eigen::VectorXd implied_rad, residual_rad;
+    std::vector<SensorStatus> status;
+  } consistency;
   std::uint64_t sequence = 0;               ///< increases by one per published snapshot
 
   explicit ArmSnapshot(const model::ArmModel& arm = {});

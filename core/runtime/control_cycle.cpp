@@ -22,7 +22,9 @@ const char* stateName(State s) {
 
 ControlCycle::ControlCycle(const model::ArmModel& model, Arm& arm)
     : m_arm(model), m_hw(arm), m_controller(model, model.controller), m_reading(model), m_command(model),
-      m_desired(Eigen::VectorXd::Zero(model.angles())), m_hold_angles(Eigen::VectorXd::Zero(model.angles())) {}
+      m_desired(Eigen::VectorXd::Zero(model.angles())), m_hold_angles(Eigen::VectorXd::Zero(model.angles())),
+      m_consistency(model), m_eps_model(Eigen::VectorXd::Zero(model.cables())),
+      m_theta0(Eigen::VectorXd::Zero(model.angles())) {}
 
 bool ControlCycle::connect(std::string& error) {
   if (m_state != State::kDisconnected) return false;
@@ -55,6 +57,7 @@ bool ControlCycle::start() {
   if (m_state != State::kReady && m_state != State::kHolding) return false;
   m_controller.resync(m_reading.motor_m);
   noteCall(m_in_step ? 'R' : 'r');
+  m_consistency.restart();
   transition(State::kRunning, "operator: start");
   return true;
 }
@@ -152,6 +155,7 @@ void ControlCycle::step(double t_s, double dt_s) {
     m_latch_pending = false;
     if (m_state == State::kConnected) {
       m_controller.latch(m_reading.angles_rad, m_reading.motor_m);
+      m_theta0 = m_reading.angles_rad;  // for the sensor-consistency monitor
       noteCall('L');
       m_command.motor_setpoint_m = m_reading.motor_m;
       transition(State::kReady, "initial status latched without pretension");
@@ -165,6 +169,7 @@ void ControlCycle::step(double t_s, double dt_s) {
         // Provisional initial status; the angle loop holds the present targets meanwhile.
         m_pretension_started = t_s;
         m_controller.latch(m_reading.angles_rad, m_reading.motor_m);
+        m_theta0 = m_reading.angles_rad;  // for the sensor-consistency monitor
         noteCall('L');
       }
       const double worst = m_controller.updatePretension(dt_s, m_reading.angles_rad, m_pretension_pose, m_reading.motor_m,
@@ -177,6 +182,7 @@ void ControlCycle::step(double t_s, double dt_s) {
         if (m_pretension_ok_since < 0) m_pretension_ok_since = t_s;
         if (t_s - m_pretension_ok_since >= 0.3) {
           m_controller.latch(m_reading.angles_rad, m_reading.motor_m);
+          m_theta0 = m_reading.angles_rad;  // for the sensor-consistency monitor
           noteCall('L');
           m_command.motor_setpoint_m = m_reading.motor_m;
           transition(State::kReady, "pretension reached; initial status latched");
@@ -200,6 +206,27 @@ void ControlCycle::step(double t_s, double dt_s) {
       m_controller.update(dt_s, m_reading.angles_rad, m_desired, m_reading.motor_m);
       noteCall('U');
       m_command.motor_setpoint_m = m_controller.setpoints();
+      // The motors' implied angles against the sensors: the stretch model is the feedforward's
+      // ε_ff at the reference under puller-follower-ff, else ε_d (docs/sensor-consistency.md).
+      // Under the other laws that model is too coarse to judge by: residuals only.
+      {
+        const bool ff = m_controller.params().type == model::ControllerType::kPullerFollowerFf;
+        if (ff) m_eps_model = m_controller.feedforwardStretch();
+        else m_eps_model.setConstant(m_controller.params().eps_desired_m);
+        m_consistency.update(t_s, m_reading.angles_rad, m_reading.sensor_counts, m_controller.motorActuation(),
+                             m_controller.initialPaths(), m_eps_model, m_theta0, ff);
+        // A stuck sensor leaves its axis without feedback: the angle loop would drive that joint on
+        // (on the simulated arm to 32° within 0.9 s, docs/sensor-consistency.md). Hold the arm at
+        // once, in this cycle; the drift warnings stay warnings.
+        SensorWarning w;
+        while (m_consistency.takeWarning(m_consistency_seen, w)) {
+          if (w.kind != SensorWarning::Kind::kStuck || m_state != State::kRunning) continue;
+          m_fault.kind = ArmFault::Kind::kSensor;
+          std::snprintf(m_fault.text.data(), m_fault.text.size(), "sensor %.110s", w.text.data());  // truncated to fit
+          transition(State::kFault, m_fault.text.data());
+          holdMotors();
+        }
+      }
       break;
     default:
       // Connected, Ready, Holding, Fault, EStopped: the setpoints stay where they were put.

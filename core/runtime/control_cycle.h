@@ -9,6 +9,7 @@
 #include "core/control/cable_controller.h"
 #include "core/model/arm_model.h"
 #include "core/runtime/arm.h"
+#include "core/runtime/sensor_consistency.h"
 
 namespace cdhm::runtime {
 
@@ -65,6 +66,10 @@ class ControlCycle {
   /// The transition numbered `next` (counting from 0), if there is one; advances `next`. Skips
   /// ahead past transitions overwritten in the 32-entry ring.
   bool takeTransition(std::uint64_t& next, Transition& out) const;
+  /// The sensor-model consistency monitor, evaluated while Running (every 10 ms of control time).
+  /// A drift is a warning; a sensor found stuck holds the arm (Fault, kind kSensor): the angle loop,
+  /// blind on that axis, would drive the joint on past its limit.
+  const SensorConsistency& sensorConsistency() const { return m_consistency; }
   /// Seconds spent in the present pretension step; it faults after kPretensionTimeout.
   static constexpr double kPretensionTimeoutS = 8.0;
 
@@ -88,6 +93,10 @@ class ControlCycle {
   std::size_t m_calls_count = 0;
   bool m_in_step = false;  // between this step's read and its end
   const Eigen::VectorXd* m_controller_desired = &m_desired;
+  // Sensor consistency: the monitor and the stretch model it is given (ε_ff, or ε_d per cable).
+  SensorConsistency m_consistency;
+  Eigen::VectorXd m_eps_model, m_theta0;  // θ_0: the angles of the last latch
+  std::uint64_t m_consistency_seen = 0;  // sensor warnings looked at (a stuck one holds the arm)
   std::array<Transition, 32> m_transitions{};
   std::uint64_t m_transition_count = 0;
 };

@@ -183,6 +183,8 @@ void ControlLoop::publish(double t_s) {
   // State transitions of this cycle, in order, for the event log (dropped only if nobody reads).
   Transition tr;
   while (m_cycle.takeTransition(m_next_transition, tr)) m_transitions.push(tr);
+  SensorWarning sw;
+  while (m_cycle.sensorConsistency().takeWarning(m_next_sensor_warning, sw)) m_sensor_warnings.push(sw);
   ArmSnapshot& s = m_box.writeSlot();
   const control::CableController& c = m_cycle.controller();
   const ArmReading& r = m_cycle.reading();
@@ -214,6 +216,13 @@ void ControlLoop::publish(double t_s) {
   } else {
     s.path = {};
     s.path.refusals = m_path_state.refusals;
+  }
+  {
+    const SensorConsistency& sc = m_cycle.sensorConsistency();
+    s.consistency.valid = sc.valid();
+    s.consistency.implied_rad = sc.implied();
+    s.consistency.residual_rad = sc.filteredResidual();
+    std::copy(sc.status().begin(), sc.status().end(), s.consistency.status.begin());
   }
   s.sequence = ++m_sequence;
   m_recorder_users.fetch_add(1);

@@ -46,6 +46,8 @@ class ControlLoop {
 
   /// One reader thread (the GUI's): the next state transition, in order, if there is one.
   bool takeTransition(Transition& out) { return m_transitions.pop(out); }
+  /// One reader thread (the GUI's): the next sensor-consistency warning, in order, if there is one.
+  bool takeSensorWarning(SensorWarning& out) { return m_sensor_warnings.pop(out); }
   /// One reader thread (the GUI's): takes the newest snapshot if there is one.
   bool updateSnapshot() { return m_box.update(); }
   const ArmSnapshot& snapshot() const { return m_box.read(); }
@@ -85,6 +87,8 @@ class ControlLoop {
   SpscQueue<Command> m_commands{64};
   SpscQueue<Transition> m_transitions{256};
   std::uint64_t m_next_transition = 0;
+  SpscQueue<SensorWarning> m_sensor_warnings{64};
+  std::uint64_t m_next_sensor_warning = 0;
   Command m_scratch;
   Eigen::VectorXd m_targets;
   LatestValueBox<ArmSnapshot> m_box;

@@ -101,6 +101,28 @@ bool Session::setTargets(const Eigen::Ref<const Eigen::VectorXd>& targets_rad) {
 
 void Session::setPath(std::unique_ptr<PathExecution> path) { m_loop->setPath(std::move(path)); }
 
+QString Session::sensorName(int sensor) {
+  return tr("joint %1 %2").arg(sensor / 2 + 1).arg(sensor % 2 == 0 ? QStringLiteral("\u03b1") : QStringLiteral("\u03b2"));
+}
+
+QString Session::sensorWarningText(const SensorWarning& w) {
+  const QString name = sensorName(w.sensor);
+  switch (w.kind) {
+    case SensorWarning::Kind::kDrift:
+      return tr("sensor warning: %1 drifts: measured − implied %2° for %3 s")
+          .arg(name)
+          .arg(w.residual_deg, 0, 'f', 2)
+          .arg(w.persisted_s, 0, 'f', 1);
+    case SensorWarning::Kind::kStuck:
+      return tr("sensor warning: %1 is stuck: its count did not change while the implied angle moved %2°")
+          .arg(name)
+          .arg(w.implied_move_deg, 0, 'f', 2);
+    case SensorWarning::Kind::kCleared:
+      return tr("sensor %1 consistent again (measured − implied %2°)").arg(name).arg(w.residual_deg, 0, 'f', 2);
+  }
+  return QString::fromUtf8(w.text.data());
+}
+
 void Session::pull() {
   Transition t;
   while (m_loop->takeTransition(t)) {
@@ -108,6 +130,13 @@ void Session::pull() {
                              .arg(t.t_s, 0, 'f', 2)
                              .arg(QString::fromUtf8(stateName(t.from)), QString::fromUtf8(stateName(t.to)),
                                   QString::fromUtf8(t.cause.data()));
+    if (m_recorder) m_recorder->event(text.toStdString());
+    emit event(text);
+  }
+  // Sensor-consistency warnings (not faults: the arm keeps running), for the log and the recording.
+  SensorWarning w;
+  while (m_loop->takeSensorWarning(w)) {
+    const QString text = tr("t = %1 s: %2").arg(w.t_s, 0, 'f', 2).arg(sensorWarningText(w));
     if (m_recorder) m_recorder->event(text.toStdString());
     emit event(text);
   }

@@ -67,6 +67,11 @@ class Session : public QObject {
   /// display; the values may be one cycle old.
   const ArmTruth* truth() const { return m_arm->truth(); }
 
+  /// "joint 3 β" for sensor index 5, translated.
+  static QString sensorName(int sensor);
+  /// The event-log text of a sensor-consistency warning, translated.
+  static QString sensorWarningText(const SensorWarning& w);
+
  signals:
   /// A newer snapshot is available (emitted at most at the refresh rate).
   void snapshotUpdated(const cdhm::runtime::ArmSnapshot& snapshot);

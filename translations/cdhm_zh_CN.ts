@@ -218,6 +218,14 @@ Bus load: %2</source>
         <source>&amp;Open recording…</source>
         <translation>打开记录(&amp;O)…</translation>
     </message>
+    <message>
+        <source>Sensors</source>
+        <translation>传感器</translation>
+    </message>
+    <message>
+        <source>Calibrate sensors…</source>
+        <translation>传感器标定…</translation>
+    </message>
 </context>
 <context>
     <name>cdhm::console::ReplayMode</name>
@@ -276,6 +284,26 @@ Bus load: %2</source>
         <source>CAN log of the recording: %1 frames</source>
         <translation>本次记录的 CAN 日志：%1 帧</translation>
     </message>
+    <message>
+        <source>joint %1 %2</source>
+        <translation>关节 %1 %2</translation>
+    </message>
+    <message>
+        <source>sensor warning: %1 drifts: measured − implied %2° for %3 s</source>
+        <translation>传感器警告：%1 漂移：测量值 − 推算值 %2°，持续 %3 s</translation>
+    </message>
+    <message>
+        <source>sensor warning: %1 is stuck: its count did not change while the implied angle moved %2°</source>
+        <translation>传感器警告：%1 卡滞：推算角度变化了 %2°，而其计数未变</translation>
+    </message>
+    <message>
+        <source>sensor %1 consistent again (measured − implied %2°)</source>
+        <translation>传感器 %1 已恢复一致（测量值 − 推算值 %2°）</translation>
+    </message>
+    <message>
+        <source>t = %1 s: %2</source>
+        <translation>t = %1 s：%2</translation>
+    </message>
 </context>
 <context>
     <name>cdhm::widgets::ArmViewWidget</name>
@@ -327,6 +355,347 @@ Motor %9 mm</source>
     <message>
         <source>follower</source>
         <translation>从动绳</translation>
+    </message>
+</context>
+<context>
+    <name>cdhm::widgets::CalibrationWizard</name>
+    <message>
+        <source>Sweeping joint %1 of %2 on the simulator…</source>
+        <translation>正在仿真器上扫描第 %1 个关节（共 %2 个）…</translation>
+    </message>
+    <message>
+        <source>Calibration pairs</source>
+        <translation>标定数据对</translation>
+    </message>
+    <message>
+        <source>Pairs CSV (*.csv);;All files (*)</source>
+        <translation>数据对 CSV (*.csv);;所有文件 (*)</translation>
+    </message>
+    <message>
+        <source>Choose a pairs CSV first.</source>
+        <translation>请先选择数据对 CSV 文件。</translation>
+    </message>
+    <message>
+        <source>Not loaded: %1</source>
+        <translation>未载入：%1</translation>
+    </message>
+    <message>
+        <source>Starting the simulator…</source>
+        <translation>正在启动仿真器…</translation>
+    </message>
+    <message>
+        <source>Cancelling after the joint being swept…</source>
+        <translation>将在当前关节扫描完成后取消…</translation>
+    </message>
+    <message>
+        <source>Collection cancelled: nothing was fitted.</source>
+        <translation>采集已取消：未进行拟合。</translation>
+    </message>
+    <message>
+        <source>The collection failed: %1</source>
+        <translation>采集失败：%1</translation>
+    </message>
+    <message>
+        <source>the simulated arm</source>
+        <translation>仿真机械臂</translation>
+    </message>
+    <message>
+        <source>Collected on the simulator: %1 poses, %2 s simulated in %3 s.</source>
+        <translation>已在仿真器上采集：%1 个位姿，仿真 %2 s，用时 %3 s。</translation>
+    </message>
+    <message>
+        <source>Fitted %1 sensors from %2.</source>
+        <translation>已根据 %2 拟合 %1 个传感器。</translation>
+    </message>
+    <message>
+        <source>joint %1 beta</source>
+        <translation>关节 %1 β</translation>
+    </message>
+    <message>
+        <source>joint %1 alpha</source>
+        <translation>关节 %1 α</translation>
+    </message>
+    <message>
+        <source>usable</source>
+        <translation>可用</translation>
+    </message>
+    <message>
+        <source>poor, accepted</source>
+        <translation>较差，已接受</translation>
+    </message>
+    <message>
+        <source>POOR</source>
+        <translation>较差</translation>
+    </message>
+    <message>
+        <source>refused</source>
+        <translation>已拒绝</translation>
+    </message>
+    <message>
+        <source>%1 — %2</source>
+        <translation>%1 — %2</translation>
+    </message>
+    <message>
+        <source>%1 sensors from %2: %3 usable, %4 poor (%5 accepted), %6 refused. Poor: residual RMS above %7° or more than %8 % of the points rejected.</source>
+        <translation>%1 个传感器（来自 %2）：%3 个可用，%4 个较差（已接受 %5 个），%6 个被拒绝。较差：残差 RMS 超过 %7°，或被剔除的点超过 %8 %。</translation>
+    </message>
+    <message>
+        <source>%1: residual of the fit</source>
+        <translation>%1：拟合残差</translation>
+    </message>
+    <message>
+        <source>%1 ± %2 counts/°</source>
+        <translation>%1 ± %2 计数/°</translation>
+    </message>
+    <message>
+        <source>%1 ± %2 counts</source>
+        <translation>%1 ± %2 计数</translation>
+    </message>
+    <message>
+        <source>%1 counts (%2°)</source>
+        <translation>%1 计数（%2°）</translation>
+    </message>
+    <message>
+        <source>%1°</source>
+        <translation>%1°</translation>
+    </message>
+    <message>
+        <source>%1° per count</source>
+        <translation>每计数 %1°</translation>
+    </message>
+    <message>
+        <source>%1° to %2°</source>
+        <translation>%1° 至 %2°</translation>
+    </message>
+    <message>
+        <source>— (refused)</source>
+        <translation>—（已拒绝）</translation>
+    </message>
+    <message>
+        <source>%1 used of %2 given, %3 rejected</source>
+        <translation>共 %2 个点，使用 %1 个，剔除 %3 个</translation>
+    </message>
+    <message>
+        <source>Flagged poor, not used unless you accept it: %1</source>
+        <translation>标记为较差，除非您接受，否则不使用：%1</translation>
+    </message>
+    <message>
+        <source>Refused, no mapping: %1</source>
+        <translation>已拒绝，无映射：%1</translation>
+    </message>
+    <message>
+        <source>Usable: within the thresholds.</source>
+        <translation>可用：在阈值范围内。</translation>
+    </message>
+    <message>
+        <source>%1: residual of the fit (%2 rejected points off the scale, up to %3°)</source>
+        <translation>%1：拟合残差（%2 个剔除点超出刻度范围，最大 %3°）</translation>
+    </message>
+    <message>
+        <source>No calibration yet: collect or load the pairs first.</source>
+        <translation>尚无标定结果：请先采集或载入数据对。</translation>
+    </message>
+    <message>
+        <source>%1 is refused: %2</source>
+        <translation>%1 被拒绝：%2</translation>
+    </message>
+    <message>
+        <source>%1 is flagged poor and not accepted: look at its residuals and tick &quot;Accept this poor fit&quot;, or collect its pairs again.</source>
+        <translation>%1 被标记为较差且未被接受：请查看其残差并勾选“接受此较差拟合”，或重新采集其数据对。</translation>
+    </message>
+    <message>
+        <source>Nothing can be saved (the file needs a usable mapping for every sensor):
+%1</source>
+        <translation>无法保存（标定文件要求每个传感器都有可用的映射）：
+%1</translation>
+    </message>
+    <message>
+        <source>Calibration file</source>
+        <translation>标定文件</translation>
+    </message>
+    <message>
+        <source>Calibration file (*.json);;All files (*)</source>
+        <translation>标定文件 (*.json);;所有文件 (*)</translation>
+    </message>
+    <message>
+        <source>Choose where to save the calibration file.</source>
+        <translation>请选择标定文件的保存位置。</translation>
+    </message>
+    <message>
+        <source>Not saved: %1</source>
+        <translation>未保存：%1</translation>
+    </message>
+    <message>
+        <source>Wrote %1.</source>
+        <translation>已写入 %1。</translation>
+    </message>
+    <message>
+        <source>All %1 sensors are usable.</source>
+        <translation>全部 %1 个传感器均可用。</translation>
+    </message>
+    <message>
+        <source>%1 sensors; poor fits accepted by you, recorded with &quot;accept_poor&quot;: %2.</source>
+        <translation>%1 个传感器；您已接受的较差拟合（以 &quot;accept_poor&quot; 记录）：%2。</translation>
+    </message>
+    <message>
+        <source>Calibrate sensors</source>
+        <translation>传感器标定</translation>
+    </message>
+    <message>
+        <source>1 of 3: the calibration pairs</source>
+        <translation>第 1 步（共 3 步）：标定数据对</translation>
+    </message>
+    <message>
+        <source>2 of 3: the sensors one by one</source>
+        <translation>第 2 步（共 3 步）：逐个检查传感器</translation>
+    </message>
+    <message>
+        <source>3 of 3: save the calibration file</source>
+        <translation>第 3 步（共 3 步）：保存标定文件</translation>
+    </message>
+    <message>
+        <source>Collect on the simulated arm: a second simulator of this arm file (same seed, so the same sensors as the console&apos;s) sweeps every axis over ±%1° in %2 poses, one joint at a time, and pairs the simulator&apos;s true angle with the raw ADC count. The running arm is not moved. It takes 10–30 s, depending on the machine.</source>
+        <translation>在仿真机械臂上采集：使用同一臂文件的第二个仿真器（相同种子，因此传感器与控制台的相同），逐个关节地在 %2 个位姿内将每个轴扫过 ±%1°，并将仿真器的真实角度与原始 ADC 计数配对。正在运行的机械臂不会移动。耗时 10–30 s，取决于机器。</translation>
+    </message>
+    <message>
+        <source>Collect on the simulated arm: not available, the console runs a CAN arm. Record the pairs against a reference and load them as a CSV.</source>
+        <translation>在仿真机械臂上采集：不可用，控制台正在运行 CAN 机械臂。请对照基准记录数据对，并以 CSV 载入。</translation>
+    </message>
+    <message>
+        <source>Collect</source>
+        <translation>采集</translation>
+    </message>
+    <message>
+        <source>Cancel</source>
+        <translation>取消</translation>
+    </message>
+    <message>
+        <source>Or load recorded pairs: a CSV with the header joint,axis,reference_deg,counts and one pair a line (joint 1-based, alpha or beta, degrees, ADC counts).</source>
+        <translation>或载入记录的数据对：CSV 文件，表头为 joint,axis,reference_deg,counts，每行一个数据对（关节从 1 开始编号，alpha 或 beta，角度单位为度，ADC 计数）。</translation>
+    </message>
+    <message>
+        <source>pairs.csv</source>
+        <translation>pairs.csv</translation>
+    </message>
+    <message>
+        <source>Browse…</source>
+        <translation>浏览…</translation>
+    </message>
+    <message>
+        <source>Load</source>
+        <translation>载入</translation>
+    </message>
+    <message>
+        <source>Flag a sensor poor above a residual RMS of</source>
+        <translation>残差 RMS 超过此值时将传感器标记为较差：</translation>
+    </message>
+    <message>
+        <source> °</source>
+        <translation> °</translation>
+    </message>
+    <message>
+        <source>Gain</source>
+        <translation>增益</translation>
+    </message>
+    <message>
+        <source>Offset</source>
+        <translation>偏置</translation>
+    </message>
+    <message>
+        <source>Residual RMS</source>
+        <translation>残差 RMS</translation>
+    </message>
+    <message>
+        <source>Largest error</source>
+        <translation>最大误差</translation>
+    </message>
+    <message>
+        <source>Resolution</source>
+        <translation>分辨率</translation>
+    </message>
+    <message>
+        <source>Span</source>
+        <translation>跨度</translation>
+    </message>
+    <message>
+        <source>Points</source>
+        <translation>点数</translation>
+    </message>
+    <message>
+        <source>Accept this poor fit</source>
+        <translation>接受此较差拟合</translation>
+    </message>
+    <message>
+        <source>Scale the plot to the rejected points too</source>
+        <translation>坐标范围也包含剔除点</translation>
+    </message>
+    <message>
+        <source>points used</source>
+        <translation>使用的点</translation>
+    </message>
+    <message>
+        <source>rejected points</source>
+        <translation>剔除的点</translation>
+    </message>
+    <message>
+        <source>reference angle (°)</source>
+        <translation>基准角度 (°)</translation>
+    </message>
+    <message>
+        <source>residual (°)</source>
+        <translation>残差 (°)</translation>
+    </message>
+    <message>
+        <source>Rejected points</source>
+        <translation>剔除的点</translation>
+    </message>
+    <message>
+        <source>Point</source>
+        <translation>点</translation>
+    </message>
+    <message>
+        <source>Reference (°)</source>
+        <translation>基准 (°)</translation>
+    </message>
+    <message>
+        <source>Counts</source>
+        <translation>计数</translation>
+    </message>
+    <message>
+        <source>Residual (counts)</source>
+        <translation>残差（计数）</translation>
+    </message>
+    <message>
+        <source>Reason</source>
+        <translation>原因</translation>
+    </message>
+    <message>
+        <source>File</source>
+        <translation>文件</translation>
+    </message>
+    <message>
+        <source>Save</source>
+        <translation>保存</translation>
+    </message>
+    <message>
+        <source>The console does not change the sensor mappings of the arm it runs (the session keeps the arm file&apos;s model for its whole run), so this calibration is not applied now. To use it, set the arm file&apos;s &quot;sensors&quot;: {&quot;calibration_file&quot;: &quot;%1&quot;} (relative to the arm file) and restart the console.</source>
+        <translation>控制台不会更改正在运行的机械臂的传感器映射（会话在整个运行期间保持臂文件的模型），因此此标定现在不会生效。要使用它，请在臂文件中设置 &quot;sensors&quot;: {&quot;calibration_file&quot;: &quot;%1&quot;}（相对于臂文件），然后重新启动控制台。</translation>
+    </message>
+    <message>
+        <source>CALIBRATION.json</source>
+        <translation>CALIBRATION.json</translation>
+    </message>
+    <message>
+        <source>&lt; Back</source>
+        <translation>&lt; 上一步</translation>
+    </message>
+    <message>
+        <source>Next &gt;</source>
+        <translation>下一步 &gt;</translation>
+    </message>
+    <message>
+        <source>Close</source>
+        <translation>关闭</translation>
     </message>
 </context>
 <context>
@@ -789,6 +1158,45 @@ Motor %9 mm</source>
     <message>
         <source>Back to live arm</source>
         <translation>返回实时机械臂</translation>
+    </message>
+</context>
+<context>
+    <name>cdhm::widgets::SensorConsistencyWidget</name>
+    <message>
+        <source>Each sensor against the angle the motors imply (cable lengths and modelled stretch); residual = measured − implied, mean over 0.5 s. Judged under puller-follower-ff only.</source>
+        <translation>每个传感器与电机推算角度（由缆绳长度和建模伸长得出）的比较；残差 = 测量值 − 推算值，0.5 s 平均。仅在 puller-follower-ff 控制律下判定。</translation>
+    </message>
+    <message>
+        <source>Sensor</source>
+        <translation>传感器</translation>
+    </message>
+    <message>
+        <source>Measured (°)</source>
+        <translation>测量值 (°)</translation>
+    </message>
+    <message>
+        <source>Implied (°)</source>
+        <translation>推算值 (°)</translation>
+    </message>
+    <message>
+        <source>Residual (°)</source>
+        <translation>残差 (°)</translation>
+    </message>
+    <message>
+        <source>Status</source>
+        <translation>状态</translation>
+    </message>
+    <message>
+        <source>ok</source>
+        <translation>正常</translation>
+    </message>
+    <message>
+        <source>drift</source>
+        <translation>漂移</translation>
+    </message>
+    <message>
+        <source>stuck</source>
+        <translation>卡滞</translation>
     </message>
 </context>
 <context>

@@ -19,6 +19,7 @@
 #include "replay_mode.h"
 #include "widgets/arm_view_widget.h"
 #include "widgets/cable_gauge_widget.h"
+#include "widgets/calibration_wizard.h"
 #include "widgets/connection_dialog.h"
 #include "widgets/controller_panel.h"
 #include "widgets/event_log_widget.h"
@@ -26,6 +27,7 @@
 #include "widgets/live_chart_widget.h"
 #include "widgets/operation_panel.h"
 #include "widgets/replay_bar.h"
+#include "widgets/sensor_consistency_widget.h"
 #include "widgets/step_readout_widget.h"
 #include "widgets/trajectory_panel.h"
 
@@ -56,6 +58,7 @@ MainWindow::MainWindow(runtime::Session& session, ArmConnection* connection, QWi
   m_operation = new widgets::OperationPanel;
   m_log = new widgets::EventLogWidget;
   m_steps = new widgets::StepReadoutWidget(arm);
+  m_sensors = new widgets::SensorConsistencyWidget(arm);
   m_trajectory = new widgets::TrajectoryPanel(arm);
   if (m_connection) m_connection_dialog = new widgets::ConnectionDialog(m_connection->busNames(), {}, this);
   buildDocks();
@@ -74,6 +77,7 @@ MainWindow::MainWindow(runtime::Session& session, ArmConnection* connection, QWi
   connect(&session, &Session::snapshotUpdated, m_targets, &widgets::JointTargetPanel::showSnapshot);
   connect(&session, &Session::snapshotUpdated, m_operation, &widgets::OperationPanel::showSnapshot);
   connect(&session, &Session::snapshotUpdated, m_steps, &widgets::StepReadoutWidget::addSnapshot);
+  connect(&session, &Session::snapshotUpdated, m_sensors, &widgets::SensorConsistencyWidget::showSnapshot);
   connect(&session, &Session::snapshotUpdated, m_trajectory, &widgets::TrajectoryPanel::showSnapshot);
   connect(&session, &Session::snapshotUpdated, this, &MainWindow::showStatus);
   connect(&session, &Session::event, m_log, &widgets::EventLogWidget::addEvent);
@@ -156,6 +160,8 @@ void MainWindow::buildDocks() {
   auto* chart = dock(m_chart, QString(), "dockCharts", Qt::RightDockWidgetArea);
   auto* steps = dock(m_steps, QString(), "dockSteps", Qt::RightDockWidgetArea);
   splitDockWidget(chart, steps, Qt::Vertical);
+  tabifyDockWidget(steps, dock(m_sensors, QString(), "dockSensors", Qt::RightDockWidgetArea));
+  steps->raise();
   auto* log = dock(m_log, QString(), "dockLog", Qt::BottomDockWidgetArea);
   tabifyDockWidget(findChild<QDockWidget*>("dockGauges"), log);
   findChild<QDockWidget*>("dockGauges")->raise();
@@ -195,13 +201,16 @@ void MainWindow::buildMenus() {
   m_connect_can->setEnabled(m_connection->canAvailable());
   m_use_simulated = m_arm_menu->addAction(QString(), this, &MainWindow::useSimulatedArm);
   m_use_simulated->setObjectName("useSimulatedArm");
+  m_arm_menu->addSeparator();
+  m_calibrate = m_arm_menu->addAction(QString(), this, &MainWindow::showCalibrationWizard);
+  m_calibrate->setObjectName("calibrateSensors");
 }
 
 void MainWindow::retranslate() {
   setWindowTitle(tr("CDHM operator console — %1").arg(QString::fromStdString(m_session.model().name)));
   const std::pair<const char*, QString> titles[] = {
       {"dockOperation", tr("Operation")},     {"dockTargets", tr("Joint targets")}, {"dockController", tr("Controller")}, {"dockTrajectory", tr("Trajectory")},
-      {"dockGauges", tr("Cable elongations")}, {"dockCharts", tr("Live charts")},  {"dockSteps", tr("Step response")},
+      {"dockGauges", tr("Cable elongations")}, {"dockCharts", tr("Live charts")},  {"dockSteps", tr("Step response")}, {"dockSensors", tr("Sensors")},
       {"dockLog", tr("Event log")}};
   for (const auto& [name, title] : titles)
     if (auto* d = findChild<QDockWidget*>(name)) d->setWindowTitle(title);
@@ -222,6 +231,7 @@ void MainWindow::retranslate() {
     m_connect_can->setText(tr("Connect to CAN arm…"));
     m_connect_can->setToolTip(m_connection->canAvailable() ? QString() : tr("The arm file has no can section: this arm runs simulated only."));
     m_use_simulated->setText(tr("Simulated arm"));
+    m_calibrate->setText(tr("Calibrate sensors…"));
   }
   if (m_connection && m_connection->onCan()) {
     m_status_bus->setText(tr("CAN arm — bus load %1").arg(m_connection->busLoadSummary()));
@@ -247,6 +257,14 @@ void MainWindow::showConnectionDialog() {
   m_connection_dialog->activateWindow();
 }
 
+void MainWindow::showCalibrationWizard() {
+  if (!m_calibration_wizard) m_calibration_wizard = new widgets::CalibrationWizard(m_session.model(), m_session.truth() != nullptr, nullptr, this);
+  m_calibration_wizard->setSimulatedAvailable(m_session.truth() != nullptr);
+  m_calibration_wizard->show();
+  m_calibration_wizard->raise();
+  m_calibration_wizard->activateWindow();
+}
+
 void MainWindow::prepareArmSwitch() {
   // Nothing of the old arm's run goes on to the next: no running preset or generator, no edited
   // targets, the controller as the arm file sets it (the new control cycle starts from it). The
@@ -264,6 +282,7 @@ void MainWindow::showArm() {
   m_operation->setPretensionAvailable(!on_can);
   if (m_connection_dialog) m_connection_dialog->setArm(on_can ? m_connection->spec() : QString());
   if (m_use_simulated) m_use_simulated->setEnabled(on_can);
+  if (m_calibration_wizard) m_calibration_wizard->setSimulatedAvailable(m_session.truth() != nullptr);
   retranslate();
 }
 

@@ -15,6 +15,7 @@ class QAction;
 namespace cdhm::widgets {
 class ArmViewWidget;
 class ConnectionDialog;
+class CalibrationWizard;
 class CableGaugeWidget;
 class LiveChartWidget;
 class JointTargetPanel;
@@ -23,6 +24,7 @@ class OperationPanel;
 class EventLogWidget;
 class StepReadoutWidget;
 class TrajectoryPanel;
+class SensorConsistencyWidget;
 }  // namespace cdhm::widgets
 
 namespace cdhm::console {
@@ -56,6 +58,9 @@ class MainWindow : public QMainWindow {
   ReplayMode* replay() const { return m_replay; }
   /// Arm → Connect to CAN arm…: shows the dialog.
   void showConnectionDialog();
+  /// Arm → Calibrate sensors…: shows the calibration wizard (made on first use; collection on the
+  /// simulator offered while the console runs the simulated arm).
+  void showCalibrationWizard();
   /// A caption over the 3D view (the demo mode's explanation).
   void setCaption(const QString& text);
 
@@ -91,11 +96,14 @@ class MainWindow : public QMainWindow {
   widgets::OperationPanel* m_operation;
   widgets::EventLogWidget* m_log;
   widgets::StepReadoutWidget* m_steps;
+  widgets::SensorConsistencyWidget* m_sensors = nullptr;
   widgets::TrajectoryPanel* m_trajectory = nullptr;
   QLabel *m_caption, *m_status_state, *m_status_loop, *m_status_bus, *m_status_rec;
   QByteArray m_default_state;
   QMenu *m_file_menu = nullptr, *m_view_menu = nullptr, *m_language_menu = nullptr, *m_arm_menu = nullptr;
   QAction *m_connect_can = nullptr, *m_use_simulated = nullptr;
+  QAction* m_calibrate = nullptr;
+  widgets::CalibrationWizard* m_calibration_wizard = nullptr;
   QAction* m_record = nullptr;
   ReplayMode* m_replay = nullptr;
   QAction* m_open_recording = nullptr;

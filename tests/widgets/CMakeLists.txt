@@ -9,6 +9,7 @@ add_executable(widgets_test
   demo_test.cpp
   trajectory_panel_test.cpp
   replay_test.cpp
+  calibration_wizard_test.cpp
   ${PROJECT_SOURCE_DIR}/tests/support/qt_test_main.cpp)
 target_link_libraries(widgets_test PRIVATE cdhm::console_ui cdhm::widgets GTest::gtest Qt6::Test)
 target_include_directories(widgets_test PRIVATE ${PROJECT_SOURCE_DIR})
@@ -27,6 +28,14 @@ if(XVFB_RUN)
   add_test(NAME widgets.gl_renders_under_xvfb
            COMMAND ${XVFB_RUN} -a -s "-screen 0 1920x1080x24" $<TARGET_FILE:widgets_test> --gtest_filter=*OnDisplay*)
   set_tests_properties(widgets.gl_renders_under_xvfb PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=xcb;CDHM_REQUIRE_GL=1" TIMEOUT 300)
+  if(CDHM_SANITIZE)
+    # Under xvfb-run the process loads Mesa's llvmpipe driver and libdbus, which keep a few
+    # allocations to exit (1144 bytes, their stacks in the unloaded driver: "<unknown module>", no
+    # frame of ours; measured in the sanitize stage). Leak checking is off for this one test only;
+    # ASan's other checks and UBSan stay on, and every other test is leak-checked.
+    set_tests_properties(widgets.gl_renders_under_xvfb PROPERTIES
+                         ENVIRONMENT "QT_QPA_PLATFORM=xcb;CDHM_REQUIRE_GL=1;ASAN_OPTIONS=detect_leaks=0")
+  endif()
 endif()
 
 # The console on a CAN arm: cdhm-armsim over virtualcan (and cdhm-console --can as a process). Like
@@ -34,6 +43,7 @@ endif()
 find_package(Qt6 6.4 REQUIRED COMPONENTS Network)
 add_executable(console_can_test
   console_can_test.cpp
+  console_fault_test.cpp
   ${PROJECT_SOURCE_DIR}/tests/support/qt_test_main.cpp)
 target_link_libraries(console_can_test PRIVATE cdhm::console_ui cdhm::widgets Qt6::Network GTest::gtest Qt6::Test)
 target_include_directories(console_can_test PRIVATE ${PROJECT_SOURCE_DIR})
@@ -42,3 +52,12 @@ target_compile_definitions(console_can_test PRIVATE CDHM_RESOURCE_DIR="${CDHM_RE
 add_dependencies(console_can_test cdhm-console cdhm-armsim)
 gtest_discover_tests(console_can_test DISCOVERY_TIMEOUT 30
                      PROPERTIES TIMEOUT 180 RESOURCE_LOCK cdhm_virtualcan PROCESSORS 2 LABELS can)
+
+# The "Sensors" panel (sensor-consistency residuals) on its own, offscreen.
+add_executable(sensor_consistency_widget_test
+  sensor_consistency_widget_test.cpp
+  ${PROJECT_SOURCE_DIR}/tests/support/qt_test_main.cpp)
+target_link_libraries(sensor_consistency_widget_test PRIVATE cdhm::widgets GTest::gtest Qt6::Test)
+target_include_directories(sensor_consistency_widget_test PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(sensor_consistency_widget_test PRIVATE CDHM_RESOURCE_DIR="${CDHM_RESOURCE_DIR}")
+gtest_discover_tests(sensor_consistency_widget_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)

@@ -11,3 +11,17 @@ target_sources(cdhm-bench PRIVATE can_bench.cpp)
 target_link_libraries(cdhm-bench PRIVATE Qt6::Network)
 target_compile_definitions(cdhm-bench PRIVATE CDHM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 add_dependencies(cdhm-bench cdhm-armsim)
+# The table of figures (figures.cpp: the goals) that cdhm-bench prints at the end, with the
+# machine; recording throughput and the live chart's refresh.
+target_sources(cdhm-bench PRIVATE figures.cpp recorder_bench.cpp chart_bench.cpp)
+target_link_libraries(cdhm-bench PRIVATE cdhm::widgets)
+string(TOUPPER "${CMAKE_BUILD_TYPE}" _cdhm_bench_config)
+string(STRIP "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_cdhm_bench_config}}" _cdhm_bench_flags)
+target_compile_definitions(cdhm-bench PRIVATE CDHM_BUILD_TYPE="$<CONFIG>"
+                                              CDHM_BUILD_FLAGS="${_cdhm_bench_flags}")
+# Smoke test of the table code: two fast benchmarks, briefly; the table must come with its goals.
+add_test(NAME bench.table_smoke
+         COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:cdhm-bench> -P ${CMAKE_CURRENT_SOURCE_DIR}/table_check.cmake)
+set_tests_properties(bench.table_smoke PROPERTIES TIMEOUT 60 LABELS bench)
+# The sensor-model consistency monitor: one evaluation (docs/sensor-consistency.md).
+target_sources(cdhm-bench PRIVATE consistency_bench.cpp)

@@ -17,21 +17,14 @@
 #include "core/io/arm_file.h"
 #include "core/runtime/can_arm.h"
 #include "core/runtime/control_cycle.h"
+#include "tests/bench/bench_app.h"
 
 namespace {
 
 using namespace cdhm;
 
-QCoreApplication& qtApp() {
-  static int argc = 1;
-  static char name[] = "cdhm-bench";
-  static char* argv[] = {name, nullptr};
-  static QCoreApplication app(argc, argv);
-  return app;
-}
-
 void BM_CanFeedbackToSetpoint(benchmark::State& state) {
-  qtApp();
+  bench::app();  // the event loop QtCanTransport and QProcess need
   can::quietCanPluginLogging();
   const io::ArmFile f =
       io::loadArmFileWithBusMap(std::string(CDHM_RESOURCE_DIR) + "/arms/sjtu-cdhm12.json");

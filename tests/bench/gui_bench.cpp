@@ -8,6 +8,7 @@
 #include <QTest>
 
 #include "main_window.h"
+#include "tests/bench/bench_app.h"
 #include "tests/support/test_arm.h"
 #include "widgets/joint_target_panel.h"
 
@@ -20,11 +21,7 @@ double threadCpuSeconds() {
 }
 
 void BM_GuiThreadCpuPerSecond(benchmark::State& state) {
-  if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
-  static int argc = 1;
-  static char name[] = "cdhm-bench";
-  static char* argv[] = {name, nullptr};
-  static QApplication app(argc, argv);
+  cdhm::bench::app();
   for (auto _ : state) {
     cdhm::runtime::Session session(cdhm::test::defaultArm(), cdhm::runtime::Session::simulatedArm());
     cdhm::console::MainWindow window(session);

@@ -317,9 +317,12 @@ TEST_F(CalibrationFileTest, TheArmFileRefusesABadOrForeignCalibration) {
     expectRefused([&] { io::loadArmFile(p); }, p, "sensors.calibration_file",
                   "cannot be combined with sensors.calibration");
   }
-  // A missing file is named with the path it was looked for at, next to the arm file.
-  expectRefused([&] { io::loadArmFile(armUsing("nope.json")); }, path("nope.json"), "",
-                "cannot be read");
+  // A missing file: the arm file's field, with the path it was looked for at, next to the arm file.
+  {
+    const std::string arm_path = armUsing("nope.json");
+    expectRefused([&] { io::loadArmFile(arm_path); }, arm_path, "sensors.calibration_file",
+                  "\"" + path("nope.json") + "\" does not exist");
+  }
   {
     QJsonObject arm = io::readJsonObjectFile(test::resourcePath("arms/sjtu-cdhm12.json"));
     edit(arm, "sensors.calibration", QJsonValue::Undefined);

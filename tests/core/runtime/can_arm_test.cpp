@@ -339,9 +339,13 @@ TEST(CanArmProperty, EverySetpointSentStaysWithinTravelAndSpeed) {
       cycle.start();
     else if (p < 0.83)
       cycle.emergencyStop();
-    else if (p < 0.88)
+    else if (p < 0.88) {
+      // Acknowledge, and start again as an operator would: the ideal plant's sensors walk at random
+      // whatever the motors do, so the sensor-consistency monitor finds one stuck now and then and
+      // holds the arm (Fault), and an acknowledge alone would leave it Ready.
       cycle.acknowledge();
-    else if (p < 0.93)
+      if (u(rng) < 0.5) cycle.start();
+    } else if (p < 0.93)
       cycle.setFeedSetpoint(arm.feed.travel_min_m - 0.5 + 2.0 * u(rng));
     r.loop->clearSent();
     cycle.step(k++ * dt, dt);

@@ -155,13 +155,14 @@ void MainWindow::buildDocks() {
   auto* trajectory = dock(m_trajectory, QString(), "dockTrajectory", Qt::LeftDockWidgetArea);
   tabifyDockWidget(controller, trajectory);
   targets->raise();
-  targets->raise();
   dock(m_gauges, QString(), "dockGauges", Qt::BottomDockWidgetArea);
   auto* chart = dock(m_chart, QString(), "dockCharts", Qt::RightDockWidgetArea);
   auto* steps = dock(m_steps, QString(), "dockSteps", Qt::RightDockWidgetArea);
   splitDockWidget(chart, steps, Qt::Vertical);
   tabifyDockWidget(steps, dock(m_sensors, QString(), "dockSensors", Qt::RightDockWidgetArea));
   steps->raise();
+  // The charts get most of the column: the step readout and the sensor table scroll.
+  resizeDocks({chart, steps}, {3, 2}, Qt::Vertical);
   auto* log = dock(m_log, QString(), "dockLog", Qt::BottomDockWidgetArea);
   tabifyDockWidget(findChild<QDockWidget*>("dockGauges"), log);
   findChild<QDockWidget*>("dockGauges")->raise();

@@ -228,21 +228,7 @@ void ControlLoop::publish(double t_s) {
   m_recorder_users.fetch_add(1);
   if (Recorder* rec = m_recorder.load()) {
     RecordSample& r = *m_record;
-    r.t_s = t_s;
-    for (int k = 0; k < m_arm.angles(); ++k) {
-      r.desired_rad[k] = s.desired_rad[k];
-      r.angles_rad[k] = s.angles_rad[k];
-    }
-    for (int j = 0; j < m_arm.cables(); ++j) {
-      r.motor_m[j] = s.motor_m[j];
-      r.eps_m[j] = s.eps_m[j];
-      r.tension_N[j] = s.tension_N[j];
-      r.role[j] = s.roles[j] == control::CableRole::kPuller ? 'P' : 'F';
-    }
-    r.feed_m = s.feed_m;
-    for (int d = 0; d < 3; ++d) r.tip_m[d] = s.tip_m[d];
-    r.has_truth = m_cycle.hasTruth();
-    captureControlSide(r, m_cycle, m_stats.cycles);
+    captureSample(r, t_s, s, m_cycle, m_stats.cycles);
     if (m_capture_state.exchange(false)) {
       c.saveState(m_controller_state);
       rec->setControllerState(m_stats.cycles, m_controller_state);

@@ -31,6 +31,26 @@ bool writeHeader(const std::string& dir, const QJsonObject& h) {
 }
 }  // namespace
 
+void captureSample(RecordSample& r, double t_s, const ArmSnapshot& s, const ControlCycle& control,
+                   std::uint64_t cycle) {
+  r.t_s = t_s;
+  const int n = static_cast<int>(s.angles_rad.size()), m = static_cast<int>(s.motor_m.size());
+  for (int k = 0; k < n; ++k) {
+    r.desired_rad[k] = s.desired_rad[k];
+    r.angles_rad[k] = s.angles_rad[k];
+  }
+  for (int j = 0; j < m; ++j) {
+    r.motor_m[j] = s.motor_m[j];
+    r.eps_m[j] = s.eps_m[j];
+    r.tension_N[j] = s.tension_N[j];
+    r.role[j] = s.roles[j] == control::CableRole::kPuller ? 'P' : 'F';
+  }
+  r.feed_m = s.feed_m;
+  for (int d = 0; d < 3; ++d) r.tip_m[d] = s.tip_m[d];
+  r.has_truth = control.hasTruth();
+  captureControlSide(r, control, cycle);
+}
+
 void captureControlSide(RecordSample& r, const ControlCycle& control, std::uint64_t cycle) {
   const control::CableController& c = control.controller();
   const int n = static_cast<int>(control.desired().size()),

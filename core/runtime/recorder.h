@@ -54,6 +54,11 @@ struct RecordSample {
 /// @note real-time safe.
 void captureControlSide(RecordSample& sample, const ControlCycle& control, std::uint64_t cycle);
 
+/// Fills the whole of `sample` after the step of cycle number `cycle`: the telemetry columns from
+/// the snapshot `s` just published (time `t_s`), then captureControlSide. @note real-time safe.
+void captureSample(RecordSample& sample, double t_s, const ArmSnapshot& s, const ControlCycle& control,
+                   std::uint64_t cycle);
+
 class Recorder {
  public:
   explicit Recorder(const model::ArmModel& model);

@@ -82,22 +82,7 @@ const std::vector<runtime::RecordSample>& realRows() {
       loop.runLockstep(1);
       loop.updateSnapshot();
       const runtime::ArmSnapshot& s = loop.snapshot();
-      runtime::RecordSample& r = out[n];
-      r.t_s = s.t_s;
-      for (int k = 0; k < arm.angles(); ++k) {
-        r.desired_rad[k] = s.desired_rad[k];
-        r.angles_rad[k] = s.angles_rad[k];
-      }
-      for (int j = 0; j < arm.cables(); ++j) {
-        r.motor_m[j] = s.motor_m[j];
-        r.eps_m[j] = s.eps_m[j];
-        r.tension_N[j] = s.tension_N[j];
-        r.role[j] = s.roles[j] == control::CableRole::kPuller ? 'P' : 'F';
-      }
-      r.feed_m = s.feed_m;
-      for (int d = 0; d < 3; ++d) r.tip_m[d] = s.tip_m[d];
-      r.has_truth = cycle.hasTruth();
-      runtime::captureControlSide(r, cycle, n);
+      runtime::captureSample(out[n], s.t_s, s, cycle, n);
     }
     return out;
   }();

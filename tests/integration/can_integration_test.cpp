@@ -84,8 +84,14 @@ TEST(CanIntegration, AnExperimentThroughCanArmBehavesLikeTheLockstepRun) {
   EXPECT_GE(static_cast<double>(can.rows.size()), static_cast<double>(lockstep.rows.size()) / 2)
       << overruns << " overruns";
   // A feedback frame late for its cycle is counted, not a fault (protocol.md); on a loaded
-  // machine a few are: at most 1 % of the cycles here.
-  EXPECT_LE(static_cast<double>(console.can_arm->counters().missed), 0.01 * static_cast<double>(can.rows.size()));
+  // machine a few are: at most 1 % of the feedbacks expected here. `missed` counts node-cycles
+  // (a node without feedback in a cycle), so the bound is 1 % of cycles × nodes: one late cycle
+  // of the whole bus (43 nodes) is 43, which a single 10-20 ms stall of the virtualised machine
+  // causes (seen in CI: 86 of 1601 cycles × 43 nodes on a quiet machine).
+  const double feedbacks_expected =
+      static_cast<double>(can.rows.size()) * static_cast<double>(console.can_arm->nodes().size());
+  EXPECT_LE(static_cast<double>(console.can_arm->counters().missed), 0.01 * feedbacks_expected)
+      << "of " << feedbacks_expected << " node-cycles";
   EXPECT_FALSE(console.can_arm->fault().active()) << console.can_arm->fault().text.data();
   // The bars of the lockstep run (tests/core/runtime/experiment_bars_test.cpp), reached over CAN:
   // every stepped joint at 10° ± 0.1° at the end, the others at 0 ± 0.1°, every cable within the

@@ -86,7 +86,7 @@ int main(int argc, char* argv[]) {
       return fail("--columns: \"" + name + "\" is not a column of " + path);
     }
     index.append(k);
-    auto* s = new QLineSeries();
+    auto* s = new QLineSeries(chart);  // the chart's child: an early return deletes it with the chart
     s->setName(name.trimmed());
     series.append(s);
   }

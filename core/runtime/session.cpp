@@ -133,7 +133,8 @@ void Session::pull() {
     if (m_recorder) m_recorder->event(text.toStdString());
     emit event(text);
   }
-  // Sensor-consistency warnings (not faults: the arm keeps running), for the log and the recording.
+  // Sensor-consistency warnings, for the log and the recording (a stuck sensor has also held the
+  // arm: its fault comes as a transition above).
   SensorWarning w;
   while (m_loop->takeSensorWarning(w)) {
     const QString text = tr("t = %1 s: %2").arg(w.t_s, 0, 'f', 2).arg(sensorWarningText(w));

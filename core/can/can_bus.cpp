@@ -139,6 +139,18 @@ void CanBusSet::close() {
 bool CanBusSet::write(int bus, const Frame& frame) {
   if (bus < 0 || bus >= count()) return false;
   Bus& b = *m_buses[static_cast<std::size_t>(bus)];
+  // A disconnected interface gets nothing: the plugin would refuse (and log) every frame, tens of
+  // thousands a minute. Counted as errors, said once per disconnection.
+  if (!b.device || b.device->state() != QCanBusDevice::ConnectedState) {
+    b.counters.tx_errors.fetch_add(1, std::memory_order_relaxed);
+    if (!b.refusing) {
+      b.refusing = true;
+      event(BusEvent::Kind::kWriteError, bus,
+            logName(bus) + ": not connected: nothing is sent on it until the arm is connected again");
+    }
+    return false;
+  }
+  b.refusing = false;
   const QCanBusFrame qf(frame.id,
                         QByteArray(reinterpret_cast<const char*>(frame.data.data()), frame.dlc));
   m_in_write = true;

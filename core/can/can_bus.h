@@ -78,6 +78,7 @@ class CanBusSet : public QObject {
     QCanBusDevice* device = nullptr;
     Counters counters;
     bool was_connected = false;
+    bool refusing = false;  // write() refuses frames while the interface is not connected
   };
   void onFramesReceived(int bus);
   void onError(int bus, QCanBusDevice::CanBusError error);

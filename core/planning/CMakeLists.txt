@@ -6,6 +6,7 @@ add_library(cdhm_planning
   path_csv.cpp
   path_presets.cpp
   path_spec.cpp
+  target_sequence.cpp
   tip_following_planner.cpp
 )
 add_library(cdhm::planning ALIAS cdhm_planning)

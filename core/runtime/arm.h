@@ -18,6 +18,12 @@ struct ArmFault {
   int node = -1;  ///< CAN node id, or -1
   int bus = -1;   ///< bus index, or -1
   std::array<char, 120> text{};
+  /// Acknowledging cannot clear it: the arm must be connected anew (a CAN arm latches its faults,
+  /// and a gone interface stays gone). The console says so instead of "acknowledge".
+  bool reconnect = false;
+  /// Whether the readings stopped being fresh with it (feedback, heartbeat or the bus lost): what
+  /// the panels show from then on is the last data, greyed with its age.
+  bool staleData() const { return kind == Kind::kFeedbackLost || kind == Kind::kHeartbeatLost || kind == Kind::kBus; }
   bool active() const { return kind != Kind::kNone; }
 };
 

@@ -10,6 +10,7 @@
 #include "core/model/arm_model.h"
 #include "core/runtime/arm.h"
 #include "core/runtime/control_cycle.h"
+#include "core/planning/target_sequence.h"
 #include "core/runtime/path_execution.h"
 
 namespace cdhm::runtime {
@@ -38,6 +39,9 @@ struct ArmSnapshot {
   double feed_m = 0;
   Eigen::Vector3d tip_m = Eigen::Vector3d::Zero();  ///< from the measured angles (Eq. 8)
   ArmFault fault;
+  /// While Fault with a fault that stopped the readings (ArmFault::staleData): the control time
+  /// since which the measured values are the last ones received; -1 while they are live.
+  double stale_since_s = -1;
   LoopStats loop;
   /// The path being traced (ControlLoop::setPath), if any.
   struct PathState {
@@ -60,6 +64,24 @@ struct ArmSnapshot {
     Eigen::VectorXd implied_rad, residual_rad;
     std::vector<SensorStatus> status;
   } consistency;
+  /// The target sequence the control thread runs (a preset or the generator: Command
+  /// kSequenceStart), and how the last one ended. A stop (Hold, a fault, E-STOP) cancels it in the
+  /// cycle that holds the motors.
+  struct SequenceState {
+    enum class End : std::uint8_t { kNone, kDone, kCancelled, kRefused };
+    bool active = false;
+    std::array<char, 24> name{};   ///< the running one's, or the last one's
+    double elapsed_s = 0;          ///< control time since its start (at its end, for the last one)
+    double duration_s = 0;         ///< infinity for a sine that runs until stopped
+    std::uint32_t ended = 0;       ///< counts ends (done, cancelled or refused) over the session
+    End last_end = End::kNone;
+    std::array<char, 160> last_cause{};  ///< why the last one was cancelled or refused
+  } targets_sequence;
+  /// ControlCycle::stopCount(): how many stops so far. A command sent with `expect_stops` set to
+  /// this value is refused if the arm was stopped meanwhile (counted in `stale_commands`).
+  std::uint64_t stops = 0;
+  std::uint32_t stale_commands = 0;
+  std::uint32_t refused_targets = 0;  ///< targets or feed setpoints refused while Fault or EStopped
   std::uint64_t sequence = 0;               ///< increases by one per published snapshot
 
   explicit ArmSnapshot(const model::ArmModel& arm = {});
@@ -69,12 +91,20 @@ struct ArmSnapshot {
 struct Command {
   enum class Kind : std::uint8_t {
     kPretension, kLatch, kStart, kHold, kEStop, kAcknowledge, kSetTargets, kSetParams, kSetFeed,
-    kPathStart, kPathPause, kPathResume, kPathReverse, kPathStop  ///< the path of ControlLoop::setPath
+    kPathStart, kPathPause, kPathResume, kPathReverse, kPathStop,  ///< the path of ControlLoop::setPath
+    kSequenceStart, kSequenceStop  ///< a target sequence (a preset, the generator) in the control thread
   };
+  static constexpr std::uint64_t kAnyStops = ~std::uint64_t{0};
   Kind kind = Kind::kHold;
-  std::array<double, 128> targets_rad{};  ///< kSetTargets: [α1, β1, …] for the arm's joints
+  std::array<double, 128> targets_rad{};  ///< kSetTargets: [α1, β1, …] for the arm's joints;
+                                          ///< kSequenceStart: its base, unless `base_is_desired`
   model::ControllerParams params;          ///< kSetParams
   double feed_m = 0;                       ///< kSetFeed
+  planning::TargetSequence targets_sequence;  ///< kSequenceStart
+  bool base_is_desired = false;            ///< kSequenceStart: around the present desired angles
+  /// Refused unless the arm's stop count (ArmSnapshot::stops) still is this: what was asked before
+  /// a stop cannot act after it (a demo's next stage, a preset clicked as the arm faulted).
+  std::uint64_t expect_stops = kAnyStops;
 
   static Command of(Kind k) {
     Command c;

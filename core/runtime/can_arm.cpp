@@ -196,6 +196,7 @@ void CanArm::raise(ArmFault::Kind kind, int node_index, int interface, const cha
   va_start(args, fmt);
   std::vsnprintf(f.text.data(), f.text.size(), fmt, args);
   va_end(args);
+  f.reconnect = true;  // latched: m_fault is never cleared on this connection
   record(f);
   if (!m_fault.active()) {
     m_fault = f;

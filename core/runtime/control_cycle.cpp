@@ -77,14 +77,20 @@ void ControlCycle::emergencyStop() {
 
 bool ControlCycle::acknowledge() {
   if (m_state != State::kFault && m_state != State::kEStopped) return false;
+  if (m_state == State::kFault && m_fault.reconnect) return false;  // it would fault again at once
   m_fault = {};
+  m_fault_t_s = -1;
   m_controller.resync(m_reading.motor_m);
   noteCall(m_in_step ? 'R' : 'r');
+  // Whatever was asked before the stop is gone: the targets are the pose the arm holds now.
+  desiredToPose();
   transition(m_controller.latched() ? State::kReady : State::kConnected, "operator: acknowledge");
   return true;
 }
 
 int ControlCycle::setDesired(const Eigen::Ref<const Eigen::VectorXd>& desired_rad) {
+  if (!acceptsTargets()) return 0;
+  m_pose_pending = false;  // asked after the stop: it stands
   int clamped = 0;
   const double lim = m_controller.params().soft_limit_rad;
   for (int k = 0; k < m_arm.angles(); ++k) {
@@ -96,6 +102,7 @@ int ControlCycle::setDesired(const Eigen::Ref<const Eigen::VectorXd>& desired_ra
 }
 
 void ControlCycle::setFeedSetpoint(double feed_m) {
+  if (!acceptsTargets()) return;
   m_command.feed_setpoint_m = std::clamp(feed_m, m_arm.feed.travel_min_m, m_arm.feed.travel_max_m);
 }
 
@@ -107,6 +114,7 @@ void ControlCycle::transition(State to, const char* cause) {
   t.t_s = m_reading.t_s;
   std::snprintf(t.cause.data(), t.cause.size(), "%s", cause);
   ++m_transition_count;
+  if (to == State::kHolding || to == State::kFault || to == State::kEStopped) ++m_stops;
   m_state = to;
 }
 
@@ -125,10 +133,20 @@ void ControlCycle::noteCall(char call) {
 }
 
 void ControlCycle::holdMotors() {
-  // Hold = every motor's setpoint at its measured position: cable tension is kept. The next read
-  // refreshes it to the position measured then (the motors may still be moving now).
+  // Hold = every motor's setpoint at its measured position: cable tension is kept; the feed stops
+  // where it is; the desired angles become the measured pose (no target from before the stop is
+  // left to move to after it). Between steps, the next read refreshes all three to what it
+  // measures (the motors may still be moving now), unless a target is set in between.
   m_command.motor_setpoint_m = m_reading.motor_m;
+  m_command.feed_setpoint_m = m_reading.feed_m;
+  desiredToPose();
   m_hold_pending = true;
+}
+
+void ControlCycle::desiredToPose() {
+  const double lim = m_controller.params().soft_limit_rad;
+  m_desired = m_reading.angles_rad.cwiseMax(-lim).cwiseMin(lim);
+  m_pose_pending = !m_in_step;  // between steps the reading is the last cycle's: take the next one
 }
 
 void ControlCycle::step(double t_s, double dt_s) {
@@ -144,13 +162,16 @@ void ControlCycle::step(double t_s, double dt_s) {
   }
   if (m_reading.fault.active() && m_state != State::kFault) {
     m_fault = m_reading.fault;
+    m_fault_t_s = t_s;
     transition(State::kFault, m_fault.text.data());
     holdMotors();
   }
   if (m_hold_pending) {
     m_command.motor_setpoint_m = m_reading.motor_m;
+    m_command.feed_setpoint_m = m_reading.feed_m;
     m_hold_pending = false;
   }
+  if (m_pose_pending) desiredToPose();
   if (m_latch_pending) {
     m_latch_pending = false;
     if (m_state == State::kConnected) {

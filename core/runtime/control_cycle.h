@@ -34,15 +34,24 @@ class ControlCycle {
   bool start();                              ///< Ready/Holding → Running (or right after a pending latch)
   bool hold();                               ///< Running → Holding (every motor where it is)
   void emergencyStop();                      ///< any → EStopped, motors held where the next read finds them
-  bool acknowledge();                        ///< Fault/EStopped → Ready (resynchronised)
+  bool acknowledge();                        ///< Fault/EStopped → Ready (resynchronised); refused for
+                                             ///< a fault that needs a reconnect (ArmFault::reconnect)
   /// Skips the pretension step: latches the state measured at the next cycle as the initial status
   /// (Connected → Ready at that cycle).
   bool latchWithoutPretension();
 
-  /// Desired angles; each is clamped to ±soft limit. Returns how many were clamped.
+  /// Desired angles; each is clamped to ±soft limit. Returns how many were clamped. Ignored (0)
+  /// while Fault or EStopped (acceptsTargets()): a stop is final until acknowledged.
   int setDesired(const Eigen::Ref<const Eigen::VectorXd>& desired_rad);
   void setParams(const model::ControllerParams& params) { m_controller.setParams(params); }
+  /// The feed's setpoint, clamped to its travel; ignored while Fault or EStopped.
   void setFeedSetpoint(double feed_m);
+  /// False while Fault or EStopped: targets and feed setpoints wait for the acknowledge.
+  bool acceptsTargets() const { return m_state != State::kFault && m_state != State::kEStopped; }
+  /// How many times the arm was stopped: transitions into Holding, Fault or EStopped. A stop holds
+  /// every motor and the feed where they are and sets the desired angles to the measured pose (and
+  /// the acknowledge does again), so nothing moves on by itself afterwards.
+  std::uint64_t stopCount() const { return m_stops; }
 
   /// One cycle at time t with period dt. @note real-time safe.
   void step(double t_s, double dt_s);
@@ -53,6 +62,8 @@ class ControlCycle {
   const control::CableController& controller() const { return m_controller; }
   const Eigen::VectorXd& desired() const { return m_desired; }
   const ArmFault& lastFault() const { return m_fault; }
+  /// When the arm reported lastFault() (control time), or -1.
+  double lastFaultTime() const { return m_fault_t_s; }
   /// The controller calls of the last step, in order, with those made between it and the step
   /// before (start, acknowledge): 'r' resync on the previous step's reading, 'R' resync on this
   /// step's reading, 'L' latch on this step's reading, 'T' pretension cycle, 'U' control cycle.
@@ -75,6 +86,7 @@ class ControlCycle {
 
  private:
   void holdMotors();
+  void desiredToPose();
   void transition(State to, const char* cause);
   void noteCall(char call);
   const model::ArmModel& m_arm;
@@ -85,8 +97,9 @@ class ControlCycle {
   Eigen::VectorXd m_desired, m_hold_angles, m_pretension_pose;
   State m_state = State::kDisconnected;
   ArmFault m_fault;
+  double m_fault_t_s = -1;
   bool m_first_read = true;
-  bool m_hold_pending = false, m_latch_pending = false, m_start_pending = false;
+  bool m_hold_pending = false, m_pose_pending = false, m_latch_pending = false, m_start_pending = false;
   double m_pretension_started = -1, m_pretension_ok_since = -1;
   // Controller calls (controllerCalls()): those since the last step, and the last step's.
   std::array<char, 16> m_calls_pending{}, m_calls{};
@@ -99,6 +112,7 @@ class ControlCycle {
   std::uint64_t m_consistency_seen = 0;  // sensor warnings looked at (a stuck one holds the arm)
   std::array<Transition, 32> m_transitions{};
   std::uint64_t m_transition_count = 0;
+  std::uint64_t m_stops = 0;
 };
 
 }  // namespace cdhm::runtime

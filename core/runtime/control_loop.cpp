@@ -25,6 +25,8 @@ ControlLoop::ControlLoop(const model::ArmModel& model, ControlCycle& cycle, doub
       m_sorted(kWindow, 0.0) {
   m_stats.period_s = m_period;
   m_pose.resize(model.joints());
+  m_seq_base.setZero(model.angles());
+  m_seq_out.setZero(model.angles());
   m_record = std::make_unique<RecordSample>();
   m_controller_state.resize(m_cycle.controller().stateSize());
 }
@@ -58,6 +60,7 @@ void ControlLoop::runLockstep(long cycles) {
 }
 
 void ControlLoop::threadMain() {
+  pthread_setname_np(pthread_self(), "cdhm-control");  // for top -H and the benchmarks' breakdown
   // Real-time priority where the process may have it (a robot console usually may); otherwise
   // the default scheduler, said in the statistics.
   sched_param param{};
@@ -87,27 +90,53 @@ void ControlLoop::threadMain() {
   }
 }
 
+bool ControlLoop::refuseStale(const Command& c) {
+  // Asked before a stop that has happened since: it does not act after the stop. (E-STOP and Hold
+  // are never stale.)
+  if (c.expect_stops == Command::kAnyStops || c.expect_stops == m_cycle.stopCount()) return false;
+  if (c.kind == Command::Kind::kEStop || c.kind == Command::Kind::kHold) return false;
+  ++m_stale_commands;
+  return true;
+}
+
 void ControlLoop::applyCommands() {
+  using K = Command::Kind;
   if (m_estop.exchange(false, std::memory_order_acq_rel)) m_cycle.emergencyStop();
   while (m_commands.pop(m_scratch)) {
+    if (refuseStale(m_scratch)) continue;
     switch (m_scratch.kind) {
-      case Command::Kind::kPretension: m_cycle.beginPretension(); break;
-      case Command::Kind::kLatch: m_cycle.latchWithoutPretension(); break;
-      case Command::Kind::kStart: m_cycle.start(); break;
-      case Command::Kind::kHold: m_cycle.hold(); break;
-      case Command::Kind::kEStop: m_cycle.emergencyStop(); break;
-      case Command::Kind::kAcknowledge: m_cycle.acknowledge(); break;
-      case Command::Kind::kSetTargets:
+      case K::kPretension: m_cycle.beginPretension(); break;
+      case K::kLatch: m_cycle.latchWithoutPretension(); break;
+      case K::kStart: m_cycle.start(); break;
+      case K::kHold: m_cycle.hold(); break;
+      case K::kEStop: m_cycle.emergencyStop(); break;
+      case K::kAcknowledge: m_cycle.acknowledge(); break;
+      case K::kSetTargets:
+        if (!m_cycle.acceptsTargets()) {
+          ++m_refused_targets;
+          break;
+        }
+        // The operator's own targets take over from a running sequence.
+        if (m_seq_active) endSequence(ArmSnapshot::SequenceState::End::kCancelled, "operator: new targets");
         for (int k = 0; k < m_arm.angles(); ++k) m_targets[k] = m_scratch.targets_rad[k];
         m_cycle.setDesired(m_targets);
         break;
-      case Command::Kind::kSetParams: m_cycle.setParams(m_scratch.params); break;
-      case Command::Kind::kSetFeed: m_cycle.setFeedSetpoint(m_scratch.feed_m); break;
-      case Command::Kind::kPathStart:
+      case K::kSetParams: m_cycle.setParams(m_scratch.params); break;
+      case K::kSetFeed:
+        if (!m_cycle.acceptsTargets()) ++m_refused_targets;
+        else m_cycle.setFeedSetpoint(m_scratch.feed_m);
+        break;
+      case K::kSequenceStart: startSequence(m_scratch); break;
+      case K::kSequenceStop:
+        if (m_seq_active) endSequence(ArmSnapshot::SequenceState::End::kCancelled, "operator: stop");
+        break;
+      case K::kPathStart:
         if (m_path) {
           std::string why;  // allocates only to say why a start is refused (not a cycle's work)
           if (m_cycle.state() != State::kRunning) {
             why = "the arm is not running: pretension and start it first";
+          } else if (m_seq_active) {
+            why = std::string("the sequence ") + m_seq.name.data() + " is running: stop it first";
           } else if (!m_path->start(m_cycle.reading().angles_rad, why)) {
           } else {
             break;
@@ -116,12 +145,54 @@ void ControlLoop::applyCommands() {
           std::snprintf(m_path_state.refusal.data(), m_path_state.refusal.size(), "%s", why.c_str());
         }
         break;
-      case Command::Kind::kPathPause: if (m_path) m_path->pause(); break;
-      case Command::Kind::kPathResume: if (m_path) m_path->resume(); break;
-      case Command::Kind::kPathReverse: if (m_path) m_path->reverse(); break;
-      case Command::Kind::kPathStop: if (m_path) m_path->stop(); break;
+      case K::kPathPause: if (m_path) m_path->pause(); break;
+      case K::kPathResume: if (m_path) m_path->resume(); break;
+      case K::kPathReverse: if (m_path) m_path->reverse(); break;
+      case K::kPathStop: if (m_path) m_path->stop(); break;
     }
   }
+}
+
+void ControlLoop::startSequence(const Command& c) {
+  using End = ArmSnapshot::SequenceState::End;
+  const planning::TargetSequence& seq = c.targets_sequence;
+  if (c.base_is_desired) m_seq_base = m_cycle.desired();
+  else
+    for (int k = 0; k < m_arm.angles(); ++k) m_seq_base[k] = c.targets_rad[k];
+  const PathPhase ph = m_path ? m_path->phase() : PathPhase::kIdle;
+  const bool path_moving = ph == PathPhase::kFeedingIn || ph == PathPhase::kReversing || ph == PathPhase::kPaused ||
+                           (ph == PathPhase::kStopped && m_path->feedSpeed() != 0.0);
+  // Refusals allocate their message (not a cycle's work: a command's).
+  std::string why;
+  if (m_cycle.state() != State::kRunning) why = "the arm is not running: start it first";
+  else if (path_moving) why = "a path is being traced: stop it first";
+  else why = seq.check(m_arm.angles(), m_cycle.controller().params().soft_limit_rad, m_seq_base);
+  if (m_seq_active) endSequence(End::kCancelled, "another sequence was asked for");
+  m_seq_state.name = seq.name;
+  if (!why.empty()) {
+    m_seq_state.elapsed_s = 0;
+    m_seq_state.duration_s = seq.duration_s;
+    m_seq_state.last_end = End::kRefused;
+    std::snprintf(m_seq_state.last_cause.data(), m_seq_state.last_cause.size(), "%s", why.c_str());
+    ++m_seq_state.ended;
+    return;
+  }
+  m_seq = seq;
+  m_seq_active = true;
+  m_seq_cycles = 0;
+  m_seq_state.active = true;
+  m_seq_state.elapsed_s = 0;
+  m_seq_state.duration_s = seq.duration_s;
+}
+
+void ControlLoop::endSequence(ArmSnapshot::SequenceState::End how, const char* cause) {
+  if (!m_seq_active) return;
+  m_seq_active = false;
+  m_seq_state.active = false;
+  m_seq_state.name = m_seq.name;
+  m_seq_state.last_end = how;
+  std::snprintf(m_seq_state.last_cause.data(), m_seq_state.last_cause.size(), "%s", cause);
+  ++m_seq_state.ended;
 }
 
 std::unique_ptr<PathExecution> ControlLoop::setPath(std::unique_ptr<PathExecution> path) {
@@ -146,7 +217,7 @@ std::unique_ptr<PathExecution> ControlLoop::setPath(std::unique_ptr<PathExecutio
   return std::move(m_retired_path);
 }
 
-void ControlLoop::stepPath() {
+void ControlLoop::stepSources() {
   if (m_path_swap.load(std::memory_order_acquire)) {
     m_retired_path = std::move(m_path_owner);
     m_path_owner.reset(m_path_next.exchange(nullptr, std::memory_order_acq_rel));
@@ -156,14 +227,18 @@ void ControlLoop::stepPath() {
     m_path_state.refusals = refusals;
     m_path_swap.store(false, std::memory_order_release);
   }
+  // Neither source acts unless the arm runs; a stop has ended both (endSources).
+  if (m_cycle.state() != State::kRunning) return;
+  if (m_seq_active) {
+    const double t = static_cast<double>(m_seq_cycles) * m_period;
+    m_seq.evaluate(t, m_seq_base, m_seq_out);
+    m_cycle.setDesired(m_seq_out);
+    m_seq_state.elapsed_s = t;
+    if (m_seq.finished(t)) endSequence(ArmSnapshot::SequenceState::End::kDone, "");
+    ++m_seq_cycles;
+  }
   if (!m_path) return;
   const PathPhase ph = m_path->phase();
-  const bool moving = ph == PathPhase::kFeedingIn || ph == PathPhase::kReversing;
-  if (m_cycle.state() != State::kRunning) {
-    // Holding, a fault or an e-stop: the feed reference brakes (the arm is held by the cycle).
-    if (moving) m_path->pause();
-    return;
-  }
   // Idle, done, or stopped and braked to rest: the operator's targets rule again.
   if (ph == PathPhase::kIdle || ph == PathPhase::kDone || (ph == PathPhase::kStopped && m_path->feedSpeed() == 0.0))
     return;
@@ -173,10 +248,25 @@ void ControlLoop::stepPath() {
   m_cycle.setFeedSetpoint(feed);
 }
 
+void ControlLoop::endSources() {
+  // The cycle that stopped the arm (Hold, a fault, E-STOP) ends every motion source: nothing
+  // resumes by itself after the acknowledge or the next Start.
+  const State st = m_cycle.state();
+  if (st != State::kHolding && st != State::kFault && st != State::kEStopped) return;
+  if (m_path) m_path->halt();
+  if (!m_seq_active) return;
+  char cause[160];
+  if (st == State::kEStopped) std::snprintf(cause, sizeof cause, "E-STOP");
+  else if (st == State::kHolding) std::snprintf(cause, sizeof cause, "Hold");
+  else std::snprintf(cause, sizeof cause, "fault: %.140s", m_cycle.lastFault().text.data());
+  endSequence(ArmSnapshot::SequenceState::End::kCancelled, cause);
+}
+
 void ControlLoop::cycleOnce(double t_s) {
   applyCommands();
-  stepPath();
+  stepSources();
   m_cycle.step(t_s, m_period);
+  endSources();
 }
 
 void ControlLoop::publish(double t_s) {
@@ -200,6 +290,7 @@ void ControlLoop::publish(double t_s) {
   model::forwardKinematics(m_arm, r.angles_rad, r.feed_m, m_pose);
   s.tip_m = m_pose.tip_m;
   s.fault = m_cycle.lastFault();
+  s.stale_since_s = s.state == State::kFault && s.fault.staleData() ? m_cycle.lastFaultTime() : -1;
   s.loop = m_stats;
   if (m_path) {
     ArmSnapshot::PathState& p = m_path_state;
@@ -224,6 +315,10 @@ void ControlLoop::publish(double t_s) {
     s.consistency.residual_rad = sc.filteredResidual();
     std::copy(sc.status().begin(), sc.status().end(), s.consistency.status.begin());
   }
+  s.targets_sequence = m_seq_state;
+  s.stops = m_cycle.stopCount();
+  s.stale_commands = m_stale_commands;
+  s.refused_targets = m_refused_targets;
   s.sequence = ++m_sequence;
   m_recorder_users.fetch_add(1);
   if (Recorder* rec = m_recorder.load()) {

@@ -93,7 +93,20 @@ class ControlLoop {
   Eigen::VectorXd m_targets;
   LatestValueBox<ArmSnapshot> m_box;
   model::ArmPose m_pose;
-  void stepPath();
+  // Motion sources (architecture.md: everything that moves the arm over time is owned by the
+  // cycle): the path of setPath and the target sequence of kSequenceStart. Each cycle they set the
+  // targets while Running; the cycle that leaves Running (a stop) ends both.
+  void stepSources();
+  void endSources();
+  void startSequence(const Command& c);
+  void endSequence(ArmSnapshot::SequenceState::End how, const char* cause);
+  bool refuseStale(const Command& c);
+  planning::TargetSequence m_seq;
+  bool m_seq_active = false;
+  long m_seq_cycles = 0;  // cycles since its start: its time is m_seq_cycles · period (no drift)
+  Eigen::VectorXd m_seq_base, m_seq_out;
+  ArmSnapshot::SequenceState m_seq_state;
+  std::uint32_t m_stale_commands = 0, m_refused_targets = 0;
   std::atomic<PathExecution*> m_path_next{nullptr};
   std::atomic<bool> m_path_swap{false};
   std::atomic<int> m_path_users{0};

@@ -140,7 +140,9 @@ bool PathExecution::resume() {
 }
 
 bool PathExecution::reverse() {
-  if (m_phase != PathPhase::kFeedingIn && m_phase != PathPhase::kPaused && m_phase != PathPhase::kAtEnd) return false;
+  const bool stopped_at_rest = m_phase == PathPhase::kStopped && m_speed_m_s == 0.0;
+  if (m_phase != PathPhase::kFeedingIn && m_phase != PathPhase::kPaused && m_phase != PathPhase::kAtEnd && !stopped_at_rest)
+    return false;
   m_goal_m = m_begin_m;
   m_phase = PathPhase::kReversing;
   m_resume_phase = PathPhase::kReversing;
@@ -149,6 +151,14 @@ bool PathExecution::reverse() {
 
 void PathExecution::stop() {
   if (m_phase != PathPhase::kIdle && m_phase != PathPhase::kDone) m_phase = PathPhase::kStopped;
+}
+
+bool PathExecution::halt() {
+  if (m_phase == PathPhase::kIdle || m_phase == PathPhase::kDone || (m_phase == PathPhase::kStopped && m_speed_m_s == 0.0))
+    return false;
+  m_phase = PathPhase::kStopped;
+  m_speed_m_s = 0;
+  return true;
 }
 
 void PathExecution::step(double dt_s, Eigen::Ref<Eigen::VectorXd> desired_rad, double& feed_setpoint_m) {

@@ -72,10 +72,15 @@ class PathExecution {
   bool pause();
   /// Goes on in the direction it was going.
   bool resume();
-  /// Backs out along the same path toward the feed begin (from feeding in, paused or at the end).
+  /// Backs out along the same path toward the feed begin (from feeding in, paused, at the end, or
+  /// stopped at rest: the way out after a stop in a confined space).
   bool reverse();
   /// Brakes to a stop for good (Stopped; a new run is a new PathExecution or start()).
   void stop();
+  /// Ends the run at once where the feed reference is (Stopped, speed 0): the arm was stopped (Hold,
+  /// a fault, E-STOP) and the control cycle holds the motors and the feed. False when it was not
+  /// under way (idle, done or already stopped at rest).
+  bool halt();
 
   /// One cycle: advances the feed reference by dt and writes the joint targets and the feed
   /// setpoint. @note real-time safe: no allocation.

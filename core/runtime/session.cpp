@@ -3,7 +3,9 @@
 #include "core/runtime/can_arm.h"
 #include "core/runtime/simulated_arm.h"
 
+#include <QCoreApplication>
 #include <QJsonObject>
+#include <cmath>
 
 namespace cdhm::runtime {
 
@@ -26,6 +28,7 @@ void Session::replaceArm(const ArmFactory& make_arm) {
   m_arm = make_arm(m_model);
   m_cycle = std::make_unique<ControlCycle>(m_model, *m_arm);
   m_loop = std::make_unique<ControlLoop>(m_model, *m_cycle, m_model.controller.rate_hz);
+  m_told_sequence_ends = m_told_stale = m_told_refused = 0;
 }
 
 Session::ArmFactory Session::simulatedArm() {
@@ -99,10 +102,72 @@ bool Session::setTargets(const Eigen::Ref<const Eigen::VectorXd>& targets_rad) {
   return post(c);
 }
 
+bool Session::startSequence(const planning::TargetSequence& sequence, const Eigen::Ref<const Eigen::VectorXd>& base_rad,
+                            bool base_is_desired) {
+  Command c = Command::of(Command::Kind::kSequenceStart);
+  c.targets_sequence = sequence;
+  c.base_is_desired = base_is_desired;
+  for (int k = 0; k < m_model.angles() && k < base_rad.size() && k < static_cast<int>(c.targets_rad.size()); ++k)
+    c.targets_rad[k] = base_rad[k];
+  c.expect_stops = snapshot().stops;
+  return post(c);
+}
+
 void Session::setPath(std::unique_ptr<PathExecution> path) { m_loop->setPath(std::move(path)); }
 
 QString Session::sensorName(int sensor) {
   return tr("joint %1 %2").arg(sensor / 2 + 1).arg(sensor % 2 == 0 ? QStringLiteral("\u03b1") : QStringLiteral("\u03b2"));
+}
+
+QString Session::stateDisplayName(State s) {
+  switch (s) {
+    case State::kDisconnected: return tr("Disconnected");
+    case State::kConnected: return tr("Connected");
+    case State::kPretensioning: return tr("Pretensioning");
+    case State::kReady: return tr("Ready");
+    case State::kRunning: return tr("Running");
+    case State::kHolding: return tr("Holding");
+    case State::kFault: return tr("Fault");
+    case State::kEStopped: return tr("E-stopped");
+  }
+  return QString::fromUtf8(stateName(s));
+}
+
+QString Session::sequenceDisplayName(const std::string& name) {
+  if (name == "alpha-step") return tr("Single-joint step (α1 0→10°)");
+  if (name == "beta-step") return tr("Single-joint step (β1 0→10°)");
+  if (name == "six-joint") return tr("Six-joint sequence (each 0→10°, 2 s apart)");
+  if (name == "sine") return tr("Single-joint sine (α1 ±10°, 8 s)");
+  if (name == "gen-step") return tr("Generator step");
+  if (name == "gen-sine") return tr("Generator sine");
+  return QString::fromStdString(name);
+}
+
+namespace {
+// The fixed causes of control_cycle.cpp and control_loop.cpp (what the control thread says), for
+// lupdate; translated where they are shown.
+[[maybe_unused]] constexpr const char* kCauses[] = {
+    QT_TRANSLATE_NOOP("Cause", "E-STOP"),
+    QT_TRANSLATE_NOOP("Cause", "Hold"),
+    QT_TRANSLATE_NOOP("Cause", "operator: stop"),
+    QT_TRANSLATE_NOOP("Cause", "operator: new targets"),
+    QT_TRANSLATE_NOOP("Cause", "operator: hold"),
+    QT_TRANSLATE_NOOP("Cause", "operator: start"),
+    QT_TRANSLATE_NOOP("Cause", "operator: acknowledge"),
+    QT_TRANSLATE_NOOP("Cause", "operator: pretension"),
+    QT_TRANSLATE_NOOP("Cause", "arm connected"),
+    QT_TRANSLATE_NOOP("Cause", "another sequence was asked for"),
+    QT_TRANSLATE_NOOP("Cause", "the arm is not running: start it first"),
+    QT_TRANSLATE_NOOP("Cause", "a path is being traced: stop it first"),
+    QT_TRANSLATE_NOOP("Cause", "initial status latched without pretension"),
+    QT_TRANSLATE_NOOP("Cause", "pretension reached; initial status latched"),
+};
+}  // namespace
+
+QString Session::causeText(const char* cause) {
+  const QString c = QString::fromUtf8(cause);
+  if (c.startsWith(QLatin1String("fault: "))) return tr("fault: %1").arg(c.mid(7));
+  return QCoreApplication::translate("Cause", cause);
 }
 
 QString Session::sensorWarningText(const SensorWarning& w) {
@@ -128,8 +193,7 @@ void Session::pull() {
   while (m_loop->takeTransition(t)) {
     const QString text = tr("t = %1 s: %2 → %3 (%4)")
                              .arg(t.t_s, 0, 'f', 2)
-                             .arg(QString::fromUtf8(stateName(t.from)), QString::fromUtf8(stateName(t.to)),
-                                  QString::fromUtf8(t.cause.data()));
+                             .arg(stateDisplayName(t.from), stateDisplayName(t.to), causeText(t.cause.data()));
     if (m_recorder) m_recorder->event(text.toStdString());
     emit event(text);
   }
@@ -148,7 +212,35 @@ void Session::pull() {
     m_recorder.reset();
   }
   if (!m_loop->updateSnapshot()) return;
+  reportSnapshotEvents(m_loop->snapshot());
   emit snapshotUpdated(m_loop->snapshot());
+}
+
+void Session::reportSnapshotEvents(const ArmSnapshot& s) {
+  auto tell = [this](const QString& text) {
+    if (m_recorder) m_recorder->event(text.toStdString());
+    emit event(text);
+  };
+  // How the last target sequence ended (several in one refresh: the last one is told).
+  const ArmSnapshot::SequenceState& q = s.targets_sequence;
+  if (q.ended != m_told_sequence_ends) {
+    m_told_sequence_ends = q.ended;
+    const QString name = sequenceDisplayName(q.name.data());
+    using End = ArmSnapshot::SequenceState::End;
+    if (q.last_end == End::kDone) tell(tr("t = %1 s: %2 done after %3 s").arg(s.t_s, 0, 'f', 2).arg(name).arg(q.elapsed_s, 0, 'f', 2));
+    else if (q.last_end == End::kCancelled)
+      tell(tr("t = %1 s: %2 stopped at %3 s: %4").arg(s.t_s, 0, 'f', 2).arg(name).arg(q.elapsed_s, 0, 'f', 2).arg(causeText(q.last_cause.data())));
+    else if (q.last_end == End::kRefused)
+      tell(tr("t = %1 s: %2 refused: %3").arg(s.t_s, 0, 'f', 2).arg(name, causeText(q.last_cause.data())));
+  }
+  if (s.stale_commands != m_told_stale) {
+    tell(tr("t = %1 s: %n command(s) asked before the last stop refused", nullptr, int(s.stale_commands - m_told_stale)).arg(s.t_s, 0, 'f', 2));
+    m_told_stale = s.stale_commands;
+  }
+  if (s.refused_targets != m_told_refused) {
+    tell(tr("t = %1 s: %n target(s) refused while stopped: acknowledge first", nullptr, int(s.refused_targets - m_told_refused)).arg(s.t_s, 0, 'f', 2));
+    m_told_refused = s.refused_targets;
+  }
 }
 
 }  // namespace cdhm::runtime

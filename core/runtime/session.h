@@ -47,6 +47,13 @@ class Session : public QObject {
   void emergencyStop();
   /// Convenience: desired angles (rad, [α1, β1, …]); clamped to the soft limits by the loop.
   bool setTargets(const Eigen::Ref<const Eigen::VectorXd>& targets_rad);
+  /// A target sequence (a preset, the generator) for the control thread, from `base_rad` or around
+  /// the desired angles it has then. Sent with the stop count of the newest snapshot pulled: if the
+  /// arm was stopped after that, the control thread refuses it (nothing asked before a stop acts
+  /// after it).
+  bool startSequence(const planning::TargetSequence& sequence, const Eigen::Ref<const Eigen::VectorXd>& base_rad, bool base_is_desired);
+  /// Ends the running target sequence (the arm keeps its present targets).
+  bool stopSequence() { return post(Command::of(Command::Kind::kSequenceStop)); }
   /// The path the control thread traces on the path commands (ControlLoop::setPath): built for
   /// model() and checked by the caller; nullptr drops it. The previous one is destroyed here, on the
   /// caller's thread. A new arm (replaceArm) starts without a path.
@@ -69,6 +76,14 @@ class Session : public QObject {
 
   /// "joint 3 β" for sensor index 5, translated.
   static QString sensorName(int sensor);
+  /// A state's name, translated ("Running", "运行中").
+  static QString stateDisplayName(State s);
+  /// A target sequence's name for the operator ("six-joint" → "Six-joint sequence (each 0→10°, 2 s
+  /// apart)"), translated; an unknown name as it is.
+  static QString sequenceDisplayName(const std::string& name);
+  /// A cause the control thread gives in English (a stop, a refusal), translated where it is one of
+  /// the fixed ones; "fault: …" keeps the fault's own text after the translated word.
+  static QString causeText(const char* cause);
   /// The event-log text of a sensor-consistency warning, translated.
   static QString sensorWarningText(const SensorWarning& w);
 
@@ -80,7 +95,10 @@ class Session : public QObject {
 
  private:
   void pull();
+  void reportSnapshotEvents(const ArmSnapshot& s);
   model::ArmModel m_model;
+  // What of the snapshot's counters the log has told (reset with the arm: a new loop counts from 0).
+  std::uint32_t m_told_sequence_ends = 0, m_told_stale = 0, m_told_refused = 0;
   std::unique_ptr<Recorder> m_recorder;  // before the loop: it outlives the loop's use of it
   // The arm and what drives it, rebuilt together by replaceArm() (destroyed loop first).
   std::unique_ptr<Arm> m_arm;

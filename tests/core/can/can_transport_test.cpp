@@ -130,6 +130,28 @@ TEST(QtCanTransport, BusOffErrorFramesWriteErrorsAndDisconnectsAreEvents) {
   EXPECT_EQ(e.bus, 1);
 }
 
+TEST(QtCanTransport, ADisconnectedInterfaceGetsNoFrameAndSaysSoOnce) {
+  QtCanTransport t(fakeOptions());
+  std::string error;
+  ASSERT_TRUE(t.open(error)) << error;
+  BusEvent e;
+  t.runInIoThread([](CanBusSet& set) { fake(set, 1).dropConnection(); });
+  ASSERT_TRUE(waitEvent(t, e));
+  EXPECT_EQ(e.kind, BusEvent::Kind::kDisconnected);
+  // A second of 100 Hz setpoints to the gone interface: none reaches the device, one event.
+  for (int k = 0; k < 100; ++k) t.send(1, makeFrame(0x201, {1, 2, 3, 4}));
+  t.flush();
+  ASSERT_TRUE(waitEvent(t, e));
+  EXPECT_EQ(e.kind, BusEvent::Kind::kWriteError);
+  EXPECT_NE(std::string(e.text.data()).find("can1: not connected: nothing is sent on it"), std::string::npos) << e.text.data();
+  EXPECT_FALSE(waitEvent(t, e)) << "said once, not per frame: " << e.text.data();
+  EXPECT_EQ(t.counters(1).tx_errors, 100u);
+  EXPECT_EQ(t.counters(1).tx_frames, 0u);
+  int written = -1;
+  t.runInIoThread([&written](CanBusSet& set) { written = int(fake(set, 1).written().size()); });
+  EXPECT_EQ(written, 0);
+}
+
 TEST(QtCanTransport, AConnectThatNeverFinishesTimesOut) {
   QtCanTransport t(fakeOptions(FakeCanDevice::Connect::kNever));
   std::string error;

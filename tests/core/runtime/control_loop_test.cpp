@@ -111,7 +111,7 @@ TEST(ControlLoop, CommandsReachTheCycleInOrderInLockstep) {
   EXPECT_FALSE(f.loop.takeTransition(t));
 }
 
-TEST(ControlLoop, TracesAPathFeedingTheArmAndPausesItWhenTheArmIsHeld) {
+TEST(ControlLoop, TracesAPathFeedingTheArmAndStopsItWhenTheArmIsHeld) {
   LoopFixture f;
   f.loop.runLockstep(1);
   f.loop.post(Command::of(Command::Kind::kLatch));
@@ -138,21 +138,22 @@ TEST(ControlLoop, TracesAPathFeedingTheArmAndPausesItWhenTheArmIsHeld) {
   EXPECT_LT(s.path.tip_error_m, 0.01);
   EXPECT_LT(s.path.max_center_error_m, 0.01);
   EXPECT_NE(s.desired_rad.cwiseAbs().maxCoeff(), 0.0);  // the planner's targets reach the cycle
-  // Holding the arm pauses the path: the feed reference brakes and stays.
+  // Holding the arm stops the path for good (the cycle that holds the arm ends it): the feed
+  // reference stays, and Start with Resume does not go on (motion_sources_test.cpp has the rest).
   f.loop.post(Command::of(Command::Kind::kHold));
   f.loop.runLockstep(100);
   ASSERT_TRUE(f.loop.updateSnapshot());
   const double held = f.loop.snapshot().path.feed_ref_m;
-  EXPECT_EQ(f.loop.snapshot().path.phase, PathPhase::kPaused);
+  EXPECT_EQ(f.loop.snapshot().path.phase, PathPhase::kStopped);
   f.loop.runLockstep(50);
   ASSERT_TRUE(f.loop.updateSnapshot());
   EXPECT_EQ(f.loop.snapshot().path.feed_ref_m, held);
-  // Running again and resuming goes on; reversing backs out to the start.
   f.loop.post(Command::of(Command::Kind::kStart));
   f.loop.post(Command::of(Command::Kind::kPathResume));
   f.loop.runLockstep(50);
   ASSERT_TRUE(f.loop.updateSnapshot());
-  EXPECT_GT(f.loop.snapshot().path.feed_ref_m, held);
+  EXPECT_EQ(f.loop.snapshot().path.feed_ref_m, held);
+  // Reversing backs out to the start.
   f.loop.post(Command::of(Command::Kind::kPathReverse));
   f.loop.runLockstep(800);
   ASSERT_TRUE(f.loop.updateSnapshot());

@@ -1,0 +1,269 @@
+// Stop semantics (architecture.md, "Threads"): everything that moves the arm over time (a target
+// sequence: the presets and the generator; a path) runs in the control cycle, and the cycle that
+// stops the arm (Hold, a fault, E-STOP) also ends it. Afterwards no desired angle changes by
+// itself; the acknowledge makes the targets the measured pose; nothing resumes. Lockstep on the
+// simulated arm: every timing here is in control cycles.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "core/planning/path_presets.h"
+#include "core/planning/target_sequence.h"
+#include "core/runtime/control_loop.h"
+#include "tests/support/faulty_arm.h"
+#include "tests/support/test_arm.h"
+
+namespace cdhm::runtime {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+using K = Command::Kind;
+using End = ArmSnapshot::SequenceState::End;
+
+struct Loop {
+  const model::ArmModel& arm = test::defaultArm();
+  test::FaultyArm hw{arm};
+  ControlCycle cycle{arm, hw};
+  ControlLoop loop{arm, cycle, arm.controller.rate_hz};
+  Loop() {
+    std::string err;
+    EXPECT_TRUE(cycle.connect(err)) << err;
+    loop.runLockstep(1);
+    loop.post(Command::of(K::kLatch));
+    loop.post(Command::of(K::kStart));
+    run(20);
+    EXPECT_EQ(snap().state, State::kRunning);
+  }
+  void run(long cycles) {
+    loop.runLockstep(cycles);
+    loop.updateSnapshot();
+  }
+  const ArmSnapshot& snap() const { return loop.snapshot(); }
+  void startPreset(const char* name) {
+    Command c = Command::of(K::kSequenceStart);
+    ASSERT_TRUE(planning::presetSequence(name, c.targets_sequence));
+    c.expect_stops = snap().stops;
+    ASSERT_TRUE(loop.post(c));
+  }
+  // Runs `cycles` cycles one by one and checks that the desired angles and the feed setpoint stay
+  // exactly as they are now.
+  void expectFrozen(long cycles, const char* what) {
+    const Eigen::VectorXd desired = cycle.desired();
+    const double feed = cycle.command().feed_setpoint_m;
+    for (long k = 0; k < cycles; ++k) {
+      loop.runLockstep(1);
+      ASSERT_EQ(cycle.desired(), desired) << what << ": desired angles changed " << k + 1 << " cycles after the stop";
+      ASSERT_EQ(cycle.command().feed_setpoint_m, feed) << what << ": feed setpoint changed";
+    }
+    loop.updateSnapshot();
+  }
+  // Acknowledge (if stopped) and start: the targets are the measured pose and stay so.
+  void expectNothingResumes(const char* what) {
+    if (snap().state == State::kFault || snap().state == State::kEStopped) {
+      loop.post(Command::of(K::kAcknowledge));
+      run(1);
+      EXPECT_EQ(snap().state, State::kReady) << what;
+      EXPECT_EQ(snap().desired_rad, snap().angles_rad.cwiseMax(-limit()).cwiseMin(limit()))
+          << what << ": after the acknowledge the targets are the measured pose";
+    }
+    const Eigen::VectorXd pose = cycle.desired();
+    loop.post(Command::of(K::kStart));
+    run(1);
+    EXPECT_EQ(snap().state, State::kRunning) << what;
+    run(300);  // 3 s
+    EXPECT_EQ(cycle.desired(), pose) << what << ": a target changed after Start";
+    EXPECT_LT((snap().angles_rad - pose).cwiseAbs().maxCoeff(), 0.5 * kDeg) << what << ": the arm moved on";
+    EXPECT_FALSE(snap().targets_sequence.active) << what;
+  }
+  double limit() const { return arm.controller.soft_limit_rad; }
+};
+
+TEST(TargetSequence, PresetsAreThePapersAndEvaluateOnControlTime) {
+  planning::TargetSequence six;
+  ASSERT_TRUE(planning::presetSequence("six-joint", six));
+  planning::TargetSequence none;
+  EXPECT_FALSE(planning::presetSequence("nonsense", none));
+  const Eigen::VectorXd base = Eigen::VectorXd::Zero(24);
+  Eigen::VectorXd out(24);
+  six.evaluate(1.99, base, out);
+  EXPECT_EQ(out[0], 10 * kDeg);
+  EXPECT_EQ(out[2], 0.0) << "joint 2 steps at 2 s";
+  six.evaluate(2.0, base, out);
+  EXPECT_EQ(out[2], 10 * kDeg);
+  six.evaluate(10.0, base, out);
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(out[2 * i], 10 * kDeg);
+  EXPECT_EQ(out[12], 0.0);
+  EXPECT_TRUE(six.finished(10.0));
+  EXPECT_FALSE(six.finished(9.99));
+  // The generator's sine runs until stopped; a check names the axis that would pass the limit.
+  const planning::TargetSequence sine = planning::sineSequence("gen-sine", 5, 10 * kDeg, 4.0, std::numeric_limits<double>::infinity());
+  EXPECT_FALSE(sine.finished(1e9));
+  Eigen::VectorXd near_limit = base;
+  near_limit[5] = 20 * kDeg;
+  EXPECT_EQ(sine.check(24, 28 * kDeg, base), "");
+  EXPECT_EQ(sine.check(24, 28 * kDeg, near_limit), "joint 3 β would reach 30.0°, beyond the ±28.0° soft limit");
+  EXPECT_NE(planning::stepSequence("s", 30, kDeg).check(24, 28 * kDeg, base).find("axis 30 is not on this arm"), std::string::npos);
+}
+
+TEST(MotionSources, TheSixJointPresetStepsTwoSecondsApartInTheLoop) {
+  Loop f;
+  f.startPreset("six-joint");
+  f.run(1);
+  EXPECT_TRUE(f.snap().targets_sequence.active);
+  EXPECT_EQ(f.snap().desired_rad[0], 10 * kDeg);
+  EXPECT_EQ(f.snap().desired_rad[2], 0.0);
+  f.run(199);  // t = 1.99 s of the sequence
+  EXPECT_EQ(f.snap().desired_rad[2], 0.0);
+  f.run(1);
+  EXPECT_EQ(f.snap().desired_rad[2], 10 * kDeg) << "joint 2 at 2.00 s";
+  f.run(800);
+  ASSERT_FALSE(f.snap().targets_sequence.active);
+  EXPECT_EQ(f.snap().targets_sequence.last_end, End::kDone);
+  EXPECT_NEAR(f.snap().targets_sequence.elapsed_s, 10.0, 1e-9);
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(f.snap().desired_rad[2 * i], 10 * kDeg);
+}
+
+TEST(MotionSources, EStopDuringThePresetEndsItInTheSameCycle) {
+  Loop f;
+  f.startPreset("six-joint");
+  f.run(300);  // joints 1 and 2 stepped; 3–6 to come
+  ASSERT_TRUE(f.snap().targets_sequence.active);
+  f.loop.emergencyStop();
+  f.run(1);
+  EXPECT_EQ(f.snap().state, State::kEStopped);
+  EXPECT_FALSE(f.snap().targets_sequence.active);
+  EXPECT_EQ(f.snap().targets_sequence.last_end, End::kCancelled);
+  EXPECT_STREQ(f.snap().targets_sequence.last_cause.data(), "E-STOP");
+  EXPECT_EQ(f.snap().desired_rad, f.snap().angles_rad.cwiseMax(-f.limit()).cwiseMin(f.limit()))
+      << "the stop makes the targets the measured pose";
+  f.expectFrozen(1000, "E-STOP during six-joint");  // past the 10 s of the sequence
+  for (int i = 2; i < 6; ++i) EXPECT_LT(std::abs(f.snap().desired_rad[2 * i]), 1 * kDeg) << "joint " << i + 1;
+  f.expectNothingResumes("E-STOP during six-joint");
+}
+
+TEST(MotionSources, AFaultDuringTheSinePresetEndsItAndNamesTheFault) {
+  Loop f;
+  f.startPreset("sine");
+  f.run(150);
+  f.hw.injectFault(17, 0, "no feedback from drive 17 for 3 cycles");
+  f.run(1);
+  EXPECT_EQ(f.snap().state, State::kFault);
+  EXPECT_EQ(f.snap().targets_sequence.last_end, End::kCancelled);
+  EXPECT_STREQ(f.snap().targets_sequence.last_cause.data(), "fault: no feedback from drive 17 for 3 cycles");
+  f.expectFrozen(500, "fault during the sine");
+  f.expectNothingResumes("fault during the sine");
+}
+
+TEST(MotionSources, HoldDuringTheGeneratorEndsItAndStartDoesNotResumeIt) {
+  Loop f;
+  Command c = Command::of(K::kSequenceStart);
+  c.targets_sequence = planning::sineSequence("gen-sine", 3, 8 * kDeg, 2.0, std::numeric_limits<double>::infinity());
+  c.base_is_desired = true;
+  f.loop.post(c);
+  f.run(120);
+  ASSERT_TRUE(f.snap().targets_sequence.active);
+  EXPECT_NE(f.snap().desired_rad[3], 0.0);
+  f.loop.post(Command::of(K::kHold));
+  f.run(1);
+  EXPECT_EQ(f.snap().state, State::kHolding);
+  EXPECT_STREQ(f.snap().targets_sequence.last_cause.data(), "Hold");
+  f.expectFrozen(400, "Hold during the generator");
+  f.expectNothingResumes("Hold during the generator");
+}
+
+TEST(MotionSources, EStopDuringAPathStopsItForGoodAndTheFeedWhereItIs) {
+  Loop f;
+  FeedSettings feed;
+  feed.speed_m_s = 0.05;
+  f.loop.setPath(std::make_unique<PathExecution>(f.arm, planning::paperLikePath(planning::straightTipX(f.arm)), feed));
+  f.run(100);  // the arm, enabled hanging, settles at the straight targets first
+  f.loop.post(Command::of(K::kPathStart));
+  f.run(200);
+  ASSERT_EQ(f.snap().path.phase, PathPhase::kFeedingIn) << f.snap().path.refusal.data();
+  ASSERT_GT(f.snap().feed_m, 0.03);
+  f.loop.emergencyStop();
+  f.run(1);
+  EXPECT_EQ(f.snap().path.phase, PathPhase::kStopped);
+  EXPECT_EQ(f.cycle.command().feed_setpoint_m, f.cycle.reading().feed_m) << "the feed is held where it is";
+  const double ref = f.snap().path.feed_ref_m;
+  f.expectFrozen(300, "E-STOP during a path");
+  EXPECT_EQ(f.snap().path.feed_ref_m, ref);
+  // Resume is refused (the run is over); the acknowledge and Start leave the arm where it is.
+  f.loop.post(Command::of(K::kPathResume));
+  f.expectNothingResumes("E-STOP during a path");
+  EXPECT_EQ(f.snap().path.phase, PathPhase::kStopped);
+  EXPECT_EQ(f.snap().path.feed_ref_m, ref);
+  // The way out is explicit: reverse retraces the path to its start.
+  f.loop.post(Command::of(K::kPathReverse));
+  f.run(2000);
+  EXPECT_EQ(f.snap().path.phase, PathPhase::kDone);
+  EXPECT_EQ(f.snap().path.feed_ref_m, 0.0);
+  EXPECT_LT(f.snap().feed_m, 0.002);
+}
+
+TEST(MotionSources, WhatWasAskedBeforeAStopIsRefusedAfterIt) {
+  Loop f;
+  const std::uint64_t seen = f.snap().stops;
+  f.loop.emergencyStop();
+  f.run(1);
+  f.loop.post(Command::of(K::kAcknowledge));
+  f.loop.post(Command::of(K::kStart));
+  f.run(5);
+  ASSERT_EQ(f.snap().state, State::kRunning);
+  // A demo's next stage, sent with the stop count it saw before the E-STOP.
+  Command late = Command::of(K::kSequenceStart);
+  ASSERT_TRUE(planning::presetSequence("alpha-step", late.targets_sequence));
+  late.expect_stops = seen;
+  f.loop.post(late);
+  f.run(100);
+  EXPECT_FALSE(f.snap().targets_sequence.active);
+  EXPECT_EQ(f.snap().stale_commands, 1u);
+  EXPECT_LT(std::abs(f.snap().desired_rad[0]), 1 * kDeg) << "α1 stays where it was";
+  // Sent with the present count, it runs.
+  late.expect_stops = f.snap().stops;
+  f.loop.post(late);
+  f.run(1);
+  EXPECT_EQ(f.snap().desired_rad[0], 10 * kDeg);
+  EXPECT_EQ(f.snap().targets_sequence.last_end, End::kDone);
+}
+
+TEST(MotionSources, SequencesAreRefusedWithTheReasonAndTargetsWaitForTheAcknowledge) {
+  Loop f;
+  // Beyond the soft limit from the present targets: refused, nothing moves.
+  Command c = Command::of(K::kSequenceStart);
+  c.targets_sequence = planning::stepSequence("gen-step", 0, 30 * kDeg);
+  c.base_is_desired = true;
+  f.loop.post(c);
+  f.run(1);
+  EXPECT_EQ(f.snap().targets_sequence.last_end, End::kRefused);
+  EXPECT_STREQ(f.snap().targets_sequence.last_cause.data(), "joint 1 α would reach 30.0°, beyond the ±28.0° soft limit");
+  EXPECT_EQ(f.snap().desired_rad[0], 0.0);
+  // The operator's own targets take over from a running sequence.
+  f.startPreset("sine");
+  f.run(50);
+  Command t = Command::of(K::kSetTargets);
+  t.targets_rad[4] = 2 * kDeg;
+  f.loop.post(t);
+  f.run(50);
+  EXPECT_FALSE(f.snap().targets_sequence.active);
+  EXPECT_STREQ(f.snap().targets_sequence.last_cause.data(), "operator: new targets");
+  EXPECT_EQ(f.snap().desired_rad[4], 2 * kDeg);
+  EXPECT_EQ(f.snap().desired_rad[0], 0.0);
+  // E-stopped: targets and sequences are refused until the acknowledge.
+  f.loop.emergencyStop();
+  f.run(1);
+  t.targets_rad[4] = 5 * kDeg;
+  f.loop.post(t);
+  f.startPreset("alpha-step");
+  f.run(10);
+  EXPECT_EQ(f.snap().refused_targets, 1u);
+  EXPECT_EQ(f.snap().targets_sequence.last_end, End::kRefused);
+  EXPECT_STREQ(f.snap().targets_sequence.last_cause.data(), "the arm is not running: start it first");
+  EXPECT_LT(std::abs(f.snap().desired_rad[4] - 2 * kDeg), 0.5 * kDeg);
+}
+
+}  // namespace
+}  // namespace cdhm::runtime

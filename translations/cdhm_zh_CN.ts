@@ -2,6 +2,65 @@
 <!DOCTYPE TS>
 <TS version="2.1" language="zh_CN">
 <context>
+    <name>Cause</name>
+    <message>
+        <source>E-STOP</source>
+        <translation>急停</translation>
+    </message>
+    <message>
+        <source>Hold</source>
+        <translation>保持</translation>
+    </message>
+    <message>
+        <source>operator: stop</source>
+        <translation>操作员：停止</translation>
+    </message>
+    <message>
+        <source>operator: new targets</source>
+        <translation>操作员：新目标</translation>
+    </message>
+    <message>
+        <source>operator: hold</source>
+        <translation>操作员：保持</translation>
+    </message>
+    <message>
+        <source>operator: start</source>
+        <translation>操作员：启动</translation>
+    </message>
+    <message>
+        <source>operator: acknowledge</source>
+        <translation>操作员：确认</translation>
+    </message>
+    <message>
+        <source>operator: pretension</source>
+        <translation>操作员：预紧</translation>
+    </message>
+    <message>
+        <source>arm connected</source>
+        <translation>机械臂已连接</translation>
+    </message>
+    <message>
+        <source>another sequence was asked for</source>
+        <translation>已请求另一个序列</translation>
+    </message>
+    <message>
+        <source>the arm is not running: start it first</source>
+        <translation>机械臂未运行：请先启动</translation>
+    </message>
+    <message>
+        <source>a path is being traced: stop it first</source>
+        <translation>正在跟踪路径：请先停止</translation>
+    </message>
+    <message>
+        <source>initial status latched without pretension</source>
+        <translation>未预紧即锁存初始状态</translation>
+    </message>
+    <message>
+        <source>pretension reached; initial status latched</source>
+        <translation>已达到预紧；已锁存初始状态</translation>
+    </message>
+</context>
+<context>
     <name>Demo</name>
     <message>
         <source>Pretension: each joint&apos;s three cables are pulled together to the target tension while the angle loop holds the arm straight.</source>
@@ -72,6 +131,18 @@
     <message>
         <source>Demo %1/%2 — %3</source>
         <translation>演示 %1/%2 — %3</translation>
+    </message>
+    <message>
+        <source>the arm was stopped (%1)</source>
+        <translation>机械臂已停止（%1）</translation>
+    </message>
+    <message>
+        <source>its experiment was stopped (%1)</source>
+        <translation>其实验已停止（%1）</translation>
+    </message>
+    <message>
+        <source>Demo stopped: %1</source>
+        <translation>演示已停止：%1</translation>
     </message>
 </context>
 <context>
@@ -226,6 +297,26 @@ Bus load: %2</source>
         <source>Calibrate sensors…</source>
         <translation>传感器标定…</translation>
     </message>
+    <message>
+        <source>%1 — REPLAY</source>
+        <translation>%1 — 回放</translation>
+    </message>
+    <message>
+        <source>%1 — live arm held (replay)</source>
+        <translation>%1 — 实时机械臂已保持（回放中）</translation>
+    </message>
+    <message>
+        <source>REPLAY of %1 — the 3D view, gauges and charts show the recording (recording time); the live arm is held. Back to live arm, in the bar below, to operate.</source>
+        <translation>回放 %1 — 三维视图、量表和曲线显示的是记录（记录时间）；实时机械臂已保持。要操作，请点击下方栏中的“返回实时机械臂”。</translation>
+    </message>
+    <message>
+        <source>The live arm is held while the recording replays</source>
+        <translation>回放记录期间实时机械臂保持不动</translation>
+    </message>
+    <message>
+        <source>CAN arm — no live data for %1 s</source>
+        <translation>CAN 机械臂 — %1 s 无实时数据</translation>
+    </message>
 </context>
 <context>
     <name>cdhm::console::ReplayMode</name>
@@ -304,6 +395,90 @@ Bus load: %2</source>
         <source>t = %1 s: %2</source>
         <translation>t = %1 s：%2</translation>
     </message>
+    <message>
+        <source>Disconnected</source>
+        <translation>未连接</translation>
+    </message>
+    <message>
+        <source>Connected</source>
+        <translation>已连接</translation>
+    </message>
+    <message>
+        <source>Pretensioning</source>
+        <translation>预紧中</translation>
+    </message>
+    <message>
+        <source>Ready</source>
+        <translation>就绪</translation>
+    </message>
+    <message>
+        <source>Running</source>
+        <translation>运行中</translation>
+    </message>
+    <message>
+        <source>Holding</source>
+        <translation>保持中</translation>
+    </message>
+    <message>
+        <source>Fault</source>
+        <translation>故障</translation>
+    </message>
+    <message>
+        <source>E-stopped</source>
+        <translation>已急停</translation>
+    </message>
+    <message>
+        <source>Single-joint step (α1 0→10°)</source>
+        <translation>单关节阶跃（α1 0→10°）</translation>
+    </message>
+    <message>
+        <source>Single-joint step (β1 0→10°)</source>
+        <translation>单关节阶跃（β1 0→10°）</translation>
+    </message>
+    <message>
+        <source>Six-joint sequence (each 0→10°, 2 s apart)</source>
+        <translation>六关节序列（依次 0→10°，间隔 2 s）</translation>
+    </message>
+    <message>
+        <source>Single-joint sine (α1 ±10°, 8 s)</source>
+        <translation>单关节正弦（α1 ±10°，周期 8 s）</translation>
+    </message>
+    <message>
+        <source>Generator step</source>
+        <translation>发生器阶跃</translation>
+    </message>
+    <message>
+        <source>Generator sine</source>
+        <translation>发生器正弦</translation>
+    </message>
+    <message>
+        <source>fault: %1</source>
+        <translation>故障：%1</translation>
+    </message>
+    <message>
+        <source>t = %1 s: %2 done after %3 s</source>
+        <translation>t = %1 s：%2 在 %3 s 后完成</translation>
+    </message>
+    <message>
+        <source>t = %1 s: %2 stopped at %3 s: %4</source>
+        <translation>t = %1 s：%2 在 %3 s 时停止：%4</translation>
+    </message>
+    <message>
+        <source>t = %1 s: %2 refused: %3</source>
+        <translation>t = %1 s：%2 被拒绝：%3</translation>
+    </message>
+    <message numerus="yes">
+        <source>t = %1 s: %n command(s) asked before the last stop refused</source>
+        <translation>
+            <numerusform>t = %1 s：拒绝了 %n 条在上次停止之前发出的命令</numerusform>
+        </translation>
+    </message>
+    <message numerus="yes">
+        <source>t = %1 s: %n target(s) refused while stopped: acknowledge first</source>
+        <translation>
+            <numerusform>t = %1 s：停止期间拒绝了 %n 个目标：请先确认</numerusform>
+        </translation>
+    </message>
 </context>
 <context>
     <name>cdhm::widgets::ArmViewWidget</name>
@@ -318,6 +493,45 @@ Bus load: %2</source>
     <message>
         <source>3D view unavailable: OpenGL %1.%2 found, 3.3 core needed.</source>
         <translation>三维视图不可用：检测到 OpenGL %1.%2，需要 3.3 核心模式。</translation>
+    </message>
+    <message>
+        <source>Fit</source>
+        <translation>适应</translation>
+    </message>
+    <message>
+        <source>Isometric</source>
+        <translation>等轴测</translation>
+    </message>
+    <message>
+        <source>Top</source>
+        <translation>俯视</translation>
+    </message>
+    <message>
+        <source>Side</source>
+        <translation>侧视</translation>
+    </message>
+    <message>
+        <source>Follow feed</source>
+        <translation>跟随进给</translation>
+    </message>
+    <message>
+        <source>Frame the whole arm (and the path)</source>
+        <translation>框住整个机械臂（及路径）</translation>
+    </message>
+    <message>
+        <source>Keep the camera on the arm as the feed moves it</source>
+        <translation>进给移动机械臂时相机保持对准机械臂</translation>
+    </message>
+</context>
+<context>
+    <name>cdhm::widgets::BoundedSpinBox</name>
+    <message>
+        <source>%1 … %2%3</source>
+        <translation>%1 … %2%3</translation>
+    </message>
+    <message>
+        <source>Range %1</source>
+        <translation>范围 %1</translation>
     </message>
 </context>
 <context>
@@ -355,6 +569,34 @@ Motor %9 mm</source>
     <message>
         <source>follower</source>
         <translation>从动绳</translation>
+    </message>
+    <message>
+        <source>%1 mm</source>
+        <translation>%1 mm</translation>
+    </message>
+    <message>
+        <source>t = %1 s: cable %2 back within the ±%3 mm band (ε − ε_d %4)</source>
+        <translation>t = %1 s：绳索 %2 回到 ±%3 mm 带内（ε − ε_d %4）</translation>
+    </message>
+    <message>
+        <source>t = %1 s: cable %2 %3: ε − ε_d %4, beyond the ±%5 mm band</source>
+        <translation>t = %1 s：绳索 %2 %3：ε − ε_d %4，超出 ±%5 mm 带</translation>
+    </message>
+    <message>
+        <source>slackening</source>
+        <translation>松弛</translation>
+    </message>
+    <message>
+        <source>over-stretched</source>
+        <translation>过度拉伸</translation>
+    </message>
+    <message>
+        <source>No live data for %1 s: the last values, greyed</source>
+        <translation>%1 s 无实时数据：显示最后的值（灰色）</translation>
+    </message>
+    <message>
+        <source>Worst: cable %1 (J%2) %3 mm from ε_d    Bars: ε − ε_d, ±%4 mm; green: the ±%5 mm band; red frame: outside it; P puller, F follower</source>
+        <translation>最差：绳索 %1（J%2）偏离 ε_d %3 mm    柱：ε − ε_d，±%4 mm；绿色：±%5 mm 带；红框：超出；P 主动，F 从动</translation>
     </message>
 </context>
 <context>
@@ -847,24 +1089,24 @@ Motor %9 mm</source>
         <source>Applied: %1</source>
         <translation>已应用：%1</translation>
     </message>
+    <message>
+        <source>Puller–follower (the paper&apos;s law)</source>
+        <translation>主从控制（论文的控制律）</translation>
+    </message>
+    <message>
+        <source>Angle only (no elongation loop)</source>
+        <translation>仅角度（无伸长环）</translation>
+    </message>
+    <message>
+        <source>Puller–follower with feedforward (default)</source>
+        <translation>带前馈的主从控制（默认）</translation>
+    </message>
 </context>
 <context>
     <name>cdhm::widgets::JointTargetPanel</name>
     <message>
-        <source>Generator stopped</source>
-        <translation>信号发生器已停止</translation>
-    </message>
-    <message>
         <source>Joint</source>
         <translation>关节</translation>
-    </message>
-    <message>
-        <source>α (deg)</source>
-        <translation>α（度）</translation>
-    </message>
-    <message>
-        <source>β (deg)</source>
-        <translation>β（度）</translation>
     </message>
     <message>
         <source>J%1</source>
@@ -873,10 +1115,6 @@ Motor %9 mm</source>
     <message>
         <source> °</source>
         <translation> °</translation>
-    </message>
-    <message>
-        <source>Soft limit ±%1°</source>
-        <translation>软限位 ±%1°</translation>
     </message>
     <message>
         <source>Apply</source>
@@ -889,22 +1127,6 @@ Motor %9 mm</source>
     <message>
         <source>Hold current</source>
         <translation>保持当前位置</translation>
-    </message>
-    <message>
-        <source>Single-joint step (α1 0→10°)</source>
-        <translation>单关节阶跃（α1 0→10°）</translation>
-    </message>
-    <message>
-        <source>Single-joint step (β1 0→10°)</source>
-        <translation>单关节阶跃（β1 0→10°）</translation>
-    </message>
-    <message>
-        <source>Six-joint sequence (each 0→10°, 2 s apart)</source>
-        <translation>六关节序列（依次 0→10°，间隔 2 s）</translation>
-    </message>
-    <message>
-        <source>Single-joint sine (α1 ±10°, 8 s)</source>
-        <translation>单关节正弦（α1 ±10°，周期 8 s）</translation>
     </message>
     <message>
         <source>Run preset</source>
@@ -943,16 +1165,98 @@ Motor %9 mm</source>
         <translation>预设与信号发生器</translation>
     </message>
     <message>
-        <source>Targets applied</source>
-        <translation>目标已应用</translation>
-    </message>
-    <message>
-        <source>Running: %1</source>
-        <translation>正在运行：%1</translation>
-    </message>
-    <message>
         <source>%1 done</source>
         <translation>%1 已完成</translation>
+    </message>
+    <message>
+        <source>%1: %2 refused, the range is %3</source>
+        <translation>%1：%2 被拒绝，范围为 %3</translation>
+    </message>
+    <message>
+        <source>α (deg, ±%1)</source>
+        <translation>α（度，±%1）</translation>
+    </message>
+    <message>
+        <source>β (deg, ±%1)</source>
+        <translation>β（度，±%1）</translation>
+    </message>
+    <message>
+        <source>Target of %1 (soft limit ±%2°)</source>
+        <translation>%1 的目标（软限位 ±%2°）</translation>
+    </message>
+    <message>
+        <source>Send the edited targets (marked) to the arm</source>
+        <translation>将编辑过的目标（已标记）发送给机械臂</translation>
+    </message>
+    <message>
+        <source>Fill every editor with 0°; Apply sends them</source>
+        <translation>所有输入框填入 0°；点击“应用”发送</translation>
+    </message>
+    <message>
+        <source>Make the measured pose the targets, at once</source>
+        <translation>立即以测量姿态作为目标</translation>
+    </message>
+    <message>
+        <source>Generator amplitude</source>
+        <translation>发生器幅值</translation>
+    </message>
+    <message>
+        <source>Generator period (sine)</source>
+        <translation>发生器周期（正弦）</translation>
+    </message>
+    <message>
+        <source>Stop the running preset or generator; the arm keeps its present targets</source>
+        <translation>停止正在运行的预设或发生器；机械臂保持当前目标</translation>
+    </message>
+    <message>
+        <source>Acknowledge the stop first</source>
+        <translation>请先确认停止</translation>
+    </message>
+    <message>
+        <source>J%1 %2</source>
+        <translation>J%1 %2</translation>
+    </message>
+    <message>
+        <source>%1 %2° → %3°</source>
+        <translation>%1 %2° → %3°</translation>
+    </message>
+    <message>
+        <source>Targets applied (unchanged)</source>
+        <translation>已应用目标（未改变）</translation>
+    </message>
+    <message>
+        <source>Targets applied: %1</source>
+        <translation>已应用目标：%1</translation>
+    </message>
+    <message>
+        <source>Zero filled in: Apply sends it</source>
+        <translation>已填入零：点击“应用”发送</translation>
+    </message>
+    <message>
+        <source>Running: %1, %2 of %3 s</source>
+        <translation>运行中：%1，%2 / %3 s</translation>
+    </message>
+    <message>
+        <source>Running: %1, %2 s (until stopped)</source>
+        <translation>运行中：%1，%2 s（直到停止）</translation>
+    </message>
+    <message>
+        <source>%1 stopped at %2 s: %3</source>
+        <translation>%1 在 %2 s 时停止：%3</translation>
+    </message>
+    <message>
+        <source>%1 refused: %2</source>
+        <translation>%1 被拒绝：%2</translation>
+    </message>
+    <message numerus="yes">
+        <source>%n target(s) edited, not applied (bold)</source>
+        <translation>
+            <numerusform>%n 个目标已编辑但未应用（粗体）</numerusform>
+        </translation>
+    </message>
+    <message>
+        <source>Generator refused: %1</source>
+        <translation>发生器被拒绝：%1</translation>
     </message>
 </context>
 <context>
@@ -1069,6 +1373,22 @@ Motor %9 mm</source>
         <source>%1: cannot be written</source>
         <translation>%1：无法写入</translation>
     </message>
+    <message>
+        <source>t (s, recording time)</source>
+        <translation>t（s，记录时间）</translation>
+    </message>
+    <message>
+        <source>Joint %1</source>
+        <translation>关节 %1</translation>
+    </message>
+    <message>
+        <source>The joint the chart shows (also: click it in the 3D view)</source>
+        <translation>曲线显示的关节（也可在三维视图中点击）</translation>
+    </message>
+    <message>
+        <source>No live data since t = %1 s (%2 s ago): %3</source>
+        <translation>自 t = %1 s 起无实时数据（%2 s 前）：%3</translation>
+    </message>
 </context>
 <context>
     <name>cdhm::widgets::OperationPanel</name>
@@ -1120,6 +1440,14 @@ Motor %9 mm</source>
         <source>This arm reports no cable tension (the CAN protocol carries none): pretension it beforehand, then use Enable without pretension.</source>
         <translation>该机械臂不报告绳索张力（CAN 协议不传输张力）：请事先完成预紧，然后使用“不预紧直接使能”。</translation>
     </message>
+    <message>
+        <source>This fault needs the arm connected anew: Arm → Connect to CAN arm…</source>
+        <translation>此故障需要重新连接机械臂：机械臂 → 连接 CAN 机械臂…</translation>
+    </message>
+    <message>
+        <source>FAULT %1— %2. Every motor is held. Reconnect the arm to continue (Arm → Connect to CAN arm…): acknowledging cannot clear this fault.</source>
+        <translation>故障 %1— %2。所有电机保持。请重新连接机械臂以继续（机械臂 → 连接 CAN 机械臂…）：确认无法清除此故障。</translation>
+    </message>
 </context>
 <context>
     <name>cdhm::widgets::ReplayBar</name>
@@ -1164,7 +1492,7 @@ Motor %9 mm</source>
     <name>cdhm::widgets::SensorConsistencyWidget</name>
     <message>
         <source>Each sensor against the angle the motors imply (cable lengths and modelled stretch); residual = measured − implied, mean over 0.5 s. Judged under puller-follower-ff only.</source>
-        <translation>每个传感器与电机推算角度（由缆绳长度和建模伸长得出）的比较；残差 = 测量值 − 推算值，0.5 s 平均。仅在 puller-follower-ff 控制律下判定。</translation>
+        <translation>每个传感器与电机推算角度（由缆绳长度和建模伸长得出）的比较；残差 = 测量值 − 推算值，0.5 s 平均。仅在带前馈的主从控制律下判定。</translation>
     </message>
     <message>
         <source>Sensor</source>
@@ -1420,6 +1748,26 @@ Motor %9 mm</source>
         <source>Save…</source>
         <translation>保存…</translation>
     </message>
+    <message>
+        <source>Paper-like curve</source>
+        <translation>类论文曲线</translation>
+    </message>
+    <message>
+        <source>Arc</source>
+        <translation>圆弧</translation>
+    </message>
+    <message>
+        <source>S-curve</source>
+        <translation>S 形曲线</translation>
+    </message>
+    <message>
+        <source>Helix</source>
+        <translation>螺旋线</translation>
+    </message>
+    <message>
+        <source>Straight</source>
+        <translation>直线</translation>
+    </message>
 </context>
 <context>
     <name>main</name>
@@ -1452,10 +1800,6 @@ Motor %9 mm</source>
         <translation>截图前运行的秒数（默认 8）。</translation>
     </message>
     <message>
-        <source>Preset to run for the screenshot: %1.</source>
-        <translation>截图时运行的预设：%1。</translation>
-    </message>
-    <message>
         <source>Record the session to DIR (telemetry, events, header).</source>
         <translation>将会话记录到 DIR（遥测、事件、文件头）。</translation>
     </message>
@@ -1468,8 +1812,20 @@ Motor %9 mm</source>
         <translation>与 --can 一起使用：等待每个接口的秒数（默认 2）。</translation>
     </message>
     <message>
-        <source>Path preset to load in the trajectory panel (%1); with --screenshot it is traced once the arm runs.</source>
-        <translation>在轨迹面板中加载的路径预设（%1）；与 --screenshot 一起使用时，机械臂运行后即沿该路径跟踪。</translation>
+        <source>Fill the screen with the window (under Xvfb, which has no window manager to maximise it).</source>
+        <translation>窗口填满屏幕（在没有窗口管理器可最大化窗口的 Xvfb 下）。</translation>
+    </message>
+    <message>
+        <source>Pretension (on CAN: enable) and start the arm at launch; then run --preset or trace --path.</source>
+        <translation>启动时预紧（CAN 上：使能）并启动机械臂；然后运行 --preset 或跟踪 --path。</translation>
+    </message>
+    <message>
+        <source>Preset to run once the arm runs (with --run or --screenshot): %1.</source>
+        <translation>机械臂运行后要执行的预设（配合 --run 或 --screenshot）：%1。</translation>
+    </message>
+    <message>
+        <source>Path preset to load in the trajectory panel (%1); with --run or --screenshot it is traced once the arm runs.</source>
+        <translation>在轨迹面板中加载的路径预设（%1）；配合 --run 或 --screenshot 时，机械臂运行后即跟踪它。</translation>
     </message>
 </context>
 </TS>

@@ -8,26 +8,115 @@
 #include <QMouseEvent>
 #include <QOffscreenSurface>
 #include <QOpenGLContext>
+#include <QHBoxLayout>
+#include <QPushButton>
+#include <QVBoxLayout>
 #include <QWheelEvent>
 #include <cmath>
 
 namespace cdhm::widgets {
 
-ArmViewWidget::ArmViewWidget(const model::ArmModel& model, QWidget* parent) : QOpenGLWidget(parent), m_scene(model) {
+void ArmGlWindow::initializeGL() { m_owner.initializeGL(); }
+void ArmGlWindow::paintGL() { m_owner.paintGL(); }
+void ArmGlWindow::mousePressEvent(QMouseEvent* e) { m_owner.mousePressEvent(e); }
+void ArmGlWindow::mouseMoveEvent(QMouseEvent* e) { m_owner.mouseMoveEvent(e); }
+void ArmGlWindow::mouseReleaseEvent(QMouseEvent* e) { m_owner.mouseReleaseEvent(e); }
+void ArmGlWindow::wheelEvent(QWheelEvent* e) { m_owner.wheelEvent(e); }
+
+ArmViewWidget::ArmViewWidget(const model::ArmModel& model, QWidget* parent) : QWidget(parent), m_scene(model) {
   setMinimumSize(320, 240);
   setFocusPolicy(Qt::ClickFocus);
+  m_window = new ArmGlWindow(*this);
+  QWidget* container = m_container = QWidget::createWindowContainer(m_window, this);
+  container->setFocusPolicy(Qt::ClickFocus);
+  // Camera buttons in a bar of their own (widgets over a native GL window would be hidden by it).
+  m_camera_bar = new QWidget(this);
+  auto* bar = new QHBoxLayout(m_camera_bar);
+  bar->setContentsMargins(4, 2, 4, 2);
+  auto button = [this, bar](const char* name, auto slot) {
+    auto* b = new QPushButton(m_camera_bar);
+    b->setObjectName(name);
+    connect(b, &QPushButton::clicked, this, slot);
+    bar->addWidget(b);
+    return b;
+  };
+  button("cameraFit", [this] { fit(); });
+  button("cameraIso", [this] { setPreset(Preset::kIso); });
+  button("cameraTop", [this] { setPreset(Preset::kTop); });
+  button("cameraSide", [this] { setPreset(Preset::kSide); });
+  QPushButton* follow = button("cameraFollow", [this](bool on) { setFollowFeed(on); });
+  follow->setCheckable(true);
+  bar->addStretch(1);
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(0, 0, 0, 0);
+  layout->setSpacing(0);
+  layout->addWidget(m_camera_bar);
+  layout->addWidget(container, 1);
+  retranslate();
+  m_frame_timer = new QTimer(this);
+  m_frame_timer->setSingleShot(true);
+  connect(m_frame_timer, &QTimer::timeout, this, &ArmViewWidget::rebuildScene);
   const int n = model.angles(), c = model.cables();
   m_scene.update(Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n), 0.0, Eigen::VectorXd::Zero(c), m_band_m, 0);
 }
 
 ArmViewWidget::~ArmViewWidget() {
-  // ~QOpenGLWidget destroys the context after this destructor has run: the lambda connected to
-  // aboutToBeDestroyed would then call releaseGl() on a destroyed object (UBSan found it).
-  if (context() != nullptr) disconnect(context(), &QOpenGLContext::aboutToBeDestroyed, this, nullptr);
-  makeCurrent();
-  releaseGl();
-  doneCurrent();
+  // The window (and its context) is destroyed after this destructor has run: the lambda connected
+  // to aboutToBeDestroyed would then call releaseGl() on a destroyed object (UBSan found it).
+  if (QOpenGLContext* ctx = m_window->context()) {
+    disconnect(ctx, &QOpenGLContext::aboutToBeDestroyed, this, nullptr);
+    m_window->makeCurrent();
+    releaseGl();
+    m_window->doneCurrent();
+  }
 }
+
+void ArmViewWidget::requestFrame() { m_window->update(); }
+
+void ArmViewWidget::retranslate() {
+  const std::pair<const char*, QString> texts[] = {{"cameraFit", tr("Fit")},   {"cameraIso", tr("Isometric")}, {"cameraTop", tr("Top")},
+                                                   {"cameraSide", tr("Side")}, {"cameraFollow", tr("Follow feed")}};
+  for (const auto& [name, text] : texts)
+    if (auto* b = m_camera_bar->findChild<QPushButton*>(name)) b->setText(text);
+  m_camera_bar->findChild<QPushButton*>("cameraFit")->setToolTip(tr("Frame the whole arm (and the path)"));
+  m_camera_bar->findChild<QPushButton*>("cameraFollow")->setToolTip(tr("Keep the camera on the arm as the feed moves it"));
+}
+
+void ArmViewWidget::changeEvent(QEvent* e) {
+  if (e->type() == QEvent::LanguageChange) retranslate();
+  QWidget::changeEvent(e);
+}
+
+void ArmViewWidget::fit() {
+  // The arm from the actuation box to the tip, and the path when one is drawn: the camera looks
+  // at the box's centre from far enough that it fits both ways at the 40° vertical field of view.
+  Eigen::AlignedBox3d box(m_scene.jointCenters().front());
+  for (const Eigen::Vector3d& c : m_scene.jointCenters()) box.extend(c);
+  box.extend(m_scene.tip());
+  box.extend(Eigen::Vector3d(m_shown_feed - 0.3, 0, 0));
+  for (const Eigen::Vector3d& p : m_scene.pathOverlay().polyline) box.extend(p);
+  const Eigen::Vector3d c = box.center();
+  m_target = QVector3D(float(c.x()), float(c.y()), float(c.z()));
+  const double radius = 0.5 * box.diagonal().norm() + 0.05;
+  const double aspect = double(std::max(1, m_window->width())) / std::max(1, m_window->height());
+  const double half_v = qDegreesToRadians(20.0), half_h = std::atan(std::tan(half_v) * aspect);
+  m_distance = float(std::clamp(radius / std::sin(std::min(half_v, half_h)), 0.5, 20.0));
+  m_followed_feed = m_shown_feed;
+  requestFrame();
+}
+
+void ArmViewWidget::setFollowFeed(bool on) {
+  m_follow_feed = on;
+  m_followed_feed = m_shown_feed;
+  if (auto* b = m_camera_bar->findChild<QPushButton*>("cameraFollow")) {
+    const QSignalBlocker quiet(b);
+    b->setChecked(on);
+  }
+}
+
+QImage ArmViewWidget::grabFramebuffer() { return m_window->grabFramebuffer(); }
+
+QRect ArmViewWidget::glArea() const { return m_container->geometry(); }
 
 QString ArmViewWidget::unavailableReason() {
   const QString platform = QGuiApplication::platformName();
@@ -83,10 +172,10 @@ void ArmViewWidget::releaseGl() {
 void ArmViewWidget::initializeGL() {
   initializeOpenGLFunctions();
   // GL resources go with the context, not with the widget's destructor alone.
-  connect(context(), &QOpenGLContext::aboutToBeDestroyed, this, [this] {
-    makeCurrent();
+  connect(m_window->context(), &QOpenGLContext::aboutToBeDestroyed, this, [this] {
+    m_window->makeCurrent();
     releaseGl();
-    doneCurrent();
+    m_window->doneCurrent();
   });
   m_program = new QOpenGLShaderProgram;
   m_program->addShaderFromSourceFile(QOpenGLShader::Vertex, ":/shaders/arm.vert");
@@ -98,11 +187,9 @@ void ArmViewWidget::initializeGL() {
   m_gl_ready = true;
 }
 
-void ArmViewWidget::resizeGL(int, int) {}
-
 QMatrix4x4 ArmViewWidget::viewProjection() const {
   QMatrix4x4 proj, view;
-  proj.perspective(40.0f, float(width()) / float(std::max(1, height())), 0.02f, 50.0f);
+  proj.perspective(40.0f, float(m_window->width()) / float(std::max(1, m_window->height())), 0.02f, 50.0f);
   const float yaw = qDegreesToRadians(m_yaw_deg), pitch = qDegreesToRadians(m_pitch_deg);
   const QVector3D eye = m_target + m_distance * QVector3D(std::cos(pitch) * std::cos(yaw), std::cos(pitch) * std::sin(yaw), std::sin(pitch));
   view.lookAt(eye, m_target, QVector3D(0, 0, 1));
@@ -110,6 +197,7 @@ QMatrix4x4 ArmViewWidget::viewProjection() const {
 }
 
 void ArmViewWidget::paintGL() {
+  ++m_frames;
   glClearColor(0.13f, 0.14f, 0.17f, 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   if (!m_gl_ready || !m_program->isLinked()) return;
@@ -137,26 +225,64 @@ void ArmViewWidget::paintGL() {
 }
 
 void ArmViewWidget::showSnapshot(const runtime::ArmSnapshot& s) {
-  m_scene.update(s.angles_rad, s.desired_rad, s.feed_m, s.eps_m, m_band_m, m_selected);
-  update();
+  // Thresholds of a visible change. At the default framing a pixel is about 2 mm; 0.15° of a
+  // joint moves the tip of the 1 m arm 2.6 mm. Holding still, the sensors' noise moves the shown
+  // angles by up to 0.1° and the elongations by up to 0.16 mm from one snapshot to the next
+  // (measured: docs/performance.md), which is no information; 0.2 mm is 5 % of the cables' colour
+  // ramp over the ±2 mm band. 0.5 mm of feed.
+  constexpr double kAngleRad = 0.15 * 3.14159265358979323846 / 180.0, kEpsM = 2e-4, kFeedM = 5e-4;
+  auto moved = [](const Eigen::VectorXd& a, const Eigen::VectorXd& b, double tol) {
+    return a.size() != b.size() || (a - b).cwiseAbs().maxCoeff() > tol;
+  };
+  if (m_shown && !moved(s.angles_rad, m_shown_angles, kAngleRad) && !moved(s.desired_rad, m_shown_desired, kAngleRad) &&
+      !moved(s.eps_m, m_shown_eps, kEpsM) && std::abs(s.feed_m - m_shown_feed) <= kFeedM)
+    return;
+  m_shown_angles = s.angles_rad;
+  m_shown_desired = s.desired_rad;
+  m_shown_eps = s.eps_m;
+  m_shown_feed = s.feed_m;
+  m_shown = true;
+  if (m_since_rebuild.isValid() && m_since_rebuild.elapsed() < kMinFrameMs) {
+    if (!m_frame_timer->isActive()) m_frame_timer->start(int(kMinFrameMs - m_since_rebuild.elapsed()));
+    return;
+  }
+  rebuildScene();
+}
+
+void ArmViewWidget::rebuildScene() {
+  if (!m_shown) return;
+  // The first framing once the view has its size (the default camera would cut the arm off).
+  if (!m_fitted && m_window->isExposed()) {
+    m_fitted = true;
+    m_scene.update(m_shown_angles, m_shown_desired, m_shown_feed, m_shown_eps, m_band_m, m_selected);
+    fit();
+  }
+  if (m_follow_feed) {
+    m_target.setX(m_target.x() + float(m_shown_feed - m_followed_feed));
+    m_followed_feed = m_shown_feed;
+  }
+  m_frame_timer->stop();
+  m_since_rebuild.start();
+  m_scene.update(m_shown_angles, m_shown_desired, m_shown_feed, m_shown_eps, m_band_m, m_selected);
+  requestFrame();
+}
+
+void ArmViewWidget::setSafeBand(double band_m) {
+  m_band_m = band_m;
+  rebuildScene();
 }
 
 void ArmViewWidget::setPathOverlay(const ArmScene::PathOverlay& overlay) {
-  // A new path: frame the feed rail and the whole path.
-  if (!overlay.polyline.empty() && overlay.polyline != m_scene.pathOverlay().polyline) {
-    Eigen::AlignedBox3d box(Eigen::Vector3d(-0.3, 0, 0));
-    for (const Eigen::Vector3d& p : overlay.polyline) box.extend(p);
-    const Eigen::Vector3d c = box.center();
-    m_target = QVector3D(float(c.x()), float(c.y()), float(c.z()));
-    m_distance = std::clamp(float(box.diagonal().norm() * 1.25), 2.6f, 20.0f);
-  }
+  // A new path: frame the arm and the whole path.
+  const bool new_path = !overlay.polyline.empty() && overlay.polyline != m_scene.pathOverlay().polyline;
   m_scene.setPathOverlay(overlay);
-  update();
+  if (new_path) fit();
+  requestFrame();
 }
 
 void ArmViewWidget::selectJoint(int joint) {
   m_selected = joint;
-  update();
+  rebuildScene();
 }
 
 void ArmViewWidget::setPreset(Preset preset) {
@@ -165,9 +291,7 @@ void ArmViewWidget::setPreset(Preset preset) {
     case Preset::kTop: m_yaw_deg = -90; m_pitch_deg = 89; break;
     case Preset::kSide: m_yaw_deg = -90; m_pitch_deg = 0; break;
   }
-  m_distance = 2.6f;
-  m_target = {1.2f, 0.0f, 0.0f};
-  update();
+  fit();
 }
 
 void ArmViewWidget::mousePressEvent(QMouseEvent* e) {
@@ -186,7 +310,7 @@ void ArmViewWidget::mouseMoveEvent(QMouseEvent* e) {
     const QVector3D right(-std::sin(yaw), std::cos(yaw), 0);
     m_target += (-d.x() * right + d.y() * QVector3D(0, 0, 1)) * (0.0015f * m_distance);
   }
-  update();
+  requestFrame();
 }
 
 void ArmViewWidget::mouseReleaseEvent(QMouseEvent* e) {
@@ -198,7 +322,7 @@ void ArmViewWidget::mouseReleaseEvent(QMouseEvent* e) {
     const auto& centres = m_scene.jointCenters();
     for (size_t i = 0; i < centres.size(); ++i) {
       const QVector3D ndc = vp.map(QVector3D(float(centres[i].x()), float(centres[i].y()), float(centres[i].z())));
-      const QPointF px((ndc.x() + 1) * 0.5 * width(), (1 - ndc.y()) * 0.5 * height());
+      const QPointF px((ndc.x() + 1) * 0.5 * m_window->width(), (1 - ndc.y()) * 0.5 * m_window->height());
       const double dist = std::hypot(px.x() - e->position().x(), px.y() - e->position().y());
       if (dist < best_d) {
         best_d = dist;
@@ -215,7 +339,7 @@ void ArmViewWidget::mouseReleaseEvent(QMouseEvent* e) {
 
 void ArmViewWidget::wheelEvent(QWheelEvent* e) {
   m_distance = std::clamp(m_distance * std::pow(0.999f, float(e->angleDelta().y())), 0.2f, 20.0f);
-  update();
+  requestFrame();
 }
 
 }  // namespace cdhm::widgets

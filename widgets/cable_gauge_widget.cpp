@@ -16,8 +16,10 @@ CableGaugeWidget::CableGaugeWidget(const model::ArmModel& model, QWidget* parent
       m_eps_m(model.cables(), 0.0),
       m_tension_N(model.cables(), std::nan("")),
       m_motor_m(model.cables(), 0.0),
-      m_roles(model.cables(), control::CableRole::kPuller) {
-  setMinimumHeight(140);
+      m_roles(model.cables(), control::CableRole::kPuller),
+      m_alarms(model.cables(), Alarm::kNone),
+      m_painted(model.cables(), Painted{0.0, std::nan(""), 0.0, control::CableRole::kPuller}) {
+  setMinimumHeight(150);
   setMouseTracking(true);
 }
 
@@ -27,13 +29,72 @@ void CableGaugeWidget::setSafeBand(double band_m) {
 }
 
 void CableGaugeWidget::showSnapshot(const runtime::ArmSnapshot& s) {
+  // Repainted only for a visible change: 0.1 mm of elongation (the numbers' last digit; holding
+  // still the sensors' noise moves ε by up to 0.16 mm between snapshots), a role, 1 N of tension
+  // or 0.1 mm of motor travel.
+  auto differs = [](double a, double b, double tol) { return std::isnan(a) != std::isnan(b) || std::abs(a - b) > tol; };
+  // Stale data (readings stopped): greyed, with its age (a change of a second is a change).
+  const double stale_since = s.stale_since_s;
+  bool changed = (stale_since >= 0) != (m_stale_since_s >= 0) ||
+                 (stale_since >= 0 && std::floor(s.t_s - stale_since) != std::floor(m_t_s - m_stale_since_s));
+  m_stale_since_s = stale_since;
+  m_t_s = s.t_s;
+  if (stale_since >= 0) {
+    if (changed) update();
+    return;
+  }
+  // The values are always the newest (tooltips, colours, alarms); the repaint waits for a change
+  // from what was last painted.
   for (int j = 0; j < m_arm.cables(); ++j) {
+    changed = changed || differs(s.eps_m[j], m_painted[j].eps_m, 1e-4) || s.roles[j] != m_painted[j].role ||
+              differs(s.tension_N[j], m_painted[j].tension_N, 1.0) || differs(s.motor_m[j], m_painted[j].motor_m, 1e-4);
     m_eps_m[j] = s.eps_m[j];
     m_tension_N[j] = s.tension_N[j];
     m_motor_m[j] = s.motor_m[j];
     m_roles[j] = s.roles[j];
   }
+  // Band breaches and returns while the arm runs, each once, for the event log (before the latch
+  // and while pretensioning the elongations mean nothing yet).
+  for (int j = 0; j < m_arm.cables(); ++j) {
+    const Alarm a = alarm(j);
+    if (a == m_alarms[j]) continue;
+    if (s.state != runtime::State::kRunning && s.state != runtime::State::kHolding) {
+      m_alarms[j] = a;
+      continue;
+    }
+    const QString eps = tr("%1 mm").arg((m_eps_m[j] - m_arm.controller.eps_desired_m) * 1000, 0, 'f', 2);
+    if (a == Alarm::kNone)
+      emit bandChanged(tr("t = %1 s: cable %2 back within the ±%3 mm band (ε − ε_d %4)").arg(s.t_s, 0, 'f', 2).arg(j + 1).arg(m_band_m * 1000, 0, 'f', 1).arg(eps));
+    else
+      emit bandChanged(tr("t = %1 s: cable %2 %3: ε − ε_d %4, beyond the ±%5 mm band")
+                           .arg(s.t_s, 0, 'f', 2)
+                           .arg(j + 1)
+                           .arg(a == Alarm::kSlack ? tr("slackening") : tr("over-stretched"))
+                           .arg(eps)
+                           .arg(m_band_m * 1000, 0, 'f', 1));
+    m_alarms[j] = a;
+  }
+  if (!changed) return;
+  for (int j = 0; j < m_arm.cables(); ++j) m_painted[j] = {m_eps_m[j], m_tension_N[j], m_motor_m[j], m_roles[j]};
   update();
+}
+
+int CableGaugeWidget::worstCable() const {
+  int worst = 0;
+  for (int j = 1; j < m_arm.cables(); ++j)
+    if (std::abs(m_eps_m[j] - m_arm.controller.eps_desired_m) > std::abs(m_eps_m[worst] - m_arm.controller.eps_desired_m)) worst = j;
+  return worst;
+}
+
+QString CableGaugeWidget::summaryText() const {
+  if (stale()) return tr("No live data for %1 s: the last values, greyed").arg(m_t_s - m_stale_since_s, 0, 'f', 0);
+  const int w = worstCable();
+  return tr("Worst: cable %1 (J%2) %3 mm from ε_d    Bars: ε − ε_d, ±%4 mm; green: the ±%5 mm band; red frame: outside it; P puller, F follower")
+      .arg(w + 1)
+      .arg(w % m_arm.joints() + 1)
+      .arg((m_eps_m[w] - m_arm.controller.eps_desired_m) * 1000, 0, 'f', 2)
+      .arg(1.5 * m_band_m * 1000, 0, 'f', 1)
+      .arg(m_band_m * 1000, 0, 'f', 1);
 }
 
 QColor CableGaugeWidget::gaugeColor(int j) const { return elongationColor(m_eps_m[j], m_arm.controller.eps_desired_m, m_band_m); }
@@ -53,7 +114,7 @@ QRect CableGaugeWidget::gaugeRect(int j) const {
   const double group_w = double(width() - 10) / m_arm.joints();
   const int bar_w = std::max(6, int(group_w / 3.0) - 4);
   const int x = 5 + int(joint * group_w) + local * (bar_w + 3) + 2;
-  return QRect(x, 18, bar_w, height() - 40);
+  return QRect(x, 18, bar_w, height() - 56);
 }
 
 void CableGaugeWidget::paintEvent(QPaintEvent*) {
@@ -81,7 +142,15 @@ void CableGaugeWidget::paintEvent(QPaintEvent*) {
     }
     p.setPen(palette().windowText().color());
     p.drawText(QRect(r.left() - 2, r.bottom() + 2, r.width() + 4, 14), Qt::AlignHCenter, QString(roleLetter(j)));
+    // The number where the bar is wide enough for it (mm from ε_d).
+    if (r.width() >= 30) {
+      p.setPen(QColor(235, 235, 235));
+      p.drawText(r.adjusted(0, 2, 0, 0), Qt::AlignHCenter | Qt::AlignTop, QString::number(rel * 1000, 'f', 1));
+    }
   }
+  if (stale()) p.fillRect(rect(), QColor(128, 128, 128, 150));
+  p.setPen(stale() ? QColor(255, 255, 255) : palette().windowText().color());
+  p.drawText(QRect(5, height() - 20, width() - 10, 18), Qt::AlignLeft | Qt::AlignVCenter, summaryText());
   // Joint labels.
   for (int i = 0; i < m_arm.joints(); ++i) {
     const QRect a = gaugeRect(i), c = gaugeRect(i + 2 * m_arm.joints());

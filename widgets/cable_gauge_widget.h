@@ -25,9 +25,19 @@ class CableGaugeWidget : public QWidget {
   QChar roleLetter(int j) const;
   /// The gauge rectangle of cable j in widget coordinates.
   QRect gaugeRect(int j) const;
+  /// The cable furthest from ε_d (0-based) and the legend line under the gauges ("worst: cable 13
+  /// +1.14 mm …"), as drawn.
+  int worstCable() const;
+  QString summaryText() const;
+  /// Whether the gauges show stale data (greyed: a CAN fault stopped the readings).
+  bool stale() const { return m_stale_since_s >= 0; }
 
  public slots:
   void showSnapshot(const cdhm::runtime::ArmSnapshot& snapshot);
+
+ signals:
+  /// A cable left the safe band or came back into it (for the event log).
+  void bandChanged(const QString& text);
 
  protected:
   void paintEvent(QPaintEvent*) override;
@@ -39,6 +49,13 @@ class CableGaugeWidget : public QWidget {
   double m_band_m = 0.002;
   std::vector<double> m_eps_m, m_tension_N, m_motor_m;
   std::vector<control::CableRole> m_roles;
+  std::vector<Alarm> m_alarms;  // as last told (bandChanged)
+  struct Painted {
+    double eps_m, tension_N, motor_m;
+    control::CableRole role;
+  };
+  std::vector<Painted> m_painted;  // what the last repaint showed
+  double m_t_s = 0, m_stale_since_s = -1;
 };
 
 }  // namespace cdhm::widgets

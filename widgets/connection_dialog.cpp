@@ -52,9 +52,12 @@ ConnectionDialog::ConnectionDialog(const QStringList& bus_names, const QStringLi
   m_status->setWordWrap(true);
   m_status->setTextInteractionFlags(Qt::TextSelectableByMouse);
   m_form = new QFormLayout;
-  m_form->addRow(QString(), m_plugin);
-  m_form->addRow(QString(), m_interfaces);
-  m_form->addRow(QString(), m_timeout);
+  // Labels made here (addRow with an empty string makes none, and retranslate() names them).
+  for (QWidget* w : std::initializer_list<QWidget*>{m_plugin, m_interfaces, m_timeout}) {
+    auto* label = new QLabel;
+    label->setBuddy(w);
+    m_form->addRow(label, w);
+  }
 
   m_connect = new QPushButton;
   m_connect->setObjectName("connect");

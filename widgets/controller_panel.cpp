@@ -40,8 +40,12 @@ ControllerPanel::ControllerPanel(const model::ArmModel& model, QWidget* parent) 
   apply_btn->setObjectName("applyController");
   connect(apply_btn, &QPushButton::clicked, this, &ControllerPanel::apply);
   m_form = new QFormLayout(this);
-  for (QWidget* w : std::initializer_list<QWidget*>{m_type, m_k_theta, m_k_eps, m_dz_alpha, m_dz_beta, m_eps_d, m_speed, m_rate})
-    m_form->addRow(QString(), w);
+  // Labels made here (addRow with an empty string makes none, and retranslate() names them).
+  for (QWidget* w : std::initializer_list<QWidget*>{m_type, m_k_theta, m_k_eps, m_dz_alpha, m_dz_beta, m_eps_d, m_speed, m_rate}) {
+    auto* label = new QLabel;
+    label->setBuddy(w);
+    m_form->addRow(label, w);
+  }
   m_form->addRow(apply_btn);
   m_form->addRow(m_status);
   retranslate();
@@ -55,6 +59,12 @@ void ControllerPanel::retranslate() {
   for (int row = 0; row < labels.size(); ++row)
     if (auto* item = m_form->itemAt(row, QFormLayout::LabelRole))
       if (auto* label = qobject_cast<QLabel*>(item->widget())) label->setText(labels[row]);
+  // The laws by name for the operator (the data is the arm file's identifier).
+  const std::pair<model::ControllerType, QString> laws[] = {{model::ControllerType::kPullerFollower, tr("Puller–follower (the paper's law)")},
+                                                            {model::ControllerType::kAngleOnly, tr("Angle only (no elongation loop)")},
+                                                            {model::ControllerType::kPullerFollowerFf, tr("Puller–follower with feedforward (default)")}};
+  for (const auto& [type, text] : laws)
+    if (const int k = m_type->findData(static_cast<int>(type)); k >= 0) m_type->setItemText(k, text);
   m_k_theta->setSuffix(tr(" 1/s"));
   m_k_eps->setSuffix(tr(" 1/s"));
   m_dz_alpha->setSuffix(tr(" °"));

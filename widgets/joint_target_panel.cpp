@@ -1,9 +1,8 @@
 #include "widgets/joint_target_panel.h"
 
 #include <QComboBox>
-#include <QEvent>
 #include <QDoubleSpinBox>
-#include <QElapsedTimer>
+#include <QEvent>
 #include <QGridLayout>
 #include <QGroupBox>
 #include <QHBoxLayout>
@@ -11,19 +10,28 @@
 #include <QPushButton>
 #include <QScrollArea>
 #include <QSlider>
-#include <QTimer>
 #include <QVBoxLayout>
 #include <cmath>
+#include <limits>
 #include <numbers>
+
+#include "core/runtime/session.h"
+#include "widgets/bounded_spin_box.h"
 
 namespace cdhm::widgets {
 namespace {
-constexpr double kDeg = std::numbers::pi / 180.0;
-}
+constexpr double kRadPerDeg = std::numbers::pi / 180.0;
+// Below this the editor and the commanded target are the same (the editors show 2 decimals).
+constexpr double kSameDeg = 0.005;
+}  // namespace
 
 JointTargetPanel::JointTargetPanel(const model::ArmModel& model, QWidget* parent)
-    : QWidget(parent), m_arm(model), m_measured(Eigen::VectorXd::Zero(model.angles())), m_base(Eigen::VectorXd::Zero(model.angles())) {
-  const double lim_deg = model.controller.soft_limit_rad / kDeg;
+    : QWidget(parent),
+      m_arm(model),
+      m_edited(model.angles(), false),
+      m_measured(Eigen::VectorXd::Zero(model.angles())),
+      m_commanded(Eigen::VectorXd::Zero(model.angles())) {
+  const double lim_deg = model.controller.soft_limit_rad / kRadPerDeg;
   auto* grid = new QGridLayout;
   for (int c = 0; c < 3; ++c) m_headers.push_back(new QLabel);
   grid->addWidget(m_headers[0], 0, 0);
@@ -33,17 +41,28 @@ JointTargetPanel::JointTargetPanel(const model::ArmModel& model, QWidget* parent
     m_joint_labels.push_back(new QLabel);
     grid->addWidget(m_joint_labels.back(), i + 1, 0);
     for (int axis = 0; axis < 2; ++axis) {
-      auto* spin = new QDoubleSpinBox;
+      const int k = 2 * i + axis;
+      auto* spin = new BoundedSpinBox;
       spin->setRange(-lim_deg, lim_deg);
       spin->setDecimals(2);
       spin->setSingleStep(0.5);
       spin->setObjectName(QString("target_%1_%2").arg(i + 1).arg(axis == 0 ? "alpha" : "beta"));
       auto* slider = new QSlider(Qt::Horizontal);
       slider->setRange(int(-lim_deg * 10), int(lim_deg * 10));
+      // The operator's changes (the mirror below sets both with their signals blocked).
       connect(slider, &QSlider::valueChanged, spin, [spin](int v) {
         if (std::lround(spin->value() * 10) != v) spin->setValue(v / 10.0);
       });
-      connect(spin, &QDoubleSpinBox::valueChanged, slider, [slider](double v) { slider->setValue(int(std::lround(v * 10))); });
+      connect(spin, &QDoubleSpinBox::valueChanged, this, [this, k, slider](double v) {
+        const QSignalBlocker quiet(slider);
+        slider->setValue(int(std::lround(v * 10)));
+        markEdited(k, std::abs(v - m_commanded[k] / kRadPerDeg) >= kSameDeg);
+      });
+      connect(spin, &BoundedSpinBox::entryRefused, this, [this, k, spin](const QString& entry) {
+        m_note = tr("%1: %2 refused, the range is %3").arg(axisName(k), entry, spin->rangeText());
+        m_status->setText(statusText());
+        emit message(m_note);
+      });
       grid->addWidget(spin, i + 1, 1 + 2 * axis);
       grid->addWidget(slider, i + 1, 2 + 2 * axis);
       m_spins.push_back(spin);
@@ -56,102 +75,109 @@ JointTargetPanel::JointTargetPanel(const model::ArmModel& model, QWidget* parent
   scroll->setWidget(table);
   scroll->setWidgetResizable(true);
 
-  auto* apply_btn = m_apply = new QPushButton;
-  apply_btn->setObjectName("applyTargets");
-  auto* zero_btn = m_zero = new QPushButton;
-  auto* hold_btn = m_hold = new QPushButton;
-  connect(apply_btn, &QPushButton::clicked, this, &JointTargetPanel::apply);
-  connect(zero_btn, &QPushButton::clicked, this, &JointTargetPanel::zeroAll);
-  connect(hold_btn, &QPushButton::clicked, this, &JointTargetPanel::holdCurrent);
+  m_apply = new QPushButton;
+  m_apply->setObjectName("applyTargets");
+  m_zero = new QPushButton;
+  m_zero->setObjectName("zeroTargets");
+  m_hold = new QPushButton;
+  m_hold->setObjectName("holdCurrent");
+  connect(m_apply, &QPushButton::clicked, this, &JointTargetPanel::apply);
+  connect(m_zero, &QPushButton::clicked, this, &JointTargetPanel::zeroAll);
+  connect(m_hold, &QPushButton::clicked, this, &JointTargetPanel::holdCurrent);
   auto* buttons = new QHBoxLayout;
-  buttons->addWidget(apply_btn);
-  buttons->addWidget(zero_btn);
-  buttons->addWidget(hold_btn);
+  buttons->addWidget(m_apply);
+  buttons->addWidget(m_zero);
+  buttons->addWidget(m_hold);
 
   // Presets and the generator.
-  auto* presets = m_presets = new QComboBox;
-  for (int k = 0; k < 4; ++k) presets->addItem(QString());
-  auto* run_preset = m_run_preset = new QPushButton;
-  connect(run_preset, &QPushButton::clicked, this, [this, presets] { startPreset(presetNames().at(presets->currentIndex())); });
+  m_presets = new QComboBox;
+  m_presets->setObjectName("presets");
+  for (int k = 0; k < presetNames().size(); ++k) m_presets->addItem(QString());
+  m_run_preset = new QPushButton;
+  m_run_preset->setObjectName("runPreset");
+  connect(m_run_preset, &QPushButton::clicked, this, [this] { startPreset(presetNames().at(m_presets->currentIndex())); });
   m_gen_joint = new QComboBox;
   for (int i = 1; i <= model.joints(); ++i) m_gen_joint->addItem(QString(), i);
   m_gen_axis = new QComboBox;
   m_gen_axis->addItems({QString(), QString()});
   m_gen_shape = new QComboBox;
+  m_gen_shape->setObjectName("generatorShape");
   m_gen_shape->addItems({QString(), QString()});
-  m_gen_amplitude = new QDoubleSpinBox;
+  m_gen_amplitude = new BoundedSpinBox;
+  m_gen_amplitude->setObjectName("generatorAmplitude");
   m_gen_amplitude->setRange(0, lim_deg);
   m_gen_amplitude->setValue(10);
-
-  m_gen_period = new QDoubleSpinBox;
+  m_gen_period = new BoundedSpinBox;
   m_gen_period->setRange(0.5, 120);
   m_gen_period->setValue(8);
-
-  auto* gen_start = m_gen_start = new QPushButton;
-  auto* gen_stop = m_gen_stop = new QPushButton;
-  connect(gen_start, &QPushButton::clicked, this, [this] {
-    const QString shape = m_gen_shape->currentIndex() == 0 ? "gen-step" : "gen-sine";
-    startPreset(shape);
-  });
-  connect(gen_stop, &QPushButton::clicked, this, [this] {
-    m_running.clear();
-    m_timer->stop();
-    m_status->setText(tr("Generator stopped"));
-  });
+  m_gen_start = new QPushButton;
+  m_gen_start->setObjectName("startGenerator");
+  m_gen_stop = new QPushButton;
+  m_gen_stop->setObjectName("stopSequence");
+  connect(m_gen_start, &QPushButton::clicked, this, &JointTargetPanel::startGenerator);
+  connect(m_gen_stop, &QPushButton::clicked, this, &JointTargetPanel::sequenceStopRequested);
   auto* gen = new QGridLayout;
-  gen->addWidget(presets, 0, 0, 1, 4);
-  gen->addWidget(run_preset, 0, 4);
+  gen->addWidget(m_presets, 0, 0, 1, 4);
+  gen->addWidget(m_run_preset, 0, 4);
   gen->addWidget(m_gen_joint, 1, 0);
   gen->addWidget(m_gen_axis, 1, 1);
   gen->addWidget(m_gen_shape, 1, 2);
   gen->addWidget(m_gen_amplitude, 1, 3);
   gen->addWidget(m_gen_period, 1, 4);
-  gen->addWidget(gen_start, 2, 3);
-  gen->addWidget(gen_stop, 2, 4);
-  auto* gen_box = m_gen_box = new QGroupBox;
-  gen_box->setLayout(gen);
+  gen->addWidget(m_gen_start, 2, 3);
+  gen->addWidget(m_gen_stop, 2, 4);
+  m_gen_box = new QGroupBox;
+  m_gen_box->setLayout(gen);
   m_status = new QLabel;
+  m_status->setObjectName("targetStatus");
+  m_status->setWordWrap(true);
   auto* layout = new QVBoxLayout(this);
   layout->addWidget(scroll, 1);
   layout->addLayout(buttons);
-  layout->addWidget(gen_box);
+  layout->addWidget(m_gen_box);
   layout->addWidget(m_status);
-  m_timer = new QTimer(this);
-  m_timer->setInterval(20);  // 50 Hz updates of a running sequence
-  connect(m_timer, &QTimer::timeout, this, &JointTargetPanel::generatorTick);
   retranslate();
 }
 
 void JointTargetPanel::retranslate() {
-  const double lim_deg = m_arm.controller.soft_limit_rad / kDeg;
+  const double lim_deg = m_arm.controller.soft_limit_rad / kRadPerDeg;
   m_headers[0]->setText(tr("Joint"));
-  m_headers[1]->setText(tr("α (deg)"));
-  m_headers[2]->setText(tr("β (deg)"));
+  m_headers[1]->setText(tr("α (deg, ±%1)").arg(lim_deg, 0, 'f', 1));
+  m_headers[2]->setText(tr("β (deg, ±%1)").arg(lim_deg, 0, 'f', 1));
   for (size_t i = 0; i < m_joint_labels.size(); ++i) {
     m_joint_labels[i]->setText(tr("J%1").arg(i + 1));
     m_gen_joint->setItemText(int(i), tr("J%1").arg(i + 1));
   }
-  for (QDoubleSpinBox* spin : m_spins) {
-    spin->setSuffix(tr(" °"));
-    spin->setToolTip(tr("Soft limit ±%1°").arg(lim_deg, 0, 'f', 1));
+  for (std::size_t k = 0; k < m_spins.size(); ++k) {
+    m_spins[k]->setSuffix(tr(" °"));
+    m_spins[k]->setDescription(tr("Target of %1 (soft limit ±%2°)").arg(axisName(int(k))).arg(lim_deg, 0, 'f', 1));
   }
   m_apply->setText(tr("Apply"));
+  m_apply->setToolTip(tr("Send the edited targets (marked) to the arm"));
   m_zero->setText(tr("Zero all"));
+  m_zero->setToolTip(tr("Fill every editor with 0°; Apply sends them"));
   m_hold->setText(tr("Hold current"));
-  m_presets->setItemText(0, tr("Single-joint step (α1 0→10°)"));
-  m_presets->setItemText(1, tr("Single-joint step (β1 0→10°)"));
-  m_presets->setItemText(2, tr("Six-joint sequence (each 0→10°, 2 s apart)"));
-  m_presets->setItemText(3, tr("Single-joint sine (α1 ±10°, 8 s)"));
+  m_hold->setToolTip(tr("Make the measured pose the targets, at once"));
+  for (int k = 0; k < presetNames().size(); ++k)
+    m_presets->setItemText(k, runtime::Session::sequenceDisplayName(presetNames().at(k).toStdString()));
   m_run_preset->setText(tr("Run preset"));
   m_gen_axis->setItemText(0, tr("α"));
   m_gen_axis->setItemText(1, tr("β"));
   m_gen_shape->setItemText(0, tr("Step"));
   m_gen_shape->setItemText(1, tr("Sine"));
   m_gen_amplitude->setSuffix(tr(" °"));
+  m_gen_amplitude->setDescription(tr("Generator amplitude"));
   m_gen_period->setSuffix(tr(" s"));
+  m_gen_period->setDescription(tr("Generator period (sine)"));
   m_gen_start->setText(tr("Start generator"));
   m_gen_stop->setText(tr("Stop"));
+  m_gen_stop->setToolTip(tr("Stop the running preset or generator; the arm keeps its present targets"));
+  if (!m_accepts_targets)
+    for (QPushButton* b : {m_apply, m_hold, m_run_preset, m_gen_start}) b->setToolTip(tr("Acknowledge the stop first"));
+  else
+    for (QPushButton* b : {m_run_preset, m_gen_start}) b->setToolTip(QString());
   m_gen_box->setTitle(tr("Presets and generator"));
+  m_status->setText(statusText());
 }
 
 void JointTargetPanel::changeEvent(QEvent* e) {
@@ -161,91 +187,162 @@ void JointTargetPanel::changeEvent(QEvent* e) {
 
 QStringList JointTargetPanel::presetNames() { return {"alpha-step", "beta-step", "six-joint", "sine"}; }
 
-QDoubleSpinBox* JointTargetPanel::spinBox(int joint, model::Axis axis) const {
+QString JointTargetPanel::axisName(int k) const {
+  return tr("J%1 %2").arg(k / 2 + 1).arg(k % 2 == 0 ? QStringLiteral("α") : QStringLiteral("β"));
+}
+
+BoundedSpinBox* JointTargetPanel::spinBox(int joint, model::Axis axis) const {
   return m_spins[2 * (joint - 1) + static_cast<int>(axis)];
 }
 
 Eigen::VectorXd JointTargetPanel::editedTargets() const {
   Eigen::VectorXd t(m_arm.angles());
-  for (int k = 0; k < m_arm.angles(); ++k) t[k] = m_spins[k]->value() * kDeg;
+  for (int k = 0; k < m_arm.angles(); ++k) t[k] = m_spins[k]->value() * kRadPerDeg;
   return t;
 }
 
-void JointTargetPanel::setEdited(int joint, model::Axis axis, double deg) { spinBox(joint, axis)->setValue(deg); }
-
-void JointTargetPanel::apply() {
-  emit targetsRequested(editedTargets());
-  emit message(tr("Targets applied"));
-}
-
-void JointTargetPanel::zeroAll() {
-  m_running.clear();
-  m_timer->stop();
-  for (auto* s : m_spins) s->setValue(0);
-  apply();
-}
-
-void JointTargetPanel::holdCurrent() {
-  m_running.clear();
-  m_timer->stop();
-  for (int k = 0; k < m_arm.angles(); ++k) m_spins[k]->setValue(m_measured[k] / kDeg);
-  apply();
-}
-
-void JointTargetPanel::showSnapshot(const runtime::ArmSnapshot& s) { m_measured = s.angles_rad; }
-
-bool JointTargetPanel::startPreset(const QString& name) {
-  if (!presetNames().contains(name) && name != "gen-step" && name != "gen-sine") return false;
-  m_running = name;
-  m_elapsed = 0;
-  m_base = editedTargets();
-  if (name == "alpha-step" || name == "beta-step" || name == "six-joint" || name == "sine") m_base.setZero();
-  m_timer->start();
-  m_status->setText(tr("Running: %1").arg(name));
-  generatorTick();
+bool JointTargetPanel::setEdited(int joint, model::Axis axis, double deg) {
+  BoundedSpinBox* spin = spinBox(joint, axis);
+  if (!(deg >= spin->minimum() && deg <= spin->maximum())) {
+    m_note = tr("%1: %2 refused, the range is %3").arg(axisName(2 * (joint - 1) + int(axis))).arg(deg).arg(spin->rangeText());
+    m_status->setText(statusText());
+    emit message(m_note);
+    return false;
+  }
+  spin->setValue(deg);
   return true;
 }
 
-void JointTargetPanel::generatorTick() {
-  if (m_running.isEmpty()) return;
-  m_elapsed += m_timer->interval() / 1000.0;
-  Eigen::VectorXd t = m_base;
-  const double t_s = m_elapsed;
-  bool done = false;
-  if (m_running == "alpha-step") {
-    t[0] = 10 * kDeg;
-    done = true;
-  } else if (m_running == "beta-step") {
-    t[1] = 10 * kDeg;
-    done = true;
-  } else if (m_running == "six-joint") {
-    for (int i = 0; i < 6; ++i)
-      if (t_s >= 2.0 * i) t[2 * i] = 10 * kDeg;
-    done = t_s >= 10.0;
-  } else if (m_running == "sine") {
-    t[0] = 10 * kDeg * std::sin(2 * std::numbers::pi * t_s / 8.0);
-    done = t_s >= 24.0;
-  } else {
-    const int k = 2 * (m_gen_joint->currentData().toInt() - 1) + m_gen_axis->currentIndex();
-    const double amp = m_gen_amplitude->value() * kDeg;
-    if (m_running == "gen-step") {
-      t[k] = m_base[k] + amp;
-      done = true;
-    } else {
-      t[k] = m_base[k] + amp * std::sin(2 * std::numbers::pi * t_s / m_gen_period->value());
+int JointTargetPanel::editedCount() const { return int(std::count(m_edited.begin(), m_edited.end(), true)); }
+
+void JointTargetPanel::markEdited(int k, bool edited) {
+  if (m_edited[k] == edited) return;
+  m_edited[k] = edited;
+  QFont f = m_spins[k]->font();
+  f.setBold(edited);
+  m_spins[k]->setFont(f);
+  m_status->setText(statusText());
+}
+
+void JointTargetPanel::apply() {
+  const Eigen::VectorXd t = editedTargets();
+  // The event log names what changed: joint, axis, from and to.
+  QStringList changes;
+  int first = -1;
+  for (int k = 0; k < m_arm.angles(); ++k)
+    if (std::abs(t[k] - m_commanded[k]) / kRadPerDeg >= kSameDeg) {
+      changes << tr("%1 %2° → %3°").arg(axisName(k)).arg(m_commanded[k] / kRadPerDeg, 0, 'f', 2).arg(t[k] / kRadPerDeg, 0, 'f', 2);
+      if (first < 0) first = k;
     }
-  }
-  for (int k = 0; k < m_arm.angles(); ++k) {
-    const QSignalBlocker block(m_spins[k]);
-    m_spins[k]->setValue(t[k] / kDeg);
-    m_sliders[k]->setValue(int(std::lround(t[k] / kDeg * 10)));
-  }
   emit targetsRequested(t);
-  if (done) {
-    m_timer->stop();
-    m_status->setText(tr("%1 done").arg(m_running));
-    m_running.clear();
+  if (first >= 0) emit jointOperated(first / 2 + 1);
+  m_note = changes.isEmpty() ? tr("Targets applied (unchanged)") : tr("Targets applied: %1").arg(changes.join(", "));
+  emit message(m_note);
+  // The editors now hold what was commanded; the next snapshots confirm it.
+  m_commanded = t;
+  for (int k = 0; k < m_arm.angles(); ++k) markEdited(k, false);
+  m_status->setText(statusText());
+}
+
+void JointTargetPanel::zeroAll() {
+  for (auto* s : m_spins) s->setValue(0);
+  m_note = editedCount() > 0 ? tr("Zero filled in: Apply sends it") : QString();
+  m_status->setText(statusText());
+}
+
+void JointTargetPanel::holdCurrent() {
+  for (int k = 0; k < m_arm.angles(); ++k) {
+    const double lim = m_arm.controller.soft_limit_rad;
+    m_spins[k]->setValue(std::clamp(m_measured[k], -lim, lim) / kRadPerDeg);
   }
+  apply();
+}
+
+void JointTargetPanel::showSnapshot(const runtime::ArmSnapshot& s) {
+  using S = runtime::State;
+  m_measured = s.angles_rad;
+  m_commanded = s.desired_rad;
+  // The editors follow the commanded targets, except the ones being edited (and the one with the
+  // keyboard focus, whose text may be half typed).
+  for (int k = 0; k < m_arm.angles(); ++k) {
+    BoundedSpinBox* spin = m_spins[k];
+    const double deg = s.desired_rad[k] / kRadPerDeg;
+    if (std::abs(spin->value() - deg) < kSameDeg) {
+      markEdited(k, false);
+      continue;
+    }
+    if (m_edited[k] || spin->hasFocus()) continue;
+    const QSignalBlocker quiet_spin(spin), quiet_slider(m_sliders[k]);
+    spin->setValue(deg);
+    m_sliders[k]->setValue(int(std::lround(deg * 10)));
+  }
+  const bool accepts = s.state != S::kFault && s.state != S::kEStopped;
+  if (accepts != m_accepts_targets) {
+    // While stopped the control cycle refuses targets: so do the buttons, saying why.
+    m_accepts_targets = accepts;
+    for (QPushButton* b : {m_apply, m_hold, m_run_preset, m_gen_start}) b->setEnabled(accepts);
+    retranslate();
+  }
+  m_gen_stop->setEnabled(s.targets_sequence.active);
+  showSequence(s.targets_sequence);
+}
+
+void JointTargetPanel::showSequence(const runtime::ArmSnapshot::SequenceState& q) {
+  const bool changed = q.active != m_sequence.active || q.ended != m_sequence.ended ||
+                       std::lround(q.elapsed_s * 10) != std::lround(m_sequence.elapsed_s * 10);
+  m_sequence = q;
+  if (changed) m_status->setText(statusText());
+}
+
+QString JointTargetPanel::statusText() const {
+  using End = runtime::ArmSnapshot::SequenceState::End;
+  const runtime::ArmSnapshot::SequenceState& q = m_sequence;
+  const QString name = runtime::Session::sequenceDisplayName(q.name.data());
+  QString line;
+  if (q.active) {
+    line = std::isfinite(q.duration_s) ? tr("Running: %1, %2 of %3 s").arg(name).arg(q.elapsed_s, 0, 'f', 1).arg(q.duration_s, 0, 'f', 1)
+                                       : tr("Running: %1, %2 s (until stopped)").arg(name).arg(q.elapsed_s, 0, 'f', 1);
+  } else if (q.last_end == End::kDone) {
+    line = tr("%1 done").arg(name);
+  } else if (q.last_end == End::kCancelled) {
+    line = tr("%1 stopped at %2 s: %3").arg(name).arg(q.elapsed_s, 0, 'f', 1).arg(runtime::Session::causeText(q.last_cause.data()));
+  } else if (q.last_end == End::kRefused) {
+    line = tr("%1 refused: %2").arg(name, runtime::Session::causeText(q.last_cause.data()));
+  }
+  QStringList lines;
+  if (!line.isEmpty()) lines << line;
+  if (const int n = editedCount(); n > 0) lines << tr("%n target(s) edited, not applied (bold)", nullptr, n);
+  if (!m_note.isEmpty()) lines << m_note;
+  return lines.join('\n');
+}
+
+bool JointTargetPanel::startPreset(const QString& name) {
+  planning::TargetSequence seq;
+  if (!planning::presetSequence(name.toStdString(), seq)) return false;
+  m_note.clear();
+  emit sequenceRequested(seq, Eigen::VectorXd::Zero(m_arm.angles()), false);
+  return true;
+}
+
+bool JointTargetPanel::startGenerator() {
+  const int k = 2 * (m_gen_joint->currentData().toInt() - 1) + m_gen_axis->currentIndex();
+  const double amp = m_gen_amplitude->value() * kRadPerDeg;
+  const planning::TargetSequence seq =
+      m_gen_shape->currentIndex() == 0 ? planning::stepSequence("gen-step", k, amp)
+                                       : planning::sineSequence("gen-sine", k, amp, m_gen_period->value(), std::numeric_limits<double>::infinity());
+  // Checked here against the commanded targets for an answer at once; the control thread checks
+  // again against the targets it has when it starts.
+  const std::string why = seq.check(m_arm.angles(), m_arm.controller.soft_limit_rad, m_commanded);
+  if (!why.empty()) {
+    m_note = tr("Generator refused: %1").arg(runtime::Session::causeText(why.c_str()));
+    m_status->setText(statusText());
+    emit message(m_note);
+    return false;
+  }
+  m_note.clear();
+  emit sequenceRequested(seq, m_commanded, true);
+  emit jointOperated(k / 2 + 1);
+  return true;
 }
 
 }  // namespace cdhm::widgets

@@ -1,23 +1,29 @@
 #pragma once
-// Joint targets: α and β of every joint (spin boxes and sliders in degrees, soft limits shown),
+// Joint targets: α and β of every joint (spin boxes and sliders in degrees, the soft limit shown),
 // Apply / Zero all / Hold current, the paper's presets, and a per-joint step or sine generator.
-// It only asks for targets (signal); the console posts them to the control thread.
+// It only asks (signals); the console posts the requests to the control thread, which runs presets
+// and the generator as a target sequence (a stop ends them there, in the cycle that holds the arm).
+//
+// The editors mirror the commanded targets (the snapshot's desired angles) until the operator edits
+// one: an edited box is marked until Apply sends it (or the commanded value catches up). An entry
+// beyond the soft limit is refused visibly (BoundedSpinBox), never changed into another number.
 
 #include <Eigen/Core>
 #include <QWidget>
 #include <vector>
 
+#include "core/planning/target_sequence.h"
 #include "core/runtime/arm_snapshot.h"
+#include "widgets/bounded_spin_box.h"
 
-class QDoubleSpinBox;
 class QSlider;
 class QComboBox;
-class QTimer;
 class QLabel;
 class QPushButton;
 class QGroupBox;
 
 namespace cdhm::widgets {
+
 
 class JointTargetPanel : public QWidget {
   Q_OBJECT
@@ -26,21 +32,36 @@ class JointTargetPanel : public QWidget {
 
   /// The targets in the editors (rad, [α1, β1, …]).
   Eigen::VectorXd editedTargets() const;
-  /// Puts a target into the editors (deg); clamped to the soft limit like the control loop does.
-  void setEdited(int joint, model::Axis axis, double deg);
-  QDoubleSpinBox* spinBox(int joint, model::Axis axis) const;
-  /// Starts a named preset: "alpha-step", "beta-step", "six-joint", "sine". False if unknown.
+  /// Puts a target into an editor (deg), as the operator would: marked edited until applied. A value
+  /// beyond the soft limit is refused (false), the editor keeps its value.
+  bool setEdited(int joint, model::Axis axis, double deg);
+  BoundedSpinBox* spinBox(int joint, model::Axis axis) const;
+  /// Asks for a named preset: "alpha-step", "beta-step", "six-joint", "sine". False if unknown.
   bool startPreset(const QString& name);
+  /// Asks for the generator's step or sine (as set in its editors) around the commanded targets.
+  /// False, with the reason in the status line, when it would pass the soft limit.
+  bool startGenerator();
   static QStringList presetNames();
+  /// How many editors hold an edit not yet applied.
+  int editedCount() const;
+  /// The status line (the running sequence, the last refusal).
+  QString statusText() const;
 
  public slots:
   void apply();
+  /// Fills every editor with 0 (straight); Apply sends it.
   void zeroAll();
   void holdCurrent();
   void showSnapshot(const cdhm::runtime::ArmSnapshot& snapshot);
 
  signals:
   void targetsRequested(const Eigen::VectorXd& targets_rad);
+  /// A preset or the generator: `sequence` from `base_rad`, or around the commanded targets when
+  /// `base_is_desired`.
+  void sequenceRequested(const cdhm::planning::TargetSequence& sequence, const Eigen::VectorXd& base_rad, bool base_is_desired);
+  void sequenceStopRequested();
+  /// The joint (1-based) the operator just moved: the first one Apply changed, the generator's.
+  void jointOperated(int joint);
   void message(const QString& text);
 
  protected:
@@ -48,23 +69,24 @@ class JointTargetPanel : public QWidget {
 
  private:
   void retranslate();
-  void generatorTick();
+  void markEdited(int k, bool edited);
+  void showSequence(const runtime::ArmSnapshot::SequenceState& q);
+  QString axisName(int k) const;
   const model::ArmModel& m_arm;
-  std::vector<QDoubleSpinBox*> m_spins;
+  std::vector<BoundedSpinBox*> m_spins;
   std::vector<QSlider*> m_sliders;
-  Eigen::VectorXd m_measured;
+  std::vector<bool> m_edited;
+  Eigen::VectorXd m_measured, m_commanded;
+  bool m_accepts_targets = true;
   QComboBox *m_gen_joint, *m_gen_axis, *m_gen_shape;
-  QDoubleSpinBox *m_gen_amplitude, *m_gen_period;
-  QTimer* m_timer;
+  BoundedSpinBox *m_gen_amplitude, *m_gen_period;
   QLabel* m_status;
   std::vector<QLabel*> m_headers, m_joint_labels;
   QPushButton *m_apply, *m_zero, *m_hold, *m_run_preset, *m_gen_start, *m_gen_stop;
   QComboBox* m_presets;
   QGroupBox* m_gen_box;
-  // The running sequence or generator: time since start and what it does.
-  double m_t0 = 0, m_elapsed = 0;
-  QString m_running;
-  Eigen::VectorXd m_base;
+  runtime::ArmSnapshot::SequenceState m_sequence;  // the last one shown
+  QString m_note;  // the last refusal or action, shown under the sequence line
 };
 
 }  // namespace cdhm::widgets

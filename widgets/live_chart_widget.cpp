@@ -41,12 +41,23 @@ LiveChartWidget::LiveChartWidget(const model::ArmModel& model, QWidget* parent) 
   m_window_box = new QComboBox(this);
   for (int s : {10, 30, 60, 120}) m_window_box->addItem(QString(), s);
   m_window_box->setCurrentIndex(1);
+  // The signal picker: which joint the chart shows (it also follows the joint clicked in the 3D
+  // view and the joint the operator moves).
+  m_joint_box = new QComboBox(this);
+  m_joint_box->setObjectName("chartJoint");
+  for (int i = 1; i <= model.joints(); ++i) m_joint_box->addItem(QString(), i);
+  m_stale = new QLabel(this);
+  m_stale->setObjectName("chartStale");
+  m_stale->setStyleSheet("QLabel { background: #5d5d5d; color: white; padding: 4px; }");
+  m_stale->setWordWrap(true);
+  m_stale->hide();
   m_pause_box = new QCheckBox(this);
   m_cursor_label = new QLabel(this);
   auto* csv = m_csv = new QPushButton(this);
   auto* png = m_png = new QPushButton(this);
   auto* bar = new QHBoxLayout;
   bar->addWidget(m_mode_box);
+  bar->addWidget(m_joint_box);
   bar->addWidget(m_window_box);
   bar->addWidget(m_pause_box);
   bar->addWidget(m_cursor_label, 1);
@@ -55,8 +66,10 @@ LiveChartWidget::LiveChartWidget(const model::ArmModel& model, QWidget* parent) 
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(2, 2, 2, 2);
   layout->addLayout(bar);
+  layout->addWidget(m_stale);
   layout->addWidget(m_view, 1);
   connect(m_mode_box, &QComboBox::currentIndexChanged, this, [this] { rebuildSeries(); });
+  connect(m_joint_box, &QComboBox::activated, this, [this](int index) { selectJoint(index + 1); });
   connect(m_window_box, &QComboBox::currentIndexChanged, this, [this] { setWindowSeconds(m_window_box->currentData().toInt()); });
   connect(m_pause_box, &QCheckBox::toggled, this, &LiveChartWidget::setPaused);
   connect(csv, &QPushButton::clicked, this, [this] {
@@ -70,18 +83,20 @@ LiveChartWidget::LiveChartWidget(const model::ArmModel& model, QWidget* parent) 
     if (!f.isEmpty() && !exportPng(f, err)) m_cursor_label->setText(err);
   });
   m_timer = new QTimer(this);
-  m_timer->setInterval(40);  // 25 Hz
+  m_timer->setInterval(100);  // 10 Hz: a 30 s window moves 1 px per ~20 ms; 10 Hz reads as smooth and costs a quarter of 25 Hz
   connect(m_timer, &QTimer::timeout, this, &LiveChartWidget::refresh);
   m_timer->start();
   retranslate();
 }
 
 void LiveChartWidget::retranslate() {
-  m_x->setTitleText(tr("t (s, relative to now)"));
+  m_x->setTitleText(m_recording_time ? tr("t (s, recording time)") : tr("t (s, relative to now)"));
   m_mode_box->setItemText(0, tr("Angles (deg)"));
   m_mode_box->setItemText(1, tr("Elongations (mm)"));
   m_mode_box->setItemText(2, tr("Tip position (mm)"));
   for (int k = 0; k < m_window_box->count(); ++k) m_window_box->setItemText(k, tr("%1 s").arg(m_window_box->itemData(k).toInt()));
+  for (int k = 0; k < m_joint_box->count(); ++k) m_joint_box->setItemText(k, tr("Joint %1").arg(k + 1));
+  m_joint_box->setToolTip(tr("The joint the chart shows (also: click it in the 3D view)"));
   m_pause_box->setText(tr("Pause"));
   m_csv->setText(tr("Export CSV…"));
   m_png->setText(tr("Export PNG…"));
@@ -94,6 +109,14 @@ void LiveChartWidget::changeEvent(QEvent* e) {
   QWidget::changeEvent(e);
 }
 
+void LiveChartWidget::setRecordingTime(bool on) {
+  if (on == m_recording_time) return;
+  m_recording_time = on;
+  if (!on) m_x->setRange(-m_window_s, 0);
+  m_x->setTitleText(on ? tr("t (s, recording time)") : tr("t (s, relative to now)"));
+  m_dirty = m_moving = true;
+}
+
 void LiveChartWidget::setMode(Mode mode) { m_mode_box->setCurrentIndex(static_cast<int>(mode)); }
 LiveChartWidget::Mode LiveChartWidget::mode() const { return static_cast<Mode>(m_mode_box->currentIndex()); }
 
@@ -102,7 +125,7 @@ void LiveChartWidget::setWindowSeconds(int seconds) {
   const int idx = m_window_box->findData(m_window_s);
   if (idx >= 0 && idx != m_window_box->currentIndex()) m_window_box->setCurrentIndex(idx);
   m_x->setRange(-m_window_s, 0);
-  m_dirty = true;
+  m_dirty = m_moving = true;
 }
 
 void LiveChartWidget::setPaused(bool paused) {
@@ -112,15 +135,18 @@ void LiveChartWidget::setPaused(bool paused) {
   m_view->setRubberBand(paused ? QChartView::RectangleRubberBand : QChartView::NoRubberBand);
   if (!paused) {
     m_x->setRange(-m_window_s, 0);
-    m_dirty = true;
+    m_dirty = m_moving = true;
   }
 }
 
 void LiveChartWidget::selectJoint(int joint) {
   if (joint < 1 || joint > m_arm.joints()) return;
   m_joint = joint;
+  m_joint_box->setCurrentIndex(joint - 1);
   rebuildSeries();
 }
+
+QString LiveChartWidget::staleText() const { return m_stale->isHidden() ? QString() : m_stale->text(); }
 
 void LiveChartWidget::rebuildSeries() {
   for (QLineSeries* s : m_series) {
@@ -148,17 +174,41 @@ void LiveChartWidget::rebuildSeries() {
     auto* s = new QLineSeries();
     s->setName(n);
     m_chart->addSeries(s);
+    // One-pixel cosmetic lines: the raster engine draws them directly, where the theme's 2 px pen
+    // goes through QStroker (joins, atan2) for every point: most of the GUI thread's time while
+    // holding still (perf, docs/performance.md).
+    QPen pen = s->pen();
+    pen.setWidth(1);
+    pen.setCosmetic(true);
+    s->setPen(pen);
     s->attachAxis(m_x);
     s->attachAxis(m_y);
     m_series.push_back(s);
   }
   m_x->setRange(-m_window_s, 0);
-  m_dirty = true;
+  m_dirty = m_moving = true;
   refresh();
 }
 
 void LiveChartWidget::addSnapshot(const runtime::ArmSnapshot& s) {
   if (m_paused) return;
+  // Readings stopped (a CAN fault): the lines end where the data did, under a note with its age;
+  // nothing flat is drawn on as if live.
+  if (s.stale_since_s >= 0) {
+    m_stale->setText(tr("No live data since t = %1 s (%2 s ago): %3")
+                         .arg(s.stale_since_s, 0, 'f', 2)
+                         .arg(s.t_s - s.stale_since_s, 0, 'f', 0)
+                         .arg(QString::fromUtf8(s.fault.text.data())));
+    if (m_stale->isHidden()) {
+      m_stale->show();
+      m_chart->setBackgroundBrush(QColor(200, 200, 200));
+    }
+    return;
+  }
+  if (!m_stale->isHidden()) {
+    m_stale->hide();
+    m_chart->setBackgroundBrush(Qt::white);
+  }
   // Time going back: a new run (the console switched arms, its loop starts at 0 again).
   if (s.t_s < m_newest_t) m_samples.clear();
   Sample sample;
@@ -172,6 +222,9 @@ void LiveChartWidget::addSnapshot(const runtime::ArmSnapshot& s) {
   for (int k = 0; k < 3; ++k) sample.values.push_back(float(s.tip_m[k] * 1000));
   m_samples.push_back(std::move(sample));
   m_newest_t = s.t_s;
+  if (!m_moving && m_drawn_last.size() == m_series.size())
+    for (std::size_t k = 0; k < m_series.size() && !m_moving; ++k)
+      m_moving = std::abs(valueOf(m_samples.back(), int(k)) - m_drawn_last[k]) > 0.01 * m_y_span;
   while (!m_samples.empty() && m_samples.front().t < m_newest_t - kMaxWindowS) m_samples.pop_front();
   m_dirty = true;
 }
@@ -179,7 +232,7 @@ void LiveChartWidget::addSnapshot(const runtime::ArmSnapshot& s) {
 void LiveChartWidget::clear() {
   m_samples.clear();
   m_newest_t = 0;
-  m_dirty = true;
+  m_dirty = m_moving = true;
 }
 
 double LiveChartWidget::valueOf(const Sample& s, int series) const {
@@ -197,10 +250,16 @@ double LiveChartWidget::valueOf(const Sample& s, int series) const {
 }
 
 void LiveChartWidget::refresh() {
-  if (!m_dirty || m_paused) return;
+  // Nothing to draw while nobody can see it (a hidden dock or tab, a minimised window).
+  if (!m_dirty || m_paused || !isVisible() || visibleRegion().isEmpty()) return;
+  if (!m_moving && m_since_refresh.isValid() && m_since_refresh.elapsed() < 250) return;
+  m_since_refresh.start();
+  m_moving = false;
   m_dirty = false;
-  // Decimate to ≤ 2 points (min and max) per pixel column of the plot area.
-  const int columns = std::max(50, int(m_chart->plotArea().width()));
+  // Decimate to ≤ 2 points (min and max) per two pixel columns of the plot area: Qt Charts builds
+  // a stroked hit-test shape of every series at each refresh (QStroker: atan2 per point), the GUI
+  // thread's largest cost (perf); with 1 px lines an envelope per 2 px looks the same.
+  const int columns = std::max(50, int(m_chart->plotArea().width()) / 2);
   const double t0 = m_newest_t - m_window_s, per_column = double(m_window_s) / columns;
   double lo = 1e300, hi = -1e300;
   for (size_t k = 0; k < m_series.size(); ++k) {
@@ -220,7 +279,7 @@ void LiveChartWidget::refresh() {
     };
     for (const Sample& s : m_samples) {
       if (s.t < t0) continue;
-      const QPointF p(s.t - m_newest_t, valueOf(s, int(k)));
+      const QPointF p(m_recording_time ? s.t : s.t - m_newest_t, valueOf(s, int(k)));
       const int c = int((s.t - t0) / per_column);
       if (c != column) {
         flush();
@@ -236,10 +295,15 @@ void LiveChartWidget::refresh() {
     flush();
     m_series[k]->replace(pts);
   }
+  if (m_recording_time) m_x->setRange(t0, m_newest_t);
   if (hi >= lo) {
     const double pad = std::max(0.05, 0.08 * (hi - lo));
     m_y->setRange(lo - pad, hi + pad);
+    m_y_span = hi - lo + 2 * pad;
   }
+  m_drawn_last.assign(m_series.size(), 0.0);
+  if (!m_samples.empty())
+    for (std::size_t k = 0; k < m_series.size(); ++k) m_drawn_last[k] = valueOf(m_samples.back(), int(k));
 }
 
 int LiveChartWidget::seriesCount() const { return static_cast<int>(m_series.size()); }

@@ -5,6 +5,7 @@
 // points per pixel column. Pause to zoom (rubber band) and scroll (wheel); A/B cursors (click,
 // shift+click) give Δt and Δvalue; export the visible range to CSV or PNG.
 
+#include <QElapsedTimer>
 #include <QWidget>
 #include <deque>
 #include <vector>
@@ -34,6 +35,9 @@ class LiveChartWidget : public QWidget {
   void setWindowSeconds(int seconds);
   int windowSeconds() const { return m_window_s; }
   void setPaused(bool paused);
+  /// The time axis in the snapshots' own time (a replay: recording time) instead of relative to now.
+  void setRecordingTime(bool on);
+  bool recordingTime() const { return m_recording_time; }
   bool paused() const { return m_paused; }
   /// Sets cursor A or B at a time (s, relative to the newest sample: ≤ 0).
   void setCursor(bool b, double t_rel_s);
@@ -48,13 +52,16 @@ class LiveChartWidget : public QWidget {
   int seriesCount() const;
   QList<QPointF> seriesPoints(int k) const;
   int sampleCount() const { return static_cast<int>(m_samples.size()); }
+  int selectedJoint() const { return m_joint; }
+  /// The note shown while the data is stale (a CAN fault stopped the readings), or empty.
+  QString staleText() const;
 
  public slots:
   void addSnapshot(const cdhm::runtime::ArmSnapshot& snapshot);
   /// Forgets every sample (another source of snapshots: a replay, the live arm again).
   void clear();
   void selectJoint(int joint);
-  /// Redraws now (the timer calls it at 25 Hz).
+  /// Redraws now (the timer calls it at 10 Hz while the chart is visible).
   void refresh();
 
  protected:
@@ -75,13 +82,20 @@ class LiveChartWidget : public QWidget {
   QChartView* m_view;
   QValueAxis *m_x, *m_y;
   std::vector<QLineSeries*> m_series;
-  QComboBox *m_mode_box, *m_window_box;
+  QComboBox *m_mode_box, *m_window_box, *m_joint_box;
+  QLabel* m_stale;
   QCheckBox* m_pause_box;
   QLabel* m_cursor_label;
   QPushButton *m_csv, *m_png;
   QTimer* m_timer;
   int m_window_s = 30, m_joint = 1;
-  bool m_paused = false, m_dirty = false;
+  bool m_paused = false, m_dirty = false, m_recording_time = false;
+  // Redrawn at 10 Hz while a shown value moves by more than 1 % of the y range since the last
+  // redraw, else at 4 Hz (the axis still scrolls): holding still, the lines are flat.
+  bool m_moving = true;
+  std::vector<double> m_drawn_last;  // the newest value of each series at the last redraw
+  double m_y_span = 1;
+  QElapsedTimer m_since_refresh;
   double m_cursor_a = std::nan(""), m_cursor_b = std::nan("");
   double m_newest_t = 0;
 };

@@ -1,5 +1,7 @@
 #include "widgets/operation_panel.h"
 
+#include "core/runtime/session.h"
+
 #include <QEvent>
 #include <QGridLayout>
 #include <QLabel>
@@ -70,6 +72,11 @@ void OperationPanel::setPretensionAvailable(bool available) {
   retranslate();
 }
 
+void OperationPanel::setReplay(bool replay) {
+  m_replay = replay;
+  showSnapshot(m_last);
+}
+
 void OperationPanel::changeEvent(QEvent* e) {
   if (e->type() == QEvent::LanguageChange) retranslate();
   QWidget::changeEvent(e);
@@ -83,17 +90,27 @@ void OperationPanel::showSnapshot(const runtime::ArmSnapshot& s) {
   using S = runtime::State;
   m_last.state = s.state;
   m_last.fault = s.fault;
-  m_state->setText(tr("State: %1").arg(QString::fromUtf8(runtime::stateName(s.state))));
+  m_state->setText(tr("State: %1").arg(runtime::Session::stateDisplayName(s.state)));
+  m_last.stale_since_s = s.stale_since_s;
   m_pretension->setEnabled(m_pretension_available && (s.state == S::kConnected || s.state == S::kReady));
   m_enable->setEnabled(s.state == S::kConnected);
   m_start->setEnabled(s.state == S::kReady || s.state == S::kHolding);
   m_hold->setEnabled(s.state == S::kRunning);
-  m_ack->setEnabled(s.state == S::kFault || s.state == S::kEStopped);
+  // A fault that needs a reconnect cannot be acknowledged (it would fault again at once).
+  const bool reconnect = s.state == S::kFault && s.fault.reconnect;
+  m_ack->setEnabled((s.state == S::kFault && !reconnect) || s.state == S::kEStopped);
+  m_ack->setToolTip(reconnect ? tr("This fault needs the arm connected anew: Arm → Connect to CAN arm…") : QString());
+  if (m_replay)
+    for (QPushButton* b : {m_pretension, m_enable, m_start, m_hold, m_ack}) b->setEnabled(false);
   if (s.state == S::kFault) {
     QString where;
     if (s.fault.node >= 0) where += tr("node %1 ").arg(s.fault.node);
     if (s.fault.bus >= 0) where += tr("on bus %1 ").arg(s.fault.bus);
-    m_banner->setText(tr("FAULT %1— %2. Every motor is held; acknowledge to continue.").arg(where, QString::fromUtf8(s.fault.text.data())));
+    const QString text = QString::fromUtf8(s.fault.text.data());
+    m_banner->setText(reconnect ? tr("FAULT %1— %2. Every motor is held. Reconnect the arm to continue (Arm → Connect to CAN arm…): "
+                                     "acknowledging cannot clear this fault.")
+                                      .arg(where, text)
+                                : tr("FAULT %1— %2. Every motor is held; acknowledge to continue.").arg(where, text));
     m_banner->show();
   } else if (s.state == S::kEStopped) {
     m_banner->setText(tr("E-STOP — every motor is held; acknowledge to continue."));

@@ -22,6 +22,8 @@ class OperationPanel : public QWidget {
   /// Whether the arm measures cable tension, which the pretension step needs (not over CAN: the
   /// protocol carries none). Without it Pretension stays disabled and says why.
   void setPretensionAvailable(bool available);
+  /// While a recording replays: every button but E-STOP is disabled (the live arm is held).
+  void setReplay(bool replay);
 
  public slots:
   void showSnapshot(const cdhm::runtime::ArmSnapshot& snapshot);
@@ -36,7 +38,7 @@ class OperationPanel : public QWidget {
  private:
   void retranslate();
   runtime::ArmSnapshot m_last;  // state and fault only, to redraw in another language
-  bool m_pretension_available = true;
+  bool m_pretension_available = true, m_replay = false;
   QLabel *m_state, *m_banner;
   QPushButton *m_pretension, *m_enable, *m_start, *m_hold, *m_ack, *m_estop;
 };

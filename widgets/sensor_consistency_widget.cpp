@@ -82,6 +82,13 @@ bool SensorConsistencyWidget::rowHighlighted(int row) const {
 void SensorConsistencyWidget::showSnapshot(const runtime::ArmSnapshot& s) {
   const runtime::ArmSnapshot::Consistency& c = s.consistency;
   if (!c.valid || static_cast<int>(c.status.size()) != m_arm.angles()) return;
+  // 72 cells at the refresh rate cost the GUI thread even in a hidden tab: while hidden only the
+  // status column is kept (it is what tests and the colours need), the numbers when shown again.
+  if (!isVisible()) {
+    bool same = m_valid;
+    for (int r = 0; r < m_arm.angles() && same; ++r) same = c.status[r] == m_status[r];
+    if (same) return;
+  }
   m_valid = true;
   for (int r = 0; r < m_arm.angles(); ++r) {
     m_table->item(r, kMeasured)->setText(QString::number(s.angles_rad[r] * kDeg, 'f', 2));

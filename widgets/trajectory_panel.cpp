@@ -156,6 +156,11 @@ void TrajectoryPanel::retranslate() {
   m_path_box->setTitle(tr("Path"));
   m_run_box->setTitle(tr("Feed and trace"));
   m_preset_label->setText(tr("Preset"));
+  // The presets by name for the operator (their data stays the file and command-line name).
+  const std::pair<const char*, QString> preset_names[] = {{"paper-like", tr("Paper-like curve")}, {"arc", tr("Arc")},
+                                                          {"s-curve", tr("S-curve")}, {"helix", tr("Helix")}, {"straight", tr("Straight")}};
+  for (const auto& [id, text] : preset_names)
+    if (const int k = m_preset->findData(QString::fromLatin1(id)); k >= 0) m_preset->setItemText(k, text);
   m_load->setText(tr("Load…"));
   m_save->setText(tr("Save…"));
   m_table->setHorizontalHeaderLabels({tr("x (mm)"), tr("y (mm)"), tr("z (mm)"), tr("marker")});

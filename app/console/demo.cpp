@@ -2,13 +2,13 @@
 
 #include <QCoreApplication>
 
+#include "core/planning/target_sequence.h"
 #include "main_window.h"
-#include "widgets/joint_target_panel.h"
 
 namespace cdhm::console {
 namespace {
 struct Stage {
-  const char* preset;  // JointTargetPanel preset, or nullptr
+  const char* preset;  // planning::presetSequence name, or nullptr
   int seconds;
   const char* caption;
 };
@@ -31,6 +31,8 @@ int Demo::stageCount() { return int(std::size(kStages)); }
 void Demo::start() {
   m_running = true;
   m_stage = -1;
+  m_stop_reason.clear();
+  m_stops = m_session.snapshot().stops;
   next();
 }
 
@@ -41,7 +43,20 @@ void Demo::stop() {
 }
 
 void Demo::onSnapshot(const runtime::ArmSnapshot& s) {
+  using S = runtime::State;
   if (!m_running) return;
+  // A stop of the arm ends the demo: nothing it would do next starts after the acknowledge.
+  if (s.stops != m_stops || s.state == S::kFault || s.state == S::kEStopped || s.state == S::kHolding) {
+    m_stop_reason = tr("the arm was stopped (%1)").arg(runtime::Session::stateDisplayName(s.state));
+  } else if (m_stage_has_sequence && s.targets_sequence.ended != m_sequence_ends &&
+             s.targets_sequence.last_end != runtime::ArmSnapshot::SequenceState::End::kDone) {
+    m_stop_reason = tr("its experiment was stopped (%1)").arg(runtime::Session::causeText(s.targets_sequence.last_cause.data()));
+  }
+  if (!m_stop_reason.isEmpty()) {
+    stop();
+    emit message(tr("Demo stopped: %1").arg(m_stop_reason));
+    return;
+  }
   // The stage's clock starts with its first snapshot, and starts over if the loop's does.
   if (m_stage_start_s < 0 || s.t_s < m_stage_start_s) m_stage_start_s = s.t_s;
   if (s.t_s - m_stage_start_s >= kStages[m_stage].seconds) next();
@@ -52,15 +67,23 @@ void Demo::next() {
   m_stage = (m_stage + 1) % int(std::size(kStages));
   const Stage& s = kStages[m_stage];
   m_window.setCaption(tr("Demo %1/%2 — %3").arg(m_stage + 1).arg(int(std::size(kStages))).arg(QCoreApplication::translate("Demo", s.caption)));
+  const runtime::ArmSnapshot& snap = m_session.snapshot();
+  m_sequence_ends = snap.targets_sequence.ended;
+  m_stage_has_sequence = s.preset != nullptr;
+  auto send = [&](runtime::Command c) {
+    c.expect_stops = m_stops;  // refused if the arm was stopped since the demo started
+    m_session.post(c);
+  };
   if (m_stage == 0) {
-    // Back to straight, then pretension and run.
-    m_window.targets()->zeroAll();
-    m_session.post(runtime::Command::of(K::kHold));
-    m_session.post(runtime::Command::of(K::kPretension));
-    m_session.post(runtime::Command::of(K::kStart));
+    // Back to straight, then pretension and run (from the startup state; on a running arm the
+    // pretension and the start are refused, and the straight targets are what is left).
+    send(runtime::Command::of(K::kSetTargets));  // targets_rad are zero
+    send(runtime::Command::of(K::kPretension));
+    send(runtime::Command::of(K::kStart));
   } else {
-    m_window.targets()->zeroAll();
-    m_window.targets()->startPreset(QString::fromUtf8(s.preset));
+    runtime::Command c = runtime::Command::of(K::kSequenceStart);
+    planning::presetSequence(s.preset, c.targets_sequence);
+    send(c);  // from the straight pose (targets_rad are zero)
   }
   m_stage_start_s = -1;
 }

@@ -24,6 +24,7 @@
 #include "demo.h"
 #include "language.h"
 #include "main_window.h"
+#include "widgets/event_log_widget.h"
 #include "widgets/joint_target_panel.h"
 #include "widgets/trajectory_panel.h"
 
@@ -33,7 +34,6 @@ int main(int argc, char* argv[]) {
   format.setVersion(3, 3);
   format.setProfile(QSurfaceFormat::CoreProfile);
   format.setDepthBufferSize(24);
-  format.setSamples(4);
   QSurfaceFormat::setDefaultFormat(format);
   QApplication app(argc, argv);
   QApplication::setOrganizationName("cdhm");
@@ -51,8 +51,10 @@ int main(int argc, char* argv[]) {
   parser.addOption({"demo", QApplication::translate("main", "Run the paper's experiments one after another with captions.")});
   parser.addOption({"screenshot", QApplication::translate("main", "Save the whole window to FILE after --after-s seconds and exit."), "FILE"});
   parser.addOption({"after-s", QApplication::translate("main", "Seconds to run before the screenshot (default 8)."), "S"});
-  parser.addOption({"preset", QApplication::translate("main", "Preset to run for the screenshot: %1.").arg(cdhm::widgets::JointTargetPanel::presetNames().join(", ")), "NAME"});
-  parser.addOption({"path", QApplication::translate("main", "Path preset to load in the trajectory panel (%1); with --screenshot it is traced once the arm runs.").arg(QString::fromStdString(cdhm::planning::presetNames())), "NAME"});
+  parser.addOption({"fill-screen", QApplication::translate("main", "Fill the screen with the window (under Xvfb, which has no window manager to maximise it).")});
+  parser.addOption({"run", QApplication::translate("main", "Pretension (on CAN: enable) and start the arm at launch; then run --preset or trace --path.")});
+  parser.addOption({"preset", QApplication::translate("main", "Preset to run once the arm runs (with --run or --screenshot): %1.").arg(cdhm::widgets::JointTargetPanel::presetNames().join(", ")), "NAME"});
+  parser.addOption({"path", QApplication::translate("main", "Path preset to load in the trajectory panel (%1); with --run or --screenshot it is traced once the arm runs.").arg(QString::fromStdString(cdhm::planning::presetNames())), "NAME"});
   auto fail = [](const QString& message) {
     std::fprintf(stderr, "cdhm-console: %s\n", qPrintable(message));
     return 2;
@@ -123,7 +125,8 @@ int main(int argc, char* argv[]) {
   });
   std::string error;
   const bool screenshot = parser.isSet("screenshot");
-  if (screenshot) window.setGeometry(QGuiApplication::primaryScreen()->availableGeometry());  // no window manager under Xvfb
+  if (screenshot || parser.isSet("fill-screen"))
+    window.setGeometry(QGuiApplication::primaryScreen()->availableGeometry());  // no window manager under Xvfb
   window.show();
   if (on_can) std::fprintf(stderr, "cdhm-console: connecting to the CAN arm on %s (bus load: %s)\n", qPrintable(can_spec), can_target.bus_load_report.c_str());
   if (!session.start(error)) return fail(on_can ? "--can " + can_spec + ": " + QString::fromStdString(error) : QString::fromStdString(error));
@@ -132,6 +135,7 @@ int main(int argc, char* argv[]) {
     return fail("--record: " + QString::fromStdString(error));
   using K = cdhm::runtime::Command::Kind;
   cdhm::console::Demo demo(session, window);
+  QObject::connect(&demo, &cdhm::console::Demo::message, window.eventLog(), &cdhm::widgets::EventLogWidget::addEvent);
   QObject::connect(&connection, &cdhm::console::ArmConnection::aboutToSwitch, &demo, &cdhm::console::Demo::stop);
   if (!path_preset.isEmpty()) {
     window.showTrajectoryPanel();
@@ -140,7 +144,7 @@ int main(int argc, char* argv[]) {
   }
   if (parser.isSet("demo")) {
     demo.start();
-  } else if (screenshot) {
+  } else if (screenshot || parser.isSet("run")) {
     // No tension over CAN: the arm is latched as found there (pretensioned beforehand).
     session.post(cdhm::runtime::Command::of(on_can ? K::kLatch : K::kPretension));
     session.post(cdhm::runtime::Command::of(K::kStart));
@@ -168,7 +172,7 @@ int main(int argc, char* argv[]) {
   if (screenshot) {
     const QString file = parser.value("screenshot");
     QTimer::singleShot(int(after_s * 1000), &window, [&] {
-      const bool ok = window.grab().save(file, "PNG");
+      const bool ok = window.screenshot().save(file, "PNG");
       if (!ok) std::fprintf(stderr, "cdhm-console: %s: cannot be written\n", qPrintable(file));
       QApplication::exit(ok ? 0 : 1);
     });

@@ -10,6 +10,7 @@
 #include <QMenu>
 #include <QLabel>
 #include <QMenuBar>
+#include <QPainter>
 #include <QSettings>
 #include <QShortcut>
 #include <QStatusBar>
@@ -46,6 +47,12 @@ MainWindow::MainWindow(runtime::Session& session, ArmConnection* connection, QWi
   m_caption->setStyleSheet("QLabel { background: #1d2a3a; color: #e8eef5; padding: 6px; font-size: 14px; }");
   m_caption->hide();
   layout->addWidget(m_caption);
+  m_replay_banner = new QLabel;
+  m_replay_banner->setObjectName("replayBanner");
+  m_replay_banner->setWordWrap(true);
+  m_replay_banner->setStyleSheet("QLabel { background: #b26a00; color: white; padding: 6px; font-size: 14px; font-weight: bold; }");
+  m_replay_banner->hide();
+  layout->addWidget(m_replay_banner);
   layout->addWidget(widgets::ArmViewWidget::create(arm, central, &m_view), 1);
   m_replay = new ReplayMode(session, this);  // its bar under the 3D view, shown while replaying
   layout->addWidget(m_replay->bar());
@@ -87,8 +94,19 @@ MainWindow::MainWindow(runtime::Session& session, ArmConnection* connection, QWi
   }
   m_replay->setPanels(m_view, m_gauges, m_chart);
   connect(m_replay, &ReplayMode::message, m_log, &widgets::EventLogWidget::addEvent);
+  connect(m_replay, &ReplayMode::activeChanged, this, &MainWindow::showReplayMode);
   connect(m_targets, &widgets::JointTargetPanel::targetsRequested, &session, [&session](const Eigen::VectorXd& t) { session.setTargets(t); });
   connect(m_targets, &widgets::JointTargetPanel::message, m_log, &widgets::EventLogWidget::addEvent);
+  // Presets and the generator run in the control thread (a stop ends them there).
+  connect(m_targets, &widgets::JointTargetPanel::sequenceRequested, &session,
+          [&session](const planning::TargetSequence& seq, const Eigen::VectorXd& base, bool base_is_desired) {
+            session.startSequence(seq, base, base_is_desired);
+          });
+  connect(m_targets, &widgets::JointTargetPanel::sequenceStopRequested, &session, &Session::stopSequence);
+  // The chart (and the 3D view's highlight) follow the joint the operator moves.
+  connect(m_targets, &widgets::JointTargetPanel::jointOperated, m_chart, &widgets::LiveChartWidget::selectJoint);
+  if (m_view) connect(m_targets, &widgets::JointTargetPanel::jointOperated, m_view, &widgets::ArmViewWidget::selectJoint);
+  connect(m_gauges, &widgets::CableGaugeWidget::bandChanged, m_log, &widgets::EventLogWidget::addEvent);
   connect(m_controller, &widgets::ControllerPanel::paramsRequested, &session, [&session](const model::ControllerParams& p) {
     runtime::Command c = runtime::Command::of(runtime::Command::Kind::kSetParams);
     c.params = p;
@@ -213,8 +231,17 @@ void MainWindow::retranslate() {
       {"dockOperation", tr("Operation")},     {"dockTargets", tr("Joint targets")}, {"dockController", tr("Controller")}, {"dockTrajectory", tr("Trajectory")},
       {"dockGauges", tr("Cable elongations")}, {"dockCharts", tr("Live charts")},  {"dockSteps", tr("Step response")}, {"dockSensors", tr("Sensors")},
       {"dockLog", tr("Event log")}};
+  // While replaying: the panels the recording feeds say so; the others that the live arm is held.
+  const bool replay = m_replay && m_replay->active();
+  const QStringList fed = {"dockGauges", "dockCharts"};
   for (const auto& [name, title] : titles)
-    if (auto* d = findChild<QDockWidget*>(name)) d->setWindowTitle(title);
+    if (auto* d = findChild<QDockWidget*>(name))
+      d->setWindowTitle(!replay ? title : fed.contains(name) ? tr("%1 — REPLAY").arg(title) : tr("%1 — live arm held (replay)").arg(title));
+  m_replay_banner->setVisible(replay);
+  if (replay)
+    m_replay_banner->setText(tr("REPLAY of %1 — the 3D view, gauges and charts show the recording (recording time); the live arm is held. "
+                                "Back to live arm, in the bar below, to operate.")
+                                 .arg(m_replay->recordingName()));
   m_file_menu->setTitle(tr("&File"));
   m_quit->setText(tr("&Quit"));
   m_record->setText(tr("&Record"));
@@ -267,9 +294,9 @@ void MainWindow::showCalibrationWizard() {
 }
 
 void MainWindow::prepareArmSwitch() {
-  // Nothing of the old arm's run goes on to the next: no running preset or generator, no edited
-  // targets, the controller as the arm file sets it (the new control cycle starts from it). The
-  // editors only: the old arm gets no new target in its last cycles.
+  // Nothing of the old arm's run goes on to the next: no edited targets, the controller as the arm
+  // file sets it (the new control cycle starts from it; a running preset ends with the old loop).
+  // The editors only: the old arm gets no new target in its last cycles.
   {
     const QSignalBlocker quiet(m_targets);
     m_targets->zeroAll();
@@ -309,6 +336,20 @@ void MainWindow::useSimulatedArm() {
   if (!ok) statusBar()->showMessage(error, 10000);
 }
 
+void MainWindow::showReplayMode(bool active) {
+  // The live arm is held: nothing moves behind a replay the operator is watching.
+  if (active && m_session.snapshot().state == runtime::State::kRunning) {
+    m_session.post(runtime::Command::of(runtime::Command::Kind::kHold));
+    m_log->addEvent(tr("The live arm is held while the recording replays"));
+  }
+  for (QWidget* w : std::initializer_list<QWidget*>{m_targets, m_controller, m_trajectory}) w->setEnabled(!active);
+  m_operation->setReplay(active);
+  // Every dock says what it shows, tinted while replaying.
+  const QString tint = "QDockWidget::title { background: #b26a00; color: white; padding: 3px; }";
+  for (QDockWidget* d : findChildren<QDockWidget*>()) d->setStyleSheet(active ? tint : QString());
+  retranslate();
+}
+
 void MainWindow::toggleRecording(bool on) {
   if (!on) {
     m_session.stopRecording();
@@ -328,6 +369,17 @@ void MainWindow::toggleRecording(bool on) {
 void MainWindow::changeEvent(QEvent* event) {
   if (event->type() == QEvent::LanguageChange) retranslate();
   QMainWindow::changeEvent(event);
+}
+
+QImage MainWindow::screenshot() {
+  QImage shot = grab().toImage();
+  if (m_view && m_view->isVisible()) {
+    const QImage frame = m_view->grabFramebuffer();
+    const QRect area = m_view->glArea().translated(m_view->mapTo(this, QPoint(0, 0)));
+    QPainter p(&shot);
+    p.drawImage(area, frame);
+  }
+  return shot;
 }
 
 void MainWindow::setCaption(const QString& text) {
@@ -367,7 +419,14 @@ void MainWindow::showStatus(const runtime::ArmSnapshot& s) {
       m_record->setChecked(false);  // stopped by an error: the event log says why
     }
   }
-  m_status_state->setText(tr("State: %1").arg(QString::fromUtf8(runtime::stateName(s.state))));
+  m_status_state->setText(tr("State: %1").arg(runtime::Session::stateDisplayName(s.state)));
+  // The bus load figure is the connection's; with the readings stopped it is not what the bus does.
+  if (m_connection && m_connection->onCan()) {
+    const bool stale = s.stale_since_s >= 0;
+    m_status_bus->setText(stale ? tr("CAN arm — no live data for %1 s").arg(s.t_s - s.stale_since_s, 0, 'f', 0)
+                                : tr("CAN arm — bus load %1").arg(m_connection->busLoadSummary()));
+    m_status_bus->setStyleSheet(stale ? "QLabel { color: #9e9e9e; }" : QString());
+  }
   m_status_loop->setText(tr("Loop %1 Hz, jitter p99 %2 µs, overruns %3%4")
                              .arg(s.loop.achieved_rate_hz, 0, 'f', 1)
                              .arg(s.loop.jitter_p99_s * 1e6, 0, 'f', 0)

@@ -64,6 +64,8 @@ class MainWindow : public QMainWindow {
   /// A caption over the 3D view (the demo mode's explanation).
   void setCaption(const QString& text);
 
+  /// The whole window as shown, the 3D view's GL frame included (QWidget::grab leaves it blank).
+  QImage screenshot();
   void saveSettings() const;
   void restoreDefaultLayout();
 
@@ -85,6 +87,9 @@ class MainWindow : public QMainWindow {
   void showArm();
   void connectCan(const QString& spec, double connect_timeout_s);
   void useSimulatedArm();
+  /// Replay on or off: every panel says which it shows, the live arm is held and cannot be
+  /// commanded (but for E-STOP) until Back to live arm.
+  void showReplayMode(bool active);
   runtime::Session& m_session;
   ArmConnection* m_connection;
   widgets::ConnectionDialog* m_connection_dialog = nullptr;
@@ -98,7 +103,7 @@ class MainWindow : public QMainWindow {
   widgets::StepReadoutWidget* m_steps;
   widgets::SensorConsistencyWidget* m_sensors = nullptr;
   widgets::TrajectoryPanel* m_trajectory = nullptr;
-  QLabel *m_caption, *m_status_state, *m_status_loop, *m_status_bus, *m_status_rec;
+  QLabel *m_caption, *m_replay_banner, *m_status_state, *m_status_loop, *m_status_bus, *m_status_rec;
   QByteArray m_default_state;
   QMenu *m_file_menu = nullptr, *m_view_menu = nullptr, *m_language_menu = nullptr, *m_arm_menu = nullptr;
   QAction *m_connect_can = nullptr, *m_use_simulated = nullptr;

@@ -65,6 +65,7 @@ void ReplayMode::route(bool replay) {
       disconnect(&m_session, &Session::snapshotUpdated, m_chart,
                  &widgets::LiveChartWidget::addSnapshot);
       m_chart->clear();
+      m_chart->setRecordingTime(true);
       connect(&m_source, &ReplaySource::restarted, m_chart, &widgets::LiveChartWidget::clear);
       connect(&m_source, &ReplaySource::sampled, m_chart, &widgets::LiveChartWidget::addSnapshot);
     }
@@ -81,6 +82,7 @@ void ReplayMode::route(bool replay) {
     connect(&m_session, &Session::snapshotUpdated, m_view, &widgets::ArmViewWidget::showSnapshot);
   if (m_chart) {
     m_chart->clear();
+    m_chart->setRecordingTime(false);
     connect(&m_session, &Session::snapshotUpdated, m_chart, &widgets::LiveChartWidget::addSnapshot);
   }
 }
@@ -94,7 +96,8 @@ bool ReplayMode::open(const QString& dir, QString& error) {
   }
   if (!m_active) route(true);
   m_active = true;
-  m_bar->setRecording(QFileInfo(QDir::cleanPath(dir)).fileName(), m_source.duration());
+  m_name = QFileInfo(QDir::cleanPath(dir)).fileName();
+  m_bar->setRecording(m_name, m_source.duration());
   m_bar->setPlaying(false);
   m_source.seek(0.0);  // the first cycle, now to the panels
   m_bar->show();

@@ -37,6 +37,8 @@ class ReplayMode : public QObject {
   widgets::ReplayBar* bar() const;
   runtime::ReplaySource& source() { return m_source; }
   bool active() const { return m_active; }
+  /// The replayed recording's directory name (empty while not replaying).
+  QString recordingName() const { return m_active ? m_name : QString(); }
 
   /// Opens the recording in `dir` and shows it in the panels (its first cycle, paused). False
   /// with `error` (file, line, reason) when it cannot; the console stays as it was.
@@ -60,6 +62,7 @@ class ReplayMode : public QObject {
   QPointer<widgets::CableGaugeWidget> m_gauges;
   QPointer<widgets::LiveChartWidget> m_chart;
   bool m_active = false;
+  QString m_name;
 };
 
 }  // namespace cdhm::console

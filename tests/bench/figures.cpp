@@ -4,6 +4,7 @@
 
 #include "tests/bench/figures.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -41,6 +42,17 @@ std::string jitter(const Run& r) {
          " / max " + num(counter(r, "jitter_max_us")) + " µs, " + integer(counter(r, "overruns")) +
          " overruns (longest cycle " + num(counter(r, "cycle_max_us")) + " µs, " +
          num(counter(r, "achieved_hz"), 4) + " Hz achieved)";
+}
+
+std::string consoleCpu(const Run& r) {
+  // The process, then its heaviest threads ("thread NAME" counters), then the X server's share.
+  std::string threads;
+  std::vector<std::pair<double, std::string>> by;
+  for (const auto& [name, c] : r.counters)
+    if (name.rfind("thread ", 0) == 0) by.emplace_back(double(c), name.substr(7));
+  std::sort(by.rbegin(), by.rend());
+  for (std::size_t k = 0; k < by.size() && k < 4; ++k) threads += (k ? ", " : "") + by[k].second + " " + num(by[k].first) + " %";
+  return num(counter(r, "console_pct_of_one_core")) + " % (" + threads + "); Xvfb " + num(counter(r, "xvfb_pct")) + " %";
 }
 
 std::string chart(const Run& r) {
@@ -92,6 +104,13 @@ const std::vector<Figure>& figures() {
                 num(counter(r, "loop_jitter_p99_us")) + " µs meanwhile";
        },
        [](const Run& r) { return check(counter(r, "loop_jitter_p99_us") < 1000); }},
+      {"BM_ConsoleProcessCpu/0",
+       "the whole cdhm-console process (simulated arm, control thread, GUI, software GL) on Xvfb "
+       "1920×1080, window filling the screen, holding still: CPU in % of one core over 10 s",
+       "≤ 25 % of one core", consoleCpu,
+       [](const Run& r) { return check(counter(r, "console_pct_of_one_core") <= 25.0); }},
+      {"BM_ConsoleProcessCpu/1", "the same while the α1 sine preset runs", "≤ 60 % of one core", consoleCpu,
+       [](const Run& r) { return check(counter(r, "console_pct_of_one_core") <= 60.0); }},
       {"BM_CanFeedbackToSetpoint",
        "CAN latency: last feedback frame of a cycle (taken by the CAN I/O thread) → last setpoint "
        "frame of that cycle handed to the device; 100 Hz, 37 drives + 6 boards on two virtualcan "

@@ -45,3 +45,106 @@ void BM_GuiThreadCpuPerSecond(benchmark::State& state) {
 BENCHMARK(BM_GuiThreadCpuPerSecond)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 
 }  // namespace
+
+// The whole console as an operator runs it: `cdhm-console` as its own process on a real X display
+// (Xvfb at 1920×1080, 24 bit, started here) with software OpenGL (Mesa llvmpipe) for the 3D view,
+// on the simulated arm (its physics and control thread included: the whole process's CPU), the
+// window filling the screen. Arg 0: holding still after the start; arg 1: while the α1 sine
+// preset runs. CPU from /proc (utime + stime of every thread), in % of one core, over 10 s after
+// a 10 s warm-up (pretension and start); the heaviest threads by name as extra counters.
+#include <QDir>
+#include <QFile>
+#include <QProcess>
+#include <QStandardPaths>
+#include <QTemporaryDir>
+#include <QThread>
+#include <map>
+#include <unistd.h>
+
+namespace {
+
+// CPU seconds of a process by thread name (summed over threads of the same name), from /proc.
+std::map<std::string, double> threadCpu(qint64 pid) {
+  std::map<std::string, double> out;
+  const double tick = double(sysconf(_SC_CLK_TCK));
+  const QDir tasks(QString("/proc/%1/task").arg(pid));
+  for (const QString& tid : tasks.entryList(QDir::Dirs | QDir::NoDotAndDotDot)) {
+    QFile f(tasks.filePath(tid + "/stat"));
+    if (!f.open(QIODevice::ReadOnly)) continue;
+    const QByteArray stat = f.readAll();
+    // pid (comm) state ppid … utime(14) stime(15): fields after the closing parenthesis.
+    const int open = stat.indexOf('('), close = stat.lastIndexOf(')');
+    if (open < 0 || close < 0) continue;
+    std::string name = stat.mid(open + 1, close - open - 1).toStdString();
+    // llvmpipe-0, llvmpipe-1, …: one figure for Mesa's rasteriser threads.
+    if (name.rfind("llvmpipe", 0) == 0) name = "llvmpipe";
+    const QList<QByteArray> fields = stat.mid(close + 2).split(' ');
+    if (fields.size() < 13) continue;
+    out[name] += (fields[11].toDouble() + fields[12].toDouble()) / tick;
+  }
+  return out;
+}
+
+double total(const std::map<std::string, double>& m) {
+  double s = 0;
+  for (const auto& [name, v] : m) s += v;
+  return s;
+}
+
+void BM_ConsoleProcessCpu(benchmark::State& state) {
+  cdhm::bench::app();
+  const bool moving = state.range(0) == 1;
+  const QString xvfb = QStandardPaths::findExecutable("Xvfb");
+  if (xvfb.isEmpty()) {
+    state.SkipWithError("Xvfb is not installed (scripts/setup.sh installs it)");
+    return;
+  }
+  // A display number nobody uses.
+  int display = 90;
+  while (display < 120 && QFile::exists(QString("/tmp/.X11-unix/X%1").arg(display))) ++display;
+  for (auto _ : state) {
+    QProcess server;
+    server.start(xvfb, {QString(":%1").arg(display), "-screen", "0", "1920x1080x24", "-nolisten", "tcp"});
+    for (int k = 0; k < 100 && !QFile::exists(QString("/tmp/.X11-unix/X%1").arg(display)); ++k) QThread::msleep(50);
+    QTemporaryDir home;  // fresh settings: the default layout
+    QProcess console;
+    QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+    env.insert("DISPLAY", QString(":%1").arg(display));
+    env.insert("QT_QPA_PLATFORM", "xcb");
+    env.insert("HOME", home.path());
+    env.insert("XDG_CONFIG_HOME", home.path());
+    console.setProcessEnvironment(env);
+    console.setProcessChannelMode(QProcess::ForwardedErrorChannel);
+    QStringList args{"--sim", "--run", "--fill-screen", "--lang", "en"};
+    if (moving) args << "--preset" << "sine";
+    console.start(QString(CDHM_BIN_DIR) + "/cdhm-console", args);
+    if (!console.waitForStarted(10000)) {
+      state.SkipWithError("cdhm-console did not start");
+      return;
+    }
+    QThread::sleep(10);  // pretension (about 4 s), start, the preset under way
+    const auto c0 = threadCpu(console.processId());
+    const auto x0 = threadCpu(server.processId());
+    QThread::sleep(10);
+    const auto c1 = threadCpu(console.processId());
+    const auto x1 = threadCpu(server.processId());
+    const bool alive = console.state() == QProcess::Running;
+    console.terminate();
+    console.waitForFinished(5000);
+    server.terminate();
+    server.waitForFinished(5000);
+    if (!alive) {
+      state.SkipWithError("cdhm-console ended during the measurement");
+      return;
+    }
+    state.counters["console_pct_of_one_core"] = (total(c1) - total(c0)) / 10.0 * 100.0;
+    state.counters["xvfb_pct"] = (total(x1) - total(x0)) / 10.0 * 100.0;
+    for (const auto& [name, v] : c1) {
+      const double pct = (v - (c0.count(name) ? c0.at(name) : 0.0)) / 10.0 * 100.0;
+      if (pct >= 1.0) state.counters["thread " + name] = pct;
+    }
+  }
+}
+BENCHMARK(BM_ConsoleProcessCpu)->Arg(0)->Arg(1)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+
+}  // namespace

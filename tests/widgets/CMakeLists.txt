@@ -5,6 +5,7 @@ add_executable(widgets_test
   live_chart_widget_test.cpp
   panels_test.cpp
   console_test.cpp
+  console_stop_test.cpp
   connection_dialog_test.cpp
   demo_test.cpp
   trajectory_panel_test.cpp

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <QTest>
+
 #include <QGuiApplication>
 #include <QLabel>
 #include <numbers>
@@ -55,8 +57,11 @@ TEST(ArmViewWidget, RendersTheArmOnDisplay) {
   runtime::ArmSnapshot s(arm);
   s.angles_rad[0] = 10 * std::numbers::pi / 180;
   view.showSnapshot(s);
-  const QImage img = view.grabFramebuffer();
+  // The view's GL window renders once it is exposed.
+  QImage img;
+  EXPECT_TRUE(QTest::qWaitFor([&] { return !(img = view.grabFramebuffer()).isNull(); }, 5000));
   ASSERT_FALSE(img.isNull());
+  EXPECT_GT(view.framesRendered(), 0u);
   // Count pixels that differ from the background clear colour.
   const QColor background = img.pixelColor(2, 2);
   int drawn = 0;

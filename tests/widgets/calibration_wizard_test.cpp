@@ -31,6 +31,7 @@
 #include "core/calibration/pairs_csv.h"
 #include "core/io/calibration_file.h"
 #include "main_window.h"
+#include "tests/support/qt_wait.h"
 #include "tests/support/test_arm.h"
 #include "widgets/calibration_wizard.h"
 
@@ -334,15 +335,7 @@ TEST(CalibrationWizard, OnACanArmTheSimulatorIsNotOffered) {
   EXPECT_TRUE(w.button("collect")->isEnabled());
 }
 
-bool waitUntil(const std::function<bool()>& done, double timeout_s) {
-  QElapsedTimer t;
-  t.start();
-  while (!done()) {
-    if (t.elapsed() > timeout_s * 1000) return false;
-    QTest::qWait(10);
-  }
-  return true;
-}
+using test::waitFor;
 
 TEST(CalibrationWizard, CollectsOnTheSimulatorOffTheGuiThreadWithProgressAndCancel) {
   // A shorter sweep than the default (3 poses of 5 samples per axis): the threading, progress and
@@ -365,10 +358,10 @@ TEST(CalibrationWizard, CollectsOnTheSimulatorOffTheGuiThreadWithProgressAndCanc
     QTimer tick;
     QObject::connect(&tick, &QTimer::timeout, [&] { ++ticks; });
     tick.start(20);
-    ASSERT_TRUE(waitUntil([&] { return w.statusText().contains("joint 2 of 12"); }, 30))
+    ASSERT_TRUE(waitFor([&] { return w.statusText().contains("joint 2 of 12"); }, 30))
         << w.statusText().toStdString();
     QTest::mouseClick(w.button("cancelCollection"), Qt::LeftButton);
-    ASSERT_TRUE(waitUntil([&] { return !w.collecting(); }, 10));
+    ASSERT_TRUE(waitFor([&] { return !w.collecting(); }, 10));
     EXPECT_EQ(w.calibration(), nullptr);
     EXPECT_TRUE(w.statusText().contains("cancelled")) << w.statusText().toStdString();
     EXPECT_TRUE(w.button("collect")->isEnabled());
@@ -378,7 +371,7 @@ TEST(CalibrationWizard, CollectsOnTheSimulatorOffTheGuiThreadWithProgressAndCanc
   CalibrationWizard w(arm(), true);
   w.setCollectionOptions(quick);
   w.startCollection();
-  ASSERT_TRUE(waitUntil([&] { return !w.collecting(); }, 120));
+  ASSERT_TRUE(waitFor([&] { return !w.collecting(); }, 120));
   ASSERT_NE(w.calibration(), nullptr) << w.statusText().toStdString();
   EXPECT_EQ(w.currentPage(), CalibrationWizard::kSensorsPage);
   EXPECT_EQ(w.findChild<QProgressBar*>("collectionProgress")->value(), kJoints);

@@ -18,6 +18,8 @@
 #include "arm_connection.h"
 #include "language.h"
 #include "main_window.h"
+#include "tests/support/qt_wait.h"
+#include "tests/support/form_labels.h"
 #include "tests/support/test_arm.h"
 #include "widgets/connection_dialog.h"
 #include "widgets/event_log_widget.h"
@@ -26,6 +28,11 @@ namespace cdhm::widgets {
 namespace {
 
 const QStringList kBuses{"can0", "can1", "can2", "can3"};
+
+TEST(ConnectionDialog, EveryFieldHasALabel) {
+  ConnectionDialog d(kBuses, {"virtualcan", "socketcan"});
+  EXPECT_EQ(test::formLabels(&d), (QStringList{"Plugin", "Interfaces", "Connect timeout"}));
+}
 
 TEST(ConnectionDialog, OffersThePluginsWithTheArmFilesInterfacesAndVirtualcansTwoChannels) {
   ConnectionDialog d(kBuses, {"virtualcan", "peakcan", "socketcan"});
@@ -131,15 +138,7 @@ TEST(ConnectionDialog, SwitchesToChineseLiveAndBack) {
 namespace cdhm::console {
 namespace {
 
-bool waitUntil(const std::function<bool()>& done, double timeout_s) {
-  QElapsedTimer t;
-  t.start();
-  while (!done()) {
-    if (t.elapsed() > timeout_s * 1000) return false;
-    QTest::qWait(10);
-  }
-  return true;
-}
+using test::waitFor;
 
 const io::ArmFile& shippedArmFile() {
   static const io::ArmFile f = io::loadArmFileWithBusMap(test::resourcePath("arms/sjtu-cdhm12.json"));
@@ -157,7 +156,7 @@ TEST(Console, TheArmMenuOpensTheConnectionDialogAndARefusedSpecLeavesTheSimulate
   ASSERT_TRUE(session.start(error)) << error;
   session.post(runtime::Command::of(K::kLatch));
   session.post(runtime::Command::of(K::kStart));
-  ASSERT_TRUE(waitUntil([&] { return session.snapshot().state == runtime::State::kRunning; }, 10));
+  ASSERT_TRUE(waitFor([&] { return session.snapshot().state == runtime::State::kRunning; }, 10));
 
   auto* menu = window.findChild<QMenu*>("armMenu");
   ASSERT_NE(menu, nullptr);
@@ -180,7 +179,7 @@ TEST(Console, TheArmMenuOpensTheConnectionDialogAndARefusedSpecLeavesTheSimulate
   EXPECT_TRUE(dialog->statusText().contains("5 interfaces for the arm file's 4 buses")) << dialog->statusText().toStdString();
   EXPECT_TRUE(window.eventLog()->entries().join('\n').contains("Not connected"));
   const std::uint64_t before = session.snapshot().loop.cycles;
-  ASSERT_TRUE(waitUntil([&] { return session.snapshot().loop.cycles > before + 20; }, 10));
+  ASSERT_TRUE(waitFor([&] { return session.snapshot().loop.cycles > before + 20; }, 10));
   EXPECT_EQ(session.snapshot().state, runtime::State::kRunning) << "the simulated arm's run goes on";
   EXPECT_NE(session.truth(), nullptr);
 }

@@ -31,6 +31,7 @@
 #include "widgets/event_log_widget.h"
 #include "widgets/joint_target_panel.h"
 #include "widgets/operation_panel.h"
+#include "tests/support/qt_wait.h"
 
 namespace cdhm::console {
 namespace {
@@ -38,15 +39,7 @@ namespace {
 constexpr double kDeg = std::numbers::pi / 180;
 using K = runtime::Command::Kind;
 
-bool waitUntil(const std::function<bool()>& done, double timeout_s) {
-  QElapsedTimer t;
-  t.start();
-  while (!done()) {
-    if (t.elapsed() > timeout_s * 1000) return false;
-    QTest::qWait(10);
-  }
-  return true;
-}
+using test::waitFor;
 
 // The interfaces part of a virtualcan spec ("virtualcan:IFACES").
 QString interfacesOf(const std::string& spec) { return QString::fromStdString(spec).section(':', 1); }
@@ -91,10 +84,10 @@ TEST(ConsoleOnCan, TheDialogSwitchesToArmsimFromTheStartupStateAndBackToTheSimul
   // On the simulated arm first, running towards α1 = 4°: none of this may carry over.
   c.session.post(runtime::Command::of(K::kLatch));
   c.session.post(runtime::Command::of(K::kStart));
-  ASSERT_TRUE(waitUntil([&] { return c.snap().state == runtime::State::kRunning; }, 10));
+  ASSERT_TRUE(waitFor([&] { return c.snap().state == runtime::State::kRunning; }, 10));
   c.window.targets()->setEdited(1, model::Axis::kAlpha, 4.0);
   c.window.targets()->apply();
-  ASSERT_TRUE(waitUntil([&] { return c.snap().angles_rad[0] > 1 * kDeg; }, 20)) << c.snap().angles_rad[0] / kDeg;
+  ASSERT_TRUE(waitFor([&] { return c.snap().angles_rad[0] > 1 * kDeg; }, 20)) << c.snap().angles_rad[0] / kDeg;
   ASSERT_NE(c.session.truth(), nullptr);
 
   widgets::ConnectionDialog* d = c.connectThroughTheDialog(interfacesOf(sim.spec()));
@@ -110,7 +103,7 @@ TEST(ConsoleOnCan, TheDialogSwitchesToArmsimFromTheStartupStateAndBackToTheSimul
   // Snapshots of the CAN arm: from the startup state (connected, nothing latched, no target), with
   // the joint angles the sensor boards measure.
   const std::uint64_t first = c.snap().sequence;
-  ASSERT_TRUE(waitUntil([&] { return c.snap().sequence > first + 10 && c.snap().state == runtime::State::kConnected; }, 10))
+  ASSERT_TRUE(waitFor([&] { return c.snap().sequence > first + 10 && c.snap().state == runtime::State::kConnected; }, 10))
       << runtime::stateName(c.snap().state);
   EXPECT_LT(c.snap().t_s, 5.0) << "a new loop, not the old one's time";
   EXPECT_EQ(c.snap().desired_rad.norm(), 0.0) << "the old target did not carry over";
@@ -123,13 +116,13 @@ TEST(ConsoleOnCan, TheDialogSwitchesToArmsimFromTheStartupStateAndBackToTheSimul
   // The operator's path on the CAN arm: enable without pretension, start, a target; the boards'
   // angles follow it to within 0.5° (budget in control cycles: 8 s of the loop).
   QTest::mouseClick(c.window.operation()->button("enable"), Qt::LeftButton);
-  ASSERT_TRUE(waitUntil([&] { return c.snap().state == runtime::State::kReady; }, 10));
+  ASSERT_TRUE(waitFor([&] { return c.snap().state == runtime::State::kReady; }, 10));
   QTest::mouseClick(c.window.operation()->button("start"), Qt::LeftButton);
-  ASSERT_TRUE(waitUntil([&] { return c.snap().state == runtime::State::kRunning; }, 10));
+  ASSERT_TRUE(waitFor([&] { return c.snap().state == runtime::State::kRunning; }, 10));
   const std::uint64_t started = c.snap().loop.cycles;
   c.window.targets()->setEdited(1, model::Axis::kAlpha, 3.0);
   c.window.targets()->apply();
-  ASSERT_TRUE(waitUntil([&] { return c.snap().angles_rad[0] > 2.5 * kDeg || c.snap().loop.cycles > started + 800; }, 60));
+  ASSERT_TRUE(waitFor([&] { return c.snap().angles_rad[0] > 2.5 * kDeg || c.snap().loop.cycles > started + 800; }, 60));
   EXPECT_GT(c.snap().angles_rad[0], 2.5 * kDeg) << "α1 = " << c.snap().angles_rad[0] / kDeg << "° after "
                                                  << c.snap().loop.cycles - started << " cycles";
   EXPECT_EQ(c.snap().state, runtime::State::kRunning) << c.snap().fault.text.data();
@@ -141,7 +134,7 @@ TEST(ConsoleOnCan, TheDialogSwitchesToArmsimFromTheStartupStateAndBackToTheSimul
   EXPECT_TRUE(d->armText().contains("simulated arm")) << d->armText().toStdString();
   EXPECT_TRUE(c.busStatus().contains("n/a (simulated arm)")) << c.busStatus().toStdString();
   const std::uint64_t back = c.snap().sequence;
-  ASSERT_TRUE(waitUntil([&] { return c.snap().sequence > back + 10; }, 10));
+  ASSERT_TRUE(waitFor([&] { return c.snap().sequence > back + 10; }, 10));
   EXPECT_EQ(c.snap().state, runtime::State::kConnected);
   EXPECT_EQ(c.snap().desired_rad.norm(), 0.0);
   EXPECT_TRUE(c.window.operation()->button("pretension")->isEnabled());
@@ -167,7 +160,7 @@ TEST(ConsoleOnCan, AnArmThatDoesNotAnswerLeavesTheConsoleOnTheSimulatedArmWithTh
   EXPECT_TRUE(c.window.eventLog()->entries().join('\n').contains("Back on the simulated arm"));
   EXPECT_NE(c.session.truth(), nullptr);
   const std::uint64_t seq = c.snap().sequence;
-  ASSERT_TRUE(waitUntil([&] { return c.snap().sequence > seq + 10; }, 10)) << "the simulated arm runs";
+  ASSERT_TRUE(waitFor([&] { return c.snap().sequence > seq + 10; }, 10)) << "the simulated arm runs";
   EXPECT_EQ(c.snap().state, runtime::State::kConnected);
 
   // A channel virtualcan does not have (three interfaces for four buses: can0, can0, can1, can2).

@@ -33,21 +33,14 @@
 #include "core/runtime/can_arm.h"
 #include "main_window.h"
 #include "tests/integration/armsim_process.h"
+#include "tests/support/qt_wait.h"
 
 namespace cdhm::console {
 namespace {
 
 using K = runtime::Command::Kind;
 
-bool waitUntil(const std::function<bool()>& done, double timeout_s) {
-  QElapsedTimer t;
-  t.start();
-  while (!done()) {
-    if (t.elapsed() > timeout_s * 1000) return false;
-    QTest::qWait(10);
-  }
-  return true;
-}
+using test::waitFor;
 
 std::int64_t wallMicros() {
   return std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
@@ -115,7 +108,7 @@ TEST(ConsoleOnCanFaults, TheGuiThreadFrozenFor500msTheLoopAndTheBusKeepTheirRate
   ASSERT_TRUE(session.start(error)) << error << "\n" << sim.output().toStdString();
   session.post(runtime::Command::of(K::kLatch));
   session.post(runtime::Command::of(K::kStart));
-  ASSERT_TRUE(waitUntil([&] { return session.snapshot().state == runtime::State::kRunning; }, 10))
+  ASSERT_TRUE(waitFor([&] { return session.snapshot().state == runtime::State::kRunning; }, 10))
       << runtime::stateName(session.snapshot().state) << ": " << session.snapshot().fault.text.data();
   // Recording, as File → Record does: can.log has every frame the console's transport sent and
   // received, stamped by its I/O thread (the console's side of the bus).
@@ -143,9 +136,9 @@ TEST(ConsoleOnCanFaults, TheGuiThreadFrozenFor500msTheLoopAndTheBusKeepTheirRate
           w.to_us = wallMicros();
         },
         Qt::QueuedConnection);
-    ASSERT_TRUE(waitUntil([&] { return w.to_us > 0; }, 5));
+    ASSERT_TRUE(waitFor([&] { return w.to_us > 0; }, 5));
     const std::uint64_t seen = session.snapshot().sequence;  // the first snapshot pulled after it
-    ASSERT_TRUE(waitUntil([&] { return session.snapshot().sequence > seen; }, 2));
+    ASSERT_TRUE(waitFor([&] { return session.snapshot().sequence > seen; }, 2));
     after = session.snapshot();
     w.span_s = after.t_s - before.t_s;
     w.n_slots = std::lround(w.span_s / period_s);
@@ -255,7 +248,7 @@ TEST(ConsoleOnCanFaults, TheConsoleKilledTheDrivesStopOnTheLostHeartbeatWithEmcy
     QFile events(rec + "/events.log");
     return events.open(QIODevice::ReadOnly) && events.readAll().contains("Ready → Running");
   };
-  ASSERT_TRUE(waitUntil(running, 30)) << said.toStdString() << sim.output().toStdString();
+  ASSERT_TRUE(waitFor(running, 30)) << said.toStdString() << sim.output().toStdString();
   std::this_thread::sleep_for(std::chrono::milliseconds(500));  // running half a second
   ASSERT_EQ(console.state(), QProcess::Running) << said.toStdString();
   const std::int64_t killed_us = wallMicros();

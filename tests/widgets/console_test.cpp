@@ -14,6 +14,7 @@
 
 #include "main_window.h"
 #include "tests/support/faulty_arm.h"
+#include "tests/support/qt_wait.h"
 #include "tests/support/test_arm.h"
 #include "widgets/cable_gauge_widget.h"
 #include "widgets/controller_panel.h"
@@ -29,16 +30,7 @@ namespace {
 constexpr double kDeg = std::numbers::pi / 180;
 using K = runtime::Command::Kind;
 
-// Processes events until `done` or the timeout (seconds of wall time).
-bool waitFor(const std::function<bool()>& done, double timeout_s) {
-  QElapsedTimer t;
-  t.start();
-  while (!done()) {
-    if (t.elapsed() > timeout_s * 1000) return false;
-    QTest::qWait(10);
-  }
-  return true;
-}
+using test::waitFor;
 
 struct Console {
   explicit Console(runtime::Session::ArmFactory factory = runtime::Session::simulatedArm())
@@ -137,7 +129,7 @@ TEST(Console, EStopFromTheKeyboardHoldsTheArmWithinOneCycle) {
   ASSERT_TRUE(waitFor([&] { return c.snap().loop.cycles >= before + 3; }, 5));
   EXPECT_EQ(c.snap().state, runtime::State::kEStopped);
   EXPECT_TRUE(c.window.operation()->bannerText().contains("E-STOP"));
-  EXPECT_TRUE(c.window.eventLog()->entries().join('\n').contains("EStopped"));
+  EXPECT_TRUE(c.window.eventLog()->entries().join('\n').contains("E-stopped"));
 }
 
 TEST(Console, AFaultShowsTheBannerAndBlocksMotionUntilAcknowledged) {
@@ -261,6 +253,67 @@ TEST(Console, RecordFromTheMenuAndAnUnwritableDirectoryIsAnEvent) {
   EXPECT_TRUE(c.window.eventLog()->entries().join('\n').contains("Recording not started"));
   ASSERT_TRUE(waitFor([&] { return c.snap().loop.cycles > before + 20; }, 5));
   EXPECT_EQ(c.snap().state, runtime::State::kRunning);
+}
+
+}  // namespace
+}  // namespace cdhm::console
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QGroupBox>
+#include <QHeaderView>
+#include <QLabel>
+#include <QRegularExpression>
+#include <QTableWidget>
+
+namespace cdhm::console {
+namespace {
+
+// Every text an operator can see on the console's panels: labels, buttons, group and dock titles,
+// combo box items, check boxes, table headers.
+QStringList visibleTexts(const QWidget* root) {
+  QStringList out;
+  auto add = [&out](const QObject* w, const QString& t) {
+    if (!t.trimmed().isEmpty()) out << QString("%1: %2").arg(w->objectName().isEmpty() ? w->metaObject()->className() : w->objectName(), t);
+  };
+  for (const QWidget* w : root->findChildren<QWidget*>()) {
+    if (!w->isVisibleTo(root)) continue;
+    if (auto* l = qobject_cast<const QLabel*>(w)) add(l, l->text());
+    else if (auto* b = qobject_cast<const QAbstractButton*>(w)) add(b, b->text());
+    else if (auto* g = qobject_cast<const QGroupBox*>(w)) add(g, g->title());
+    else if (auto* c = qobject_cast<const QComboBox*>(w))
+      for (int k = 0; k < c->count(); ++k) add(c, c->itemText(k));
+    else if (auto* d = qobject_cast<const QDockWidget*>(w)) add(d, d->windowTitle());
+    if (auto* t = qobject_cast<const QTableWidget*>(w))
+      for (int k = 0; k < t->columnCount(); ++k)
+        if (t->horizontalHeaderItem(k)) add(t, t->horizontalHeaderItem(k)->text());
+  }
+  return out;
+}
+
+TEST(Console, InChineseNoPanelShowsEnglish) {
+  Console c;
+  c.session.post(runtime::Command::of(K::kLatch));
+  c.session.post(runtime::Command::of(K::kStart));
+  ASSERT_TRUE(waitFor([&] { return c.snap().state == runtime::State::kRunning; }, 5));
+  c.window.targets()->startPreset("six-joint");
+  ASSERT_TRUE(waitFor([&] { return c.snap().targets_sequence.active; }, 5));
+  Language language;
+  ASSERT_TRUE(language.set("zh_CN"));
+  QTest::qWait(300);  // a few snapshots in the new language
+  // A word of three Latin letters or more is English, but for names that are the same in Chinese:
+  // file formats, key names, the bus, units, and the display platform's name in the 3D view's
+  // placeholder (offscreen here).
+  static const QRegularExpression english("[A-Za-z]{3,}");
+  static const QStringList same = {"CAN", "CSV", "PNG", "Esc", "Shift", "Hz", "mm", "deg", "offscreen", "OpenGL", "xvfb-run"};
+  QStringList left;
+  for (const QString& text : visibleTexts(&c.window)) {
+    QString t = text.mid(text.indexOf(": ") + 2);
+    for (const QString& s : same) t.remove(s);
+    if (english.match(t).hasMatch()) left << text;
+  }
+  EXPECT_TRUE(left.isEmpty()) << "English on a panel in 中文:\n" << left.join('\n').toStdString();
+  ASSERT_TRUE(language.set("en"));
 }
 
 }  // namespace

@@ -15,21 +15,14 @@
 #include "demo.h"
 #include "main_window.h"
 #include "tests/support/test_arm.h"
+#include "tests/support/qt_wait.h"
 
 namespace cdhm::console {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180;
 
-bool waitUntil(const std::function<bool()>& done, double timeout_s) {
-  QElapsedTimer t;
-  t.start();
-  while (!done()) {
-    if (t.elapsed() > timeout_s * 1000) return false;
-    QTest::qWait(10);
-  }
-  return true;
-}
+using test::waitFor;
 
 TEST(Demo, PretensionsThenTheFirstExperimentMovesTheArm) {
   const model::ArmModel& arm = test::defaultArm();
@@ -46,7 +39,7 @@ TEST(Demo, PretensionsThenTheFirstExperimentMovesTheArm) {
   EXPECT_TRUE(caption->text().startsWith("Demo 1/5")) << caption->text().toStdString();
   EXPECT_FALSE(caption->isHidden());
   const auto& snap = [&]() -> const runtime::ArmSnapshot& { return session.snapshot(); };
-  ASSERT_TRUE(waitUntil([&] { return snap().sequence > 0; }, 30));
+  ASSERT_TRUE(waitFor([&] { return snap().sequence > 0; }, 30));
   const double alpha1_at_start = snap().angles_rad[0];
 
   // Stage 1 (3 s of pretension) then stage 2: α1 0→10° (Fig. 10b) for 6 s. By the end of that
@@ -54,7 +47,7 @@ TEST(Demo, PretensionsThenTheFirstExperimentMovesTheArm) {
   const auto cycles_of = [&](double s) { return static_cast<std::uint64_t>(std::ceil(s * arm.controller.rate_hz)); };
   const std::uint64_t budget = cycles_of(9.0);
   const bool moved_or_out_of_budget =
-      waitUntil([&] { return snap().angles_rad[0] > 5 * kDeg || snap().loop.cycles > budget; }, 120);
+      waitFor([&] { return snap().angles_rad[0] > 5 * kDeg || snap().loop.cycles > budget; }, 120);
   ASSERT_TRUE(moved_or_out_of_budget) << "the loop did not run " << budget << " cycles in 120 s";
   EXPECT_GT(snap().angles_rad[0], 5 * kDeg) << "α1 = " << snap().angles_rad[0] / kDeg << "° after " << snap().loop.cycles
                                              << " cycles (started at " << alpha1_at_start / kDeg << "°)";
@@ -71,7 +64,7 @@ TEST(Demo, PretensionsThenTheFirstExperimentMovesTheArm) {
   EXPECT_FALSE(demo.running());
   EXPECT_TRUE(caption->isHidden());
   const std::uint64_t stopped_at = snap().loop.cycles;
-  ASSERT_TRUE(waitUntil([&] { return snap().loop.cycles > stopped_at + cycles_of(7.0); }, 60));
+  ASSERT_TRUE(waitFor([&] { return snap().loop.cycles > stopped_at + cycles_of(7.0); }, 60));
   EXPECT_EQ(demo.stage(), 1);
   EXPECT_TRUE(caption->isHidden());
 }

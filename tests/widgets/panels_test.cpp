@@ -2,12 +2,16 @@
 
 #include <gtest/gtest.h>
 
+#include <QApplication>
+#include <QComboBox>
 #include <QDoubleSpinBox>
+#include <QLineEdit>
 #include <QPushButton>
 #include <QSignalSpy>
 #include <QTest>
 #include <numbers>
 
+#include "tests/support/form_labels.h"
 #include "tests/support/test_arm.h"
 #include "widgets/controller_panel.h"
 #include "widgets/joint_target_panel.h"
@@ -18,32 +22,137 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180;
 
-TEST(JointTargetPanel, ApplyAsksForTheEditedTargetsWithinTheSoftLimits) {
+TEST(JointTargetPanel, ApplyAsksForTheEditedTargetsAndRefusesOnesBeyondTheSoftLimit) {
   const auto& arm = test::defaultArm();
   JointTargetPanel p(arm);
-  QSignalSpy spy(&p, &JointTargetPanel::targetsRequested);
-  p.setEdited(3, model::Axis::kBeta, -4.5);
-  p.setEdited(1, model::Axis::kAlpha, 99);  // beyond the soft limit: the editor stops at it
+  QSignalSpy spy(&p, &JointTargetPanel::targetsRequested), messages(&p, &JointTargetPanel::message);
+  EXPECT_TRUE(p.setEdited(3, model::Axis::kBeta, -4.5));
+  EXPECT_EQ(p.editedCount(), 1);
+  EXPECT_FALSE(p.setEdited(1, model::Axis::kAlpha, 99));  // beyond the soft limit: refused, not clamped
+  EXPECT_EQ(p.spinBox(1, model::Axis::kAlpha)->value(), 0.0);
+  ASSERT_EQ(messages.count(), 1);
+  EXPECT_TRUE(messages.takeFirst().at(0).toString().contains("J1 α: 99 refused, the range is -28.00 … 28.00 °"));
   QTest::mouseClick(p.findChild<QPushButton*>("applyTargets"), Qt::LeftButton);
   ASSERT_EQ(spy.count(), 1);
   const auto t = spy.takeFirst().at(0).value<Eigen::VectorXd>();
   EXPECT_NEAR(t[5], -4.5 * kDeg, 1e-12);
-  EXPECT_NEAR(t[0], arm.controller.soft_limit_rad, 1e-9);
+  EXPECT_EQ(t[0], 0.0);
   EXPECT_EQ(t[2], 0.0);
+  EXPECT_EQ(p.editedCount(), 0);
+  // The event log is told which target changed, from what to what.
+  ASSERT_EQ(messages.count(), 1);
+  EXPECT_EQ(messages.takeFirst().at(0).toString(), QString::fromUtf8("Targets applied: J3 β 0.00° → -4.50°"));
 }
 
-TEST(JointTargetPanel, PresetsRunTheirSequence) {
+// What an operator types, key by key, into a joint target box (±28°).
+QString typeInto(BoundedSpinBox* box, const QString& keys) {
+  box->setFocus();
+  box->selectAll();
+  QTest::keyClicks(box, keys);
+  const QString shown = box->findChild<QLineEdit*>()->text();
+  QTest::keyClick(box, Qt::Key_Return);
+  return shown;
+}
+
+TEST(JointTargetPanel, TypedEntriesBeyondTheRangeAreRefusedVisiblyNeverChangedIntoAnotherNumber) {
+  const auto& arm = test::defaultArm();
+  JointTargetPanel p(arm);
+  p.show();
+  QApplication::setActiveWindow(&p);
+  QSignalSpy messages(&p, &JointTargetPanel::message);
+  BoundedSpinBox* box = p.spinBox(2, model::Axis::kAlpha);
+  EXPECT_TRUE(box->toolTip().contains(QString::fromUtf8("Range -28.00 … 28.00 °"))) << box->toolTip().toStdString();
+  for (const char* entry : {"30", "29", "-50", "1e3"}) {
+    messages.clear();
+    const QString shown = typeInto(box, QString::fromUtf8(entry));
+    EXPECT_TRUE(shown.startsWith(QString::fromUtf8(entry))) << entry << ": the box shows what was typed, not " << shown.toStdString();
+    EXPECT_EQ(box->value(), 0.0) << entry << " was turned into " << box->value();
+    EXPECT_TRUE(box->marked()) << entry << ": the box is marked red";
+    ASSERT_EQ(messages.count(), 1) << entry;
+    EXPECT_TRUE(messages.first().at(0).toString().contains(QString::fromUtf8("J2 α: %1 refused, the range is").arg(entry)))
+        << messages.first().at(0).toString().toStdString();
+    EXPECT_TRUE(p.statusText().contains("refused")) << p.statusText().toStdString();
+  }
+  // A value in range is taken as typed, and the mark goes.
+  typeInto(box, "27.5");
+  EXPECT_EQ(box->value(), 27.5);
+  EXPECT_FALSE(box->marked());
+  EXPECT_EQ(p.editedCount(), 1);
+}
+
+TEST(JointTargetPanel, TheEditorsMirrorTheCommandedTargetsAndZeroAllOnlyFillsThem) {
   const auto& arm = test::defaultArm();
   JointTargetPanel p(arm);
   QSignalSpy spy(&p, &JointTargetPanel::targetsRequested);
+  runtime::ArmSnapshot s(arm);
+  s.state = runtime::State::kRunning;
+  s.desired_rad[4] = 7 * kDeg;  // a path or a preset commands joint 3 α
+  p.showSnapshot(s);
+  EXPECT_NEAR(p.spinBox(3, model::Axis::kAlpha)->value(), 7.0, 1e-9);
+  EXPECT_EQ(p.editedCount(), 0);
+  // An edit is kept (marked) while the commanded targets go on changing.
+  p.setEdited(1, model::Axis::kBeta, 2.0);
+  s.desired_rad[4] = 8 * kDeg;
+  p.showSnapshot(s);
+  EXPECT_EQ(p.spinBox(1, model::Axis::kBeta)->value(), 2.0);
+  EXPECT_NEAR(p.spinBox(3, model::Axis::kAlpha)->value(), 8.0, 1e-9);
+  EXPECT_EQ(p.editedCount(), 1);
+  // Zero all fills the editors; nothing is sent until Apply.
+  p.zeroAll();
+  EXPECT_EQ(spy.count(), 0);
+  EXPECT_EQ(p.spinBox(3, model::Axis::kAlpha)->value(), 0.0);
+  EXPECT_EQ(p.editedCount(), 1) << "joint 3 α, edited to 0 against the commanded 8°";
+  EXPECT_TRUE(p.statusText().contains("Apply sends it")) << p.statusText().toStdString();
+  // E-stopped: Apply and the presets wait for the acknowledge.
+  s.state = runtime::State::kEStopped;
+  p.showSnapshot(s);
+  EXPECT_FALSE(p.findChild<QPushButton*>("applyTargets")->isEnabled());
+  EXPECT_FALSE(p.findChild<QPushButton*>("runPreset")->isEnabled());
+  EXPECT_EQ(p.findChild<QPushButton*>("applyTargets")->toolTip(), "Acknowledge the stop first");
+  s.state = runtime::State::kReady;
+  p.showSnapshot(s);
+  EXPECT_TRUE(p.findChild<QPushButton*>("applyTargets")->isEnabled());
+}
+
+TEST(JointTargetPanel, PresetsAndTheGeneratorAskForATargetSequence) {
+  const auto& arm = test::defaultArm();
+  JointTargetPanel p(arm);
+  QSignalSpy spy(&p, &JointTargetPanel::sequenceRequested), stop(&p, &JointTargetPanel::sequenceStopRequested);
   EXPECT_FALSE(p.startPreset("nonsense"));
   ASSERT_TRUE(p.startPreset("six-joint"));
-  QTest::qWait(2300);  // joints 1 and 2 by now
-  ASSERT_GT(spy.count(), 0);
-  const auto t = spy.takeLast().at(0).value<Eigen::VectorXd>();
-  EXPECT_NEAR(t[0], 10 * kDeg, 1e-12);
-  EXPECT_NEAR(t[2], 10 * kDeg, 1e-12);
-  EXPECT_EQ(t[10], 0.0);
+  ASSERT_EQ(spy.count(), 1);
+  auto args = spy.takeFirst();
+  const auto seq = args.at(0).value<planning::TargetSequence>();
+  EXPECT_STREQ(seq.name.data(), "six-joint");
+  EXPECT_EQ(seq.axis_count, 6);
+  EXPECT_EQ(seq.interval_s, 2.0);
+  EXPECT_EQ(args.at(1).value<Eigen::VectorXd>().norm(), 0.0) << "from the straight pose";
+  EXPECT_FALSE(args.at(2).toBool());
+  // The generator around the commanded targets; one that would pass the limit is refused here.
+  runtime::ArmSnapshot s(arm);
+  s.state = runtime::State::kRunning;
+  s.desired_rad[0] = 20 * kDeg;
+  p.showSnapshot(s);
+  p.findChild<QComboBox*>("generatorShape")->setCurrentIndex(1);  // sine, J1 α, 10°
+  EXPECT_FALSE(p.startGenerator());
+  EXPECT_TRUE(p.statusText().contains(QString::fromUtf8("joint 1 α would reach 30.0°"))) << p.statusText().toStdString();
+  p.findChild<BoundedSpinBox*>("generatorAmplitude")->setValue(5);
+  ASSERT_TRUE(p.startGenerator());
+  ASSERT_EQ(spy.count(), 1);
+  args = spy.takeFirst();
+  EXPECT_STREQ(args.at(0).value<planning::TargetSequence>().name.data(), "gen-sine");
+  EXPECT_TRUE(args.at(2).toBool()) << "around the commanded targets";
+  // The Stop button is enabled while a sequence runs and asks to stop it.
+  s.targets_sequence.active = true;
+  p.showSnapshot(s);
+  QTest::mouseClick(p.findChild<QPushButton*>("stopSequence"), Qt::LeftButton);
+  EXPECT_EQ(stop.count(), 1);
+}
+
+TEST(ControllerPanel, EveryFieldHasALabel) {
+  ControllerPanel p(test::defaultArm());
+  EXPECT_EQ(test::formLabels(&p), (QStringList{"Controller", "k_θ (angle gain)", "k_ε (elongation gain)", "Dead zone α", "Dead zone β",
+                                               "ε_d (desired elongation)", "Cable speed limit", "Control rate"}));
 }
 
 TEST(ControllerPanel, RefusesInvalidParametersAndSendsValidOnes) {

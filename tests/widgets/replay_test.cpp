@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <QComboBox>
+#include <QDockWidget>
+#include <QLabel>
 #include <QElapsedTimer>
 #include <QPushButton>
 #include <QSlider>
@@ -19,24 +21,20 @@
 #include "widgets/arm_scene.h"
 #include "widgets/arm_view_widget.h"
 #include "widgets/cable_gauge_widget.h"
+#include "widgets/controller_panel.h"
+#include "widgets/joint_target_panel.h"
 #include "widgets/live_chart_widget.h"
 #include "widgets/operation_panel.h"
 #include "widgets/replay_bar.h"
+#include "widgets/trajectory_panel.h"
+#include "tests/support/qt_wait.h"
 
 namespace cdhm::console {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180;
 
-bool waitFor(const std::function<bool()>& done, double timeout_s) {
-  QElapsedTimer t;
-  t.start();
-  while (!done()) {
-    if (t.elapsed() > timeout_s * 1000) return false;
-    QTest::qWait(10);
-  }
-  return true;
-}
+using test::waitFor;
 
 // The live console on the simulated arm, running, and a 2.5 s recording of joint 1 stepping.
 struct Replaying {
@@ -142,6 +140,40 @@ TEST(ConsoleReplay, ScrubbingToATimeShowsThatRecordedCycleInTheGaugesAndCharts) 
     EXPECT_EQ(gauges->gaugeColor(j),
               widgets::elongationColor(c.session.snapshot().eps_m[j],
                                        c.session.model().controller.eps_desired_m, band));
+}
+
+TEST(ConsoleReplay, ShowsItsModeOnEveryPanelAndHoldsTheLiveArm) {
+  Replaying c;
+  ASSERT_EQ(c.session.snapshot().state, runtime::State::kRunning);
+  QString error;
+  ASSERT_TRUE(c.window.replay()->open(c.dir, error)) << error.toStdString();
+  // The live arm is held, and the panels that command it wait (E-STOP stays).
+  ASSERT_TRUE(waitFor([&] { return c.session.snapshot().state == runtime::State::kHolding; }, 5));
+  QTest::qWait(100);
+  for (const char* name : {"start", "hold", "pretension", "enable", "acknowledge"})
+    EXPECT_FALSE(c.window.operation()->button(name)->isEnabled()) << name;
+  EXPECT_TRUE(c.window.operation()->button("estop")->isEnabled());
+  EXPECT_FALSE(c.window.targets()->isEnabled());
+  EXPECT_FALSE(c.window.controllerPanel()->isEnabled());
+  EXPECT_FALSE(c.window.trajectoryPanel()->isEnabled());
+  // A banner over the view, and every dock's title says what it shows.
+  auto* banner = c.window.findChild<QLabel*>("replayBanner");
+  ASSERT_NE(banner, nullptr);
+  EXPECT_FALSE(banner->isHidden());
+  EXPECT_TRUE(banner->text().contains("REPLAY of rec")) << banner->text().toStdString();
+  for (QDockWidget* d : c.window.findChildren<QDockWidget*>())
+    EXPECT_TRUE(d->windowTitle().contains("REPLAY") || d->windowTitle().contains("live arm held")) << d->windowTitle().toStdString();
+  // The chart's time axis is the recording's.
+  EXPECT_TRUE(c.window.chart()->recordingTime());
+  // Back to live: all of it goes; the arm stays held until the operator starts it.
+  QTest::mouseClick(c.window.replay()->bar()->liveButton(), Qt::LeftButton);
+  EXPECT_TRUE(banner->isHidden());
+  EXPECT_FALSE(c.window.chart()->recordingTime());
+  EXPECT_TRUE(c.window.targets()->isEnabled());
+  for (QDockWidget* d : c.window.findChildren<QDockWidget*>()) EXPECT_FALSE(d->windowTitle().contains("REPLAY"));
+  QTest::qWait(200);
+  EXPECT_EQ(c.session.snapshot().state, runtime::State::kHolding);
+  EXPECT_TRUE(c.window.operation()->button("start")->isEnabled());
 }
 
 TEST(ConsoleReplay, ARecordingThatDoesNotLoadLeavesTheConsoleLive) {

@@ -16,6 +16,7 @@
 #include <QVBoxLayout>
 #include <QFileDialog>
 #include <QTextStream>
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -222,9 +223,14 @@ void LiveChartWidget::addSnapshot(const runtime::ArmSnapshot& s) {
   for (int k = 0; k < 3; ++k) sample.values.push_back(float(s.tip_m[k] * 1000));
   m_samples.push_back(std::move(sample));
   m_newest_t = s.t_s;
-  if (!m_moving && m_drawn_last.size() == m_series.size())
+  if (!m_moving && m_drawn_last.size() == m_series.size()) {
+    // Moving: beyond 1 % of the y range and beyond the sensors' noise holding still (0.1° of an
+    // angle, 0.2 mm of an elongation, 2 mm of the tip: docs/performance.md).
+    const double noise = mode() == Mode::kAngles ? 0.1 : mode() == Mode::kElongations ? 0.2 : 2.0;
+    const double tol = std::max(0.01 * m_y_span, noise);
     for (std::size_t k = 0; k < m_series.size() && !m_moving; ++k)
-      m_moving = std::abs(valueOf(m_samples.back(), int(k)) - m_drawn_last[k]) > 0.01 * m_y_span;
+      m_moving = std::abs(valueOf(m_samples.back(), int(k)) - m_drawn_last[k]) > tol;
+  }
   while (!m_samples.empty() && m_samples.front().t < m_newest_t - kMaxWindowS) m_samples.pop_front();
   m_dirty = true;
 }

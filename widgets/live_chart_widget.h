@@ -90,8 +90,8 @@ class LiveChartWidget : public QWidget {
   QTimer* m_timer;
   int m_window_s = 30, m_joint = 1;
   bool m_paused = false, m_dirty = false, m_recording_time = false;
-  // Redrawn at 10 Hz while a shown value moves by more than 1 % of the y range since the last
-  // redraw, else at 4 Hz (the axis still scrolls): holding still, the lines are flat.
+  // Redrawn at 10 Hz while a shown value moves by more than 1 % of the y range (and more than the
+  // sensors' noise) since the last redraw, else at 4 Hz (the axis still scrolls).
   bool m_moving = true;
   std::vector<double> m_drawn_last;  // the newest value of each series at the last redraw
   double m_y_span = 1;

@@ -120,8 +120,10 @@ int main(int argc, char* argv[]) {
   cdhm::runtime::Session session(arm, factory);
   cdhm::console::ArmConnection connection(session, arm_file.bus_map, on_can ? &can_target : nullptr);
   cdhm::console::MainWindow window(session, &connection);
-  QObject::connect(&window, &cdhm::console::MainWindow::languageRequested, &language, [&language](const QString& l) {
+  window.setCurrentLanguage(language.current());
+  QObject::connect(&window, &cdhm::console::MainWindow::languageRequested, &language, [&language, &window](const QString& l) {
     if (language.set(l)) QSettings().setValue("ui/language", l);
+    window.setCurrentLanguage(language.current());
   });
   std::string error;
   const bool screenshot = parser.isSet("screenshot");

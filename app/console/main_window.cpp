@@ -1,6 +1,7 @@
 #include "main_window.h"
 
 #include <QAction>
+#include <QActionGroup>
 #include <QCloseEvent>
 #include <QDateTime>
 #include <QDir>
@@ -210,8 +211,14 @@ void MainWindow::buildMenus() {
   m_restore->setObjectName("restoreDefaultLayout");
   // Languages are named in their own language, so that anyone can find theirs.
   m_language_menu = m_view_menu->addMenu(QString());
-  m_language_menu->addAction(QStringLiteral("English"), this, [this] { emit languageRequested("en"); });
-  m_language_menu->addAction(QStringLiteral("中文 (简体)"), this, [this] { emit languageRequested("zh_CN"); });
+  auto* languages = new QActionGroup(this);
+  for (const auto& [name, code] : {std::pair{QStringLiteral("English"), QStringLiteral("en")}, std::pair{QStringLiteral("中文 (简体)"), QStringLiteral("zh_CN")}}) {
+    QAction* a = m_language_menu->addAction(name, this, [this, code = code] { emit languageRequested(code); });
+    a->setCheckable(true);
+    a->setData(code);
+    a->setObjectName("language_" + code);
+    languages->addAction(a);
+  }
   if (!m_connection) return;
   m_arm_menu = menuBar()->addMenu(QString());
   m_arm_menu->setObjectName("armMenu");
@@ -269,6 +276,10 @@ void MainWindow::retranslate() {
     m_status_bus->setToolTip(QString());
   }
   m_status_rec->setText(tr("Not recording"));
+}
+
+void MainWindow::setCurrentLanguage(const QString& language) {
+  for (QAction* a : m_language_menu->actions()) a->setChecked(a->data().toString() == language);
 }
 
 void MainWindow::showTrajectoryPanel() {

@@ -67,6 +67,8 @@ class MainWindow : public QMainWindow {
   /// The whole window as shown, the 3D view's GL frame included (QWidget::grab leaves it blank).
   QImage screenshot();
   void saveSettings() const;
+  /// Checks the language in View → Language ("en" or "zh_CN").
+  void setCurrentLanguage(const QString& language);
   void restoreDefaultLayout();
 
  signals:

@@ -20,14 +20,18 @@
 #include <QStatusBar>
 #include <QTemporaryDir>
 #include <QTest>
+#include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <numbers>
 
 #include "arm_connection.h"
 #include "main_window.h"
 #include "tests/integration/armsim_process.h"
+#include "widgets/cable_gauge_widget.h"
 #include "widgets/connection_dialog.h"
+#include "widgets/live_chart_widget.h"
 #include "widgets/event_log_widget.h"
 #include "widgets/joint_target_panel.h"
 #include "widgets/operation_panel.h"
@@ -145,6 +149,65 @@ TEST(ConsoleOnCan, TheDialogSwitchesToArmsimFromTheStartupStateAndBackToTheSimul
   const QString log = c.window.eventLog()->entries().join('\n');
   EXPECT_TRUE(log.contains("Connected to the CAN arm")) << log.toStdString();
   EXPECT_TRUE(log.contains("Disconnected from the CAN arm")) << log.toStdString();
+}
+
+// Qt's warnings while a test runs ("Cannot write frame as client is not connected!" from the
+// virtualcan plugin, once per frame written to a gone bus).
+std::atomic<int> g_write_warnings{0};
+void countWriteWarnings(QtMsgType, const QMessageLogContext&, const QString& msg) {
+  if (msg.contains("Cannot write frame")) ++g_write_warnings;
+}
+
+TEST(ConsoleOnCan, TheBusKilledTheBannerAsksForAReconnectNothingFloodsAndAReconnectWorks) {
+  auto sim = std::make_unique<test::Armsim>();
+  ASSERT_TRUE(sim->start()) << sim->output().toStdString();
+  Console c;
+  widgets::ConnectionDialog* d = c.connectThroughTheDialog(interfacesOf(sim->spec()));
+  ASSERT_TRUE(c.connection.onCan()) << d->statusText().toStdString();
+  ASSERT_TRUE(waitFor([&] { return c.window.operation()->button("enable")->isEnabled(); }, 10));
+  QTest::mouseClick(c.window.operation()->button("enable"), Qt::LeftButton);
+  ASSERT_TRUE(waitFor([&] { return c.snap().state == runtime::State::kReady; }, 10));
+  QTest::mouseClick(c.window.operation()->button("start"), Qt::LeftButton);
+  ASSERT_TRUE(waitFor([&] { return c.snap().state == runtime::State::kRunning; }, 10));
+
+  // The bus goes: cdhm-armsim hosts the virtual bus, and it is killed.
+  g_write_warnings = 0;
+  const QtMessageHandler previous = qInstallMessageHandler(countWriteWarnings);
+  sim.reset();
+  ASSERT_TRUE(waitFor([&] { return c.snap().state == runtime::State::kFault; }, 10));
+  EXPECT_TRUE(c.snap().fault.reconnect);
+  // Two seconds of the loop's time with the bus gone: the banner says what recovers, Acknowledge
+  // cannot be pressed, the data is greyed with its age, and nothing is written to the gone bus.
+  const double t0 = c.snap().t_s;
+  ASSERT_TRUE(waitFor([&] { return c.snap().t_s > t0 + 2.0; }, 20));
+  qInstallMessageHandler(previous);
+  const QString banner = c.window.operation()->bannerText();
+  EXPECT_TRUE(banner.contains("Reconnect the arm to continue")) << banner.toStdString();
+  EXPECT_FALSE(banner.contains("acknowledge to continue")) << banner.toStdString();
+  EXPECT_FALSE(c.window.operation()->button("acknowledge")->isEnabled());
+  QTest::mouseClick(c.window.operation()->button("acknowledge"), Qt::LeftButton);
+  QTest::qWait(100);
+  EXPECT_EQ(c.snap().state, runtime::State::kFault) << "no acknowledge that would fault again at once";
+  EXPECT_GE(c.snap().stale_since_s, 0.0);
+  EXPECT_TRUE(c.window.chart()->staleText().contains("No live data since")) << c.window.chart()->staleText().toStdString();
+  EXPECT_TRUE(c.window.gauges()->stale());
+  EXPECT_TRUE(c.busStatus().contains("no live data for")) << c.busStatus().toStdString();
+  EXPECT_LE(g_write_warnings.load(), 5) << "frames written to the gone bus (the plugin warns once per frame)";
+  std::printf("[ bus gone ] %d write warnings in %.1f s of the loop; %s\n", g_write_warnings.load(), c.snap().t_s - t0,
+              c.snap().fault.text.data());
+
+  // Reconnect to a new arm through the dialog: the console runs again from the startup state.
+  test::Armsim again;
+  ASSERT_TRUE(again.start()) << again.output().toStdString();
+  d = c.connectThroughTheDialog(interfacesOf(again.spec()));
+  ASSERT_TRUE(c.connection.onCan()) << d->statusText().toStdString();
+  ASSERT_TRUE(waitFor([&] { return c.snap().state == runtime::State::kConnected && c.snap().sequence > 10; }, 10))
+      << runtime::stateName(c.snap().state) << ": " << c.snap().fault.text.data();
+  EXPECT_TRUE(c.window.operation()->bannerText().isEmpty());
+  EXPECT_LT(c.snap().stale_since_s, 0.0);
+  QTest::qWait(300);
+  EXPECT_TRUE(c.window.chart()->staleText().isEmpty());
+  EXPECT_FALSE(c.window.gauges()->stale());
 }
 
 TEST(ConsoleOnCan, AnArmThatDoesNotAnswerLeavesTheConsoleOnTheSimulatedArmWithTheReason) {

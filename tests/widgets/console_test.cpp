@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <QAction>
 #include <QApplication>
 #include <QDoubleSpinBox>
 #include <QDockWidget>
@@ -203,8 +204,11 @@ TEST(Console, ChineseTranslationSwitchesLiveAndBack) {
   auto dockTitle = [&](const char* name) { return c.window.findChild<QDockWidget*>(name)->windowTitle(); };
   ASSERT_EQ(viewMenuTitle(), "&View");
   ASSERT_TRUE(language.set("zh_CN"));
+  c.window.setCurrentLanguage(language.current());
   QApplication::processEvents();
   EXPECT_EQ(viewMenuTitle(), QString::fromUtf8("视图(&V)"));
+  EXPECT_TRUE(c.window.findChild<QAction*>("language_zh_CN")->isChecked()) << "the menu shows which language is on";
+  EXPECT_FALSE(c.window.findChild<QAction*>("language_en")->isChecked());
   EXPECT_EQ(dockTitle("dockOperation"), QString::fromUtf8("操作"));
   EXPECT_EQ(c.window.operation()->button("estop")->text(), QString::fromUtf8("急停  (Esc)"));
   EXPECT_EQ(c.window.operation()->button("start")->text(), QString::fromUtf8("开始"));

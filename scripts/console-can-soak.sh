@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# The console beside a CAN arm for a while, as an operator leaves it (issue 19): cdhm-armsim on a
+# virtualcan bus, cdhm-console --can on it under Xvfb at 1920×1080 with software GL, the window
+# filling the screen, enabled and running the α1 sine preset, recording its events. At the end it
+# prints the state transitions and the faults of the run, and the CPU both processes used.
+# Usage: scripts/console-can-soak.sh [SECONDS]   (default 600). Not part of CI (real time, long).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seconds="${1:-600}"
+scripts/setup.sh default >/dev/null
+bin=build/default/bin
+out=out/console-can-soak/$(date -u +%Y%m%d-%H%M%S)
+mkdir -p "$out"
+port=$(python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1",0)); print(s.getsockname()[1])')
+spec="virtualcan:tcp://127.0.0.1:$port/can0,tcp://127.0.0.1:$port/can1"
+display=93
+while [ -e /tmp/.X11-unix/X$display ]; do display=$((display + 1)); done
+Xvfb :$display -screen 0 1920x1080x24 -nolisten tcp &>/dev/null &
+xvfb=$!
+trap 'kill $console $armsim $xvfb 2>/dev/null || true' EXIT
+sleep 1
+"$bin/cdhm-armsim" --can "$spec" >"$out/armsim.log" 2>&1 &
+armsim=$!
+for _ in $(seq 100); do grep -q "cdhm-armsim: ready" "$out/armsim.log" && break; sleep 0.1; done
+DISPLAY=:$display QT_QPA_PLATFORM=xcb HOME="$out/home" "$bin/cdhm-console" --can "$spec" --run --preset sine \
+  --fill-screen --lang en --record "$out/recording" >"$out/console.log" 2>&1 &
+console=$!
+sleep "$seconds"
+ticks=$(getconf CLK_TCK)
+cpu() { awk -v t="$ticks" '{print ($14 + $15) / t}' "/proc/$1/stat"; }
+echo "console-can-soak: $seconds s; CPU seconds: console $(cpu $console), armsim $(cpu $armsim)"
+kill -TERM $console; wait $console 2>/dev/null || true
+echo "console-can-soak: transitions:"
+grep -E "→" "$out/recording/events.log" || true
+faults=$(grep -cE "→ Fault" "$out/recording/events.log" || true)
+echo "console-can-soak: $faults faults; files in $out"
+[ "$faults" -eq 0 ]

@@ -24,6 +24,7 @@
 #include "core/can/can_log.h"
 #include "core/can/emulation/node_set.h"
 #include "core/can/interface_spec.h"
+#include "core/can/realtime.h"
 #include "core/can/virtual_bus_host.h"
 #include "core/io/arm_file.h"
 #include "core/io/json_reader.h"
@@ -143,6 +144,10 @@ int main(int argc, char* argv[]) {
   if (parser.isSet("log") && !log.open(parser.value("log").toStdString(), error))
     return badInput("--log " + error);
 
+  // This thread answers every SYNC and relays the virtual bus: real-time priority, like the
+  // console's CAN I/O thread (realtime.h), where the process may have it.
+  std::string rt_why;
+  const bool realtime = can::setRealtimePriority(can::kBusThreadPriority, &rt_why);
   // virtualcan: host the bus here, on a relay without Nagle's delays (virtual_bus_host.h).
   can::VirtualBusHost host;
   if (layout.plugin == "virtualcan") {
@@ -225,9 +230,9 @@ int main(int argc, char* argv[]) {
   std::string where;
   for (const can::InterfaceSpec& i : layout.interfaces)
     where += (where.empty() ? "" : ", ") + i.name;
-  std::printf("cdhm-armsim: ready: %d drives and %d boards on %s:%s at %.0f Hz\n",
+  std::printf("cdhm-armsim: ready: %d drives and %d boards on %s:%s at %.0f Hz (%s)\n",
               nodes.driveCount(), nodes.boardCount(), layout.plugin.c_str(), where.c_str(),
-              rate_hz);
+              rate_hz, realtime ? "real-time priority" : ("ordinary scheduler: " + rt_why).c_str());
   std::fflush(stdout);
   app.exec();
   buses.close();

@@ -43,6 +43,7 @@ add_library(cdhm_can_bus
   can_log.cpp
   can_transport.cpp
   connect_errors.cpp
+  realtime.cpp
   virtual_bus_host.cpp
 )
 add_library(cdhm::can_bus ALIAS cdhm_can_bus)

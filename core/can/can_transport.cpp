@@ -11,6 +11,7 @@
 #include <cstring>
 
 #include "core/can/heartbeat.h"
+#include "core/can/realtime.h"
 
 namespace cdhm::can {
 
@@ -57,7 +58,9 @@ bool QtCanTransport::open(std::string& error) {
   QMetaObject::invokeMethod(
       m_io,
       [&] {
-        // Everything Qt of the transport is created here, in the I/O thread.
+        // Everything Qt of the transport is created here, in the I/O thread, which moves the
+        // frames of every cycle: real-time priority where the process may have it (realtime.h).
+        m_io_realtime.store(setRealtimePriority(kBusThreadPriority, &m_io_realtime_why));
         if (!m_options.log_path.empty() && !m_io->log.open(m_options.log_path, error)) return;
         CanBusSet::Options o;
         o.plugin = m_options.plugin;

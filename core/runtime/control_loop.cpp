@@ -1,13 +1,13 @@
 #include "core/runtime/control_loop.h"
 
 #include <pthread.h>
-#include <sched.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 
+#include "core/can/realtime.h"
 #include "core/runtime/recorder.h"
 
 namespace cdhm::runtime {
@@ -63,9 +63,7 @@ void ControlLoop::threadMain() {
   pthread_setname_np(pthread_self(), "cdhm-control");  // for top -H and the benchmarks' breakdown
   // Real-time priority where the process may have it (a robot console usually may); otherwise
   // the default scheduler, said in the statistics.
-  sched_param param{};
-  param.sched_priority = std::max(1, sched_get_priority_max(SCHED_FIFO) / 2);
-  m_stats.realtime_priority = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param) == 0;
+  m_stats.realtime_priority = can::setRealtimePriority(can::kControlThreadPriority);
   using clock = std::chrono::steady_clock;
   const auto start = clock::now();
   const auto period = std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(m_period));

@@ -21,7 +21,7 @@ gtest_discover_tests(widgets_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300
 # The loop-timing test runs alone: other tests in parallel would measure the machine, not the GUI.
 add_test(NAME Console.TheGuiNeverBlocksTheLoopAtFullRefresh
          COMMAND widgets_test --gtest_filter=Console.TheGuiNeverBlocksTheLoopAtFullRefresh)
-set_tests_properties(Console.TheGuiNeverBlocksTheLoopAtFullRefresh PROPERTIES RUN_SERIAL TRUE TIMEOUT 120)
+set_tests_properties(Console.TheGuiNeverBlocksTheLoopAtFullRefresh PROPERTIES RUN_SERIAL TRUE TIMEOUT 120 LABELS realtime)
 
 # The OpenGL rendering test needs a display: run it under xvfb-run with the xcb platform.
 find_program(XVFB_RUN xvfb-run)

@@ -26,6 +26,7 @@
 #include <functional>
 #include <map>
 #include <set>
+#include <string>
 #include <thread>
 
 #include "arm_connection.h"
@@ -34,6 +35,7 @@
 #include "main_window.h"
 #include "tests/integration/armsim_process.h"
 #include "tests/support/qt_wait.h"
+#include "tests/support/realtime_canary.h"
 
 namespace cdhm::console {
 namespace {
@@ -123,9 +125,12 @@ TEST(ConsoleOnCanFaults, TheGuiThreadFrozenFor500msTheLoopAndTheBusKeepTheirRate
     std::int64_t from_us = 0, to_us = 0;  // wall clock, while the GUI thread slept
     double span_s = 0;                    // loop time between the last snapshot before and the first after
     long n_slots = 0, cycles = 0, overruns = 0;
+    runtime::State state = runtime::State::kDisconnected;  // the loop's, after the freeze
+    std::string fault;
   };
   std::vector<Window> windows(2);
   runtime::ArmSnapshot before(f.model), after(f.model);
+  test::RealtimeCanary canary;  // the machine's own wake-up latency meanwhile (realtime_canary.h)
   for (Window& w : windows) {
     QMetaObject::invokeMethod(
         &window,
@@ -147,11 +152,26 @@ TEST(ConsoleOnCanFaults, TheGuiThreadFrozenFor500msTheLoopAndTheBusKeepTheirRate
     EXPECT_GE(w.to_us - w.from_us, 500000);
     // The last snapshot before started at most now, the first after at most a period before the end.
     EXPECT_GE(w.span_s, (w.to_us - w.from_us) * 1e-6 - period_s) << "the interval holds the freeze";
-    EXPECT_EQ(after.state, runtime::State::kRunning) << after.fault.text.data();
-    EXPECT_FALSE(after.fault.active()) << after.fault.text.data();
+    w.state = after.state;
+    w.fault = after.fault.active() ? after.fault.text.data() : "";
     QTest::qWait(300);
   }
-  std::printf("[ freeze ] control thread under SCHED_FIFO: %s\n", after.loop.realtime_priority ? "yes" : "no");
+  const test::RealtimeCanary::Figures machine = canary.stop();
+  std::printf("[ freeze ] control thread under SCHED_FIFO: %s; a thread doing nothing at a higher priority woke "
+              "%.0f µs late at p99, %.1f ms at worst\n",
+              after.loop.realtime_priority ? "yes" : "no", machine.p99_late_s * 1e6, machine.max_late_s * 1e3);
+  // The bars below are the console's, judged where the machine itself keeps a cycle: a VM that takes
+  // the CPU away for more than a period stalls the canary too, and then no code here is the cause.
+  if (machine.realtime && machine.max_late_s > period_s) {
+    session.stop();
+    gui.reset();
+    GTEST_SKIP() << "this machine stalled a real-time thread doing nothing for " << machine.max_late_s * 1e3
+                 << " ms (more than a " << period_s * 1e3 << " ms cycle): the freeze bars cannot be judged here";
+  }
+  for (const Window& w : windows) {
+    EXPECT_EQ(w.state, runtime::State::kRunning) << w.fault;
+    EXPECT_TRUE(w.fault.empty()) << w.fault;
+  }
   session.stop();  // the loop stops: the CAN arm's counters may be read here
   const runtime::CanArmCounters counters = can_arm->counters();
   const std::uint64_t syncs = can_arm->syncCount();

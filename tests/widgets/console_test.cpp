@@ -10,12 +10,14 @@
 #include <QElapsedTimer>
 #include <QPushButton>
 #include <QTest>
+#include <cstdio>
 #include <functional>
 #include <numbers>
 
 #include "main_window.h"
 #include "tests/support/faulty_arm.h"
 #include "tests/support/qt_wait.h"
+#include "tests/support/realtime_canary.h"
 #include "tests/support/test_arm.h"
 #include "widgets/cable_gauge_widget.h"
 #include "widgets/controller_panel.h"
@@ -177,13 +179,27 @@ TEST(Console, SettingsPersistAcrossARestart) {
 }
 
 TEST(Console, TheGuiNeverBlocksTheLoopAtFullRefresh) {
+  // The machine's own wake-up latency over the loop's whole life (its timing window holds every
+  // cycle since the start): realtime_canary.h.
+  test::RealtimeCanary canary;
   Console c;
   c.session.post(runtime::Command::of(K::kLatch));
   c.session.post(runtime::Command::of(K::kStart));
   ASSERT_TRUE(c.window.targets()->startPreset("sine"));
   QTest::qWait(3000);  // every panel refreshing, the generator sending targets at 50 Hz
+  const test::RealtimeCanary::Figures machine = canary.stop();
   const runtime::LoopStats& l = c.snap().loop;
   EXPECT_GT(l.cycles, 250u);
+  std::printf("[ timing ] loop p99 jitter %.0f µs (real-time priority: %s); a thread doing nothing "
+              "at a higher priority: p99 %.0f µs, worst %.0f µs late\n",
+              l.jitter_p99_s * 1e6, l.realtime_priority ? "yes" : "no", machine.p99_late_s * 1e6,
+              machine.max_late_s * 1e6);
+  // Judged where the machine keeps the bar itself (realtime_canary.h); a VM that takes the CPU away
+  // for milliseconds delays the canary too, and no GUI of ours is the cause.
+  if (machine.realtime && machine.p99_late_s > 0.5e-3)
+    GTEST_SKIP() << "this machine wakes a real-time thread doing nothing " << machine.p99_late_s * 1e6
+                 << " µs late at p99: a 1 ms bar cannot be judged here (the loop: "
+                 << l.jitter_p99_s * 1e6 << " µs)";
   EXPECT_LT(l.jitter_p99_s, 1e-3) << "p99 jitter " << l.jitter_p99_s * 1e6 << " µs (real-time priority: " << l.realtime_priority << ")";
 }
 

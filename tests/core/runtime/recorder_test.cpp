@@ -98,12 +98,22 @@ TEST(Recorder, AKilledRecordingParsesUpToTheLastFlush) {
   QProcess p;
   p.start(QString(CDHM_BIN_DIR) + "/cdhm", {"record", "--out", dir.path(), "--seconds", "60"});
   ASSERT_TRUE(p.waitForStarted());
-  std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+  // Killed once more than 60 rows are on disk (about a second of recording: several 100 ms
+  // flushes), however long a loaded or instrumented machine takes to get there.
+  const QString telemetry = dir.path() + "/telemetry.csv";
+  auto lines_on_disk = [&] {
+    QFile f(telemetry);
+    return f.open(QIODevice::ReadOnly) ? f.readAll().count('\n') : 0;
+  };
+  for (int k = 0; k < 1200 && lines_on_disk() <= 61 && p.state() == QProcess::Running; ++k)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ASSERT_EQ(p.state(), QProcess::Running) << p.readAllStandardError().toStdString();
+  ASSERT_GT(lines_on_disk(), 61) << "60 s without 60 rows on disk";
   ::kill(static_cast<pid_t>(p.processId()), SIGKILL);
   ASSERT_TRUE(p.waitForFinished());
   EXPECT_EQ(p.exitStatus(), QProcess::CrashExit);
   // Every complete line parses; a partial last line (the write that was cut) is the only loss.
-  QFile f(dir.path() + "/telemetry.csv");
+  QFile f(telemetry);
   ASSERT_TRUE(f.open(QIODevice::ReadOnly));
   QByteArray all = f.readAll();
   const int last_newline = all.lastIndexOf('\n');
@@ -114,8 +124,8 @@ TEST(Recorder, AKilledRecordingParsesUpToTheLastFlush) {
   cut.write(all);
   cut.close();
   const auto rows = readTelemetryCsv((dir.path() + "/complete.csv").toStdString(), test::defaultArm());
-  // Loaded 2-core machines skip cycles; a flush every 100 ms still leaves most of 2.5 s on disk.
-  EXPECT_GT(rows.size(), 50u);
+  // The header line and at least 60 rows were on disk before the kill.
+  EXPECT_GE(rows.size(), 60u);
   for (size_t k = 1; k < rows.size(); ++k) ASSERT_GT(rows[k].t_s, rows[k - 1].t_s);
 }
 

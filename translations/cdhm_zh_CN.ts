@@ -626,8 +626,8 @@ Motor %9 mm</source>
         <translation>正在启动仿真器…</translation>
     </message>
     <message>
-        <source>Cancelling after the joint being swept…</source>
-        <translation>将在当前关节扫描完成后取消…</translation>
+        <source>Cancelling…</source>
+        <translation>正在取消…</translation>
     </message>
     <message>
         <source>Collection cancelled: nothing was fitted.</source>
@@ -920,8 +920,8 @@ Motor %9 mm</source>
         <translation>保存</translation>
     </message>
     <message>
-        <source>The console does not change the sensor mappings of the arm it runs (the session keeps the arm file&apos;s model for its whole run), so this calibration is not applied now. To use it, set the arm file&apos;s &quot;sensors&quot;: {&quot;calibration_file&quot;: &quot;%1&quot;} (relative to the arm file) and restart the console.</source>
-        <translation>控制台不会更改正在运行的机械臂的传感器映射（会话在整个运行期间保持臂文件的模型），因此此标定现在不会生效。要使用它，请在臂文件中设置 &quot;sensors&quot;: {&quot;calibration_file&quot;: &quot;%1&quot;}（相对于臂文件），然后重新启动控制台。</translation>
+        <source>The console does not change the sensor mappings of the arm it runs (the session keeps the arm file&apos;s model for its whole run), so this calibration is not applied now. To use it, set &quot;sensors&quot;: {&quot;calibration_file&quot;: &quot;%1&quot;} in the arm file %2 and restart the console.</source>
+        <translation>控制台不会更改正在运行的机械臂的传感器映射（会话在整个运行期间保持臂文件的模型），因此此标定现在不会生效。要使用它，请在臂文件 %2 中设置 &quot;sensors&quot;: {&quot;calibration_file&quot;: &quot;%1&quot;}，然后重新启动控制台。</translation>
     </message>
     <message>
         <source>CALIBRATION.json</source>

@@ -109,8 +109,13 @@ CalibrationWizard::CalibrationWizard(const model::ArmModel& arm, bool simulated,
   QString stem = QString::fromStdString(m_arm.name).toLower();
   stem.replace(QRegularExpression(QStringLiteral("[^a-z0-9]+")), QStringLiteral("-"));
   stem.remove(QRegularExpression(QStringLiteral("^-+|-+$")));
-  m_save_path->setText(
-      QDir::home().filePath((stem.isEmpty() ? QStringLiteral("arm") : stem) + "-calibration.json"));
+  // Beside the arm file where that directory is writable (the arm file names it relative to
+  // itself), otherwise in the home directory.
+  const QString file_name = (stem.isEmpty() ? QStringLiteral("arm") : stem) + "-calibration.json";
+  const QFileInfo arm_dir(QFileInfo(QString::fromStdString(m_arm.source)).absolutePath());
+  m_save_path->setText(!m_arm.source.empty() && arm_dir.isDir() && arm_dir.isWritable()
+                           ? QDir(arm_dir.absoluteFilePath()).filePath(file_name)
+                           : QDir::home().filePath(file_name));
   retranslate();
   setSimulatedAvailable(simulated);
   setPage(kSourcePage);
@@ -257,9 +262,9 @@ void CalibrationWizard::startCollection() {
   m_accepted.clear();
   m_progress->setValue(0);
   showStatus(m_source_status, tr("Starting the simulator…"), false);
-  // The thread gets copies only; it reports a joint at a time and stops between joints when
-  // cancelled. A fresh simulator per joint (same arm file, same seed, so the same true sensors):
-  // collectOnSimulatedArm has no progress or cancel of its own.
+  // The thread gets copies only; it reports a joint at a time and stops within a control cycle
+  // when cancelled. A fresh simulator per joint (same arm file, same seed, so the same true
+  // sensors): collectOnSimulatedArm has no progress of its own.
   const model::ArmModel arm = m_arm;
   const calibration::SimCollectionOptions options = m_collection_options;
   m_collecting = true;
@@ -277,6 +282,7 @@ void CalibrationWizard::startCollection() {
             promise.setProgressValue(j);
             calibration::SimCollectionOptions o = options;
             o.sensors = {2 * j, 2 * j + 1};
+            o.cancelled = [&promise] { return promise.isCanceled(); };
             const calibration::SimCollection c = calibration::collectOnSimulatedArm(arm, o);
             for (int s : o.sensors)
               for (calibration::CalibrationPoint p : c.points[static_cast<size_t>(s)]) {
@@ -288,6 +294,8 @@ void CalibrationWizard::startCollection() {
             if (all.truth.empty()) all.truth = c.truth;
           }
           promise.setProgressValue(arm.joints());
+        } catch (const calibration::CollectionCancelled&) {
+          return;
         } catch (const std::exception& e) {
           out->error = e.what();
         }
@@ -300,7 +308,7 @@ void CalibrationWizard::startCollection() {
 void CalibrationWizard::cancelCollection() {
   if (!collecting()) return;
   m_watcher.cancel();
-  showStatus(m_source_status, tr("Cancelling after the joint being swept…"), false);
+  showStatus(m_source_status, tr("Cancelling…"), false);
   updateButtons();
 }
 
@@ -653,6 +661,17 @@ void CalibrationWizard::setAcceptPoor(int sensor, bool accept) {
   updateButtons();
 }
 
+QString CalibrationWizard::armFileReference() const {
+  const QString path = m_save_path->text().trimmed();
+  if (path.isEmpty()) return {};
+  const QString file = QFileInfo(path).absoluteFilePath();
+  if (m_arm.source.empty()) return file;
+  // The loader resolves the name against the arm file's directory and takes an absolute path as
+  // it is (core/io/arm_file.cpp): relative where the file is in that directory or below it.
+  const QString relative = QFileInfo(QString::fromStdString(m_arm.source)).absoluteDir().relativeFilePath(file);
+  return relative.startsWith("..") ? file : relative;
+}
+
 QString CalibrationWizard::saveBlockedReason() const {
   if (!m_calibration) return tr("No calibration yet: collect or load the pairs first.");
   QStringList lines;
@@ -884,13 +903,14 @@ void CalibrationWizard::retranslate() {
   m_path_label->setText(tr("File"));
   m_browse_save->setText(tr("Browse…"));
   m_save->setText(tr("Save"));
-  const QString name = QFileInfo(m_save_path->text()).fileName();
+  const QString reference = armFileReference();
   m_use_text->setText(
       tr("The console does not change the sensor mappings of the arm it runs (the session keeps "
          "the arm file's model for its whole run), so this calibration is not applied now. To use "
-         "it, set the arm file's \"sensors\": {\"calibration_file\": \"%1\"} (relative to the arm "
-         "file) and restart the console.")
-          .arg(name.isEmpty() ? tr("CALIBRATION.json") : name));
+         "it, set \"sensors\": {\"calibration_file\": \"%1\"} in the arm file %2 and restart the "
+         "console.")
+          .arg(reference.isEmpty() ? tr("CALIBRATION.json") : reference,
+               m_arm.source.empty() ? QString() : QString::fromStdString(m_arm.source)));
   m_back->setText(tr("< Back"));
   m_next->setText(tr("Next >"));
   m_close->setText(tr("Close"));

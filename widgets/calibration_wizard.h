@@ -68,7 +68,7 @@ class CalibrationWizard : public QDialog {
   bool loadPairs();
   /// Starts the collection on the simulator (if available and none is running).
   void startCollection();
-  /// Asks a running collection to stop; it stops after the joint being swept.
+  /// Asks a running collection to stop; it stops within a control cycle of simulated time.
   void cancelCollection();
   bool collecting() const;
   /// The flag-poor threshold of the fit (residual RMS in degrees).
@@ -88,6 +88,9 @@ class CalibrationWizard : public QDialog {
   std::vector<int> acceptedPoor() const { return {m_accepted.begin(), m_accepted.end()}; }
   /// Why nothing can be saved now (refused sensors, poor ones not accepted); empty: it can.
   QString saveBlockedReason() const;
+  /// What the arm file's "sensors": {"calibration_file": …} must say for the file being saved: the
+  /// path relative to the arm file's directory where the file is in it, otherwise absolute.
+  QString armFileReference() const;
   QScatterSeries* usedSeries() const { return m_used; }
   QScatterSeries* rejectedSeries() const { return m_rejected_series; }
   /// The figure labels of the selected sensor by name ("gain", "offset", "rms", "maxError",

@@ -37,6 +37,7 @@ SimCollection collectOnSimulatedArm(const model::ArmModel& arm, const SimCollect
   const double dt = 1.0 / arm.controller.rate_hz;
   long k = 0;
   auto step = [&] {
+    if (o.cancelled && o.cancelled()) throw CollectionCancelled();
     cycle.step(k * dt, dt);
     ++k;
   };

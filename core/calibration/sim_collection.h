@@ -4,6 +4,8 @@
 // like the paper's one-by-one calibration (Section IV.A), and at every settled pose each cycle's
 // (true angle from the simulator, raw ADC count) of the swept sensor is a pair.
 
+#include <functional>
+#include <stdexcept>
 #include <vector>
 
 #include "core/calibration/arm_calibration.h"
@@ -20,6 +22,14 @@ struct SimCollectionOptions {
   double max_rate_deg_s = 0.5;  ///< and a sample only while it is this still (filter lag)
   double max_wait_s = 8.0;      ///< longest wait for a pose to settle; then it is a failure
   std::vector<int> sensors;     ///< the axes to sweep, [α1, β1, …] indices; empty: all of them
+  /// Asked every control cycle (another thread's cancel): true ends the collection with
+  /// CollectionCancelled within one cycle of simulated time.
+  std::function<bool()> cancelled;
+};
+
+/// Thrown by collectOnSimulatedArm when its options' `cancelled` says so.
+struct CollectionCancelled : std::runtime_error {
+  CollectionCancelled() : std::runtime_error("the collection was cancelled") {}
 };
 
 /// What a collection gives: the pairs and, for checking, the simulator's true sensor mappings.

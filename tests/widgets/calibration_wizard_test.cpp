@@ -12,6 +12,7 @@
 #include <QCheckBox>
 #include <QElapsedTimer>
 #include <QFile>
+#include <QFileInfo>
 #include <QLabel>
 #include <QLineEdit>
 #include <QMenu>
@@ -254,8 +255,13 @@ TEST(CalibrationWizard, APoorSensorIsWrittenOnlyWhenItsAcceptBoxIsTicked) {
   QTest::mouseClick(w.button("next"), Qt::LeftButton);
   ASSERT_EQ(w.currentPage(), CalibrationWizard::kSavePage);
   EXPECT_TRUE(w.findChild<QLabel*>("saveSummary")->text().contains("joint 5 beta"));
+  // The file is in a temporary directory, not beside the arm file: the hint gives its absolute
+  // path (what the arm file's loader resolves it to) and names the arm file.
+  EXPECT_EQ(w.armFileReference(), QFileInfo(files.out()).absoluteFilePath());
   EXPECT_TRUE(w.findChild<QLabel*>("useText")->text().contains(
-      "\"calibration_file\": \"calibration.json\""));
+      "\"calibration_file\": \"" + QFileInfo(files.out()).absoluteFilePath() + "\""))
+      << w.findChild<QLabel*>("useText")->text().toStdString();
+  EXPECT_TRUE(w.findChild<QLabel*>("useText")->text().contains(QString::fromStdString(arm().source)));
   ASSERT_TRUE(w.save()) << w.statusText().toStdString();
   const io::CalibrationFile file = io::loadCalibrationFile(files.out().toStdString(), kJoints);
   for (const io::CalibrationSensor& s : file.sensors) {
@@ -320,6 +326,22 @@ TEST(CalibrationWizard, ABadCsvIsRefusedWithItsFileAndLineAndNothingIsWritten) {
   EXPECT_FALSE(QFile::exists(files.out()));
 }
 
+TEST(CalibrationWizard, TheDefaultFileIsBesideTheArmFileWhichNamesItRelativeToItself) {
+  // An arm file in a writable directory: the default file is beside it, and the hint's name is
+  // relative; the loader finds the saved file from the arm file's "calibration_file".
+  QTemporaryDir dir;
+  model::ArmModel a = arm();
+  a.source = dir.filePath("arm.json").toStdString();
+  CalibrationWizard w(a, false);
+  EXPECT_EQ(w.findChild<QLineEdit*>("savePath")->text(), dir.filePath("sjtu-cdhm-12-wu-et-al-calibration.json"));
+  EXPECT_EQ(w.armFileReference(), "sjtu-cdhm-12-wu-et-al-calibration.json");
+  w.setSavePath(dir.filePath("cal/today.json"));
+  EXPECT_EQ(w.armFileReference(), "cal/today.json");
+  // Elsewhere: the absolute path, which the loader takes as it is.
+  w.setSavePath("/tmp/elsewhere/today.json");
+  EXPECT_EQ(w.armFileReference(), "/tmp/elsewhere/today.json");
+}
+
 TEST(CalibrationWizard, OnACanArmTheSimulatorIsNotOffered) {
   CalibrationWizard w(arm(), false);
   EXPECT_TRUE(w.findChild<QLineEdit*>("savePath")
@@ -361,7 +383,12 @@ TEST(CalibrationWizard, CollectsOnTheSimulatorOffTheGuiThreadWithProgressAndCanc
     ASSERT_TRUE(waitFor([&] { return w.statusText().contains("joint 2 of 12"); }, 30))
         << w.statusText().toStdString();
     QTest::mouseClick(w.button("cancelCollection"), Qt::LeftButton);
+    // Within a control cycle of the simulation: the cycle under way, not the joint being swept
+    // (one joint is seconds here, a minute under the sanitizers).
+    QElapsedTimer cancel;
+    cancel.start();
     ASSERT_TRUE(waitFor([&] { return !w.collecting(); }, 10));
+    std::printf("stopped %lld ms after the cancel\n", static_cast<long long>(cancel.elapsed()));
     EXPECT_EQ(w.calibration(), nullptr);
     EXPECT_TRUE(w.statusText().contains("cancelled")) << w.statusText().toStdString();
     EXPECT_TRUE(w.button("collect")->isEnabled());

@@ -220,3 +220,20 @@ TEST(SimCollectionOptions, BadOptionsAreRefusedBeforeAnythingRuns) {
 
 }  // namespace
 }  // namespace cdhm::calibration
+
+namespace cdhm::calibration {
+namespace {
+
+// A cancel (the wizard's, from the GUI thread) ends the collection in the control cycle it is seen
+// in: the cycles stepped are the calls that said "go on", not the rest of a sweep.
+TEST(SimCalibration, ACancelEndsTheCollectionInTheCycleItIsSeen) {
+  SimCollectionOptions o;
+  o.sensors = {0};
+  long asked = 0;
+  o.cancelled = [&] { return ++asked > 250; };  // 2.5 s of simulated time in
+  EXPECT_THROW(collectOnSimulatedArm(test::defaultArm(), o), CollectionCancelled);
+  EXPECT_EQ(asked, 251) << "asked once a cycle, and nothing after the cancel";
+}
+
+}  // namespace
+}  // namespace cdhm::calibration

@@ -5,8 +5,10 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <initializer_list>
 #include <istream>
 #include <map>
+#include <string>
 #include <ostream>
 #include <string_view>
 #include <vector>
@@ -16,6 +18,7 @@ namespace cdhm::planning {
 namespace {
 
 constexpr const char* kColumnNames[] = {"x_m", "y_m", "z_m", "marker"};
+constexpr const char* kColumnNamesMm[] = {"x_mm", "y_mm", "z_mm", "marker"};
 
 std::string_view trim(std::string_view s) {
   const auto first = s.find_first_not_of(" \t\r");
@@ -44,10 +47,11 @@ bool equalsIgnoreCase(std::string_view a, std::string_view b) {
 }
 
 // "file line 5, column 2 (y_m)"; the column part only when column > 0.
-std::string where(const std::string& source, int line, int column = 0) {
+std::string where(const std::string& source, int line, int column = 0,
+                  const char* const* names = kColumnNames) {
   std::string w = source.empty() ? std::string() : source + " ";
   w += "line " + std::to_string(line);
-  if (column > 0) w += ", column " + std::to_string(column) + " (" + kColumnNames[column - 1] + ")";
+  if (column > 0) w += ", column " + std::to_string(column) + " (" + names[column - 1] + ")";
   return w;
 }
 
@@ -64,24 +68,38 @@ PathSpec readPathCsv(std::istream& in, const std::string& source) {
   std::vector<int> waypoint_line;
   std::map<std::string, int> marker_line;
   bool first_data_line = true;
+  double scale = 1.0;           // to metres
+  std::string unit = "metres";  // of the coordinates, for the messages
+  const char* const* names = kColumnNames;
   std::string raw;
   for (int line_no = 1; std::getline(in, raw); ++line_no) {
     const std::string_view line = trim(raw);
     if (line.empty() || line.front() == '#') continue;
     const std::vector<std::string_view> fields = splitFields(line);
 
-    // An optional header before the first waypoint.
+    // An optional header before the first waypoint: its names give the unit (metres, or
+    // millimetres as the trajectory panel's table shows them).
     if (first_data_line) {
       first_data_line = false;
-      if (!fields.empty() && equalsIgnoreCase(fields[0], "x_m")) {
-        const bool header_ok = (fields.size() == 3 || fields.size() == 4) &&
-                               std::equal(fields.begin(), fields.end(), std::begin(kColumnNames),
-                                          [](std::string_view f, const char* name) {
-                                            return equalsIgnoreCase(f, name);
-                                          });
-        if (!header_ok)
+      if (!fields.empty() && !fields[0].empty() && (fields[0][0] == 'x' || fields[0][0] == 'X')) {
+        const auto header_is = [&](std::initializer_list<const char*> names) {
+          if (fields.size() != 3 && fields.size() != 4) return false;
+          auto name = names.begin();
+          for (int c = 0; c < 3; ++c, ++name)
+            if (!equalsIgnoreCase(fields[c], *name)) return false;
+          return fields.size() == 3 || equalsIgnoreCase(fields[3], "marker");
+        };
+        if (header_is({"x_m", "y_m", "z_m"}) || header_is({"x", "y", "z"})) {
+          scale = 1.0;
+        } else if (header_is({"x_mm", "y_mm", "z_mm"})) {
+          scale = 1e-3;
+          unit = "millimetres";
+          names = kColumnNamesMm;
+        } else {
           throw PathError(where(source, line_no),
-                          "the header must be \"x_m,y_m,z_m\" or \"x_m,y_m,z_m,marker\"");
+                          "the header must be \"x_m,y_m,z_m\" or \"x,y,z\" (metres) or "
+                          "\"x_mm,y_mm,z_mm\" (millimetres), with an optional \",marker\"");
+        }
         continue;
       }
     }
@@ -97,13 +115,13 @@ PathSpec readPathCsv(std::istream& in, const std::string& source) {
       double v = 0.0;
       const auto result = std::from_chars(f.data(), f.data() + f.size(), v);
       if (f.empty() || result.ec != std::errc() || result.ptr != f.data() + f.size())
-        throw PathError(where(source, line_no, c + 1),
-                        f.empty() ? std::string("is empty, expected a number in metres")
+        throw PathError(where(source, line_no, c + 1, names),
+                        f.empty() ? "is empty, expected a number in " + unit
                                   : "\"" + std::string(f) + "\" is not a number");
       if (!std::isfinite(v))
-        throw PathError(where(source, line_no, c + 1),
+        throw PathError(where(source, line_no, c + 1, names),
                         "\"" + std::string(f) + "\" is not a finite number");
-      p[c] = v;
+      p[c] = v * scale;
     }
     // The same point as the previous line cannot be splined through.
     if (!spec.waypoints_m.empty() && (p - spec.waypoints_m.back()).norm() < 1e-9)

@@ -4,7 +4,8 @@
 //
 // Format, one waypoint a line, in metres in the base frame B:
 //     # comment lines start with '#'; blank lines are skipped
-//     x_m,y_m,z_m,marker        <- optional header (3 or 4 names as here)
+//     x_m,y_m,z_m,marker        <- optional header (3 or 4 names as here; "x,y,z" is metres too,
+//                                  and "x_mm,y_mm,z_mm" makes the coordinates millimetres)
 //     2.0,0,0
 //     2.17,0.02,0.01,M1         <- a 4th field names a marker on this waypoint (may be empty)
 // Fields are separated by commas and may be padded with spaces; numbers are C-locale decimals. The

@@ -85,6 +85,22 @@ TEST(PathCsv, ReadsHeaderCommentsBlankLinesSpacesAndCrlf) {
   EXPECT_EQ(read("0,0,0\n1,0,0\n").waypoints_m.size(), 2u);
 }
 
+TEST(PathCsv, TheHeaderGivesTheUnitMetresOrMillimetres) {
+  // "x,y,z" is metres, like "x_m,y_m,z_m"; "x_mm,y_mm,z_mm" (the trajectory table's unit) is read
+  // as millimetres; either may carry the marker column.
+  const PathSpec m = read("x,y,z\n2.0,0,0\n2.17,0.02,0.01\n");
+  ASSERT_EQ(m.waypoints_m.size(), 2u);
+  EXPECT_EQ(m.waypoints_m[1], Eigen::Vector3d(2.17, 0.02, 0.01));
+  const PathSpec mm = read("X_MM, y_mm, z_mm, marker\n2000,0,0\n2170,20,10,M1\n");
+  ASSERT_EQ(mm.waypoints_m.size(), 2u);
+  EXPECT_DOUBLE_EQ(mm.waypoints_m[0].x(), 2.0);
+  EXPECT_DOUBLE_EQ(mm.waypoints_m[1].x(), 2.17);
+  EXPECT_DOUBLE_EQ(mm.waypoints_m[1].y(), 0.02);
+  EXPECT_DOUBLE_EQ(mm.waypoints_m[1].z(), 0.01);
+  ASSERT_EQ(mm.markers.size(), 1u);
+  EXPECT_EQ(mm.markers[0].name, "M1");
+}
+
 TEST(PathCsv, RefusesEveryBadInputWithLineAndColumn) {
   EXPECT_EQ(refusal("x_m,y_m,z_m\n0,0,0\n1,abc,0\n"),
             "line 3, column 2 (y_m): \"abc\" is not a number");
@@ -97,8 +113,16 @@ TEST(PathCsv, RefusesEveryBadInputWithLineAndColumn) {
             "line 2: expected 3 fields (x_m, y_m, z_m) or 4 (with a marker name), got 2");
   EXPECT_EQ(refusal("0,0,0\n1,0,0,a,b\n"),
             "line 2: expected 3 fields (x_m, y_m, z_m) or 4 (with a marker name), got 5");
-  EXPECT_EQ(refusal("x_m,y_m\n0,0,0\n1,0,0\n"),
-            "line 1: the header must be \"x_m,y_m,z_m\" or \"x_m,y_m,z_m,marker\"");
+  const std::string header_rule =
+      "line 1: the header must be \"x_m,y_m,z_m\" or \"x,y,z\" (metres) or \"x_mm,y_mm,z_mm\" "
+      "(millimetres), with an optional \",marker\"";
+  EXPECT_EQ(refusal("x_m,y_m\n0,0,0\n1,0,0\n"), header_rule);
+  EXPECT_EQ(refusal("x_mm,y_m,z_m\n0,0,0\n1,0,0\n"), header_rule) << "one unit for all three";
+  EXPECT_EQ(refusal("x,y,z,label\n0,0,0\n1,0,0\n"), header_rule);
+  EXPECT_EQ(refusal("x_mm,y_mm,z_mm\n0,0,0\n1,abc,0\n"),
+            "line 3, column 2 (y_mm): \"abc\" is not a number");
+  EXPECT_EQ(refusal("x_mm,y_mm,z_mm\n0,0,0\n1,0,\n"),
+            "line 3, column 3 (z_mm): is empty, expected a number in millimetres");
   EXPECT_EQ(refusal("# only one\n0,0,0\n"), "path: a path needs at least 2 waypoints, got 1");
   EXPECT_EQ(refusal(""), "path: a path needs at least 2 waypoints, got 0");
   EXPECT_EQ(refusal("0,0,0\n1,0,0\n\n1,0,0\n"),

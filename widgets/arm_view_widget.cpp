@@ -8,6 +8,7 @@
 #include <QMouseEvent>
 #include <QOffscreenSurface>
 #include <QOpenGLContext>
+#include <QSurfaceFormat>
 #include <QHBoxLayout>
 #include <QPushButton>
 #include <QVBoxLayout>
@@ -15,6 +16,14 @@
 #include <cmath>
 
 namespace cdhm::widgets {
+
+void setDefaultGlFormat() {
+  QSurfaceFormat format;
+  format.setVersion(3, 3);
+  format.setProfile(QSurfaceFormat::CoreProfile);
+  format.setDepthBufferSize(24);
+  QSurfaceFormat::setDefaultFormat(format);
+}
 
 void ArmGlWindow::initializeGL() { m_owner.initializeGL(); }
 void ArmGlWindow::paintGL() { m_owner.paintGL(); }

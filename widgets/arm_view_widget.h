@@ -29,6 +29,10 @@ namespace cdhm::widgets {
 
 class ArmViewWidget;
 
+/// The view's GL 3.3 core format (with a depth buffer) as every surface's default: called before
+/// the QApplication exists (platform-notes.md), by the console and the widget tests.
+void setDefaultGlFormat();
+
 /// The view's GL surface: hands initialisation, painting and input to its ArmViewWidget.
 class ArmGlWindow : public QOpenGLWindow {
   Q_OBJECT

@@ -10,7 +10,6 @@
 #include <QPixmap>
 #include <QScreen>
 #include <QSettings>
-#include <QSurfaceFormat>
 #include <QTimer>
 #include <cstdio>
 #include <numbers>
@@ -24,22 +23,16 @@
 #include "demo.h"
 #include "language.h"
 #include "main_window.h"
+#include "widgets/arm_view_widget.h"
 #include "widgets/event_log_widget.h"
 #include "widgets/joint_target_panel.h"
 #include "widgets/trajectory_panel.h"
 
-int main(int argc, char* argv[]) {
-  // GL 3.3 core for the 3D view, before the application exists (platform notes).
-  QSurfaceFormat format;
-  format.setVersion(3, 3);
-  format.setProfile(QSurfaceFormat::CoreProfile);
-  format.setDepthBufferSize(24);
-  QSurfaceFormat::setDefaultFormat(format);
-  QApplication app(argc, argv);
-  QApplication::setOrganizationName("cdhm");
-  QApplication::setApplicationName("cdhm-console");
+namespace {
 
-  QCommandLineParser parser;
+// The options, for the console and for --help (which needs no display: it runs before the
+// QApplication exists, on a QCoreApplication of its own).
+void addOptions(QCommandLineParser& parser) {
   parser.setApplicationDescription(QApplication::translate("main", "Operator console for the cable-driven snake arm."));
   parser.addHelpOption();
   parser.addOption({"sim", QApplication::translate("main", "Run on the embedded simulated arm (default).")});
@@ -55,6 +48,34 @@ int main(int argc, char* argv[]) {
   parser.addOption({"run", QApplication::translate("main", "Pretension (on CAN: enable) and start the arm at launch; then run --preset or trace --path.")});
   parser.addOption({"preset", QApplication::translate("main", "Preset to run once the arm runs (with --run or --screenshot): %1.").arg(cdhm::widgets::JointTargetPanel::presetNames().join(", ")), "NAME"});
   parser.addOption({"path", QApplication::translate("main", "Path preset to load in the trajectory panel (%1); with --run or --screenshot it is traced once the arm runs.").arg(QString::fromStdString(cdhm::planning::presetNames())), "NAME"});
+}
+
+bool asksForHelp(int argc, char* argv[]) {
+  for (int i = 1; i < argc; ++i) {
+    const QByteArray a(argv[i]);
+    if (a == "-h" || a == "--help" || a == "-?" || a == "--help-all") return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+int main(int argc, char* argv[]) {
+  if (asksForHelp(argc, argv)) {
+    QCoreApplication core(argc, argv);
+    QCoreApplication::setApplicationName("cdhm-console");
+    QCommandLineParser parser;
+    addOptions(parser);
+    std::fputs(qPrintable(parser.helpText()), stdout);
+    return 0;
+  }
+  cdhm::widgets::setDefaultGlFormat();  // GL 3.3 core for the 3D view, before the application
+  QApplication app(argc, argv);
+  QApplication::setOrganizationName("cdhm");
+  QApplication::setApplicationName("cdhm-console");
+
+  QCommandLineParser parser;
+  addOptions(parser);
   auto fail = [](const QString& message) {
     std::fprintf(stderr, "cdhm-console: %s\n", qPrintable(message));
     return 2;

@@ -671,3 +671,23 @@ TEST(BadInput, ARunWhoseArmDoesNotConnectLeavesNoOutputDirectory) {
 
 }  // namespace
 }  // namespace cdhm::test
+
+namespace {
+
+// `cdhm-console --help` on a machine without a display (an ssh session, a CI job): the options,
+// exit status 0, and no attempt to open a window (the xcb platform with no DISPLAY aborts a
+// QApplication).
+TEST(ConsoleHelp, PrintsTheOptionsWithoutADisplay) {
+  cdhm::test::RunOptions o;
+  o.env = {"QT_QPA_PLATFORM=xcb", "DISPLAY=", "WAYLAND_DISPLAY="};
+  for (const char* flag : {"--help", "-h"}) {
+    const cdhm::test::ProgramResult r = cdhm::test::runProgram("cdhm-console", {"--can", "virtualcan", flag}, o);
+    ASSERT_EQ(r.code, 0) << r.describe(flag);
+    EXPECT_TRUE(r.out.contains("Operator console for the cable-driven snake arm.")) << r.describe(flag);
+    EXPECT_TRUE(r.out.contains("--can <PLUGIN[:IFACES]>")) << r.describe(flag);
+    EXPECT_TRUE(r.out.contains("--preset <NAME>")) << r.describe(flag);
+    EXPECT_FALSE(r.err.contains("could not connect to display")) << r.describe(flag);
+  }
+}
+
+}  // namespace

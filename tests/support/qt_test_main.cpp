@@ -5,16 +5,13 @@
 
 #include <QApplication>
 #include <QSettings>
-#include <QSurfaceFormat>
 #include <QTemporaryDir>
+
+#include "widgets/arm_view_widget.h"
 
 int main(int argc, char** argv) {
   if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
-  QSurfaceFormat format;
-  format.setVersion(3, 3);
-  format.setProfile(QSurfaceFormat::CoreProfile);
-  format.setDepthBufferSize(24);
-  QSurfaceFormat::setDefaultFormat(format);
+  cdhm::widgets::setDefaultGlFormat();
   QApplication app(argc, argv);
   QTemporaryDir settings_dir;
   QSettings::setDefaultFormat(QSettings::IniFormat);

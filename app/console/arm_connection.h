@@ -47,6 +47,8 @@ class ArmConnection : public QObject {
 
   /// Whether the arm file says where the arm's CAN nodes are (without it, simulated only).
   bool canAvailable() const { return m_bus_map.has_value(); }
+  /// The arm file's bus map (which board and channel reads which sensor), if it has one.
+  const can::BusMap* busMap() const { return m_bus_map ? &*m_bus_map : nullptr; }
   /// The arm file's bus names (the interfaces the buses normally run on), in file order.
   QStringList busNames() const;
   bool onCan() const { return m_can.has_value(); }

@@ -297,7 +297,8 @@ void MainWindow::showConnectionDialog() {
 }
 
 void MainWindow::showCalibrationWizard() {
-  if (!m_calibration_wizard) m_calibration_wizard = new widgets::CalibrationWizard(m_session.model(), m_session.truth() != nullptr, nullptr, this);
+  if (!m_calibration_wizard) m_calibration_wizard = new widgets::CalibrationWizard(m_session.model(), m_session.truth() != nullptr,
+                                                            m_connection ? m_connection->busMap() : nullptr, this);
   m_calibration_wizard->setSimulatedAvailable(m_session.truth() != nullptr);
   m_calibration_wizard->show();
   m_calibration_wizard->raise();

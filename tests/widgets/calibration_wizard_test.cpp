@@ -398,7 +398,8 @@ TEST(CalibrationWizard, CollectsOnTheSimulatorOffTheGuiThreadWithProgressAndCanc
   CalibrationWizard w(arm(), true);
   w.setCollectionOptions(quick);
   w.startCollection();
-  ASSERT_TRUE(waitFor([&] { return !w.collecting(); }, 120));
+  // A hang guard, not a bar: 27 s on the optimised build, about 6 times that under the sanitizers.
+  ASSERT_TRUE(waitFor([&] { return !w.collecting(); }, 280));
   ASSERT_NE(w.calibration(), nullptr) << w.statusText().toStdString();
   EXPECT_EQ(w.currentPage(), CalibrationWizard::kSensorsPage);
   EXPECT_EQ(w.findChild<QProgressBar*>("collectionProgress")->value(), kJoints);
@@ -431,6 +432,21 @@ TEST(Console, TheArmMenuOpensTheCalibrationWizard) {
   ASSERT_NE(wizard, nullptr);
   EXPECT_TRUE(wizard->isVisible());
   EXPECT_TRUE(wizard->simulatedAvailable()) << "the console runs the simulated arm";
+  // The console hands the wizard the arm file's bus map: the saved file records which board and
+  // channel read each sensor (checked against the arm when the file is loaded again).
+  widgets::Files files;
+  wizard->setPairsPath(files.pairs(widgets::syntheticPairs()));
+  wizard->setSavePath(files.out());
+  QTest::mouseClick(wizard->button("load"), Qt::LeftButton);
+  ASSERT_NE(wizard->calibration(), nullptr) << wizard->statusText().toStdString();
+  ASSERT_TRUE(wizard->save()) << wizard->statusText().toStdString();
+  const io::CalibrationFile saved = io::loadCalibrationFile(files.out().toStdString(), f.model.joints());
+  ASSERT_EQ(saved.sensors.size(), 24u);
+  for (const io::CalibrationSensor& c : saved.sensors) {
+    const int joint = c.index() / 2 + 1;
+    EXPECT_EQ(c.board, 0x41 + (joint - 1) / 2) << c.index();
+    EXPECT_EQ(c.channel, c.index() % 4) << c.index();
+  }
   wizard->close();
 }
 

@@ -1,6 +1,8 @@
-// `cdhm record --out DIR [--seconds S] [--arm ARM.json]`: runs the simulated arm in real time on
-// the control thread (a slow sine on joint 1) and records it as the console does (recorder.h):
-// DIR/telemetry.csv, DIR/events.log, DIR/header.json. For recording tests and data to replay.
+// `cdhm record --out DIR [--seconds S | --cycles N] [--arm ARM.json]`: runs the simulated arm in
+// real time on the control thread (a slow sine on joint 1) and records it as the console does
+// (recorder.h): DIR/telemetry.csv, DIR/events.log, DIR/header.json. For recording tests and data to
+// replay. --cycles stops after that many control cycles however long the machine takes for them
+// (a slow or instrumented build runs fewer a second).
 
 #include <QJsonObject>
 #include <chrono>
@@ -21,6 +23,7 @@ int recordCommand(const QStringList& args) {
   parser.setApplicationDescription("Records the simulated arm running a slow sine on joint 1, in real time.");
   parser.addOption({"out", "Recording directory (created if missing).", "DIR"});
   parser.addOption({"seconds", "How long to record (default 10, at most 3600).", "S"});
+  parser.addOption({"cycles", "Record at least this many control cycles instead, however long they take (at most 360000).", "N"});
   parser.addOption({"arm", "Arm file (default: the shipped SJTU arm).", "ARM.json"});
   if (!parseArguments(parser, args, 0)) return kOk;
   if (!parser.isSet("out")) throw UsageError{"missing --out DIR"};
@@ -29,6 +32,15 @@ int recordCommand(const QStringList& args) {
     const auto v = parseNumberList(parser.value("seconds"), "seconds");
     if (v.size() != 1 || !(v[0] > 0 && v[0] <= 3600)) throw UsageError{"--seconds takes one number in (0, 3600]"};
     seconds = v[0];
+  }
+  long cycles = 0;  // 0: by --seconds
+  if (parser.isSet("cycles")) {
+    if (parser.isSet("seconds")) throw UsageError{"--cycles and --seconds exclude each other"};
+    const auto v = parseNumberList(parser.value("cycles"), "cycles");
+    if (v.size() != 1 || !(v[0] >= 1 && v[0] <= 360000) || v[0] != std::floor(v[0]))
+      throw UsageError{"--cycles takes one whole number in [1, 360000]"};
+    cycles = static_cast<long>(v[0]);
+    seconds = 3600;
   }
   const model::ArmModel arm = loadArm(parser);
   runtime::SimulatedArm hw(arm);
@@ -49,6 +61,10 @@ int recordCommand(const QStringList& args) {
   for (;;) {
     const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (t >= seconds) break;
+    if (cycles > 0) {
+      loop.updateSnapshot();
+      if (static_cast<long>(loop.snapshot().loop.cycles) >= cycles) break;
+    }
     targets.targets_rad[0] = 2.0 * std::numbers::pi / 180 * std::sin(2 * std::numbers::pi * t / 4.0);
     loop.post(targets);
     runtime::Transition tr;

@@ -26,12 +26,13 @@ Result runCdhm(const QStringList& args) {
   return {p.exitCode(), p.readAllStandardOutput(), p.readAllStandardError()};
 }
 
-// One recording for the whole suite: 3 s of `cdhm record` (a slow sine on joint 1).
+// One recording for the whole suite: 300 cycles of `cdhm record` (a slow sine on joint 1; 3 s on
+// the optimised build, longer on an instrumented one).
 class CdhmReplay : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     s_dir = new QTemporaryDir;
-    const Result r = runCdhm({"record", "--out", s_dir->path() + "/rec", "--seconds", "3"});
+    const Result r = runCdhm({"record", "--out", s_dir->path() + "/rec", "--cycles", "300"});
     ASSERT_EQ(r.code, 0) << r.err.toStdString();
   }
   static void TearDownTestSuite() {
@@ -57,8 +58,9 @@ TEST_F(CdhmReplay, TheRecordedGainsReproduceTheRecordedSetpointsExactly) {
   EXPECT_EQ(QJsonDocument::fromJson(r.out).object(), s) << "the printed summary is the file's";
   EXPECT_TRUE(s["identical"].toBool()) << r.out.toStdString();
   EXPECT_EQ(s["max_abs_diff_mm"].toDouble(), 0.0);
-  // 3 s at 100 Hz, the loaded machine's late cycles included: well over 100 replayed cycles.
-  EXPECT_GT(s["replayed_rows"].toDouble(), 100);
+  // At least 300 cycles recorded: all but the first replayed (its state is the replay's start).
+  EXPECT_GE(s["rows"].toDouble(), 300);
+  EXPECT_EQ(s["replayed_rows"].toDouble(), s["rows"].toDouble() - 1);
   EXPECT_EQ(s["identical_rows"].toDouble(), s["replayed_rows"].toDouble());
   EXPECT_EQ(s["cables"].toArray().size(), 36);
   EXPECT_TRUE(s["gaps"].toArray().isEmpty());

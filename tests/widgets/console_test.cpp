@@ -63,8 +63,8 @@ TEST(Console, APathPresetFeedsTheArmAndThePanelShowsProgressAndDeviation) {
   // Enabled without pretension, the arm hangs under gravity: a start here is refused with the
   // joint that is off, and "Move to start" takes it to the path's first pose first.
   QTest::mouseClick(panel->findChild<QPushButton*>("pathStart"), Qt::LeftButton);
-  ASSERT_TRUE(waitFor([&] { return c.snap().path.refusals > 0; }, 5));
-  ASSERT_TRUE(waitFor([&] { return panel->statusText().contains("move the arm there first"); }, 5))
+  ASSERT_TRUE(waitFor([&] { return c.snap().path.refusals > 0; }, 15));
+  ASSERT_TRUE(waitFor([&] { return panel->statusText().contains("move the arm there first"); }, 15))
       << panel->statusText().toStdString();
   QTest::mouseClick(panel->findChild<QPushButton*>("pathToStart"), Qt::LeftButton);
   ASSERT_TRUE(waitFor([&] { return (c.snap().angles_rad - panel->firstPose()).cwiseAbs().maxCoeff() < 0.2 * kDeg; }, 15));
@@ -81,9 +81,14 @@ TEST(Console, APathPresetFeedsTheArmAndThePanelShowsProgressAndDeviation) {
   // Pause from the panel: the feed reference stops.
   QTest::mouseClick(panel->findChild<QPushButton*>("pathPause"), Qt::LeftButton);
   ASSERT_TRUE(waitFor([&] { return c.snap().path.phase == runtime::PathPhase::kPaused; }, 5));
-  QTest::qWait(500);
+  // In control cycles (a slow or instrumented build runs fewer a second, and the path advances a
+  // period a cycle): the feed brakes from 50 mm/s at 0.2 m/s² in 25 cycles; 50 cycles after the
+  // pause it stands, and 30 cycles later too.
+  const std::uint64_t paused_at = c.snap().loop.cycles;
+  ASSERT_TRUE(waitFor([&] { return c.snap().loop.cycles > paused_at + 50; }, 30));
   const double held = c.snap().path.feed_ref_m;
-  QTest::qWait(300);
+  const std::uint64_t held_at = c.snap().loop.cycles;
+  ASSERT_TRUE(waitFor([&] { return c.snap().loop.cycles > held_at + 30; }, 30));
   EXPECT_EQ(c.snap().path.feed_ref_m, held);
 }
 
@@ -320,18 +325,24 @@ TEST(Console, InChineseNoPanelShowsEnglish) {
   ASSERT_TRUE(waitFor([&] { return c.snap().targets_sequence.active; }, 5));
   Language language;
   ASSERT_TRUE(language.set("zh_CN"));
-  QTest::qWait(300);  // a few snapshots in the new language
   // A word of three Latin letters or more is English, but for names that are the same in Chinese:
   // file formats, key names, the bus, units, and the display platform's name in the 3D view's
   // placeholder (offscreen here).
   static const QRegularExpression english("[A-Za-z]{3,}");
   static const QStringList same = {"CAN", "CSV", "PNG", "Esc", "Shift", "Hz", "mm", "deg", "offscreen", "OpenGL", "xvfb-run"};
-  QStringList left;
-  for (const QString& text : visibleTexts(&c.window)) {
-    QString t = text.mid(text.indexOf(": ") + 2);
-    for (const QString& s : same) t.remove(s);
-    if (english.match(t).hasMatch()) left << text;
-  }
+  auto englishLeft = [&] {
+    QStringList left;
+    for (const QString& text : visibleTexts(&c.window)) {
+      QString t = text.mid(text.indexOf(": ") + 2);
+      for (const QString& s : same) t.remove(s);
+      if (english.match(t).hasMatch()) left << text;
+    }
+    return left;
+  };
+  // The status line is rewritten with the next snapshots (100 ms apart on the optimised build,
+  // more on an instrumented one).
+  waitFor([&] { return englishLeft().isEmpty(); }, 10);
+  const QStringList left = englishLeft();
   EXPECT_TRUE(left.isEmpty()) << "English on a panel in 中文:\n" << left.join('\n').toStdString();
   ASSERT_TRUE(language.set("en"));
 }

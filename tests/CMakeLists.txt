@@ -27,8 +27,16 @@ endif()
 #   test. CanArm, the codec, the watchdogs and the transport run under the sanitizers in can_arm_test
 #   (emulated nodes, simulated time), can_codec_test, can_emulation_test and can_transport_test.
 # - label `no_sanitize`: any test added later for the same reason.
-# - Console.TheGuiNeverBlocksTheLoopAtFullRefresh (by name: tests/widgets): asserts the loop's p99
-#   jitter < 1 ms while every panel refreshes, a figure of the optimised build.
+# - label `realtime`: Console.TheGuiNeverBlocksTheLoopAtFullRefresh (tests/widgets) asserts the
+#   loop's p99 jitter < 1 ms while every panel refreshes, a figure of the optimised build.
+# - label `soak` and, by name, the six longest simulations (each 1-6 min under the sanitizers, 20
+#   min together, measured 2026-12-16 at -O2): SimCalibration.RecoversKnownSensorErrors…,
+#   SimCalibration.BadDataIsRefused…, CdhmCalibrate.OnTheSimulatedArmThenFromItsPairs,
+#   CalibrationWizard.CollectsOnTheSimulator…, CurvedTrajectory.MeetsTheBarFeedingInAndBackingOut,
+#   SensorConsistency.NormalCurvedPathWithFeedRaisesNothing. Their code runs under the sanitizers in
+#   shorter tests: the collection in SimCalibration.ACancelEndsTheCollection…, the fit in
+#   calibration_test and CalibrationWizard.*, the path and feed in ControlLoop.TracesAPath… and
+#   MotionSources.*, the monitor in the other SensorConsistency tests.
 
 # core/ stays free of QtGui and QtWidgets (architecture.md: layers).
 add_test(NAME layering.core_has_no_gui

@@ -60,10 +60,21 @@ TEST(Console, APathPresetFeedsTheArmAndThePanelShowsProgressAndDeviation) {
   panel->setFeedSpeed(0.05);
   ASSERT_TRUE(panel->selectPreset("paper-like")) << panel->statusText().toStdString();
   ASSERT_TRUE(waitFor([&] { return c.snap().path.loaded; }, 5)) << "the checked path reaches the control thread";
-  // Enabled without pretension, the arm hangs under gravity: a start here is refused with the
-  // joint that is off, and "Move to start" takes it to the path's first pose first.
+  // The arm bent 4° at joint 1 (the operator's target), away from the path's first pose: a start
+  // here is refused with the joint that is off, and "Move to start" takes it to the first pose.
+  Eigen::VectorXd bent = panel->firstPose();
+  bent[0] += 4 * kDeg;
+  c.session.setTargets(bent);
+  ASSERT_TRUE(waitFor([&] { return std::abs(c.snap().angles_rad[0] - bent[0]) < 0.5 * kDeg; }, 30))
+      << "J1 α at " << c.snap().angles_rad[0] / kDeg << "°";
+  // The panel enables Start at its next refresh from the snapshot (a click on a disabled button
+  // does nothing).
+  ASSERT_TRUE(waitFor([&] { return panel->findChild<QPushButton*>("pathStart")->isEnabled(); }, 15));
   QTest::mouseClick(panel->findChild<QPushButton*>("pathStart"), Qt::LeftButton);
-  ASSERT_TRUE(waitFor([&] { return c.snap().path.refusals > 0; }, 15));
+  ASSERT_TRUE(waitFor([&] { return c.snap().path.refusals > 0; }, 15))
+      << "state " << runtime::stateName(c.snap().state) << ", " << c.snap().stale_commands
+      << " stale commands, phase " << runtime::pathPhaseName(c.snap().path.phase) << ", fault "
+      << c.snap().fault.text.data();
   ASSERT_TRUE(waitFor([&] { return panel->statusText().contains("move the arm there first"); }, 15))
       << panel->statusText().toStdString();
   QTest::mouseClick(panel->findChild<QPushButton*>("pathToStart"), Qt::LeftButton);

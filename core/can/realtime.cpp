@@ -19,10 +19,19 @@ bool setRealtimePriority(int priority, std::string* why) {
   return rc == 0;
 }
 
-bool runsRealtime() {
-  int policy = 0;
+ScopedRealtimePriority::ScopedRealtimePriority(int priority, bool enable) {
+  if (!enable) return;
   sched_param param{};
-  return pthread_getschedparam(pthread_self(), &policy, &param) == 0 && policy == SCHED_FIFO;
+  if (pthread_getschedparam(pthread_self(), &m_policy, &param) != 0) return;
+  m_priority = param.sched_priority;
+  m_active = setRealtimePriority(priority);
+}
+
+ScopedRealtimePriority::~ScopedRealtimePriority() {
+  if (!m_active) return;
+  sched_param param{};
+  param.sched_priority = m_priority;
+  pthread_setschedparam(pthread_self(), m_policy, &param);
 }
 
 }  // namespace cdhm::can

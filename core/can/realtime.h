@@ -20,7 +20,22 @@ inline constexpr int kBusThreadPriority = 45;  ///< the CAN I/O thread and cdhm-
 /// (when given), where the process may not.
 bool setRealtimePriority(int priority, std::string* why = nullptr);
 
-/// Whether the calling thread runs under SCHED_FIFO now.
-bool runsRealtime();
+/// The calling thread under SCHED_FIFO at `priority` while it lives (where the process may), its
+/// former scheduling restored after: a thread that paces cycles for a while and then goes on
+/// (the experiment runner in real time on the caller's thread).
+class ScopedRealtimePriority {
+ public:
+  /// Nothing happens where `enable` is false.
+  explicit ScopedRealtimePriority(int priority, bool enable = true);
+  ~ScopedRealtimePriority();
+  ScopedRealtimePriority(const ScopedRealtimePriority&) = delete;
+  ScopedRealtimePriority& operator=(const ScopedRealtimePriority&) = delete;
+  bool active() const { return m_active; }
+
+ private:
+  bool m_active = false;
+  int m_policy = 0;
+  int m_priority = 0;
+};
 
 }  // namespace cdhm::can

@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "core/can/realtime.h"
 #include "core/io/arm_file.h"
 #include "core/io/json_reader.h"
 #include "core/model/kinematics.h"
@@ -138,11 +139,16 @@ std::unique_ptr<QFile> openForWriting(const QString& path) {
   return f;
 }
 
-// Cycle slots on simulated time (lockstep) or on the steady clock (real time).
+// Cycle slots on simulated time (lockstep) or on the steady clock (real time). In real time the
+// thread runs under SCHED_FIFO at the control thread's priority while the pacer lives, like the
+// console's control thread: below the CAN I/O thread and cdhm-armsim, which are real-time too
+// (core/can/realtime.h), and above everything ordinary.
 class Pacer {
  public:
   Pacer(bool real_time, double dt)
-      : m_real_time(real_time), m_dt(dt), m_start(std::chrono::steady_clock::now()) {}
+      : m_real_time(real_time),
+        m_dt(dt),
+        m_start(std::chrono::steady_clock::now()) {}
   /// Waits for slot `k` and returns the slot to run: `k`, or a later one when `k` has passed.
   long wait(long k) {
     if (!m_real_time) return k;
@@ -166,6 +172,7 @@ class Pacer {
   double m_dt;
   std::chrono::steady_clock::time_point m_start;
   long m_overruns = 0;
+  can::ScopedRealtimePriority m_priority_guard{can::kControlThreadPriority, m_real_time};
 };
 
 }  // namespace

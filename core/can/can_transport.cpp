@@ -59,8 +59,9 @@ bool QtCanTransport::open(std::string& error) {
       m_io,
       [&] {
         // Everything Qt of the transport is created here, in the I/O thread, which moves the
-        // frames of every cycle: real-time priority where the process may have it (realtime.h).
-        m_io_realtime.store(setRealtimePriority(kBusThreadPriority, &m_io_realtime_why));
+        // frames of every cycle: real-time priority where the process may have it (realtime.h;
+        // the same privilege as the control thread's, which the snapshot reports).
+        setRealtimePriority(kBusThreadPriority);
         if (!m_options.log_path.empty() && !m_io->log.open(m_options.log_path, error)) return;
         CanBusSet::Options o;
         o.plugin = m_options.plugin;

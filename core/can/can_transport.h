@@ -54,9 +54,6 @@ class QtCanTransport : public FrameTransport {
 
   /// Runs `fn` in the I/O thread with the devices and waits for it (tests: fake devices).
   void runInIoThread(const std::function<void(CanBusSet&)>& fn);
-  /// Whether the I/O thread runs under SCHED_FIFO (realtime.h), and why not where it does not.
-  bool ioRealtime() const { return m_io_realtime.load(); }
-  const std::string& ioRealtimeWhy() const { return m_io_realtime_why; }
   /// Lines written to the CAN log so far (after close(): all of them).
   std::uint64_t logLines() const { return m_log_lines.load(); }
 
@@ -81,8 +78,6 @@ class QtCanTransport : public FrameTransport {
   std::counting_semaphore<1 << 30> m_rx_ready{0};
   std::atomic<std::uint64_t> m_tx_overflows{0}, m_rx_overflows{0};
   std::atomic<std::int64_t> m_last_flush_us{0};
-  std::atomic<bool> m_io_realtime{false};
-  std::string m_io_realtime_why;  // written in the I/O thread before open() returns
   std::atomic<std::uint64_t> m_flushes{0};
   std::atomic<std::uint64_t> m_log_lines{0};
   std::atomic<bool> m_traffic_failed{false};

@@ -27,12 +27,11 @@ int replayCommand(const QStringList& args) {
                                "A recording directory (File > Record, --record, cdhm record).");
   parser.addOption(
       {"out", "Directory for replay.csv and summary.json (created if missing).", "DIR"});
+  QStringList keys;
+  for (const std::string& key : runtime::gainKeys()) keys << QString::fromStdString(key);
   parser.addOption({"gains",
-                    "Parameters to replace, KEY=VALUE,...: k_theta, k_eps (1/s), dead_zone_deg, "
-                    "dead_zone_alpha_deg, "
-                    "dead_zone_beta_deg, eps_desired_m, soft_limit_deg, max_speed_m_s, "
-                    "ref_speed_m_s, ref_accel_time_s, "
-                    "fb_filter_time_s, ff_friction, ff_min_tension_N, ff_eps_band_m.",
+                    "Parameters to replace, KEY=VALUE,...: " + keys.join(", ") +
+                        " (k_theta and k_eps for short, 1/s).",
                     "LIST"});
   parser.addOption(
       {"controller",

@@ -243,31 +243,18 @@ std::string controllerTypeName(model::ControllerType type) {
 }
 
 void readControllerParams(const JsonReader& r, model::ControllerParams& c, bool all_required) {
-  auto num = [&](const char* key, double& out, double scale = 1.0) {
-    if (all_required || r.has(key)) out = r.number(key) * scale;
-  };
   if (all_required || r.has("type")) {
     const std::string t = r.string("type");
     if (!parseControllerType(t, c.type))
       r.fail("type", "unknown controller \"" + t + "\" (known: puller-follower, angle-only, puller-follower-ff)");
   }
-  num("rate_hz", c.rate_hz);
-  num("k_theta_per_s", c.k_theta_per_s);
-  num("k_eps_per_s", c.k_eps_per_s);
-  if (all_required || r.has("dead_zone_deg")) {
-    const auto dz = r.numbers("dead_zone_deg", 2);
-    c.dead_zone_alpha_rad = dz[0] * kDeg;
-    c.dead_zone_beta_rad = dz[1] * kDeg;
-  }
-  num("eps_desired_m", c.eps_desired_m);
-  num("soft_limit_deg", c.soft_limit_rad, kDeg);
-  num("max_speed_m_s", c.max_speed_m_s);
-  num("ref_speed_m_s", c.ref_speed_m_s);
-  num("ref_accel_time_s", c.ref_accel_time_s);
-  num("ff_min_tension_N", c.ff_min_tension_N);
-  num("ff_eps_band_m", c.ff_eps_band_m);
-  num("ff_friction", c.ff_friction);
-  num("fb_filter_time_s", c.fb_filter_time_s);
+  model::forEachField(c, [&](const model::ControllerField& f, double& out) {
+    if (f.file_pair) {  // dead_zone_deg: [α, β]
+      if (all_required || r.has(f.file_pair)) out = r.numbers(f.file_pair, 2)[f.pair_index] * f.file_scale;
+    } else if (all_required || r.has(f.file_key)) {
+      out = r.number(f.file_key) * f.file_scale;
+    }
+  });
 }
 
 void readSimParams(const JsonReader& r, model::SimParams& s, bool all_required) {

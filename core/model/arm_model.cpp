@@ -6,6 +6,11 @@
 
 namespace cdhm::model {
 
+// The type and 14 numbers: a field added to ControllerParams is listed in forEachField
+// (arm_model.h) too, or the files and the replay would silently drop it.
+static_assert(sizeof(ControllerParams) == 15 * sizeof(double),
+              "ControllerParams changed: list the new field in forEachField and update this count");
+
 void ArmModel::finalize() {
   const int n_cables = geometry.cables;
   const double r = geometry.hole_radius_m;

@@ -120,6 +120,43 @@ struct ControllerParams {
   bool operator==(const ControllerParams&) const = default;
 };
 
+/// One number of `ControllerParams` as the files name it. The fields are listed once, in
+/// `forEachField`; the arm file, recordings, `cdhm replay --gains` and the replay's summary all
+/// read and write them through it.
+struct ControllerField {
+  const char* key;          ///< in recordings, in the struct's SI units ("dead_zone_alpha_rad")
+  const char* file_key;     ///< in the arm file, experiments and `cdhm replay --gains` ("dead_zone_alpha_deg")
+  double file_scale;        ///< file_key's unit → the struct's (π/180 for degrees)
+  bool may_be_negative;     ///< in `cdhm replay --gains`
+  const char* alias;        ///< a shorter name `cdhm replay --gains` also takes, or nullptr
+  const char* file_pair;    ///< the arm file gives this field as one of a pair ("dead_zone_deg": [α, β]), or nullptr
+  int pair_index;           ///< its index in file_pair
+  bool replayable;          ///< `cdhm replay --gains` may change it (not the rate: the recording fixes it)
+};
+
+/// Calls `f(const ControllerField&, value)` for every number of `ControllerParams` (all but the
+/// type), in the arm file's order; `value` is a reference into `p` (const when `p` is).
+template <class Params, class F>
+void forEachField(Params& p, F&& f) {
+  constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+  f(ControllerField{"rate_hz", "rate_hz", 1.0, false, nullptr, nullptr, 0, false}, p.rate_hz);
+  f(ControllerField{"k_theta_per_s", "k_theta_per_s", 1.0, false, "k_theta", nullptr, 0, true}, p.k_theta_per_s);
+  f(ControllerField{"k_eps_per_s", "k_eps_per_s", 1.0, false, "k_eps", nullptr, 0, true}, p.k_eps_per_s);
+  f(ControllerField{"dead_zone_alpha_rad", "dead_zone_alpha_deg", kDegToRad, false, nullptr, "dead_zone_deg", 0, true},
+    p.dead_zone_alpha_rad);
+  f(ControllerField{"dead_zone_beta_rad", "dead_zone_beta_deg", kDegToRad, false, nullptr, "dead_zone_deg", 1, true},
+    p.dead_zone_beta_rad);
+  f(ControllerField{"eps_desired_m", "eps_desired_m", 1.0, true, nullptr, nullptr, 0, true}, p.eps_desired_m);
+  f(ControllerField{"soft_limit_rad", "soft_limit_deg", kDegToRad, false, nullptr, nullptr, 0, true}, p.soft_limit_rad);
+  f(ControllerField{"max_speed_m_s", "max_speed_m_s", 1.0, false, nullptr, nullptr, 0, true}, p.max_speed_m_s);
+  f(ControllerField{"ref_speed_m_s", "ref_speed_m_s", 1.0, false, nullptr, nullptr, 0, true}, p.ref_speed_m_s);
+  f(ControllerField{"ref_accel_time_s", "ref_accel_time_s", 1.0, false, nullptr, nullptr, 0, true}, p.ref_accel_time_s);
+  f(ControllerField{"ff_min_tension_N", "ff_min_tension_N", 1.0, false, nullptr, nullptr, 0, true}, p.ff_min_tension_N);
+  f(ControllerField{"ff_eps_band_m", "ff_eps_band_m", 1.0, false, nullptr, nullptr, 0, true}, p.ff_eps_band_m);
+  f(ControllerField{"ff_friction", "ff_friction", 1.0, false, nullptr, nullptr, 0, true}, p.ff_friction);
+  f(ControllerField{"fb_filter_time_s", "fb_filter_time_s", 1.0, false, nullptr, nullptr, 0, true}, p.fb_filter_time_s);
+}
+
 /// The simulated arm (arm file section `sim`).
 struct SimParams {
   double timestep_s = 0;

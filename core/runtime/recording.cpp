@@ -133,21 +133,9 @@ bool parseExact(std::string_view text, double& out) {
 }
 
 QJsonObject controllerParamsToJson(const model::ControllerParams& p) {
-  return QJsonObject{{"type", QString::fromStdString(io::controllerTypeName(p.type))},
-                     {"rate_hz", p.rate_hz},
-                     {"k_theta_per_s", p.k_theta_per_s},
-                     {"k_eps_per_s", p.k_eps_per_s},
-                     {"ref_speed_m_s", p.ref_speed_m_s},
-                     {"ref_accel_time_s", p.ref_accel_time_s},
-                     {"fb_filter_time_s", p.fb_filter_time_s},
-                     {"ff_friction", p.ff_friction},
-                     {"ff_min_tension_N", p.ff_min_tension_N},
-                     {"ff_eps_band_m", p.ff_eps_band_m},
-                     {"dead_zone_alpha_rad", p.dead_zone_alpha_rad},
-                     {"dead_zone_beta_rad", p.dead_zone_beta_rad},
-                     {"eps_desired_m", p.eps_desired_m},
-                     {"soft_limit_rad", p.soft_limit_rad},
-                     {"max_speed_m_s", p.max_speed_m_s}};
+  QJsonObject o{{"type", QString::fromStdString(io::controllerTypeName(p.type))}};
+  model::forEachField(p, [&](const model::ControllerField& f, double v) { o[f.key] = v; });
+  return o;
 }
 
 model::ControllerParams controllerParamsFromJson(const QJsonObject& o, const std::string& file,
@@ -156,20 +144,7 @@ model::ControllerParams controllerParamsFromJson(const QJsonObject& o, const std
   model::ControllerParams p;
   const std::string type = r.string("type");
   if (!io::parseControllerType(type, p.type)) r.fail("type", "unknown controller \"" + type + "\"");
-  p.rate_hz = r.number("rate_hz");
-  p.k_theta_per_s = r.number("k_theta_per_s");
-  p.k_eps_per_s = r.number("k_eps_per_s");
-  p.ref_speed_m_s = r.number("ref_speed_m_s");
-  p.ref_accel_time_s = r.number("ref_accel_time_s");
-  p.fb_filter_time_s = r.number("fb_filter_time_s");
-  p.ff_friction = r.number("ff_friction");
-  p.ff_min_tension_N = r.number("ff_min_tension_N");
-  p.ff_eps_band_m = r.number("ff_eps_band_m");
-  p.dead_zone_alpha_rad = r.number("dead_zone_alpha_rad");
-  p.dead_zone_beta_rad = r.number("dead_zone_beta_rad");
-  p.eps_desired_m = r.number("eps_desired_m");
-  p.soft_limit_rad = r.number("soft_limit_rad");
-  p.max_speed_m_s = r.number("max_speed_m_s");
+  model::forEachField(p, [&](const model::ControllerField& f, double& v) { v = r.number(f.key); });
   r.finish();
   return p;
 }

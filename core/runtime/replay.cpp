@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <numbers>
 
 #include "core/control/cable_controller.h"
 #include "core/io/arm_file.h"
@@ -13,48 +12,25 @@
 namespace cdhm::runtime {
 namespace {
 
-constexpr double kRad = std::numbers::pi / 180.0;
-
+// The keys --gains takes: the replayable fields of model::forEachField by their file names, and
+// before the α and β dead zones the arm file's pair name, which sets both.
 struct GainKey {
-  const char* name;
+  std::string name;
   const char* alias;  // or nullptr
   bool may_be_negative;
-  void (*set)(model::ControllerParams&, double);
 };
 
 const std::vector<GainKey>& keyTable() {
-  static const std::vector<GainKey> keys = {
-      {"k_theta_per_s", "k_theta", false,
-       [](model::ControllerParams& p, double v) { p.k_theta_per_s = v; }},
-      {"k_eps_per_s", "k_eps", false,
-       [](model::ControllerParams& p, double v) { p.k_eps_per_s = v; }},
-      {"dead_zone_deg", nullptr, false,
-       [](model::ControllerParams& p, double v) {
-         p.dead_zone_alpha_rad = p.dead_zone_beta_rad = v * kRad;
-       }},
-      {"dead_zone_alpha_deg", nullptr, false,
-       [](model::ControllerParams& p, double v) { p.dead_zone_alpha_rad = v * kRad; }},
-      {"dead_zone_beta_deg", nullptr, false,
-       [](model::ControllerParams& p, double v) { p.dead_zone_beta_rad = v * kRad; }},
-      {"eps_desired_m", nullptr, true,
-       [](model::ControllerParams& p, double v) { p.eps_desired_m = v; }},
-      {"soft_limit_deg", nullptr, false,
-       [](model::ControllerParams& p, double v) { p.soft_limit_rad = v * kRad; }},
-      {"max_speed_m_s", nullptr, false,
-       [](model::ControllerParams& p, double v) { p.max_speed_m_s = v; }},
-      {"ref_speed_m_s", nullptr, false,
-       [](model::ControllerParams& p, double v) { p.ref_speed_m_s = v; }},
-      {"ref_accel_time_s", nullptr, false,
-       [](model::ControllerParams& p, double v) { p.ref_accel_time_s = v; }},
-      {"fb_filter_time_s", nullptr, false,
-       [](model::ControllerParams& p, double v) { p.fb_filter_time_s = v; }},
-      {"ff_friction", nullptr, false,
-       [](model::ControllerParams& p, double v) { p.ff_friction = v; }},
-      {"ff_min_tension_N", nullptr, false,
-       [](model::ControllerParams& p, double v) { p.ff_min_tension_N = v; }},
-      {"ff_eps_band_m", nullptr, false,
-       [](model::ControllerParams& p, double v) { p.ff_eps_band_m = v; }},
-  };
+  static const std::vector<GainKey> keys = [] {
+    std::vector<GainKey> v;
+    const model::ControllerParams names_only;
+    model::forEachField(names_only, [&](const model::ControllerField& f, double) {
+      if (!f.replayable) return;
+      if (f.file_pair && f.pair_index == 0) v.push_back({f.file_pair, nullptr, f.may_be_negative});
+      v.push_back({f.file_key, f.alias, f.may_be_negative});
+    });
+    return v;
+  }();
   return keys;
 }
 
@@ -62,6 +38,13 @@ const GainKey* findKey(const std::string& name) {
   for (const GainKey& k : keyTable())
     if (name == k.name || (k.alias && name == k.alias)) return &k;
   return nullptr;
+}
+
+// Sets the field(s) a key of keyTable() names, from the key's unit.
+void setGain(model::ControllerParams& p, const std::string& name, double value) {
+  model::forEachField(p, [&](const model::ControllerField& f, double& out) {
+    if (name == f.file_key || (f.file_pair && name == f.file_pair)) out = value * f.file_scale;
+  });
 }
 
 std::string trimmed(const std::string& s) {
@@ -81,7 +64,7 @@ bool bitEqual(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
 const std::vector<std::string>& gainKeys() {
   static const std::vector<std::string> names = [] {
     std::vector<std::string> v;
-    for (const GainKey& k : keyTable()) v.emplace_back(k.name);
+    for (const GainKey& k : keyTable()) v.push_back(k.name);
     return v;
   }();
   return names;
@@ -90,7 +73,7 @@ const std::vector<std::string>& gainKeys() {
 void ParamOverrides::apply(model::ControllerParams& p) const {
   if (type) p.type = *type;
   for (const auto& [key, value] : values)
-    if (const GainKey* k = findKey(key)) k->set(p, value);
+    if (const GainKey* k = findKey(key)) setGain(p, k->name, value);
 }
 
 QJsonObject ParamOverrides::toJson() const {
@@ -102,7 +85,7 @@ QJsonObject ParamOverrides::toJson() const {
 
 bool parseGains(const std::string& text, ParamOverrides& out, std::string& error) {
   std::string known;
-  for (const GainKey& k : keyTable()) known += (known.empty() ? "" : ", ") + std::string(k.name);
+  for (const GainKey& k : keyTable()) known += (known.empty() ? "" : ", ") + k.name;
   std::size_t start = 0;
   int item = 0;
   for (;;) {

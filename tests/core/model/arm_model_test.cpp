@@ -6,6 +6,8 @@
 
 #include <cmath>
 #include <numbers>
+#include <set>
+#include <string>
 
 #include "tests/support/test_arm.h"
 
@@ -62,6 +64,36 @@ TEST(ArmModel, AJointCountFarOutOfRangeIsRefusedWithoutOverflow) {
     EXPECT_NE(errors[1].reason.find(std::to_string(3LL * joints)), std::string::npos)
         << errors[1].reason;
   }
+}
+
+// forEachField is the one list of ControllerParams' numbers (the arm file, recordings and the
+// replay read and write them through it): each member once, under names of its own.
+TEST(ControllerFields, ListEveryNumberOnceUnderItsOwnNames) {
+  ControllerParams p;
+  int visited = 0;
+  std::set<std::string> keys, file_keys;
+  forEachField(p, [&](const ControllerField& f, double& v) {
+    v = ++visited;
+    keys.insert(f.key);
+    file_keys.insert(f.file_key);
+    EXPECT_GT(f.file_scale, 0) << f.key;
+  });
+  const std::set<double> values{p.rate_hz, p.k_theta_per_s, p.k_eps_per_s, p.ref_speed_m_s,
+                                p.ref_accel_time_s, p.fb_filter_time_s, p.ff_friction,
+                                p.ff_min_tension_N, p.ff_eps_band_m, p.dead_zone_alpha_rad,
+                                p.dead_zone_beta_rad, p.eps_desired_m, p.soft_limit_rad,
+                                p.max_speed_m_s};
+  EXPECT_EQ(visited, 14);
+  EXPECT_EQ(values.size(), 14u) << "a member visited twice or not at all";
+  EXPECT_EQ(values.count(0.0), 0u) << "a member left at its default";
+  EXPECT_EQ(keys.size(), 14u);
+  EXPECT_EQ(file_keys.size(), 14u);
+  // The degrees of the files become the struct's radians.
+  forEachField(p, [&](const ControllerField& f, double&) {
+    if (std::string(f.file_key).ends_with("_deg")) {
+      EXPECT_DOUBLE_EQ(f.file_scale, std::numbers::pi / 180) << f.file_key;
+    }
+  });
 }
 
 }  // namespace

@@ -7,23 +7,21 @@
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
-#include <QProcess>
 #include <QTemporaryDir>
 #include <cmath>
 #include <random>
 
+#include "tests/support/run_program.h"
+
 namespace {
 
-struct Result {
-  int code;
-  QByteArray out, err;
-};
+using Result = cdhm::test::ProgramResult;
 
+// cdhm calibrate collects on the simulated arm: minutes on an instrumented build.
 Result runCdhm(const QStringList& args) {
-  QProcess p;
-  p.start(QString(CDHM_BIN_DIR) + "/cdhm", args);
-  EXPECT_TRUE(p.waitForFinished(300000));
-  return {p.exitCode(), p.readAllStandardOutput(), p.readAllStandardError()};
+  cdhm::test::RunOptions options;
+  options.timeout_ms = 300000;
+  return cdhm::test::runProgram("cdhm", args, options);
 }
 
 QJsonObject readJson(const QString& path) {

@@ -5,23 +5,14 @@
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
-#include <QProcess>
 #include <QTemporaryDir>
+
+#include "tests/support/run_program.h"
 
 namespace {
 
-struct Result {
-  int code;
-  QByteArray out, err;
-};
-
-// Runs one of the project's programs from the build's bin directory to completion.
-Result runProgram(const char* program, const QStringList& args) {
-  QProcess p;
-  p.start(QString(CDHM_BIN_DIR) + "/" + program, args);
-  EXPECT_TRUE(p.waitForFinished(120000));
-  return {p.exitCode(), p.readAllStandardOutput(), p.readAllStandardError()};
-}
+using Result = cdhm::test::ProgramResult;
+using cdhm::test::runProgram;
 
 Result runCdhm(const QStringList& args) { return runProgram("cdhm", args); }
 

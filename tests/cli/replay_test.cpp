@@ -9,22 +9,15 @@
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
-#include <QProcess>
 #include <QTemporaryDir>
+
+#include "tests/support/run_program.h"
 
 namespace {
 
-struct Result {
-  int code;
-  QByteArray out, err;
-};
+using Result = cdhm::test::ProgramResult;
 
-Result runCdhm(const QStringList& args) {
-  QProcess p;
-  p.start(QString(CDHM_BIN_DIR) + "/cdhm", args);
-  EXPECT_TRUE(p.waitForFinished(120000));
-  return {p.exitCode(), p.readAllStandardOutput(), p.readAllStandardError()};
-}
+Result runCdhm(const QStringList& args) { return cdhm::test::runProgram("cdhm", args); }
 
 // One recording for the whole suite: 300 cycles of `cdhm record` (a slow sine on joint 1; 3 s on
 // the optimised build, longer on an instrumented one).

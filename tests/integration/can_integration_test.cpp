@@ -30,6 +30,7 @@
 #include "tests/integration/armsim_process.h"
 #include "tests/support/fake_can_device.h"
 #include "tests/support/ideal_plant.h"
+#include "tests/support/run_program.h"
 
 namespace cdhm::test {
 namespace {
@@ -72,7 +73,6 @@ TEST(CanIntegration, AnExperimentThroughCanArmBehavesLikeTheLockstepRun) {
   Console console(sim.spec(), log, e.controller.rate_hz);
   runtime::RunSetup setup;
   setup.real_time = true;
-  setup.can_pretension = false;
   const runtime::ExperimentResult can =
       runtime::runExperimentOn(e, arm, *console.can_arm, setup, "");
 
@@ -156,11 +156,11 @@ struct Proc {
 };
 
 Proc runCdhm(const QStringList& args, int timeout_ms = 60000) {
-  QProcess p;
-  p.start(binPath("cdhm"), args);
-  EXPECT_TRUE(p.waitForFinished(timeout_ms));
-  return {p.exitCode(), QString::fromUtf8(p.readAllStandardOutput()),
-          QString::fromUtf8(p.readAllStandardError())};
+  RunOptions options;
+  options.timeout_ms = timeout_ms;
+  const ProgramResult r = runProgram("cdhm", args, options);
+  EXPECT_FALSE(r.timed_out) << r.describe("cdhm " + args.join(' '));
+  return {r.code, QString::fromUtf8(r.out), QString::fromUtf8(r.err)};
 }
 
 QString writeExperiment(const QTemporaryDir& dir, const char* name, const QByteArray& json) {

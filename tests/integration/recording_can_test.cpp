@@ -13,7 +13,6 @@
 
 #include <QCoreApplication>
 #include <QDir>
-#include <QElapsedTimer>
 #include <QFile>
 #include <QJsonDocument>
 #include <QJsonObject>
@@ -31,23 +30,13 @@
 #include "core/runtime/replay.h"
 #include "core/runtime/session.h"
 #include "tests/integration/armsim_process.h"
+#include "tests/support/qt_wait.h"
 
 namespace cdhm::test {
 namespace {
 
 const QRegularExpression kCandump(
     R"(^\((\d{10})\.(\d{6})\) (can0|can1) ([0-9A-F]{3})#((?:[0-9A-F]{2}){0,8})$)");
-
-bool waitFor(const std::function<bool()>& done, double timeout_s) {
-  QElapsedTimer t;
-  t.start();
-  while (!done()) {
-    if (t.elapsed() > timeout_s * 1000) return false;
-    QCoreApplication::processEvents(QEventLoop::AllEvents, 10);
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  return true;
-}
 
 QStringList readLines(const QString& path) {
   QFile f(path);

@@ -14,8 +14,6 @@
 #include <QElapsedTimer>
 #include <QFileInfo>
 #include <QLabel>
-#include <QProcess>
-#include <QProcessEnvironment>
 #include <QPushButton>
 #include <QStatusBar>
 #include <QTemporaryDir>
@@ -36,6 +34,7 @@
 #include "widgets/joint_target_panel.h"
 #include "widgets/operation_panel.h"
 #include "tests/support/qt_wait.h"
+#include "tests/support/run_program.h"
 
 namespace cdhm::console {
 namespace {
@@ -240,17 +239,14 @@ struct Proc {
   QString err;
 };
 
+// The console offscreen, with settings of its own (tests/support/run_program.h).
 Proc runConsole(const QStringList& args, int timeout_ms = 60000) {
-  QTemporaryDir home;  // settings of its own
-  QProcess p;
-  QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
-  env.insert("QT_QPA_PLATFORM", "offscreen");
-  env.insert("HOME", home.path());
-  env.insert("XDG_CONFIG_HOME", home.path());
-  p.setProcessEnvironment(env);
-  p.start(test::binPath("cdhm-console"), args);
-  EXPECT_TRUE(p.waitForFinished(timeout_ms)) << args.join(' ').toStdString();
-  return {p.exitCode(), QString::fromUtf8(p.readAllStandardError())};
+  test::RunOptions options;
+  options.timeout_ms = timeout_ms;
+  options.env << "QT_QPA_PLATFORM=offscreen";
+  const test::ProgramResult r = test::runProgram("cdhm-console", args, options);
+  EXPECT_FALSE(r.timed_out) << r.describe("cdhm-console " + args.join(' '));
+  return {r.code, QString::fromUtf8(r.err)};
 }
 
 TEST(ConsoleCommandLine, RunsOnArmsimWithCan) {

@@ -479,6 +479,10 @@ Bus load: %2</source>
             <numerusform>t = %1 s：停止期间拒绝了 %n 个目标：请先确认</numerusform>
         </translation>
     </message>
+    <message>
+        <source>t = %1 s: pretension refused: this arm reports no cable tension (CAN carries none); pretension it beforehand, and enabling latches it as found</source>
+        <translation>t = %1 s：拒绝预紧：此机械臂不报告缆绳张力（CAN 不传输张力）；请事先预紧，使能时按当前状态锁定</translation>
+    </message>
 </context>
 <context>
     <name>cdhm::widgets::ArmViewWidget</name>

@@ -136,7 +136,6 @@ int runCommand(const QStringList& args) {
                e.duration_s);
   runtime::RunSetup setup;
   setup.real_time = true;
-  setup.can_pretension = false;
   setup.annotate = [&](QJsonObject& summary) { summary["can"] = canSummary(hw, layout, map); };
   setup.on_start = [] {
     std::fputs("cdhm run: connected; running\n", stderr);

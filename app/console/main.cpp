@@ -168,8 +168,8 @@ int main(int argc, char* argv[]) {
   if (parser.isSet("demo")) {
     demo.start();
   } else if (screenshot || parser.isSet("run")) {
-    // No tension over CAN: the arm is latched as found there (pretensioned beforehand).
-    session.post(cdhm::runtime::Command::of(on_can ? K::kLatch : K::kPretension));
+    // An arm that measures no tension (CAN) is latched as found (pretensioned beforehand).
+    session.post(cdhm::runtime::Command::of(session.capabilities().measures_tension ? K::kPretension : K::kLatch));
     session.post(cdhm::runtime::Command::of(K::kStart));
     // The preset starts once the arm runs (after the pretension), not at a guessed time.
     if (!preset.isEmpty())

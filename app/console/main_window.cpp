@@ -297,9 +297,9 @@ void MainWindow::showConnectionDialog() {
 }
 
 void MainWindow::showCalibrationWizard() {
-  if (!m_calibration_wizard) m_calibration_wizard = new widgets::CalibrationWizard(m_session.model(), m_session.truth() != nullptr,
+  if (!m_calibration_wizard) m_calibration_wizard = new widgets::CalibrationWizard(m_session.model(), m_session.capabilities().ground_truth,
                                                             m_connection ? m_connection->busMap() : nullptr, this);
-  m_calibration_wizard->setSimulatedAvailable(m_session.truth() != nullptr);
+  m_calibration_wizard->setSimulatedAvailable(m_session.capabilities().ground_truth);
   m_calibration_wizard->show();
   m_calibration_wizard->raise();
   m_calibration_wizard->activateWindow();
@@ -318,11 +318,11 @@ void MainWindow::prepareArmSwitch() {
 
 void MainWindow::showArm() {
   const bool on_can = m_connection && m_connection->onCan();
-  // The CAN protocol carries no tension: no pretension step there (it would pull blind).
-  m_operation->setPretensionAvailable(!on_can);
+  // No pretension step on an arm that measures no tension (CAN: it would pull blind).
+  m_operation->setPretensionAvailable(m_session.capabilities().measures_tension);
   if (m_connection_dialog) m_connection_dialog->setArm(on_can ? m_connection->spec() : QString());
   if (m_use_simulated) m_use_simulated->setEnabled(on_can);
-  if (m_calibration_wizard) m_calibration_wizard->setSimulatedAvailable(m_session.truth() != nullptr);
+  if (m_calibration_wizard) m_calibration_wizard->setSimulatedAvailable(m_session.capabilities().ground_truth);
   retranslate();
 }
 

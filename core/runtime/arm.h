@@ -47,6 +47,16 @@ struct ArmCommand {
   explicit ArmCommand(const model::ArmModel& arm = {});
 };
 
+/// What an arm can do, as the loop and the panels need to know it (not how it is built): asked of
+/// the arm, never decided by its callers.
+struct ArmCapabilities {
+  /// ArmReading::tension_N carries the cables' tension, so the pretension step can run. False on
+  /// CAN (the protocol carries none): the control cycle refuses to pretension such an arm.
+  bool measures_tension = false;
+  /// truth() returns the simulator's ground truth.
+  bool ground_truth = false;
+};
+
 /// Ground truth of a simulated arm, for tests and plots (absent on hardware).
 struct ArmTruth {
   Eigen::VectorXd angles_rad, tension_N, stretch_m;
@@ -64,6 +74,7 @@ class Arm {
   virtual void write(double t_s, const ArmCommand& command) = 0;
   /// The simulator's truth, or nullptr on hardware.
   virtual const ArmTruth* truth() const { return nullptr; }
+  virtual ArmCapabilities capabilities() const = 0;
 };
 
 }  // namespace cdhm::runtime

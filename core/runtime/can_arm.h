@@ -92,6 +92,8 @@ class CanArm : public Arm {
   void read(double t_s, ArmReading& out) override;
   /// @note real-time safe.
   void write(double t_s, const ArmCommand& command) override;
+  /// No tension over this protocol (protocol.md): the arm is pretensioned beforehand.
+  ArmCapabilities capabilities() const override { return {.measures_tension = false, .ground_truth = false}; }
 
   /// The worst-case load of every interface at the configured rate (computed in the constructor).
   const std::vector<can::InterfaceLoad>& busLoads() const { return m_loads; }

@@ -21,7 +21,7 @@ const char* stateName(State s) {
 }
 
 ControlCycle::ControlCycle(const model::ArmModel& model, Arm& arm)
-    : m_arm(model), m_hw(arm), m_controller(model, model.controller), m_reading(model), m_command(model),
+    : m_arm(model), m_hw(arm), m_capabilities(arm.capabilities()), m_controller(model, model.controller), m_reading(model), m_command(model),
       m_desired(Eigen::VectorXd::Zero(model.angles())), m_hold_angles(Eigen::VectorXd::Zero(model.angles())),
       m_consistency(model), m_eps_model(Eigen::VectorXd::Zero(model.cables())),
       m_theta0(Eigen::VectorXd::Zero(model.angles())) {}
@@ -35,6 +35,8 @@ bool ControlCycle::connect(std::string& error) {
 
 bool ControlCycle::beginPretension() {
   if (m_state != State::kConnected && m_state != State::kReady) return false;
+  // Without tension feedback the pretension law would pull every cable for its whole timeout.
+  if (!m_capabilities.measures_tension) return false;
   m_pretension_started = -1;
   m_pretension_ok_since = -1;
   // The pose held while pretensioning is the one asked for now; targets set meanwhile wait.

@@ -30,7 +30,9 @@ class ControlCycle {
 
   // Operator actions; each returns false (and changes nothing) where the state does not allow it.
   bool connect(std::string& error);          ///< Disconnected → Connected
-  bool beginPretension();                    ///< Connected/Ready → Pretensioning
+  /// Connected/Ready → Pretensioning; refused on an arm that does not measure tension
+  /// (Arm::capabilities(): CAN), which is latched as found instead (latchWithoutPretension).
+  bool beginPretension();
   bool start();                              ///< Ready/Holding → Running (or right after a pending latch)
   bool hold();                               ///< Running → Holding (every motor where it is)
   void emergencyStop();                      ///< any → EStopped, motors held where the next read finds them
@@ -74,6 +76,7 @@ class ControlCycle {
   const Eigen::VectorXd& controllerDesired() const { return *m_controller_desired; }
   /// Whether the arm reports ground truth (a simulated arm): tensions are true values then.
   bool hasTruth() const { return m_hw.truth() != nullptr; }
+  const ArmCapabilities& capabilities() const { return m_capabilities; }
   /// The transition numbered `next` (counting from 0), if there is one; advances `next`. Skips
   /// ahead past transitions overwritten in the 32-entry ring.
   bool takeTransition(std::uint64_t& next, Transition& out) const;
@@ -91,6 +94,7 @@ class ControlCycle {
   void noteCall(char call);
   const model::ArmModel& m_arm;
   Arm& m_hw;
+  const ArmCapabilities m_capabilities;  // asked once: they do not change while it is connected
   control::CableController m_controller;
   ArmReading m_reading;
   ArmCommand m_command;

@@ -103,7 +103,10 @@ void ControlLoop::applyCommands() {
   while (m_commands.pop(m_scratch)) {
     if (refuseStale(m_scratch)) continue;
     switch (m_scratch.kind) {
-      case K::kPretension: m_cycle.beginPretension(); break;
+      case K::kPretension:
+        if (!m_cycle.capabilities().measures_tension) ++m_refused_pretensions;  // said by the session
+        else m_cycle.beginPretension();
+        break;
       case K::kLatch: m_cycle.latchWithoutPretension(); break;
       case K::kStart: m_cycle.start(); break;
       case K::kHold: m_cycle.hold(); break;
@@ -317,6 +320,7 @@ void ControlLoop::publish(double t_s) {
   s.stops = m_cycle.stopCount();
   s.stale_commands = m_stale_commands;
   s.refused_targets = m_refused_targets;
+  s.refused_pretensions = m_refused_pretensions;
   s.sequence = ++m_sequence;
   m_recorder_users.fetch_add(1);
   if (Recorder* rec = m_recorder.load()) {

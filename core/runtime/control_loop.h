@@ -106,7 +106,7 @@ class ControlLoop {
   long m_seq_cycles = 0;  // cycles since its start: its time is m_seq_cycles · period (no drift)
   Eigen::VectorXd m_seq_base, m_seq_out;
   ArmSnapshot::SequenceState m_seq_state;
-  std::uint32_t m_stale_commands = 0, m_refused_targets = 0;
+  std::uint32_t m_stale_commands = 0, m_refused_targets = 0, m_refused_pretensions = 0;
   std::atomic<PathExecution*> m_path_next{nullptr};
   std::atomic<bool> m_path_swap{false};
   std::atomic<int> m_path_users{0};

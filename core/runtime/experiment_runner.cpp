@@ -223,7 +223,7 @@ ExperimentResult runExperimentOn(const Experiment& e, const model::ArmModel& arm
   cycle.step(k * dt, dt);
   ++k;
   double pretension_s = 0;
-  const bool pretension = e.pretension && setup.can_pretension;
+  const bool pretension = e.pretension && cycle.capabilities().measures_tension;
   if (pretension) {
     cycle.beginPretension();
     while (cycle.state() == State::kPretensioning) {

@@ -32,9 +32,6 @@ struct RunSetup {
   /// at start + k·dt on the steady clock (sleeping to the deadline); a late cycle skips the slots
   /// it missed (counted as overruns), so the experiment's clock stays the wall clock.
   bool real_time = false;
-  /// False on an arm without tension feedback (CAN: the protocol carries none): the pretension step
-  /// is skipped and the arm latched as found, which summary.json says under "pretension.skipped".
-  bool can_pretension = true;
   /// Adds to summary.json before it is written (e.g. the CAN bus figures).
   std::function<void(QJsonObject& summary)> annotate;
   /// Called once, when the experiment's own clock starts (the arm is Running).
@@ -42,7 +39,9 @@ struct RunSetup {
 };
 
 /// The same run on any Arm: `hw` is already built for `arm` (whose controller section is the
-/// experiment's), not yet connected. runExperiment() is this on a SimulatedArm in lockstep;
+/// experiment's), not yet connected. On an arm that measures no tension (Arm::capabilities(): CAN)
+/// the pretension step is skipped and the arm latched as found, which summary.json says under
+/// "pretension.skipped". runExperiment() is this on a SimulatedArm in lockstep;
 /// `cdhm run --hardware` calls it on a CanArm in real time.
 ExperimentResult runExperimentOn(const Experiment& experiment, const model::ArmModel& arm, Arm& hw,
                                  const RunSetup& setup, const std::string& out_dir);

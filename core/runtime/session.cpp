@@ -46,7 +46,7 @@ bool Session::startRecording(const std::string& dir, std::string& error) {
   const QJsonObject extra{{"controller", QJsonObject{{"k_theta_per_s", m_model.controller.k_theta_per_s},
                                                      {"k_eps_per_s", m_model.controller.k_eps_per_s},
                                                      {"rate_hz", m_model.controller.rate_hz}}},
-                          {"simulated", m_arm->truth() != nullptr}};
+                          {"simulated", m_arm->capabilities().ground_truth}};
   // On a CAN arm the recording also gets the CAN traffic (can.log, from the transport's I/O thread).
   if (!m_recorder->start(dir, extra, error, dynamic_cast<CanArm*>(m_arm.get()))) {
     emit event(tr("Recording not started: %1").arg(QString::fromStdString(error)));
@@ -240,6 +240,11 @@ void Session::reportSnapshotEvents(const ArmSnapshot& s) {
   if (s.refused_targets != m_told_refused) {
     tell(tr("t = %1 s: %n target(s) refused while stopped: acknowledge first", nullptr, int(s.refused_targets - m_told_refused)).arg(s.t_s, 0, 'f', 2));
     m_told_refused = s.refused_targets;
+  }
+  if (s.refused_pretensions != m_told_pretensions) {
+    tell(tr("t = %1 s: pretension refused: this arm reports no cable tension (CAN carries none); "
+            "pretension it beforehand, and enabling latches it as found").arg(s.t_s, 0, 'f', 2));
+    m_told_pretensions = s.refused_pretensions;
   }
 }
 

@@ -73,6 +73,8 @@ class Session : public QObject {
   /// Ground truth of a simulated arm (nullptr on hardware). Read only from the GUI thread for
   /// display; the values may be one cycle old.
   const ArmTruth* truth() const { return m_arm->truth(); }
+  /// What the present arm can do (pretension, ground truth): what the panels offer follows it.
+  ArmCapabilities capabilities() const { return m_arm->capabilities(); }
 
   /// "joint 3 β" for sensor index 5, translated.
   static QString sensorName(int sensor);
@@ -98,7 +100,7 @@ class Session : public QObject {
   void reportSnapshotEvents(const ArmSnapshot& s);
   model::ArmModel m_model;
   // What of the snapshot's counters the log has told (reset with the arm: a new loop counts from 0).
-  std::uint32_t m_told_sequence_ends = 0, m_told_stale = 0, m_told_refused = 0;
+  std::uint32_t m_told_sequence_ends = 0, m_told_stale = 0, m_told_refused = 0, m_told_pretensions = 0;
   std::unique_ptr<Recorder> m_recorder;  // before the loop: it outlives the loop's use of it
   // The arm and what drives it, rebuilt together by replaceArm() (destroyed loop first).
   std::unique_ptr<Arm> m_arm;

@@ -17,6 +17,7 @@ class SimulatedArm : public Arm {
   void read(double t_s, ArmReading& out) override;
   void write(double t_s, const ArmCommand& command) override;
   const ArmTruth* truth() const override { return &m_truth; }
+  ArmCapabilities capabilities() const override { return {.measures_tension = true, .ground_truth = true}; }
   sim::ArmSimulator& simulator() { return m_sim; }
 
  private:

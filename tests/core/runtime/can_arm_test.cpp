@@ -290,6 +290,24 @@ TEST(CanArm, ANonFiniteCommandKeepsTheLastSetpoint) {
   }
 }
 
+// The CAN arm says it measures no tension (protocol.md: the drives report none), so the control
+// cycle refuses to pretension it: the pretension law would pull every cable blind.
+TEST(CanArm, MeasuresNoTensionSoTheCycleRefusesToPretensionIt) {
+  Rig r(true);
+  EXPECT_FALSE(r.can_arm->capabilities().measures_tension);
+  EXPECT_FALSE(r.can_arm->capabilities().ground_truth);
+  ControlCycle cycle(r.arm, *r.can_arm);
+  std::string error;
+  ASSERT_TRUE(cycle.connect(error)) << error;
+  cycle.step(0, 0.01);
+  EXPECT_FALSE(cycle.beginPretension());
+  cycle.step(0.01, 0.01);
+  EXPECT_EQ(cycle.state(), State::kConnected);
+  EXPECT_TRUE(cycle.latchWithoutPretension());
+  cycle.step(0.02, 0.01);
+  EXPECT_EQ(cycle.state(), State::kReady);
+}
+
 // Property: over ≥ 10⁵ random operator inputs, every setpoint on the bus stays within the travel
 // around the latched status and changes by at most v_max·dt from the one before.
 TEST(CanArmProperty, EverySetpointSentStaysWithinTravelAndSpeed) {

@@ -111,6 +111,35 @@ TEST(ControlLoop, CommandsReachTheCycleInOrderInLockstep) {
   EXPECT_FALSE(f.loop.takeTransition(t));
 }
 
+// A pretension command to an arm without tension feedback (a CAN session) is refused by the
+// loop and counted in the snapshot, which the session tells the operator.
+TEST(ControlLoop, APretensionCommandToAnArmWithoutTensionIsRefusedAndCounted) {
+  struct NoTensionArm : SimulatedArm {
+    using SimulatedArm::SimulatedArm;
+    ArmCapabilities capabilities() const override { return {.measures_tension = false, .ground_truth = true}; }
+  };
+  const model::ArmModel& arm = test::defaultArm();
+  NoTensionArm hw(arm);
+  ControlCycle cycle(arm, hw);
+  ControlLoop loop(arm, cycle, arm.controller.rate_hz);
+  std::string err;
+  ASSERT_TRUE(cycle.connect(err));
+  loop.runLockstep(1);
+  EXPECT_TRUE(loop.post(Command::of(Command::Kind::kPretension)));
+  loop.runLockstep(20);
+  ASSERT_TRUE(loop.updateSnapshot());
+  EXPECT_EQ(loop.snapshot().state, State::kConnected);
+  EXPECT_EQ(loop.snapshot().refused_pretensions, 1u);
+  // The same command on the simulated arm, which measures tension, starts the pretension.
+  LoopFixture f;
+  f.loop.runLockstep(1);
+  EXPECT_TRUE(f.loop.post(Command::of(Command::Kind::kPretension)));
+  f.loop.runLockstep(2);
+  ASSERT_TRUE(f.loop.updateSnapshot());
+  EXPECT_EQ(f.loop.snapshot().state, State::kPretensioning);
+  EXPECT_EQ(f.loop.snapshot().refused_pretensions, 0u);
+}
+
 TEST(ControlLoop, TracesAPathFeedingTheArmAndStopsItWhenTheArmIsHeld) {
   LoopFixture f;
   f.loop.runLockstep(1);

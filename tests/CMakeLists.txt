@@ -1,6 +1,14 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# Under the sanitizers the tests' own code (everything built in tests/) compiles at -O1, after the
+# preset's -O2, which stays on the libraries the tests run: code generation, not parsing, is what a
+# sanitized -O2 build spends its time on (measured on tests/cli/bad_input_test.cpp, 2 cores: 44 s
+# at -O2 -g, 35 s at -O2 -g1, 22 s at -O1 -g1), and CI builds this preset on a fresh machine.
+if(CDHM_SANITIZE)
+  add_compile_options(-O1)
+endif()
+
 # A test binary per source folder of the tree, linking the real libraries.
 function(cdhm_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})

@@ -6,13 +6,12 @@
 #include <QFormLayout>
 #include <QLabel>
 #include <QPushButton>
-#include <numbers>
 
 #include "core/io/arm_file.h"
+#include "core/model/units.h"
 
 namespace cdhm::widgets {
 namespace {
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 QDoubleSpinBox* spin(double lo, double hi, int decimals, const QString& suffix) {
   auto* s = new QDoubleSpinBox;
@@ -84,8 +83,8 @@ void ControllerPanel::setParams(const model::ControllerParams& p) {
   m_type->setCurrentIndex(m_type->findData(static_cast<int>(p.type)));
   m_k_theta->setValue(p.k_theta_per_s);
   m_k_eps->setValue(p.k_eps_per_s);
-  m_dz_alpha->setValue(p.dead_zone_alpha_rad / kDeg);
-  m_dz_beta->setValue(p.dead_zone_beta_rad / kDeg);
+  m_dz_alpha->setValue(p.dead_zone_alpha_rad / kDegToRad);
+  m_dz_beta->setValue(p.dead_zone_beta_rad / kDegToRad);
   m_eps_d->setValue(p.eps_desired_m * 1000);
   m_speed->setValue(p.max_speed_m_s * 1000);
 }
@@ -95,8 +94,8 @@ model::ControllerParams ControllerPanel::edited(QString* error) const {
   p.type = static_cast<model::ControllerType>(m_type->currentData().toInt());
   p.k_theta_per_s = m_k_theta->value();
   p.k_eps_per_s = m_k_eps->value();
-  p.dead_zone_alpha_rad = m_dz_alpha->value() * kDeg;
-  p.dead_zone_beta_rad = m_dz_beta->value() * kDeg;
+  p.dead_zone_alpha_rad = m_dz_alpha->value() * kDegToRad;
+  p.dead_zone_beta_rad = m_dz_beta->value() * kDegToRad;
   p.eps_desired_m = m_eps_d->value() / 1000;
   p.max_speed_m_s = m_speed->value() / 1000;
   if (error) {

@@ -13,14 +13,13 @@
 #include <QVBoxLayout>
 #include <cmath>
 #include <limits>
-#include <numbers>
 
+#include "core/model/units.h"
 #include "core/runtime/session.h"
 #include "widgets/bounded_spin_box.h"
 
 namespace cdhm::widgets {
 namespace {
-constexpr double kRadPerDeg = std::numbers::pi / 180.0;
 // Below this the editor and the commanded target are the same (the editors show 2 decimals).
 constexpr double kSameDeg = 0.005;
 }  // namespace
@@ -31,7 +30,7 @@ JointTargetPanel::JointTargetPanel(const model::ArmModel& model, QWidget* parent
       m_edited(model.angles(), false),
       m_measured(Eigen::VectorXd::Zero(model.angles())),
       m_commanded(Eigen::VectorXd::Zero(model.angles())) {
-  const double lim_deg = model.controller.soft_limit_rad / kRadPerDeg;
+  const double lim_deg = model.controller.soft_limit_rad / kDegToRad;
   auto* grid = new QGridLayout;
   for (int c = 0; c < 3; ++c) m_headers.push_back(new QLabel);
   grid->addWidget(m_headers[0], 0, 0);
@@ -56,7 +55,7 @@ JointTargetPanel::JointTargetPanel(const model::ArmModel& model, QWidget* parent
       connect(spin, &QDoubleSpinBox::valueChanged, this, [this, k, slider](double v) {
         const QSignalBlocker quiet(slider);
         slider->setValue(int(std::lround(v * 10)));
-        markEdited(k, std::abs(v - m_commanded[k] / kRadPerDeg) >= kSameDeg);
+        markEdited(k, std::abs(v - m_commanded[k] / kDegToRad) >= kSameDeg);
       });
       connect(spin, &BoundedSpinBox::entryRefused, this, [this, k, spin](const QString& entry) {
         m_note = tr("%1: %2 refused, the range is %3").arg(axisName(k), entry, spin->rangeText());
@@ -140,7 +139,7 @@ JointTargetPanel::JointTargetPanel(const model::ArmModel& model, QWidget* parent
 }
 
 void JointTargetPanel::retranslate() {
-  const double lim_deg = m_arm.controller.soft_limit_rad / kRadPerDeg;
+  const double lim_deg = m_arm.controller.soft_limit_rad / kDegToRad;
   m_headers[0]->setText(tr("Joint"));
   m_headers[1]->setText(tr("α (deg, ±%1)").arg(lim_deg, 0, 'f', 1));
   m_headers[2]->setText(tr("β (deg, ±%1)").arg(lim_deg, 0, 'f', 1));
@@ -197,7 +196,7 @@ BoundedSpinBox* JointTargetPanel::spinBox(int joint, model::Axis axis) const {
 
 Eigen::VectorXd JointTargetPanel::editedTargets() const {
   Eigen::VectorXd t(m_arm.angles());
-  for (int k = 0; k < m_arm.angles(); ++k) t[k] = m_spins[k]->value() * kRadPerDeg;
+  for (int k = 0; k < m_arm.angles(); ++k) t[k] = m_spins[k]->value() * kDegToRad;
   return t;
 }
 
@@ -230,8 +229,8 @@ void JointTargetPanel::apply() {
   QStringList changes;
   int first = -1;
   for (int k = 0; k < m_arm.angles(); ++k)
-    if (std::abs(t[k] - m_commanded[k]) / kRadPerDeg >= kSameDeg) {
-      changes << tr("%1 %2° → %3°").arg(axisName(k)).arg(m_commanded[k] / kRadPerDeg, 0, 'f', 2).arg(t[k] / kRadPerDeg, 0, 'f', 2);
+    if (std::abs(t[k] - m_commanded[k]) / kDegToRad >= kSameDeg) {
+      changes << tr("%1 %2° → %3°").arg(axisName(k)).arg(m_commanded[k] / kDegToRad, 0, 'f', 2).arg(t[k] / kDegToRad, 0, 'f', 2);
       if (first < 0) first = k;
     }
   emit targetsRequested(t);
@@ -253,7 +252,7 @@ void JointTargetPanel::zeroAll() {
 void JointTargetPanel::holdCurrent() {
   for (int k = 0; k < m_arm.angles(); ++k) {
     const double lim = m_arm.controller.soft_limit_rad;
-    m_spins[k]->setValue(std::clamp(m_measured[k], -lim, lim) / kRadPerDeg);
+    m_spins[k]->setValue(std::clamp(m_measured[k], -lim, lim) / kDegToRad);
   }
   apply();
 }
@@ -266,7 +265,7 @@ void JointTargetPanel::showSnapshot(const runtime::ArmSnapshot& s) {
   // keyboard focus, whose text may be half typed).
   for (int k = 0; k < m_arm.angles(); ++k) {
     BoundedSpinBox* spin = m_spins[k];
-    const double deg = s.desired_rad[k] / kRadPerDeg;
+    const double deg = s.desired_rad[k] / kDegToRad;
     if (std::abs(spin->value() - deg) < kSameDeg) {
       markEdited(k, false);
       continue;
@@ -326,7 +325,7 @@ bool JointTargetPanel::startPreset(const QString& name) {
 
 bool JointTargetPanel::startGenerator() {
   const int k = 2 * (m_gen_joint->currentData().toInt() - 1) + m_gen_axis->currentIndex();
-  const double amp = m_gen_amplitude->value() * kRadPerDeg;
+  const double amp = m_gen_amplitude->value() * kDegToRad;
   const planning::TargetSequence seq =
       m_gen_shape->currentIndex() == 0 ? planning::stepSequence("gen-step", k, amp)
                                        : planning::sineSequence("gen-sine", k, amp, m_gen_period->value(), std::numeric_limits<double>::infinity());

@@ -18,11 +18,11 @@
 #include <QTextStream>
 #include <algorithm>
 #include <cmath>
-#include <numbers>
+
+#include "core/model/units.h"
 
 namespace cdhm::widgets {
 namespace {
-constexpr double kRad = 180.0 / std::numbers::pi;
 constexpr int kMaxWindowS = 120;
 }  // namespace
 
@@ -216,8 +216,8 @@ void LiveChartWidget::addSnapshot(const runtime::ArmSnapshot& s) {
   sample.t = s.t_s;
   sample.values.reserve(2 * s.angles_rad.size() + s.eps_m.size() + 3);
   for (Eigen::Index k = 0; k < s.angles_rad.size(); ++k) {
-    sample.values.push_back(float(s.desired_rad[k] * kRad));
-    sample.values.push_back(float(s.angles_rad[k] * kRad));
+    sample.values.push_back(float(s.desired_rad[k] * kRadToDeg));
+    sample.values.push_back(float(s.angles_rad[k] * kRadToDeg));
   }
   for (Eigen::Index j = 0; j < s.eps_m.size(); ++j) sample.values.push_back(float(s.eps_m[j] * 1000));
   for (int k = 0; k < 3; ++k) sample.values.push_back(float(s.tip_m[k] * 1000));

@@ -7,13 +7,12 @@
 #include <QLabel>
 #include <QTableWidget>
 #include <QVBoxLayout>
-#include <numbers>
 
+#include "core/model/units.h"
 #include "core/runtime/session.h"
 
 namespace cdhm::widgets {
 namespace {
-constexpr double kDeg = 180.0 / std::numbers::pi;
 }  // namespace
 
 SensorConsistencyWidget::SensorConsistencyWidget(const model::ArmModel& model, QWidget* parent)
@@ -91,9 +90,9 @@ void SensorConsistencyWidget::showSnapshot(const runtime::ArmSnapshot& s) {
   }
   m_valid = true;
   for (int r = 0; r < m_arm.angles(); ++r) {
-    m_table->item(r, kMeasured)->setText(QString::number(s.angles_rad[r] * kDeg, 'f', 2));
-    m_table->item(r, kImplied)->setText(QString::number(c.implied_rad[r] * kDeg, 'f', 2));
-    m_table->item(r, kResidual)->setText(QString::number(c.residual_rad[r] * kDeg, 'f', 2));
+    m_table->item(r, kMeasured)->setText(QString::number(s.angles_rad[r] * kRadToDeg, 'f', 2));
+    m_table->item(r, kImplied)->setText(QString::number(c.implied_rad[r] * kRadToDeg, 'f', 2));
+    m_table->item(r, kResidual)->setText(QString::number(c.residual_rad[r] * kRadToDeg, 'f', 2));
     if (c.status[r] == m_status[r] && !m_table->item(r, kStatus)->text().isEmpty()) continue;
     m_status[r] = c.status[r];
     m_table->item(r, kStatus)->setText(statusText(c.status[r]));

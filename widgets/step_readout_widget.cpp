@@ -5,13 +5,12 @@
 #include <QTableWidget>
 #include <QVBoxLayout>
 #include <cmath>
-#include <numbers>
 
 #include "core/control/step_analysis.h"
+#include "core/model/units.h"
 
 namespace cdhm::widgets {
 namespace {
-constexpr double kRad = 180.0 / std::numbers::pi;
 constexpr double kKeepS = 15.0;
 }  // namespace
 
@@ -54,7 +53,7 @@ void StepReadoutWidget::addSnapshot(const runtime::ArmSnapshot& s) {
     m_pending.clear();
   }
   for (int k = 0; k < m_arm.angles(); ++k) {
-    const double d = s.desired_rad[k] * kRad;
+    const double d = s.desired_rad[k] * kRadToDeg;
     // A new step on this axis: analyse the one before it first.
     if (!tracing && !m_desired[k].empty() && std::abs(d - m_desired[k].back()) > 0.2) {
       for (size_t p = 0; p < m_pending.size(); ++p)
@@ -68,8 +67,8 @@ void StepReadoutWidget::addSnapshot(const runtime::ArmSnapshot& s) {
   }
   m_t.push_back(s.t_s);
   for (int k = 0; k < m_arm.angles(); ++k) {
-    m_desired[k].push_back(s.desired_rad[k] * kRad);
-    m_actual[k].push_back(s.angles_rad[k] * kRad);
+    m_desired[k].push_back(s.desired_rad[k] * kRadToDeg);
+    m_actual[k].push_back(s.angles_rad[k] * kRadToDeg);
   }
   while (!m_t.empty() && m_t.front() < s.t_s - kKeepS) {
     m_t.pop_front();

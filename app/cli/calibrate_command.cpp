@@ -6,7 +6,6 @@
 #include <QFileInfo>
 #include <cmath>
 #include <cstdio>
-#include <numbers>
 
 #include "cli_common.h"
 #include "commands.h"
@@ -14,11 +13,10 @@
 #include "core/calibration/pairs_csv.h"
 #include "core/calibration/sim_collection.h"
 #include "core/io/arm_file.h"
+#include "core/model/units.h"
 
 namespace cdhm::cli {
 namespace {
-
-constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
 double oneNumber(const QCommandLineParser& p, const char* option, double lo, double hi) {
   const std::vector<double> v = parseNumberList(p.value(option), option);

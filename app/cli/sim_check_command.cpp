@@ -3,11 +3,11 @@
 
 #include <QJsonArray>
 #include <cmath>
-#include <numbers>
 
 #include "cli_common.h"
 #include "commands.h"
 #include "core/model/kinematics.h"
+#include "core/model/units.h"
 #include "core/runtime/control_cycle.h"
 #include "core/runtime/simulated_arm.h"
 
@@ -45,7 +45,6 @@ int simCheckCommand(const QStringList& args) {
   const long settle_cycles = std::lround(settle_s / dt);
   for (long c = 0; c < settle_cycles; ++c) cycle.step(k++ * dt, dt);
 
-  constexpr double kRadToDeg = 180.0 / std::numbers::pi;
   const runtime::ArmTruth& truth = *hw.truth();
   // ε of Eq. (9) since the latch, from the measured angles and encoders (the setpoints in Ready
   // are the motor positions latched as l_jm = 0).

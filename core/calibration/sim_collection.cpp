@@ -2,15 +2,14 @@
 
 #include <cmath>
 #include <cstdio>
-#include <numbers>
 #include <stdexcept>
 
+#include "core/model/units.h"
 #include "core/runtime/control_cycle.h"
 #include "core/runtime/simulated_arm.h"
 
 namespace cdhm::calibration {
 namespace {
-constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 constexpr double kReachedDeg = 0.5;  // the swept joint's measured angle this near its target
 }  // namespace
 

@@ -4,10 +4,10 @@
 #include <QDir>
 #include <QFileInfo>
 #include <cmath>
-#include <numbers>
 
 #include "core/io/calibration_file.h"
 #include "core/io/json_reader.h"
+#include "core/model/units.h"
 
 #ifndef CDHM_RESOURCE_DIR
 #define CDHM_RESOURCE_DIR ""
@@ -15,8 +15,6 @@
 
 namespace cdhm::io {
 namespace {
-
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 // Refuses the model with its first problem, saying how many more there are.
 void throwFirst(const std::string& path, const std::vector<model::ModelError>& errors) {
@@ -33,7 +31,7 @@ void readGeometry(const JsonReader& r, model::Geometry& g) {
   g.disk_height_m = r.number("disk_height_m");
   g.tube_length_m = r.number("tube_length_m");
   g.base_tube_length_m = r.number("base_tube_length_m");
-  g.joint_limit_rad = r.number("joint_limit_deg") * kDeg;
+  g.joint_limit_rad = r.number("joint_limit_deg") * kDegToRad;
   const auto off = r.numbers("end_effector_offset_m", 3);
   g.end_effector_offset_m = Eigen::Vector3d(off[0], off[1], off[2]);
   r.finish();

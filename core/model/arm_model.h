@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "core/model/units.h"
+
 namespace cdhm::model {
 
 /// Which of a joint's two angles. Angle vectors are laid out [α1, β1, α2, β2, …].
@@ -138,7 +140,6 @@ struct ControllerField {
 /// type), in the arm file's order; `value` is a reference into `p` (const when `p` is).
 template <class Params, class F>
 void forEachField(Params& p, F&& f) {
-  constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
   f(ControllerField{"rate_hz", "rate_hz", 1.0, false, nullptr, nullptr, 0, false}, p.rate_hz);
   f(ControllerField{"k_theta_per_s", "k_theta_per_s", 1.0, false, "k_theta", nullptr, 0, true}, p.k_theta_per_s);
   f(ControllerField{"k_eps_per_s", "k_eps_per_s", 1.0, false, "k_eps", nullptr, 0, true}, p.k_eps_per_s);

@@ -6,9 +6,10 @@
 #include <limits>
 #include <numbers>
 
+#include "core/model/units.h"
+
 namespace cdhm::planning {
 namespace {
-constexpr double kRadPerDeg = std::numbers::pi / 180.0;
 
 void setName(TargetSequence& s, std::string_view name) {
   const std::size_t n = std::min(name.size(), s.name.size() - 1);
@@ -49,7 +50,7 @@ std::string TargetSequence::check(int angles, double soft_limit_rad, const Eigen
     const double reach = shape == Shape::kSine ? (std::abs(hi) > std::abs(lo) ? hi : lo) : base[k] + amplitude_rad;
     if (std::abs(reach) > soft_limit_rad + 1e-12) {
       std::snprintf(buf, sizeof buf, "joint %d %s would reach %.1f°, beyond the ±%.1f° soft limit", k / 2 + 1,
-                    k % 2 ? "β" : "α", reach / kRadPerDeg, soft_limit_rad / kRadPerDeg);
+                    k % 2 ? "β" : "α", reach / kDegToRad, soft_limit_rad / kDegToRad);
       return buf;
     }
   }
@@ -75,7 +76,7 @@ TargetSequence sineSequence(std::string_view name, int axis, double amplitude_ra
 }
 
 bool presetSequence(std::string_view name, TargetSequence& out) {
-  const double ten = 10.0 * kRadPerDeg;
+  const double ten = 10.0 * kDegToRad;
   if (name == "alpha-step") {
     out = stepSequence(name, 0, ten);
   } else if (name == "beta-step") {

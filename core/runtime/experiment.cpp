@@ -12,14 +12,13 @@
 #include "core/io/arm_file.h"
 #include "core/io/json_reader.h"
 #include "core/io/path_file.h"
+#include "core/model/units.h"
 #include "core/planning/path_csv.h"
 #include "core/planning/path_presets.h"
 #include "core/planning/tip_following_planner.h"
 
 namespace cdhm::runtime {
 namespace {
-
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 int readJoint(const io::JsonReader& r, const model::ArmModel& arm) {
   const int joint = r.integer("joint");
@@ -31,10 +30,10 @@ int readJoint(const io::JsonReader& r, const model::ArmModel& arm) {
 
 double readAngle(const io::JsonReader& r, const char* key, double soft_limit_rad) {
   const double deg = r.number(key);
-  if (std::abs(deg) * kDeg > soft_limit_rad + 1e-12)
+  if (std::abs(deg) * kDegToRad > soft_limit_rad + 1e-12)
     r.fail(key, std::to_string(deg) + " deg is beyond the soft limit of +-" +
-                    std::to_string(soft_limit_rad / kDeg) + " deg");
-  return deg * kDeg;
+                    std::to_string(soft_limit_rad / kDegToRad) + " deg");
+  return deg * kDegToRad;
 }
 
 // The `path` section (docs/cli.md): the curve (waypoints, a CSV file or a preset), its markers,
@@ -205,7 +204,7 @@ Experiment loadExperimentJson(const std::string& path, const QJsonObject& json,
                            "joint " + std::to_string(f.joint) +
                                (f.axis == model::Axis::kAlpha ? " alpha" : " beta") +
                                ": target plus amplitude exceeds the soft limit (" +
-                               std::to_string((base + amplitudes) / kDeg) + " deg at t = " +
+                               std::to_string((base + amplitudes) / kDegToRad) + " deg at t = " +
                                std::to_string(f.start_s) + " s)");
   }
   root.finish();

@@ -6,7 +6,6 @@
 #include <QJsonDocument>
 #include <chrono>
 #include <cmath>
-#include <numbers>
 #include <optional>
 #include <stdexcept>
 #include <thread>
@@ -15,6 +14,7 @@
 #include "core/io/arm_file.h"
 #include "core/io/json_reader.h"
 #include "core/model/kinematics.h"
+#include "core/model/units.h"
 #include "core/runtime/control_cycle.h"
 #include "core/runtime/path_execution.h"
 #include "core/runtime/simulated_arm.h"
@@ -22,7 +22,6 @@
 namespace cdhm::runtime {
 namespace {
 
-constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 // With "move_to_start", how long the arm may take to reach the path's first pose.
 constexpr double kMoveToStartTimeoutS = 20.0;
 

@@ -3,15 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <numbers>
 
 #include "core/model/kinematics.h"
+#include "core/model/units.h"
 #include "core/planning/path_spec.h"
 
 namespace cdhm::runtime {
 namespace {
-
-constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
 std::string fmt(const char* f, double a, double b = 0, double c = 0, double d = 0) {
   char buf[240];

@@ -8,6 +8,7 @@
 #include <cstring>
 
 #include "core/control/cable_controller.h"
+#include "core/model/units.h"
 #include "core/runtime/can_arm.h"
 #include "core/runtime/control_cycle.h"
 #include "core/runtime/recording.h"
@@ -246,7 +247,6 @@ void Recorder::writerMain() {
   row.role.resize(c);
   std::string line;
   auto last_flush = std::chrono::steady_clock::now();
-  constexpr double kDeg = 180.0 / 3.14159265358979323846;
   bool done = false;
   while (!done) {
     done = m_stop.load();
@@ -254,8 +254,8 @@ void Recorder::writerMain() {
     while (m_running.load() && m_queue.pop(s)) {
       row.t_s = s.t_s;
       for (int k = 0; k < n; ++k) {
-        row.desired_deg[k] = s.desired_rad[k] * kDeg;
-        row.angle_deg[k] = s.angles_rad[k] * kDeg;
+        row.desired_deg[k] = s.desired_rad[k] * kRadToDeg;
+        row.angle_deg[k] = s.angles_rad[k] * kRadToDeg;
       }
       for (int j = 0; j < c; ++j) {
         row.motor_mm[j] = s.motor_m[j] * 1000;

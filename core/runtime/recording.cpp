@@ -8,16 +8,14 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
-#include <numbers>
 
 #include "core/io/arm_file.h"
 #include "core/io/json_reader.h"
+#include "core/model/units.h"
 #include "core/runtime/telemetry.h"
 
 namespace cdhm::runtime {
 namespace {
-
-constexpr double kRad = std::numbers::pi / 180.0;
 
 // Splits a CSV line at commas (no quoting in these files).
 void splitCells(std::string_view line, std::vector<std::string_view>& cells) {
@@ -240,10 +238,10 @@ Recording loadRecording(const std::string& dir, const model::ArmModel& arm) {
     r.roles.resize(static_cast<std::size_t>(c));
     r.t_s = num();
     for (int i = 0; i < joints; ++i) {
-      r.desired_rad[2 * i] = num() * kRad;
-      r.angles_rad[2 * i] = num() * kRad;
-      r.desired_rad[2 * i + 1] = num() * kRad;
-      r.angles_rad[2 * i + 1] = num() * kRad;
+      r.desired_rad[2 * i] = num() * kDegToRad;
+      r.angles_rad[2 * i] = num() * kDegToRad;
+      r.desired_rad[2 * i + 1] = num() * kDegToRad;
+      r.angles_rad[2 * i + 1] = num() * kDegToRad;
     }
     for (int j = 0; j < c; ++j) {
       r.motor_m[j] = num() / 1000;

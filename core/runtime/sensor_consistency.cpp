@@ -4,14 +4,12 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <numbers>
 
 #include "core/model/kinematics.h"
+#include "core/model/units.h"
 
 namespace cdhm::runtime {
 namespace {
-constexpr double kRadToDeg = 180.0 / std::numbers::pi;
-constexpr double kDegToRad = std::numbers::pi / 180.0;
 // Gauss-Newton stops once the largest angle step is below this (rad; 1e-5° ≈ far below a count).
 constexpr double kStepTolRad = 2e-7;
 constexpr double kStandardGravity = 9.80665;  // m/s²

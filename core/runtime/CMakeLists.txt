@@ -1,6 +1,7 @@
 find_package(Threads REQUIRED)
-# The control loop and everything around it: the Arm seam, the simulated arm adapter, the
-# operating states, experiments and telemetry. QtCore only (JSON, files).
+# The control loop and everything around it: the Arm seam and both arms (SimulatedArm on core/sim,
+# hence MuJoCo; CanArm on core/can's bus, hence QtSerialBus), the operating states, experiments,
+# telemetry, recording and replay. QtCore for JSON and files. (Issue 14 moves the arms out.)
 add_library(cdhm_runtime
   arm.cpp
   simulated_arm.cpp

@@ -1,6 +1,7 @@
 #pragma once
 // The one hardware seam (architecture.md): what the control loop reads from and writes to an arm.
-// Implementations: SimulatedArm (MuJoCo, in process), CanArm (CANopen, core/can), test fakes.
+// Implementations: SimulatedArm (simulated_arm.h: MuJoCo, in process), CanArm (can_arm.h: the
+// CANopen master, on core/can's bus), and the tests' arms derived from SimulatedArm.
 
 #include <Eigen/Core>
 #include <array>

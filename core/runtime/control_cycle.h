@@ -84,7 +84,7 @@ class ControlCycle {
   /// A drift is a warning; a sensor found stuck holds the arm (Fault, kind kSensor): the angle loop,
   /// blind on that axis, would drive the joint on past its limit.
   const SensorConsistency& sensorConsistency() const { return m_consistency; }
-  /// Seconds spent in the present pretension step; it faults after kPretensionTimeout.
+  /// A pretension step that has not reached its tension after this long faults the arm.
   static constexpr double kPretensionTimeoutS = 8.0;
 
  private:

@@ -11,7 +11,6 @@
 #include "cli_common.h"
 #include "commands.h"
 #include "core/can/can_bus.h"
-#include "core/can/can_transport.h"
 #include "core/can/interface_spec.h"
 #include "core/io/arm_file.h"
 #include "core/runtime/can_arm.h"
@@ -99,20 +98,6 @@ int runCommand(const QStringList& args) {
     throw UsageError{"--hardware: " + file.model.source +
                      " has no can section (the buses, drives and boards)"};
   const can::BusMap& map = *file.bus_map;
-  can::BusLayout layout;
-  std::string error;
-  if (!can::parseBusLayout(parser.value("hardware").toStdString(), map, layout, error))
-    throw UsageError{"--hardware " + error};
-  checkCanPlugin(layout.plugin, "--hardware " + parser.value("hardware").toStdString());
-  const runtime::Experiment e = runtime::loadExperiment(experiment_path, file.model);
-  model::ArmModel arm = file.model;
-  arm.controller = e.controller;
-  arm.sim = e.sim;
-  std::string report;
-  if (!runtime::CanArm::checkBusLoad(map, layout, e.controller.rate_hz, 0.70, report))
-    throw UsageError{"--hardware: the control rate " +
-                     std::to_string(static_cast<int>(e.controller.rate_hz)) +
-                     " Hz would load the buses beyond 70 %: " + report};
   double timeout_s = 2.0;
   if (parser.isSet("connect-timeout")) {
     bool ok = false;
@@ -120,14 +105,21 @@ int runCommand(const QStringList& args) {
     if (!ok || !(timeout_s > 0 && timeout_s <= 60))
       throw UsageError{"--connect-timeout must be in (0, 60] s"};
   }
-  can::QtCanTransport::Options t;
-  t.plugin = layout.plugin;
-  t.interfaces = layout.interfaces;
-  t.connect_timeout_s = timeout_s;
-  t.log_path = parser.value("can-log").toStdString();
-  runtime::CanArmOptions o;
-  o.rate_hz = e.controller.rate_hz;
-  runtime::CanArm hw(arm, map, layout, std::make_unique<can::QtCanTransport>(t), o);
+  const runtime::Experiment e = runtime::loadExperiment(experiment_path, file.model);
+  model::ArmModel arm = file.model;
+  arm.controller = e.controller;
+  arm.sim = e.sim;
+  runtime::CanArmTarget target;
+  std::string error;
+  if (!runtime::parseCanArmTarget(map, parser.value("hardware").toStdString(), e.controller.rate_hz, timeout_s,
+                                  target, error))
+    throw UsageError{"--hardware " + error};
+  checkCanPlugin(target.layout.plugin, "--hardware " + parser.value("hardware").toStdString());
+  target.log_path = parser.value("can-log").toStdString();
+  const can::BusLayout& layout = target.layout;
+  const std::string& report = target.bus_load_report;
+  const std::unique_ptr<runtime::CanArm> can_arm = runtime::makeCanArm(arm, map, target);
+  runtime::CanArm& hw = *can_arm;
   std::fprintf(stderr, "cdhm run: CAN bus load: %s\n", report.c_str());
   std::fprintf(stderr,
                "cdhm run: connecting %zu drives and %zu boards on %s, then running \"%s\" for %g s "
@@ -155,7 +147,7 @@ int runCommand(const QStringList& args) {
   }
   std::fprintf(stderr, "cdhm run: CAN: %llu frames sent, %llu received%s\n",
                static_cast<unsigned long long>(tx), static_cast<unsigned long long>(rx),
-               t.log_path.empty() ? "" : ", every one in the CAN log");
+               target.log_path.empty() ? "" : ", every one in the CAN log");
   printJson(r.summary);
   return kOk;
 }

@@ -1,74 +1,19 @@
 #include "arm_connection.h"
 
-#include <cstdio>
 #include <memory>
 
-#include "core/can/can_bus.h"
-#include "core/can/can_transport.h"
 #include "core/runtime/can_arm.h"
 
 namespace cdhm::console {
-namespace {
-
-// CanArm keeps references to the bus map and the layout: they live here, constructed before it
-// and destroyed after it (its destructor disconnects with them).
-struct CanArmParts {
-  can::BusMap map;
-  can::BusLayout layout;
-};
-
-class OwnedCanArm : private CanArmParts, public runtime::CanArm {
- public:
-  OwnedCanArm(const model::ArmModel& arm, const can::BusMap& map, const can::BusLayout& layout,
-              std::unique_ptr<can::FrameTransport> transport, runtime::CanArmOptions options)
-      : CanArmParts{map, layout},
-        runtime::CanArm(arm, CanArmParts::map, CanArmParts::layout, std::move(transport), options) {
-  }
-};
-
-constexpr double kMaxBusLoad = 0.70;
-
-}  // namespace
 
 bool parseCanTarget(const model::ArmModel& model, const can::BusMap& map, const std::string& spec,
                     double connect_timeout_s, CanTarget& target, std::string& error) {
-  target = {};
-  target.spec = spec;
-  if (!(connect_timeout_s > 0 && connect_timeout_s <= 60)) {
-    error = "the connect timeout must be in (0, 60] s";
-    return false;
-  }
-  target.connect_timeout_s = connect_timeout_s;
-  if (!can::parseBusLayout(spec, map, target.layout, error)) return false;  // names the spec's part
-  const double rate_hz = model.controller.rate_hz;
-  if (!runtime::CanArm::checkBusLoad(map, target.layout, rate_hz, kMaxBusLoad,
-                                     target.bus_load_report)) {
-    error = "\"" + spec + "\": the control rate " + std::to_string(static_cast<int>(rate_hz)) +
-            " Hz would load the buses beyond 70 %: " + target.bus_load_report;
-    return false;
-  }
-  const std::vector<can::InterfaceLoad> loads =
-      can::interfaceLoads(map, target.layout, rate_hz, kMaxBusLoad);
-  for (std::size_t i = 0; i < loads.size() && i < target.layout.interfaces.size(); ++i) {
-    char load[32];
-    std::snprintf(load, sizeof load, " %.1f %%", 100.0 * loads[i].load_fraction);
-    target.bus_load_summary += (i ? ", " : "") + target.layout.interfaces[i].log_name + load;
-  }
-  return true;
+  return runtime::parseCanArmTarget(map, spec, model.controller.rate_hz, connect_timeout_s, target, error);
 }
 
 runtime::Session::ArmFactory canArmFactory(const can::BusMap& map, const CanTarget& target) {
   return [map, target](const model::ArmModel& arm) -> std::unique_ptr<runtime::Arm> {
-    can::quietCanPluginLogging();
-    can::QtCanTransport::Options t;
-    t.plugin = target.layout.plugin;
-    t.interfaces = target.layout.interfaces;
-    t.connect_timeout_s = target.connect_timeout_s;
-    runtime::CanArmOptions o;
-    o.rate_hz = arm.controller.rate_hz;
-    o.max_bus_load = kMaxBusLoad;
-    return std::make_unique<OwnedCanArm>(arm, map, target.layout,
-                                         std::make_unique<can::QtCanTransport>(t), o);
+    return runtime::makeCanArm(arm, map, target);
   };
 }
 

@@ -14,27 +14,19 @@
 
 #include "core/can/bus_map.h"
 #include "core/can/interface_spec.h"
+#include "core/runtime/can_arm.h"
 #include "core/runtime/session.h"
 
 namespace cdhm::console {
 
-/// A CAN arm to connect: the spec, where its buses go and what that loads them with.
-struct CanTarget {
-  std::string spec;                ///< "virtualcan:can0,can1", as given
-  can::BusLayout layout;           ///< the arm file's buses placed on the spec's interfaces
-  double connect_timeout_s = 2.0;  ///< per interface, to reach the connected state
-  std::string bus_load_report;     ///< CanArm::busLoadReport() at the model's control rate
-  std::string bus_load_summary;    ///< the same in short: "can0 45.5 %, can1 44.8 %"
-};
+/// A CAN arm to connect (core/runtime/can_arm.h).
+using CanTarget = runtime::CanArmTarget;
 
-/// Parses `spec` for `map` and checks the bus load at the model's control rate (70 % at most).
-/// False with a message that begins with the quoted spec (or the offending part of it) and says
-/// what is expected.
+/// runtime::parseCanArmTarget at the model's control rate.
 bool parseCanTarget(const model::ArmModel& model, const can::BusMap& map, const std::string& spec,
                     double connect_timeout_s, CanTarget& target, std::string& error);
 
-/// The session's factory of a CAN arm on `target` (QtCanTransport, CanArm at the model's rate).
-/// The arm keeps its own copies of the map and the layout.
+/// The session's factory of a CAN arm on `target` (runtime::makeCanArm).
 runtime::Session::ArmFactory canArmFactory(const can::BusMap& map, const CanTarget& target);
 
 class ArmConnection : public QObject {

@@ -5,6 +5,8 @@
 #include <cstdarg>
 #include <cstdio>
 
+#include "core/can/can_bus.h"
+#include "core/can/can_transport.h"
 #include "core/can/cia402.h"
 #include "core/can/cob_id.h"
 #include "core/can/drive_pdo.h"
@@ -132,6 +134,48 @@ std::string CanArm::describe(int i) const {
   const std::string& bus = m_map.buses[static_cast<std::size_t>(s.bus)].name;
   const std::string& iface = m_layout.interfaces[static_cast<std::size_t>(s.interface)].log_name;
   return who + " on " + bus + (bus == iface ? "" : " (interface " + iface + ")");
+}
+
+bool parseCanArmTarget(const can::BusMap& map, const std::string& spec, double rate_hz,
+                       double connect_timeout_s, CanArmTarget& target, std::string& error) {
+  target = {};
+  target.spec = spec;
+  if (!(connect_timeout_s > 0 && connect_timeout_s <= 60)) {
+    error = "the connect timeout must be in (0, 60] s";
+    return false;
+  }
+  target.connect_timeout_s = connect_timeout_s;
+  if (!can::parseBusLayout(spec, map, target.layout, error)) return false;  // names the spec's part
+  if (!CanArm::checkBusLoad(map, target.layout, rate_hz, kMaxBusLoad, target.bus_load_report)) {
+    error = "\"" + spec + "\": " + CanArm::overloadText(rate_hz, target.bus_load_report);
+    return false;
+  }
+  const std::vector<can::InterfaceLoad> loads = can::interfaceLoads(map, target.layout, rate_hz, kMaxBusLoad);
+  for (std::size_t i = 0; i < loads.size() && i < target.layout.interfaces.size(); ++i) {
+    char load[32];
+    std::snprintf(load, sizeof load, " %.1f %%", 100.0 * loads[i].load_fraction);
+    target.bus_load_summary += (i ? ", " : "") + target.layout.interfaces[i].log_name + load;
+  }
+  return true;
+}
+
+std::unique_ptr<CanArm> makeCanArm(const model::ArmModel& arm, const can::BusMap& map,
+                                   const CanArmTarget& target) {
+  can::quietCanPluginLogging();
+  can::QtCanTransport::Options t;
+  t.plugin = target.layout.plugin;
+  t.interfaces = target.layout.interfaces;
+  t.connect_timeout_s = target.connect_timeout_s;
+  t.log_path = target.log_path;
+  CanArmOptions o;
+  o.rate_hz = arm.controller.rate_hz;
+  o.max_bus_load = kMaxBusLoad;
+  return std::make_unique<CanArm>(arm, map, target.layout, std::make_unique<can::QtCanTransport>(t), o);
+}
+
+std::string CanArm::overloadText(double rate_hz, const std::string& report) {
+  return "the control rate " + std::to_string(static_cast<int>(rate_hz)) + " Hz would load the buses beyond " +
+         std::to_string(static_cast<int>(std::lround(kMaxBusLoad * 100))) + " %: " + report;
 }
 
 bool CanArm::checkBusLoad(const can::BusMap& map, const can::BusLayout& layout, double rate_hz,

@@ -25,9 +25,13 @@
 
 namespace cdhm::runtime {
 
+/// The highest worst-case load of any interface a CAN arm is run at (protocol.md, bus budget): the
+/// rest is for retransmissions, emergencies and SDO traffic. The console and cdhm run both use it.
+inline constexpr double kMaxBusLoad = 0.70;
+
 struct CanArmOptions {
-  double rate_hz = 100;        ///< the SYNC rate: the control loop's
-  double max_bus_load = 0.70;  ///< refused above this on any interface
+  double rate_hz = 100;                ///< the SYNC rate: the control loop's
+  double max_bus_load = kMaxBusLoad;   ///< refused above this on any interface
   /// read() waits at most this part of a period for the cycle's feedback (the rest is for the
   /// controller and the setpoints, which take well under 1 ms).
   double feedback_wait_fraction = 0.8;
@@ -73,10 +77,32 @@ struct CanArmEvent {
   ArmFault fault;
 };
 
+/// A CAN arm to connect (`cdhm-console --can`, Arm → Connect to CAN arm…, `cdhm run --hardware`):
+/// the spec, where its buses go and what that loads them with.
+struct CanArmTarget {
+  std::string spec;                ///< "virtualcan:can0,can1", as given
+  can::BusLayout layout;           ///< the arm file's buses placed on the spec's interfaces
+  double connect_timeout_s = 2.0;  ///< per interface, to reach the connected state
+  std::string bus_load_report;     ///< CanArm::busLoadReport() at the control rate
+  std::string bus_load_summary;    ///< the same in short: "can0 45.5 %, can1 44.8 %"
+  std::string log_path;            ///< every frame to this candump log (empty: none)
+};
+
+/// Parses `spec` for `map` and checks the bus load at `rate_hz` (kMaxBusLoad at most). False with
+/// a message that begins with the quoted spec (or the offending part of it) and says what is
+/// expected; the connect timeout must be in (0, 60] s.
+bool parseCanArmTarget(const can::BusMap& map, const std::string& spec, double rate_hz,
+                       double connect_timeout_s, CanArmTarget& target, std::string& error);
+
+class CanArm;
+/// The CAN arm of `target` on Qt's CAN bus plugins (QtCanTransport), at `arm`'s control rate.
+std::unique_ptr<CanArm> makeCanArm(const model::ArmModel& arm, const can::BusMap& map,
+                                   const CanArmTarget& target);
+
 class CanArm : public Arm {
  public:
   /// The arm `arm` with bus map `map` placed by `layout` on `transport`'s interfaces (one per
-  /// layout interface, same order). Keeps references to arm, map and layout.
+  /// layout interface, same order). Keeps a reference to `arm` and copies of map and layout.
   CanArm(const model::ArmModel& arm, const can::BusMap& map, const can::BusLayout& layout,
          std::unique_ptr<can::FrameTransport> transport, CanArmOptions options);
   ~CanArm() override;
@@ -102,6 +128,9 @@ class CanArm : public Arm {
   /// False with the report when some interface would exceed the limit at `rate_hz`.
   static bool checkBusLoad(const can::BusMap& map, const can::BusLayout& layout, double rate_hz,
                            double max_load, std::string& report);
+  /// The refusal of a rate checkBusLoad failed at kMaxBusLoad: "the control rate 400 Hz would
+  /// load the buses beyond 70 %: <report>".
+  static std::string overloadText(double rate_hz, const std::string& report);
 
   const CanArmCounters& counters() const { return m_counters; }
   const std::vector<CanNodeStatus>& nodes() const { return m_nodes; }
@@ -144,8 +173,8 @@ class CanArm : public Arm {
   std::string missingList() const;
 
   const model::ArmModel& m_arm;
-  const can::BusMap& m_map;
-  const can::BusLayout& m_layout;
+  const can::BusMap m_map;        // copies: the arm owns what it needs
+  const can::BusLayout m_layout;
   std::unique_ptr<can::FrameTransport> m_transport;
   CanArmOptions m_opt;
   double m_period_s;

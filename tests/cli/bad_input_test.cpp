@@ -446,7 +446,7 @@ std::vector<Case> table() {
        {"--connect-timeout must be in (0, 60] s"}},
       {"cdhm", {"run", exp, "--out", out, "--hardware", "virtualcan:can0,can1"},
        {{exp, R"({"name": "fast", "duration_s": 1, "controller": {"rate_hz": 400}})"}},
-       {"--hardware: the control rate 400 Hz would load the buses beyond 70 %"}},
+       {"--hardware \"virtualcan:can0,can1\": the control rate 400 Hz would load the buses beyond 70 %"}},
       {"cdhm", {"run", exp, "--out", out, "--bogus"}, {ok_experiment}, {"Unknown option 'bogus'"}},
 
       // ---- calibration pairs (cdhm calibrate --data)

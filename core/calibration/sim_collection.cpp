@@ -109,4 +109,27 @@ SimCollection collectOnSimulatedArm(const model::ArmModel& arm, const SimCollect
   return out;
 }
 
+SimCollection collectJointByJoint(const model::ArmModel& arm, const SimCollectionOptions& options,
+                                  const std::function<void(int joint)>& progress) {
+  SimCollection all;
+  all.points.resize(static_cast<std::size_t>(arm.angles()));
+  for (int j = 0; j < arm.joints(); ++j) {
+    if (options.cancelled && options.cancelled()) throw CollectionCancelled();
+    if (progress) progress(j);
+    SimCollectionOptions o = options;
+    o.sensors = {2 * j, 2 * j + 1};
+    const SimCollection c = collectOnSimulatedArm(arm, o);
+    for (int s : o.sensors)
+      for (CalibrationPoint p : c.points[static_cast<std::size_t>(s)]) {
+        p.pose += all.poses;
+        all.points[static_cast<std::size_t>(s)].push_back(p);
+      }
+    all.poses += c.poses;
+    all.sim_time_s += c.sim_time_s;
+    if (all.truth.empty()) all.truth = c.truth;
+  }
+  if (progress) progress(arm.joints());
+  return all;
+}
+
 }  // namespace cdhm::calibration

@@ -48,4 +48,12 @@ struct SimCollection {
 SimCollection collectOnSimulatedArm(const model::ArmModel& arm,
                                     const SimCollectionOptions& options = {});
 
+/// collectOnSimulatedArm one joint at a time (both its axes; options.sensors is ignored), each on
+/// a fresh simulator of `arm` (same sim section and seed: the same true sensors), merged into one
+/// collection with the poses numbered on. `progress(j)` is called before joint j (0-based) and
+/// `progress(joints)` at the end: what a progress bar needs, which one collection cannot give.
+/// Throws as collectOnSimulatedArm does, CollectionCancelled included.
+SimCollection collectJointByJoint(const model::ArmModel& arm, const SimCollectionOptions& options,
+                                  const std::function<void(int joint)>& progress = {});
+
 }  // namespace cdhm::calibration

@@ -235,5 +235,45 @@ TEST(SimCalibration, ACancelEndsTheCollectionInTheCycleItIsSeen) {
   EXPECT_EQ(asked, 251) << "asked once a cycle, and nothing after the cancel";
 }
 
+// The wizard's collection: one joint at a time on fresh simulators, merged. Progress is reported
+// before each joint and at the end, the poses are numbered on, and each joint's pairs are those
+// of a collection of that joint alone.
+TEST(SimCalibration, JointByJointSweepsEveryJointAndMergesThePairsFaithfully) {
+  const model::ArmModel& arm = test::defaultArm();
+  SimCollectionOptions o;
+  o.levels = 2;
+  o.samples_per_pose = 2;
+  o.amplitude_deg = 3;
+  std::vector<int> progress;
+  const SimCollection all = collectJointByJoint(arm, o, [&](int joint) { progress.push_back(joint); });
+  std::vector<int> expected(static_cast<std::size_t>(arm.joints()) + 1);
+  for (std::size_t j = 0; j < expected.size(); ++j) expected[j] = static_cast<int>(j);
+  EXPECT_EQ(progress, expected);
+  ASSERT_EQ(all.points.size(), static_cast<std::size_t>(arm.angles()));
+  EXPECT_EQ(all.truth.size(), static_cast<std::size_t>(arm.angles()));
+  int last_pose = -1;
+  for (int s = 0; s < arm.angles(); s += 2) {  // joint by joint, the poses only increase
+    ASSERT_FALSE(all.points[static_cast<std::size_t>(s)].empty()) << "sensor " << s;
+    EXPECT_GT(all.points[static_cast<std::size_t>(s)].front().pose, last_pose) << "joint " << s / 2 + 1;
+    last_pose = all.points[static_cast<std::size_t>(s + 1)].back().pose;
+    EXPECT_LT(last_pose, all.poses);
+  }
+  // Joint 4 alone gives the same pairs, its poses counted from 0.
+  SimCollectionOptions one = o;
+  one.sensors = {6, 7};
+  const SimCollection alone = collectOnSimulatedArm(arm, one);
+  const int offset = all.points[6].front().pose - alone.points[6].front().pose;
+  for (int s : one.sensors) {
+    const auto& merged = all.points[static_cast<std::size_t>(s)];
+    const auto& single = alone.points[static_cast<std::size_t>(s)];
+    ASSERT_EQ(merged.size(), single.size()) << "sensor " << s;
+    for (std::size_t k = 0; k < single.size(); ++k) {
+      EXPECT_EQ(merged[k].counts, single[k].counts);
+      EXPECT_EQ(merged[k].reference_deg, single[k].reference_deg);
+      EXPECT_EQ(merged[k].pose, single[k].pose + offset);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace cdhm::calibration

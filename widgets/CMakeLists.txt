@@ -15,6 +15,9 @@ add_library(cdhm_widgets
   trajectory_panel.cpp
   replay_bar.cpp
   calibration_wizard.cpp
+  calibration_wizard_source.cpp
+  calibration_wizard_sensors.cpp
+  calibration_wizard_save.cpp
   sensor_consistency_widget.cpp
 )
 add_library(cdhm::widgets ALIAS cdhm_widgets)

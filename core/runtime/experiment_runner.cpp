@@ -184,23 +184,109 @@ ExperimentResult runExperiment(const Experiment& e, const model::ArmModel& base_
   return runExperimentOn(e, arm, hw, RunSetup{}, out_dir);
 }
 
+namespace {
+
+// The experiment's path, checked whole before anything moves (PathExecution's constructor).
+void makePathExecution(const Experiment& e, const model::ArmModel& arm, std::optional<PathExecution>& exec) {
+  if (!e.path) return;
+  try {
+    FeedSettings feed;
+    feed.speed_m_s = e.path->feed_speed_m_s;
+    feed.accel_m_s2 = e.path->feed_accel_m_s2;
+    feed.begin_m = arm.feed.travel_min_m;
+    if (e.path->feed_m) feed.end_m = feed.begin_m + *e.path->feed_m;
+    exec.emplace(arm, planning::Path(e.path->spec), feed);
+  } catch (const planning::PathError& err) {
+    throw io::InputError(e.source, "path", err.what());
+  }
+}
+
+// From Connected to Ready on the pacer's clock: the pretension, or a latch at once on an arm that
+// measures no tension (or when the experiment asks for none). Returns the pretension's time (0
+// when latched); `k` is the next slot.
+double bringToReady(ControlCycle& cycle, Pacer& pacer, bool pretension, double dt, long& k) {
+  if (pretension) {
+    cycle.beginPretension();
+    while (cycle.state() == State::kPretensioning) {
+      k = pacer.wait(k);
+      cycle.step(k * dt, dt);
+      ++k;
+    }
+    if (cycle.state() != State::kReady)
+      throw std::runtime_error(std::string("pretension failed: ") + cycle.lastFault().text.data());
+    return k * dt;
+  }
+  cycle.latchWithoutPretension();
+  k = pacer.wait(k);
+  cycle.step(k * dt, dt);  // the latch takes this cycle's measurements
+  ++k;
+  if (cycle.state() != State::kReady)
+    throw std::runtime_error(std::string("the arm is not ready (state ") + stateName(cycle.state()) +
+                             "): " + cycle.lastFault().text.data());
+  return 0;
+}
+
+// One cycle of the experiment's path at experiment time t: started at its start time (after the
+// move to its first pose if asked), reversed after its dwell at the end, and stepped: the desired
+// angles and the feed setpoint are the path's from then on.
+void stepPath(const Experiment& e, PathExecution& exec, ControlCycle& cycle, double t, double dt,
+              Eigen::VectorXd& desired, PathFigures& figures, double& at_end_since) {
+  const PathSpec& ps = *e.path;
+  if (exec.phase() == PathPhase::kIdle) {
+    if (ps.move_to_start) desired = exec.firstPose();
+    if (t >= ps.start_s) {
+      std::string why;
+      if (exec.start(cycle.reading().angles_rad, why)) {
+        figures.started_s = t;
+      } else if (!ps.move_to_start || t > ps.start_s + kMoveToStartTimeoutS) {
+        throw io::InputError(e.source, "path",
+                             "cannot start at t = " + std::to_string(t) + " s: " + why +
+                                 (ps.move_to_start ? " (not reached within the move-to-start time)"
+                                                   : " (or set \"move_to_start\": true)"));
+      }
+    }
+  }
+  if (exec.phase() == PathPhase::kIdle) return;
+  if (exec.phase() == PathPhase::kAtEnd) {
+    if (at_end_since < 0) {
+      at_end_since = t;
+      figures.at_end_s = t;
+    }
+    if (ps.reverse && t - at_end_since >= ps.dwell_s) exec.reverse();
+  }
+  double feed_sp = 0;
+  exec.step(dt, desired, feed_sp);
+  cycle.setFeedSetpoint(feed_sp);
+  if (exec.phase() == PathPhase::kDone && figures.done_s < 0) figures.done_s = t;
+}
+
+// The telemetry row of the cycle just stepped, at experiment time t.
+TelemetryRow telemetryRowOf(const model::ArmModel& arm, const ControlCycle& cycle, const Arm& hw, double t,
+                            model::ArmPose& pose) {
+  const auto& ctl = cycle.controller();
+  const ArmReading& rd = cycle.reading();
+  TelemetryRow row;
+  row.t_s = t;
+  row.desired_deg = cycle.desired() * kRadToDeg;
+  row.angle_deg = rd.angles_rad * kRadToDeg;
+  row.motor_mm = ctl.motorActuation() * 1000.0;
+  row.eps_mm = ctl.elongations() * 1000.0;
+  row.tension_N = hw.truth() ? hw.truth()->tension_N : rd.tension_N;
+  row.role.resize(arm.cables());
+  for (int j = 0; j < arm.cables(); ++j) row.role[j] = ctl.roles()[j] == control::CableRole::kPuller ? 'P' : 'F';
+  row.feed_mm = rd.feed_m * 1000.0;
+  model::forwardKinematics(arm, rd.angles_rad, rd.feed_m, pose);
+  row.tip_mm = pose.tip_m * 1000.0;
+  return row;
+}
+
+}  // namespace
+
 ExperimentResult runExperimentOn(const Experiment& e, const model::ArmModel& arm, Arm& hw,
                                  const RunSetup& setup, const std::string& out_dir) {
   const auto wall_start = std::chrono::steady_clock::now();
-  // A path is checked whole before anything moves (PathExecution's constructor).
   std::optional<PathExecution> exec;
-  if (e.path) {
-    try {
-      FeedSettings feed;
-      feed.speed_m_s = e.path->feed_speed_m_s;
-      feed.accel_m_s2 = e.path->feed_accel_m_s2;
-      feed.begin_m = arm.feed.travel_min_m;
-      if (e.path->feed_m) feed.end_m = feed.begin_m + *e.path->feed_m;
-      exec.emplace(arm, planning::Path(e.path->spec), feed);
-    } catch (const planning::PathError& err) {
-      throw io::InputError(e.source, "path", err.what());
-    }
-  }
+  makePathExecution(e, arm, exec);
   ControlCycle cycle(arm, hw);
   const double dt = 1.0 / e.controller.rate_hz;
 
@@ -221,34 +307,12 @@ ExperimentResult runExperimentOn(const Experiment& e, const model::ArmModel& arm
   long k = pacer.wait(0);
   cycle.step(k * dt, dt);
   ++k;
-  double pretension_s = 0;
   const bool pretension = e.pretension && cycle.capabilities().measures_tension;
-  if (pretension) {
-    cycle.beginPretension();
-    while (cycle.state() == State::kPretensioning) {
-      k = pacer.wait(k);
-      cycle.step(k * dt, dt);
-      ++k;
-    }
-    if (cycle.state() != State::kReady)
-      throw std::runtime_error(std::string("pretension failed: ") + cycle.lastFault().text.data());
-    pretension_s = k * dt;
-  } else {
-    cycle.latchWithoutPretension();
-    k = pacer.wait(k);
-    cycle.step(k * dt, dt);  // the latch takes this cycle's measurements
-    ++k;
-    if (cycle.state() != State::kReady)
-      throw std::runtime_error(std::string("the arm is not ready (state ") +
-                               stateName(cycle.state()) + "): " + cycle.lastFault().text.data());
-  }
+  const double pretension_s = bringToReady(cycle, pacer, pretension, dt, k);
   ExperimentResult result;
-  Eigen::VectorXd theta0 = Eigen::VectorXd::Zero(arm.angles());
-  {
-    // θ_0 as the controller latched it: the path lengths it uses are L(θ_0).
-    theta0 = cycle.reading().angles_rad;
-    result.initial_angles_rad = theta0;
-  }
+  // θ_0 as the controller latched it: the path lengths it uses are L(θ_0).
+  const Eigen::VectorXd theta0 = cycle.reading().angles_rad;
+  result.initial_angles_rad = theta0;
   cycle.start();
   if (setup.on_start) setup.on_start();
 
@@ -268,55 +332,14 @@ ExperimentResult runExperimentOn(const Experiment& e, const model::ArmModel& arm
     if (c > cycles) break;
     const double t = c * dt;
     e.desiredAt(t, desired);
-    if (exec) {
-      const PathSpec& ps = *e.path;
-      if (exec->phase() == PathPhase::kIdle) {
-        if (ps.move_to_start) desired = exec->firstPose();
-        if (t >= ps.start_s) {
-          std::string why;
-          if (exec->start(cycle.reading().angles_rad, why)) {
-            path_figures.started_s = t;
-          } else if (!ps.move_to_start || t > ps.start_s + kMoveToStartTimeoutS) {
-            throw io::InputError(e.source, "path",
-                                 "cannot start at t = " + std::to_string(t) + " s: " + why +
-                                     (ps.move_to_start ? " (not reached within the move-to-start time)"
-                                                       : " (or set \"move_to_start\": true)"));
-          }
-        }
-      }
-      if (exec->phase() != PathPhase::kIdle) {
-        if (exec->phase() == PathPhase::kAtEnd) {
-          if (at_end_since < 0) {
-            at_end_since = t;
-            path_figures.at_end_s = t;
-          }
-          if (ps.reverse && t - at_end_since >= ps.dwell_s) exec->reverse();
-        }
-        double feed_sp = 0;
-        exec->step(dt, desired, feed_sp);
-        cycle.setFeedSetpoint(feed_sp);
-        if (exec->phase() == PathPhase::kDone && path_figures.done_s < 0) path_figures.done_s = t;
-      }
-    }
+    if (exec) stepPath(e, *exec, cycle, t, dt, desired, path_figures, at_end_since);
     clamped += cycle.setDesired(desired);
     cycle.step((k0 + c) * dt, dt);
     if (cycle.state() != State::kRunning)
       throw std::runtime_error(std::string("the run stopped in state ") + stateName(cycle.state()) + ": " +
                                cycle.lastFault().text.data());
-    const auto& ctl = cycle.controller();
+    TelemetryRow row = telemetryRowOf(arm, cycle, hw, t, pose);
     const ArmReading& rd = cycle.reading();
-    TelemetryRow row;
-    row.t_s = t;
-    row.desired_deg = cycle.desired() * kRadToDeg;
-    row.angle_deg = rd.angles_rad * kRadToDeg;
-    row.motor_mm = ctl.motorActuation() * 1000.0;
-    row.eps_mm = ctl.elongations() * 1000.0;
-    row.tension_N = hw.truth() ? hw.truth()->tension_N : rd.tension_N;
-    row.role.resize(arm.cables());
-    for (int j = 0; j < arm.cables(); ++j) row.role[j] = ctl.roles()[j] == control::CableRole::kPuller ? 'P' : 'F';
-    row.feed_mm = rd.feed_m * 1000.0;
-    model::forwardKinematics(arm, rd.angles_rad, rd.feed_m, pose);
-    row.tip_mm = pose.tip_m * 1000.0;
     if (exec && exec->phase() != PathPhase::kIdle)
       path_figures.add(*exec, rd.angles_rad, hw.truth() ? &hw.truth()->angles_rad : nullptr, rd.feed_m, t);
     if (csv) csv->write((telemetryLine(row, hw.truth() != nullptr) + "\n").c_str());

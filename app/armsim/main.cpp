@@ -52,14 +52,15 @@ std::int64_t nowUs() {
   return emulated;
 }
 
-}  // namespace
+// What the command line asks for, checked.
+struct Settings {
+  cdhm::io::ArmFile file;
+  cdhm::can::BusLayout layout;
+  double rate_hz = 0;
+  double timeout_s = 2.0;
+};
 
-int main(int argc, char* argv[]) {
-  using namespace cdhm;
-  QCoreApplication app(argc, argv);
-  QCoreApplication::setApplicationName("cdhm-armsim");
-  can::quietCanPluginLogging();
-  QCommandLineParser parser;
+void addOptions(QCommandLineParser& parser) {
   parser.setApplicationDescription(
       "The simulated arm as CANopen nodes (EPOS2-like drives, potentiometer boards) on CAN "
       "interfaces, "
@@ -84,6 +85,12 @@ int main(int argc, char* argv[]) {
   parser.addOption(
       {"exit-with-parent",
        "Stop when the process that started this one ends (tests: no orphan if the test crashes)."});
+}
+
+// Parses and checks the command line into `s`. Returns -1 to go on, else the exit status (0 after
+// --help, 2 for bad input, said on stderr).
+int readSettings(QCommandLineParser& parser, Settings& s) {
+  using namespace cdhm;
   if (!parser.parse(QCoreApplication::arguments()))
     return badInput(parser.errorText().toStdString());
   if (parser.isSet("help")) {
@@ -97,39 +104,112 @@ int main(int argc, char* argv[]) {
     return badInput("missing --can PLUGIN:IFACES (e.g. --can virtualcan:can0,can1)");
 
   // The arm and its bus map.
-  io::ArmFile file;
   try {
-    file = io::loadArmFileWithBusMap(parser.isSet("arm") ? parser.value("arm").toStdString()
-                                                         : io::defaultArmFilePath());
+    s.file = io::loadArmFileWithBusMap(parser.isSet("arm") ? parser.value("arm").toStdString()
+                                                           : io::defaultArmFilePath());
   } catch (const io::InputError& e) {
     return badInput(e.what());
   }
-  if (!file.bus_map)
-    return badInput(file.model.source + ": the arm file has no can section (the bus map)");
-  const model::ArmModel& arm = file.model;
-  const can::BusMap& map = *file.bus_map;
-  can::BusLayout layout;
+  if (!s.file.bus_map)
+    return badInput(s.file.model.source + ": the arm file has no can section (the bus map)");
   std::string error;
-  if (!can::parseBusLayout(parser.value("can").toStdString(), map, layout, error))
+  if (!can::parseBusLayout(parser.value("can").toStdString(), *s.file.bus_map, s.layout, error))
     return badInput("--can " + error);
-  if (!QCanBus::instance()->plugins().contains(QString::fromStdString(layout.plugin)))
+  if (!QCanBus::instance()->plugins().contains(QString::fromStdString(s.layout.plugin)))
     return badInput("--can " + parser.value("can").toStdString() + ": no CAN plugin \"" +
-                    layout.plugin + "\" (plugins here: " +
+                    s.layout.plugin + "\" (plugins here: " +
                     QCanBus::instance()->plugins().join(", ").toStdString() + ")");
-  double rate_hz = arm.controller.rate_hz;
+  s.rate_hz = s.file.model.controller.rate_hz;
   if (parser.isSet("rate")) {
     bool ok = false;
-    rate_hz = parser.value("rate").toDouble(&ok);
-    if (!ok || !(rate_hz >= 1 && rate_hz <= 2000))
+    s.rate_hz = parser.value("rate").toDouble(&ok);
+    if (!ok || !(s.rate_hz >= 1 && s.rate_hz <= 2000))
       return badInput("--rate must be a number in [1, 2000] Hz");
   }
-  double timeout_s = 2.0;
   if (parser.isSet("connect-timeout")) {
     bool ok = false;
-    timeout_s = parser.value("connect-timeout").toDouble(&ok);
-    if (!ok || !(timeout_s > 0 && timeout_s <= 60))
+    s.timeout_s = parser.value("connect-timeout").toDouble(&ok);
+    if (!ok || !(s.timeout_s > 0 && s.timeout_s <= 60))
       return badInput("--connect-timeout must be in (0, 60] s");
   }
+  return -1;
+}
+
+// The SYNC rate the physics assumes, checked once against the wall clock (SYNCs 1 to 201 of bus 0).
+class SyncRateCheck {
+ public:
+  explicit SyncRateCheck(double rate_hz) : m_rate_hz(rate_hz) {}
+  void seen(std::int64_t syncs, std::int64_t now_us) {
+    if (m_checked) return;
+    if (syncs == 1) m_first_us = now_us;
+    if (syncs != 201 || m_first_us <= 0) return;
+    m_checked = true;
+    const double measured_hz = 200.0 / ((now_us - m_first_us) * 1e-6);
+    if (std::abs(measured_hz / m_rate_hz - 1.0) > 0.25)
+      std::printf(
+          "cdhm-armsim: warning: SYNCs come at %.0f Hz but the physics assumes %.0f Hz "
+          "(--rate): "
+          "simulated time runs at %.2fx real time\n",
+          measured_hz, m_rate_hz, measured_hz / m_rate_hz);
+  }
+
+ private:
+  double m_rate_hz;
+  std::int64_t m_first_us = -1;
+  bool m_checked = false;
+};
+
+// virtualcan: the bus hosted here, on a relay without Nagle's delays (virtual_bus_host.h), unless
+// another process hosts it already.
+void hostVirtualBus(const cdhm::can::BusLayout& layout, cdhm::can::VirtualBusHost& host) {
+  if (layout.plugin != "virtualcan") return;
+  std::string error;
+  const quint16 port = cdhm::can::virtualCanPort(layout.interfaces.front().name);
+  if (!host.listen(port, error))
+    std::printf("cdhm-armsim: warning: not hosting the virtual bus (%s): another process hosts it\n",
+                error.c_str());
+}
+
+// The line tests and scripts wait for.
+void printReady(cdhm::can::emulation::NodeSet& nodes, const cdhm::can::BusLayout& layout, double rate_hz,
+                const std::string& scheduling) {
+  std::string where;
+  for (const cdhm::can::InterfaceSpec& i : layout.interfaces) where += (where.empty() ? "" : ", ") + i.name;
+  std::printf("cdhm-armsim: ready: %d drives and %d boards on %s:%s at %.0f Hz (%s)\n", nodes.driveCount(),
+              nodes.boardCount(), layout.plugin.c_str(), where.c_str(), rate_hz, scheduling.c_str());
+  std::fflush(stdout);
+}
+
+void reportStopped(cdhm::can::emulation::NodeSet& nodes, const cdhm::can::CandumpLog& log) {
+  int enabled = 0, in_fault = 0;
+  for (int i = 0; i < nodes.driveCount(); ++i) {
+    enabled += nodes.drive(i).motorEnabled();
+    in_fault += nodes.drive(i).driveState() == cdhm::can::DriveState::kFault;
+  }
+  std::printf(
+      "cdhm-armsim: stopped after %lld SYNCs; drives: %d enabled, %d in fault; %llu frames "
+      "logged\n",
+      static_cast<long long>(nodes.syncCount(0)), enabled, in_fault,
+      static_cast<unsigned long long>(log.lines()));
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+int main(int argc, char* argv[]) {
+  using namespace cdhm;
+  QCoreApplication app(argc, argv);
+  QCoreApplication::setApplicationName("cdhm-armsim");
+  can::quietCanPluginLogging();
+  QCommandLineParser parser;
+  addOptions(parser);
+  Settings settings;
+  if (const int status = readSettings(parser, settings); status >= 0) return status;
+  const model::ArmModel& arm = settings.file.model;
+  const can::BusMap& map = *settings.file.bus_map;
+  const can::BusLayout& layout = settings.layout;
+  const double rate_hz = settings.rate_hz, timeout_s = settings.timeout_s;
+  std::string error;
 
   // The plant behind the nodes, and the faults to inject.
   armsim::SimulatorPlant plant(arm, map);
@@ -148,15 +228,8 @@ int main(int argc, char* argv[]) {
   // console's CAN I/O thread (realtime.h), where the process may have it.
   std::string rt_why;
   const bool realtime = can::setRealtimePriority(can::kBusThreadPriority, &rt_why);
-  // virtualcan: host the bus here, on a relay without Nagle's delays (virtual_bus_host.h).
   can::VirtualBusHost host;
-  if (layout.plugin == "virtualcan") {
-    const quint16 port = can::virtualCanPort(layout.interfaces.front().name);
-    if (!host.listen(port, error))
-      std::printf(
-          "cdhm-armsim: warning: not hosting the virtual bus (%s): another process hosts it\n",
-          error.c_str());
-  }
+  hostVirtualBus(layout, host);
   // The interfaces, on this thread.
   can::CanBusSet buses({layout.plugin, layout.interfaces, timeout_s, {}});
   if (!buses.open(error)) {
@@ -173,27 +246,12 @@ int main(int argc, char* argv[]) {
     for (const std::string& e : nodes.takeEvents()) std::printf("cdhm-armsim: %s\n", e.c_str());
     std::fflush(stdout);
   };
-  // The SYNC rate the physics assumes, checked once against the wall clock.
-  std::int64_t first_sync_us = -1;
-  bool rate_checked = false;
+  SyncRateCheck rate_check(rate_hz);
   buses.setFrameHandler([&](int bus, const can::Frame& f, std::int64_t) {
     const std::int64_t now = nowUs();
     nodes.receive(bus, f, now, out);
     sendAndReport();
-    if (bus == 0 && f.id == 0x080 && f.dlc == 0 && !rate_checked) {
-      const std::int64_t syncs = nodes.syncCount(0);
-      if (syncs == 1) first_sync_us = now;
-      if (syncs == 201 && first_sync_us > 0) {
-        rate_checked = true;
-        const double measured_hz = 200.0 / ((now - first_sync_us) * 1e-6);
-        if (std::abs(measured_hz / rate_hz - 1.0) > 0.25)
-          std::printf(
-              "cdhm-armsim: warning: SYNCs come at %.0f Hz but the physics assumes %.0f Hz "
-              "(--rate): "
-              "simulated time runs at %.2fx real time\n",
-              measured_hz, rate_hz, measured_hz / rate_hz);
-      }
-    }
+    if (bus == 0 && f.id == 0x080 && f.dlc == 0) rate_check.seen(nodes.syncCount(0), now);
   });
   buses.setEventHandler([](const can::BusEvent& e) {
     std::printf("cdhm-armsim: bus: %s\n", e.text.data());
@@ -227,26 +285,10 @@ int main(int argc, char* argv[]) {
 
   nodes.powerOnAll(nowUs(), out);
   sendAndReport();
-  std::string where;
-  for (const can::InterfaceSpec& i : layout.interfaces)
-    where += (where.empty() ? "" : ", ") + i.name;
-  std::printf("cdhm-armsim: ready: %d drives and %d boards on %s:%s at %.0f Hz (%s)\n",
-              nodes.driveCount(), nodes.boardCount(), layout.plugin.c_str(), where.c_str(),
-              rate_hz, realtime ? "real-time priority" : ("ordinary scheduler: " + rt_why).c_str());
-  std::fflush(stdout);
+  printReady(nodes, layout, rate_hz, realtime ? "real-time priority" : "ordinary scheduler: " + rt_why);
   app.exec();
   buses.close();
   log.flush();
-  int enabled = 0, in_fault = 0;
-  for (int i = 0; i < nodes.driveCount(); ++i) {
-    enabled += nodes.drive(i).motorEnabled();
-    in_fault += nodes.drive(i).driveState() == can::DriveState::kFault;
-  }
-  std::printf(
-      "cdhm-armsim: stopped after %lld SYNCs; drives: %d enabled, %d in fault; %llu frames "
-      "logged\n",
-      static_cast<long long>(nodes.syncCount(0)), enabled, in_fault,
-      static_cast<unsigned long long>(log.lines()));
-  std::fflush(stdout);
+  reportStopped(nodes, log);
   return 0;
 }

@@ -58,6 +58,96 @@ bool asksForHelp(int argc, char* argv[]) {
   return false;
 }
 
+int fail(const QString& message) {
+  std::fprintf(stderr, "cdhm-console: %s\n", qPrintable(message));
+  return 2;
+}
+
+// What the command line asks for, checked before any window exists.
+struct Settings {
+  bool on_can = false;  // --can wins over --sim (scripts/run.sh always passes --sim)
+  double connect_timeout_s = 2.0, after_s = 8.0;
+  QString preset, path_preset, can_spec;
+  cdhm::io::ArmFile arm_file;
+  cdhm::console::CanTarget can_target;  // on a CAN arm: its bus map placed on the interfaces
+  cdhm::runtime::Session::ArmFactory factory = cdhm::runtime::Session::simulatedArm();
+};
+
+// Parses and checks the command line into `s`. Returns -1 to go on, else the exit status (0 after
+// --help, 2 for bad input, said on stderr).
+int readSettings(QCommandLineParser& parser, Settings& s) {
+  // parse(), not process(): an unknown option or a missing value is bad input (exit status 2).
+  if (!parser.parse(QApplication::arguments())) return fail(parser.errorText());
+  if (parser.isSet("help")) {
+    std::fputs(qPrintable(parser.helpText()), stdout);
+    return 0;
+  }
+  if (!parser.positionalArguments().isEmpty()) return fail("unexpected argument \"" + parser.positionalArguments().first() + "\"");
+  s.on_can = parser.isSet("can");
+  if (!s.on_can && parser.isSet("connect-timeout")) return fail("--connect-timeout needs --can");
+  if (s.on_can && parser.isSet("demo")) return fail("--demo runs on the simulated arm only (its pretension needs the cable tension, which CAN does not carry)");
+  if (parser.isSet("connect-timeout")) {
+    bool ok = false;
+    s.connect_timeout_s = parser.value("connect-timeout").toDouble(&ok);
+    if (!ok || !(s.connect_timeout_s > 0 && s.connect_timeout_s <= 60)) return fail("--connect-timeout: expected seconds in (0, 60]");
+  }
+  if (parser.isSet("after-s")) {
+    bool ok = false;
+    s.after_s = parser.value("after-s").toDouble(&ok);
+    if (!ok || s.after_s < 0 || s.after_s > 600) return fail("--after-s: expected seconds in [0, 600]");
+  }
+  s.preset = parser.value("preset");
+  s.path_preset = parser.value("path");
+  if (!s.path_preset.isEmpty() && !cdhm::planning::namedPreset(s.path_preset.toStdString()))
+    return fail("--path: unknown path preset \"" + s.path_preset + "\" (known: " + QString::fromStdString(cdhm::planning::presetNames()) + ")");
+  if (!s.preset.isEmpty() && !cdhm::widgets::JointTargetPanel::presetNames().contains(s.preset))
+    return fail("--preset: unknown preset \"" + s.preset + "\" (known: " + cdhm::widgets::JointTargetPanel::presetNames().join(", ") + ")");
+  try {
+    s.arm_file = cdhm::io::loadArmFileWithBusMap(parser.isSet("arm") ? parser.value("arm").toStdString() : cdhm::io::defaultArmFilePath());
+  } catch (const cdhm::io::InputError& e) {
+    return fail(QString::fromStdString(e.what()));
+  }
+  s.can_spec = parser.value("can");
+  if (s.on_can) {  // checked before anything opens
+    if (!s.arm_file.bus_map)
+      return fail("--can: " + QString::fromStdString(s.arm_file.model.source) + " has no can section (the buses, drives and boards)");
+    std::string error;
+    if (!cdhm::console::parseCanTarget(s.arm_file.model, *s.arm_file.bus_map, s.can_spec.toStdString(), s.connect_timeout_s, s.can_target, error))
+      return fail("--can " + QString::fromStdString(error));
+    cdhm::can::quietCanPluginLogging();
+    s.factory = cdhm::console::canArmFactory(*s.arm_file.bus_map, s.can_target);
+  }
+  return -1;
+}
+
+// --run (and --screenshot): pretension (an arm that measures no tension, CAN, is latched as
+// found: pretensioned beforehand) and start; then the preset, or the path moved to its first pose
+// and traced, once the arm runs (after the pretension), not at a guessed time.
+void startAtLaunch(cdhm::runtime::Session& session, cdhm::console::MainWindow& window, const QString& preset,
+                   const QString& path_preset) {
+  using K = cdhm::runtime::Command::Kind;
+  session.post(cdhm::runtime::Command::of(session.capabilities().measures_tension ? K::kPretension : K::kLatch));
+  session.post(cdhm::runtime::Command::of(K::kStart));
+  if (!preset.isEmpty())
+    QObject::connect(&session, &cdhm::runtime::Session::snapshotUpdated, &window, [&window, preset, started = false](const cdhm::runtime::ArmSnapshot& s) mutable {
+      if (started || s.state != cdhm::runtime::State::kRunning) return;
+      started = true;
+      window.targets()->startPreset(preset);
+    });
+  if (!path_preset.isEmpty())
+    QObject::connect(&session, &cdhm::runtime::Session::snapshotUpdated, &window, [&session, &window, stage = 0](const cdhm::runtime::ArmSnapshot& s) mutable {
+      if (s.state != cdhm::runtime::State::kRunning) return;
+      cdhm::widgets::TrajectoryPanel* panel = window.trajectoryPanel();
+      if (stage == 0) {
+        session.setTargets(panel->firstPose());
+        stage = 1;
+      } else if (stage == 1 && (s.angles_rad - panel->firstPose()).cwiseAbs().maxCoeff() < 0.2 * std::numbers::pi / 180) {
+        session.post(cdhm::runtime::Command::of(K::kPathStart));
+        stage = 2;
+      }
+    });
+}
+
 }  // namespace
 
 int main(int argc, char* argv[]) {
@@ -76,59 +166,16 @@ int main(int argc, char* argv[]) {
 
   QCommandLineParser parser;
   addOptions(parser);
-  auto fail = [](const QString& message) {
-    std::fprintf(stderr, "cdhm-console: %s\n", qPrintable(message));
-    return 2;
-  };
-  // parse(), not process(): an unknown option or a missing value is bad input (exit status 2).
-  if (!parser.parse(QApplication::arguments())) return fail(parser.errorText());
-  if (parser.isSet("help")) {
-    std::fputs(qPrintable(parser.helpText()), stdout);
-    return 0;
-  }
-  if (!parser.positionalArguments().isEmpty()) return fail("unexpected argument \"" + parser.positionalArguments().first() + "\"");
-  const bool on_can = parser.isSet("can");  // wins over --sim (scripts/run.sh always passes --sim)
-  if (!on_can && parser.isSet("connect-timeout")) return fail("--connect-timeout needs --can");
-  if (on_can && parser.isSet("demo")) return fail("--demo runs on the simulated arm only (its pretension needs the cable tension, which CAN does not carry)");
-  double connect_timeout_s = 2.0;
-  if (parser.isSet("connect-timeout")) {
-    bool ok = false;
-    connect_timeout_s = parser.value("connect-timeout").toDouble(&ok);
-    if (!ok || !(connect_timeout_s > 0 && connect_timeout_s <= 60)) return fail("--connect-timeout: expected seconds in (0, 60]");
-  }
-  double after_s = 8.0;
-  if (parser.isSet("after-s")) {
-    bool ok = false;
-    after_s = parser.value("after-s").toDouble(&ok);
-    if (!ok || after_s < 0 || after_s > 600) return fail("--after-s: expected seconds in [0, 600]");
-  }
-  const QString preset = parser.value("preset");
-  const QString path_preset = parser.value("path");
-  if (!path_preset.isEmpty() && !cdhm::planning::namedPreset(path_preset.toStdString()))
-    return fail("--path: unknown path preset \"" + path_preset + "\" (known: " + QString::fromStdString(cdhm::planning::presetNames()) + ")");
-  if (!preset.isEmpty() && !cdhm::widgets::JointTargetPanel::presetNames().contains(preset))
-    return fail("--preset: unknown preset \"" + preset + "\" (known: " + cdhm::widgets::JointTargetPanel::presetNames().join(", ") + ")");
-
-  cdhm::io::ArmFile arm_file;
-  try {
-    arm_file = cdhm::io::loadArmFileWithBusMap(parser.isSet("arm") ? parser.value("arm").toStdString() : cdhm::io::defaultArmFilePath());
-  } catch (const cdhm::io::InputError& e) {
-    return fail(QString::fromStdString(e.what()));
-  }
+  Settings opt;
+  if (const int status = readSettings(parser, opt); status >= 0) return status;
+  const bool on_can = opt.on_can;
+  const QString& preset = opt.preset;
+  const QString& path_preset = opt.path_preset;
+  const QString& can_spec = opt.can_spec;
+  const cdhm::io::ArmFile& arm_file = opt.arm_file;
   const cdhm::model::ArmModel& arm = arm_file.model;
-  // On a CAN arm: the arm file's bus map placed on the given interfaces, checked before anything opens.
-  cdhm::console::CanTarget can_target;
-  cdhm::runtime::Session::ArmFactory factory = cdhm::runtime::Session::simulatedArm();
-  const QString can_spec = parser.value("can");
-  if (on_can) {
-    if (!arm_file.bus_map)
-      return fail("--can: " + QString::fromStdString(arm.source) + " has no can section (the buses, drives and boards)");
-    std::string error;
-    if (!cdhm::console::parseCanTarget(arm, *arm_file.bus_map, can_spec.toStdString(), connect_timeout_s, can_target, error))
-      return fail("--can " + QString::fromStdString(error));
-    cdhm::can::quietCanPluginLogging();
-    factory = cdhm::console::canArmFactory(*arm_file.bus_map, can_target);
-  }
+  cdhm::console::CanTarget& can_target = opt.can_target;
+  const double after_s = opt.after_s;
   // The language before any window exists: --lang, else the last one chosen, else the system's.
   cdhm::console::Language language;
   QSettings settings;
@@ -138,7 +185,7 @@ int main(int argc, char* argv[]) {
     if (parser.isSet("lang")) return fail("--lang: unknown language \"" + lang + "\" (known: " + cdhm::console::Language::available().join(", ") + ")");
     language.set("en");
   }
-  cdhm::runtime::Session session(arm, factory);
+  cdhm::runtime::Session session(arm, opt.factory);
   cdhm::console::ArmConnection connection(session, arm_file.bus_map, on_can ? &can_target : nullptr);
   cdhm::console::MainWindow window(session, &connection);
   window.setCurrentLanguage(language.current());
@@ -156,7 +203,6 @@ int main(int argc, char* argv[]) {
   if (on_can) std::fputs("cdhm-console: connected to the CAN arm\n", stderr);
   if (parser.isSet("record") && !session.startRecording(parser.value("record").toStdString(), error))
     return fail("--record: " + QString::fromStdString(error));
-  using K = cdhm::runtime::Command::Kind;
   cdhm::console::Demo demo(session, window);
   QObject::connect(&demo, &cdhm::console::Demo::message, window.eventLog(), &cdhm::widgets::EventLogWidget::addEvent);
   QObject::connect(&connection, &cdhm::console::ArmConnection::aboutToSwitch, &demo, &cdhm::console::Demo::stop);
@@ -168,29 +214,7 @@ int main(int argc, char* argv[]) {
   if (parser.isSet("demo")) {
     demo.start();
   } else if (screenshot || parser.isSet("run")) {
-    // An arm that measures no tension (CAN) is latched as found (pretensioned beforehand).
-    session.post(cdhm::runtime::Command::of(session.capabilities().measures_tension ? K::kPretension : K::kLatch));
-    session.post(cdhm::runtime::Command::of(K::kStart));
-    // The preset starts once the arm runs (after the pretension), not at a guessed time.
-    if (!preset.isEmpty())
-      QObject::connect(&session, &cdhm::runtime::Session::snapshotUpdated, &window, [&, started = false](const cdhm::runtime::ArmSnapshot& s) mutable {
-        if (started || s.state != cdhm::runtime::State::kRunning) return;
-        started = true;
-        window.targets()->startPreset(preset);
-      });
-    // Likewise the path: moved to its first pose, then traced.
-    if (!path_preset.isEmpty())
-      QObject::connect(&session, &cdhm::runtime::Session::snapshotUpdated, &window, [&, stage = 0](const cdhm::runtime::ArmSnapshot& s) mutable {
-        if (s.state != cdhm::runtime::State::kRunning) return;
-        cdhm::widgets::TrajectoryPanel* panel = window.trajectoryPanel();
-        if (stage == 0) {
-          session.setTargets(panel->firstPose());
-          stage = 1;
-        } else if (stage == 1 && (s.angles_rad - panel->firstPose()).cwiseAbs().maxCoeff() < 0.2 * std::numbers::pi / 180) {
-          session.post(cdhm::runtime::Command::of(K::kPathStart));
-          stage = 2;
-        }
-      });
+    startAtLaunch(session, window, preset, path_preset);
   }
   if (screenshot) {
     const QString file = parser.value("screenshot");

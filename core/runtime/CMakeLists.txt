@@ -23,5 +23,5 @@ add_library(cdhm::runtime ALIAS cdhm_runtime)
 target_link_libraries(cdhm_runtime PUBLIC cdhm::control cdhm::sim cdhm::io cdhm::planning Qt6::Core Threads::Threads)
 target_compile_definitions(cdhm_runtime PRIVATE CDHM_PROGRAM_VERSION="${PROJECT_VERSION}")
 # The Arm over CAN (CanArm): the CANopen master of the drives and sensor boards on cdhm::can_bus.
-target_sources(cdhm_runtime PRIVATE can_arm.cpp)
+target_sources(cdhm_runtime PRIVATE can_arm.cpp can_arm_connect.cpp)
 target_link_libraries(cdhm_runtime PUBLIC cdhm::can_bus)

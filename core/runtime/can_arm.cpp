@@ -18,28 +18,26 @@
 #include "core/can/sensor_pdo.h"
 
 namespace cdhm::runtime {
-namespace {
 
 using can::SteadyClock;
 
-SteadyClock::time_point after(double s) {
-  return SteadyClock::now() +
-         std::chrono::duration_cast<SteadyClock::duration>(std::chrono::duration<double>(s));
-}
-
-std::string percent(double fraction) {
+std::string CanArm::percent(double fraction) {
   char b[32];
   std::snprintf(b, sizeof b, "%.1f %%", 100.0 * fraction);
   return b;
 }
 
-std::string hex(std::uint32_t v, int digits) {
+std::string CanArm::hex(std::uint32_t v, int digits) {
   char b[16];
   std::snprintf(b, sizeof b, "0x%0*X", digits, v);
   return b;
 }
 
-}  // namespace
+// A deadline `s` seconds from now (the waits of the cycle and of connect).
+SteadyClock::time_point CanArm::after(double s) {
+  return SteadyClock::now() +
+         std::chrono::duration_cast<SteadyClock::duration>(std::chrono::duration<double>(s));
+}
 
 CanArm::CanArm(const model::ArmModel& arm, const can::BusMap& map, const can::BusLayout& layout,
                std::unique_ptr<can::FrameTransport> transport, CanArmOptions options)
@@ -92,34 +90,6 @@ CanArm::CanArm(const model::ArmModel& arm, const can::BusMap& map, const can::Bu
 
 CanArm::~CanArm() { disconnect(); }
 
-void CanArm::disconnect() {
-  if (!m_transport) return;
-  if (m_running) {
-    m_running = false;
-    // Disable every drive: the leadscrews hold where they are.
-    for (std::size_t i = 0; i < m_map.drives.size(); ++i)
-      m_transport->send(m_nodes[i].interface,
-                        can::encodeControlword(m_nodes[i].node, can::controlword::kShutdown));
-    m_transport->flush();
-    // No heartbeat monitoring, then pre-operational: nothing faults when the console goes away.
-    std::vector<std::vector<Sdo>> off(m_map.drives.size());
-    for (std::size_t i = 0; i < m_map.drives.size(); ++i) {
-      const can::SdoWrite w{can::epos2_object::kConsumerHeartbeat, 1, 4, 0};
-      off[i].push_back({can::sdoDownload(m_nodes[i].node, w), false, w});
-    }
-    std::string ignored;
-    const double timeout = m_opt.response_timeout_s;
-    m_opt.response_timeout_s = std::min(timeout, 0.2);
-    runSdo(off, ignored);
-    m_opt.response_timeout_s = timeout;
-    for (const CanNodeStatus& s : m_nodes)
-      m_transport->send(s.interface, can::encodeNmt(can::NmtCommand::kEnterPreOperational, s.node));
-    m_transport->flush();
-    m_transport->setHeartbeat(can::kConsoleNodeId, can::NmtState::kOperational, 0);
-  }
-  m_transport->close();
-}
-
 int CanArm::nodeIndex(int interface, std::uint8_t node) const {
   if (interface < 0 || interface >= static_cast<int>(m_lookup.size()) || node > 127) return -1;
   return m_lookup[static_cast<std::size_t>(interface)][node];
@@ -134,43 +104,6 @@ std::string CanArm::describe(int i) const {
   const std::string& bus = m_map.buses[static_cast<std::size_t>(s.bus)].name;
   const std::string& iface = m_layout.interfaces[static_cast<std::size_t>(s.interface)].log_name;
   return who + " on " + bus + (bus == iface ? "" : " (interface " + iface + ")");
-}
-
-bool parseCanArmTarget(const can::BusMap& map, const std::string& spec, double rate_hz,
-                       double connect_timeout_s, CanArmTarget& target, std::string& error) {
-  target = {};
-  target.spec = spec;
-  if (!(connect_timeout_s > 0 && connect_timeout_s <= 60)) {
-    error = "the connect timeout must be in (0, 60] s";
-    return false;
-  }
-  target.connect_timeout_s = connect_timeout_s;
-  if (!can::parseBusLayout(spec, map, target.layout, error)) return false;  // names the spec's part
-  if (!CanArm::checkBusLoad(map, target.layout, rate_hz, kMaxBusLoad, target.bus_load_report)) {
-    error = "\"" + spec + "\": " + CanArm::overloadText(rate_hz, target.bus_load_report);
-    return false;
-  }
-  const std::vector<can::InterfaceLoad> loads = can::interfaceLoads(map, target.layout, rate_hz, kMaxBusLoad);
-  for (std::size_t i = 0; i < loads.size() && i < target.layout.interfaces.size(); ++i) {
-    char load[32];
-    std::snprintf(load, sizeof load, " %.1f %%", 100.0 * loads[i].load_fraction);
-    target.bus_load_summary += (i ? ", " : "") + target.layout.interfaces[i].log_name + load;
-  }
-  return true;
-}
-
-std::unique_ptr<CanArm> makeCanArm(const model::ArmModel& arm, const can::BusMap& map,
-                                   const CanArmTarget& target) {
-  can::quietCanPluginLogging();
-  can::QtCanTransport::Options t;
-  t.plugin = target.layout.plugin;
-  t.interfaces = target.layout.interfaces;
-  t.connect_timeout_s = target.connect_timeout_s;
-  t.log_path = target.log_path;
-  CanArmOptions o;
-  o.rate_hz = arm.controller.rate_hz;
-  o.max_bus_load = kMaxBusLoad;
-  return std::make_unique<CanArm>(arm, map, target.layout, std::make_unique<can::QtCanTransport>(t), o);
 }
 
 std::string CanArm::overloadText(double rate_hz, const std::string& report) {
@@ -506,231 +439,6 @@ void CanArm::write(double, const ArmCommand& command) {
   m_write_flush_us = can::steadyMicros(SteadyClock::now());
   m_transport->flush();
   ++m_flush_calls;
-}
-
-// ---- connect
-// --------------------------------------------------------------------------------------
-
-bool CanArm::waitBootUps(std::string& error) {
-  std::fill(m_booted.begin(), m_booted.end(), false);
-  // Reset every node's communication: it forgets its PDO setup and answers with a boot-up.
-  for (const CanNodeStatus& s : m_nodes)
-    m_transport->send(s.interface, can::encodeNmt(can::NmtCommand::kResetCommunication, s.node));
-  m_transport->flush();
-  ++m_flush_calls;
-  const SteadyClock::time_point deadline = after(m_opt.response_timeout_s * 2);
-  can::ReceivedFrame rf;
-  auto all = [&] {
-    return std::all_of(m_booted.begin(), m_booted.end(), [](bool b) { return b; });
-  };
-  while (!all() && m_transport->receive(rf, deadline)) handle(rf, false);
-  if (all()) return true;
-  std::string missing;
-  int n = 0;
-  for (std::size_t i = 0; i < m_nodes.size(); ++i)
-    if (!m_booted[i] && n++ < 4)
-      missing += (missing.empty() ? "" : ", ") + describe(static_cast<int>(i));
-  if (n > 4) missing += " and " + std::to_string(n - 4) + " more";
-  char t[32];
-  std::snprintf(t, sizeof t, "%.1f s", m_opt.response_timeout_s * 2);
-  error = "no boot-up within " + std::string(t) + " after NMT reset communication from " + missing +
-          (m_layout.plugin == "virtualcan"
-               ? ": is cdhm-armsim running on the same virtual interfaces (and started first, so "
-                 "that it hosts the bus)?"
-               : ": is it powered and wired, with the node id and the bitrate of the arm file?");
-  return false;
-}
-
-bool CanArm::runSdo(std::vector<std::vector<Sdo>>& per_drive, std::string& error) {
-  const std::size_t n = per_drive.size();
-  std::vector<std::size_t> next(n, 0);
-  std::vector<SteadyClock::time_point> sent(n);
-  auto sendNext = [&](std::size_t d) {
-    if (next[d] >= per_drive[d].size()) return;
-    const can::Result<can::Frame> f = can::encodeSdoRequest(per_drive[d][next[d]].request);
-    if (f.ok()) m_transport->send(m_nodes[d].interface, *f);
-    sent[d] = SteadyClock::now();
-  };
-  for (std::size_t d = 0; d < n; ++d) sendNext(d);
-  m_transport->flush();
-  ++m_flush_calls;
-  can::ReceivedFrame rf;
-  while (true) {
-    // The oldest outstanding request decides the deadline.
-    std::size_t oldest = n;
-    for (std::size_t d = 0; d < n; ++d)
-      if (next[d] < per_drive[d].size() && (oldest == n || sent[d] < sent[oldest])) oldest = d;
-    if (oldest == n) return true;
-    const SteadyClock::time_point deadline =
-        sent[oldest] + std::chrono::duration_cast<SteadyClock::duration>(
-                           std::chrono::duration<double>(m_opt.response_timeout_s));
-    if (!m_transport->receive(rf, deadline)) {
-      const Sdo& s = per_drive[oldest][next[oldest]];
-      error = describe(static_cast<int>(oldest)) + ": no answer to SDO " +
-              (s.request.kind == can::SdoRequestKind::kUpload ? "read of " : "write of ") +
-              hex(s.request.index, 4) + ":" + hex(s.request.subindex, 2).substr(2);
-      return false;
-    }
-    const can::Result<can::CobId> cob = can::classifyCobId(rf.frame.id);
-    const int i = cob.ok() && cob->function == can::Function::kSdoResponse
-                      ? nodeIndex(rf.bus, cob->node)
-                      : -1;
-    if (i < 0 || static_cast<std::size_t>(i) >= n ||
-        next[static_cast<std::size_t>(i)] >= per_drive[static_cast<std::size_t>(i)].size()) {
-      handle(rf, false);
-      continue;
-    }
-    const std::size_t d = static_cast<std::size_t>(i);
-    const Sdo& s = per_drive[d][next[d]];
-    const std::string what =
-        (s.request.kind == can::SdoRequestKind::kUpload ? "read of " : "write of ") +
-        hex(s.request.index, 4) + ":" + hex(s.request.subindex, 2).substr(2);
-    const can::Result<can::SdoResponse> r = can::decodeSdoResponse(rf.frame, s.request);
-    if (!r.ok()) {
-      error = describe(i) + ": SDO " + what + ": " + std::string(r.reason());
-      return false;
-    }
-    if (r->kind == can::SdoResponseKind::kAbort) {
-      error = describe(i) + ": SDO " + what +
-              (s.request.kind == can::SdoRequestKind::kDownload
-                   ? " = " + std::to_string(s.request.value)
-                   : "") +
-              " refused: abort " + hex(r->abort_code, 8) + " (" +
-              std::string(can::sdoAbortMeaning(r->abort_code)) + ")";
-      return false;
-    }
-    if (s.read_back && !can::readBackMatches(s.written, *r)) {
-      error = describe(i) + ": " + hex(s.request.index, 4) + ":" +
-              hex(s.request.subindex, 2).substr(2) + " reads back " + hex(r->value, 8) +
-              " after writing " + hex(s.written.value, 8) +
-              ": the drive did not take its configuration";
-      return false;
-    }
-    ++next[d];
-    sendNext(d);
-    m_transport->flush();
-    ++m_flush_calls;
-  }
-}
-
-bool CanArm::stepControlword(std::uint16_t cw, std::uint16_t expect, const char* what,
-                             std::string& error) {
-  // Preload every setpoint with the actual position, then the controlword (applied on receipt).
-  for (std::size_t i = 0; i < m_map.drives.size(); ++i) {
-    m_last_sent[i] = m_nodes[i].position_counts;
-    m_transport->send(m_nodes[i].interface,
-                      can::encodePositionSetpoint(m_nodes[i].node, m_last_sent[i]));
-    m_transport->send(m_nodes[i].interface, can::encodeControlword(m_nodes[i].node, cw));
-  }
-  m_transport->flush();
-  ++m_flush_calls;
-  sendSync();
-  if (collect(m_opt.response_timeout_s) > 0) {
-    error = "no feedback after " + std::string(what) + " from " + missingList();
-    return false;
-  }
-  if (expect == 0xFFFF) return true;
-  for (std::size_t i = 0; i < m_map.drives.size(); ++i) {
-    const std::uint16_t sw = m_nodes[i].statusword;
-    if ((sw & 0x6F) != expect) {
-      error = describe(static_cast<int>(i)) + ": after " + what + " the statusword is " +
-              hex(sw, 4) + " (" + std::string(can::driveStateName(can::driveState(sw))) +
-              "), expected " + hex(expect, 2) + " under mask 0x6F";
-      return false;
-    }
-  }
-  return true;
-}
-
-bool CanArm::enableDrives(std::string& error) {
-  // One SYNC: every node answers, and the actual positions are known.
-  sendSync();
-  if (collect(m_opt.response_timeout_s) > 0) {
-    error = "no feedback after NMT start from " + missingList();
-    return false;
-  }
-  // Drives in Fault: fault reset (0x00, then the rising edge 0x80).
-  bool any_fault = false;
-  for (std::size_t i = 0; i < m_map.drives.size(); ++i)
-    any_fault |= can::driveState(m_nodes[i].statusword) == can::DriveState::kFault;
-  if (any_fault) {
-    if (!stepControlword(can::controlword::kDisableVoltage, 0xFFFF, "disable voltage", error))
-      return false;
-    if (!stepControlword(can::controlword::kFaultReset, 0xFFFF, "fault reset", error)) return false;
-    for (std::size_t i = 0; i < m_map.drives.size(); ++i)
-      if (can::driveState(m_nodes[i].statusword) == can::DriveState::kFault) {
-        error = describe(static_cast<int>(i)) + " stays in Fault after a fault reset (statusword " +
-                hex(m_nodes[i].statusword, 4) + "): its cause persists";
-        return false;
-      }
-  }
-  // Shutdown → switch on → enable operation, each step with the setpoint preloaded at the actual
-  // position so that enabling moves nothing.
-  return stepControlword(can::controlword::kShutdown, 0x21, "shutdown (0x06)", error) &&
-         stepControlword(can::controlword::kSwitchOn, 0x23, "switch on (0x07)", error) &&
-         stepControlword(can::controlword::kEnableOperation, 0x27, "enable operation (0x0F)",
-                         error);
-}
-
-bool CanArm::connect(std::string& error) {
-  if (m_running) return true;
-  if (m_transport->busCount() != static_cast<int>(m_layout.interfaces.size())) {
-    error = "the transport has " + std::to_string(m_transport->busCount()) +
-            " interfaces, the layout " + std::to_string(m_layout.interfaces.size());
-    return false;
-  }
-  // The bus budget first: nothing is sent at a rate the buses cannot carry.
-  std::string report;
-  if (!checkBusLoad(m_map, m_layout, m_opt.rate_hz, m_opt.max_bus_load, report)) {
-    char rate[32];
-    std::snprintf(rate, sizeof rate, "%.0f Hz", m_opt.rate_hz);
-    error = std::string("refused: the control rate ") + rate + " exceeds " +
-            percent(m_opt.max_bus_load) + " worst-case bus load on some interface: " + report +
-            ". Lower the rate or spread the buses over more interfaces.";
-    return false;
-  }
-  if (!m_transport->open(error)) return false;
-  m_transport->setHeartbeat(can::kConsoleNodeId, can::NmtState::kOperational,
-                            can::kConsoleHeartbeatPeriodS);
-  drain();
-  if (!waitBootUps(error)) return false;
-
-  // Configure every drive, then read every object back.
-  std::vector<std::vector<Sdo>> per_drive(m_map.drives.size());
-  for (std::size_t i = 0; i < m_map.drives.size(); ++i) {
-    can::Epos2Config c;
-    c.max_following_error_counts =
-        static_cast<std::uint32_t>(std::llround(m_map.drive.max_following_error_m * m_cpm[i]));
-    c.continuous_current_limit_mA = m_map.drive.continuous_current_mA;
-    c.output_current_limit_mA = m_map.drive.peak_current_mA;
-    c.min_position_counts = m_limit_min[i];
-    c.max_position_counts = m_limit_max[i];
-    const can::Result<std::vector<can::SdoWrite>> writes =
-        can::epos2Configuration(m_nodes[i].node, c);
-    if (!writes.ok()) {
-      error = describe(static_cast<int>(i)) +
-              ": cannot build its configuration: " + std::string(writes.reason());
-      return false;
-    }
-    for (const can::SdoWrite& w : *writes)
-      per_drive[i].push_back({can::sdoDownload(m_nodes[i].node, w), false, w});
-    for (const can::SdoWrite& w : can::finalObjectValues(*writes))
-      per_drive[i].push_back({can::sdoUpload(m_nodes[i].node, w.index, w.subindex), true, w});
-  }
-  if (!runSdo(per_drive, error)) return false;
-
-  // Start every node, then enable the drives without a jump.
-  for (const CanNodeStatus& s : m_nodes)
-    m_transport->send(s.interface, can::encodeNmt(can::NmtCommand::kStart, s.node));
-  m_transport->flush();
-  ++m_flush_calls;
-  if (!enableDrives(error)) return false;
-  for (CanNodeStatus& s : m_nodes) {
-    s.last_heartbeat_cycle = std::max(s.last_heartbeat_cycle, m_counters.cycles);
-    s.missed_in_a_row = 0;
-  }
-  m_running = true;
-  return true;
 }
 
 }  // namespace cdhm::runtime

@@ -156,6 +156,9 @@ class CanArm : public Arm {
     bool read_back = false;
     can::SdoWrite written;
   };
+  static can::SteadyClock::time_point after(double s);
+  static std::string percent(double fraction);          // "45.5 %"
+  static std::string hex(std::uint32_t v, int digits);  // "0x0045"
   void handle(const can::ReceivedFrame& rf, bool in_window);
   void handleFeedback(int i, const can::Frame& f, bool in_window, std::int64_t t_us);
   void raise(ArmFault::Kind kind, int node_index, int interface, const char* fmt, ...);

@@ -33,6 +33,7 @@
 #include "widgets/event_log_widget.h"
 #include "widgets/joint_target_panel.h"
 #include "widgets/operation_panel.h"
+#include "tests/support/console_window.h"
 #include "tests/support/qt_wait.h"
 #include "tests/support/run_program.h"
 
@@ -48,17 +49,10 @@ using test::waitFor;
 QString interfacesOf(const std::string& spec) { return QString::fromStdString(spec).section(':', 1); }
 
 // The console as main() builds it, on the simulated arm, with the Arm menu.
-struct Console {
-  Console()
-      : session(test::shippedArm().model, runtime::Session::simulatedArm()),
-        connection(session, test::shippedArm().bus_map),
-        window(session, &connection) {
-    window.resize(1400, 900);
-    window.show();
-    std::string error;
-    EXPECT_TRUE(session.start(error)) << error;
+struct Console : test::ConsoleWindow {
+  Console() : ConsoleWindow(test::shippedArm().model, runtime::Session::simulatedArm(), test::shippedArm().bus_map) {
+    start();
   }
-  const runtime::ArmSnapshot& snap() const { return session.snapshot(); }
   QString busStatus() const {
     QStringList texts;
     for (const QLabel* l : window.statusBar()->findChildren<QLabel*>()) texts << l->text();
@@ -75,9 +69,6 @@ struct Console {
     QTest::mouseClick(d->button("connect"), Qt::LeftButton);  // returns once connected or refused
     return d;
   }
-  runtime::Session session;
-  ArmConnection connection;
-  MainWindow window;
 };
 
 TEST(ConsoleOnCan, TheDialogSwitchesToArmsimFromTheStartupStateAndBackToTheSimulatedArm) {
@@ -94,7 +85,7 @@ TEST(ConsoleOnCan, TheDialogSwitchesToArmsimFromTheStartupStateAndBackToTheSimul
   ASSERT_NE(c.session.truth(), nullptr);
 
   widgets::ConnectionDialog* d = c.connectThroughTheDialog(interfacesOf(sim.spec()));
-  ASSERT_TRUE(c.connection.onCan()) << d->statusText().toStdString() << "\n" << sim.output().toStdString();
+  ASSERT_TRUE(c.connection->onCan()) << d->statusText().toStdString() << "\n" << sim.output().toStdString();
   EXPECT_TRUE(d->statusText().contains("Connected to the CAN arm on " + QString::fromStdString(sim.spec())))
       << d->statusText().toStdString();
   EXPECT_TRUE(d->armText().contains("CAN arm")) << d->armText().toStdString();
@@ -132,7 +123,7 @@ TEST(ConsoleOnCan, TheDialogSwitchesToArmsimFromTheStartupStateAndBackToTheSimul
 
   // Simulated arm: the CAN arm released cleanly, the simulated arm from its startup state.
   QTest::mouseClick(d->button("simulatedArm"), Qt::LeftButton);
-  EXPECT_FALSE(c.connection.onCan());
+  EXPECT_FALSE(c.connection->onCan());
   EXPECT_NE(c.session.truth(), nullptr);
   EXPECT_TRUE(d->armText().contains("simulated arm")) << d->armText().toStdString();
   EXPECT_TRUE(c.busStatus().contains("n/a (simulated arm)")) << c.busStatus().toStdString();
@@ -162,7 +153,7 @@ TEST(ConsoleOnCan, TheBusKilledTheBannerAsksForAReconnectNothingFloodsAndAReconn
   ASSERT_TRUE(sim->start()) << sim->output().toStdString();
   Console c;
   widgets::ConnectionDialog* d = c.connectThroughTheDialog(interfacesOf(sim->spec()));
-  ASSERT_TRUE(c.connection.onCan()) << d->statusText().toStdString();
+  ASSERT_TRUE(c.connection->onCan()) << d->statusText().toStdString();
   ASSERT_TRUE(waitFor([&] { return c.window.operation()->button("enable")->isEnabled(); }, 10));
   QTest::mouseClick(c.window.operation()->button("enable"), Qt::LeftButton);
   ASSERT_TRUE(waitFor([&] { return c.snap().state == runtime::State::kReady; }, 10));
@@ -199,7 +190,7 @@ TEST(ConsoleOnCan, TheBusKilledTheBannerAsksForAReconnectNothingFloodsAndAReconn
   test::Armsim again;
   ASSERT_TRUE(again.start()) << again.output().toStdString();
   d = c.connectThroughTheDialog(interfacesOf(again.spec()));
-  ASSERT_TRUE(c.connection.onCan()) << d->statusText().toStdString();
+  ASSERT_TRUE(c.connection->onCan()) << d->statusText().toStdString();
   ASSERT_TRUE(waitFor([&] { return c.snap().state == runtime::State::kConnected && c.snap().sequence > 10; }, 10))
       << runtime::stateName(c.snap().state) << ": " << c.snap().fault.text.data();
   EXPECT_TRUE(c.window.operation()->bannerText().isEmpty());
@@ -213,7 +204,7 @@ TEST(ConsoleOnCan, AnArmThatDoesNotAnswerLeavesTheConsoleOnTheSimulatedArmWithTh
   Console c;  // no cdhm-armsim on this port: the bus is there, no node answers
   const std::string base = "tcp://127.0.0.1:" + std::to_string(test::freePort());
   widgets::ConnectionDialog* d = c.connectThroughTheDialog(QString::fromStdString(base + "/can0," + base + "/can1"));
-  EXPECT_FALSE(c.connection.onCan());
+  EXPECT_FALSE(c.connection->onCan());
   const QString status = d->statusText();
   EXPECT_TRUE(status.contains("Not connected to virtualcan:" + QString::fromStdString(base))) << status.toStdString();
   EXPECT_TRUE(status.contains("no boot-up")) << status.toStdString();
@@ -227,7 +218,7 @@ TEST(ConsoleOnCan, AnArmThatDoesNotAnswerLeavesTheConsoleOnTheSimulatedArmWithTh
 
   // A channel virtualcan does not have (three interfaces for four buses: can0, can0, can1, can2).
   d = c.connectThroughTheDialog(QString::fromStdString(base + "/can0," + base + "/can1," + base + "/can2"));
-  EXPECT_FALSE(c.connection.onCan());
+  EXPECT_FALSE(c.connection->onCan());
   EXPECT_TRUE(d->statusText().contains("virtualcan:" + QString::fromStdString(base) + "/can2")) << d->statusText().toStdString();
   EXPECT_TRUE(d->statusText().contains("only the channels can0 and can1")) << d->statusText().toStdString();
 }

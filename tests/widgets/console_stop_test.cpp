@@ -15,6 +15,7 @@
 #include "demo.h"
 #include "main_window.h"
 #include "tests/support/faulty_arm.h"
+#include "tests/support/console_window.h"
 #include "tests/support/qt_wait.h"
 #include "tests/support/test_arm.h"
 #include "widgets/event_log_widget.h"
@@ -32,39 +33,19 @@ using test::waitFor;
 enum class Stop { kEStopKey, kFault, kHold };
 const char* stopName(Stop s) { return s == Stop::kEStopKey ? "E-STOP (Esc)" : s == Stop::kFault ? "fault" : "Hold"; }
 
-struct Console {
+// On test::FaultyArm, so that a fault can be injected.
+struct Console : test::ConsoleWindow {
   Console()
-      : session(test::defaultArm(),
-                [this](const model::ArmModel& m) {
-                  auto a = std::make_unique<test::FaultyArm>(m);
-                  arm = a.get();
-                  return a;
-                }),
-        window(session) {
-    window.resize(1600, 1000);
-    window.show();
-    QApplication::setActiveWindow(&window);
-    std::string error;
-    EXPECT_TRUE(session.start(error)) << error;
-  }
-  const runtime::ArmSnapshot& snap() const { return session.snapshot(); }
-  QPushButton* button(const char* name) const { return window.findChild<QPushButton*>(name); }
-  void click(const char* name) {
-    QPushButton* b = button(name);
-    ASSERT_NE(b, nullptr) << name;
-    ASSERT_TRUE(waitFor([&] { return b->isEnabled(); }, 10)) << name << " stays disabled";
-    QTest::mouseClick(b, Qt::LeftButton);
-  }
-  void enableAndStart() {
-    click("enable");
-    ASSERT_TRUE(waitFor([&] { return snap().state == S::kReady; }, 10));
-    click("start");
-    ASSERT_TRUE(waitFor([&] { return snap().state == S::kRunning; }, 10));
+      : ConsoleWindow(test::defaultArm(),
+                      [](const model::ArmModel& m) { return std::make_unique<test::FaultyArm>(m); }, std::nullopt,
+                      QSize(1600, 1000)),
+        faulty(static_cast<test::FaultyArm*>(arm)) {
+    start();
   }
   void stop(Stop how) {
     switch (how) {
       case Stop::kEStopKey: QTest::keyClick(window.targets()->spinBox(1, model::Axis::kAlpha), Qt::Key_Escape); break;
-      case Stop::kFault: arm->injectFault(17, 0, "no feedback from drive 17 for 3 cycles"); break;
+      case Stop::kFault: faulty->injectFault(17, 0, "no feedback from drive 17 for 3 cycles"); break;
       case Stop::kHold: click("hold"); break;
     }
     const S want = how == Stop::kEStopKey ? S::kEStopped : how == Stop::kFault ? S::kFault : S::kHolding;
@@ -123,9 +104,7 @@ struct Console {
       ASSERT_NEAR(shown, pose[k] / kDeg, 0.006) << what << ": editor " << k;
     }
   }
-  test::FaultyArm* arm = nullptr;
-  runtime::Session session;
-  MainWindow window;
+  test::FaultyArm* faulty;
 };
 
 class StopDuringPreset : public ::testing::TestWithParam<Stop> {};

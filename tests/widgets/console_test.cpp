@@ -16,6 +16,7 @@
 
 #include "main_window.h"
 #include "tests/support/faulty_arm.h"
+#include "tests/support/console_window.h"
 #include "tests/support/qt_wait.h"
 #include "tests/support/realtime_canary.h"
 #include "tests/support/test_arm.h"
@@ -35,17 +36,11 @@ using K = runtime::Command::Kind;
 
 using test::waitFor;
 
-struct Console {
+struct Console : test::ConsoleWindow {
   explicit Console(runtime::Session::ArmFactory factory = runtime::Session::simulatedArm())
-      : session(test::defaultArm(), factory), window(session) {
-    window.resize(1400, 900);
-    window.show();
-    std::string error;
-    EXPECT_TRUE(session.start(error)) << error;
+      : ConsoleWindow(test::defaultArm(), std::move(factory)) {
+    start();
   }
-  const runtime::ArmSnapshot& snap() const { return session.snapshot(); }
-  runtime::Session session;
-  MainWindow window;
 };
 
 TEST(Console, APathPresetFeedsTheArmAndThePanelShowsProgressAndDeviation) {

@@ -27,6 +27,7 @@
 #include "widgets/operation_panel.h"
 #include "widgets/replay_bar.h"
 #include "widgets/trajectory_panel.h"
+#include "tests/support/console_window.h"
 #include "tests/support/qt_wait.h"
 
 namespace cdhm::console {
@@ -38,17 +39,11 @@ using test::waitFor;
 
 // The live console on the simulated arm, running, and a recording of joint 1 stepping over 260
 // control cycles (2.6 s of control time, however long an instrumented build takes for them).
-struct Replaying {
-  Replaying() : session(test::defaultArm(), runtime::Session::simulatedArm()), window(session) {
-    window.resize(1400, 900);
-    window.show();
+struct Replaying : test::ConsoleWindow {
+  Replaying() : ConsoleWindow(test::defaultArm(), runtime::Session::simulatedArm()) {
+    start();
+    enableAndStart();
     std::string error;
-    EXPECT_TRUE(session.start(error)) << error;
-    EXPECT_TRUE(waitFor([&] { return window.operation()->button("enable")->isEnabled(); }, 5));
-    QTest::mouseClick(window.operation()->button("enable"), Qt::LeftButton);
-    EXPECT_TRUE(waitFor([&] { return session.snapshot().state == runtime::State::kReady; }, 5));
-    QTest::mouseClick(window.operation()->button("start"), Qt::LeftButton);
-    EXPECT_TRUE(waitFor([&] { return session.snapshot().state == runtime::State::kRunning; }, 5));
     dir = tmp.path() + "/rec";
     EXPECT_TRUE(session.startRecording(dir.toStdString(), error)) << error;
     Eigen::VectorXd t = Eigen::VectorXd::Zero(session.model().angles());
@@ -59,8 +54,6 @@ struct Replaying {
     EXPECT_TRUE(waitFor([&] { return session.snapshot().loop.cycles >= from + 260; }, 60));
     session.stopRecording();
   }
-  runtime::Session session;
-  MainWindow window;
   QTemporaryDir tmp;
   QString dir;
 };

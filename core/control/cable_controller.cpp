@@ -287,7 +287,6 @@ double CableController::commonModeShift(double eps_hi, double eps_lo, double wan
 void CableController::update(double dt_s, const Eigen::Ref<const Eigen::VectorXd>& angles_rad,
                              const Eigen::Ref<const Eigen::VectorXd>& desired_rad,
                              const Eigen::Ref<const Eigen::VectorXd>& motor_m) {
-  const int n_joints = m_arm.joints();
   const model::ControllerParams& p = m_params;
   const bool ff = p.type == model::ControllerType::kPullerFollowerFf;
   // 4. Elongations, Eq. (9): ε_j = l_jm − (L_j(θ_0) − L_j(θ)).
@@ -296,9 +295,20 @@ void CableController::update(double dt_s, const Eigen::Ref<const Eigen::VectorXd
   m_eps = m_lm - (m_path0 - m_path);
   // puller-follower-ff: the feedback acts on the error from the response expected of the reference.
   if (ff) updateReference(dt_s, angles_rad, desired_rad);
+  angleTargets(dt_s, angles_rad, desired_rad, ff);
+  drivingLengths(dt_s, angles_rad, ff);
+  // 3 and 5. Roles and motor increments, Eq. (10)–(11).
+  if (ff) motorIncrementsFf(dt_s);
+  else motorIncrementsPaper(dt_s, p.type == model::ControllerType::kAngleOnly);
+  limitAndCommand(dt_s);
+}
+
+void CableController::angleTargets(double dt_s, const Eigen::Ref<const Eigen::VectorXd>& angles_rad,
+                                   const Eigen::Ref<const Eigen::VectorXd>& desired_rad, bool ff) {
+  const model::ControllerParams& p = m_params;
   const double a_fb = p.fb_filter_time_s > 0.0 ? 1.0 - std::exp(-dt_s / p.fb_filter_time_s) : 1.0;
   // 1. Dead-zoned angle errors; θ* = θ + e, kept inside the soft limits.
-  for (int i = 0; i < n_joints; ++i) {
+  for (int i = 0; i < m_arm.joints(); ++i) {
     for (int axis = 0; axis < 2; ++axis) {
       const int k = 2 * i + axis;
       const double dz = axis == 0 ? p.dead_zone_alpha_rad : p.dead_zone_beta_rad;
@@ -313,6 +323,10 @@ void CableController::update(double dt_s, const Eigen::Ref<const Eigen::VectorXd
       m_theta_star[k] = std::clamp(angles_rad[k] + e, -p.soft_limit_rad, p.soft_limit_rad);
     }
   }
+}
+
+void CableController::drivingLengths(double dt_s, const Eigen::Ref<const Eigen::VectorXd>& angles_rad, bool ff) {
+  const model::ControllerParams& p = m_params;
   // 2. Driving lengths over every joint each cable passes: Δl_jθ = k_θ·dt·(L_j(θ) − L_j(θ*)).
   if (!ff) {
     model::cablePathLengths(m_arm, m_theta_star, m_path_star);
@@ -325,51 +339,55 @@ void CableController::update(double dt_s, const Eigen::Ref<const Eigen::VectorXd
     m_dl_theta.noalias() = (-p.k_theta_per_s * dt_s) * (m_jac * m_err);
     m_dl_theta += m_dl_ff;
   }
-  // 3 and 5. Roles and motor increments, Eq. (10)–(11).
-  const bool angle_only = p.type == model::ControllerType::kAngleOnly;
-  if (ff) {
-    // puller-follower-ff: pullers and followers take their driving lengths. Each triple's
-    // elongation is regulated in its common mode, the one motion of its three cables that changes
-    // their tension but not the joint's torque (so this loop cannot fight the angle loop). The
-    // differences between the three elongations are the torque balance's (a joint held against the
-    // geometric stiffness or gravity needs a tighter follower and a looser puller); the common mode
-    // takes the followers' mean ε to ε_d, as the paper asks, as far as that keeps every cable of the
-    // triple within ε_d ± ff_eps_band_m (commonModeShift), and never takes a cable below T_min by
-    // Hooke's law. While a follower pays out it still pays out at least half of what the kinematics
-    // asks (Eq. 11). At rest the regulation goes on with the roles the motion left: regulating only
-    // while a follower moves, as the paper's law does, left joint 6's follower at −1.4 mm after the
-    // six-joint sequence.
-    for (int i = 0; i < n_joints; ++i) {
-      double floor = -1e300, bound = 1e300, follower_eps = 0.0;
-      double eps_lo = 1e300, eps_hi = -1e300;
-      int followers = 0;
-      for (int local = 0; local < 3; ++local) {
-        const int j = m_arm.jointCable(i, local);
-        const double dl = m_dl_theta[j];
-        // A cable keeps its role while its driving length is below kRoleHoldSpeedMS·dt either way,
-        // so a role changes with the motion, not with the feedback's small corrections at rest.
-        if (dl > kRoleHoldSpeedMS * dt_s) m_roles[j] = CableRole::kPuller;
-        else if (dl < -kRoleHoldSpeedMS * dt_s) m_roles[j] = CableRole::kFollower;
-        floor = std::max(floor, (p.ff_min_tension_N - m_tension0[j]) * m_stiff_inv[j] - m_eps[j]);
-        eps_lo = std::min(eps_lo, m_eps[j]);
-        eps_hi = std::max(eps_hi, m_eps[j]);
-        if (m_roles[j] == CableRole::kFollower) {
-          follower_eps += m_eps[j];
-          ++followers;
-          if (dl < 0.0) bound = std::min(bound, -0.5 * dl);
-        }
-      }
-      const double wanted = followers ? p.eps_desired_m - follower_eps / followers
-                                      : p.eps_desired_m - 0.5 * (eps_lo + eps_hi);
-      const double error = std::max(commonModeShift(eps_hi, eps_lo, wanted), floor);
-      const double common = std::min(p.k_eps_per_s * dt_s * error, bound);
-      for (int local = 0; local < 3; ++local) {
-        const int j = m_arm.jointCable(i, local);
-        m_dl_m[j] = m_dl_theta[j] + common;
+}
+
+void CableController::motorIncrementsFf(double dt_s) {
+  const model::ControllerParams& p = m_params;
+  // puller-follower-ff: pullers and followers take their driving lengths. Each triple's
+  // elongation is regulated in its common mode, the one motion of its three cables that changes
+  // their tension but not the joint's torque (so this loop cannot fight the angle loop). The
+  // differences between the three elongations are the torque balance's (a joint held against the
+  // geometric stiffness or gravity needs a tighter follower and a looser puller); the common mode
+  // takes the followers' mean ε to ε_d, as the paper asks, as far as that keeps every cable of the
+  // triple within ε_d ± ff_eps_band_m (commonModeShift), and never takes a cable below T_min by
+  // Hooke's law. While a follower pays out it still pays out at least half of what the kinematics
+  // asks (Eq. 11). At rest the regulation goes on with the roles the motion left: regulating only
+  // while a follower moves, as the paper's law does, left joint 6's follower at −1.4 mm after the
+  // six-joint sequence.
+  for (int i = 0; i < m_arm.joints(); ++i) {
+    double floor = -1e300, bound = 1e300, follower_eps = 0.0;
+    double eps_lo = 1e300, eps_hi = -1e300;
+    int followers = 0;
+    for (int local = 0; local < 3; ++local) {
+      const int j = m_arm.jointCable(i, local);
+      const double dl = m_dl_theta[j];
+      // A cable keeps its role while its driving length is below kRoleHoldSpeedMS·dt either way,
+      // so a role changes with the motion, not with the feedback's small corrections at rest.
+      if (dl > kRoleHoldSpeedMS * dt_s) m_roles[j] = CableRole::kPuller;
+      else if (dl < -kRoleHoldSpeedMS * dt_s) m_roles[j] = CableRole::kFollower;
+      floor = std::max(floor, (p.ff_min_tension_N - m_tension0[j]) * m_stiff_inv[j] - m_eps[j]);
+      eps_lo = std::min(eps_lo, m_eps[j]);
+      eps_hi = std::max(eps_hi, m_eps[j]);
+      if (m_roles[j] == CableRole::kFollower) {
+        follower_eps += m_eps[j];
+        ++followers;
+        if (dl < 0.0) bound = std::min(bound, -0.5 * dl);
       }
     }
+    const double wanted = followers ? p.eps_desired_m - follower_eps / followers
+                                    : p.eps_desired_m - 0.5 * (eps_lo + eps_hi);
+    const double error = std::max(commonModeShift(eps_hi, eps_lo, wanted), floor);
+    const double common = std::min(p.k_eps_per_s * dt_s * error, bound);
+    for (int local = 0; local < 3; ++local) {
+      const int j = m_arm.jointCable(i, local);
+      m_dl_m[j] = m_dl_theta[j] + common;
+    }
   }
-  for (int j = 0; j < m_arm.cables() && !ff; ++j) {
+}
+
+void CableController::motorIncrementsPaper(double dt_s, bool angle_only) {
+  const model::ControllerParams& p = m_params;
+  for (int j = 0; j < m_arm.cables(); ++j) {
     const double dl = m_dl_theta[j];
     if (dl >= 0.0) {
       m_roles[j] = CableRole::kPuller;
@@ -381,10 +399,14 @@ void CableController::update(double dt_s, const Eigen::Ref<const Eigen::VectorXd
       m_dl_m[j] = dl + dl_e;
     }
   }
+}
+
+void CableController::limitAndCommand(double dt_s) {
+  const model::ControllerParams& p = m_params;
   // 6. Limits per joint triple, scaling its three cables together so their ratio is kept.
   const double step_max = p.max_speed_m_s * dt_s;
   const model::MotorParams& mp = m_arm.motors;
-  for (int i = 0; i < n_joints; ++i) {
+  for (int i = 0; i < m_arm.joints(); ++i) {
     double scale = 1.0;
     std::uint8_t flags = kLimitNone;
     for (int local = 0; local < 3; ++local) {

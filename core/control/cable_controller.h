@@ -101,6 +101,13 @@ class CableController {
   const Eigen::VectorXd& feedforwardStretch() const { return m_eps_ff; }
 
  private:
+  // The steps of update(), in order (numbered as in the paper's Section III and docs/control.md).
+  void angleTargets(double dt_s, const Eigen::Ref<const Eigen::VectorXd>& angles_rad,
+                    const Eigen::Ref<const Eigen::VectorXd>& desired_rad, bool ff);
+  void drivingLengths(double dt_s, const Eigen::Ref<const Eigen::VectorXd>& angles_rad, bool ff);
+  void motorIncrementsFf(double dt_s);
+  void motorIncrementsPaper(double dt_s, bool angle_only);
+  void limitAndCommand(double dt_s);
   /// `puller-follower-ff`: advances the expected response and the reference, and sets
   /// m_dl_ff (the feedforward increment of this cycle) and m_eps_ff.
   void updateReference(double dt_s, const Eigen::Ref<const Eigen::VectorXd>& angles_rad,

@@ -174,83 +174,10 @@ void ControlCycle::step(double t_s, double dt_s) {
     m_hold_pending = false;
   }
   if (m_pose_pending) desiredToPose();
-  if (m_latch_pending) {
-    m_latch_pending = false;
-    if (m_state == State::kConnected) {
-      m_controller.latch(m_reading.angles_rad, m_reading.motor_m);
-      m_theta0 = m_reading.angles_rad;  // for the sensor-consistency monitor
-      noteCall('L');
-      m_command.motor_setpoint_m = m_reading.motor_m;
-      transition(State::kReady, "initial status latched without pretension");
-      if (m_start_pending) start();
-    }
-    m_start_pending = false;
-  }
+  if (m_latch_pending) latchPending();
   switch (m_state) {
-    case State::kPretensioning: {
-      if (m_pretension_started < 0) {
-        // Provisional initial status; the angle loop holds the present targets meanwhile.
-        m_pretension_started = t_s;
-        m_controller.latch(m_reading.angles_rad, m_reading.motor_m);
-        m_theta0 = m_reading.angles_rad;  // for the sensor-consistency monitor
-        noteCall('L');
-      }
-      const double worst = m_controller.updatePretension(dt_s, m_reading.angles_rad, m_pretension_pose, m_reading.motor_m,
-                                                         m_reading.tension_N, m_arm.cable.pretension_N);
-      noteCall('T');
-      m_controller_desired = &m_pretension_pose;
-      m_command.motor_setpoint_m = m_controller.setpoints();
-      // Done when every joint's mean tension is within 2 % of the target for 0.3 s.
-      if (worst < 0.02 * m_arm.cable.pretension_N) {
-        if (m_pretension_ok_since < 0) m_pretension_ok_since = t_s;
-        if (t_s - m_pretension_ok_since >= 0.3) {
-          m_controller.latch(m_reading.angles_rad, m_reading.motor_m);
-          m_theta0 = m_reading.angles_rad;  // for the sensor-consistency monitor
-          noteCall('L');
-          m_command.motor_setpoint_m = m_reading.motor_m;
-          transition(State::kReady, "pretension reached; initial status latched");
-          if (m_start_pending) start();
-          m_start_pending = false;
-        }
-      } else {
-        m_pretension_ok_since = -1;
-      }
-      if (m_state == State::kPretensioning && t_s - m_pretension_started > kPretensionTimeoutS) {
-        m_fault.kind = ArmFault::Kind::kOther;
-        std::snprintf(m_fault.text.data(), m_fault.text.size(), "pretension did not reach %.0f N within %.0f s",
-                      m_arm.cable.pretension_N, kPretensionTimeoutS);
-        transition(State::kFault, m_fault.text.data());
-        m_start_pending = false;
-        holdMotors();
-      }
-      break;
-    }
-    case State::kRunning:
-      m_controller.update(dt_s, m_reading.angles_rad, m_desired, m_reading.motor_m);
-      noteCall('U');
-      m_command.motor_setpoint_m = m_controller.setpoints();
-      // The motors' implied angles against the sensors: the stretch model is the feedforward's
-      // ε_ff at the reference under puller-follower-ff, else ε_d (docs/sensor-consistency.md).
-      // Under the other laws that model is too coarse to judge by: residuals only.
-      {
-        const bool ff = m_controller.params().type == model::ControllerType::kPullerFollowerFf;
-        if (ff) m_eps_model = m_controller.feedforwardStretch();
-        else m_eps_model.setConstant(m_controller.params().eps_desired_m);
-        m_consistency.update(t_s, m_reading.angles_rad, m_reading.sensor_counts, m_controller.motorActuation(),
-                             m_controller.initialPaths(), m_eps_model, m_theta0, ff);
-        // A stuck sensor leaves its axis without feedback: the angle loop would drive that joint on
-        // (on the simulated arm to 32° within 0.9 s, docs/sensor-consistency.md). Hold the arm at
-        // once, in this cycle; the drift warnings stay warnings.
-        SensorWarning w;
-        while (m_consistency.takeWarning(m_consistency_seen, w)) {
-          if (w.kind != SensorWarning::Kind::kStuck || m_state != State::kRunning) continue;
-          m_fault.kind = ArmFault::Kind::kSensor;
-          std::snprintf(m_fault.text.data(), m_fault.text.size(), "sensor %.110s", w.text.data());  // truncated to fit
-          transition(State::kFault, m_fault.text.data());
-          holdMotors();
-        }
-      }
-      break;
+    case State::kPretensioning: stepPretension(t_s, dt_s); break;
+    case State::kRunning: stepRunning(t_s, dt_s); break;
     default:
       // Connected, Ready, Holding, Fault, EStopped: the setpoints stay where they were put.
       break;
@@ -262,6 +189,79 @@ void ControlCycle::step(double t_s, double dt_s) {
   m_calls_pending.fill('\0');
   m_calls_count = 0;
   m_in_step = false;
+}
+
+void ControlCycle::latchPending() {
+  m_latch_pending = false;
+  if (m_state == State::kConnected) latchInitialStatus("initial status latched without pretension");
+  m_start_pending = false;
+}
+
+void ControlCycle::latchInitialStatus(const char* cause) {
+  m_controller.latch(m_reading.angles_rad, m_reading.motor_m);
+  m_theta0 = m_reading.angles_rad;  // for the sensor-consistency monitor
+  noteCall('L');
+  m_command.motor_setpoint_m = m_reading.motor_m;
+  transition(State::kReady, cause);
+  if (m_start_pending) start();
+}
+
+void ControlCycle::stepPretension(double t_s, double dt_s) {
+  if (m_pretension_started < 0) {
+    // Provisional initial status; the angle loop holds the present targets meanwhile.
+    m_pretension_started = t_s;
+    m_controller.latch(m_reading.angles_rad, m_reading.motor_m);
+    m_theta0 = m_reading.angles_rad;  // for the sensor-consistency monitor
+    noteCall('L');
+  }
+  const double worst = m_controller.updatePretension(dt_s, m_reading.angles_rad, m_pretension_pose, m_reading.motor_m,
+                                                     m_reading.tension_N, m_arm.cable.pretension_N);
+  noteCall('T');
+  m_controller_desired = &m_pretension_pose;
+  m_command.motor_setpoint_m = m_controller.setpoints();
+  // Done when every joint's mean tension is within 2 % of the target for 0.3 s.
+  if (worst < 0.02 * m_arm.cable.pretension_N) {
+    if (m_pretension_ok_since < 0) m_pretension_ok_since = t_s;
+    if (t_s - m_pretension_ok_since >= 0.3) {
+      latchInitialStatus("pretension reached; initial status latched");
+      m_start_pending = false;
+    }
+  } else {
+    m_pretension_ok_since = -1;
+  }
+  if (m_state == State::kPretensioning && t_s - m_pretension_started > kPretensionTimeoutS) {
+    m_fault.kind = ArmFault::Kind::kOther;
+    std::snprintf(m_fault.text.data(), m_fault.text.size(), "pretension did not reach %.0f N within %.0f s",
+                  m_arm.cable.pretension_N, kPretensionTimeoutS);
+    transition(State::kFault, m_fault.text.data());
+    m_start_pending = false;
+    holdMotors();
+  }
+}
+
+void ControlCycle::stepRunning(double t_s, double dt_s) {
+  m_controller.update(dt_s, m_reading.angles_rad, m_desired, m_reading.motor_m);
+  noteCall('U');
+  m_command.motor_setpoint_m = m_controller.setpoints();
+  // The motors' implied angles against the sensors: the stretch model is the feedforward's
+  // ε_ff at the reference under puller-follower-ff, else ε_d (docs/sensor-consistency.md).
+  // Under the other laws that model is too coarse to judge by: residuals only.
+  const bool ff = m_controller.params().type == model::ControllerType::kPullerFollowerFf;
+  if (ff) m_eps_model = m_controller.feedforwardStretch();
+  else m_eps_model.setConstant(m_controller.params().eps_desired_m);
+  m_consistency.update(t_s, m_reading.angles_rad, m_reading.sensor_counts, m_controller.motorActuation(),
+                       m_controller.initialPaths(), m_eps_model, m_theta0, ff);
+  // A stuck sensor leaves its axis without feedback: the angle loop would drive that joint on
+  // (on the simulated arm to 32° within 0.9 s, docs/sensor-consistency.md). Hold the arm at
+  // once, in this cycle; the drift warnings stay warnings.
+  SensorWarning w;
+  while (m_consistency.takeWarning(m_consistency_seen, w)) {
+    if (w.kind != SensorWarning::Kind::kStuck || m_state != State::kRunning) continue;
+    m_fault.kind = ArmFault::Kind::kSensor;
+    std::snprintf(m_fault.text.data(), m_fault.text.size(), "sensor %.110s", w.text.data());  // truncated to fit
+    transition(State::kFault, m_fault.text.data());
+    holdMotors();
+  }
 }
 
 }  // namespace cdhm::runtime

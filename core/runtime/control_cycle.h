@@ -88,6 +88,12 @@ class ControlCycle {
   static constexpr double kPretensionTimeoutS = 8.0;
 
  private:
+  // The parts of step(), each real-time safe.
+  void latchPending();
+  /// θ_0 and the motors latched as the initial status (l_jm = 0) on this step's reading → Ready.
+  void latchInitialStatus(const char* cause);
+  void stepPretension(double t_s, double dt_s);
+  void stepRunning(double t_s, double dt_s);
   void holdMotors();
   void desiredToPose();
   void transition(State to, const char* cause);

@@ -54,7 +54,7 @@ struct ArmCapabilities {
   /// ArmReading::tension_N carries the cables' tension, so the pretension step can run. False on
   /// CAN (the protocol carries none): the control cycle refuses to pretension such an arm.
   bool measures_tension = false;
-  /// truth() returns the simulator's ground truth.
+  /// truth() returns the simulator's ground truth (it is not nullptr; ControlCycle asserts the two agree).
   bool ground_truth = false;
 };
 

@@ -1,6 +1,7 @@
 #include "core/runtime/control_cycle.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <cstdio>
 
@@ -24,7 +25,9 @@ ControlCycle::ControlCycle(const model::ArmModel& model, Arm& arm)
     : m_arm(model), m_hw(arm), m_capabilities(arm.capabilities()), m_controller(model, model.controller), m_reading(model), m_command(model),
       m_desired(Eigen::VectorXd::Zero(model.angles())), m_hold_angles(Eigen::VectorXd::Zero(model.angles())),
       m_consistency(model), m_eps_model(Eigen::VectorXd::Zero(model.cables())),
-      m_theta0(Eigen::VectorXd::Zero(model.angles())) {}
+      m_theta0(Eigen::VectorXd::Zero(model.angles())) {
+  assert(m_capabilities.ground_truth == (arm.truth() != nullptr) && "Arm::capabilities() disagrees with truth()");
+}
 
 bool ControlCycle::connect(std::string& error) {
   if (m_state != State::kDisconnected) return false;

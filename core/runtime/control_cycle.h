@@ -75,7 +75,7 @@ class ControlCycle {
   /// the targets), or the targets when it made neither call.
   const Eigen::VectorXd& controllerDesired() const { return *m_controller_desired; }
   /// Whether the arm reports ground truth (a simulated arm): tensions are true values then.
-  bool hasTruth() const { return m_hw.truth() != nullptr; }
+  bool hasTruth() const { return m_capabilities.ground_truth; }
   const ArmCapabilities& capabilities() const { return m_capabilities; }
   /// The transition numbered `next` (counting from 0), if there is one; advances `next`. Skips
   /// ahead past transitions overwritten in the 32-entry ring.

@@ -342,7 +342,7 @@ ExperimentResult runExperimentOn(const Experiment& e, const model::ArmModel& arm
     const ArmReading& rd = cycle.reading();
     if (exec && exec->phase() != PathPhase::kIdle)
       path_figures.add(*exec, rd.angles_rad, hw.truth() ? &hw.truth()->angles_rad : nullptr, rd.feed_m, t);
-    if (csv) csv->write((telemetryLine(row, hw.truth() != nullptr) + "\n").c_str());
+    if (csv) csv->write((telemetryLine(row, cycle.capabilities().ground_truth) + "\n").c_str());
     result.rows.push_back(std::move(row));
   }
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();

@@ -28,15 +28,16 @@ bool CandumpLog::open(const std::string& path, std::string& error) {
   m_pending.clear();
   m_pending.reserve(1u << 20);
   m_writer = std::thread([this] { writerMain(); });
+  // Made by the CAN I/O thread, it would inherit its SCHED_FIFO: back to the ordinary scheduler,
+  // where waiting for the disk delays nothing that moves the arm. Set here, before open()
+  // returns, so that no line is written at the real-time priority and the name is there to see.
+  sched_param ordinary{};
+  pthread_setschedparam(m_writer.native_handle(), SCHED_OTHER, &ordinary);
+  pthread_setname_np(m_writer.native_handle(), "cdhm-can-log");
   return true;
 }
 
 void CandumpLog::writerMain() {
-  // Made by the CAN I/O thread, it would inherit its SCHED_FIFO: back to the ordinary scheduler,
-  // where waiting for the disk delays nothing that moves the arm.
-  sched_param ordinary{};
-  pthread_setschedparam(pthread_self(), SCHED_OTHER, &ordinary);
-  pthread_setname_np(pthread_self(), "cdhm-can-log");
   std::string batch;
   batch.reserve(1u << 20);
   std::unique_lock lock(m_mutex);

@@ -5,15 +5,18 @@
 # (a fault ends the run with exit status 1), late and missed feedback frames against all feedback
 # expected, the pacer's overruns and lateness (p50/p99/max), and the CAN arm's feedback→setpoint
 # time (p50/p99/max). Usage:
-#   scripts/can-load-test.sh [SECONDS] [--no-stress] [--can-log]   (default 600 s, with stress-ng)
+#   scripts/can-load-test.sh [SECONDS] [--no-stress] [--can-log] [--interpolated]
+#   (default 600 s, with stress-ng, the drives in Position Mode)
 # Not part of CI: real time and long. Figures of runs: docs/reliability.md, docs/performance.md.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-600}"
 stress=1
 can_log=0
+mode=position
 for a in "${@:2}"; do
   case "$a" in
+    --interpolated) mode=interpolated ;;  # the drives in Interpolated Position Mode
     --no-stress) stress=0 ;;
     --can-log) can_log=1 ;;  # the console's CAN log on too (written by the CAN I/O thread)
     *) echo "can-load-test: unknown option $a" >&2; exit 2 ;;
@@ -25,7 +28,7 @@ if [ "$stress" = 1 ] && ! command -v stress-ng >/dev/null; then
   exit 2
 fi
 bin=build/default/bin
-out=out/can-load-test/$(date -u +%Y%m%d-%H%M%S)$([ "$stress" = 1 ] && echo -stress || echo -quiet)
+out=out/can-load-test/$(date -u +%Y%m%d-%H%M%S)$([ "$stress" = 1 ] && echo -stress || echo -quiet)-$mode
 mkdir -p "$out"
 port=$(python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1",0)); print(s.getsockname()[1])')
 spec="virtualcan:tcp://127.0.0.1:$port/can0,tcp://127.0.0.1:$port/can1"
@@ -50,7 +53,7 @@ fi
 status=0
 log_args=()
 [ "$can_log" = 1 ] && log_args=(--can-log "$out/console-can.log")
-"$bin/cdhm" run "$out/experiment.json" --out "$out/run" --hardware "$spec" "${log_args[@]}" >"$out/summary.json" 2>"$out/run.log" || status=$?
+"$bin/cdhm" run "$out/experiment.json" --out "$out/run" --hardware "$spec" --home-feed --drive-mode "$mode" "${log_args[@]}" >"$out/summary.json" 2>"$out/run.log" || status=$?
 cat "$out/run.log"
 python3 - "$out/run/summary.json" "$seconds" "$stress" <<'PY' || true
 import json, sys

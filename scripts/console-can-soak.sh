@@ -46,7 +46,7 @@ sleep 1
 "$bin/cdhm-armsim" --can "$spec" >"$out/armsim.log" 2>&1 &
 armsim=$!
 for _ in $(seq 100); do grep -q "cdhm-armsim: ready" "$out/armsim.log" && break; sleep 0.1; done
-DISPLAY=:$display QT_QPA_PLATFORM=xcb HOME="$out/home" "$bin/cdhm-console" --can "$spec" --run --preset sine \
+DISPLAY=:$display QT_QPA_PLATFORM=xcb HOME="$out/home" "$bin/cdhm-console" --can "$spec" --home-feed --run --preset sine \
   --fill-screen --lang en --record "$out/recording" >"$out/console.log" 2>&1 &
 console=$!
 sleep "$seconds"

@@ -1034,6 +1034,14 @@ Motor %9 mm</source>
         <source>none (a file here gets every frame, candump format)</source>
         <translation>无（填写文件则记录每一帧，candump 格式）</translation>
     </message>
+    <message>
+        <source>Feed</source>
+        <translation>进给</translation>
+    </message>
+    <message>
+        <source>Home the feed if it has not been homed since power-on (it retracts to its stop)</source>
+        <translation>若进给机构上电后尚未回零，则先回零（它会退回到限位挡块）</translation>
+    </message>
 </context>
 <context>
     <name>cdhm::widgets::ControllerPanel</name>
@@ -1846,6 +1854,10 @@ Motor %9 mm</source>
     <message>
         <source>With --can: write every CAN frame sent and received to FILE, in candump format.</source>
         <translation>与 --can 一起使用：将收发的每个 CAN 帧以 candump 格式写入 FILE。</translation>
+    </message>
+    <message>
+        <source>With --can: home the feed at connect if it has not been homed since power-on (it retracts to its stop); without it such a connect is refused.</source>
+        <translation>配合 --can：连接时若进给机构上电后尚未回零，则先回零（它会退回到限位挡块）；不加此选项时这样的连接会被拒绝。</translation>
     </message>
 </context>
 </TS>

@@ -1,5 +1,6 @@
 #include "widgets/connection_dialog.h"
 
+#include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QEvent>
@@ -42,6 +43,8 @@ ConnectionDialog::ConnectionDialog(const QStringList& bus_names, const QStringLi
   m_timeout->setValue(2.0);
   m_log = new QLineEdit;
   m_log->setObjectName("canLog");
+  m_home_feed = new QCheckBox;
+  m_home_feed->setObjectName("homeFeed");
   m_hint = new QLabel;
   m_hint->setWordWrap(true);
   m_arm = new QLabel;
@@ -53,7 +56,7 @@ ConnectionDialog::ConnectionDialog(const QStringList& bus_names, const QStringLi
   m_status->setTextInteractionFlags(Qt::TextSelectableByMouse);
   m_form = new QFormLayout;
   // Labels made here (addRow with an empty string makes none, and retranslate() names them).
-  for (QWidget* w : std::initializer_list<QWidget*>{m_plugin, m_interfaces, m_timeout, m_log}) {
+  for (QWidget* w : std::initializer_list<QWidget*>{m_plugin, m_interfaces, m_timeout, m_log, m_home_feed}) {
     auto* label = new QLabel;
     label->setBuddy(w);
     m_form->addRow(label, w);
@@ -91,7 +94,8 @@ ConnectionDialog::ConnectionDialog(const QStringList& bus_names, const QStringLi
 
 void ConnectionDialog::retranslate() {
   setWindowTitle(tr("Connect to a CAN arm"));
-  const QStringList labels = {tr("Plugin"), tr("Interfaces"), tr("Connect timeout"), tr("CAN log")};
+  const QStringList labels = {tr("Plugin"), tr("Interfaces"), tr("Connect timeout"), tr("CAN log"), tr("Feed")};
+  m_home_feed->setText(tr("Home the feed if it has not been homed since power-on (it retracts to its stop)"));
   for (int row = 0; row < labels.size(); ++row)
     if (auto* item = m_form->itemAt(row, QFormLayout::LabelRole))
       if (auto* label = qobject_cast<QLabel*>(item->widget())) label->setText(labels[row]);
@@ -147,6 +151,8 @@ double ConnectionDialog::connectTimeout() const { return m_timeout->value(); }
 void ConnectionDialog::setConnectTimeout(double seconds) { m_timeout->setValue(seconds); }
 QString ConnectionDialog::canLog() const { return m_log->text().trimmed(); }
 void ConnectionDialog::setCanLog(const QString& path) { m_log->setText(path); }
+bool ConnectionDialog::homeFeed() const { return m_home_feed->isChecked(); }
+void ConnectionDialog::setHomeFeed(bool on) { m_home_feed->setChecked(on); }
 
 QString ConnectionDialog::spec(QString* error) const {
   auto fail = [error](const QString& why) {
@@ -197,7 +203,7 @@ void ConnectionDialog::requestConnect() {
       false);
   m_status->repaint();  // the connection blocks the event loop
   for (QPushButton* b : {m_connect, m_simulated, m_close}) b->setEnabled(false);
-  emit connectRequested(s, connectTimeout(), canLog());
+  emit connectRequested(s, connectTimeout(), canLog(), homeFeed());
   for (QPushButton* b : {m_connect, m_simulated, m_close}) b->setEnabled(true);
   m_simulated->setEnabled(!m_spec.isEmpty());
 }

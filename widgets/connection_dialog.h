@@ -13,6 +13,7 @@ class QComboBox;
 class QDoubleSpinBox;
 class QFormLayout;
 class QLabel;
+class QCheckBox;
 class QLineEdit;
 class QPushButton;
 
@@ -40,6 +41,10 @@ class ConnectionDialog : public QDialog {
   /// The CAN log file asked for (trimmed; empty: none).
   QString canLog() const;
   void setCanLog(const QString& path);
+  /// Whether to home the feed at connect if it has not been homed since power-on (it retracts to
+  /// its stop). Off until the operator ticks it.
+  bool homeFeed() const;
+  void setHomeFeed(bool on);
   /// "PLUGIN:IFACES" from the fields (spaces around the commas dropped), or empty with the reason
   /// in `error` when they are not valid (no plugin, no interface, an empty or blank name).
   QString spec(QString* error = nullptr) const;
@@ -57,7 +62,7 @@ class ConnectionDialog : public QDialog {
   void setArm(const QString& spec);
 
  signals:
-  void connectRequested(const QString& spec, double connect_timeout_s, const QString& can_log);
+  void connectRequested(const QString& spec, double connect_timeout_s, const QString& can_log, bool home_feed);
   void simulatedArmRequested();
 
  protected:
@@ -73,6 +78,7 @@ class ConnectionDialog : public QDialog {
   QLineEdit* m_interfaces;
   QDoubleSpinBox* m_timeout;
   QLineEdit* m_log;
+  QCheckBox* m_home_feed;
   QLabel *m_hint, *m_arm, *m_status;
   QPushButton *m_connect, *m_simulated, *m_close;
 };

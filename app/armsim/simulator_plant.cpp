@@ -56,4 +56,19 @@ void SimulatorPlant::actuate(int drive, bool enabled, std::int32_t demand_counts
   }
 }
 
+bool SimulatorPlant::blocked(int drive) const {
+  if (!m_map.drives[static_cast<std::size_t>(drive)].isFeed() || !m_enabled[static_cast<std::size_t>(drive)])
+    return false;
+  const double x = m_sim.feedPosition(), tol = 1e-4;
+  return (m_feed_setpoint < m_arm.feed.travel_min_m - tol && x <= m_arm.feed.travel_min_m + tol) ||
+         (m_feed_setpoint > m_arm.feed.travel_max_m + tol && x >= m_arm.feed.travel_max_m - tol);
+}
+
+std::uint8_t SimulatorPlant::limitSwitches(int drive) const {
+  if (!m_map.drives[static_cast<std::size_t>(drive)].isFeed()) return 0;
+  const double x = m_sim.feedPosition();
+  return static_cast<std::uint8_t>((x <= m_arm.feed.travel_min_m + 0.001 ? 1 : 0) |
+                                   (x >= m_arm.feed.travel_max_m - 0.001 ? 2 : 0));
+}
+
 }  // namespace cdhm::armsim

@@ -21,6 +21,10 @@ class SimulatorPlant : public can::emulation::Plant {
   void advanceAndSample(double t_s, std::vector<std::int32_t>& drive_counts,
                         std::vector<std::uint16_t>& sensor_counts) override;
   void actuate(int drive, bool enabled, std::int32_t demand_counts) override;
+  /// The feed held against the end of its travel (the leadscrew servo stops there).
+  bool blocked(int drive) const override;
+  /// The feed's limit switches: closed within 1 mm of either end of the travel.
+  std::uint8_t limitSwitches(int drive) const override;
 
   sim::ArmSimulator& simulator() { return m_sim; }
   /// Counts per metre of drive `drive` (a cable's or the feed's).

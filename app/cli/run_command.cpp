@@ -1,5 +1,5 @@
 // `cdhm run EXPERIMENT.json --out DIR [--arm ARM.json] [--hardware PLUGIN[:IFACES] [--can-log
-// FILE]]`: an experiment on the simulated arm in lockstep, or with --hardware on a CAN arm in real
+// FILE] [--home-feed] [--drive-mode position|interpolated]]`: an experiment on the simulated arm in lockstep, or with --hardware on a CAN arm in real
 // time (the real arm on socketcan, or cdhm-armsim on virtualcan); writes DIR/summary.json and
 // DIR/telemetry.csv and prints the summary (docs/cli.md).
 
@@ -61,7 +61,13 @@ int runOnHardware(const QCommandLineParser& parser, const std::string& experimen
   if (!file.bus_map)
     throw UsageError{"--hardware: " + file.model.source +
                      " has no can section (the buses, drives and boards)"};
-  const can::BusMap& map = *file.bus_map;
+  can::BusMap map = *file.bus_map;
+  if (parser.isSet("drive-mode")) {
+    const QString mode = parser.value("drive-mode");
+    if (mode == "position") map.drive_mode = can::DriveMode::kPosition;
+    else if (mode == "interpolated") map.drive_mode = can::DriveMode::kInterpolated;
+    else throw UsageError{"--drive-mode must be position or interpolated, got \"" + mode.toStdString() + "\""};
+  }
   double timeout_s = 2.0;
   if (parser.isSet("connect-timeout")) {
     bool ok = false;
@@ -80,6 +86,7 @@ int runOnHardware(const QCommandLineParser& parser, const std::string& experimen
     throw UsageError{"--hardware " + error};
   checkCanPlugin(target.layout.plugin, "--hardware " + parser.value("hardware").toStdString());
   target.log_path = parser.value("can-log").toStdString();
+  target.home_feed = parser.isSet("home-feed");
   const can::BusLayout& layout = target.layout;
   const std::string& report = target.bus_load_report;
   if (std::string why; !hw::lockMemory(&why)) std::fprintf(stderr, "cdhm run: %s\n", why.c_str());
@@ -102,6 +109,7 @@ int runOnHardware(const QCommandLineParser& parser, const std::string& experimen
   setup.annotate = [&](QJsonObject& summary) {
     QJsonObject c = canSummary(hw, layout, map);
     c["feedback_to_setpoint_us"] = runtime::percentiles(latency_us);
+    c["drive_mode"] = map.drive_mode == can::DriveMode::kInterpolated ? "interpolated" : "position";
     summary["can"] = c;
   };
   setup.on_start = [] {
@@ -149,11 +157,19 @@ int runCommand(const QStringList& args) {
                     "FILE"});
   parser.addOption(
       {"connect-timeout", "With --hardware: seconds to wait for the interfaces (default 2).", "S"});
+  parser.addOption({"drive-mode",
+                    "With --hardware: the drives' mode, position (EPOS2 Position Mode) or interpolated "
+                    "(Interpolated Position Mode), instead of the arm file's can.drive_mode.",
+                    "MODE"});
+  parser.addOption({"home-feed",
+                    "With --hardware: home the feed first if it has not been homed since power-on "
+                    "(it retracts to its stop); without it such a run is refused."});
   if (!parseArguments(parser, args, 1)) return kOk;
   if (parser.positionalArguments().isEmpty()) throw UsageError{"missing EXPERIMENT.json"};
   if (!parser.isSet("out")) throw UsageError{"missing --out DIR"};
-  if (!parser.isSet("hardware") && (parser.isSet("can-log") || parser.isSet("connect-timeout")))
-    throw UsageError{"--can-log and --connect-timeout need --hardware"};
+  if (!parser.isSet("hardware") && (parser.isSet("can-log") || parser.isSet("connect-timeout") ||
+                                    parser.isSet("home-feed") || parser.isSet("drive-mode")))
+    throw UsageError{"--can-log, --connect-timeout, --home-feed and --drive-mode need --hardware"};
   const std::string experiment_path = parser.positionalArguments().first().toStdString();
   const std::string out_dir = parser.value("out").toStdString();
   checkOutputDirectory(parser.value("out"), "out");

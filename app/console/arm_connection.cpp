@@ -57,7 +57,8 @@ bool ArmConnection::refuseWhileConnecting(QString& error) {
   return true;
 }
 
-bool ArmConnection::connectCan(const QString& spec, double connect_timeout_s, QString& error, const QString& can_log) {
+bool ArmConnection::connectCan(const QString& spec, double connect_timeout_s, QString& error, const QString& can_log,
+                               bool home_feed) {
   if (refuseWhileConnecting(error)) return false;
   if (!m_bus_map) {
     error =
@@ -75,6 +76,7 @@ bool ArmConnection::connectCan(const QString& spec, double connect_timeout_s, QS
     return false;  // the running arm is left as it is
   }
   target.log_path = can_log.trimmed().toStdString();
+  target.home_feed = home_feed;
   emit message(tr("Connecting to the CAN arm on %1 (bus load: %2)")
                    .arg(QString::fromStdString(target.spec),
                         QString::fromStdString(target.bus_load_report)));

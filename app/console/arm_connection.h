@@ -52,7 +52,10 @@ class ArmConnection : public QObject {
   /// meanwhile the connect runs on a thread of its own and the GUI thread goes on handling events
   /// (Session::startServingEvents); another connect or switch asked meanwhile is refused. With
   /// `can_log`, every frame goes to that file (candump format, as `--can-log`).
-  bool connectCan(const QString& spec, double connect_timeout_s, QString& error, const QString& can_log = {});
+  /// With `home_feed`, a feed not homed since power-on is homed at connect (it retracts to its
+  /// stop); without it such a connect is refused with the reason.
+  bool connectCan(const QString& spec, double connect_timeout_s, QString& error, const QString& can_log = {},
+                  bool home_feed = false);
   /// Back to the simulated arm (from its startup state). False with `error` if it does not start.
   bool useSimulatedArm(QString& error);
 

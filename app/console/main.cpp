@@ -1,7 +1,7 @@
 // cdhm-console: the operator console. Starts on the embedded simulated arm (--sim, the default),
 // or on a CAN arm (--can PLUGIN[:IFACES], the syntax of `cdhm run --hardware`).
 //
-//   cdhm-console [--sim | --can PLUGIN[:IFACES] [--connect-timeout S] [--can-log FILE]] [--arm FILE]
+//   cdhm-console [--sim | --can PLUGIN[:IFACES] [--connect-timeout S] [--can-log FILE] [--home-feed]] [--arm FILE]
 //                [--lang en|zh_CN] [--record DIR] [--demo]
 //                [--screenshot FILE [--after-s S] [--preset NAME] [--path NAME]]
 
@@ -42,6 +42,7 @@ void addOptions(QCommandLineParser& parser) {
   parser.addOption({"can", QApplication::translate("main", "Run on a CAN arm instead: socketcan (the arm file's interfaces), socketcan:can0,can1,..., or virtualcan:can0,can1 against cdhm-armsim."), "PLUGIN[:IFACES]"});
   parser.addOption({"connect-timeout", QApplication::translate("main", "With --can: seconds to wait for each interface (default 2)."), "S"});
   parser.addOption({"can-log", QApplication::translate("main", "With --can: write every CAN frame sent and received to FILE, in candump format."), "FILE"});
+  parser.addOption({"home-feed", QApplication::translate("main", "With --can: home the feed at connect if it has not been homed since power-on (it retracts to its stop); without it such a connect is refused.")});
   parser.addOption({"lang", QApplication::translate("main", "Language: en or zh_CN (default: the system's, or the last chosen)."), "LANG"});
   parser.addOption({"record", QApplication::translate("main", "Record the session to DIR (telemetry, events, header)."), "DIR"});
   parser.addOption({"demo", QApplication::translate("main", "Run the paper's experiments one after another with captions.")});
@@ -89,6 +90,7 @@ int readSettings(QCommandLineParser& parser, Settings& s) {
   s.on_can = parser.isSet("can");
   if (!s.on_can && parser.isSet("connect-timeout")) return fail("--connect-timeout needs --can");
   if (!s.on_can && parser.isSet("can-log")) return fail("--can-log needs --can");
+  if (!s.on_can && parser.isSet("home-feed")) return fail("--home-feed needs --can");
   if (s.on_can && parser.isSet("demo")) return fail("--demo runs on the simulated arm only (its pretension needs the cable tension, which CAN does not carry)");
   if (parser.isSet("connect-timeout")) {
     bool ok = false;
@@ -119,6 +121,7 @@ int readSettings(QCommandLineParser& parser, Settings& s) {
     if (!cdhm::console::parseCanTarget(s.arm_file.model, *s.arm_file.bus_map, s.can_spec.toStdString(), s.connect_timeout_s, s.can_target, error))
       return fail("--can " + QString::fromStdString(error));
     s.can_target.log_path = parser.value("can-log").toStdString();
+    s.can_target.home_feed = parser.isSet("home-feed");
     s.factory = cdhm::can::canArmFactory(*s.arm_file.bus_map, s.can_target);
   }
   return -1;

@@ -354,10 +354,10 @@ void MainWindow::showArm() {
   retranslate();
 }
 
-void MainWindow::connectCan(const QString& spec, double connect_timeout_s, const QString& can_log) {
+void MainWindow::connectCan(const QString& spec, double connect_timeout_s, const QString& can_log, bool home_feed) {
   QGuiApplication::setOverrideCursor(Qt::WaitCursor);
   QString error;
-  const bool ok = m_connection->connectCan(spec, connect_timeout_s, error, can_log);
+  const bool ok = m_connection->connectCan(spec, connect_timeout_s, error, can_log, home_feed);
   QGuiApplication::restoreOverrideCursor();
   if (ok) {
     m_connection_dialog->showResult(true, tr("Connected to the CAN arm on %1. Bus load: %2")

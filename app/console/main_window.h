@@ -91,7 +91,7 @@ class MainWindow : public QMainWindow {
   void showStatus(const runtime::ArmSnapshot& s);
   void prepareArmSwitch();
   void showArm();
-  void connectCan(const QString& spec, double connect_timeout_s, const QString& can_log);
+  void connectCan(const QString& spec, double connect_timeout_s, const QString& can_log, bool home_feed);
   void useSimulatedArm();
   /// Replay on or off: every panel says which it shows, the live arm is held and cannot be
   /// commanded (but for E-STOP) until Back to live arm.

@@ -28,6 +28,8 @@ set_target_properties(cdhm_can_codec PROPERTIES AUTOMOC OFF AUTOUIC OFF AUTORCC 
 add_library(cdhm_can_emulation
   emulation/emulated_drive.cpp
   emulation/emulated_drive_objects.cpp
+  emulation/emulated_drive_homing.cpp
+  emulation/emulated_drive_ipm.cpp
   emulation/emulated_sensor_board.cpp
   emulation/node_set.cpp
   emulation/loopback_transport.cpp
@@ -57,6 +59,8 @@ target_link_libraries(cdhm_can_bus PUBLIC cdhm::can_codec cdhm::hw Qt6::Core Qt6
 add_library(cdhm_can_arm
   can_arm.cpp
   can_arm_connect.cpp
+  can_arm_homing.cpp
+  can_arm_ipm.cpp
 )
 add_library(cdhm::can_arm ALIAS cdhm_can_arm)
 target_link_libraries(cdhm_can_arm PUBLIC cdhm::can_bus cdhm::hw cdhm::model)

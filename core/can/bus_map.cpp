@@ -108,6 +108,18 @@ class BusMapCheck {
       fail("drive.max_following_error_m", "must be > 0");
     if (s.continuous_current_mA == 0) fail("drive.continuous_current_mA", "must be > 0");
     if (s.peak_current_mA < s.continuous_current_mA) fail("drive.peak_current_mA", "must be >= drive.continuous_current_mA");
+    if (s.rated_continuous_mA == 0 || s.rated_output_mA < s.rated_continuous_mA) {
+      fail("drive.type", "\"" + s.type + "\" has no ratings: give rated_current_mA [continuous, output]");
+    } else {
+      if (s.continuous_current_mA > s.rated_continuous_mA)
+        fail("drive.continuous_current_mA", std::to_string(s.continuous_current_mA) + " mA exceeds the " + s.type +
+                                                "'s continuous rating of " + std::to_string(s.rated_continuous_mA) + " mA");
+      if (s.peak_current_mA > s.rated_output_mA)
+        fail("drive.peak_current_mA", std::to_string(s.peak_current_mA) + " mA exceeds the " + s.type +
+                                          "'s output current rating of " + std::to_string(s.rated_output_mA) + " mA");
+    }
+    if (!(std::isfinite(s.enable_margin_m) && s.enable_margin_m >= 0 && s.enable_margin_m < 0.05))
+      fail("drive.enable_margin_m", "must be in [0, 0.05) m");
     if (!(std::isfinite(s.cable_software_limit_min_m) && std::isfinite(s.cable_software_limit_max_m) &&
           s.cable_software_limit_min_m < s.cable_software_limit_max_m))
       fail("drive.cable_software_limits_m", "must be [min, max] with min < max");
@@ -139,6 +151,17 @@ class BusMapCheck {
 
 }  // namespace
 
+const std::vector<DriveType>& knownDriveTypes() {
+  static const std::vector<DriveType> types{{"EPOS2 70/10", 10000, 25000}};
+  return types;
+}
+
+const DriveType* findDriveType(const std::string& name) {
+  for (const DriveType& t : knownDriveTypes())
+    if (name == t.name) return &t;
+  return nullptr;
+}
+
 int BusMap::driveIndex(int cable) const {
   for (std::size_t i = 0; i < drives.size(); ++i)
     if (drives[i].cable == cable) return static_cast<int>(i);
@@ -160,7 +183,7 @@ CycleTraffic cycleTraffic(const BusMap& map, const std::vector<int>& buses_on_in
   t.add(0, 1);  // SYNC
   for (const DriveSpec& d : map.drives) {
     if (!on.count(d.bus)) continue;
-    t.add(4, 1);  // RPDO1: setpoint
+    t.add(map.drive_mode == DriveMode::kInterpolated ? 8 : 4, 1);  // RPDO1: setpoint, or PVT record
     t.add(6, 1);  // TPDO1: statusword + position
   }
   for (const BoardSpec& b : map.boards)

@@ -40,8 +40,31 @@ struct BoardSpec {
   std::array<int, kSensorChannels> angle{-1, -1, -1, -1};
 };
 
+/// A drive whose ratings this program knows: the upper bounds of 0x6410 sub 1 (continuous) and
+/// sub 2 (output current limit).
+struct DriveType {
+  const char* name;
+  std::uint16_t max_continuous_mA;
+  std::uint16_t max_output_mA;
+};
+
+/// The drive types known here: only those whose ratings a source gives (maxon's EDS of the EPOS2
+/// 70/10: 0x6410 sub 1 up to 10 A, sub 2 up to 25 A). Another drive is named with its ratings in
+/// the arm file (`rated_current_mA`).
+const std::vector<DriveType>& knownDriveTypes();
+/// The known type called `name`, or null.
+const DriveType* findDriveType(const std::string& name);
+
 /// Settings written to every drive at configuration (arm file `can.drive`).
 struct DriveSettings {
+  /// The drive model, e.g. "EPOS2 70/10", and its ratings (from knownDriveTypes, or the arm
+  /// file's `rated_current_mA` [continuous, output] for a type not known here).
+  std::string type;
+  std::uint16_t rated_continuous_mA = 0, rated_output_mA = 0;
+  /// Before enabling, every drive must be at least this far inside its software limits (a drive
+  /// at a limit, e.g. a feed not homed since power-on, faults at the first step). Metres of cable
+  /// or feed.
+  double enable_margin_m = 0.001;
   double max_following_error_m = 0;         ///< 0x6065, converted to counts per axis
   std::uint16_t continuous_current_mA = 0;  ///< 0x6410 sub 1
   std::uint16_t peak_current_mA = 0;        ///< 0x6410 sub 2
@@ -50,8 +73,16 @@ struct DriveSettings {
   double cable_software_limit_min_m = 0, cable_software_limit_max_m = 0;
 };
 
+/// How the drives take their setpoints (arm file `can.drive_mode`).
+enum class DriveMode : std::uint8_t {
+  kPosition,      ///< EPOS2 Position Mode (0x6060 = −1): 0x2062 each cycle, applied at the SYNC
+  kInterpolated,  ///< Interpolated Position Mode (0x6060 = 7): a PVT point each cycle into the
+                  ///< drive's buffer, which it interpolates in its own time
+};
+
 /// The whole bus layout of an arm.
 struct BusMap {
+  DriveMode drive_mode = DriveMode::kPosition;
   std::vector<BusSpec> buses;
   std::vector<DriveSpec> drives;  ///< every cable once and the feed once, in file order
   std::vector<BoardSpec> boards;
@@ -80,8 +111,8 @@ inline constexpr double kConsoleHeartbeatPeriodS = 0.020;
 inline constexpr double kNodeHeartbeatPeriodS = 0.100;
 
 /// The traffic of one control cycle on the interface that carries the buses of `buses_on_interface`
-/// (indices into map.buses): one SYNC, per drive one RPDO1 (4 bytes) and one TPDO1 (6 bytes), per
-/// board one TPDO1 (8 bytes).
+/// (indices into map.buses): one SYNC, per drive one RPDO1 (4 bytes, or the 8-byte PVT record in
+/// Interpolated Position Mode) and one TPDO1 (6 bytes), per board one TPDO1 (8 bytes).
 CycleTraffic cycleTraffic(const BusMap& map, const std::vector<int>& buses_on_interface);
 
 /// Heartbeat traffic on that interface, bits per second: the console's and every node's.

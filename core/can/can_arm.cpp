@@ -43,6 +43,7 @@ CanArm::CanArm(const model::ArmModel& arm, const can::BusMap& map, const can::Bu
                std::unique_ptr<can::FrameTransport> transport, CanArmOptions options)
     : m_arm(arm), m_map(map), m_layout(layout), m_transport(std::move(transport)), m_opt(options) {
   m_period_s = 1.0 / m_opt.rate_hz;
+  m_ipm = map.drive_mode == can::DriveMode::kInterpolated;
   m_loads = can::interfaceLoads(map, layout, m_opt.rate_hz, m_opt.max_bus_load);
   m_heartbeat_timeout_cycles =
       static_cast<std::uint64_t>(std::ceil(m_opt.heartbeat_timeout_s * m_opt.rate_hz - 1e-9));
@@ -62,6 +63,8 @@ CanArm::CanArm(const model::ArmModel& arm, const can::BusMap& map, const can::Bu
     const double hi = d.isFeed() ? arm.feed.travel_max_m : map.drive.cable_software_limit_max_m;
     const double v = d.isFeed() ? arm.feed.max_speed_m_s : arm.motors.max_speed_m_s;
     m_cpm.push_back(cpm);
+    if (d.isFeed()) m_feed = static_cast<int>(m_cpm.size()) - 1;
+    m_counts_per_rev.push_back(d.isFeed() ? arm.feed.encoder_counts_per_rev : arm.motors.encoder_counts_per_rev);
     m_limit_min.push_back(static_cast<std::int32_t>(std::ceil(lo * cpm)));
     m_limit_max.push_back(static_cast<std::int32_t>(std::floor(hi * cpm)));
     m_step.push_back(
@@ -384,6 +387,9 @@ void CanArm::read(double t_s, hw::ArmReading& out) {
       raise(hw::ArmFault::Kind::kOther, static_cast<int>(i), s.interface,
             "%s is no longer enabled: statusword 0x%04X (%.*s)", m_desc[i].c_str(), s.statusword,
             static_cast<int>(state_name.size()), state_name.data());
+    } else if (s.is_drive && m_got[i] && m_ipm && (s.statusword & can::ipm::kActive) == 0) {
+      raise(hw::ArmFault::Kind::kOther, static_cast<int>(i), s.interface,
+            "%s stopped interpolating: statusword 0x%04X (bit 12 clear)", m_desc[i].c_str(), s.statusword);
     }
   }
   // 4. Bus events.
@@ -416,8 +422,13 @@ void CanArm::read(double t_s, hw::ArmReading& out) {
   out.fault = m_fault;
 }
 
-void CanArm::write(double, const hw::ArmCommand& command) {
+void CanArm::write(double t_s, const hw::ArmCommand& command) {
   if (!m_running) return;
+  // Interpolated Position Mode: each point's time is the console's time since the last one (a
+  // drive interpolates on its own clock), 1..255 ms.
+  const double dt_s = m_last_write_t_s < 0 || !(t_s > m_last_write_t_s) ? m_period_s : t_s - m_last_write_t_s;
+  m_last_write_t_s = t_s;
+  const auto dt_ms = static_cast<std::uint8_t>(std::clamp(std::lround(dt_s * 1000.0), 1L, 255L));
   for (std::size_t i = 0; i < m_map.drives.size(); ++i) {
     const CanNodeStatus& s = m_nodes[i];
     const double target_m =
@@ -434,7 +445,10 @@ void CanArm::write(double, const hw::ArmCommand& command) {
     sp = std::clamp<std::int64_t>(sp, m_limit_min[i], m_limit_max[i]);
     if (std::abs(sp - want) > 1) ++m_counters.limited;  // not the rounding of a full-speed step
     m_last_sent[i] = static_cast<std::int32_t>(sp);
-    m_transport->send(s.interface, can::encodePositionSetpoint(s.node, m_last_sent[i]));
+    if (m_ipm)
+      m_transport->send(s.interface, pvtPoint(i, last, dt_ms));
+    else
+      m_transport->send(s.interface, can::encodePositionSetpoint(s.node, m_last_sent[i]));
     ++m_counters.setpoints;
   }
   m_write_flush_us = can::steadyMicros(SteadyClock::now());

@@ -20,6 +20,7 @@
 #include "core/can/bus_map.h"
 #include "core/can/cia402.h"
 #include "core/can/can_arm_factory.h"
+#include "core/can/epos2_config.h"
 #include "core/can/frame_transport.h"
 #include "core/can/sdo.h"
 #include "core/hw/arm.h"
@@ -38,6 +39,11 @@ struct CanArmOptions {
   /// How long each step of the enable sequence may take, polled once per SYNC: a real drive
   /// passes through transient states on the way.
   double state_change_timeout_s = 1.0;
+  /// Home the feed at connect when it needs it: the arm file gives it a homing method
+  /// (feed.homing) and its drive says it is not referenced to home (statusword bit 15 clear: not
+  /// homed since power-on). Homing retracts the feed to its stop, so it is the operator's call:
+  /// without it, such a connect is refused with the reason. A feed homed before is not homed again.
+  bool home_feed = false;
 };
 
 /// What CanArm knows about one node.
@@ -62,13 +68,18 @@ struct CanNodeStatus {
   std::array<std::uint16_t, 4> adc{};
 };
 
+/// How many PVT points each drive's buffer is kept ahead of the one it is executing in
+/// Interpolated Position Mode: the setpoints reach the motor this many cycles later, and that many
+/// minus two cycles without a point are survived (the drive underflows with fewer than two left).
+inline constexpr int kIpmLeadPoints = 5;
+
 /// Totals over every node and interface.
 struct CanArmCounters {
   std::uint64_t cycles = 0;  ///< SYNCs sent on each interface since connect() began
   std::uint64_t feedback = 0, missed = 0, rejected = 0, duplicates = 0, late = 0;
   std::uint64_t unexpected = 0;  ///< frames of no node of the map, or of a service not expected
   std::uint64_t emergencies = 0, heartbeats = 0, bus_events = 0;
-  std::uint64_t setpoints = 0;  ///< RPDO1 frames sent
+  std::uint64_t setpoints = 0;  ///< RPDO1 frames sent (the cycles' and those preloaded in connect())
   std::uint64_t limited = 0;    ///< setpoints changed by the output guard (rate or range)
 };
 
@@ -128,6 +139,8 @@ class CanArm : public hw::Arm {
   int nodeIndex(int interface, std::uint8_t node) const;
   /// Every fault and notable event so far, in order (bounded; the first 256 are kept).
   const std::vector<CanArmEvent>& events() const { return m_events; }
+  /// Whether the last connect() homed the feed (CanArmOptions::home_feed).
+  bool feedHomed() const { return m_feed_homed; }
   /// The latched fault (none until one).
   const hw::ArmFault& fault() const { return m_fault; }
   std::uint64_t faultCycle() const { return m_fault_cycle; }
@@ -163,7 +176,15 @@ class CanArm : public hw::Arm {
   void preloadSetpoints();
   bool syncAndCollect(const char* after, std::string& error);
   bool changeState(std::uint16_t cw, can::DriveState target, const char* what, std::string& error);
-  bool checkInsideLimits(std::string& error) const;
+  bool checkInsideLimits(std::string& error, bool skip_feed) const;
+  // Homing of the feed (can_arm_homing.cpp).
+  can::Epos2Config driveConfig(std::size_t i) const;
+  bool feedNeedsHoming() const;
+  bool setFeedMode(std::int8_t mode, std::string& error);
+  bool homeFeed(std::string& error);
+  // Interpolated Position Mode (can_arm_ipm.cpp).
+  bool startInterpolation(std::string& error);
+  can::Frame pvtPoint(std::size_t i, std::int64_t previous_counts, std::uint8_t dt_ms) const;
   std::string stateText(int i) const;  // "Switched On (statusword 0x4123)"
   void sendHoldSetpoints();
   std::string missingList() const;
@@ -179,6 +200,11 @@ class CanArm : public hw::Arm {
   std::vector<std::string> m_desc;                      // describe(i), computed once
   std::vector<std::array<std::int16_t, 128>> m_lookup;  // per interface: node id → index, -1
   std::vector<double> m_cpm;                            // per node (drives): counts per metre
+  int m_feed = -1;                                      // the feed's drive (index), or -1
+  bool m_feed_homed = false;
+  bool m_ipm = false;              // Interpolated Position Mode (the bus map's drive_mode)
+  double m_last_write_t_s = -1;    // the last write()'s time, for the PVT points' time
+  std::vector<double> m_counts_per_rev;  // per drive: encoder counts per motor revolution
   std::vector<std::int32_t> m_limit_min, m_limit_max, m_step, m_last_sent;  // per node (drives)
   std::vector<bool> m_got;     // per node: feedback this cycle
   std::vector<bool> m_booted;  // connect(): boot-up seen

@@ -60,6 +60,7 @@ std::unique_ptr<CanArm> makeCanArm(const model::ArmModel& arm, const can::BusMap
   CanArmOptions o;
   o.rate_hz = arm.controller.rate_hz;
   o.max_bus_load = kMaxBusLoad;
+  o.home_feed = target.home_feed;
   return std::make_unique<CanArm>(arm, map, target.layout, std::make_unique<can::QtCanTransport>(t), o);
 }
 
@@ -220,9 +221,13 @@ bool CanArm::runSdo(std::vector<std::vector<Sdo>>& per_drive, std::string& error
 
 void CanArm::preloadSetpoints() {
   // Every setpoint at the actual position, so that a drive that becomes enabled moves nothing.
+  // (In Interpolated Position Mode a drive holds until its interpolation starts: nothing to send,
+  // and a point sent now would wait in its buffer.)
   for (std::size_t i = 0; i < m_map.drives.size(); ++i) {
     m_last_sent[i] = m_nodes[i].position_counts;
+    if (m_ipm) continue;
     m_transport->send(m_nodes[i].interface, can::encodePositionSetpoint(m_nodes[i].node, m_last_sent[i]));
+    ++m_counters.setpoints;
   }
 }
 
@@ -282,17 +287,26 @@ bool CanArm::changeState(std::uint16_t cw, can::DriveState target, const char* w
   }
 }
 
-bool CanArm::checkInsideLimits(std::string& error) const {
-  // An EPOS2 enabled outside its software limits faults at once (0xFF09); refuse before that,
-  // naming the drive and where it is.
+bool CanArm::checkInsideLimits(std::string& error, bool skip_feed) const {
+  // An EPOS2 enabled outside its software limits faults at once (0xFF09), and one at a limit at
+  // its first step outward; refuse before that, naming the drive and where it is.
   for (std::size_t i = 0; i < m_map.drives.size(); ++i) {
+    if (skip_feed && static_cast<int>(i) == m_feed) continue;
     const std::int32_t p = m_nodes[i].position_counts;
-    if (p >= m_limit_min[i] && p <= m_limit_max[i]) continue;
-    char where[160];
-    std::snprintf(where, sizeof where, " is at %d counts (%.3f mm), outside its software limits [%d, %d] counts",
-                  p, 1000.0 * p / m_cpm[i], m_limit_min[i], m_limit_max[i]);
-    error = describe(static_cast<int>(i)) + where +
-            ": refused before enabling (it would fault at once). Move it inside by hand, or home it, and connect again.";
+    const std::int64_t margin = std::llround(m_map.drive.enable_margin_m * m_cpm[i]);
+    if (p >= m_limit_min[i] + margin && p <= m_limit_max[i] - margin) continue;
+    const bool outside = p < m_limit_min[i] || p > m_limit_max[i];
+    char where[200];
+    std::snprintf(where, sizeof where, " is at %d counts (%.3f mm), %s its software limits [%d, %d] counts", p,
+                  1000.0 * p / m_cpm[i], outside ? "outside" : "within the enable margin of", m_limit_min[i],
+                  m_limit_max[i]);
+    char margin_text[64];
+    std::snprintf(margin_text, sizeof margin_text, " (%.1f mm)", 1000.0 * m_map.drive.enable_margin_m);
+    error = describe(static_cast<int>(i)) + where + (outside ? std::string() : margin_text) +
+            ": refused before enabling (it would fault at once). " +
+            (static_cast<int>(i) == m_feed && m_arm.feed.homing.enabled()
+                 ? "Home the feed (connect with homing), or move it inside by hand, and connect again."
+                 : "Move it inside by hand and connect again.");
     return false;
   }
   return true;
@@ -301,7 +315,17 @@ bool CanArm::checkInsideLimits(std::string& error) const {
 bool CanArm::enableDrives(std::string& error) {
   // One SYNC: every node answers, and the actual positions are known.
   if (!syncAndCollect("NMT start", error)) return false;
-  if (!checkInsideLimits(error)) return false;
+  // A feed not homed since power-on: its counts say nothing (an incremental encoder).
+  const bool home = feedNeedsHoming();
+  if (home && !m_opt.home_feed) {
+    error = describe(m_feed) +
+            " has not been homed since power-on (statusword " + hex(m_nodes[static_cast<std::size_t>(m_feed)].statusword, 4) +
+            ", bit 15 clear): its position is not known. Connect with homing (cdhm-console --home-feed, "
+            "cdhm run --home-feed, or \"Home the feed\" in the Connect dialog): the feed then retracts to its stop.";
+    return false;
+  }
+  if (!checkInsideLimits(error, home)) return false;
+  if (home && !setFeedMode(kEpos2HomingMode, error)) return false;
   // Drives in Fault: fault reset (0x00, then the rising edge 0x80). Drives in Quick Stop Active
   // (what a drive whose 0x6007 says quick stop does on a lost heartbeat): disable voltage, which is
   // the way out of it (a shutdown is not).
@@ -333,7 +357,8 @@ bool CanArm::enableDrives(std::string& error) {
   return changeState(can::controlword::kShutdown, can::DriveState::kReadyToSwitchOn, "shutdown (0x06)", error) &&
          changeState(can::controlword::kSwitchOn, can::DriveState::kSwitchedOn, "switch on (0x07)", error) &&
          changeState(can::controlword::kEnableOperation, can::DriveState::kOperationEnabled,
-                     "enable operation (0x0F)", error);
+                     "enable operation (0x0F)", error) &&
+         (!home || homeFeed(error)) && (!m_ipm || startInterpolation(error));
 }
 
 bool CanArm::connect(std::string& error) {
@@ -342,6 +367,8 @@ bool CanArm::connect(std::string& error) {
   // the counters and the events go on.
   m_fault = {};
   m_fault_cycle = 0;
+  m_feed_homed = false;
+  m_last_write_t_s = -1;
   for (CanNodeStatus& s : m_nodes) {
     s.missed_in_a_row = 0;
     s.heartbeat_lost = false;
@@ -371,15 +398,8 @@ bool CanArm::connect(std::string& error) {
   // Configure every drive, then read every object back.
   std::vector<std::vector<Sdo>> per_drive(m_map.drives.size());
   for (std::size_t i = 0; i < m_map.drives.size(); ++i) {
-    can::Epos2Config c;
-    c.max_following_error_counts =
-        static_cast<std::uint32_t>(std::llround(m_map.drive.max_following_error_m * m_cpm[i]));
-    c.continuous_current_limit_mA = m_map.drive.continuous_current_mA;
-    c.output_current_limit_mA = m_map.drive.peak_current_mA;
-    c.min_position_counts = m_limit_min[i];
-    c.max_position_counts = m_limit_max[i];
     const can::Result<std::vector<can::SdoWrite>> writes =
-        can::epos2Configuration(m_nodes[i].node, c);
+        can::epos2Configuration(m_nodes[i].node, driveConfig(i));
     if (!writes.ok()) {
       error = describe(static_cast<int>(i)) +
               ": cannot build its configuration: " + std::string(writes.reason());

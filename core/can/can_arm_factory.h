@@ -25,6 +25,9 @@ struct CanArmTarget {
   std::string bus_load_report;     ///< CanArm::busLoadReport() at the control rate
   std::string bus_load_summary;    ///< the same in short: "can0 45.5 %, can1 44.8 %"
   std::string log_path;            ///< every frame to this candump log (empty: none)
+  /// Home the feed at connect if it has not been homed since power-on (CanArmOptions::home_feed):
+  /// it retracts to its stop. Without it such a connect is refused with the reason.
+  bool home_feed = false;
 };
 
 /// Parses `spec` for `map` and checks the bus load at `rate_hz` (kMaxBusLoad at most). False with

@@ -10,7 +10,41 @@ namespace {
 constexpr std::uint8_t kSetpointLength = 4;
 constexpr std::uint8_t kFeedbackLength = 6;
 constexpr std::uint8_t kControlwordLength = 2;
+constexpr std::uint8_t kPvtLength = 8;
+constexpr std::int32_t kVelocityMax = (1 << 23) - 1;
 }  // namespace
+
+Frame encodePvtRecord(std::uint8_t node, std::int32_t position_counts, std::int32_t velocity_rpm,
+                      std::uint8_t time_ms) {
+  Frame frame;
+  frame.id = cobId(Function::kRpdo1, node);
+  frame.dlc = kPvtLength;
+  writeLittleEndian(frame.data, 0, 4, static_cast<std::uint32_t>(position_counts));
+  const std::int32_t v = velocity_rpm > kVelocityMax ? kVelocityMax : velocity_rpm < -kVelocityMax - 1 ? -kVelocityMax - 1 : velocity_rpm;
+  writeLittleEndian(frame.data, 4, 3, static_cast<std::uint32_t>(v) & 0xFFFFFFu);
+  frame.data[7] = time_ms;
+  return frame;
+}
+
+PvtRecord pvtRecordOf(const std::array<std::uint8_t, 8>& data) {
+  PvtRecord r;
+  r.position_counts = readI32(data, 0);
+  std::uint32_t v = readLittleEndian(data, 4, 3);
+  if (v & 0x800000u) v |= 0xFF000000u;  // sign of the 24 bits
+  r.velocity_rpm = static_cast<std::int32_t>(v);
+  r.time_ms = data[7];
+  return r;
+}
+
+Result<PvtRecord> decodePvtRecord(const Frame& frame) {
+  const Result<std::uint8_t> node = detail::checkNodeFrame(
+      frame, Function::kRpdo1, kPvtLength, "not an RPDO1 COB-ID (0x201..0x27F)",
+      "PVT record RPDO1 must have 8 data bytes");
+  if (!node.ok()) return node.error();
+  PvtRecord r = pvtRecordOf(frame.data);
+  r.node = *node;
+  return r;
+}
 
 Frame encodePositionSetpoint(std::uint8_t node, std::int32_t position_counts) {
   Frame frame;

@@ -5,6 +5,7 @@
 //   bytes: statusword 0x6041 (U16) + position actual 0x6064 (I32, counts).
 // All little-endian. Encoders do not allocate; decoders take any bytes.
 
+#include <array>
 #include <cstdint>
 
 #include "core/can/frame.h"
@@ -18,6 +19,19 @@ struct PositionSetpoint {
   std::int32_t position_counts = 0;  ///< setpoint, encoder counts (object 0x2062)
 
   bool operator==(const PositionSetpoint&) const = default;
+};
+
+/// A decoded RPDO1 in Interpolated Position Mode: one PVT point of the EPOS2's interpolation
+/// data record 0x20C1 (maxon's application note "Interpolation Position Mode"): from the least
+/// significant byte, position (I32, counts), velocity (signed 24 bits, rpm), time (U8, ms, the
+/// segment's duration up to this point; 0 ends the interpolation).
+struct PvtRecord {
+  std::uint8_t node = 0;
+  std::int32_t position_counts = 0;
+  std::int32_t velocity_rpm = 0;  ///< −8388608..8388607
+  std::uint8_t time_ms = 0;
+
+  bool operator==(const PvtRecord&) const = default;
 };
 
 /// A decoded TPDO1 of a drive: its per-SYNC feedback.
@@ -43,6 +57,15 @@ Frame encodePositionSetpoint(std::uint8_t node, std::int32_t position_counts);
 
 /// Decodes an RPDO1 (0x201..0x27F, DLC 4).
 Result<PositionSetpoint> decodePositionSetpoint(const Frame& frame);
+
+/// `200+n#` with the 8-byte PVT record; the velocity is clamped to 24 bits.
+/// @note real-time safe: no allocation, no blocking.
+Frame encodePvtRecord(std::uint8_t node, std::int32_t position_counts, std::int32_t velocity_rpm,
+                      std::uint8_t time_ms);
+/// Decodes a PVT RPDO1 (0x201..0x27F, DLC 8).
+Result<PvtRecord> decodePvtRecord(const Frame& frame);
+/// The record of 8 data bytes (as a PDO carries 0x20C1), without the node.
+PvtRecord pvtRecordOf(const std::array<std::uint8_t, 8>& data);
 
 /// `180+n#` with statusword and position actual. Precondition: node 1..127 (masked to 7 bits).
 Frame encodeDriveFeedback(std::uint8_t node, std::uint16_t statusword,

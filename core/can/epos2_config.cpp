@@ -1,5 +1,6 @@
 #include "core/can/epos2_config.h"
 
+#include <cmath>
 #include <initializer_list>
 
 #include "core/can/cob_id.h"
@@ -25,6 +26,12 @@ void mapPdo(std::vector<SdoWrite>& writes, std::uint16_t communication, std::uin
 
 }  // namespace
 
+std::uint32_t motorRpm(double m_s, double counts_per_m, double counts_per_rev) {
+  const double rpm = m_s * counts_per_m / counts_per_rev * 60.0;
+  if (!(rpm > 0) || !std::isfinite(rpm)) return 0;
+  return rpm >= 4294967295.0 ? 0xFFFFFFFFu : static_cast<std::uint32_t>(std::ceil(rpm - 1e-9));
+}
+
 Result<std::vector<SdoWrite>> epos2Configuration(std::uint8_t node, const Epos2Config& config) {
   using namespace epos2_object;
   if (!isValidNodeId(node)) {
@@ -44,18 +51,37 @@ Result<std::vector<SdoWrite>> epos2Configuration(std::uint8_t node, const Epos2C
     return DecodeError{ErrorKind::kInvalidArgument,
                        "software position limits: min must be below max"};
   }
+  if (config.encoder_pulses == 0 || config.max_profile_velocity_rpm == 0 || config.max_acceleration_rpm_s == 0) {
+    return DecodeError{ErrorKind::kInvalidArgument,
+                       "encoder pulses, max profile velocity and max acceleration must be positive"};
+  }
+  const Epos2Config::Homing& h = config.homing;
+  if (config.has_homing && (!(h.method == -4 || h.method == -3 || h.method == 17 || h.method == 18) ||
+                            h.speed_rpm == 0 || h.zero_speed_rpm == 0 || h.acceleration_rpm_s == 0 ||
+                            h.offset_counts < 0 || (h.method < 0 && h.current_threshold_mA == 0))) {
+    return DecodeError{ErrorKind::kInvalidArgument,
+                       "homing: method -4, -3, 17 or 18, positive speeds and acceleration, an offset >= 0 and "
+                       "(current methods) a threshold"};
+  }
 
   std::vector<SdoWrite> writes;
   writes.reserve(40);
   // SYNC consumed on 0x080 (CiA 301's default, written so that a drive set otherwise follows).
   writes.push_back({kSyncCobId, 0, 4, 0x80});
 
-  // Position Mode: the drive follows 0x2062.
-  writes.push_back({kModesOfOperation, 0, 1, static_cast<std::uint8_t>(kEpos2PositionMode)});
-
-  // RPDO1: position setpoint, applied at the next SYNC.
-  mapPdo(writes, kRpdoCommunication, kRpdoMapping, cobId(Function::kRpdo1, node),
-         kTransmissionSynchronous, {pdoMappingEntry(kPositionSetpoint, 0, 32)});
+  if (!config.interpolated) {
+    // Position Mode: the drive follows 0x2062.
+    writes.push_back({kModesOfOperation, 0, 1, static_cast<std::uint8_t>(kEpos2PositionMode)});
+    // RPDO1: position setpoint, applied at the next SYNC.
+    mapPdo(writes, kRpdoCommunication, kRpdoMapping, cobId(Function::kRpdo1, node),
+           kTransmissionSynchronous, {pdoMappingEntry(kPositionSetpoint, 0, 32)});
+  } else {
+    // Interpolated Position Mode, PVT: RPDO1 carries the whole record into the buffer.
+    writes.push_back({kModesOfOperation, 0, 1, static_cast<std::uint8_t>(kEpos2InterpolatedMode)});
+    writes.push_back({kInterpolationSubMode, 0, 2, 0xFFFF});
+    mapPdo(writes, kRpdoCommunication, kRpdoMapping, cobId(Function::kRpdo1, node),
+           kTransmissionAsynchronous, {pdoMappingEntry(kInterpolationRecord, 0, 64)});
+  }
   // RPDO2: controlword, applied on receipt (the enable sequence).
   mapPdo(writes, kRpdoCommunication + 1, kRpdoMapping + 1, cobId(Function::kRpdo2, node),
          kTransmissionAsynchronous, {pdoMappingEntry(kControlword, 0, 16)});
@@ -89,6 +115,19 @@ Result<std::vector<SdoWrite>> epos2Configuration(std::uint8_t node, const Epos2C
   writes.push_back(
       {kConsumerHeartbeat, 1, 4,
        (static_cast<std::uint32_t>(kConsoleNodeId) << 16) | kConsoleHeartbeatTimeoutMs});
+  // The drive's own limits, in its units (rpm of the motor).
+  writes.push_back({kEncoderPulses, 1, 4, config.encoder_pulses});
+  writes.push_back({kMaxProfileVelocity, 0, 4, config.max_profile_velocity_rpm});
+  writes.push_back({kMaxAcceleration, 0, 4, config.max_acceleration_rpm_s});
+  if (config.has_homing) {
+    writes.push_back({kHomingMethod, 0, 1, static_cast<std::uint8_t>(h.method)});
+    writes.push_back({kHomingSpeeds, 1, 4, h.speed_rpm});
+    writes.push_back({kHomingSpeeds, 2, 4, h.zero_speed_rpm});
+    writes.push_back({kHomingAcceleration, 0, 4, h.acceleration_rpm_s});
+    writes.push_back({kHomeOffset, 0, 4, static_cast<std::uint32_t>(h.offset_counts)});
+    writes.push_back({kHomePosition, 0, 4, static_cast<std::uint32_t>(h.home_position_counts)});
+    if (h.method < 0) writes.push_back({kHomingCurrentThreshold, 0, 2, h.current_threshold_mA});
+  }
   return writes;
 }
 

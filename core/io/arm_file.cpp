@@ -127,13 +127,65 @@ std::optional<CalibrationFile> readSensors(const JsonReader& r, int joints,
   return cal;
 }
 
-void readFeed(const JsonReader& r, model::FeedParams& f) {
+void readFeedHoming(const JsonReader& r, model::FeedHoming& h) {
+  using M = model::FeedHoming::Method;
+  const std::string method = r.string("method");
+  if (method == "current-negative") h.method = M::kCurrentNegative;
+  else if (method == "current-positive") h.method = M::kCurrentPositive;
+  else if (method == "switch-negative") h.method = M::kSwitchNegative;
+  else if (method == "switch-positive") h.method = M::kSwitchPositive;
+  else
+    r.fail("method", "unknown homing method \"" + method +
+                         "\" (known: current-negative, current-positive, switch-negative, switch-positive)");
+  h.offset_m = r.number("offset_m");
+  h.speed_m_s = r.number("speed_m_s");
+  h.zero_speed_m_s = r.number("zero_speed_m_s");
+  h.accel_m_s2 = r.number("accel_m_s2");
+  if (h.byCurrent()) h.current_threshold_mA = r.number("current_threshold_mA");
+  r.finish();
+}
+
+void readFeed(const JsonReader& r, model::FeedParams& f, double motor_counts_per_rev) {
   readRange(r, "travel_m", f.travel_min_m, f.travel_max_m);
   f.max_speed_m_s = r.number("max_speed_m_s");
   f.max_accel_m_s2 = r.number("max_accel_m_s2");
   f.counts_per_m = r.number("counts_per_m");
   f.servo_time_constant_s = r.number("servo_time_constant_s");
+  f.encoder_counts_per_rev = r.number("encoder_counts_per_rev", motor_counts_per_rev);
+  if (r.has("homing")) readFeedHoming(r.object("homing"), f.homing);
   r.finish();
+}
+
+// `can.drive`: the settings written to every drive, and the drive type's ratings.
+void readDriveSettings(const JsonReader& d, can::DriveSettings& drive) {
+  drive.type = d.string("type");
+  if (d.has("rated_current_mA")) {
+    const std::vector<double> rated = d.numbers("rated_current_mA", 2);
+    for (double v : rated)
+      if (!(v >= 1 && v <= 65535 && v == std::floor(v))) d.fail("rated_current_mA", "must be [continuous, output], whole mA in 1..65535");
+    drive.rated_continuous_mA = static_cast<std::uint16_t>(rated[0]);
+    drive.rated_output_mA = static_cast<std::uint16_t>(rated[1]);
+  } else if (const can::DriveType* t = can::findDriveType(drive.type)) {
+    drive.rated_continuous_mA = t->max_continuous_mA;
+    drive.rated_output_mA = t->max_output_mA;
+  } else {
+    std::string known;
+    for (const can::DriveType& k : can::knownDriveTypes()) known += (known.empty() ? "" : ", ") + std::string(k.name);
+    d.fail("type", "\"" + drive.type + "\" is not a drive type known here (" + known +
+                       "): give its rated_current_mA [continuous, output]");
+  }
+  drive.enable_margin_m = d.number("enable_margin_m", drive.enable_margin_m);
+  drive.max_following_error_m = d.number("max_following_error_m");
+  auto milliamps = [&](const char* key) {
+    const int mA = d.integer(key);
+    if (mA <= 0 || mA > 65535) d.fail(key, "must be 1..65535 mA, got " + std::to_string(mA));
+    return static_cast<std::uint16_t>(mA);
+  };
+  drive.continuous_current_mA = milliamps("continuous_current_mA");
+  drive.peak_current_mA = milliamps("peak_current_mA");
+  readRange(d, "cable_software_limits_m", drive.cable_software_limit_min_m,
+            drive.cable_software_limit_max_m);
+  d.finish();
 }
 
 // The `can` section. Per-entry checks that need the entry's own field path are done here; the
@@ -201,18 +253,13 @@ can::BusMap readCan(const JsonReader& r, int joints) {
     }
     br.finish();
   }
-  const JsonReader d = r.object("drive");
-  map.drive.max_following_error_m = d.number("max_following_error_m");
-  auto milliamps = [&](const char* key) {
-    const int mA = d.integer(key);
-    if (mA <= 0 || mA > 65535) d.fail(key, "must be 1..65535 mA, got " + std::to_string(mA));
-    return static_cast<std::uint16_t>(mA);
-  };
-  map.drive.continuous_current_mA = milliamps("continuous_current_mA");
-  map.drive.peak_current_mA = milliamps("peak_current_mA");
-  readRange(d, "cable_software_limits_m", map.drive.cable_software_limit_min_m,
-            map.drive.cable_software_limit_max_m);
-  d.finish();
+  if (r.has("drive_mode")) {
+    const std::string mode = r.string("drive_mode");
+    if (mode == "position") map.drive_mode = can::DriveMode::kPosition;
+    else if (mode == "interpolated") map.drive_mode = can::DriveMode::kInterpolated;
+    else r.fail("drive_mode", "must be \"position\" or \"interpolated\", got \"" + mode + "\"");
+  }
+  readDriveSettings(r.object("drive"), map.drive);
   r.finish();
   return map;
 }
@@ -311,7 +358,7 @@ model::ArmModel loadArm(const std::string& path, const QJsonObject& json,
   readMotors(root.object("motors"), m.motors);
   const std::optional<CalibrationFile> cal =
       readSensors(root.object("sensors"), m.geometry.joints, m.name, m.sensors);
-  readFeed(root.object("feed"), m.feed);
+  readFeed(root.object("feed"), m.feed, m.motors.encoder_counts_per_rev);
   {
     const JsonReader c = root.object("controller");
     readControllerParams(c, m.controller, true);
@@ -329,6 +376,10 @@ model::ArmModel loadArm(const std::string& path, const QJsonObject& json,
     for (const can::BusMapError& e :
          can::validateBusMap(*bus, m.geometry.cables, 2 * m.geometry.joints))
       errors.push_back({"can." + e.field, e.reason});
+    if (m.feed.homing.byCurrent() && m.feed.homing.current_threshold_mA >= bus->drive.peak_current_mA)
+      errors.push_back({"feed.homing.current_threshold_mA",
+                        "must be below can.drive.peak_current_mA (" + std::to_string(bus->drive.peak_current_mA) +
+                            " mA): the drive limits its current there, so the threshold would never be reached"});
     throwFirst(path, errors);
     if (cal) checkCalibrationAgainstBusMap(*cal, *bus);
   }

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <utility>
 #include <sstream>
 
 namespace cdhm::model {
@@ -84,6 +85,25 @@ std::vector<ModelError> validateGeometry(const Geometry& g) {
   return errors;
 }
 
+// The feed's homing (arm file feed.homing): inside the travel, within the feed's speed and
+// acceleration.
+static void checkFeedHoming(Checker& c, const FeedParams& f) {
+  if (!f.homing.enabled()) return;
+  const FeedHoming& h = f.homing;
+  const double span = f.travel_max_m - f.travel_min_m;
+  if (!(h.offset_m > 0.0 && h.offset_m < span))
+    c.fail("feed.homing.offset_m", "must be > 0 and inside the travel (" + Checker::str(span) + " m), got " +
+                                       Checker::str(h.offset_m));
+  for (const auto& [field, v] : {std::pair{"feed.homing.speed_m_s", h.speed_m_s},
+                                 std::pair{"feed.homing.zero_speed_m_s", h.zero_speed_m_s}}) {
+    c.positive(field, v);
+    if (v > f.max_speed_m_s) c.fail(field, "must not exceed feed.max_speed_m_s");
+  }
+  c.positive("feed.homing.accel_m_s2", h.accel_m_s2);
+  if (h.accel_m_s2 > f.max_accel_m_s2) c.fail("feed.homing.accel_m_s2", "must not exceed feed.max_accel_m_s2");
+  if (h.byCurrent()) c.range("feed.homing.current_threshold_mA", h.current_threshold_mA, 1, 65535);
+}
+
 std::vector<ModelError> validate(const ArmModel& m) {
   std::vector<ModelError> errors = validateGeometry(m.geometry);
   Checker c(errors);
@@ -142,6 +162,8 @@ std::vector<ModelError> validate(const ArmModel& m) {
   c.positive("feed.max_accel_m_s2", m.feed.max_accel_m_s2);
   c.positive("feed.counts_per_m", m.feed.counts_per_m);
   c.positive("feed.servo_time_constant_s", m.feed.servo_time_constant_s);
+  c.positive("feed.encoder_counts_per_rev", m.feed.encoder_counts_per_rev);
+  checkFeedHoming(c, m.feed);
   // controller
   c.range("controller.rate_hz", m.controller.rate_hz, 1.0, 2000.0);
   c.positive("controller.k_theta_per_s", m.controller.k_theta_per_s);

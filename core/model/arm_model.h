@@ -5,6 +5,7 @@
 // Geometry convention: ../../docs/kinematics.md (the project's copy of design/kinematics.md).
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -87,6 +88,29 @@ struct SensorParams {
   int maxCount() const { return (1 << adc_bits) - 1; }
 };
 
+/// How the feed's drive finds its reference after power-on (arm file `feed.homing`): the EPOS2's
+/// Homing Mode against the stop or the limit switch at one end of the travel. The encoder is
+/// incremental: until homed, the feed's counts say where it was at power-on, not where it is.
+struct FeedHoming {
+  enum class Method : std::int8_t {
+    kNone = 0,                ///< no homing (the feed's position is absolute)
+    kCurrentNegative = -4,    ///< against the stop at travel_min: the current reaches the threshold
+    kCurrentPositive = -3,    ///< against the stop at travel_max
+    kSwitchNegative = 17,     ///< the limit switch at travel_min
+    kSwitchPositive = 18,     ///< the limit switch at travel_max
+  };
+  Method method = Method::kNone;
+  double offset_m = 0;            ///< moved away from the stop or switch once found (0x607C)
+  double speed_m_s = 0;           ///< toward the stop or switch (0x6099 sub 1)
+  double zero_speed_m_s = 0;      ///< away from it (0x6099 sub 2)
+  double accel_m_s2 = 0;          ///< 0x609A
+  double current_threshold_mA = 0;  ///< current methods: the stop is found here (0x2080)
+
+  bool enabled() const { return method != Method::kNone; }
+  bool towardMin() const { return method == Method::kCurrentNegative || method == Method::kSwitchNegative; }
+  bool byCurrent() const { return method == Method::kCurrentNegative || method == Method::kCurrentPositive; }
+};
+
 /// The linear actuator that feeds the arm (arm file section `feed`).
 struct FeedParams {
   double travel_min_m = 0;
@@ -95,6 +119,15 @@ struct FeedParams {
   double max_accel_m_s2 = 0;
   double counts_per_m = 0;
   double servo_time_constant_s = 0;
+  /// Quadrature counts per motor revolution (for the drive's speeds in rpm); the motors' when the
+  /// file does not say.
+  double encoder_counts_per_rev = 0;
+  FeedHoming homing;
+
+  /// Where the feed is once homed: offset_m inside the end of travel it homes against.
+  double homePositionM() const {
+    return homing.towardMin() ? travel_min_m + homing.offset_m : travel_max_m - homing.offset_m;
+  }
 };
 
 /// Which control law runs (core/control).

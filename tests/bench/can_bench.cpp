@@ -50,7 +50,7 @@ void BM_CanFeedbackToSetpoint(benchmark::State& state) {
     can::QtCanTransport::Options t;
     t.plugin = layout.plugin;
     t.interfaces = layout.interfaces;
-    can::CanArm arm(f.model, *f.bus_map, layout, std::make_unique<can::QtCanTransport>(t), {});
+    can::CanArm arm(f.model, *f.bus_map, layout, std::make_unique<can::QtCanTransport>(t), {.home_feed = true});
     runtime::ControlCycle cycle(f.model, arm);
     if (!cycle.connect(error)) {
       state.SkipWithError(error.c_str());

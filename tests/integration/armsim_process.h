@@ -91,7 +91,7 @@ class Armsim {
 /// The console side: CanArm on QtCanTransport for the shipped arm on `spec`, in a control cycle.
 struct Console {
   explicit Console(const std::string& spec, const std::string& log_path = {},
-                   double rate_hz = 100) {
+                   double rate_hz = 100, can::DriveMode mode = can::DriveMode::kPosition) {
     const io::ArmFile& f = shippedArm();
     arm = f.model;
     std::string error;
@@ -104,7 +104,10 @@ struct Console {
     qt = transport.get();
     can::CanArmOptions o;
     o.rate_hz = rate_hz;
-    can_arm = std::make_unique<can::CanArm>(arm, *f.bus_map, layout, std::move(transport), o);
+    o.home_feed = true;  // cdhm-armsim's feed counts from 0 at power-on
+    can::BusMap map = *f.bus_map;  // CanArm keeps a copy
+    map.drive_mode = mode;
+    can_arm = std::make_unique<can::CanArm>(arm, map, layout, std::move(transport), o);
     cycle = std::make_unique<runtime::ControlCycle>(arm, *can_arm);
     period_s = 1.0 / rate_hz;
   }

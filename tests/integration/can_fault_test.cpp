@@ -16,8 +16,9 @@ namespace {
 
 using hw::ArmFault;
 
-// SYNC number at which the faults are injected: well after connect() (about 4 SYNCs).
-constexpr std::uint64_t kAt = 40;
+// SYNC number at which the faults are injected: well after connect() (about 80 SYNCs: the
+// enabling steps' transients, and the feed homed from its stop, 5 mm at 10 mm/s).
+constexpr std::uint64_t kAt = 150;
 
 struct FaultRun {
   Armsim sim;
@@ -61,10 +62,10 @@ TEST(CanFaults, ASensorBoardSilentForThreeCyclesIsAFaultAtTheThird) {
   EXPECT_EQ(arm.fault().node, 0x43);
   EXPECT_EQ(arm.fault().bus, 1);  // the arm file's can1
   EXPECT_EQ(r.fault(), "no feedback from sensor board 0x43 on can1 (interface can0) for 3 cycles");
-  EXPECT_EQ(arm.faultCycle(), kAt + 2) << "silent at SYNC 40, 41, 42: the fault comes at the third";
+  EXPECT_EQ(arm.faultCycle(), kAt + 2) << "silent at SYNC kAt, kAt + 1, kAt + 2: the fault comes at the third";
   EXPECT_EQ(r.console->fault_sync, kAt + 2) << "and holds every axis in that same cycle";
   EXPECT_EQ(r.console->cycle->state(), runtime::State::kFault);
-  EXPECT_TRUE(r.sim.waitFor("fault: board 67 silent at SYNC 40 of interface 0 for 3 SYNCs", 2000))
+  EXPECT_TRUE(r.sim.waitFor(QString("fault: board 67 silent at SYNC %1 of interface 0 for 3 SYNCs").arg(kAt), 2000))
       << r.sim.output().toStdString();
 }
 
@@ -113,7 +114,7 @@ TEST(CanFaults, ABootUpMidRunIsAFaultInTheCycleItArrives) {
   ASSERT_TRUE(arm.fault().active());
   EXPECT_EQ(arm.fault().kind, ArmFault::Kind::kBootUp) << r.fault();
   EXPECT_EQ(arm.fault().node, 20);
-  // Sent in answer to SYNC 40: seen in that cycle, or the next when it is late.
+  // Sent in answer to SYNC kAt: seen in that cycle, or the next when it is late.
   EXPECT_GE(arm.faultCycle(), kAt);
   EXPECT_LE(arm.faultCycle(), kAt + 1);
   EXPECT_EQ(r.fault(),
@@ -169,10 +170,12 @@ TEST(CanFaults, EnablingFromANonZeroPositionMovesNothing) {
   // a motor 900 counts a cycle and fault it on its following error.
   FaultRun r;
   ASSERT_TRUE(r.go({}, 40, false));
+  // (The feed was homed: it is at its home position, 5 mm off its stop at the start of travel.)
+  const auto home = static_cast<std::int32_t>(std::llround(f.model.feed.homePositionM() * f.model.feed.counts_per_m));
   std::size_t d = 0;
   for (const auto& n : r.console->can_arm->nodes()) {
     if (!n.is_drive) continue;
-    EXPECT_NEAR(n.position_counts, before[d], 2)
+    EXPECT_NEAR(n.position_counts, n.cable < 0 ? home : before[d], n.cable < 0 ? 11 : 2)
         << r.console->can_arm->describe(static_cast<int>(d));
     EXPECT_EQ(can::driveState(n.statusword), can::DriveState::kOperationEnabled);
     ++d;

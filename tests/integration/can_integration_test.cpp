@@ -57,7 +57,9 @@ Stats statsOf(const std::vector<runtime::TelemetryRow>& rows, int axis, double f
 // SYNCs each enabling step of cdhm-armsim's drives takes (their transient states, issue 18).
 constexpr int kTransitionSyncs = 5;
 
-TEST(CanIntegration, AnExperimentThroughCanArmBehavesLikeTheLockstepRun) {
+// The paper's six-joint sequence through CanArm on cdhm-armsim, its drives in `mode`, against the
+// lockstep run of the same file.
+void sixJointSequenceOverCanLikeTheLockstepRun(can::DriveMode mode) {
   const io::ArmFile& f = shippedArm();
   // The paper's six-joint sequence, whole (16 s in real time). The arm is latched as found in both
   // runs: the CAN protocol carries no tension for the pretension step.
@@ -73,7 +75,7 @@ TEST(CanIntegration, AnExperimentThroughCanArmBehavesLikeTheLockstepRun) {
   model::ArmModel arm = f.model;
   arm.controller = e.controller;
   arm.sim = e.sim;
-  Console console(sim.spec(), log, e.controller.rate_hz);
+  Console console(sim.spec(), log, e.controller.rate_hz, mode);
   runtime::RunSetup setup;
   setup.real_time = true;
   const runtime::ExperimentResult can =
@@ -144,11 +146,26 @@ TEST(CanIntegration, AnExperimentThroughCanArmBehavesLikeTheLockstepRun) {
   EXPECT_EQ(lines, counted) << "the log has a line for every frame the transport counted";
   EXPECT_EQ(lines, console.qt->logLines());
   EXPECT_EQ(syncs, 2 * console.can_arm->syncCount());
-  // 37 setpoints (RPDO1) with each SYNC of the 3 enable steps but their last (each takes
-  // kTransitionSyncs: the drives' transient states), and in every cycle since: the first
-  // reading's, the latch's and one a row.
-  EXPECT_EQ(setpoints, 37 * (3 * kTransitionSyncs + 2 + can.rows.size()));
+  // 37 setpoints (RPDO1) with each SYNC of connect() (the 3 enable steps take kTransitionSyncs
+  // each, the drives' transient states, and the feed's homing some 50 more), and in every cycle
+  // since: the first reading's, the latch's and one a row. Each one counted by CanArm.
+  EXPECT_EQ(setpoints, console.can_arm->counters().setpoints);
+  EXPECT_EQ(setpoints % 37, 0u);
+  // (In Interpolated Position Mode nothing is preloaded while enabling: the lead's points instead.)
+  const std::uint64_t in_connect = mode == can::DriveMode::kPosition ? 3 * kTransitionSyncs : can::kIpmLeadPoints;
+  EXPECT_GE(setpoints, 37 * (in_connect + 2 + can.rows.size()));
+  EXPECT_LE(setpoints, 37 * (console.can_arm->syncCount() + 2));
   sim.stop();
+}
+
+TEST(CanIntegration, AnExperimentThroughCanArmBehavesLikeTheLockstepRun) {
+  sixJointSequenceOverCanLikeTheLockstepRun(can::DriveMode::kPosition);
+}
+
+// The same with the drives in Interpolated Position Mode (issue 18): within the same bars, the
+// setpoints reaching the motors kIpmLeadPoints cycles later through the drives' buffers.
+TEST(CanIntegration, TheSixJointSequenceInInterpolatedPositionModeMeetsTheSameBars) {
+  sixJointSequenceOverCanLikeTheLockstepRun(can::DriveMode::kInterpolated);
 }
 
 // ---- cdhm run --hardware
@@ -197,7 +214,7 @@ TEST(CdhmRunHardware, WritesTheSameSummaryAndTelemetryAsTheLockstepRun) {
   ASSERT_TRUE(sim.start()) << sim.output().toStdString();
   const Proc hw =
       runCdhm({"run", exp, "--out", dir.path() + "/hw", "--hardware",
-               QString::fromStdString(sim.spec()), "--can-log", dir.path() + "/can.log"});
+               QString::fromStdString(sim.spec()), "--can-log", dir.path() + "/can.log", "--home-feed"});
   ASSERT_EQ(hw.code, 0) << hw.err.toStdString() << hw.out.toStdString();
   EXPECT_TRUE(hw.err.contains("CAN bus load: can0 (buses can0, can1): 45.5 % at 100 Hz"))
       << hw.err.toStdString();
@@ -300,7 +317,7 @@ TEST(CdhmRunHardware, KilledMidRunTheDrivesStopOnTheLostHeartbeatWithEmcy8130) {
   QProcess console;
   console.setProcessChannelMode(QProcess::MergedChannels);
   console.start(binPath("cdhm"), {"run", exp, "--out", dir.path() + "/o", "--hardware",
-                                  QString::fromStdString(sim.spec())});
+                                  QString::fromStdString(sim.spec()), "--home-feed"});
   QString said;
   for (int i = 0; i < 300 && !said.contains("connected; running"); ++i) {
     console.waitForReadyRead(50);
@@ -437,7 +454,7 @@ TEST(CanArmOnFakeDevices, BusOffAndWriteErrorsAreFaultsThatSayWhatToDo) {
     };
     auto transport = std::make_unique<can::QtCanTransport>(t);
     can::QtCanTransport* qt = transport.get();
-    can::CanArm arm(bus.f.model, *bus.f.bus_map, bus.layout, std::move(transport), {});
+    can::CanArm arm(bus.f.model, *bus.f.bus_map, bus.layout, std::move(transport), {.home_feed = true});
     runtime::ControlCycle cycle(bus.f.model, arm);
     std::string error;
     ASSERT_TRUE(cycle.connect(error)) << error;

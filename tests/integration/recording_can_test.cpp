@@ -63,6 +63,7 @@ class CanRecording : public ::testing::Test {
       t.interfaces = s->layout.interfaces;
       can::CanArmOptions o;
       o.rate_hz = arm.controller.rate_hz;
+      o.home_feed = true;
       return std::make_unique<can::CanArm>(arm, *shippedArm().bus_map, s->layout,
                                                std::make_unique<can::QtCanTransport>(t), o);
     };

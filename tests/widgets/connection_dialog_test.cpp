@@ -11,6 +11,7 @@
 #include <QElapsedTimer>
 #include <QMenu>
 #include <QPushButton>
+#include <QCheckBox>
 #include <QSignalSpy>
 #include <QTest>
 #include <functional>
@@ -32,7 +33,7 @@ const QStringList kBuses{"can0", "can1", "can2", "can3"};
 
 TEST(ConnectionDialog, EveryFieldHasALabel) {
   ConnectionDialog d(kBuses, {"virtualcan", "socketcan"});
-  EXPECT_EQ(test::formLabels(&d), (QStringList{"Plugin", "Interfaces", "Connect timeout", "CAN log"}));
+  EXPECT_EQ(test::formLabels(&d), (QStringList{"Plugin", "Interfaces", "Connect timeout", "CAN log", "Feed"}));
 }
 
 TEST(ConnectionDialog, OffersThePluginsWithTheArmFilesInterfacesAndVirtualcansTwoChannels) {
@@ -102,6 +103,11 @@ TEST(ConnectionDialog, AnEmptyOrMalformedInterfaceListIsRefusedWithAMessage) {
   QTest::mouseClick(d.button("connect"), Qt::LeftButton);
   ASSERT_EQ(requested.count(), 2);
   EXPECT_EQ(requested.at(1).at(2).toString(), "/tmp/arm can.log");
+  EXPECT_FALSE(requested.at(1).at(3).toBool()) << "the feed is homed only when the operator ticks it";
+  d.findChild<QCheckBox*>("homeFeed")->click();
+  QTest::mouseClick(d.button("connect"), Qt::LeftButton);
+  ASSERT_EQ(requested.count(), 3);
+  EXPECT_TRUE(requested.at(2).at(3).toBool());
   EXPECT_TRUE(d.statusText().contains("Connecting to virtualcan:can0,can1")) << d.statusText().toStdString();
   d.showResult(false, "virtualcan:can2: no such channel");
   EXPECT_EQ(d.statusText(), "virtualcan:can2: no such channel");

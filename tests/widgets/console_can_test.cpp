@@ -71,6 +71,7 @@ struct Console : test::ConsoleWindow {
     d->setPlugin("virtualcan");
     d->setInterfaces(interfaces);
     d->setConnectTimeout(timeout_s);
+    d->setHomeFeed(true);  // cdhm-armsim's feed counts from 0 at power-on
     QTest::mouseClick(d->button("connect"), Qt::LeftButton);  // returns once connected or refused
     return d;
   }
@@ -280,7 +281,7 @@ TEST(ConsoleCommandLine, RunsOnArmsimWithCan) {
   const QString png = dir.path() + "/console.png";
   // The screenshot mode ends the run by itself: enable (no pretension over CAN), start, 3 s.
   const QString can_log = dir.path() + "/can.log";
-  const Proc p = runConsole({"--can", QString::fromStdString(sim.spec()), "--can-log", can_log, "--screenshot", png, "--after-s", "3"});
+  const Proc p = runConsole({"--can", QString::fromStdString(sim.spec()), "--home-feed", "--can-log", can_log, "--screenshot", png, "--after-s", "3"});
   ASSERT_EQ(p.code, 0) << p.err.toStdString() << sim.output().toStdString();
   // --can-log: every frame of the session, each line in candump's format (canplayer reads it).
   QFile log(can_log);

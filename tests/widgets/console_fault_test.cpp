@@ -84,6 +84,7 @@ TEST(ConsoleOnCanFaults, TheGuiThreadFrozenFor500msTheLoopAndTheBusKeepTheirRate
   CanTarget target;
   std::string error;
   ASSERT_TRUE(parseCanTarget(f.model, *f.bus_map, sim.spec(), 5.0, target, error)) << error;
+  target.home_feed = true;
   const hw::ArmFactory can_factory = can::canArmFactory(*f.bus_map, target);
   can::CanArm* can_arm = nullptr;
   // Destroyed before cdhm-armsim stops (a clean release, the recording closed).
@@ -258,7 +259,7 @@ TEST(ConsoleOnCanFaults, TheConsoleKilledTheDrivesStopOnTheLostHeartbeatWithEmcy
   env.insert("XDG_CONFIG_HOME", dir.path());
   console.setProcessEnvironment(env);
   console.setProcessChannelMode(QProcess::MergedChannels);
-  console.start(test::binPath("cdhm-console"), {"--can", QString::fromStdString(sim.spec()), "--record", rec, "--screenshot",
+  console.start(test::binPath("cdhm-console"), {"--can", QString::fromStdString(sim.spec()), "--home-feed", "--record", rec, "--screenshot",
                                                dir.path() + "/never.png", "--after-s", "600"});
   ASSERT_TRUE(console.waitForStarted(10000));
   // Running, as its event log says (the recording's events.log, flushed every 100 ms).

@@ -1,5 +1,6 @@
 #include "core/can/emulation/emulated_drive.h"
 
+#include <algorithm>
 #include <cstdlib>
 #include <initializer_list>
 
@@ -88,6 +89,13 @@ void EmulatedDrive::resetApplication() {
 
 void EmulatedDrive::powerOn(std::int64_t now_us, FrameOut& out) {
   m_powered = true;
+  // An incremental encoder counts from 0 wherever the motor is; nothing is referenced to home.
+  if (m_incremental) m_offset = -static_cast<std::int64_t>(m_motor);
+  setActualPosition(m_motor);
+  m_homed = false;
+  m_homing = Homing{};
+  m_ipm = Ipm{};
+  m_encoder_pulses = 500;
   resetApplication();
   resetCommunication();
   m_nmt = NmtState::kPreOperational;
@@ -103,7 +111,14 @@ void EmulatedDrive::powerOff() {
 }
 
 bool EmulatedDrive::motorEnabled() const {
-  return m_powered && m_state == DriveState::kOperationEnabled && m_mode == kEpos2PositionMode;
+  return m_powered && m_state == DriveState::kOperationEnabled &&
+         (m_mode == kEpos2PositionMode || m_mode == kEpos2HomingMode || m_mode == kEpos2InterpolatedMode);
+}
+
+std::int16_t EmulatedDrive::currentActual() const {
+  // Held against a stop, the position loop saturates the current at the output limit; moving
+  // freely, the emulated motor draws nothing worth modelling.
+  return motorEnabled() && m_blocked ? static_cast<std::int16_t>(std::min<int>(m_current_peak, 32767)) : 0;
 }
 
 std::uint16_t EmulatedDrive::statusword() const {
@@ -147,6 +162,19 @@ std::uint16_t EmulatedDrive::statusword() const {
   }
   if (m_nmt == NmtState::kOperational) sw |= statusword::kRemote;
   if (m_following_error) sw |= statusword::kFollowingError;
+  if (m_homed) sw |= 0x8000;  // referenced to home
+  if (m_mode == kEpos2HomingMode) {
+    using P = Homing::Phase;
+    const P p = m_homing.phase;
+    if (p == P::kIdle || p == P::kDone || p == P::kError) sw |= homing::kTargetReached;
+    if (p == P::kDone) sw |= homing::kAttained;
+    if (p == P::kError) sw |= homing::kError;
+    return sw;
+  }
+  if (m_mode == kEpos2InterpolatedMode) {
+    sw |= m_ipm.active ? ipm::kActive : statusword::kTargetReached;
+    return sw;
+  }
   if (std::abs(static_cast<long long>(m_demand) - m_actual) <= 10) sw |= statusword::kTargetReached;
   return sw;
 }
@@ -158,7 +186,7 @@ void EmulatedDrive::receive(const Frame& frame, std::int64_t now_us, FrameOut& o
     return;
   }
   if (isSync(frame)) {
-    if (m_nmt == NmtState::kOperational) handleSync(out);
+    if (m_nmt == NmtState::kOperational) handleSync(now_us, out);
     return;
   }
   const Result<CobId> cob = classifyCobId(frame.id);
@@ -236,7 +264,12 @@ void EmulatedDrive::handleNmt(const Frame& frame, std::int64_t now_us, FrameOut&
   out.push_back(encodeHeartbeat(m_node, NmtState::kBootUp));
 }
 
-void EmulatedDrive::handleSync(FrameOut& out) {
+void EmulatedDrive::handleSync(std::int64_t now_us, FrameOut& out) {
+  // 0. Homing moves the demand by one SYNC period: the plant's clock (node_set.h) advances by
+  // the period at each SYNC, whatever the wall time between them.
+  (void)now_us;
+  if (motorEnabled() && m_mode == kEpos2HomingMode) homingStep(m_sync_period_s);
+  if (motorEnabled() && m_mode == kEpos2InterpolatedMode && m_ipm.active) interpolationStep(m_sync_period_s, out);
   // 1. The servo's state at the SYNC: the following error check.
   if (motorEnabled() && std::abs(static_cast<long long>(m_demand) - m_actual) >
                             static_cast<long long>(m_max_following)) {
@@ -305,6 +338,10 @@ void EmulatedDrive::handleRpdo(Pdo& pdo, const Frame& frame, FrameOut& out) {
 }
 
 void EmulatedDrive::applyRpdo(const Pdo& pdo, const Frame& frame, FrameOut& out) {
+  if (pdo.count == 1 && (pdo.map[0] >> 16) == obj::kInterpolationRecord) {  // 64 bits: the whole frame
+    pushPvt(frame.data, out);
+    return;
+  }
   std::size_t offset = 0;
   for (std::uint8_t k = 0; k < pdo.count; ++k) {
     const std::size_t bytes = mappedLength(pdo.map[k]) / 8;
@@ -323,7 +360,7 @@ void EmulatedDrive::writeMapped(std::uint16_t index, std::uint32_t value, FrameO
       controlword(static_cast<std::uint16_t>(value), out);
       break;
     case obj::kModesOfOperation:
-      m_mode = static_cast<std::int8_t>(value & 0xFF);
+      setMode(static_cast<std::int8_t>(value & 0xFF), out);
       break;
     case obj::kTargetPosition:  // the profile modes' targets: stored, no motion in Position Mode
       m_target_position = static_cast<std::int32_t>(value);
@@ -338,7 +375,7 @@ void EmulatedDrive::writeMapped(std::uint16_t index, std::uint32_t value, FrameO
 
 void EmulatedDrive::setSetpoint(std::int32_t counts, FrameOut& out) {
   m_setpoint = counts;
-  if (!motorEnabled()) return;
+  if (!motorEnabled() || m_mode != kEpos2PositionMode) return;
   if (counts < m_limit_min || counts > m_limit_max) {
     fault(emcy_code::kSoftwarePositionLimit, kErrDeviceProfile, out);
     return;
@@ -350,10 +387,29 @@ void EmulatedDrive::enterState(DriveState s) {
   const bool was_enabled = motorEnabled();
   m_state = s;
   if (motorEnabled() && !was_enabled) {
-    // Enabling: the servo takes the setpoint as it stands (a jump unless it was preloaded).
-    m_demand = m_setpoint;
+    // Enabling: the servo takes the setpoint as it stands (a jump unless it was preloaded); in
+    // Homing Mode it holds until homing starts.
+    m_demand = m_mode == kEpos2PositionMode ? m_setpoint : m_actual;
   } else if (!motorEnabled()) {
     m_demand = m_actual;  // hold where it is
+    stopInterpolation();
+  }
+}
+
+void EmulatedDrive::setMode(std::int8_t mode, FrameOut& out) {
+  if (mode == m_mode) return;
+  const bool enabled = m_powered && m_state == DriveState::kOperationEnabled;
+  m_mode = mode;
+  m_homing.phase = Homing::Phase::kIdle;
+  stopInterpolation();
+  if (!enabled) return;
+  if (mode == kEpos2PositionMode) {
+    // Position Mode from here on: the servo takes the setpoint as it stands (a jump unless the
+    // master preloaded it), and the software limits are checked again.
+    m_demand = m_setpoint;
+    if (m_setpoint < m_limit_min || m_setpoint > m_limit_max) fault(emcy_code::kSoftwarePositionLimit, kErrDeviceProfile, out);
+  } else {
+    m_demand = m_actual;  // another mode: hold until it says otherwise
   }
 }
 
@@ -379,7 +435,8 @@ void EmulatedDrive::advanceTransition(FrameOut& out) {
     emergency(emcy_code::kNoError, out);  // error reset
     return;
   }
-  if (target == DriveState::kOperationEnabled && (m_actual < m_limit_min || m_actual > m_limit_max)) {
+  if (target == DriveState::kOperationEnabled && m_mode != kEpos2HomingMode &&
+      (m_actual < m_limit_min || m_actual > m_limit_max)) {
     fault(emcy_code::kSoftwarePositionLimit, kErrDeviceProfile, out);  // enabled outside its limits
     return;
   }
@@ -388,7 +445,27 @@ void EmulatedDrive::advanceTransition(FrameOut& out) {
 
 void EmulatedDrive::controlword(std::uint16_t cw, FrameOut& out) {
   const bool reset_edge = (cw & 0x80) && !(m_controlword & 0x80);
+  const bool bit4_edge = (cw & 0x10) && !(m_controlword & 0x10);
   m_controlword = cw;
+  if (m_mode == kEpos2InterpolatedMode && m_state == DriveState::kOperationEnabled && (cw & 0x0F) == 0x0F) {
+    // Interpolation: bit 4 set enables it (the buffer's points from the actual position on),
+    // cleared or halt (bit 8) stops it where it is.
+    if ((cw & 0x100) || !(cw & 0x10))
+      stopInterpolation();
+    else if (bit4_edge)
+      startInterpolation(out);
+  }
+  if (m_mode == kEpos2HomingMode && m_state == DriveState::kOperationEnabled && (cw & 0x0F) == 0x0F) {
+    // Homing: bit 4's rising edge starts it, bit 8 (halt) or bit 4 cleared stops it where it is.
+    if ((cw & 0x100) || !(cw & 0x10)) {
+      if (m_homing.phase != Homing::Phase::kDone && m_homing.phase != Homing::Phase::kError) {
+        m_homing.phase = Homing::Phase::kIdle;
+        m_demand = m_actual;
+      }
+    } else if (bit4_edge) {
+      startHoming();
+    }
+  }
   if (m_state == DriveState::kFault) {
     if (reset_edge) {
       beginTransition(DriveState::kSwitchOnDisabled);

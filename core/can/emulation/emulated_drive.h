@@ -29,6 +29,19 @@
 //    stage's are.
 //  - Abort connection option (0x6007): what a lost heartbeat does, 0 nothing but the EMCY,
 //    1 fault, 2 disable voltage, 3 quick stop (Quick Stop Active, the motor holds).
+//  - An incremental encoder where asked (setIncrementalEncoder: the feed's): the position reads 0
+//    at power-on wherever the motor is. Homing Mode (0x6060 = 6, emulated_drive_homing.cpp):
+//    methods −4/−3 (current threshold against a stop) and 17/18 (limit switch), at the speeds of
+//    0x6099 in rpm through 0x2210's pulses; once found, the motor moves 0x607C off it and the
+//    position is set to 0x2081; statusword bits 10/12/13 in Homing Mode, bit 15 (referenced to
+//    home) until the next power-on. Acceleration (0x609A) is not modelled: speeds change at once.
+//    The software position limits are off while homing (EPOS Firmware Specification, 2020h).
+//  - Interpolated Position Mode (0x6060 = 7, emulated_drive_ipm.cpp) as maxon's application note
+//    describes it: PVT points (0x20C1, by RPDO) into a 64-point FIFO enabled by 0x60C4 sub 6,
+//    interpolated (cubic Hermite between position and velocity) once controlword bit 4 is set;
+//    fewer than two points left while active is an underflow (0x20C4 sub 1 bit 8, EMCY 0xFF0C,
+//    fault), a 65th point an overflow (bit 9). Time advances by the SYNC period (the plant's
+//    clock), whatever the wall time between SYNCs.
 
 #include <array>
 #include <cstdint>
@@ -66,13 +79,36 @@ class EmulatedDrive {
   /// Time-driven behaviour: the heartbeat producer and the consumer's timeout. Call every few ms.
   void tick(std::int64_t now_us, FrameOut& out);
 
-  /// The motor's measured position (encoder counts); set by the plant before a SYNC is handled.
-  void setActualPosition(std::int32_t counts) { m_actual = counts; }
+  /// The motor's measured position (the plant's encoder counts); set by the plant before a SYNC
+  /// is handled. The drive reads it through its reference (0 at power-on with an incremental
+  /// encoder, shifted by homing).
+  void setActualPosition(std::int32_t motor_counts) {
+    m_motor = motor_counts;
+    m_actual = static_cast<std::int32_t>(static_cast<std::int64_t>(motor_counts) + m_offset);
+  }
+  /// The position as the drive reports it (0x6064).
   std::int32_t actualPosition() const { return m_actual; }
   /// True when the motor servos to demandCounts(); false when it must hold where it is.
   bool motorEnabled() const;
-  /// The position demand of the servo (counts): the setpoint while enabled.
+  /// The position demand of the servo in the drive's counts: the setpoint while enabled.
   std::int32_t demandCounts() const { return m_demand; }
+  /// The same in the plant's counts (what the motor is driven to).
+  std::int32_t motorDemandCounts() const {
+    return static_cast<std::int32_t>(static_cast<std::int64_t>(m_demand) - m_offset);
+  }
+  /// An incremental encoder: the position reads 0 at every power-on. Kept across power cycles.
+  void setIncrementalEncoder(bool on) { m_incremental = on; }
+  /// What the plant says about the motor before each SYNC: held against a stop (the current loop
+  /// saturates at 0x6410 sub 2), and the limit switch inputs (bit 0 negative, bit 1 positive).
+  void setMotorBlocked(bool blocked) { m_blocked = blocked; }
+  void setLimitSwitches(std::uint8_t bits) { m_switches = bits; }
+  /// The current the drive measures (0x6078), mA.
+  std::int16_t currentActual() const;
+  /// The time between SYNCs as the plant counts it (its motion and the drive's homing advance
+  /// by this much at each SYNC). Kept across power cycles.
+  void setSyncPeriod(double s) { m_sync_period_s = s; }
+  /// Referenced to home since power-on (statusword bit 15).
+  bool homed() const { return m_homed; }
 
   /// How many SYNCs an enabling transition or a fault reset takes (0: at once, for the unit tests
   /// that check what each object does, not when). Kept across power cycles.
@@ -111,7 +147,7 @@ class EmulatedDrive {
   void resetCommunication();
   void resetApplication();
   void handleNmt(const Frame& frame, std::int64_t now_us, FrameOut& out);
-  void handleSync(FrameOut& out);
+  void handleSync(std::int64_t now_us, FrameOut& out);
   void handleSdo(const Frame& frame, FrameOut& out);
   void handleRpdo(Pdo& pdo, const Frame& frame, FrameOut& out);
   void applyRpdo(const Pdo& pdo, const Frame& frame, FrameOut& out);
@@ -134,6 +170,24 @@ class EmulatedDrive {
   void fault(std::uint16_t code, std::uint8_t error_register_bits, FrameOut& out);
   void emergency(std::uint16_t code, FrameOut& out);
   void enterState(DriveState s);
+  void setMode(std::int8_t mode, FrameOut& out);
+  // Homing Mode (emulated_drive_homing.cpp).
+  static std::uint8_t homingObjectSize(std::uint16_t index, std::uint8_t sub);
+  bool readHomingObject(std::uint16_t index, std::uint8_t sub, std::uint32_t& value) const;
+  bool writeHomingObject(std::uint16_t index, std::uint8_t sub, std::uint32_t value, std::uint32_t& abort);
+  void startHoming();
+  void homingStep(double dt_s);
+  double countsPerSecond(double rpm) const { return rpm / 60.0 * 4.0 * m_encoder_pulses; }
+  // Interpolated Position Mode (emulated_drive_ipm.cpp).
+  bool readIpmObject(std::uint16_t index, std::uint8_t sub, std::uint32_t& value, std::uint8_t& size,
+                     std::uint32_t& abort) const;
+  bool writeIpmObject(std::uint16_t index, std::uint8_t sub, std::uint32_t value, std::uint8_t size,
+                      bool size_indicated, std::uint32_t& abort);
+  void pushPvt(const std::array<std::uint8_t, 8>& data, FrameOut& out);
+  void startInterpolation(FrameOut& out);
+  void stopInterpolation();
+  void interpolationStep(double dt_s, FrameOut& out);
+  void interpolationError(std::uint16_t status_bit, FrameOut& out);
   // An enabling transition or a fault reset: at once with no transition SYNCs, else pending.
   void beginTransition(DriveState target);
   void advanceTransition(FrameOut& out);
@@ -170,6 +224,36 @@ class EmulatedDrive {
   std::int64_t m_next_heartbeat_us = 0;
   bool m_consumer_armed = false;
   std::int64_t m_last_console_heartbeat_us = 0;
+  // Encoder and homing.
+  std::int32_t m_motor = 0;   // the plant's counts
+  std::int64_t m_offset = 0;  // drive counts − plant counts
+  bool m_incremental = false, m_homed = false, m_blocked = false;
+  std::uint8_t m_switches = 0;
+  std::uint32_t m_encoder_pulses = 500;  // 0x2210 sub 1, the EDS's default
+  double m_sync_period_s = 0.01;
+  struct Homing {
+    enum class Phase : std::uint8_t { kIdle, kSearch, kRelease, kZero, kDone, kError };
+    std::int8_t method = 7;                                // 0x6098 (the EDS's default)
+    std::uint32_t speed_rpm = 100, zero_speed_rpm = 10;    // 0x6099 sub 1, 2
+    std::uint32_t acceleration_rpm_s = 1000;               // 0x609A
+    std::int32_t offset = 0, home_position = 0;            // 0x607C, 0x2081
+    std::uint16_t current_threshold_mA = 500;              // 0x2080
+    Phase phase = Phase::kIdle;
+    std::int32_t target = 0;  // kZero: where the offset ends
+    double demand = 0;        // the moving demand, fractional counts
+  } m_homing;
+  struct Ipm {
+    struct Point {
+      double position = 0, velocity_cps = 0, time_s = 0;  // counts, counts/s, segment duration
+    };
+    std::array<Point, 64> fifo{};
+    int head = 0, count = 0;
+    bool buffer_enabled = false, active = false;
+    Point from;       // the start of the segment under way
+    double t_s = 0;   // time into it
+    std::uint16_t errors = 0;  // 0x20C4 sub 1 error bits, latched until the buffer is cleared
+    std::uint16_t underflow_warning = 4, overflow_warning = 60;  // 0x20C4 sub 2, 3 (the EDS's)
+  } m_ipm;
   // Transient states.
   int m_transition_syncs = kDefaultTransitionSyncs;
   DriveState m_pending = DriveState::kUnknown;  // kUnknown: none

@@ -136,6 +136,13 @@ bool EmulatedDrive::readPdoObject(std::uint16_t index, std::uint8_t sub, std::ui
 std::uint32_t EmulatedDrive::readObject(std::uint16_t index, std::uint8_t sub, std::uint32_t& value,
                                         std::uint8_t& size) const {
   if (std::uint32_t abort = 0; readPdoObject(index, sub, value, size, abort)) return abort;
+  if (const std::uint8_t homing_size = homingObjectSize(index, sub)) {
+    size = homing_size;
+    readHomingObject(index, sub, value);
+    return 0;
+  }
+  if (homingObjectSize(index, 0) || homingObjectSize(index, 1)) return sdo_abort::kNoSubindex;
+  if (std::uint32_t abort = 0; readIpmObject(index, sub, value, size, abort)) return abort;
   size = plainObjectSize(index, sub);
   if (size == 0) {
     // The object exists with other subindices, or not at all.
@@ -219,6 +226,10 @@ bool EmulatedDrive::objectBits(std::uint32_t mapping, std::uint8_t& bits) const 
                         index == obj::kPositionActual || index == obj::kModesDisplay ||
                         index == obj::kVelocityActual || index == obj::kTargetPosition ||
                         index == obj::kTargetVelocity;
+  if (index == obj::kInterpolationRecord && sub == 0) {  // the PVT record, RPDOs only
+    bits = 64;
+    return true;
+  }
   if (!mappable || sub != 0) return false;
   bits = static_cast<std::uint8_t>(plainObjectSize(index, sub) * 8);
   return true;
@@ -298,6 +309,14 @@ std::uint32_t EmulatedDrive::writeObject(std::uint16_t index, std::uint8_t sub, 
     if (size_indicated && size != expected) return sdo_abort::kLengthMismatch;
     return writePdoObject(index, sub, value);
   }
+  if (const std::uint8_t homing_size = homingObjectSize(index, sub)) {
+    if (size_indicated && size != homing_size) return sdo_abort::kLengthMismatch;
+    std::uint32_t abort = 0;
+    writeHomingObject(index, sub, value, abort);
+    return abort;
+  }
+  if (homingObjectSize(index, 0) || homingObjectSize(index, 1)) return sdo_abort::kNoSubindex;
+  if (std::uint32_t abort = 0; writeIpmObject(index, sub, value, size, size_indicated, abort)) return abort;
   const std::uint8_t object_size = plainObjectSize(index, sub);
   if (object_size == 0)
     return plainObjectSize(index, 0) || plainObjectSize(index, 1) ? sdo_abort::kNoSubindex
@@ -330,7 +349,7 @@ std::uint32_t EmulatedDrive::writeObject(std::uint16_t index, std::uint8_t sub, 
     case obj::kModesOfOperation: {
       const std::int8_t mode = static_cast<std::int8_t>(value & 0xFF);
       if (mode < -6 || mode > 10) return sdo_abort::kValueRange;
-      m_mode = mode;
+      setMode(mode, out);
       return 0;
     }
     case obj::kAbortConnectionOption: {

@@ -118,6 +118,8 @@ NodeSet::NodeSet(const BusMap& map, const std::vector<int>& interface_of_bus, Pl
   for (const DriveSpec& d : map.drives) {
     m_drives.emplace_back(d.node);
     m_drives.back().bus = interface_of_bus[static_cast<std::size_t>(d.bus)];
+    m_drives.back().node.setIncrementalEncoder(d.isFeed());
+    m_drives.back().node.setSyncPeriod(period_s);
   }
   m_boards.reserve(map.boards.size());
   for (const BoardSpec& b : map.boards) {
@@ -342,6 +344,8 @@ void NodeSet::handleSync(int bus, std::int64_t now_us, std::vector<BusFrame>& ou
     DriveSlot& d = m_drives[i];
     if (d.bus != bus) continue;
     d.node.setActualPosition(m_drive_counts[i]);
+    d.node.setMotorBlocked(m_plant.blocked(static_cast<int>(i)));
+    d.node.setLimitSwitches(m_plant.limitSwitches(static_cast<int>(i)));
     m_scratch.clear();
     d.node.receive(sync_frame, now_us, m_scratch);
     noteEmergencies(d.node.node(), m_scratch);
@@ -384,7 +388,7 @@ void NodeSet::tick(std::int64_t now_us, std::vector<BusFrame>& out) {
 void NodeSet::actuateAll() {
   for (std::size_t i = 0; i < m_drives.size(); ++i) {
     const EmulatedDrive& d = m_drives[i].node;
-    m_plant.actuate(static_cast<int>(i), d.motorEnabled(), d.demandCounts());
+    m_plant.actuate(static_cast<int>(i), d.motorEnabled(), d.motorDemandCounts());
   }
 }
 

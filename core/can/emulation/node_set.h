@@ -35,6 +35,11 @@ class Plant {
                                 std::vector<std::uint16_t>& sensor_counts) = 0;
   /// Drive `drive`'s motor from now on: servo to `demand_counts`, or hold where it is.
   virtual void actuate(int drive, bool enabled, std::int32_t demand_counts) = 0;
+  /// Whether drive `drive`'s motor is held against a stop (its demand beyond the end of travel),
+  /// as of the last sample: the drive's current then saturates (homing by current threshold).
+  virtual bool blocked(int /*drive*/) const { return false; }
+  /// Drive `drive`'s limit switches as of the last sample: bit 0 negative, bit 1 positive.
+  virtual std::uint8_t limitSwitches(int /*drive*/) const { return 0; }
 };
 
 /// A fault to inject, triggered at the `at_sync`-th SYNC (1-based) on the node's interface.

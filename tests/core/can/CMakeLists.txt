@@ -18,6 +18,10 @@ cdhm_add_test(can_emulation_test
 # CanArm against emulated nodes in process (loopback transport, simulated time), and the property
 # test of the setpoints it sends.
 cdhm_add_test(can_arm_test SOURCES can_arm_test.cpp LIBS cdhm::can_arm cdhm::runtime cdhm::armsim_plant)
+# The same against the EPOS2's ways: transient states, 0x6007, limits and margin, the feed's homing.
+cdhm_add_test(can_arm_epos2_test SOURCES can_arm_epos2_test.cpp LIBS cdhm::can_arm cdhm::runtime cdhm::armsim_plant)
+# And in Interpolated Position Mode: the lead of the drives' buffers, their underflow.
+cdhm_add_test(can_arm_ipm_test SOURCES can_arm_ipm_test.cpp LIBS cdhm::can_arm cdhm::runtime cdhm::armsim_plant)
 # The transport on QtSerialBus with fake devices, the plugins' messages, the CAN log (Qt main).
 add_executable(can_transport_test can_transport_test.cpp ${PROJECT_SOURCE_DIR}/tests/support/qt_core_test_main.cpp)
 target_link_libraries(can_transport_test PRIVATE cdhm::can_bus GTest::gtest)

@@ -25,7 +25,14 @@ BusMap paperMap() {
     for (int ch = 0; ch < 4; ++ch) b.angle[static_cast<std::size_t>(ch)] = 4 * k + ch;
     m.boards.push_back(b);
   }
-  m.drive = {0.002, 2000, 4000, -0.03, 0.03};
+  m.drive.type = "EPOS2 70/10";
+  m.drive.rated_continuous_mA = 10000;
+  m.drive.rated_output_mA = 25000;
+  m.drive.max_following_error_m = 0.002;
+  m.drive.continuous_current_mA = 2000;
+  m.drive.peak_current_mA = 4000;
+  m.drive.cable_software_limit_min_m = -0.03;
+  m.drive.cable_software_limit_max_m = 0.03;
   return m;
 }
 
@@ -107,6 +114,28 @@ TEST(BusMap, RefusesBadBusesNodeIdsAndSettings) {
   EXPECT_TRUE(hasError(errors, "drive.peak_current_mA", ">= drive.continuous_current_mA"))
       << all(errors);
   EXPECT_TRUE(hasError(errors, "drive.cable_software_limits_m", "min < max")) << all(errors);
+}
+
+TEST(BusMap, RefusesCurrentsAboveTheDriveTypesRatingAndATypeWithoutRatings) {
+  BusMap m = paperMap();
+  ASSERT_TRUE(validateBusMap(m, 36, 24).empty()) << all(validateBusMap(m, 36, 24));
+  m.drive.continuous_current_mA = 12000;
+  m.drive.peak_current_mA = 26000;
+  auto errors = validateBusMap(m, 36, 24);
+  EXPECT_TRUE(hasError(errors, "drive.continuous_current_mA", "12000 mA exceeds the EPOS2 70/10's continuous rating of 10000 mA"))
+      << all(errors);
+  EXPECT_TRUE(hasError(errors, "drive.peak_current_mA", "26000 mA exceeds the EPOS2 70/10's output current rating of 25000 mA"))
+      << all(errors);
+  m = paperMap();
+  m.drive.type = "EPOS 36/2";
+  m.drive.rated_continuous_mA = m.drive.rated_output_mA = 0;
+  errors = validateBusMap(m, 36, 24);
+  EXPECT_TRUE(hasError(errors, "drive.type", "\"EPOS 36/2\" has no ratings")) << all(errors);
+  // The ratings known here are the EDS's.
+  ASSERT_NE(findDriveType("EPOS2 70/10"), nullptr);
+  EXPECT_EQ(findDriveType("EPOS2 70/10")->max_continuous_mA, 10000);
+  EXPECT_EQ(findDriveType("EPOS2 70/10")->max_output_mA, 25000);
+  EXPECT_EQ(findDriveType("EPOS 36/2"), nullptr);
 }
 
 TEST(BusLayout, OneInterfacePerBusByDefaultByNameOrByList) {

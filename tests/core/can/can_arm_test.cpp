@@ -23,69 +23,10 @@
 #include "core/runtime/control_cycle.h"
 #include "tests/support/ideal_plant.h"
 #include "tests/support/test_arm.h"
+#include "tests/core/can/can_arm_rig.h"
 
 namespace cdhm::can {
 namespace {
-
-const io::ArmFile& armFile() {
-  static const io::ArmFile f =
-      io::loadArmFileWithBusMap(test::resourcePath("arms/sjtu-cdhm12.json"));
-  return f;
-}
-
-// The console side and the far side, wired in process.
-struct Rig {
-  explicit Rig(bool ideal = false, double rate_hz = 100,
-               const char* spec = "virtualcan:can0,can1") {
-    const auto& f = armFile();
-    arm = f.model;
-    map = *f.bus_map;
-    std::string error;
-    EXPECT_TRUE(can::parseBusLayout(spec, map, layout, error)) << error;
-    if (ideal)
-      plant = std::make_unique<test::IdealPlant>(arm, map);
-    else
-      plant = std::make_unique<armsim::SimulatorPlant>(arm, map);
-    nodes = std::make_unique<can::emulation::NodeSet>(map, layout.interface_of_bus, *plant,
-                                                      1.0 / rate_hz);
-    std::vector<std::string> names;
-    for (const auto& i : layout.interfaces) names.push_back(i.log_name);
-    auto t = std::make_unique<can::emulation::LoopbackTransport>(names, *nodes, 1.0 / rate_hz);
-    loop = t.get();
-    CanArmOptions o;
-    o.rate_hz = rate_hz;
-    can_arm = std::make_unique<CanArm>(arm, map, layout, std::move(t), o);
-  }
-  bool fault(const char* spec) {
-    can::emulation::FaultSpec f;
-    std::string error;
-    const bool ok = can::emulation::parseFaultSpec(spec, f, error) && nodes->addFault(f, error);
-    EXPECT_TRUE(ok) << error;
-    return ok;
-  }
-  int driveOfCable(int cable) const { return map.driveIndex(cable); }
-
-  model::ArmModel arm;
-  can::BusMap map;
-  can::BusLayout layout;
-  std::unique_ptr<can::emulation::Plant> plant;
-  std::unique_ptr<can::emulation::NodeSet> nodes;
-  can::emulation::LoopbackTransport* loop = nullptr;
-  std::unique_ptr<CanArm> can_arm;
-};
-
-// Holds every motor where the reading says, for `cycles` cycles; returns the last reading.
-hw::ArmReading holdFor(Rig& r, int cycles) {
-  hw::ArmReading reading(r.arm);
-  hw::ArmCommand cmd(r.arm);
-  for (int k = 0; k < cycles; ++k) {
-    r.can_arm->read(0, reading);
-    cmd.motor_setpoint_m = reading.motor_m;
-    cmd.feed_setpoint_m = reading.feed_m;
-    r.can_arm->write(0, cmd);
-  }
-  return reading;
-}
 
 TEST(CanArm, ConfiguresStartsAndEnablesEveryNodeWithoutMovingAnything) {
   Rig r;
@@ -114,9 +55,16 @@ TEST(CanArm, ConfiguresStartsAndEnablesEveryNodeWithoutMovingAnything) {
     EXPECT_EQ(r.nodes->board(b).nmtState(), can::NmtState::kOperational);
   const hw::ArmReading reading = holdFor(r, 50);
   EXPECT_FALSE(reading.fault.active()) << reading.fault.text.data();
+  // Nothing moved but the feed, which was homed (its encoder counted from 0 at power-on): it is
+  // at its home position now, in the drive's counts and the plant's.
+  const int feed = r.map.driveIndex(can::DriveSpec::kFeed);
+  const auto home = static_cast<std::int32_t>(std::llround(r.arm.feed.homePositionM() * r.arm.feed.counts_per_m));
+  EXPECT_TRUE(r.can_arm->feedHomed());
   for (int i = 0; i < r.nodes->driveCount(); ++i)
-    EXPECT_NEAR(r.nodes->drive(i).actualPosition(), before[static_cast<std::size_t>(i)], 2)
+    EXPECT_NEAR(r.nodes->drive(i).actualPosition(), i == feed ? home : before[static_cast<std::size_t>(i)], 2)
         << "drive " << i << " moved";
+  // (Homing ends when the motor is within 10 counts of the home point: 2.4 µm of feed.)
+  EXPECT_NEAR(sim.feedPosition(), r.arm.feed.homePositionM(), 10.5 / r.arm.feed.counts_per_m);
   // Counts became metres and calibrated angles.
   const int d1 = r.driveOfCable(0);
   EXPECT_NEAR(reading.motor_m[0],
@@ -405,114 +353,6 @@ TEST(CanArmProperty, EverySetpointSentStaysWithinTravelAndSpeed) {
   EXPECT_FALSE(r.can_arm->fault().active()) << r.can_arm->fault().text.data();
 }
 
-// ---- The EPOS2's ways (issue 18): transient states, 0x6007, the limits before enabling.
-
-namespace epos2 {
-
-void setTransitions(Rig& r, int syncs) {
-  for (int i = 0; i < r.nodes->driveCount(); ++i) r.nodes->drive(i).setTransitionSyncs(syncs);
-}
-
-TEST(CanArmEpos2, ConnectsRunsAndDisconnectsThroughTransientStatesOfFiveSyncs) {
-  Rig r(true);
-  setTransitions(r, 5);
-  std::string error;
-  ASSERT_TRUE(r.can_arm->connect(error)) << error;
-  // Shutdown, switch on and enable operation each take 5 SYNCs: 15 after the first one.
-  EXPECT_GE(r.can_arm->syncCount(), 16u);
-  for (int i = 0; i < r.nodes->driveCount(); ++i) {
-    EXPECT_EQ(r.nodes->drive(i).driveState(), DriveState::kOperationEnabled) << i;
-    EXPECT_EQ(r.nodes->drive(i).demandCounts(), r.nodes->drive(i).actualPosition()) << i;
-    EXPECT_EQ(r.nodes->drive(i).lastEmergencyCode(), 0) << i;
-  }
-  const hw::ArmReading reading = holdFor(r, 50);
-  EXPECT_FALSE(reading.fault.active()) << reading.fault.text.data();
-  r.can_arm->disconnect();
-  for (int i = 0; i < r.nodes->driveCount(); ++i)
-    EXPECT_FALSE(r.nodes->drive(i).motorEnabled()) << "drive " << i << " still enabled after disconnect";
-}
-
-TEST(CanArmEpos2, ADriveThatNeverGetsThereIsNamedWithWhatItReads) {
-  Rig r(true);
-  setTransitions(r, 5);
-  r.nodes->drive(4).setTransitionSyncs(100000);  // stuck on the way
-  std::string error;
-  EXPECT_FALSE(r.can_arm->connect(error));
-  EXPECT_NE(error.find("after shutdown (0x06), expected ready to switch on within 100 SYNCs (1.00 s)"), std::string::npos)
-      << error;
-  EXPECT_NE(error.find(r.can_arm->describe(4) + " is in switch on disabled (statusword 0x"), std::string::npos) << error;
-}
-
-TEST(CanArmEpos2, ALostConsoleHeartbeatFaultsTheDrivesAndAReconnectRecovers) {
-  Rig r(true);
-  setTransitions(r, 5);
-  std::string error;
-  ASSERT_TRUE(r.can_arm->connect(error)) << error;
-  for (int i = 0; i < r.nodes->driveCount(); ++i)
-    EXPECT_EQ(r.nodes->drive(i).statusword() & 0x6F, 0x27) << i;
-  // The console's heartbeat stops (its process hangs, say): 0x6007 = 1, every drive faults.
-  r.can_arm->transport().setHeartbeat(kConsoleNodeId, NmtState::kOperational, 0);
-  const hw::ArmReading reading = holdFor(r, 30);
-  ASSERT_TRUE(reading.fault.active());
-  for (int i = 0; i < r.nodes->driveCount(); ++i) {
-    EXPECT_EQ(r.nodes->drive(i).driveState(), DriveState::kFault) << i;
-    EXPECT_EQ(r.nodes->drive(i).lastEmergencyCode(), emcy_code::kHeartbeatLost) << i;
-  }
-  // Connecting again (the drives stay powered, in Fault) resets each fault through its transient
-  // (EMCY 0x0000 from every drive) and enables without a jump.
-  r.can_arm->disconnect();
-  r.nodes->takeEvents();
-  ASSERT_TRUE(r.can_arm->connect(error)) << error;
-  const std::vector<std::string> events = r.nodes->takeEvents();
-  for (int i = 0; i < r.nodes->driveCount(); ++i) {
-    EXPECT_EQ(r.nodes->drive(i).driveState(), DriveState::kOperationEnabled) << i;
-    EXPECT_EQ(r.nodes->drive(i).demandCounts(), r.nodes->drive(i).actualPosition()) << i;
-    const std::string reset = "node " + std::to_string(r.nodes->drive(i).node()) + " sent EMCY 0x0000";
-    EXPECT_TRUE(std::any_of(events.begin(), events.end(), [&](const std::string& e) { return e.rfind(reset, 0) == 0; }))
-        << "no fault reset of drive " << i;
-  }
-  EXPECT_FALSE(holdFor(r, 20).fault.active());
-}
-
-TEST(CanArmEpos2, ADriveInQuickStopActiveIsFaultedThenRecoveredByDisableVoltage) {
-  Rig r(true);
-  setTransitions(r, 5);
-  std::string error;
-  ASSERT_TRUE(r.can_arm->connect(error)) << error;
-  // What a drive whose 0x6007 says quick stop does on a lost heartbeat (set by hand, say).
-  emulation::FrameOut ignored;
-  r.nodes->drive(2).receive(encodeControlword(r.nodes->drive(2).node(), controlword::kQuickStop), 0, ignored);
-  ASSERT_EQ(r.nodes->drive(2).driveState(), DriveState::kQuickStopActive);
-  const hw::ArmReading reading = holdFor(r, 3);
-  ASSERT_TRUE(reading.fault.active());
-  EXPECT_NE(std::string(reading.fault.text.data()).find("no longer enabled"), std::string::npos)
-      << reading.fault.text.data();
-  r.can_arm->disconnect();
-  ASSERT_TRUE(r.can_arm->connect(error)) << error;
-  EXPECT_EQ(r.nodes->drive(2).driveState(), DriveState::kOperationEnabled);
-}
-
-TEST(CanArmEpos2, ADriveOutsideItsSoftwareLimitsIsRefusedBeforeEnablingWithItsPosition) {
-  Rig r(true);
-  setTransitions(r, 5);
-  auto& plant = static_cast<test::IdealPlant&>(*r.plant);
-  const int d = r.driveOfCable(6);
-  const double cpm = r.arm.motors.countsPerMetre();
-  const auto over = static_cast<std::int32_t>(std::floor(r.map.drive.cable_software_limit_max_m * cpm)) + 25;
-  plant.pos[static_cast<std::size_t>(d)] = over;
-  std::string error;
-  EXPECT_FALSE(r.can_arm->connect(error));
-  EXPECT_NE(error.find(r.can_arm->describe(d) + " is at " + std::to_string(over) + " counts"), std::string::npos)
-      << error;
-  EXPECT_NE(error.find("outside its software limits"), std::string::npos) << error;
-  EXPECT_NE(error.find("refused before enabling"), std::string::npos) << error;
-  for (int i = 0; i < r.nodes->driveCount(); ++i) {
-    EXPECT_FALSE(r.nodes->drive(i).motorEnabled()) << i;
-    EXPECT_NE(r.nodes->drive(i).lastEmergencyCode(), emcy_code::kSoftwarePositionLimit) << i;
-  }
-}
-
-}  // namespace epos2
 
 }  // namespace
 }  // namespace cdhm::can

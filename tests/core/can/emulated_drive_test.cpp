@@ -57,7 +57,7 @@ class DriveTest : public ::testing::Test {
     return resp.abort_code;
   }
   void configure() {
-    const Epos2Config c{18000, 2000, 4000, -270000, 270000};
+    const Epos2Config c{18000, 2000, 4000, -270000, 270000, 512, 3000, 400000, false, {}};
     const auto writes = epos2Configuration(kNode, c);
     ASSERT_TRUE(writes.ok());
     for (const SdoWrite& w : *writes)
@@ -98,7 +98,7 @@ TEST_F(DriveTest, BootsUpPreOperationalAndSwitchOnDisabled) {
 }
 
 TEST_F(DriveTest, TakesTheConsolesConfigurationAndReadsEveryObjectBack) {
-  const Epos2Config c{18000, 2000, 4000, -270000, 270000};
+  const Epos2Config c{18000, 2000, 4000, -270000, 270000, 512, 3000, 400000, false, {}};
   const auto writes = epos2Configuration(kNode, c);
   ASSERT_TRUE(writes.ok());
   for (const SdoWrite& w : *writes) {

@@ -23,6 +23,9 @@ Epos2Config exampleConfig() {
   config.output_current_limit_mA = 2000;
   config.min_position_counts = -100000;
   config.max_position_counts = 100000;
+  config.encoder_pulses = 512;
+  config.max_profile_velocity_rpm = 3296;
+  config.max_acceleration_rpm_s = 329590;
   return config;
 }
 
@@ -61,6 +64,10 @@ TEST(CanEpos2Config, SequenceFrameByFrame) {
       "605#2B07600001000000",  // 0x6007 = 1: fault on a lost heartbeat
       "605#2B17100064000000",  // 0x1017 = 100 ms
       "605#2316100164007F00",  // 0x1016.1 = node 0x7F, 100 ms
+      // The drive's own limits
+      "605#2310220100020000",  // 0x2210.1 = 512 encoder pulses (U32)
+      "605#237F6000E00C0000",  // 0x607F = 3296 rpm
+      "605#23C5600076070500",  // 0x60C5 = 329590 rpm/s
   };
   const Result<std::vector<SdoWrite>> writes = epos2Configuration(5, exampleConfig());
   ASSERT_TRUE(writes.ok()) << writes.reason();
@@ -71,6 +78,50 @@ TEST(CanEpos2Config, SequenceFrameByFrame) {
     ASSERT_TRUE(frame.ok()) << frame.reason();
     EXPECT_EQ(frameText(*frame), expected[i]);
   }
+}
+
+TEST(CanEpos2Config, TheFeedsHomingParametersFollowItsLimits) {
+  // Written by hand from the EDS's object types: drive 37, method −4 (current threshold toward
+  // the negative stop), 1200 rpm both ways, 12000 rpm/s, 5 mm (20480 counts) off the stop, home
+  // position 20480, threshold 1500 mA.
+  Epos2Config config = exampleConfig();
+  config.has_homing = true;
+  config.homing = {-4, 1200, 1200, 12000, 20480, 20480, 1500};
+  const std::vector<std::string> expected = {
+      "625#2F986000FC000000",  // 0x6098 = −4 (I8)
+      "625#23996001B0040000",  // 0x6099.1 = 1200 rpm
+      "625#23996002B0040000",  // 0x6099.2 = 1200 rpm
+      "625#239A6000E02E0000",  // 0x609A = 12000 rpm/s
+      "625#237C600000500000",  // 0x607C = 20480 counts
+      "625#2381200000500000",  // 0x2081 = 20480 counts
+      "625#2B802000DC050000",  // 0x2080 = 1500 mA (U16)
+  };
+  const Result<std::vector<SdoWrite>> writes = epos2Configuration(37, config);
+  ASSERT_TRUE(writes.ok()) << writes.reason();
+  ASSERT_GE(writes->size(), expected.size());
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    SCOPED_TRACE(i);
+    const Result<Frame> frame = encodeSdoRequest(sdoDownload(37, (*writes)[writes->size() - expected.size() + i]));
+    ASSERT_TRUE(frame.ok()) << frame.reason();
+    EXPECT_EQ(frameText(*frame), expected[i]);
+  }
+  // A switch method writes no threshold; a method the EPOS2 has but this console does not use,
+  // or a negative offset, is refused.
+  config.homing.method = 17;
+  ASSERT_TRUE(epos2Configuration(37, config).ok());
+  EXPECT_NE(epos2Configuration(37, config)->back().index, 0x2080);
+  config.homing.method = 7;
+  EXPECT_FALSE(epos2Configuration(37, config).ok());
+  config.homing.method = -4;
+  config.homing.offset_counts = -1;
+  EXPECT_FALSE(epos2Configuration(37, config).ok());
+}
+
+TEST(CanEpos2Config, MotorRpmOfAnArmFileSpeed) {
+  // The paper-like cable motor: 9.0e6 counts/m, 2048 counts/rev: 10 mm/s = 43.9 rev/s.
+  EXPECT_EQ(motorRpm(0.01, 2048 * 4.4 / 0.001, 2048), 2640u);
+  EXPECT_EQ(motorRpm(0.01, 4096000, 2048), 1200u);
+  EXPECT_EQ(motorRpm(0.0, 4096000, 2048), 0u);
 }
 
 TEST(CanEpos2Config, EveryWriteIsAcknowledgedByItsOwnAck) {

@@ -88,7 +88,7 @@ class NodeSetTest : public ::testing::Test {
     // The drives configured as the console does (TPDO1 = statusword + position on every SYNC).
     for (auto [bus, node] : {std::pair{0, 1}, std::pair{1, 2}}) {
       const auto writes =
-          epos2Configuration(static_cast<std::uint8_t>(node), {1000, 1000, 2000, -100000, 100000});
+          epos2Configuration(static_cast<std::uint8_t>(node), {1000, 1000, 2000, -100000, 100000, 512, 3000, 400000, false, {}});
       ASSERT_TRUE(writes.ok());
       for (const SdoWrite& w : *writes)
         nodes.receive(bus, *encodeSdoRequest(sdoDownload(static_cast<std::uint8_t>(node), w)), 0,

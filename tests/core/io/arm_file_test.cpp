@@ -354,6 +354,58 @@ TEST_F(BusMapFileTest, RefusesBadBusesSettingsAndUnknownKeys) {
   expectCanRefused([](QJsonObject& c) { c["gateways"] = 4; }, "can.gateways", "not a known field");
 }
 
+TEST_F(BusMapFileTest, TheDriveTypeItsRatingsTheDriveModeAndTheFeedsHoming) {
+  const ArmFile f = loadArmFileWithBusMap(test::resourcePath("arms/sjtu-cdhm12.json"));
+  EXPECT_EQ(f.bus_map->drive.type, "EPOS2 70/10");
+  EXPECT_EQ(f.bus_map->drive.rated_continuous_mA, 10000);
+  EXPECT_EQ(f.bus_map->drive.rated_output_mA, 25000);
+  EXPECT_EQ(f.bus_map->drive_mode, can::DriveMode::kPosition) << "Position Mode unless the file says otherwise";
+  EXPECT_EQ(f.model.feed.homing.method, model::FeedHoming::Method::kCurrentNegative);
+  EXPECT_DOUBLE_EQ(f.model.feed.homePositionM(), 0.005);
+  EXPECT_DOUBLE_EQ(f.model.feed.encoder_counts_per_rev, 2048);
+  auto drive = [](const char* key, const QJsonValue& v) {
+    return [key, v](QJsonObject& c) {
+      QJsonObject d = c["drive"].toObject();
+      d[key] = v;
+      c["drive"] = d;
+    };
+  };
+  expectCanRefused(drive("type", "EPOS 36/2"), "can.drive.type",
+                   "\"EPOS 36/2\" is not a drive type known here (EPOS2 70/10): give its rated_current_mA");
+  expectCanRefused(drive("peak_current_mA", 30000), "can.drive.peak_current_mA",
+                   "30000 mA exceeds the EPOS2 70/10's output current rating of 25000 mA");
+  expectCanRefused(drive("rated_current_mA", QJsonArray{3000, 2000}), "can.drive.type", "has no ratings");
+  expectCanRefused(drive("enable_margin_m", 0.2), "can.drive.enable_margin_m", "must be in [0, 0.05) m");
+  expectCanRefused([](QJsonObject& c) { c["drive_mode"] = "velocity"; }, "can.drive_mode",
+                   "must be \"position\" or \"interpolated\", got \"velocity\"");
+  // A type not known here, with its ratings given.
+  QJsonObject o = defaultJson();
+  QJsonObject can = o["can"].toObject();
+  drive("type", "EPOS 36/2")(can);
+  drive("rated_current_mA", QJsonArray{2000, 5000})(can);
+  can["drive_mode"] = "interpolated";
+  o["can"] = can;
+  const ArmFile g = loadArmFileWithBusMap(write(o));
+  EXPECT_EQ(g.bus_map->drive.rated_output_mA, 5000);
+  EXPECT_EQ(g.bus_map->drive_mode, can::DriveMode::kInterpolated);
+}
+
+TEST_F(ArmFileTest, RefusesABadFeedHoming) {
+  expectEditRefused("feed.homing.method", "magnet", "feed.homing.method", "unknown homing method \"magnet\"");
+  expectEditRefused("feed.homing.offset_m", 2.0, "feed.homing.offset_m", "must be > 0 and inside the travel");
+  expectEditRefused("feed.homing.speed_m_s", 0.5, "feed.homing.speed_m_s", "must not exceed feed.max_speed_m_s");
+  // The threshold must be reachable: below the drive's output current limit.
+  QJsonObject o = defaultJson();
+  edit(o, "feed.homing.current_threshold_mA", 4000);
+  try {
+    loadArmFileWithBusMap(write(o));
+    ADD_FAILURE() << "accepted a threshold at the output current limit";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "feed.homing.current_threshold_mA");
+    EXPECT_NE(e.reason().find("must be below can.drive.peak_current_mA (4000 mA)"), std::string::npos) << e.what();
+  }
+}
+
 TEST_F(BusMapFileTest, AnArmFileWithoutCanSectionOnlyRunsSimulated) {
   QJsonObject o = defaultJson();
   o.remove("can");

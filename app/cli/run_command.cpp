@@ -110,9 +110,12 @@ int runOnHardware(const QCommandLineParser& parser, const std::string& experimen
     QJsonObject c = canSummary(hw, layout, map);
     c["feedback_to_setpoint_us"] = runtime::percentiles(latency_us);
     c["drive_mode"] = map.drive_mode == can::DriveMode::kInterpolated ? "interpolated" : "position";
+    c["feed_homed"] = hw.feedHomed();
     summary["can"] = c;
   };
-  setup.on_start = [] {
+  setup.on_start = [&hw, &arm] {
+    if (hw.feedHomed())
+      std::fprintf(stderr, "cdhm run: the feed was homed: it is at %.1f mm\n", 1000.0 * arm.feed.homePositionM());
     std::fputs("cdhm run: connected; running\n", stderr);
     std::fflush(stderr);
   };

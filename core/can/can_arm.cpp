@@ -431,6 +431,9 @@ void CanArm::write(double t_s, const hw::ArmCommand& command) {
   const auto dt_ms = static_cast<std::uint8_t>(std::clamp(std::lround(dt_s * 1000.0), 1L, 255L));
   for (std::size_t i = 0; i < m_map.drives.size(); ++i) {
     const CanNodeStatus& s = m_nodes[i];
+    // A drive that no longer interpolates (faulted, its buffer ran dry) takes no more points: they
+    // would only fill its buffer.
+    if (m_ipm && (s.statusword & can::ipm::kActive) == 0) continue;
     const double target_m =
         s.cable < 0 ? command.feed_setpoint_m : command.motor_setpoint_m[s.cable];
     // The output guard: at most one speed-limited step from the last setpoint, inside the drive's

@@ -230,6 +230,10 @@ TEST(CdhmRunHardware, WritesTheSameSummaryAndTelemetryAsTheLockstepRun) {
   EXPECT_EQ(c["plugin"].toString(), "virtualcan");
   EXPECT_EQ(c["interfaces"].toArray().size(), 2);
   EXPECT_EQ(c["feedback_missed"].toDouble(), 0);
+  // cdhm-armsim's feed powered on unreferenced: homed with --home-feed, and said so.
+  EXPECT_TRUE(c["feed_homed"].toBool());
+  EXPECT_EQ(c["drive_mode"].toString(), "position");
+  EXPECT_TRUE(hw.err.contains("the feed was homed: it is at 5.0 mm")) << hw.err.toStdString();
   // The real-time figures: how late the cycles started, and the feedback→setpoint time, each with
   // p50 ≤ p99 ≤ max (their values depend on the machine: docs/reliability.md has them).
   for (const QJsonObject& f : {b["loop"].toObject()["jitter_ms"].toObject(), c["feedback_to_setpoint_us"].toObject()}) {

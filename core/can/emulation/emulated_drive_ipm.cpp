@@ -138,7 +138,7 @@ void EmulatedDrive::stopInterpolation() {
 void EmulatedDrive::interpolationError(std::uint16_t status_bit, FrameOut& out) {
   m_ipm.errors = static_cast<std::uint16_t>(m_ipm.errors | status_bit);
   m_ipm.active = false;
-  fault(kIpmError, kErrDeviceProfile, out);
+  if (m_state != DriveState::kFault) fault(kIpmError, kErrDeviceProfile, out);  // one EMCY, not one a point
 }
 
 void EmulatedDrive::interpolationStep(double dt_s, FrameOut& out) {

@@ -141,6 +141,8 @@ class CanArm : public hw::Arm {
   const std::vector<CanArmEvent>& events() const { return m_events; }
   /// Whether the last connect() homed the feed (CanArmOptions::home_feed).
   bool feedHomed() const { return m_feed_homed; }
+  /// "feed drive 37 on can3 (interface can1) homed: retracted to its stop, now at 5.0 mm", when it was.
+  std::vector<std::string> connectNotes() const override;
   /// The latched fault (none until one).
   const hw::ArmFault& fault() const { return m_fault; }
   std::uint64_t faultCycle() const { return m_fault_cycle; }

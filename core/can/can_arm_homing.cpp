@@ -53,6 +53,13 @@ can::Epos2Config CanArm::driveConfig(std::size_t i) const {
   return c;
 }
 
+std::vector<std::string> CanArm::connectNotes() const {
+  if (!m_feed_homed) return {};
+  char where[64];
+  std::snprintf(where, sizeof where, ", now at %.1f mm", 1000.0 * m_arm.feed.homePositionM());
+  return {describe(m_feed) + " homed: it went to its " + (m_arm.feed.homing.byCurrent() ? "stop" : "limit switch") + where};
+}
+
 bool CanArm::feedNeedsHoming() const {
   return m_feed >= 0 && m_arm.feed.homing.enabled() &&
          (m_nodes[static_cast<std::size_t>(m_feed)].statusword & kReferencedToHome) == 0;

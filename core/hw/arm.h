@@ -11,6 +11,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "core/model/arm_model.h"
 
@@ -93,6 +94,9 @@ class Arm {
   /// Ends a run cleanly (a CAN arm disables its drives and closes its interfaces; the destructor
   /// does it too). Nothing to do for the simulated arm. Not real-time.
   virtual void disconnect() {}
+  /// What the last successful connect() did that the operator should know of (a CAN arm's feed
+  /// homed, say), a line each, for the event log. Not real-time.
+  virtual std::vector<std::string> connectNotes() const { return {}; }
 
   /// Where capabilities().traffic_log: from now on every frame the arm sends and receives is
   /// written to `path` by the arm's own I/O thread (a recording's can.log), never by the control

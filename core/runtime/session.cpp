@@ -67,9 +67,12 @@ void Session::stopRecording() {
 
 bool Session::start(std::string& error, double refresh_hz) {
   if (m_loop->running()) return true;
-  if (m_cycle->state() == State::kDisconnected && !m_cycle->connect(error)) {
-    emit event(tr("Connection failed: %1").arg(QString::fromStdString(error)));
-    return false;
+  if (m_cycle->state() == State::kDisconnected) {
+    if (!m_cycle->connect(error)) {
+      emit event(tr("Connection failed: %1").arg(QString::fromStdString(error)));
+      return false;
+    }
+    reportConnectNotes();
   }
   m_loop->start();
   m_timer.start(static_cast<int>(1000.0 / refresh_hz));
@@ -97,8 +100,13 @@ bool Session::startServingEvents(std::string& error, double refresh_hz) {
       emit event(tr("Connection failed: %1").arg(QString::fromStdString(error)));
       return false;
     }
+    reportConnectNotes();
   }
   return start(error, refresh_hz);
+}
+
+void Session::reportConnectNotes() {
+  for (const std::string& note : m_arm->connectNotes()) emit event(QString::fromStdString(note));
 }
 
 void Session::stop() {

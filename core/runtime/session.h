@@ -98,6 +98,8 @@ class Session : public QObject {
   void event(const QString& text);
 
  private:
+  // The arm's connectNotes() to the event log, after a connect.
+  void reportConnectNotes();
   void pull();
   void reportSnapshotEvents(const ArmSnapshot& s);
   model::ArmModel m_model;

@@ -95,6 +95,9 @@ TEST(ConsoleOnCan, TheDialogSwitchesToArmsimFromTheStartupStateAndBackToTheSimul
   EXPECT_TRUE(d->statusText().contains("Connected to the CAN arm on " + QString::fromStdString(sim.spec())))
       << d->statusText().toStdString();
   EXPECT_TRUE(d->armText().contains("CAN arm")) << d->armText().toStdString();
+  // cdhm-armsim's feed powered on unreferenced, and the dialog allowed homing: the log says so.
+  EXPECT_TRUE(c.window.eventLog()->entries().join('\n').contains("homed: it went to its stop, now at 5.0 mm"))
+      << c.window.eventLog()->entries().join('\n').toStdString();
   EXPECT_EQ(c.session.truth(), nullptr) << "a CAN arm has no simulator truth";
   EXPECT_TRUE(c.busStatus().contains("CAN arm — bus load can0 45.5 %, can1 44.8 %")) << c.busStatus().toStdString();
   EXPECT_TRUE(d->statusText().contains("can0 (buses can0, can1): 45.5 % at 100 Hz")) << d->statusText().toStdString();

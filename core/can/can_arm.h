@@ -177,6 +177,9 @@ class CanArm : public hw::Arm {
   bool enableDrives(std::string& error);
   void preloadSetpoints();
   bool syncAndCollect(const char* after, std::string& error);
+  // syncAndCollect one control period after `next` (advanced by it): SYNCs at the rate while a
+  // drive does something in its own time (homing, starting its interpolation).
+  bool pacedSyncAndCollect(SteadyClock::time_point& next, const char* after, std::string& error);
   bool changeState(std::uint16_t cw, can::DriveState target, const char* what, std::string& error);
   bool checkInsideLimits(std::string& error, bool skip_feed) const;
   // Homing of the feed (can_arm_homing.cpp).

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
+#include <thread>
 
 #include "core/can/can_bus.h"
 #include "core/can/can_transport.h"
@@ -236,6 +237,12 @@ bool CanArm::syncAndCollect(const char* after, std::string& error) {
   if (collect(m_opt.response_timeout_s) == 0) return true;
   error = "no feedback after " + std::string(after) + " from " + missingList();
   return false;
+}
+
+bool CanArm::pacedSyncAndCollect(SteadyClock::time_point& next, const char* after, std::string& error) {
+  next += std::chrono::duration_cast<SteadyClock::duration>(std::chrono::duration<double>(m_period_s));
+  std::this_thread::sleep_until(next);
+  return syncAndCollect(after, error);
 }
 
 std::string CanArm::stateText(int i) const {

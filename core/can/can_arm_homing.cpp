@@ -7,9 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <chrono>
 #include <cstdio>
-#include <thread>
 
 #include "core/can/can_arm.h"
 #include "core/can/cia402.h"
@@ -31,7 +29,7 @@ can::Epos2Config CanArm::driveConfig(std::size_t i) const {
   c.output_current_limit_mA = m_map.drive.peak_current_mA;
   c.min_position_counts = m_limit_min[i];
   c.max_position_counts = m_limit_max[i];
-  const double cpr = feed ? m_arm.feed.encoder_counts_per_rev : m_arm.motors.encoder_counts_per_rev;
+  const double cpr = m_counts_per_rev[i];
   c.encoder_pulses = static_cast<std::uint32_t>(std::llround(cpr / 4.0));
   // The drive's own limits a quarter above what the console's output guard lets through (the
   // arm file's speed, reached within one cycle): they catch a runaway, never clip a step.
@@ -93,11 +91,8 @@ bool CanArm::homeFeed(std::string& error) {
   // The SYNCs at the control rate while the drive homes in its own time: the timeout and the
   // progress in the messages are the drive's seconds.
   SteadyClock::time_point next = SteadyClock::now();
-  const auto period = std::chrono::duration_cast<SteadyClock::duration>(std::chrono::duration<double>(m_period_s));
   for (int sync = 1;; ++sync) {
-    next += period;
-    std::this_thread::sleep_until(next);
-    if (!syncAndCollect("the start of homing", error)) return false;
+    if (!pacedSyncAndCollect(next, "the start of homing", error)) return false;
     const std::uint16_t sw = m_nodes[f].statusword;
     char where[160];
     std::snprintf(where, sizeof where, " (at %d counts, %.1f mm, after %.2f s; statusword %s, method %d)",

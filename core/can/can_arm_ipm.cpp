@@ -6,9 +6,7 @@
 // other.
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
-#include <thread>
 
 #include "core/can/can_arm.h"
 #include "core/can/drive_pdo.h"
@@ -48,12 +46,9 @@ bool CanArm::startInterpolation(std::string& error) {
   ++m_flush_calls;
   // SYNCs at the period, a point each, until every drive says its interpolation is active.
   SteadyClock::time_point next = SteadyClock::now();
-  const auto period = std::chrono::duration_cast<SteadyClock::duration>(std::chrono::duration<double>(m_period_s));
   const int max_syncs = std::max(2, static_cast<int>(std::ceil(m_opt.state_change_timeout_s * m_opt.rate_hz)));
   for (int sync = 1;; ++sync) {
-    next += period;
-    std::this_thread::sleep_until(next);
-    if (!syncAndCollect("enabling the interpolation (0x1F)", error)) return false;
+    if (!pacedSyncAndCollect(next, "enabling the interpolation (0x1F)", error)) return false;
     int waiting = 0;
     for (std::size_t i = 0; i < n; ++i) {
       const std::uint16_t sw = m_nodes[i].statusword;

@@ -186,7 +186,7 @@ void EmulatedDrive::receive(const Frame& frame, std::int64_t now_us, FrameOut& o
     return;
   }
   if (isSync(frame)) {
-    if (m_nmt == NmtState::kOperational) handleSync(now_us, out);
+    if (m_nmt == NmtState::kOperational) handleSync(out);
     return;
   }
   const Result<CobId> cob = classifyCobId(frame.id);
@@ -264,10 +264,9 @@ void EmulatedDrive::handleNmt(const Frame& frame, std::int64_t now_us, FrameOut&
   out.push_back(encodeHeartbeat(m_node, NmtState::kBootUp));
 }
 
-void EmulatedDrive::handleSync(std::int64_t now_us, FrameOut& out) {
+void EmulatedDrive::handleSync(FrameOut& out) {
   // 0. Homing moves the demand by one SYNC period: the plant's clock (node_set.h) advances by
   // the period at each SYNC, whatever the wall time between them.
-  (void)now_us;
   if (motorEnabled() && m_mode == kEpos2HomingMode) homingStep(m_sync_period_s);
   if (motorEnabled() && m_mode == kEpos2InterpolatedMode && m_ipm.active) interpolationStep(m_sync_period_s, out);
   // 1. The servo's state at the SYNC: the following error check.

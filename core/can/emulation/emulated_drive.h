@@ -147,7 +147,7 @@ class EmulatedDrive {
   void resetCommunication();
   void resetApplication();
   void handleNmt(const Frame& frame, std::int64_t now_us, FrameOut& out);
-  void handleSync(std::int64_t now_us, FrameOut& out);
+  void handleSync(FrameOut& out);
   void handleSdo(const Frame& frame, FrameOut& out);
   void handleRpdo(Pdo& pdo, const Frame& frame, FrameOut& out);
   void applyRpdo(const Pdo& pdo, const Frame& frame, FrameOut& out);

@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "core/planning/curve.h"
 #include "core/planning/path_spec.h"
 
 namespace cdhm::planning {
@@ -32,7 +33,7 @@ struct Marker {
   Eigen::Vector3d point_m = Eigen::Vector3d::Zero();
 };
 
-class Path {
+class Path : public Curve {
  public:
   /// Builds the spline. Throws PathError naming the waypoint, marker or tangent that is unusable
   /// (see findPathSpecProblem).
@@ -42,13 +43,13 @@ class Path {
   double length() const { return m_length_m; }
 
   /// Position at arc length `s_m` (any s; straight continuations outside [0, length()]), in m.
-  Eigen::Vector3d point(double s_m) const;
+  Eigen::Vector3d point(double s_m) const override;
   /// Unit tangent at `s_m` (toward growing s).
   Eigen::Vector3d tangent(double s_m) const;
   /// Curvature at `s_m`, in 1/m (0 on the straight continuations).
   double curvature(double s_m) const;
   /// Position and unit tangent together (the planner's inner loop).
-  void pointAndTangent(double s_m, Eigen::Vector3d& point_m, Eigen::Vector3d& tangent) const;
+  void pointAndTangent(double s_m, Eigen::Vector3d& point_m, Eigen::Vector3d& tangent) const override;
 
   /// Arc length of the point of the path nearest to `point_m`, searched in [s_begin_m, s_end_m]
   /// (the range may reach into the straight continuations).

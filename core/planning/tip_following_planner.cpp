@@ -26,19 +26,13 @@ void TipFollowingPlan::resize(int joints) {
   deviation_m.setZero(joints);
 }
 
-TipFollowingPlanner::TipFollowingPlanner(const model::ArmModel& arm, Path path)
-    : TipFollowingPlanner(arm, std::move(path), arm.controller.soft_limit_rad) {}
-
-TipFollowingPlanner::TipFollowingPlanner(const model::ArmModel& arm, Path path,
-                                         double joint_limit_rad)
-    : m_path(std::move(path)),
-      m_joints(arm.joints()),
+TipFollowingChain::TipFollowingChain(const model::ArmModel& arm, double joint_limit_rad)
+    : m_joints(arm.joints()),
       m_limit_rad(joint_limit_rad),
       m_pitch_m(arm.geometry.linkPitch()),
       m_disk_height_m(arm.geometry.disk_height_m),
       m_tube_length_m(arm.geometry.tube_length_m),
       m_base_tube_length_m(arm.geometry.base_tube_length_m),
-      m_start_x_m(m_path.waypoints().front().x()),
       m_end_effector_offset_m(arm.geometry.end_effector_offset_m) {
   if (!(joint_limit_rad > 0.0 && joint_limit_rad <= 0.5 * std::numbers::pi))
     throw std::invalid_argument("TipFollowingPlanner: joint limit must be in (0, π/2] rad, got " +
@@ -47,27 +41,29 @@ TipFollowingPlanner::TipFollowingPlanner(const model::ArmModel& arm, Path path,
     throw std::invalid_argument("TipFollowingPlanner: the arm has no joints or no link pitch");
 }
 
-double TipFollowingPlanner::jointOneArcLength(double feed_m) const {
-  return feed_m + m_base_tube_length_m + m_disk_height_m - m_start_x_m;
-}
+TipFollowingPlanner::TipFollowingPlanner(const model::ArmModel& arm, Path path)
+    : TipFollowingPlanner(arm, std::move(path), arm.controller.soft_limit_rad) {}
 
-double TipFollowingPlanner::feedForJointOneAt(double s_m) const {
-  return s_m - m_base_tube_length_m - m_disk_height_m + m_start_x_m;
-}
+TipFollowingPlanner::TipFollowingPlanner(const model::ArmModel& arm, Path path,
+                                         double joint_limit_rad)
+    : m_path(std::move(path)),
+      m_chain(arm, joint_limit_rad),
+      m_start_x_m(m_path.waypoints().front().x()) {}
 
 double TipFollowingPlanner::feedAtTipEntry() const {
-  return m_start_x_m - m_base_tube_length_m - m_joints * m_pitch_m;
+  // The straight arm's distal end is at joint 1's centre + (N − 1)·p + (h + L_tube).
+  return m_start_x_m - m_chain.jointOneX(0.0) - (joints() - 1) * pitch() - m_chain.distalChord();
 }
 
-double TipFollowingPlanner::solveChord(const Eigen::Vector3d& from, double s_from, double chord,
-                                       Eigen::Vector3d& at) const {
+double TipFollowingChain::solveChord(const Curve& curve, const Eigen::Vector3d& from, double s_from,
+                                     double chord, Eigen::Vector3d& at) const {
   // Safeguarded Newton on f(s) = |point(s) − from| − chord: f < 0 behind the root, f > 0 beyond.
   // The arc is at least as long as the chord, so s_from + chord is at or behind the root.
   Eigen::Vector3d tangent;
   double lo = s_from, hi = std::numeric_limits<double>::infinity();
   double s = s_from + chord;
   for (int it = 0; it < kMaxChordIterations; ++it) {
-    m_path.pointAndTangent(s, at, tangent);
+    curve.pointAndTangent(s, at, tangent);
     const Eigen::Vector3d r = at - from;
     const double d = r.norm();
     const double f = d - chord;
@@ -79,11 +75,12 @@ double TipFollowingPlanner::solveChord(const Eigen::Vector3d& from, double s_fro
     if (!(next > lo && next < hi)) next = std::isfinite(hi) ? 0.5 * (lo + hi) : s + 0.5 * chord;
     s = next;
   }
-  m_path.pointAndTangent(s, at, tangent);
+  curve.pointAndTangent(s, at, tangent);
   return s;
 }
 
-void TipFollowingPlanner::plan(double feed_m, TipFollowingPlan& out) const {
+void TipFollowingChain::plan(const Curve& curve, double start_x_m, double feed_m,
+                             TipFollowingPlan& out) const {
   const int n = m_joints;
   if (out.angles_rad.size() != 2 * n || out.center_m.cols() != n || out.center_s_m.size() != n ||
       out.deviation_m.size() != n)
@@ -93,12 +90,12 @@ void TipFollowingPlanner::plan(double feed_m, TipFollowingPlan& out) const {
   out.limited_s_m = 0.0;
 
   // Joint 1's centre: on the feed axis, its target at s_1 on the backbone.
-  const double x1 = feed_m + m_base_tube_length_m + m_disk_height_m;
+  const double x1 = jointOneX(feed_m);
   Eigen::Vector3d center(x1, 0.0, 0.0);
-  double s = jointOneArcLength(feed_m);
+  double s = x1 - start_x_m;
   out.center_m.col(0) = center;
   out.center_s_m[0] = s;
-  out.deviation_m[0] = (center - m_path.point(s)).norm();
+  out.deviation_m[0] = (center - curve.point(s)).norm();
   double max_dev = out.deviation_m[0];
 
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();  // R_{i−1}
@@ -107,7 +104,7 @@ void TipFollowingPlanner::plan(double feed_m, TipFollowingPlan& out) const {
     // Link i's direction: the chord from centre i to the next target on the path.
     const bool last = i == n;
     const double chord = last ? m_disk_height_m + m_tube_length_m : m_pitch_m;
-    const double s_next = solveChord(center, s, chord, target);
+    const double s_next = solveChord(curve, center, s, chord, target);
     const Eigen::Vector3d u = R.transpose() * (target - center).normalized();
 
     // Angles for this joint's arrangement.
@@ -156,7 +153,7 @@ void TipFollowingPlanner::plan(double feed_m, TipFollowingPlan& out) const {
 
 double TipFollowingPlanner::feedForTipAt(double s_m) const {
   TipFollowingPlan scratch;
-  scratch.resize(m_joints);
+  scratch.resize(joints());
   const auto tipS = [&](double feed) {
     plan(feed, scratch);
     return scratch.tip_s_m;
@@ -165,7 +162,7 @@ double TipFollowingPlanner::feedForTipAt(double s_m) const {
   // are longer than chords), so that feed brackets from above; step back for the lower bracket.
   double hi = feedAtTipEntry() + s_m;
   double lo = hi - 0.05;
-  for (int k = 0; k < 1000 && tipS(lo) > s_m; ++k) lo -= 0.1 * m_joints * m_pitch_m;
+  for (int k = 0; k < 1000 && tipS(lo) > s_m; ++k) lo -= 0.1 * joints() * pitch();
   for (int k = 0; k < 1000 && tipS(hi) < s_m; ++k) hi += 0.05;
   for (int it = 0; it < 200 && hi - lo > 1e-10; ++it) {
     const double mid = 0.5 * (lo + hi);

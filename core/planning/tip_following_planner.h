@@ -55,6 +55,43 @@ struct TipFollowingPlan {
   void resize(int joints);
 };
 
+/// The arm's chain as tip following places it on a curve (a planned path or the live leader) whose
+/// s = 0 lies on the feed axis at x = x₀ (the curve's own s < 0 is the feed axis behind it). Holds
+/// the arm's geometry only: const, any number of threads may plan at once.
+class TipFollowingChain {
+ public:
+  /// Limits every angle to ±`joint_limit_rad` (0 < limit ≤ π/2); throws std::invalid_argument
+  /// otherwise or when the arm has no joints.
+  TipFollowingChain(const model::ArmModel& arm, double joint_limit_rad);
+
+  /// Angles, centres, deviations and tip for feed f_b = `feed_m` on `curve` starting at x₀ =
+  /// `start_x_m`. `out` is resized if its sizes are wrong (the only allocation).
+  /// @note real-time safe once `out` is sized: no allocation, no blocking.
+  void plan(const Curve& curve, double start_x_m, double feed_m, TipFollowingPlan& out) const;
+
+  int joints() const { return m_joints; }
+  double jointLimit() const { return m_limit_rad; }
+  /// Link pitch 2h + L_tube, in m.
+  double pitch() const { return m_pitch_m; }
+  /// From joint N's centre to the distal end P_{N+1}: h + L_tube, in m.
+  double distalChord() const { return m_disk_height_m + m_tube_length_m; }
+  /// x of joint 1's centre at feed `feed_m`: f_b + base_tube + h.
+  double jointOneX(double feed_m) const { return feed_m + m_base_tube_length_m + m_disk_height_m; }
+
+ private:
+  // The first s > s_from (searching forward) with |point(s) − from| = chord; `at` gets point(s).
+  double solveChord(const Curve& curve, const Eigen::Vector3d& from, double s_from, double chord,
+                    Eigen::Vector3d& at) const;
+
+  int m_joints = 0;
+  double m_limit_rad = 0;
+  double m_pitch_m = 0;
+  double m_disk_height_m = 0;
+  double m_tube_length_m = 0;
+  double m_base_tube_length_m = 0;
+  Eigen::Vector3d m_end_effector_offset_m = Eigen::Vector3d::Zero();
+};
+
 class TipFollowingPlanner {
  public:
   /// A planner for `arm` on `path`, limiting every angle to ±arm.controller.soft_limit_rad.
@@ -67,19 +104,20 @@ class TipFollowingPlanner {
   /// `out` is resized if its sizes are wrong (the only allocation).
   /// @note real-time safe once `out` is sized: no allocation, no blocking; about 3 µs for 12 joints
   /// (BM_TipFollowingPlanner, docs/performance.md). Const: any number of threads may plan at once.
-  void plan(double feed_m, TipFollowingPlan& out) const;
+  void plan(double feed_m, TipFollowingPlan& out) const { m_chain.plan(m_path, m_start_x_m, feed_m, out); }
 
   const Path& path() const { return m_path; }
-  int joints() const { return m_joints; }
+  const TipFollowingChain& chain() const { return m_chain; }
+  int joints() const { return m_chain.joints(); }
   /// The limit angles are clamped to, in rad.
-  double jointLimit() const { return m_limit_rad; }
+  double jointLimit() const { return m_chain.jointLimit(); }
   /// Link pitch 2h + L_tube, in m.
-  double pitch() const { return m_pitch_m; }
+  double pitch() const { return m_chain.pitch(); }
 
   /// Backbone arc length of joint 1's centre at feed `feed_m`: f_b + base_tube + h − x₀.
-  double jointOneArcLength(double feed_m) const;
+  double jointOneArcLength(double feed_m) const { return m_chain.jointOneX(feed_m) - m_start_x_m; }
   /// The feed that puts joint 1's centre at backbone arc length `s_m` (the inverse of the above).
-  double feedForJointOneAt(double s_m) const;
+  double feedForJointOneAt(double s_m) const { return s_m - m_chain.jointOneX(0.0) + m_start_x_m; }
   /// The feed at which the straight arm's distal end P_{N+1} reaches the start of the path.
   double feedAtTipEntry() const;
   /// The feed at which the distal end's target reaches arc length `s_m` (e.g. a marker), found by
@@ -87,19 +125,9 @@ class TipFollowingPlanner {
   double feedForTipAt(double s_m) const;
 
  private:
-  // The first s > s_from (searching forward) with |point(s) − from| = chord; `at` gets point(s).
-  double solveChord(const Eigen::Vector3d& from, double s_from, double chord,
-                    Eigen::Vector3d& at) const;
-
   Path m_path;
-  int m_joints = 0;
-  double m_limit_rad = 0;
-  double m_pitch_m = 0;
-  double m_disk_height_m = 0;
-  double m_tube_length_m = 0;
-  double m_base_tube_length_m = 0;
+  TipFollowingChain m_chain;
   double m_start_x_m = 0;
-  Eigen::Vector3d m_end_effector_offset_m = Eigen::Vector3d::Zero();
 };
 
 /// x of the straight arm's distal end P_{N+1} at feed `feed_m`: f_b + base_tube + N·(2h + L_tube).

@@ -2,6 +2,8 @@
 # (architecture.md: layers).
 add_library(cdhm_planning
   feed_profile.cpp
+  leader_path.cpp
+  live_steering.cpp
   path.cpp
   path_check.cpp
   path_execution.cpp

@@ -1,7 +1,12 @@
-// Tip following: one plan of the 12 joints on the paper-like curve (goal: ≤ 50 µs).
+// Tip following: one plan of the 12 joints on the paper-like curve, and one cycle of live steering
+// (goals: ≤ 50 µs).
 
 #include <benchmark/benchmark.h>
 
+#include <cmath>
+
+#include "core/model/kinematics.h"
+#include "core/planning/live_steering.h"
 #include "core/planning/path_presets.h"
 #include "core/planning/tip_following_planner.h"
 #include "tests/support/test_arm.h"
@@ -39,5 +44,34 @@ void BM_TipFollowingPlannerWholeArmOnHelix(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_TipFollowingPlannerWholeArmOnHelix);
+
+// One cycle of live steering (follow the leader, issue 15) for 12 joints: a new command, the probe
+// one braking distance ahead, the leader grown (or retraced), the plan, the limits (cable lengths).
+// From a body 0.4 m into a climbing turn, fed in and out by 10 mm around there with the curvature
+// changing every cycle (a gamepad).
+void BM_LiveSteeringCycle(benchmark::State& state) {
+  using namespace cdhm::planning;
+  const auto& arm = cdhm::test::defaultArm();
+  Eigen::VectorXd l0(arm.cables());
+  cdhm::model::cablePathLengths(arm, Eigen::VectorXd::Zero(arm.angles()), l0);
+  LiveSteering st(arm, l0);
+  SteerStop why;
+  if (!st.begin(Eigen::VectorXd::Zero(arm.angles()), 0.0, why)) state.SkipWithError(why.reason.data());
+  Eigen::VectorXd desired(arm.angles());
+  double feed = 0;
+  st.setCommand({0.02, 1.4, 0.7});
+  for (int k = 0; k < 2000; ++k) st.step(0.01, desired, feed);
+  long k = 0;
+  for (auto _ : state) {
+    const double phase = 0.01 * static_cast<double>(k);
+    st.setCommand({(k / 50) % 2 ? -0.02 : 0.02, 1.4 + 0.5 * std::sin(phase), 0.7 * std::cos(phase)});
+    st.step(0.01, desired, feed);
+    benchmark::DoNotOptimize(desired.data());
+    benchmark::ClobberMemory();
+    ++k;
+  }
+  state.counters["leader_pieces"] = st.leader().pieces();
+}
+BENCHMARK(BM_LiveSteeringCycle);
 
 }  // namespace

@@ -14,20 +14,7 @@
 #include "core/model/kinematics.h"
 #include "tests/support/test_arm.h"
 
-// Counts malloc calls (Eigen's matrices and operator new both end there on glibc) while enabled,
-// to show that update() allocates nothing. Not under AddressSanitizer, which owns malloc.
-#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
-#define CDHM_COUNT_MALLOC 1
-extern "C" void* __libc_malloc(std::size_t size);
-namespace {
-std::atomic<bool> g_count_malloc{false};
-std::atomic<long> g_mallocs{0};
-}  // namespace
-extern "C" void* malloc(std::size_t size) {
-  if (g_count_malloc.load(std::memory_order_relaxed)) ++g_mallocs;
-  return __libc_malloc(size);
-}
-#endif
+#include "tests/support/malloc_counter.h"
 
 namespace cdhm::control {
 namespace {

@@ -21,6 +21,22 @@
 namespace cdhm::cli {
 namespace {
 
+// What a steered run did that its operator reads first: the stops of the feed, the clamping, and
+// where the steered path went.
+void noteSteering(const QJsonObject& summary, const std::string& out_dir) {
+  if (!summary.contains("steer")) return;
+  const QJsonObject s = summary["steer"].toObject();
+  for (const auto& v : s["stops"].toArray())
+    std::fprintf(stderr, "cdhm run: t = %.2f s: the feed stopped: %s\n", v.toObject()["t_s"].toDouble(),
+                 v.toObject()["reason"].toString().toUtf8().constData());
+  if (s["clamped"].toInt() > 0)
+    std::fprintf(stderr, "cdhm run: the curvature was clamped %d time(s) to %.0f deg/m\n", s["clamped"].toInt(),
+                 s["curvature_limit_deg_per_m"].toDouble());
+  std::fprintf(stderr, "cdhm run: the steered path (%.3f m) is in %s/steered-path.json\n", s["length_m"].toDouble(),
+               out_dir.c_str());
+}
+
+
 // The bus figures of a hardware run, for summary.json.
 QJsonObject canSummary(const can::CanArm& arm, const can::BusLayout& layout,
                        const can::BusMap& map) {
@@ -134,6 +150,7 @@ int runOnHardware(const QCommandLineParser& parser, const std::string& experimen
   std::fprintf(stderr, "cdhm run: CAN: %llu frames sent, %llu received%s\n",
                static_cast<unsigned long long>(tx), static_cast<unsigned long long>(rx),
                target.log_path.empty() ? "" : ", every one in the CAN log");
+  noteSteering(r.summary, out_dir);
   printJson(r.summary);
   return kOk;
 }
@@ -181,6 +198,7 @@ int runCommand(const QStringList& args) {
     const model::ArmModel arm = loadArm(parser);
     const runtime::Experiment e = runtime::loadExperiment(experiment_path, arm);
     const runtime::ExperimentResult r = runtime::runExperiment(e, arm, out_dir);
+    noteSteering(r.summary, out_dir);
     printJson(r.summary);
     return kOk;
   }

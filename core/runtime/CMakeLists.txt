@@ -25,6 +25,7 @@ target_compile_definitions(cdhm_runtime PRIVATE CDHM_PROGRAM_VERSION="${PROJECT_
 # on it, do not link MuJoCo.
 add_library(cdhm_experiment_runner
   experiment_runner.cpp
+  steer_run.cpp
 )
 add_library(cdhm::experiment_runner ALIAS cdhm_experiment_runner)
 target_link_libraries(cdhm_experiment_runner PUBLIC cdhm::runtime cdhm::sim)

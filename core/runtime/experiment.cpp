@@ -115,6 +115,36 @@ PathSpec readPathSection(const io::JsonReader& p, const model::ArmModel& arm) {
   return out;
 }
 
+// The `steer` section: scripted commands for live steering.
+SteerSpec readSteerSection(const io::JsonReader& r, const model::ArmModel& arm, double duration_s) {
+  SteerSpec out;
+  double last_t = -1;
+  for (const io::JsonReader& c : r.objects("commands")) {
+    SteerSpec::Timed t;
+    t.t_s = c.number("t_s");
+    if (t.t_s < 0 || t.t_s > duration_s) c.fail("t_s", "must be within [0, duration_s]");
+    if (t.t_s <= last_t) c.fail("t_s", "commands must be in time order, each after the last");
+    last_t = t.t_s;
+    const double feed_mm_s = c.number("feed_mm_s");
+    if (std::abs(feed_mm_s) > arm.feed.max_speed_m_s * 1000 + 1e-9)
+      c.fail("feed_mm_s", std::to_string(feed_mm_s) + " mm/s is beyond the feed's +-" +
+                              std::to_string(arm.feed.max_speed_m_s * 1000) + " mm/s");
+    t.command.feed_m_s = feed_mm_s / 1000.0;
+    // Degrees per metre of feed; beyond the joints' limit they are clamped (and counted) when run.
+    for (const auto& [key, out_rad] : {std::pair{"yaw_deg_per_m", &t.command.yaw_rad_per_m},
+                                       std::pair{"pitch_deg_per_m", &t.command.pitch_rad_per_m}}) {
+      const double v = c.number(key, 0.0);
+      if (std::abs(v) > 1e5) c.fail(key, std::to_string(v) + " deg/m is not a curvature (at most 1e5)");
+      *out_rad = v * kDegToRad;
+    }
+    c.finish();
+    out.commands.push_back(t);
+  }
+  if (out.commands.empty()) r.fail("commands", "needs at least one command");
+  r.finish();
+  return out;
+}
+
 // The whole file (`json`, read from `path`).
 Experiment loadExperimentJson(const std::string& path, const QJsonObject& json,
                               const model::ArmModel& arm) {
@@ -122,6 +152,7 @@ Experiment loadExperimentJson(const std::string& path, const QJsonObject& json,
   Experiment e;
   e.source = path;
   e.name = root.string("name");
+  root.string("notes", "");  // free text for the reader of the file
   e.duration_s = root.number("duration_s");
   if (!(e.duration_s > 0.0) || e.duration_s > 24 * 3600.0)
     root.fail("duration_s", "must be > 0 and at most a day, got " + std::to_string(e.duration_s));
@@ -184,6 +215,11 @@ Experiment loadExperimentJson(const std::string& path, const QJsonObject& json,
     }
   }
   if (root.has("path")) e.path = readPathSection(root.object("path"), arm);
+  if (root.has("steer")) {
+    if (e.path || !e.targets.empty() || !e.waveforms.empty())
+      root.fail("steer", "steering sets the joint targets and the feed itself: give no path, targets or waveforms with it");
+    e.steer = readSteerSection(root.object("steer"), arm, e.duration_s);
+  }
   // A target plus the waveforms on its axis must stay inside the soft limit too: the largest
   // target of the axis plus the |amplitudes| of every waveform of the axis running at the same
   // time (found by fuzzing: a negative amplitude, or two overlapping waveforms, passed a check of
@@ -241,6 +277,15 @@ void Experiment::desiredAt(double t_s, Eigen::Ref<Eigen::VectorXd> out) const {
     }
     out[2 * (f.joint - 1) + static_cast<int>(f.axis)] += f.amplitude_rad * v;
   }
+}
+
+planning::SteerCommand SteerSpec::commandAt(double t_s) const {
+  planning::SteerCommand c;
+  for (const Timed& t : commands) {
+    if (t.t_s > t_s) break;
+    c = t.command;
+  }
+  return c;
 }
 
 std::vector<int> Experiment::movedJoints() const {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/model/arm_model.h"
+#include "core/planning/live_steering.h"
 #include "core/planning/path_spec.h"
 
 namespace cdhm::runtime {
@@ -42,6 +43,18 @@ struct PathSpec {
   bool move_to_start = false;    ///< move to the first pose first instead of refusing a far one
 };
 
+/// Steering live from a script (`steer.commands`, shared/design/environment.md): each command holds
+/// from its time until the next; the first one begins steering from the arm's shape then.
+struct SteerSpec {
+  struct Timed {
+    double t_s = 0;
+    planning::SteerCommand command;  ///< as given: curvature beyond the limit is clamped when applied
+  };
+  std::vector<Timed> commands;  ///< in time order, at least one
+  /// The command at experiment time t (a zero command before the first).
+  planning::SteerCommand commandAt(double t_s) const;
+};
+
 struct Experiment {
   std::string name, source;
   double duration_s = 0;
@@ -51,6 +64,7 @@ struct Experiment {
   std::vector<TargetStep> targets;      ///< in time order
   std::vector<Waveform> waveforms;
   std::optional<PathSpec> path;
+  std::optional<SteerSpec> steer;  ///< excludes path, targets and waveforms
 
   /// Desired angles at time t (rad, [α1, β1, …]), before soft-limit clamping.
   void desiredAt(double t_s, Eigen::Ref<Eigen::VectorXd> out) const;

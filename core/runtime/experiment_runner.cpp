@@ -17,6 +17,8 @@
 #include "core/runtime/control_cycle.h"
 #include "core/runtime/cycle_record.h"
 #include "core/runtime/pacer.h"
+#include "core/runtime/shape_stats.h"
+#include "core/runtime/steer_run.h"
 #include "core/planning/path_execution.h"
 #include "core/sim/simulated_arm_factory.h"
 
@@ -28,27 +30,7 @@ constexpr double kMoveToStartTimeoutS = 20.0;
 
 // The shape against the path, per phase of the run (summary.json's "path").
 struct PathFigures {
-  struct Stats {
-    double tip_sq_sum = 0, tip_max = 0, center_max = 0;
-    int center_worst_joint = 0;
-    long n = 0;
-    void add(const planning::PathDeviation& d) {
-      tip_sq_sum += d.tip_m * d.tip_m;
-      tip_max = std::max(tip_max, d.tip_m);
-      if (d.max_center_m > center_max) {
-        center_max = d.max_center_m;
-        center_worst_joint = d.worst_joint;
-      }
-      ++n;
-    }
-    QJsonObject json() const {
-      return {{"tip_rms_error_mm", n ? 1000.0 * std::sqrt(tip_sq_sum / n) : 0.0},
-              {"tip_max_error_mm", 1000.0 * tip_max},
-              {"joint_center_max_error_mm", 1000.0 * center_max},
-              {"worst_joint", center_worst_joint},
-              {"cycles", static_cast<double>(n)}};
-    }
-  };
+  using Stats = ShapeStats;
   Stats all, in, out, truth_all;
   bool has_truth = false;
   double started_s = -1, at_end_s = -1, done_s = -1;
@@ -175,10 +157,13 @@ void makePathExecution(const Experiment& e, const model::ArmModel& arm, std::opt
   }
 }
 
-// From Connected to Ready on the pacer's clock: the pretension, or a latch at once on an arm that
-// measures no tension (or when the experiment asks for none). Returns the pretension's time (0
-// when latched); `k` is the next slot.
+// From Connected to Ready on the pacer's clock: a first cycle, then the pretension, or a latch at
+// once on an arm that measures no tension (or when the experiment asks for none). Returns the
+// pretension's time (0 when latched); `k` is the next slot.
 double bringToReady(ControlCycle& cycle, Pacer& pacer, bool pretension, double dt, long& k) {
+  pacer.waitFor(k);
+  cycle.step(k * dt, dt);
+  k = pacer.next(k);
   if (pretension) {
     cycle.beginPretension();
     while (cycle.state() == State::kPretensioning) {
@@ -296,15 +281,14 @@ ExperimentResult runExperimentOn(const Experiment& e, const model::ArmModel& arm
   // clock starts once connected.
   Pacer pacer(dt, setup.real_time);
   long k = 0;
-  pacer.waitFor(k);
-  cycle.step(k * dt, dt);
-  k = pacer.next(k);
   const bool pretension = e.pretension && cycle.capabilities().measures_tension;
   const double pretension_s = bringToReady(cycle, pacer, pretension, dt, k);
   ExperimentResult result;
   // θ_0 as the controller latched it: the path lengths it uses are L(θ_0).
   const Eigen::VectorXd theta0 = cycle.reading().angles_rad;
   result.initial_angles_rad = theta0;
+  std::optional<SteerRun> steer;
+  if (e.steer) steer.emplace(e, arm, theta0);
   cycle.start();
   if (setup.on_start) setup.on_start();
 
@@ -329,6 +313,7 @@ ExperimentResult runExperimentOn(const Experiment& e, const model::ArmModel& arm
     const double t = c * dt;
     e.desiredAt(t, desired);
     if (exec) stepPath(e, *exec, cycle, t, dt, desired, path_figures, at_end_since);
+    if (steer) steer->step(t, dt, cycle, desired);
     clamped += cycle.setDesired(desired);
     cycle.step((k0 + c) * dt, dt);
     if (cycle.state() != State::kRunning)
@@ -341,6 +326,7 @@ ExperimentResult runExperimentOn(const Experiment& e, const model::ArmModel& arm
     toTelemetryRow(*record, row);
     if (exec && exec->phase() != planning::PathPhase::kIdle)
       path_figures.add(*exec, rd.angles_rad, hw.truth() ? &hw.truth()->angles_rad : nullptr, rd.feed_m, t);
+    if (steer) steer->add(rd.angles_rad, hw.truth() ? &hw.truth()->angles_rad : nullptr, rd.feed_m);
     if (csv) csv->write((telemetryLine(row, cycle.capabilities().ground_truth) + "\n").c_str());
     result.rows.push_back(std::move(row));
     if (setup.after_cycle) setup.after_cycle();
@@ -358,6 +344,7 @@ ExperimentResult runExperimentOn(const Experiment& e, const model::ArmModel& arm
     out["pretension"] = p;
   }
   if (exec) out["path"] = path_figures.toJson(*exec, *e.path);
+  if (steer) out["steer"] = steer->toJson();
   if (setup.real_time) {
     // How late the cycles started after their slots (the pacer's jitter), in ms.
     QJsonObject loop = out["loop"].toObject();
@@ -370,6 +357,7 @@ ExperimentResult runExperimentOn(const Experiment& e, const model::ArmModel& arm
     csv->close();
     auto js = openForWriting(QString::fromStdString(out_dir) + "/summary.json");
     js->write(QJsonDocument(out).toJson(QJsonDocument::Indented));
+    if (steer) steer->writePath(out_dir);
   }
   return result;
 }

@@ -79,6 +79,15 @@ class LeaderPath : public Curve {
   /// the feed axis or the continuation), exact on every piece. @note real-time safe.
   double distanceTo(const Eigen::Vector3d& point_m, double s_begin_m, double s_end_m) const;
 
+  /// The point `sigma_m` along an arc of curvature (yaw, pitch) that leaves `p0` in frame `R0` (as
+  /// the leader grows: yaw toward R0's +y, pitch toward its +z). For drawing where the tip heads.
+  static Eigen::Vector3d arcPoint(const Eigen::Vector3d& p0, const Eigen::Matrix3d& R0, double yaw_rad_per_m,
+                                  double pitch_rad_per_m, double sigma_m) {
+    Eigen::Vector3d p, t;
+    evaluate(p0, R0, yaw_rad_per_m, pitch_rad_per_m, sigma_m, p, t, nullptr);
+    return p;
+  }
+
   /// The leader from s = 0 to its end as a path (waypoints every `step_m`, the last at the end; the
   /// start and end tangents the leader's), for a path file. Allocates.
   PathSpec toPathSpec(double step_m) const;

@@ -220,7 +220,7 @@ bool LiveSteering::check(const TipFollowingPlan& p, double feed_m, SteerStop& wh
   }
   model::cablePathLengths(m_arm, p.angles_rad, m_lengths);
   m_check_pull = m_path_initial_m - m_lengths;
-  const double lo = m_arm.motors.travel_min_m + kCableMargin_m, hi = m_arm.motors.travel_max_m - kCableMargin_m;
+  const double lo = cableLimitLow(), hi = cableLimitHigh();
   int j_hi = 0, j_lo = 0;
   const double most = m_check_pull.maxCoeff(&j_hi), least = m_check_pull.minCoeff(&j_lo);
   if (most > hi || least < lo) {

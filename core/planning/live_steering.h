@@ -74,6 +74,15 @@ class LiveSteering {
   /// plan is L(θ_0) − L(θ)). Allocates everything it will need.
   LiveSteering(const model::ArmModel& arm, const Eigen::Ref<const Eigen::VectorXd>& path_initial_m);
 
+  /// A new reference L(θ_0) for the motors' travel (after a new latch), from the next begin() on.
+  /// @note real-time safe (same size: no allocation).
+  void setCableReference(const Eigen::Ref<const Eigen::VectorXd>& path_initial_m) { m_path_initial_m = path_initial_m; }
+  /// Whether begin() has succeeded (and no failed begin since).
+  bool active() const { return m_active; }
+  /// The cable travel limits the steering keeps to (the motors' less kCableMargin_m), in m.
+  double cableLimitLow() const { return m_arm.motors.travel_min_m + kCableMargin_m; }
+  double cableLimitHigh() const { return m_arm.motors.travel_max_m - kCableMargin_m; }
+
   /// Starts steering from the arm's shape `angles_rad` at feed `feed_m` (the leader becomes its
   /// backbone), at rest, with a zero command. False, with the reason, when that shape is itself
   /// beyond a limit (then nothing changes). @note real-time safe.

@@ -11,6 +11,7 @@ add_library(cdhm_runtime
   cycle_record.cpp
   pacer.cpp
   session.cpp
+  steer_source.cpp
   recorder.cpp
   recording.cpp
   replay.cpp

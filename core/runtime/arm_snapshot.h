@@ -12,6 +12,7 @@
 #include "core/runtime/control_cycle.h"
 #include "core/runtime/cycle_record.h"
 #include "core/planning/target_sequence.h"
+#include "core/planning/live_steering.h"
 #include "core/planning/path_execution.h"
 
 namespace cdhm::runtime {
@@ -78,6 +79,34 @@ struct ArmSnapshot {
     End last_end = End::kNone;
     std::array<char, 160> last_cause{};  ///< why the last one was cancelled or refused
   } targets_sequence;
+  /// Steering live (steer_source.h): the newest input, what the steering made of it, its limits and
+  /// stops, and the leader for drawing.
+  struct SteerState {
+    static constexpr int kLeaderPoints = 320;
+    static constexpr int kHeadingPoints = 9;
+    bool active = false;
+    bool input_timed_out = false;     ///< no input for SteerSource::kInputTimeout_s: released
+    planning::SteerCommand input;     ///< the newest input, as given
+    planning::SteerCommand applied;   ///< after the feed's speed limit and the curvature clamp
+    bool clamped = false;             ///< the curvature is clamped now
+    std::uint32_t clamps = 0;         ///< episodes of clamping over the session
+    double curvature_limit_per_m = 0;
+    double feed_ref_m = 0, feed_speed_m_s = 0, feed_begin_m = 0;
+    int blocked = 0;                  ///< +1 / −1: that feed direction stopped by a limit
+    std::uint32_t stops = 0;          ///< stops of the feed over the session; `last_stop` says why
+    std::array<char, 200> last_stop{};
+    int tightest_cable = 0;           ///< 1-based: the cable nearest its travel limit
+    double cable_travel_m = 0;        ///< its motor travel now (signed)
+    double cable_limit_m = 0;         ///< the steering's limit on that side (travel less the margin)
+    double leader_length_m = 0, grown_m = 0;
+    std::uint32_t refusals = 0;       ///< refused begins and commands; `refusal` is the latest reason
+    std::array<char, 200> refusal{};
+    std::uint32_t ended = 0;          ///< ends over the session; `end_cause` is the latest
+    std::array<char, 160> end_cause{};
+    int leader_points = 0;            ///< the leader from s = 0 to its end, evenly spaced
+    std::array<Eigen::Vector3d, kLeaderPoints> leader{};
+    std::array<Eigen::Vector3d, kHeadingPoints> heading{};  ///< where the tip is heading: 80 mm on
+  } steer;
   /// ControlCycle::stopCount(): how many stops so far. A command sent with `expect_stops` set to
   /// this value is refused if the arm was stopped meanwhile (counted in `stale_commands`).
   std::uint64_t stops = 0;
@@ -98,7 +127,8 @@ struct Command {
   enum class Kind : std::uint8_t {
     kPretension, kLatch, kStart, kHold, kEStop, kAcknowledge, kSetTargets, kSetParams, kSetFeed,
     kPathStart, kPathPause, kPathResume, kPathReverse, kPathStop,  ///< the path of ControlLoop::setPath
-    kSequenceStart, kSequenceStop  ///< a target sequence (a preset, the generator) in the control thread
+    kSequenceStart, kSequenceStop,  ///< a target sequence (a preset, the generator) in the control thread
+    kSteerBegin, kSteerInput, kSteerEnd  ///< steering live (steer_source.h)
   };
   static constexpr std::uint64_t kAnyStops = ~std::uint64_t{0};
   Kind kind = Kind::kHold;
@@ -108,6 +138,7 @@ struct Command {
   double feed_m = 0;                       ///< kSetFeed
   planning::TargetSequence targets_sequence;  ///< kSequenceStart
   bool base_is_desired = false;            ///< kSequenceStart: around the present desired angles
+  planning::SteerCommand steer;             ///< kSteerInput: the operator's command now
   /// Refused unless the arm's stop count (ArmSnapshot::stops) still is this: what was asked before
   /// a stop cannot act after it (a demo's next stage, a preset clicked as the arm faulted).
   std::uint64_t expect_stops = kAnyStops;

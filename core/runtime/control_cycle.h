@@ -64,6 +64,8 @@ class ControlCycle {
   const control::CableController& controller() const { return m_controller; }
   const Eigen::VectorXd& desired() const { return m_desired; }
   const hw::ArmFault& lastFault() const { return m_fault; }
+  /// θ_0: the angles of the last latch (the initial status the motors' travel is counted from).
+  const Eigen::VectorXd& initialAngles() const { return m_theta0; }
   /// When the arm reported lastFault() (control time), or -1.
   double lastFaultTime() const { return m_fault_t_s; }
   /// The controller calls of the last step, in order, with those made between it and the step

@@ -23,6 +23,7 @@ ControlLoop::ControlLoop(const model::ArmModel& model, ControlCycle& cycle, doub
       m_period(1.0 / rate_hz),
       m_targets(Eigen::VectorXd::Zero(model.angles())),
       m_box(ArmSnapshot(model)),
+      m_steer(model, 1.0 / rate_hz),
       m_lateness(kWindow, 0.0),
       m_sorted(kWindow, 0.0) {
   m_stats.period_s = m_period;
@@ -113,6 +114,11 @@ void ControlLoop::applyCommands() {
           ++m_refused_targets;
           break;
         }
+        if (m_steer.moving()) {
+          m_steer.refuse("steering is moving the arm: release it before setting joint targets");
+          break;
+        }
+        m_steer.end("operator: new joint targets");
         // The operator's own targets take over from a running sequence.
         if (m_seq_active) endSequence(ArmSnapshot::SequenceState::End::kCancelled, "operator: new targets");
         for (int k = 0; k < m_arm.angles(); ++k) m_targets[k] = m_scratch.targets_rad[k];
@@ -121,8 +127,15 @@ void ControlLoop::applyCommands() {
       case K::kSetParams: m_cycle.setParams(m_scratch.params); break;
       case K::kSetFeed:
         if (!m_cycle.acceptsTargets()) ++m_refused_targets;
+        else if (m_steer.active()) m_steer.refuse("steering moves the feed: end it before setting the feed");
         else m_cycle.setFeedSetpoint(m_scratch.feed_m);
         break;
+      case K::kSteerBegin:
+        m_steer.begin(m_cycle, m_seq_active ? "a target sequence is running: stop it first"
+                               : pathMoving() ? "a path is being traced: stop it first" : nullptr);
+        break;
+      case K::kSteerInput: m_steer.input(m_scratch.steer); break;
+      case K::kSteerEnd: m_steer.end("operator: end"); break;
       case K::kSequenceStart: startSequence(m_scratch); break;
       case K::kSequenceStop:
         if (m_seq_active) endSequence(ArmSnapshot::SequenceState::End::kCancelled, "operator: stop");
@@ -134,6 +147,8 @@ void ControlLoop::applyCommands() {
             why = "the arm is not running: pretension and start it first";
           } else if (m_seq_active) {
             why = std::string("the sequence ") + m_seq.name.data() + " is running: stop it first";
+          } else if (m_steer.active()) {
+            why = "steering is active: end it first";
           } else if (!m_path->start(m_cycle.reading().angles_rad, why)) {
           } else {
             break;
@@ -156,13 +171,11 @@ void ControlLoop::startSequence(const Command& c) {
   if (c.base_is_desired) m_seq_base = m_cycle.desired();
   else
     for (int k = 0; k < m_arm.angles(); ++k) m_seq_base[k] = c.targets_rad[k];
-  const planning::PathPhase ph = m_path ? m_path->phase() : planning::PathPhase::kIdle;
-  const bool path_moving = ph == planning::PathPhase::kFeedingIn || ph == planning::PathPhase::kReversing || ph == planning::PathPhase::kPaused ||
-                           (ph == planning::PathPhase::kStopped && m_path->feedSpeed() != 0.0);
   // Refusals allocate their message (not a cycle's work: a command's).
   std::string why;
   if (m_cycle.state() != State::kRunning) why = "the arm is not running: start it first";
-  else if (path_moving) why = "a path is being traced: stop it first";
+  else if (pathMoving()) why = "a path is being traced: stop it first";
+  else if (m_steer.active()) why = "steering is active: end it first";
   else why = seq.check(m_arm.angles(), m_cycle.controller().params().soft_limit_rad, m_seq_base);
   if (m_seq_active) endSequence(End::kCancelled, "another sequence was asked for");
   m_seq_state.name = seq.name;
@@ -180,6 +193,12 @@ void ControlLoop::startSequence(const Command& c) {
   m_seq_state.active = true;
   m_seq_state.elapsed_s = 0;
   m_seq_state.duration_s = seq.duration_s;
+}
+
+bool ControlLoop::pathMoving() const {
+  const planning::PathPhase ph = m_path ? m_path->phase() : planning::PathPhase::kIdle;
+  return ph == planning::PathPhase::kFeedingIn || ph == planning::PathPhase::kReversing || ph == planning::PathPhase::kPaused ||
+         (ph == planning::PathPhase::kStopped && m_path->feedSpeed() != 0.0);
 }
 
 void ControlLoop::endSequence(ArmSnapshot::SequenceState::End how, const char* cause) {
@@ -226,6 +245,10 @@ void ControlLoop::stepSources() {
   }
   // Neither source acts unless the arm runs; a stop has ended both (endSources).
   if (m_cycle.state() != State::kRunning) return;
+  if (m_steer.active()) {
+    m_steer.step(m_cycle, m_targets);
+    return;
+  }
   if (m_seq_active) {
     const double t = static_cast<double>(m_seq_cycles) * m_period;
     m_seq.evaluate(t, m_seq_base, m_seq_out);
@@ -251,11 +274,12 @@ void ControlLoop::endSources() {
   const State st = m_cycle.state();
   if (st != State::kHolding && st != State::kFault && st != State::kEStopped) return;
   if (m_path) m_path->halt();
-  if (!m_seq_active) return;
+  if (!m_seq_active && !m_steer.active()) return;
   char cause[160];
   if (st == State::kEStopped) std::snprintf(cause, sizeof cause, "E-STOP");
   else if (st == State::kHolding) std::snprintf(cause, sizeof cause, "Hold");
   else std::snprintf(cause, sizeof cause, "fault: %.140s", m_cycle.lastFault().text.data());
+  m_steer.halt(cause);
   endSequence(ArmSnapshot::SequenceState::End::kCancelled, cause);
 }
 
@@ -306,6 +330,7 @@ void ControlLoop::publish(double t_s) {
     std::copy(sc.status().begin(), sc.status().end(), s.consistency.status.begin());
   }
   s.targets_sequence = m_seq_state;
+  m_steer.publish(s.steer, m_stats.cycles % 10 == 1);  // the leader's points at a tenth of the rate
   s.stops = m_cycle.stopCount();
   s.stale_commands = m_stale_commands;
   s.refused_targets = m_refused_targets;

@@ -14,6 +14,7 @@
 #include "core/runtime/control_cycle.h"
 #include "core/runtime/latest_value_box.h"
 #include "core/runtime/spsc_queue.h"
+#include "core/runtime/steer_source.h"
 
 namespace cdhm::runtime {
 
@@ -94,13 +95,16 @@ class ControlLoop {
   LatestValueBox<ArmSnapshot> m_box;
   model::ArmPose m_pose;
   // Motion sources (architecture.md: everything that moves the arm over time is owned by the
-  // cycle): the path of setPath and the target sequence of kSequenceStart. Each cycle they set the
-  // targets while Running; the cycle that leaves Running (a stop) ends both.
+  // cycle): the path of setPath, the target sequence of kSequenceStart and steering (kSteerBegin).
+  // Each cycle they set the targets while Running, one at a time; the cycle that leaves Running (a
+  // stop) ends them all.
   void stepSources();
   void endSources();
   void startSequence(const Command& c);
   void endSequence(ArmSnapshot::SequenceState::End how, const char* cause);
   bool refuseStale(const Command& c);
+  // A path feeding, reversing, paused or still braking.
+  bool pathMoving() const;
   planning::TargetSequence m_seq;
   bool m_seq_active = false;
   long m_seq_cycles = 0;  // cycles since its start: its time is m_seq_cycles · period (no drift)
@@ -113,6 +117,7 @@ class ControlLoop {
   planning::PathExecution* m_path = nullptr;  // the loop's; owned by m_path_owner
   std::unique_ptr<planning::PathExecution> m_path_owner, m_retired_path;
   ArmSnapshot::PathState m_path_state;
+  SteerSource m_steer;
   std::atomic<Recorder*> m_recorder{nullptr};
   std::atomic<int> m_recorder_users{0};
   std::unique_ptr<CycleRecord> m_record;  // the cycle's one record, preallocated (it is large)

@@ -29,6 +29,8 @@ void Session::replaceArm(const hw::ArmFactory& make_arm) {
   m_cycle = std::make_unique<ControlCycle>(m_model, *m_arm);
   m_loop = std::make_unique<ControlLoop>(m_model, *m_cycle, m_model.controller.rate_hz);
   m_told_sequence_ends = m_told_stale = m_told_refused = 0;
+  m_told_steer_stops = m_told_steer_clamps = m_told_steer_refusals = m_told_steer_ends = 0;
+  m_told_steering = m_told_steer_timeout = false;
 }
 
 Session::~Session() {
@@ -190,6 +192,13 @@ namespace {
     QT_TRANSLATE_NOOP("Cause", "a path is being traced: stop it first"),
     QT_TRANSLATE_NOOP("Cause", "initial status latched without pretension"),
     QT_TRANSLATE_NOOP("Cause", "pretension reached; initial status latched"),
+    QT_TRANSLATE_NOOP("Cause", "the arm is not running: pretension and start it first"),
+    QT_TRANSLATE_NOOP("Cause", "a target sequence is running: stop it first"),
+    QT_TRANSLATE_NOOP("Cause", "steering is active: end it first"),
+    QT_TRANSLATE_NOOP("Cause", "steering is moving the arm: release it before setting joint targets"),
+    QT_TRANSLATE_NOOP("Cause", "steering moves the feed: end it before setting the feed"),
+    QT_TRANSLATE_NOOP("Cause", "operator: new joint targets"),
+    QT_TRANSLATE_NOOP("Cause", "operator: end"),
 };
 }  // namespace
 
@@ -269,6 +278,32 @@ void Session::reportSnapshotEvents(const ArmSnapshot& s) {
   if (s.refused_targets != m_told_refused) {
     tell(tr("t = %1 s: %n target(s) refused while stopped: acknowledge first", nullptr, int(s.refused_targets - m_told_refused)).arg(s.t_s, 0, 'f', 2));
     m_told_refused = s.refused_targets;
+  }
+  // Steering: its begin, stops (with the reason), clamps, refusals, a lost input and its end.
+  const ArmSnapshot::SteerState& st = s.steer;
+  if (st.active && !m_told_steering)
+    tell(tr("t = %1 s: steering began at feed %2 mm (curvature limit %3 deg/m)")
+             .arg(s.t_s, 0, 'f', 2).arg(1000.0 * st.feed_begin_m, 0, 'f', 1).arg(st.curvature_limit_per_m * 180.0 / 3.14159265358979, 0, 'f', 1));
+  m_told_steering = st.active;
+  if (st.stops != m_told_steer_stops) {
+    tell(tr("t = %1 s: steering: the feed stopped: %2").arg(s.t_s, 0, 'f', 2).arg(QString::fromUtf8(st.last_stop.data())));
+    m_told_steer_stops = st.stops;
+  }
+  if (st.clamps != m_told_steer_clamps) {
+    tell(tr("t = %1 s: steering: the curvature asked for is beyond what the joints can follow: clamped to %2 deg/m")
+             .arg(s.t_s, 0, 'f', 2).arg(st.curvature_limit_per_m * 180.0 / 3.14159265358979, 0, 'f', 1));
+    m_told_steer_clamps = st.clamps;
+  }
+  if (st.refusals != m_told_steer_refusals) {
+    tell(tr("t = %1 s: steering refused: %2").arg(s.t_s, 0, 'f', 2).arg(causeText(st.refusal.data())));
+    m_told_steer_refusals = st.refusals;
+  }
+  if (st.input_timed_out && !m_told_steer_timeout)
+    tell(tr("t = %1 s: steering: no input for %2 s: released, the feed stops").arg(s.t_s, 0, 'f', 2).arg(SteerSource::kInputTimeout_s));
+  m_told_steer_timeout = st.input_timed_out;
+  if (st.ended != m_told_steer_ends) {
+    tell(tr("t = %1 s: steering ended: %2").arg(s.t_s, 0, 'f', 2).arg(causeText(st.end_cause.data())));
+    m_told_steer_ends = st.ended;
   }
   if (s.refused_pretensions != m_told_pretensions) {
     tell(tr("t = %1 s: pretension refused: this arm reports no cable tension (CAN carries none); "

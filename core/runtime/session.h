@@ -54,6 +54,16 @@ class Session : public QObject {
   /// arm was stopped after that, the control thread refuses it (nothing asked before a stop acts
   /// after it).
   bool startSequence(const planning::TargetSequence& sequence, const Eigen::Ref<const Eigen::VectorXd>& base_rad, bool base_is_desired);
+  /// Steering live (steer_source.h): begins from the present targets and feed; the operator's
+  /// command now (send it on every change and at least every 0.1 s while the dead-man is held: the
+  /// loop releases after SteerSource::kInputTimeout_s without one); releases and ends at rest.
+  bool beginSteering() { return post(Command::of(Command::Kind::kSteerBegin)); }
+  bool steer(const planning::SteerCommand& command) {
+    Command c = Command::of(Command::Kind::kSteerInput);
+    c.steer = command;
+    return post(c);
+  }
+  bool endSteering() { return post(Command::of(Command::Kind::kSteerEnd)); }
   /// Ends the running target sequence (the arm keeps its present targets).
   bool stopSequence() { return post(Command::of(Command::Kind::kSequenceStop)); }
   /// The path the control thread traces on the path commands (ControlLoop::setPath): built for
@@ -105,6 +115,8 @@ class Session : public QObject {
   model::ArmModel m_model;
   // What of the snapshot's counters the log has told (reset with the arm: a new loop counts from 0).
   std::uint32_t m_told_sequence_ends = 0, m_told_stale = 0, m_told_refused = 0, m_told_pretensions = 0;
+  std::uint32_t m_told_steer_stops = 0, m_told_steer_clamps = 0, m_told_steer_refusals = 0, m_told_steer_ends = 0;
+  bool m_told_steering = false, m_told_steer_timeout = false;
   std::unique_ptr<Recorder> m_recorder;  // before the loop: it outlives the loop's use of it
   // The arm and what drives it, rebuilt together by replaceArm() (destroyed loop first).
   std::unique_ptr<hw::Arm> m_arm;

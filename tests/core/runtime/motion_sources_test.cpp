@@ -12,6 +12,7 @@
 
 #include "core/planning/path_presets.h"
 #include "core/planning/target_sequence.h"
+#include "core/runtime/steer_source.h"
 #include "core/runtime/control_loop.h"
 #include "tests/support/faulty_arm.h"
 #include "tests/support/test_arm.h"
@@ -263,6 +264,138 @@ TEST(MotionSources, SequencesAreRefusedWithTheReasonAndTargetsWaitForTheAcknowle
   EXPECT_EQ(f.snap().targets_sequence.last_end, End::kRefused);
   EXPECT_STREQ(f.snap().targets_sequence.last_cause.data(), "the arm is not running: start it first");
   EXPECT_LT(std::abs(f.snap().desired_rad[4] - 2 * kDeg), 0.5 * kDeg);
+}
+
+// Steering live (steer_source.h): the loop's third motion source.
+planning::SteerCommand steerCmd(double feed_mm_s, double yaw_deg_per_m = 0) {
+  return {feed_mm_s / 1000.0, yaw_deg_per_m * kDeg, 0.0};
+}
+void steer(Loop& f, const planning::SteerCommand& c) {
+  Command k = Command::of(K::kSteerInput);
+  k.steer = c;
+  ASSERT_TRUE(f.loop.post(k));
+}
+
+TEST(MotionSources, SteeringFollowsTheInputAndANewCommandReachesTheSetpointsInTheNextCycle) {
+  // Two identical lockstep runs (the simulated arm is deterministic); one of them gets a new yaw.
+  Loop a, b;
+  for (Loop* f : {&a, &b}) {
+    f->run(100);
+    f->loop.post(Command::of(K::kSteerBegin));
+    f->run(1);
+    ASSERT_TRUE(f->snap().steer.active) << f->snap().steer.refusal.data();
+    // From rest, a feed command moves the feed setpoint in the cycle that takes it.
+    const double before = f->cycle.command().feed_setpoint_m;
+    steer(*f, steerCmd(20, 30));
+    f->loop.runLockstep(1);
+    EXPECT_GT(f->cycle.command().feed_setpoint_m, before);
+  }
+  for (int k = 0; k < 150; ++k) {
+    if (k % 5 == 0) {  // the console sends the held input again every 50 ms
+      steer(a, steerCmd(20, 30));
+      steer(b, steerCmd(20, 30));
+    }
+    a.loop.runLockstep(1);
+    b.loop.runLockstep(1);
+  }
+  ASSERT_EQ(a.cycle.desired(), b.cycle.desired());
+  steer(a, steerCmd(20, 30));
+  steer(b, steerCmd(20, 120));
+  int cycles = 0;
+  while (a.cycle.desired() == b.cycle.desired() && cycles < 10) {
+    a.loop.runLockstep(1);
+    b.loop.runLockstep(1);
+    ++cycles;
+  }
+  EXPECT_LE(cycles, 2) << "the new yaw reached the joint targets " << cycles << " cycles after it was posted";
+  EXPECT_EQ(cycles, 1);
+  b.run(0);
+  EXPECT_TRUE(b.snap().steer.active);
+  EXPECT_GT(b.snap().steer.leader_points, 0);
+  EXPECT_NEAR(b.snap().steer.applied.yaw_rad_per_m, 120 * kDeg, 1e-12);
+}
+
+TEST(MotionSources, SteeringInputThatStopsArrivingReleasesItAndTheFeedBrakesToRest) {
+  Loop f;
+  f.run(100);
+  f.loop.post(Command::of(K::kSteerBegin));
+  steer(f, steerCmd(40));
+  f.run(20);  // at speed (0.2 s at 0.2 m/s² reaches 40 mm/s)
+  ASSERT_NEAR(f.snap().steer.feed_speed_m_s, 0.04, 1e-9);
+  // No more input: released after kInputTimeout_s, then braked at the feed's acceleration limit.
+  const long timeout = static_cast<long>(std::ceil(SteerSource::kInputTimeout_s * f.arm.controller.rate_hz));
+  const long braking = static_cast<long>(std::ceil(0.04 / (f.arm.feed.max_accel_m_s2 / f.arm.controller.rate_hz)));
+  f.run(timeout - 20);  // the cycle that took the input, then the timeout's cycles
+  EXPECT_FALSE(f.snap().steer.input_timed_out);
+  f.run(1);
+  EXPECT_TRUE(f.snap().steer.input_timed_out);
+  f.run(braking);
+  EXPECT_EQ(f.snap().steer.feed_speed_m_s, 0.0);
+  f.expectFrozen(100, "steering released by the timeout");
+  EXPECT_TRUE(f.snap().steer.active);  // still steering, at rest: a new input goes on
+  steer(f, steerCmd(20));
+  f.run(10);
+  EXPECT_GT(f.snap().steer.feed_speed_m_s, 0.0);
+}
+
+TEST(MotionSources, EStopWhileSteeringEndsItForGoodWithTheFeedWhereItIs) {
+  Loop f;
+  f.run(100);
+  f.loop.post(Command::of(K::kSteerBegin));
+  for (int k = 0; k < 40; ++k) {
+    steer(f, steerCmd(30, 90));
+    f.run(5);
+  }
+  ASSERT_GT(f.snap().feed_m, 0.03);
+  f.loop.emergencyStop();
+  steer(f, steerCmd(30, 90));  // still held: the stop is final anyway
+  f.run(1);
+  EXPECT_FALSE(f.snap().steer.active);
+  EXPECT_STREQ(f.snap().steer.end_cause.data(), "E-STOP");
+  EXPECT_EQ(f.cycle.command().feed_setpoint_m, f.cycle.reading().feed_m) << "the feed is held where it is";
+  f.expectFrozen(300, "E-STOP while steering");
+  f.expectNothingResumes("E-STOP while steering");
+  EXPECT_FALSE(f.snap().steer.active);
+}
+
+TEST(MotionSources, SteeringIsOneSourceAtATime) {
+  Loop f;
+  f.run(100);
+  // Not while a preset runs.
+  f.startPreset("sine");
+  f.run(2);
+  f.loop.post(Command::of(K::kSteerBegin));
+  f.run(1);
+  EXPECT_FALSE(f.snap().steer.active);
+  EXPECT_EQ(f.snap().steer.refusals, 1u);
+  EXPECT_STREQ(f.snap().steer.refusal.data(), "a target sequence is running: stop it first");
+  f.loop.post(Command::of(K::kSequenceStop));
+  f.run(100);
+  f.loop.post(Command::of(K::kSteerBegin));
+  f.run(1);
+  ASSERT_TRUE(f.snap().steer.active);
+  // While it moves the arm: a preset and joint targets are refused, the feed too.
+  steer(f, steerCmd(20));
+  f.run(5);
+  f.startPreset("sine");
+  Command t = Command::of(K::kSetTargets);
+  t.targets_rad[0] = 5 * kDeg;
+  f.loop.post(t);
+  f.run(1);
+  EXPECT_FALSE(f.snap().targets_sequence.active);
+  EXPECT_STREQ(f.snap().targets_sequence.last_cause.data(), "steering is active: end it first");
+  EXPECT_EQ(f.snap().steer.refusals, 2u);
+  EXPECT_NE(f.cycle.desired()[0], 5 * kDeg);
+  // End: released, it ends once the feed is at rest, and the operator's targets rule again.
+  f.loop.post(Command::of(K::kSteerEnd));
+  f.run(1);
+  EXPECT_TRUE(f.snap().steer.active);
+  f.run(20);
+  EXPECT_FALSE(f.snap().steer.active);
+  EXPECT_STREQ(f.snap().steer.end_cause.data(), "operator: end");
+  f.loop.post(t);
+  f.run(1);
+  EXPECT_EQ(f.cycle.desired()[0], 5 * kDeg);
 }
 
 }  // namespace

@@ -59,6 +59,34 @@
         <source>pretension reached; initial status latched</source>
         <translation>已达到预紧；已锁存初始状态</translation>
     </message>
+    <message>
+        <source>the arm is not running: pretension and start it first</source>
+        <translation>机械臂未运行：请先预紧并启动</translation>
+    </message>
+    <message>
+        <source>a target sequence is running: stop it first</source>
+        <translation>目标序列正在运行：请先停止</translation>
+    </message>
+    <message>
+        <source>steering is active: end it first</source>
+        <translation>正在实时操控：请先结束</translation>
+    </message>
+    <message>
+        <source>steering is moving the arm: release it before setting joint targets</source>
+        <translation>实时操控正在移动机械臂：设置关节目标前请先松开</translation>
+    </message>
+    <message>
+        <source>steering moves the feed: end it before setting the feed</source>
+        <translation>实时操控控制着进给：设置进给前请先结束</translation>
+    </message>
+    <message>
+        <source>operator: new joint targets</source>
+        <translation>操作员：新关节目标</translation>
+    </message>
+    <message>
+        <source>operator: end</source>
+        <translation>操作员：结束</translation>
+    </message>
 </context>
 <context>
     <name>Demo</name>
@@ -321,6 +349,10 @@ Bus load: %2</source>
         <source>CAN arm — no live data for %1 s</source>
         <translation>CAN 机械臂 — %1 s 无实时数据</translation>
     </message>
+    <message>
+        <source>Steering</source>
+        <translation>实时操控</translation>
+    </message>
 </context>
 <context>
     <name>cdhm::console::ReplayMode</name>
@@ -486,6 +518,30 @@ Bus load: %2</source>
     <message>
         <source>t = %1 s: pretension refused: this arm reports no cable tension (CAN carries none); pretension it beforehand, and enabling latches it as found</source>
         <translation>t = %1 s：拒绝预紧：此机械臂不报告缆绳张力（CAN 不传输张力）；请事先预紧，使能时按当前状态锁定</translation>
+    </message>
+    <message>
+        <source>t = %1 s: steering began at feed %2 mm (curvature limit %3 deg/m)</source>
+        <translation>t = %1 s：实时操控开始，进给 %2 mm（曲率上限 %3 度/m）</translation>
+    </message>
+    <message>
+        <source>t = %1 s: steering: the feed stopped: %2</source>
+        <translation>t = %1 s：实时操控：进给已停止：%2</translation>
+    </message>
+    <message>
+        <source>t = %1 s: steering: the curvature asked for is beyond what the joints can follow: clamped to %2 deg/m</source>
+        <translation>t = %1 s：实时操控：请求的曲率超出关节可跟随范围：已限制为 %2 度/m</translation>
+    </message>
+    <message>
+        <source>t = %1 s: steering refused: %2</source>
+        <translation>t = %1 s：实时操控被拒绝：%2</translation>
+    </message>
+    <message>
+        <source>t = %1 s: steering: no input for %2 s: released, the feed stops</source>
+        <translation>t = %1 s：实时操控：%2 s 无输入：已松开，进给停止</translation>
+    </message>
+    <message>
+        <source>t = %1 s: steering ended: %2</source>
+        <translation>t = %1 s：实时操控结束：%2</translation>
     </message>
 </context>
 <context>
@@ -1549,6 +1605,131 @@ Motor %9 mm</source>
     <message>
         <source>stuck</source>
         <translation>卡滞</translation>
+    </message>
+</context>
+<context>
+    <name>cdhm::widgets::SteeringPanel</name>
+    <message>
+        <source>Steering: off</source>
+        <translation>实时操控：关闭</translation>
+    </message>
+    <message>
+        <source>Steering: no input (keyboard off)</source>
+        <translation>实时操控：无输入（键盘已关闭）</translation>
+    </message>
+    <message>
+        <source>Steering: keyboard, dead-man HELD</source>
+        <translation>实时操控：键盘，使能键已按住</translation>
+    </message>
+    <message>
+        <source>Steering: keyboard, dead-man released (hold Space)</source>
+        <translation>实时操控：键盘，使能键已松开（按住空格）</translation>
+    </message>
+    <message>
+        <source>Off: Begin to steer from the present shape</source>
+        <translation>关闭：点击“开始操控”从当前形状开始</translation>
+    </message>
+    <message>
+        <source>Off: the arm is not running</source>
+        <translation>关闭：机械臂未运行</translation>
+    </message>
+    <message>
+        <source>Steering: stopped %1 by a limit</source>
+        <translation>实时操控：%1时被限位停止</translation>
+    </message>
+    <message>
+        <source>feeding in</source>
+        <translation>进给</translation>
+    </message>
+    <message>
+        <source>feeding back</source>
+        <translation>回退</translation>
+    </message>
+    <message>
+        <source>Steering (follow the leader)</source>
+        <translation>实时操控（跟随引导路径）</translation>
+    </message>
+    <message>
+        <source>Feed %1 mm at %2 mm/s</source>
+        <translation>进给 %1 mm，速度 %2 mm/s</translation>
+    </message>
+    <message>
+        <source>Curvature: yaw %1 °/m, pitch %2 °/m%3</source>
+        <translation>曲率：偏航 %1 °/m，俯仰 %2 °/m%3</translation>
+    </message>
+    <message>
+        <source> (clamped to %1 °/m)</source>
+        <translation>（已限制为 %1 °/m）</translation>
+    </message>
+    <message numerus="yes">
+        <source>Clamped %n time(s), stopped %1 time(s)</source>
+        <translation>
+            <numerusform>已限制 %n 次，已停止 %1 次</numerusform>
+        </translation>
+    </message>
+    <message>
+        <source>Leader %1 m (grown %2 m)</source>
+        <translation>引导路径 %1 m（新增 %2 m）</translation>
+    </message>
+    <message>
+        <source>%1 of %2 mm</source>
+        <translation>%1 / %2 mm</translation>
+    </message>
+    <message>
+        <source>cable %1: %2 of %3 mm</source>
+        <translation>绳索 %1：%2 / %3 mm</translation>
+    </message>
+    <message>
+        <source>Last stop: %1</source>
+        <translation>上次停止：%1</translation>
+    </message>
+    <message>
+        <source>Begin steering</source>
+        <translation>开始操控</translation>
+    </message>
+    <message>
+        <source>Steer live from the arm&apos;s present shape: the body follows the tip&apos;s path (the leader)</source>
+        <translation>从机械臂当前形状开始实时操控：臂体沿末端走过的路径（引导路径）跟随</translation>
+    </message>
+    <message>
+        <source>End</source>
+        <translation>结束</translation>
+    </message>
+    <message>
+        <source>Release the feed, end steering once it is at rest; the arm holds its shape</source>
+        <translation>松开进给，静止后结束操控；机械臂保持其形状</translation>
+    </message>
+    <message>
+        <source>Steer with the keyboard</source>
+        <translation>用键盘操控</translation>
+    </message>
+    <message>
+        <source>Feed speed</source>
+        <translation>进给速度</translation>
+    </message>
+    <message>
+        <source>How fast W and S feed the arm in and back</source>
+        <translation>W 和 S 送入和回退机械臂的速度</translation>
+    </message>
+    <message>
+        <source>Curvature</source>
+        <translation>曲率</translation>
+    </message>
+    <message>
+        <source>How sharply A, D, R and F turn the tip, per metre of feed</source>
+        <translation>A、D、R、F 使末端转向的程度（每米进给）</translation>
+    </message>
+    <message>
+        <source>Feed in its stroke</source>
+        <translation>进给行程</translation>
+    </message>
+    <message>
+        <source>Cable travel (nearest its limit)</source>
+        <translation>绳索行程（最接近限位者）</translation>
+    </message>
+    <message>
+        <source>Hold Space (dead-man) and: W/↑ feed in, S/↓ feed back, A/← turn left, D/→ turn right, R turn up, F turn down, ] and [ speed ±10 %. Letting Space go brakes the feed to a stop. Esc is E-STOP.</source>
+        <translation>按住空格（使能键）并：W/↑ 进给，S/↓ 回退，A/← 左转，D/→ 右转，R 上转，F 下转，] 和 [ 速度 ±10 %。松开空格则进给制动停止。Esc 为急停。</translation>
     </message>
 </context>
 <context>

@@ -13,6 +13,8 @@ add_library(cdhm_widgets
   step_readout_widget.cpp
   connection_dialog.cpp
   trajectory_panel.cpp
+  steering_keys.cpp
+  steering_panel.cpp
   replay_bar.cpp
   calibration_wizard.cpp
   calibration_wizard_source.cpp

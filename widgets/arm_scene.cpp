@@ -113,6 +113,8 @@ void ArmScene::update(const Eigen::Ref<const Eigen::VectorXd>& angles_rad, const
   for (const auto& shape : o.swept)
     for (size_t k = 1; k < shape.size(); ++k) addLine(shape[k - 1], shape[k], QColor(160, 120, 220, 110));
   for (size_t k = 1; k < o.preview.size(); ++k) addTube(o.preview[k - 1], o.preview[k], tube_r * 0.6, QColor(200, 120, 255, 90));
+  for (size_t k = 1; k < o.heading.size(); ++k) addTube(o.heading[k - 1], o.heading[k], tube_r * 0.35, QColor(60, 220, 90));
+  if (!o.heading.empty()) addCircle(o.heading.back(), Eigen::Matrix3d::Identity(), 0.012, QColor(60, 220, 90));
   // Target arm last (translucent), drawn after the opaque triangles.
   const QColor target(80, 170, 255, 70);
   for (int i = 0; i < g.joints; ++i) {

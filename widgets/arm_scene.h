@@ -33,11 +33,14 @@ class ArmScene {
 
   /// A path to draw with the arm (base frame): its polyline, its markers, the planned arm shapes
   /// along it (joint centres and tip, a few feeds: the swept shape) and one highlighted planned
-  /// shape (the preview scrubber's). Empty vectors draw nothing; taken at the next update().
+  /// shape (the preview scrubber's); or the leader of steering and where the tip heads. Empty
+  /// vectors draw nothing; taken at the next update().
   struct PathOverlay {
     std::vector<Eigen::Vector3d> polyline, markers;
     std::vector<std::vector<Eigen::Vector3d>> swept;
     std::vector<Eigen::Vector3d> preview;
+    std::vector<Eigen::Vector3d> heading;  ///< where a steered tip is heading (drawn green)
+    bool live = false;                     ///< a leader that grows while steering: not refitted
   };
   void setPathOverlay(PathOverlay overlay) { m_overlay = std::move(overlay); }
   const PathOverlay& pathOverlay() const { return m_overlay; }

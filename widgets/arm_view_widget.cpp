@@ -283,7 +283,7 @@ void ArmViewWidget::setSafeBand(double band_m) {
 
 void ArmViewWidget::setPathOverlay(const ArmScene::PathOverlay& overlay) {
   // A new path: frame the arm and the whole path.
-  const bool new_path = !overlay.polyline.empty() && overlay.polyline != m_scene.pathOverlay().polyline;
+  const bool new_path = !overlay.live && !overlay.polyline.empty() && overlay.polyline != m_scene.pathOverlay().polyline;
   m_scene.setPathOverlay(overlay);
   if (new_path) fit();
   requestFrame();

@@ -31,6 +31,7 @@
 #include "widgets/operation_panel.h"
 #include "widgets/replay_bar.h"
 #include "widgets/sensor_consistency_widget.h"
+#include "widgets/steering_panel.h"
 #include "widgets/step_readout_widget.h"
 #include "widgets/trajectory_panel.h"
 
@@ -49,6 +50,7 @@ MainWindow::MainWindow(runtime::Session& session, ArmConnection* connection, QWi
   m_steps = new widgets::StepReadoutWidget(arm);
   m_sensors = new widgets::SensorConsistencyWidget(arm);
   m_trajectory = new widgets::TrajectoryPanel(arm);
+  m_steering = new widgets::SteeringPanel(arm);
   if (m_connection) m_connection_dialog = new widgets::ConnectionDialog(m_connection->busNames(), m_connection->plugins(), this);
   buildDocks();
   buildMenus();
@@ -57,7 +59,8 @@ MainWindow::MainWindow(runtime::Session& session, ArmConnection* connection, QWi
   m_status_loop = new QLabel;
   m_status_bus = new QLabel;
   m_status_rec = new QLabel;
-  for (QLabel* l : {m_status_state, m_status_loop, m_status_bus, m_status_rec}) statusBar()->addPermanentWidget(l);
+  for (QLabel* l : {m_status_state, m_steering->statusLabel(), m_status_loop, m_status_bus, m_status_rec})
+    statusBar()->addPermanentWidget(l);
 
   connectSnapshots();
   m_replay->setPanels(m_view, m_gauges, m_chart);
@@ -115,6 +118,7 @@ void MainWindow::connectSnapshots() {
   connect(&session, &Session::snapshotUpdated, m_steps, &widgets::StepReadoutWidget::addSnapshot);
   connect(&session, &Session::snapshotUpdated, m_sensors, &widgets::SensorConsistencyWidget::showSnapshot);
   connect(&session, &Session::snapshotUpdated, m_trajectory, &widgets::TrajectoryPanel::showSnapshot);
+  connect(&session, &Session::snapshotUpdated, m_steering, &widgets::SteeringPanel::showSnapshot);
   connect(&session, &Session::snapshotUpdated, this, &MainWindow::showStatus);
   connect(&session, &Session::event, m_log, &widgets::EventLogWidget::addEvent);
   if (m_view) {
@@ -161,6 +165,11 @@ void MainWindow::connectRequests() {
   connect(m_trajectory, &widgets::TrajectoryPanel::moveToStartRequested, &session,
           [&session](const Eigen::VectorXd& t) { session.setTargets(t); });
   if (m_view) connect(m_trajectory, &widgets::TrajectoryPanel::overlayChanged, m_view, &widgets::ArmViewWidget::setPathOverlay);
+  // Steering live: its begin, the operator's input (keys) and its end go to the control thread.
+  connect(m_steering, &widgets::SteeringPanel::beginRequested, &session, &Session::beginSteering);
+  connect(m_steering, &widgets::SteeringPanel::endRequested, &session, &Session::endSteering);
+  connect(m_steering, &widgets::SteeringPanel::inputChanged, &session, &Session::steer);
+  if (m_view) connect(m_steering, &widgets::SteeringPanel::overlayChanged, m_view, &widgets::ArmViewWidget::setPathOverlay);
   // E-STOP from the keyboard, whatever has the focus.
   auto* estop = new QShortcut(QKeySequence(Qt::Key_Escape), this);
   estop->setContext(Qt::ApplicationShortcut);
@@ -197,6 +206,7 @@ void MainWindow::buildDocks() {
   tabifyDockWidget(targets, controller);
   auto* trajectory = dock(m_trajectory, QString(), "dockTrajectory", Qt::LeftDockWidgetArea);
   tabifyDockWidget(controller, trajectory);
+  tabifyDockWidget(trajectory, dock(m_steering, QString(), "dockSteering", Qt::LeftDockWidgetArea));
   targets->raise();
   dock(m_gauges, QString(), "dockGauges", Qt::BottomDockWidgetArea);
   auto* chart = dock(m_chart, QString(), "dockCharts", Qt::RightDockWidgetArea);
@@ -259,7 +269,7 @@ void MainWindow::buildMenus() {
 void MainWindow::retranslate() {
   setWindowTitle(tr("CDHM operator console — %1").arg(QString::fromStdString(m_session.model().name)));
   const std::pair<const char*, QString> titles[] = {
-      {"dockOperation", tr("Operation")},     {"dockTargets", tr("Joint targets")}, {"dockController", tr("Controller")}, {"dockTrajectory", tr("Trajectory")},
+      {"dockOperation", tr("Operation")},     {"dockTargets", tr("Joint targets")}, {"dockController", tr("Controller")}, {"dockTrajectory", tr("Trajectory")}, {"dockSteering", tr("Steering")},
       {"dockGauges", tr("Cable elongations")}, {"dockCharts", tr("Live charts")},  {"dockSteps", tr("Step response")}, {"dockSensors", tr("Sensors")},
       {"dockLog", tr("Event log")}};
   // While replaying: the panels the recording feeds say so; the others that the live arm is held.

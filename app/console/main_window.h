@@ -24,6 +24,7 @@ class OperationPanel;
 class EventLogWidget;
 class StepReadoutWidget;
 class TrajectoryPanel;
+class SteeringPanel;
 class SensorConsistencyWidget;
 }  // namespace cdhm::widgets
 
@@ -48,6 +49,7 @@ class MainWindow : public QMainWindow {
   widgets::StepReadoutWidget* stepReadout() const { return m_steps; }
   widgets::ControllerPanel* controllerPanel() const { return m_controller; }
   widgets::TrajectoryPanel* trajectoryPanel() const { return m_trajectory; }
+  widgets::SteeringPanel* steeringPanel() const { return m_steering; }
   /// Shows and raises the trajectory dock.
   void showTrajectoryPanel();
   /// Nullptr where OpenGL is unavailable (the placeholder is shown instead).
@@ -109,6 +111,7 @@ class MainWindow : public QMainWindow {
   widgets::StepReadoutWidget* m_steps;
   widgets::SensorConsistencyWidget* m_sensors = nullptr;
   widgets::TrajectoryPanel* m_trajectory = nullptr;
+  widgets::SteeringPanel* m_steering = nullptr;
   QLabel *m_caption, *m_replay_banner, *m_status_state, *m_status_loop, *m_status_bus, *m_status_rec;
   QByteArray m_default_state;
   QMenu *m_file_menu = nullptr, *m_view_menu = nullptr, *m_language_menu = nullptr, *m_arm_menu = nullptr;

@@ -6,6 +6,7 @@ add_executable(widgets_test
   panels_test.cpp
   console_test.cpp
   console_stop_test.cpp
+  console_steer_test.cpp
   connection_dialog_test.cpp
   demo_test.cpp
   trajectory_panel_test.cpp

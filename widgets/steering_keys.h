@@ -1,0 +1,56 @@
+#pragma once
+// The keyboard as a steering input (issue 15): while armed, an application-wide event filter takes
+// the steering keys, whatever has the focus; Esc is left alone (it is E-STOP everywhere). Steering
+// happens only while the dead-man key is held; letting it go, or the application losing the focus
+// (a key release would never arrive), releases everything at once. Auto-repeated presses are
+// ignored: a key is held from its press to its release.
+//
+//   Space (hold)        dead-man
+//   W or Up / S or Down feed in / feed back
+//   A or Left / D or Right  yaw: turn the tip toward its +y (left) / −y (right)
+//   R / F               pitch: turn the tip toward its +z (up) / −z (down)
+//   ] / [               speed scale up / down by 10 %
+
+#include <QObject>
+#include <cstdint>
+
+#include "core/planning/live_steering.h"
+
+namespace cdhm::widgets {
+
+class SteeringKeys : public QObject {
+  Q_OBJECT
+ public:
+  enum Key : std::uint8_t { kDeadMan = 1, kIn = 2, kBack = 4, kLeft = 8, kRight = 16, kUp = 32, kDown = 64 };
+
+  explicit SteeringKeys(QObject* parent = nullptr);
+  ~SteeringKeys() override;
+
+  /// Takes the steering keys from now on (an event filter on the application), or gives them back.
+  void setArmed(bool armed);
+  bool armed() const { return m_armed; }
+  bool deadMan() const { return (m_held & kDeadMan) != 0; }
+  /// The keys held (Key bits).
+  std::uint8_t held() const { return m_held; }
+  /// What the held keys ask for at feed speed `feed_m_s` and curvature `curvature_rad_per_m`: zero
+  /// without the dead-man.
+  planning::SteerCommand command(double feed_m_s, double curvature_rad_per_m) const;
+  /// Lets every key go (changed() if any was held).
+  void releaseAll();
+
+ signals:
+  /// A steering key went down or up, or all were let go.
+  void changed();
+  /// ] (+1) or [ (−1).
+  void scaleStep(int direction);
+
+ protected:
+  bool eventFilter(QObject* watched, QEvent* event) override;
+
+ private:
+  static std::uint8_t keyBit(int key);
+  bool m_armed = false;
+  std::uint8_t m_held = 0;
+};
+
+}  // namespace cdhm::widgets

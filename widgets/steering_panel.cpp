@@ -1,0 +1,225 @@
+#include "widgets/steering_panel.h"
+
+#include <QCheckBox>
+#include <QEvent>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QTimer>
+#include <QVBoxLayout>
+#include <algorithm>
+#include <cmath>
+
+#include "core/planning/path_check.h"
+#include "widgets/bounded_spin_box.h"
+#include "widgets/steering_keys.h"
+
+namespace cdhm::widgets {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+// The held input is sent again this often (the control thread releases after 0.3 s without it).
+constexpr int kResendMs = 50;
+// The 3D view's leader at most this often.
+constexpr double kOverlayPeriodS = 0.2;
+
+}  // namespace
+
+SteeringPanel::SteeringPanel(const model::ArmModel& model, QWidget* parent)
+    : QWidget(parent), m_arm(model), m_keys(new SteeringKeys(this)), m_resend(new QTimer(this)) {
+  auto* layout = new QVBoxLayout(this);
+  m_state = new QLabel;
+  m_state->setObjectName("steerState");
+  m_state->setWordWrap(true);
+  m_state->setStyleSheet("QLabel { font-weight: bold; }");
+  layout->addWidget(m_state);
+  auto* buttons = new QHBoxLayout;
+  m_begin = new QPushButton;
+  m_begin->setObjectName("steerBegin");
+  m_end = new QPushButton;
+  m_end->setObjectName("steerEnd");
+  buttons->addWidget(m_begin);
+  buttons->addWidget(m_end);
+  layout->addLayout(buttons);
+  m_keyboard = new QCheckBox;
+  m_keyboard->setObjectName("steerKeyboard");
+  m_keyboard->setChecked(true);
+  layout->addWidget(m_keyboard);
+
+  // What the keys ask for: a feed speed and a curvature, within the arm's limits.
+  auto* form = new QFormLayout;
+  m_speed = new BoundedSpinBox;
+  m_speed->setObjectName("steerSpeed");
+  m_speed->setRange(1.0, 1000.0 * model.feed.max_speed_m_s);
+  m_speed->setDecimals(1);
+  m_speed->setValue(std::min(20.0, m_speed->maximum()));
+  m_speed->setSuffix(" mm/s");
+  m_curv = new BoundedSpinBox;
+  m_curv->setObjectName("steerCurvature");
+  const double limit_deg = 0.999 * planning::planarCurvatureLimit(model.geometry.linkPitch(), model.controller.soft_limit_rad) * kRadToDeg;
+  m_curv->setRange(1.0, std::floor(limit_deg));
+  m_curv->setDecimals(0);
+  m_curv->setValue(std::min(90.0, m_curv->maximum()));
+  m_curv->setSuffix(" °/m");
+  m_speed_label = new QLabel;
+  m_curv_label = new QLabel;
+  form->addRow(m_speed_label, m_speed);
+  form->addRow(m_curv_label, m_curv);
+  layout->addLayout(form);
+
+  // What the control thread makes of it.
+  m_feed = new QLabel;
+  m_feed->setObjectName("steerFeed");
+  m_curvature = new QLabel;
+  m_curvature->setObjectName("steerCurvatureNow");
+  m_clamps = new QLabel;
+  m_leader = new QLabel;
+  for (QLabel* l : {m_feed, m_curvature, m_clamps, m_leader}) layout->addWidget(l);
+  m_feed_bar_label = new QLabel;
+  m_feed_bar = new QProgressBar;
+  m_feed_bar->setObjectName("steerFeedBar");
+  m_feed_bar->setRange(static_cast<int>(std::lround(1000 * model.feed.travel_min_m)),
+                       static_cast<int>(std::lround(1000 * model.feed.travel_max_m)));
+  m_cable_bar_label = new QLabel;
+  m_cable_bar = new QProgressBar;
+  m_cable_bar->setObjectName("steerCableBar");
+  m_cable_bar->setRange(0, 100);
+  for (QWidget* w : std::initializer_list<QWidget*>{m_feed_bar_label, m_feed_bar, m_cable_bar_label, m_cable_bar})
+    layout->addWidget(w);
+  m_stop = new QLabel;
+  m_stop->setObjectName("steerStop");
+  m_stop->setWordWrap(true);
+  m_stop->setStyleSheet("QLabel { color: #b00020; }");
+  layout->addWidget(m_stop);
+  m_help = new QLabel;
+  m_help->setObjectName("steerHelp");
+  m_help->setWordWrap(true);
+  m_help->setStyleSheet("QLabel { color: #555; }");
+  layout->addWidget(m_help);
+  layout->addStretch(1);
+  m_status = new QLabel;
+  m_status->setObjectName("steerStatus");
+
+  connect(m_begin, &QPushButton::clicked, this, &SteeringPanel::beginRequested);
+  connect(m_end, &QPushButton::clicked, this, [this] {
+    m_keys->releaseAll();
+    emit endRequested();
+  });
+  connect(m_keys, &SteeringKeys::changed, this, [this] {
+    sendInput();
+    updateStatus();
+  });
+  connect(m_keys, &SteeringKeys::scaleStep, this, [this](int dir) { m_speed->setValue(m_speed->value() * (dir > 0 ? 1.1 : 1.0 / 1.1)); });
+  connect(m_keyboard, &QCheckBox::toggled, this, [this](bool on) {
+    m_keys->setArmed(on && m_active);
+    updateStatus();
+  });
+  // A new speed or curvature applies to the held keys at once.
+  connect(m_speed, &QDoubleSpinBox::valueChanged, this, [this] { if (m_keys->deadMan()) sendInput(); });
+  connect(m_curv, &QDoubleSpinBox::valueChanged, this, [this] { if (m_keys->deadMan()) sendInput(); });
+  m_resend->setInterval(kResendMs);
+  connect(m_resend, &QTimer::timeout, this, &SteeringPanel::sendInput);
+  retranslate();
+  showSnapshot(runtime::ArmSnapshot(model));
+}
+
+void SteeringPanel::sendInput() {
+  m_sent = m_keys->command(m_speed->value() / 1000.0, m_curv->value() / kRadToDeg);
+  emit inputChanged(m_sent);
+  // Repeated while the dead-man is held; one zero command when it is let go.
+  if (m_keys->deadMan() && !m_resend->isActive()) m_resend->start();
+  if (!m_keys->deadMan()) m_resend->stop();
+}
+
+void SteeringPanel::updateStatus() {
+  if (!m_active) {
+    m_status->setText(tr("Steering: off"));
+  } else if (!m_keys->armed()) {
+    m_status->setText(tr("Steering: no input (keyboard off)"));
+  } else {
+    m_status->setText(m_keys->deadMan() ? tr("Steering: keyboard, dead-man HELD") : tr("Steering: keyboard, dead-man released (hold Space)"));
+  }
+  m_status->setStyleSheet(m_active && m_keys->deadMan() ? "QLabel { background: #2e7d32; color: white; padding: 0 4px; }" : QString());
+}
+
+void SteeringPanel::showSnapshot(const runtime::ArmSnapshot& snapshot) {
+  const runtime::ArmSnapshot::SteerState& s = snapshot.steer;
+  if (s.active != m_active) {
+    m_active = s.active;
+    m_keys->setArmed(m_active && m_keyboard->isChecked());
+    if (!m_active) m_resend->stop();
+  }
+  const bool running = snapshot.state == runtime::State::kRunning;
+  m_begin->setEnabled(running && !s.active);
+  m_end->setEnabled(s.active);
+  if (!s.active) {
+    m_state->setText(running ? tr("Off: Begin to steer from the present shape") : tr("Off: the arm is not running"));
+  } else if (s.blocked != 0) {
+    m_state->setText(tr("Steering: stopped %1 by a limit").arg(s.blocked > 0 ? tr("feeding in") : tr("feeding back")));
+  } else {
+    m_state->setText(tr("Steering (follow the leader)"));
+  }
+  m_feed->setText(tr("Feed %1 mm at %2 mm/s").arg(1000 * s.feed_ref_m, 0, 'f', 1).arg(1000 * s.feed_speed_m_s, 0, 'f', 1));
+  m_curvature->setText(tr("Curvature: yaw %1 °/m, pitch %2 °/m%3")
+                           .arg(s.applied.yaw_rad_per_m * kRadToDeg, 0, 'f', 1)
+                           .arg(s.applied.pitch_rad_per_m * kRadToDeg, 0, 'f', 1)
+                           .arg(s.clamped ? tr(" (clamped to %1 °/m)").arg(s.curvature_limit_per_m * kRadToDeg, 0, 'f', 1) : QString()));
+  m_clamps->setText(tr("Clamped %n time(s), stopped %1 time(s)", nullptr, static_cast<int>(s.clamps)).arg(s.stops));
+  m_leader->setText(tr("Leader %1 m (grown %2 m)").arg(s.leader_length_m, 0, 'f', 3).arg(s.grown_m, 0, 'f', 3));
+  m_feed_bar->setValue(static_cast<int>(std::lround(1000 * s.feed_ref_m)));
+  m_feed_bar->setFormat(tr("%1 of %2 mm").arg(1000 * s.feed_ref_m, 0, 'f', 0).arg(1000 * m_arm.feed.travel_max_m, 0, 'f', 0));
+  const double used = s.cable_limit_m != 0.0 ? std::clamp(s.cable_travel_m / s.cable_limit_m, 0.0, 1.0) : 0.0;
+  m_cable_bar->setValue(static_cast<int>(std::lround(100 * used)));
+  m_cable_bar->setFormat(s.tightest_cable > 0 ? tr("cable %1: %2 of %3 mm")
+                                                     .arg(s.tightest_cable)
+                                                     .arg(1000 * s.cable_travel_m, 0, 'f', 1)
+                                                     .arg(1000 * s.cable_limit_m, 0, 'f', 0)
+                                               : QString());
+  m_cable_bar->setStyleSheet(used > 0.9 ? "QProgressBar::chunk { background: #c62828; }" : QString());
+  if (s.stops != m_seen_stops || s.stops == 0) {
+    m_seen_stops = s.stops;
+    m_stop->setText(s.stops ? tr("Last stop: %1").arg(QString::fromUtf8(s.last_stop.data())) : QString());
+  }
+  updateStatus();
+  // The leader and the heading to the 3D view, a few times a second while it changes.
+  // (Once more when steering ends: the leader stays drawn, without the heading.)
+  const bool ended = !s.active && m_last_overlay_t >= 0;
+  if (s.leader_points > 1 && (ended || (s.active && std::abs(snapshot.t_s - m_last_overlay_t) >= kOverlayPeriodS))) {
+    m_last_overlay_t = s.active ? snapshot.t_s : -1;
+    ArmScene::PathOverlay o;
+    o.live = true;
+    o.polyline.assign(s.leader.begin(), s.leader.begin() + s.leader_points);
+    if (s.active) o.heading.assign(s.heading.begin(), s.heading.end());
+    emit overlayChanged(o);
+  }
+}
+
+QString SteeringPanel::stateText() const { return m_state->text(); }
+QString SteeringPanel::stopText() const { return m_stop->text(); }
+
+void SteeringPanel::retranslate() {
+  m_begin->setText(tr("Begin steering"));
+  m_begin->setToolTip(tr("Steer live from the arm's present shape: the body follows the tip's path (the leader)"));
+  m_end->setText(tr("End"));
+  m_end->setToolTip(tr("Release the feed, end steering once it is at rest; the arm holds its shape"));
+  m_keyboard->setText(tr("Steer with the keyboard"));
+  m_speed_label->setText(tr("Feed speed"));
+  m_speed->setDescription(tr("How fast W and S feed the arm in and back"));
+  m_curv_label->setText(tr("Curvature"));
+  m_curv->setDescription(tr("How sharply A, D, R and F turn the tip, per metre of feed"));
+  m_feed_bar_label->setText(tr("Feed in its stroke"));
+  m_cable_bar_label->setText(tr("Cable travel (nearest its limit)"));
+  m_help->setText(tr("Hold Space (dead-man) and: W/↑ feed in, S/↓ feed back, A/← turn left, D/→ turn right, "
+                     "R turn up, F turn down, ] and [ speed ±10 %. Letting Space go brakes the feed to a stop. "
+                     "Esc is E-STOP."));
+  updateStatus();
+}
+
+void SteeringPanel::changeEvent(QEvent* e) {
+  if (e->type() == QEvent::LanguageChange) retranslate();
+  QWidget::changeEvent(e);
+}
+
+}  // namespace cdhm::widgets

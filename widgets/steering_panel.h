@@ -1,0 +1,73 @@
+#pragma once
+// The Steering panel (issue 15): begin and end steering live (follow the leader), the keyboard as
+// its input (steering_keys.h: hold Space, W/S feed, A/D yaw, R/F pitch), the feed speed and the
+// curvature the keys ask for, and what the control thread makes of it: the feed and its speed, the
+// applied curvature (and whether it is clamped), the feed left in the stroke and the cable nearest
+// its travel limit as bars, the clamps and the last stop with its reason. It sends the input on
+// every change and at 20 Hz while the dead-man is held (the control thread releases the steering
+// when it stops coming); the 3D view gets the leader and where the tip is heading.
+
+#include <QWidget>
+
+#include "core/model/arm_model.h"
+#include "core/runtime/arm_snapshot.h"
+#include "widgets/arm_scene.h"
+
+class QCheckBox;
+class QLabel;
+class QProgressBar;
+class QPushButton;
+class QTimer;
+
+namespace cdhm::widgets {
+
+class BoundedSpinBox;
+class SteeringKeys;
+
+class SteeringPanel : public QWidget {
+  Q_OBJECT
+ public:
+  explicit SteeringPanel(const model::ArmModel& model, QWidget* parent = nullptr);
+  void retranslate();
+  /// For the status bar: the input device and the dead-man's state.
+  QLabel* statusLabel() const { return m_status; }
+  SteeringKeys* keys() const { return m_keys; }
+
+  // For tests and scripting.
+  QString stateText() const;
+  QString stopText() const;
+  /// The command the panel asks for now (what it last sent).
+  planning::SteerCommand input() const { return m_sent; }
+
+ public slots:
+  void showSnapshot(const cdhm::runtime::ArmSnapshot& snapshot);
+
+ signals:
+  void beginRequested();
+  void endRequested();
+  void inputChanged(const cdhm::planning::SteerCommand& command);
+  /// The leader and the heading for the 3D view (at most 5 Hz, only while steering or just after).
+  void overlayChanged(const cdhm::widgets::ArmScene::PathOverlay& overlay);
+
+ protected:
+  void changeEvent(QEvent* e) override;
+
+ private:
+  void sendInput();
+  void updateStatus();
+  const model::ArmModel& m_arm;
+  SteeringKeys* m_keys;
+  QTimer* m_resend;
+  planning::SteerCommand m_sent;
+  bool m_active = false;
+  double m_last_overlay_t = -1;
+  std::uint32_t m_seen_stops = 0;
+  QLabel *m_state, *m_feed, *m_curvature, *m_clamps, *m_leader, *m_stop, *m_help, *m_status;
+  QLabel *m_speed_label, *m_curv_label, *m_feed_bar_label, *m_cable_bar_label;
+  QPushButton *m_begin, *m_end;
+  QCheckBox* m_keyboard;
+  BoundedSpinBox *m_speed, *m_curv;
+  QProgressBar *m_feed_bar, *m_cable_bar;
+};
+
+}  // namespace cdhm::widgets

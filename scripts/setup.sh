@@ -14,6 +14,7 @@ packages=(
   qt6-serialbus-dev                # QCanBusDevice: socketcan and virtualcan
   qt6-tools-dev qt6-tools-dev-tools qt6-l10n-tools  # Qt Linguist (translations)
   libeigen3-dev                    # linear algebra
+  libsdl2-dev                      # gamepads for steering (SDL2's game-controller API)
   libmujoco-dev                    # physics of the simulated arm (MuJoCo 2.2.2)
   libgtest-dev libgmock-dev        # tests
   libbenchmark-dev                 # cdhm-bench

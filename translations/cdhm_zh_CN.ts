@@ -1614,16 +1614,8 @@ Motor %9 mm</source>
         <translation>实时操控：关闭</translation>
     </message>
     <message>
-        <source>Steering: no input (keyboard off)</source>
-        <translation>实时操控：无输入（键盘已关闭）</translation>
-    </message>
-    <message>
         <source>Steering: keyboard, dead-man HELD</source>
         <translation>实时操控：键盘，使能键已按住</translation>
-    </message>
-    <message>
-        <source>Steering: keyboard, dead-man released (hold Space)</source>
-        <translation>实时操控：键盘，使能键已松开（按住空格）</translation>
     </message>
     <message>
         <source>Off: Begin to steer from the present shape</source>
@@ -1730,6 +1722,58 @@ Motor %9 mm</source>
     <message>
         <source>Hold Space (dead-man) and: W/↑ feed in, S/↓ feed back, A/← turn left, D/→ turn right, R turn up, F turn down, ] and [ speed ±10 %. Letting Space go brakes the feed to a stop. Esc is E-STOP.</source>
         <translation>按住空格（使能键）并：W/↑ 进给，S/↓ 回退，A/← 左转，D/→ 右转，R 上转，F 下转，] 和 [ 速度 ±10 %。松开空格则进给制动停止。Esc 为急停。</translation>
+    </message>
+    <message>
+        <source>Gamepad connected: %1</source>
+        <translation>手柄已连接：%1</translation>
+    </message>
+    <message>
+        <source>Gamepad disconnected%1</source>
+        <translation>手柄已断开%1</translation>
+    </message>
+    <message>
+        <source>: steering released, the feed stops</source>
+        <translation>：实时操控已松开，进给停止</translation>
+    </message>
+    <message>
+        <source>Steering feed speed: %1 refused, the range is %2</source>
+        <translation>实时操控进给速度：%1 被拒绝，范围为 %2</translation>
+    </message>
+    <message>
+        <source>Steering curvature: %1 refused, the range is %2 (what the joints can follow)</source>
+        <translation>实时操控曲率：%1 被拒绝，范围为 %2（关节可跟随的范围）</translation>
+    </message>
+    <message>
+        <source>gamepad %1</source>
+        <translation>手柄 %1</translation>
+    </message>
+    <message>
+        <source>Steering: off (%1)</source>
+        <translation>实时操控：关闭（%1）</translation>
+    </message>
+    <message>
+        <source>Steering: %1, dead-man HELD</source>
+        <translation>实时操控：%1，使能键已按住</translation>
+    </message>
+    <message>
+        <source>Steering: no input (keyboard off, no gamepad)</source>
+        <translation>实时操控：无输入（键盘已关闭，无手柄）</translation>
+    </message>
+    <message>
+        <source>keyboard</source>
+        <translation>键盘</translation>
+    </message>
+    <message>
+        <source>keyboard or %1</source>
+        <translation>键盘或%1</translation>
+    </message>
+    <message>
+        <source>Steering: %1, dead-man released (hold Space or RB)</source>
+        <translation>实时操控：%1，使能键已松开（按住空格或 RB）</translation>
+    </message>
+    <message>
+        <source>Gamepad: hold RB (dead-man); right trigger feeds in, left trigger back; the left stick turns the tip; D-pad up and down: speed ±10 %. A gamepad that disconnects releases the feed.</source>
+        <translation>手柄：按住 RB（使能键）；右扳机进给，左扳机回退；左摇杆使末端转向；十字键上下：速度 ±10 %。手柄断开时进给松开。</translation>
     </message>
 </context>
 <context>

@@ -14,6 +14,7 @@ add_library(cdhm_widgets
   connection_dialog.cpp
   trajectory_panel.cpp
   steering_keys.cpp
+  gamepad_input.cpp
   steering_panel.cpp
   replay_bar.cpp
   calibration_wizard.cpp
@@ -24,6 +25,9 @@ add_library(cdhm_widgets
 )
 add_library(cdhm::widgets ALIAS cdhm_widgets)
 target_link_libraries(cdhm_widgets PUBLIC cdhm::runtime Qt6::Widgets Qt6::OpenGL Qt6::OpenGLWidgets Qt6::Charts)
+# Gamepads for steering (gamepad_input.h): SDL2's game-controller API, Debian's libsdl2.
+find_package(SDL2 REQUIRED)
+target_link_libraries(cdhm_widgets PRIVATE SDL2::SDL2)
 # The calibration wizard: the fit, and a collection (the console's on the simulator) off the GUI
 # thread. Neither MuJoCo nor QtSerialBus: the console hands the panels what needs them (the layering
 # test checks).

@@ -14,6 +14,7 @@
 
 #include "core/planning/path_check.h"
 #include "widgets/bounded_spin_box.h"
+#include "widgets/gamepad_input.h"
 #include "widgets/steering_keys.h"
 
 namespace cdhm::widgets {
@@ -28,7 +29,7 @@ constexpr double kOverlayPeriodS = 0.2;
 }  // namespace
 
 SteeringPanel::SteeringPanel(const model::ArmModel& model, QWidget* parent)
-    : QWidget(parent), m_arm(model), m_keys(new SteeringKeys(this)), m_resend(new QTimer(this)) {
+    : QWidget(parent), m_arm(model), m_keys(new SteeringKeys(this)), m_pad(new GamepadInput(this)), m_resend(new QTimer(this)) {
   auto* layout = new QVBoxLayout(this);
   m_state = new QLabel;
   m_state->setObjectName("steerState");
@@ -102,6 +103,13 @@ SteeringPanel::SteeringPanel(const model::ArmModel& model, QWidget* parent)
   m_status = new QLabel;
   m_status->setObjectName("steerStatus");
 
+  connectInputs();
+  retranslate();
+  showSnapshot(runtime::ArmSnapshot(model));
+}
+
+// The buttons, the keyboard, the gamepad and the boxes.
+void SteeringPanel::connectInputs() {
   connect(m_begin, &QPushButton::clicked, this, &SteeringPanel::beginRequested);
   connect(m_end, &QPushButton::clicked, this, [this] {
     m_keys->releaseAll();
@@ -111,7 +119,17 @@ SteeringPanel::SteeringPanel(const model::ArmModel& model, QWidget* parent)
     sendInput();
     updateStatus();
   });
-  connect(m_keys, &SteeringKeys::scaleStep, this, [this](int dir) { m_speed->setValue(m_speed->value() * (dir > 0 ? 1.1 : 1.0 / 1.1)); });
+  const auto scale = [this](int dir) { m_speed->setValue(m_speed->value() * (dir > 0 ? 1.1 : 1.0 / 1.1)); };
+  connect(m_keys, &SteeringKeys::scaleStep, this, scale);
+  connect(m_pad, &GamepadInput::scaleStep, this, scale);
+  connect(m_pad, &GamepadInput::changed, this, [this] {
+    if (m_active) sendInput();
+    updateStatus();
+  });
+  connect(m_pad, &GamepadInput::connectionChanged, this, [this](bool on) {
+    emit message(on ? tr("Gamepad connected: %1").arg(m_pad->name())
+                    : tr("Gamepad disconnected%1").arg(m_active ? tr(": steering released, the feed stops") : QString()));
+  });
   connect(m_keyboard, &QCheckBox::toggled, this, [this](bool on) {
     m_keys->setArmed(on && m_active);
     updateStatus();
@@ -119,29 +137,45 @@ SteeringPanel::SteeringPanel(const model::ArmModel& model, QWidget* parent)
   // A new speed or curvature applies to the held keys at once.
   connect(m_speed, &QDoubleSpinBox::valueChanged, this, [this] { if (m_keys->deadMan()) sendInput(); });
   connect(m_curv, &QDoubleSpinBox::valueChanged, this, [this] { if (m_keys->deadMan()) sendInput(); });
+  // An entry beyond the range is refused (the box keeps its value) and said in the event log.
+  connect(m_speed, &BoundedSpinBox::entryRefused, this, [this](const QString& entry) {
+    emit message(tr("Steering feed speed: %1 refused, the range is %2").arg(entry, m_speed->rangeText()));
+  });
+  connect(m_curv, &BoundedSpinBox::entryRefused, this, [this](const QString& entry) {
+    emit message(tr("Steering curvature: %1 refused, the range is %2 (what the joints can follow)").arg(entry, m_curv->rangeText()));
+  });
   m_resend->setInterval(kResendMs);
   connect(m_resend, &QTimer::timeout, this, &SteeringPanel::sendInput);
-  retranslate();
-  showSnapshot(runtime::ArmSnapshot(model));
 }
 
 void SteeringPanel::sendInput() {
-  m_sent = m_keys->command(m_speed->value() / 1000.0, m_curv->value() / kRadToDeg);
+  if (!m_active) return;
+  // The gamepad's while its dead-man is held, else the keyboard's.
+  const double feed = m_speed->value() / 1000.0, curvature = m_curv->value() / kRadToDeg;
+  m_sent = m_pad->deadMan() ? m_pad->command(feed, curvature) : m_keys->command(feed, curvature);
   emit inputChanged(m_sent);
-  // Repeated while the dead-man is held; one zero command when it is let go.
-  if (m_keys->deadMan() && !m_resend->isActive()) m_resend->start();
-  if (!m_keys->deadMan()) m_resend->stop();
+  // Repeated while a dead-man is held; one zero command when it is let go.
+  const bool held = m_pad->deadMan() || m_keys->deadMan();
+  if (held && !m_resend->isActive()) m_resend->start();
+  if (!held) m_resend->stop();
 }
 
 void SteeringPanel::updateStatus() {
+  const QString pad = m_pad->connected() ? tr("gamepad %1").arg(m_pad->name()) : QString();
   if (!m_active) {
-    m_status->setText(tr("Steering: off"));
-  } else if (!m_keys->armed()) {
-    m_status->setText(tr("Steering: no input (keyboard off)"));
+    m_status->setText(pad.isEmpty() ? tr("Steering: off") : tr("Steering: off (%1)").arg(pad));
+  } else if (m_pad->deadMan()) {
+    m_status->setText(tr("Steering: %1, dead-man HELD").arg(pad));
+  } else if (m_keys->deadMan()) {
+    m_status->setText(tr("Steering: keyboard, dead-man HELD"));
+  } else if (!m_keys->armed() && pad.isEmpty()) {
+    m_status->setText(tr("Steering: no input (keyboard off, no gamepad)"));
   } else {
-    m_status->setText(m_keys->deadMan() ? tr("Steering: keyboard, dead-man HELD") : tr("Steering: keyboard, dead-man released (hold Space)"));
+    const QString inputs = m_keys->armed() ? (pad.isEmpty() ? tr("keyboard") : tr("keyboard or %1").arg(pad)) : pad;
+    m_status->setText(tr("Steering: %1, dead-man released (hold Space or RB)").arg(inputs));
   }
-  m_status->setStyleSheet(m_active && m_keys->deadMan() ? "QLabel { background: #2e7d32; color: white; padding: 0 4px; }" : QString());
+  const bool held = m_active && (m_keys->deadMan() || m_pad->deadMan());
+  m_status->setStyleSheet(held ? "QLabel { background: #2e7d32; color: white; padding: 0 4px; }" : QString());
 }
 
 void SteeringPanel::showSnapshot(const runtime::ArmSnapshot& snapshot) {
@@ -149,6 +183,7 @@ void SteeringPanel::showSnapshot(const runtime::ArmSnapshot& snapshot) {
   if (s.active != m_active) {
     m_active = s.active;
     m_keys->setArmed(m_active && m_keyboard->isChecked());
+    m_pad->setSteering(m_active);
     if (!m_active) m_resend->stop();
   }
   const bool running = snapshot.state == runtime::State::kRunning;
@@ -213,7 +248,10 @@ void SteeringPanel::retranslate() {
   m_cable_bar_label->setText(tr("Cable travel (nearest its limit)"));
   m_help->setText(tr("Hold Space (dead-man) and: W/↑ feed in, S/↓ feed back, A/← turn left, D/→ turn right, "
                      "R turn up, F turn down, ] and [ speed ±10 %. Letting Space go brakes the feed to a stop. "
-                     "Esc is E-STOP."));
+                     "Esc is E-STOP.") +
+                  "\n" +
+                  tr("Gamepad: hold RB (dead-man); right trigger feeds in, left trigger back; the left stick turns the "
+                     "tip; D-pad up and down: speed ±10 %. A gamepad that disconnects releases the feed."));
   updateStatus();
 }
 

@@ -1,6 +1,7 @@
 #pragma once
-// The Steering panel (issue 15): begin and end steering live (follow the leader), the keyboard as
-// its input (steering_keys.h: hold Space, W/S feed, A/D yaw, R/F pitch), the feed speed and the
+// The Steering panel (issue 15): begin and end steering live (follow the leader), the keyboard and a
+// gamepad as its inputs (steering_keys.h: hold Space, W/S feed, A/D yaw, R/F pitch; gamepad_input.h:
+// hold RB, triggers feed, left stick turns; the gamepad's dead-man wins when held), the feed speed and the
 // curvature the keys ask for, and what the control thread makes of it: the feed and its speed, the
 // applied curvature (and whether it is clamped), the feed left in the stroke and the cable nearest
 // its travel limit as bars, the clamps and the last stop with its reason. It sends the input on
@@ -22,6 +23,7 @@ class QTimer;
 namespace cdhm::widgets {
 
 class BoundedSpinBox;
+class GamepadInput;
 class SteeringKeys;
 
 class SteeringPanel : public QWidget {
@@ -32,6 +34,7 @@ class SteeringPanel : public QWidget {
   /// For the status bar: the input device and the dead-man's state.
   QLabel* statusLabel() const { return m_status; }
   SteeringKeys* keys() const { return m_keys; }
+  GamepadInput* gamepad() const { return m_pad; }
 
   // For tests and scripting.
   QString stateText() const;
@@ -46,6 +49,8 @@ class SteeringPanel : public QWidget {
   void beginRequested();
   void endRequested();
   void inputChanged(const cdhm::planning::SteerCommand& command);
+  /// For the event log (an entry refused).
+  void message(const QString& text);
   /// The leader and the heading for the 3D view (at most 5 Hz, only while steering or just after).
   void overlayChanged(const cdhm::widgets::ArmScene::PathOverlay& overlay);
 
@@ -53,10 +58,12 @@ class SteeringPanel : public QWidget {
   void changeEvent(QEvent* e) override;
 
  private:
+  void connectInputs();
   void sendInput();
   void updateStatus();
   const model::ArmModel& m_arm;
   SteeringKeys* m_keys;
+  GamepadInput* m_pad;
   QTimer* m_resend;
   planning::SteerCommand m_sent;
   bool m_active = false;

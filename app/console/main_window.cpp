@@ -169,6 +169,7 @@ void MainWindow::connectRequests() {
   connect(m_steering, &widgets::SteeringPanel::beginRequested, &session, &Session::beginSteering);
   connect(m_steering, &widgets::SteeringPanel::endRequested, &session, &Session::endSteering);
   connect(m_steering, &widgets::SteeringPanel::inputChanged, &session, &Session::steer);
+  connect(m_steering, &widgets::SteeringPanel::message, m_log, &widgets::EventLogWidget::addEvent);
   if (m_view) connect(m_steering, &widgets::SteeringPanel::overlayChanged, m_view, &widgets::ArmViewWidget::setPathOverlay);
   // E-STOP from the keyboard, whatever has the focus.
   auto* estop = new QShortcut(QKeySequence(Qt::Key_Escape), this);

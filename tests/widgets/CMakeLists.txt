@@ -13,7 +13,8 @@ add_executable(widgets_test
   replay_test.cpp
   calibration_wizard_test.cpp
   ${PROJECT_SOURCE_DIR}/tests/support/qt_test_main.cpp)
-target_link_libraries(widgets_test PRIVATE cdhm::console_ui cdhm::widgets GTest::gtest Qt6::Test)
+find_package(SDL2 REQUIRED)  # the virtual gamepad of console_steer_test.cpp
+target_link_libraries(widgets_test PRIVATE cdhm::console_ui cdhm::widgets GTest::gtest Qt6::Test SDL2::SDL2)
 target_include_directories(widgets_test PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(widgets_test PRIVATE CDHM_RESOURCE_DIR="${CDHM_RESOURCE_DIR}")
 gtest_discover_tests(widgets_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300

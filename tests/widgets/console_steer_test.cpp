@@ -1,9 +1,12 @@
-// Steering live from the keyboard in the console (issue 15), offscreen: the real MainWindow on a
-// real Session (simulated arm, the control thread in real time). Nothing moves without the
-// dead-man; held, the keys feed and turn the simulated arm; let go, the feed brakes to rest; Esc is
-// E-STOP and ends steering for good.
+// Steering live from the keyboard and a gamepad in the console (issue 15), offscreen: the real
+// MainWindow on a real Session (simulated arm, the control thread in real time). Nothing moves
+// without the dead-man; held, the keys (or the pad's triggers and stick) feed and turn the simulated
+// arm; let go, the feed brakes to rest; Esc is E-STOP and ends steering for good; a gamepad that
+// disconnects holds the arm. The gamepad is SDL's virtual joystick: no hardware.
 
 #include <gtest/gtest.h>
+
+#include <SDL.h>
 
 #include <QLabel>
 #include <QTest>
@@ -14,6 +17,7 @@
 #include "tests/support/console_window.h"
 #include "tests/support/qt_wait.h"
 #include "tests/support/test_arm.h"
+#include "widgets/gamepad_input.h"
 #include "widgets/steering_keys.h"
 #include "widgets/steering_panel.h"
 
@@ -111,6 +115,64 @@ TEST(ConsoleSteering, BeginIsOfferedOnlyWhileRunningAndEndReleasesFirst) {
   c.release(Qt::Key_W);
   c.release(Qt::Key_Space);
   EXPECT_EQ(c.snap().state, runtime::State::kRunning);
+}
+
+TEST(ConsoleSteering, AVirtualGamepadSteersTheSimulatedArmAndItsDisconnectHoldsIt) {
+  ASSERT_EQ(SDL_InitSubSystem(SDL_INIT_GAMECONTROLLER), 0) << SDL_GetError();
+  {
+    Console c;
+    widgets::GamepadInput* pad = c.panel()->gamepad();
+    ASSERT_TRUE(pad->available());
+    EXPECT_FALSE(pad->connected());
+    c.enableAndStart();
+    c.click("steerBegin");
+    ASSERT_TRUE(waitFor([&] { return c.steer().active; }, 5));
+    // Plugged in while steering (hot-plug): SDL maps a virtual controller as a gamepad.
+    SDL_VirtualJoystickDesc desc{};
+    desc.version = SDL_VIRTUAL_JOYSTICK_DESC_VERSION;
+    desc.type = SDL_JOYSTICK_TYPE_GAMECONTROLLER;
+    desc.naxes = SDL_CONTROLLER_AXIS_MAX;
+    desc.nbuttons = SDL_CONTROLLER_BUTTON_MAX;
+    desc.name = "cdhm virtual pad";
+    const int index = SDL_JoystickAttachVirtualEx(&desc);
+    ASSERT_GE(index, 0) << SDL_GetError();
+    SDL_Joystick* joystick = SDL_JoystickOpen(index);
+    ASSERT_NE(joystick, nullptr) << SDL_GetError();
+    ASSERT_TRUE(waitFor([&] { return pad->connected(); }, 2));
+    EXPECT_EQ(pad->name(), "cdhm virtual pad");
+    QLabel* status = c.window.findChild<QLabel*>("steerStatus");
+    EXPECT_TRUE(status->text().contains("cdhm virtual pad")) << status->text().toStdString();
+
+    // The trigger without the dead-man: nothing.
+    SDL_JoystickSetVirtualAxis(joystick, SDL_CONTROLLER_AXIS_TRIGGERRIGHT, 32767);
+    QTest::qWait(400);
+    EXPECT_EQ(c.steer().feed_speed_m_s, 0.0);
+    // RB held: the right trigger feeds in at the panel's speed, the stick pushed left turns the tip
+    // toward +y at the panel's curvature.
+    SDL_JoystickSetVirtualButton(joystick, SDL_CONTROLLER_BUTTON_RIGHTSHOULDER, 1);
+    SDL_JoystickSetVirtualAxis(joystick, SDL_CONTROLLER_AXIS_LEFTX, -32768);
+    ASSERT_TRUE(waitFor([&] { return c.steer().feed_ref_m > c.steer().feed_begin_m + 0.02; }, 10))
+        << "feed " << c.steer().feed_ref_m;
+    EXPECT_TRUE(pad->deadMan());
+    EXPECT_NEAR(c.steer().feed_speed_m_s, 0.02, 1e-9);
+    EXPECT_NEAR(c.steer().applied.yaw_rad_per_m, 90 * std::numbers::pi / 180, 1e-9);
+    EXPECT_NEAR(c.steer().applied.pitch_rad_per_m, 0.0, 1e-9);
+    EXPECT_TRUE(status->text().contains("HELD")) << status->text().toStdString();
+    EXPECT_GT(c.snap().desired_rad.cwiseAbs().maxCoeff(), 0.1 * std::numbers::pi / 180);
+
+    // Unplugged with the dead-man held: released at once, the feed brakes to rest and holds.
+    SDL_JoystickClose(joystick);
+    ASSERT_EQ(SDL_JoystickDetachVirtual(index), 0) << SDL_GetError();
+    ASSERT_TRUE(waitFor([&] { return !pad->connected(); }, 2));
+    EXPECT_EQ(c.panel()->input().feed_m_s, 0.0);
+    ASSERT_TRUE(waitFor([&] { return c.steer().feed_speed_m_s == 0.0; }, 2));
+    const double rest = c.steer().feed_ref_m;
+    QTest::qWait(500);
+    EXPECT_EQ(c.steer().feed_ref_m, rest);
+    EXPECT_TRUE(c.steer().active);  // still steering, at rest: another input can go on
+    EXPECT_FALSE(c.steer().input_timed_out);  // released by the panel, not by the watchdog
+  }
+  SDL_QuitSubSystem(SDL_INIT_GAMECONTROLLER);
 }
 
 }  // namespace

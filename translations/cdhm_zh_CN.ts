@@ -87,6 +87,14 @@
         <source>operator: end</source>
         <translation>操作员：结束</translation>
     </message>
+    <message>
+        <source>steering is moving the arm: release it before changing the mode</source>
+        <translation>实时操控正在移动机械臂：更换模式前请先松开</translation>
+    </message>
+    <message>
+        <source>the new mode could not begin</source>
+        <translation>新模式无法开始</translation>
+    </message>
 </context>
 <context>
     <name>Demo</name>
@@ -542,6 +550,18 @@ Bus load: %2</source>
     <message>
         <source>t = %1 s: steering ended: %2</source>
         <translation>t = %1 s：实时操控结束：%2</translation>
+    </message>
+    <message>
+        <source>t = %1 s: %2 began at feed %3 mm</source>
+        <translation>t = %1 s：%2开始，进给 %3 mm</translation>
+    </message>
+    <message>
+        <source>tip pointing</source>
+        <translation>末端指向</translation>
+    </message>
+    <message>
+        <source>Cartesian jog</source>
+        <translation>笛卡尔点动</translation>
     </message>
 </context>
 <context>
@@ -1774,6 +1794,50 @@ Motor %9 mm</source>
     <message>
         <source>Gamepad: hold RB (dead-man); right trigger feeds in, left trigger back; the left stick turns the tip; D-pad up and down: speed ±10 %. A gamepad that disconnects releases the feed.</source>
         <translation>手柄：按住 RB（使能键）；右扳机进给，左扳机回退；左摇杆使末端转向；十字键上下：速度 ±10 %。手柄断开时进给松开。</translation>
+    </message>
+    <message>
+        <source>Jog speed</source>
+        <translation>点动速度</translation>
+    </message>
+    <message>
+        <source>%1: stopped by a limit</source>
+        <translation>%1：被限位停止</translation>
+    </message>
+    <message>
+        <source>Tip at (%1, %2, %3) mm, pointing %4° left, %5° up</source>
+        <translation>末端位于 (%1, %2, %3) mm，指向左 %4°、上 %5°</translation>
+    </message>
+    <message>
+        <source>Mode</source>
+        <translation>模式</translation>
+    </message>
+    <message>
+        <source>Follow the leader</source>
+        <translation>跟随引导路径</translation>
+    </message>
+    <message>
+        <source>Tip pointing</source>
+        <translation>末端指向</translation>
+    </message>
+    <message>
+        <source>Cartesian jog</source>
+        <translation>笛卡尔点动</translation>
+    </message>
+    <message>
+        <source>Follow the leader: the feed pushes the arm in and the body follows the tip&apos;s path. Tip pointing: the feed held, the distal joints turn the tip. Cartesian jog: the tip moved along x, y, z of the base frame by every joint and the feed. Changed at rest only.</source>
+        <translation>跟随引导路径：进给将机械臂推入，臂体沿末端走过的路径跟随。末端指向：进给保持，远端关节转动末端。笛卡尔点动：所有关节和进给使末端沿基座坐标系的 x、y、z 移动。仅在静止时切换。</translation>
+    </message>
+    <message>
+        <source>Turn rate</source>
+        <translation>转向速率</translation>
+    </message>
+    <message>
+        <source>How fast A, D, R and F turn the tip in pointing</source>
+        <translation>末端指向模式下 A、D、R、F 转动末端的速度</translation>
+    </message>
+    <message>
+        <source>Tip pointing: A/D and R/F (the stick) turn the tip at the turn rate. Cartesian jog: W/S (the triggers) move the tip along x, A/D along y, R/F along z (the stick) at the jog speed.</source>
+        <translation>末端指向：A/D 和 R/F（摇杆）以转向速率转动末端。笛卡尔点动：W/S（扳机）沿 x、A/D 沿 y、R/F 沿 z（摇杆）以点动速度移动末端。</translation>
     </message>
 </context>
 <context>

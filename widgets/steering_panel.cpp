@@ -1,6 +1,7 @@
 #include "widgets/steering_panel.h"
 
 #include <QCheckBox>
+#include <QComboBox>
 #include <QEvent>
 #include <QFormLayout>
 #include <QHBoxLayout>
@@ -36,6 +37,15 @@ SteeringPanel::SteeringPanel(const model::ArmModel& model, QWidget* parent)
   m_state->setWordWrap(true);
   m_state->setStyleSheet("QLabel { font-weight: bold; }");
   layout->addWidget(m_state);
+  // Follow the leader, tip pointing or Cartesian jog: chosen at rest.
+  auto* mode_row = new QHBoxLayout;
+  m_mode_label = new QLabel;
+  m_mode = new QComboBox;
+  m_mode->setObjectName("steerMode");
+  m_mode->addItems({QString(), QString(), QString()});
+  mode_row->addWidget(m_mode_label);
+  mode_row->addWidget(m_mode, 1);
+  layout->addLayout(mode_row);
   auto* buttons = new QHBoxLayout;
   m_begin = new QPushButton;
   m_begin->setObjectName("steerBegin");
@@ -64,10 +74,18 @@ SteeringPanel::SteeringPanel(const model::ArmModel& model, QWidget* parent)
   m_curv->setDecimals(0);
   m_curv->setValue(std::min(90.0, m_curv->maximum()));
   m_curv->setSuffix(" °/m");
+  m_rate = new BoundedSpinBox;
+  m_rate->setObjectName("steerTurnRate");
+  m_rate->setRange(1.0, std::floor(planning::TipMotion::kMaxTurnRate_rad_s * kRadToDeg));
+  m_rate->setDecimals(0);
+  m_rate->setValue(10.0);
+  m_rate->setSuffix(" °/s");
   m_speed_label = new QLabel;
   m_curv_label = new QLabel;
+  m_rate_label = new QLabel;
   form->addRow(m_speed_label, m_speed);
   form->addRow(m_curv_label, m_curv);
+  form->addRow(m_rate_label, m_rate);
   layout->addLayout(form);
 
   // What the control thread makes of it.
@@ -105,12 +123,21 @@ SteeringPanel::SteeringPanel(const model::ArmModel& model, QWidget* parent)
 
   connectInputs();
   retranslate();
+  showMode();
   showSnapshot(runtime::ArmSnapshot(model));
 }
 
 // The buttons, the keyboard, the gamepad and the boxes.
 void SteeringPanel::connectInputs() {
-  connect(m_begin, &QPushButton::clicked, this, &SteeringPanel::beginRequested);
+  connect(m_begin, &QPushButton::clicked, this, [this] { emit beginRequested(chosenMode()); });
+  // Another mode while steering: asked for at once (the control thread takes it at rest only).
+  connect(m_mode, &QComboBox::currentIndexChanged, this, [this] {
+    showMode();
+    if (m_active) {
+      m_keys->releaseAll();
+      emit beginRequested(chosenMode());
+    }
+  });
   connect(m_end, &QPushButton::clicked, this, [this] {
     m_keys->releaseAll();
     emit endRequested();
@@ -137,6 +164,7 @@ void SteeringPanel::connectInputs() {
   // A new speed or curvature applies to the held keys at once.
   connect(m_speed, &QDoubleSpinBox::valueChanged, this, [this] { if (m_keys->deadMan()) sendInput(); });
   connect(m_curv, &QDoubleSpinBox::valueChanged, this, [this] { if (m_keys->deadMan()) sendInput(); });
+  connect(m_rate, &QDoubleSpinBox::valueChanged, this, [this] { if (m_keys->deadMan()) sendInput(); });
   // An entry beyond the range is refused (the box keeps its value) and said in the event log.
   connect(m_speed, &BoundedSpinBox::entryRefused, this, [this](const QString& entry) {
     emit message(tr("Steering feed speed: %1 refused, the range is %2").arg(entry, m_speed->rangeText()));
@@ -148,12 +176,33 @@ void SteeringPanel::connectInputs() {
   connect(m_resend, &QTimer::timeout, this, &SteeringPanel::sendInput);
 }
 
+int SteeringPanel::chosenMode() const { return std::max(0, m_mode->currentIndex()); }
+
+void SteeringPanel::showMode() {
+  using Mode = runtime::ArmSnapshot::SteerState::Mode;
+  const auto mode = static_cast<Mode>(chosenMode());
+  m_curv_label->setVisible(mode == Mode::kFollow);
+  m_curv->setVisible(mode == Mode::kFollow);
+  m_rate_label->setVisible(mode == Mode::kPoint);
+  m_rate->setVisible(mode == Mode::kPoint);
+  m_speed_label->setVisible(mode != Mode::kPoint);
+  m_speed->setVisible(mode != Mode::kPoint);
+  m_speed_label->setText(mode == Mode::kJog ? tr("Jog speed") : tr("Feed speed"));
+}
+
 void SteeringPanel::sendInput() {
   if (!m_active) return;
-  // The gamepad's while its dead-man is held, else the keyboard's.
-  const double feed = m_speed->value() / 1000.0, curvature = m_curv->value() / kRadToDeg;
-  m_sent = m_pad->deadMan() ? m_pad->command(feed, curvature) : m_keys->command(feed, curvature);
-  emit inputChanged(m_sent);
+  // The gamepad's while its dead-man is held, else the keyboard's: its axes scaled for the mode
+  // steering is in (follow: feed speed and curvature; pointing: turn rates; jog: x, y, z speeds).
+  using Mode = runtime::ArmSnapshot::SteerState::Mode;
+  const double speed = m_speed->value() / 1000.0;
+  const double a = m_running_mode == Mode::kPoint ? 0.0 : speed;
+  const double b = m_running_mode == Mode::kFollow ? m_curv->value() / kRadToDeg
+                   : m_running_mode == Mode::kPoint ? m_rate->value() / kRadToDeg
+                                                    : speed;
+  m_sent = m_pad->deadMan() ? m_pad->command(a, b) : m_keys->command(a, b);
+  if (m_running_mode == Mode::kFollow) emit inputChanged(m_sent);
+  else emit tipChanged(Eigen::Vector3d(m_sent.feed_m_s, m_sent.yaw_rad_per_m, m_sent.pitch_rad_per_m));
   // Repeated while a dead-man is held; one zero command when it is let go.
   const bool held = m_pad->deadMan() || m_keys->deadMan();
   if (held && !m_resend->isActive()) m_resend->start();
@@ -180,6 +229,10 @@ void SteeringPanel::updateStatus() {
 
 void SteeringPanel::showSnapshot(const runtime::ArmSnapshot& snapshot) {
   const runtime::ArmSnapshot::SteerState& s = snapshot.steer;
+  if (s.active && s.mode != m_running_mode) {
+    m_keys->releaseAll();
+    m_running_mode = s.mode;
+  }
   if (s.active != m_active) {
     m_active = s.active;
     m_keys->setArmed(m_active && m_keyboard->isChecked());
@@ -187,20 +240,29 @@ void SteeringPanel::showSnapshot(const runtime::ArmSnapshot& snapshot) {
     if (!m_active) m_resend->stop();
   }
   const bool running = snapshot.state == runtime::State::kRunning;
+  using Mode = runtime::ArmSnapshot::SteerState::Mode;
   m_begin->setEnabled(running && !s.active);
   m_end->setEnabled(s.active);
+  m_mode->setEnabled(!s.moving);
   if (!s.active) {
     m_state->setText(running ? tr("Off: Begin to steer from the present shape") : tr("Off: the arm is not running"));
   } else if (s.blocked != 0) {
-    m_state->setText(tr("Steering: stopped %1 by a limit").arg(s.blocked > 0 ? tr("feeding in") : tr("feeding back")));
+    m_state->setText(s.mode != Mode::kFollow ? tr("%1: stopped by a limit").arg(m_mode->itemText(static_cast<int>(s.mode)))
+                                             : tr("Steering: stopped %1 by a limit").arg(s.blocked > 0 ? tr("feeding in") : tr("feeding back")));
   } else {
-    m_state->setText(tr("Steering (follow the leader)"));
+    m_state->setText(s.mode == Mode::kFollow ? tr("Steering (follow the leader)") : m_mode->itemText(static_cast<int>(s.mode)));
   }
   m_feed->setText(tr("Feed %1 mm at %2 mm/s").arg(1000 * s.feed_ref_m, 0, 'f', 1).arg(1000 * s.feed_speed_m_s, 0, 'f', 1));
-  m_curvature->setText(tr("Curvature: yaw %1 °/m, pitch %2 °/m%3")
-                           .arg(s.applied.yaw_rad_per_m * kRadToDeg, 0, 'f', 1)
-                           .arg(s.applied.pitch_rad_per_m * kRadToDeg, 0, 'f', 1)
-                           .arg(s.clamped ? tr(" (clamped to %1 °/m)").arg(s.curvature_limit_per_m * kRadToDeg, 0, 'f', 1) : QString()));
+  if (s.active && s.mode != Mode::kFollow)
+    m_curvature->setText(tr("Tip at (%1, %2, %3) mm, pointing %4° left, %5° up")
+                             .arg(1000 * s.tip_m.x(), 0, 'f', 1).arg(1000 * s.tip_m.y(), 0, 'f', 1).arg(1000 * s.tip_m.z(), 0, 'f', 1)
+                             .arg(std::atan2(s.tip_direction.y(), s.tip_direction.x()) * kRadToDeg, 0, 'f', 1)
+                             .arg(std::asin(std::clamp(s.tip_direction.z(), -1.0, 1.0)) * kRadToDeg, 0, 'f', 1));
+  else
+    m_curvature->setText(tr("Curvature: yaw %1 °/m, pitch %2 °/m%3")
+                             .arg(s.applied.yaw_rad_per_m * kRadToDeg, 0, 'f', 1)
+                             .arg(s.applied.pitch_rad_per_m * kRadToDeg, 0, 'f', 1)
+                             .arg(s.clamped ? tr(" (clamped to %1 °/m)").arg(s.curvature_limit_per_m * kRadToDeg, 0, 'f', 1) : QString()));
   m_clamps->setText(tr("Clamped %n time(s), stopped %1 time(s)", nullptr, static_cast<int>(s.clamps)).arg(s.stops));
   m_leader->setText(tr("Leader %1 m (grown %2 m)").arg(s.leader_length_m, 0, 'f', 3).arg(s.grown_m, 0, 'f', 3));
   m_feed_bar->setValue(static_cast<int>(std::lround(1000 * s.feed_ref_m)));
@@ -221,7 +283,7 @@ void SteeringPanel::showSnapshot(const runtime::ArmSnapshot& snapshot) {
   // The leader and the heading to the 3D view, a few times a second while it changes.
   // (Once more when steering ends: the leader stays drawn, without the heading.)
   const bool ended = !s.active && m_last_overlay_t >= 0;
-  if (s.leader_points > 1 && (ended || (s.active && std::abs(snapshot.t_s - m_last_overlay_t) >= kOverlayPeriodS))) {
+  if ((s.leader_points > 1 || s.active) && (ended || (s.active && std::abs(snapshot.t_s - m_last_overlay_t) >= kOverlayPeriodS))) {
     m_last_overlay_t = s.active ? snapshot.t_s : -1;
     ArmScene::PathOverlay o;
     o.live = true;
@@ -235,6 +297,15 @@ QString SteeringPanel::stateText() const { return m_state->text(); }
 QString SteeringPanel::stopText() const { return m_stop->text(); }
 
 void SteeringPanel::retranslate() {
+  m_mode_label->setText(tr("Mode"));
+  m_mode->setItemText(0, tr("Follow the leader"));
+  m_mode->setItemText(1, tr("Tip pointing"));
+  m_mode->setItemText(2, tr("Cartesian jog"));
+  m_mode->setToolTip(tr("Follow the leader: the feed pushes the arm in and the body follows the tip's path. "
+                        "Tip pointing: the feed held, the distal joints turn the tip. Cartesian jog: the tip moved "
+                        "along x, y, z of the base frame by every joint and the feed. Changed at rest only."));
+  m_rate_label->setText(tr("Turn rate"));
+  m_rate->setDescription(tr("How fast A, D, R and F turn the tip in pointing"));
   m_begin->setText(tr("Begin steering"));
   m_begin->setToolTip(tr("Steer live from the arm's present shape: the body follows the tip's path (the leader)"));
   m_end->setText(tr("End"));
@@ -251,7 +322,10 @@ void SteeringPanel::retranslate() {
                      "Esc is E-STOP.") +
                   "\n" +
                   tr("Gamepad: hold RB (dead-man); right trigger feeds in, left trigger back; the left stick turns the "
-                     "tip; D-pad up and down: speed ±10 %. A gamepad that disconnects releases the feed."));
+                     "tip; D-pad up and down: speed ±10 %. A gamepad that disconnects releases the feed.") +
+                  "\n" +
+                  tr("Tip pointing: A/D and R/F (the stick) turn the tip at the turn rate. Cartesian jog: W/S (the "
+                     "triggers) move the tip along x, A/D along y, R/F along z (the stick) at the jog speed."));
   updateStatus();
 }
 

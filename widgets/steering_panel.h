@@ -15,6 +15,7 @@
 #include "widgets/arm_scene.h"
 
 class QCheckBox;
+class QComboBox;
 class QLabel;
 class QProgressBar;
 class QPushButton;
@@ -41,14 +42,19 @@ class SteeringPanel : public QWidget {
   QString stopText() const;
   /// The command the panel asks for now (what it last sent).
   planning::SteerCommand input() const { return m_sent; }
+  /// The mode chosen (ArmSnapshot::SteerState::Mode) and the one steering is in.
+  int chosenMode() const;
 
  public slots:
   void showSnapshot(const cdhm::runtime::ArmSnapshot& snapshot);
 
  signals:
-  void beginRequested();
+  /// Begin (or switch to, at rest) a mode: runtime::ArmSnapshot::SteerState::Mode.
+  void beginRequested(int mode);
   void endRequested();
   void inputChanged(const cdhm::planning::SteerCommand& command);
+  /// Pointing ((0, yaw, pitch) rad/s) and jog (m/s in the base frame): the tip's command.
+  void tipChanged(const Eigen::Vector3d& command);
   /// For the event log (an entry refused).
   void message(const QString& text);
   /// The leader and the heading for the 3D view (at most 5 Hz, only while steering or just after).
@@ -59,6 +65,7 @@ class SteeringPanel : public QWidget {
 
  private:
   void connectInputs();
+  void showMode();
   void sendInput();
   void updateStatus();
   const model::ArmModel& m_arm;
@@ -67,13 +74,15 @@ class SteeringPanel : public QWidget {
   QTimer* m_resend;
   planning::SteerCommand m_sent;
   bool m_active = false;
+  runtime::ArmSnapshot::SteerState::Mode m_running_mode = runtime::ArmSnapshot::SteerState::Mode::kFollow;
   double m_last_overlay_t = -1;
   std::uint32_t m_seen_stops = 0;
   QLabel *m_state, *m_feed, *m_curvature, *m_clamps, *m_leader, *m_stop, *m_help, *m_status;
-  QLabel *m_speed_label, *m_curv_label, *m_feed_bar_label, *m_cable_bar_label;
+  QLabel *m_speed_label, *m_curv_label, *m_rate_label, *m_feed_bar_label, *m_cable_bar_label, *m_mode_label;
   QPushButton *m_begin, *m_end;
   QCheckBox* m_keyboard;
-  BoundedSpinBox *m_speed, *m_curv;
+  BoundedSpinBox *m_speed, *m_curv, *m_rate;
+  QComboBox* m_mode;
   QProgressBar *m_feed_bar, *m_cable_bar;
 };
 

@@ -166,7 +166,9 @@ void MainWindow::connectRequests() {
           [&session](const Eigen::VectorXd& t) { session.setTargets(t); });
   if (m_view) connect(m_trajectory, &widgets::TrajectoryPanel::overlayChanged, m_view, &widgets::ArmViewWidget::setPathOverlay);
   // Steering live: its begin, the operator's input (keys) and its end go to the control thread.
-  connect(m_steering, &widgets::SteeringPanel::beginRequested, &session, &Session::beginSteering);
+  connect(m_steering, &widgets::SteeringPanel::beginRequested, &session,
+          [&session](int mode) { session.beginSteering(static_cast<runtime::ArmSnapshot::SteerState::Mode>(mode)); });
+  connect(m_steering, &widgets::SteeringPanel::tipChanged, &session, &Session::moveTip);
   connect(m_steering, &widgets::SteeringPanel::endRequested, &session, &Session::endSteering);
   connect(m_steering, &widgets::SteeringPanel::inputChanged, &session, &Session::steer);
   connect(m_steering, &widgets::SteeringPanel::message, m_log, &widgets::EventLogWidget::addEvent);

@@ -4,6 +4,7 @@ add_library(cdhm_planning
   feed_profile.cpp
   leader_path.cpp
   live_steering.cpp
+  tip_motion.cpp
   path.cpp
   path_check.cpp
   path_execution.cpp

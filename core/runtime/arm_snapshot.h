@@ -14,6 +14,7 @@
 #include "core/planning/target_sequence.h"
 #include "core/planning/live_steering.h"
 #include "core/planning/path_execution.h"
+#include "core/planning/tip_motion.h"
 
 namespace cdhm::runtime {
 
@@ -84,9 +85,16 @@ struct ArmSnapshot {
   struct SteerState {
     static constexpr int kLeaderPoints = 320;
     static constexpr int kHeadingPoints = 9;
+    /// Follow the leader (live_steering.h), or tip pointing and Cartesian jog (tip_motion.h).
+    enum class Mode : std::uint8_t { kFollow, kPoint, kJog };
     bool active = false;
+    bool moving = false;              ///< the feed or the tip moves (modes switch only at rest)
+    Mode mode = Mode::kFollow;
     bool input_timed_out = false;     ///< no input for SteerSource::kInputTimeout_s: released
-    planning::SteerCommand input;     ///< the newest input, as given
+    planning::SteerCommand input;     ///< the newest input, as given (follow the leader)
+    Eigen::Vector3d tip_input = Eigen::Vector3d::Zero();  ///< pointing: (0, yaw, pitch) rad/s; jog: m/s in B
+    Eigen::Vector3d tip_m = Eigen::Vector3d::Zero();      ///< the tip at the setpoint (pointing, jog)
+    Eigen::Vector3d tip_direction = Eigen::Vector3d::UnitX();
     planning::SteerCommand applied;   ///< after the feed's speed limit and the curvature clamp
     bool clamped = false;             ///< the curvature is clamped now
     std::uint32_t clamps = 0;         ///< episodes of clamping over the session
@@ -138,7 +146,9 @@ struct Command {
   double feed_m = 0;                       ///< kSetFeed
   planning::TargetSequence targets_sequence;  ///< kSequenceStart
   bool base_is_desired = false;            ///< kSequenceStart: around the present desired angles
-  planning::SteerCommand steer;             ///< kSteerInput: the operator's command now
+  planning::SteerCommand steer;             ///< kSteerInput: the operator's command now (follow)
+  std::array<double, 3> tip_command{};      ///< kSteerInput: pointing (0, yaw, pitch) rad/s; jog m/s in B
+  std::uint8_t steer_mode = 0;              ///< kSteerBegin: ArmSnapshot::SteerState::Mode
   /// Refused unless the arm's stop count (ArmSnapshot::stops) still is this: what was asked before
   /// a stop cannot act after it (a demo's next stage, a preset clicked as the arm faulted).
   std::uint64_t expect_stops = kAnyStops;

@@ -131,10 +131,14 @@ void ControlLoop::applyCommands() {
         else m_cycle.setFeedSetpoint(m_scratch.feed_m);
         break;
       case K::kSteerBegin:
-        m_steer.begin(m_cycle, m_seq_active ? "a target sequence is running: stop it first"
-                               : pathMoving() ? "a path is being traced: stop it first" : nullptr);
+        m_steer.begin(m_cycle,
+                      m_seq_active ? "a target sequence is running: stop it first"
+                      : pathMoving() ? "a path is being traced: stop it first" : nullptr,
+                      static_cast<SteerSource::Mode>(std::min<int>(m_scratch.steer_mode, 2)));
         break;
-      case K::kSteerInput: m_steer.input(m_scratch.steer); break;
+      case K::kSteerInput:
+        m_steer.input(m_scratch.steer, Eigen::Vector3d(m_scratch.tip_command[0], m_scratch.tip_command[1], m_scratch.tip_command[2]));
+        break;
       case K::kSteerEnd: m_steer.end("operator: end"); break;
       case K::kSequenceStart: startSequence(m_scratch); break;
       case K::kSequenceStop:

@@ -199,6 +199,8 @@ namespace {
     QT_TRANSLATE_NOOP("Cause", "steering moves the feed: end it before setting the feed"),
     QT_TRANSLATE_NOOP("Cause", "operator: new joint targets"),
     QT_TRANSLATE_NOOP("Cause", "operator: end"),
+    QT_TRANSLATE_NOOP("Cause", "steering is moving the arm: release it before changing the mode"),
+    QT_TRANSLATE_NOOP("Cause", "the new mode could not begin"),
 };
 }  // namespace
 
@@ -281,9 +283,16 @@ void Session::reportSnapshotEvents(const ArmSnapshot& s) {
   }
   // Steering: its begin, stops (with the reason), clamps, refusals, a lost input and its end.
   const ArmSnapshot::SteerState& st = s.steer;
-  if (st.active && !m_told_steering)
-    tell(tr("t = %1 s: steering began at feed %2 mm (curvature limit %3 deg/m)")
-             .arg(s.t_s, 0, 'f', 2).arg(1000.0 * st.feed_begin_m, 0, 'f', 1).arg(st.curvature_limit_per_m * 180.0 / 3.14159265358979, 0, 'f', 1));
+  if (st.active && (!m_told_steering || st.mode != m_told_steer_mode)) {
+    using Mode = ArmSnapshot::SteerState::Mode;
+    if (st.mode == Mode::kFollow)
+      tell(tr("t = %1 s: steering began at feed %2 mm (curvature limit %3 deg/m)")
+               .arg(s.t_s, 0, 'f', 2).arg(1000.0 * st.feed_begin_m, 0, 'f', 1).arg(st.curvature_limit_per_m * 180.0 / 3.14159265358979, 0, 'f', 1));
+    else
+      tell(tr("t = %1 s: %2 began at feed %3 mm").arg(s.t_s, 0, 'f', 2)
+               .arg(st.mode == Mode::kPoint ? tr("tip pointing") : tr("Cartesian jog")).arg(1000.0 * s.feed_m, 0, 'f', 1));
+    m_told_steer_mode = st.mode;
+  }
   m_told_steering = st.active;
   if (st.stops != m_told_steer_stops) {
     tell(tr("t = %1 s: steering: the feed stopped: %2").arg(s.t_s, 0, 'f', 2).arg(QString::fromUtf8(st.last_stop.data())));

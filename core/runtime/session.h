@@ -57,10 +57,20 @@ class Session : public QObject {
   /// Steering live (steer_source.h): begins from the present targets and feed; the operator's
   /// command now (send it on every change and at least every 0.1 s while the dead-man is held: the
   /// loop releases after SteerSource::kInputTimeout_s without one); releases and ends at rest.
-  bool beginSteering() { return post(Command::of(Command::Kind::kSteerBegin)); }
+  bool beginSteering(ArmSnapshot::SteerState::Mode mode = ArmSnapshot::SteerState::Mode::kFollow) {
+    Command c = Command::of(Command::Kind::kSteerBegin);
+    c.steer_mode = static_cast<std::uint8_t>(mode);
+    return post(c);
+  }
   bool steer(const planning::SteerCommand& command) {
     Command c = Command::of(Command::Kind::kSteerInput);
     c.steer = command;
+    return post(c);
+  }
+  /// The tip's command in pointing ((0, yaw, pitch) rad/s) or jog (m/s in the base frame) mode.
+  bool moveTip(const Eigen::Vector3d& command) {
+    Command c = Command::of(Command::Kind::kSteerInput);
+    c.tip_command = {command.x(), command.y(), command.z()};
     return post(c);
   }
   bool endSteering() { return post(Command::of(Command::Kind::kSteerEnd)); }
@@ -117,6 +127,7 @@ class Session : public QObject {
   std::uint32_t m_told_sequence_ends = 0, m_told_stale = 0, m_told_refused = 0, m_told_pretensions = 0;
   std::uint32_t m_told_steer_stops = 0, m_told_steer_clamps = 0, m_told_steer_refusals = 0, m_told_steer_ends = 0;
   bool m_told_steering = false, m_told_steer_timeout = false;
+  ArmSnapshot::SteerState::Mode m_told_steer_mode = ArmSnapshot::SteerState::Mode::kFollow;
   std::unique_ptr<Recorder> m_recorder;  // before the loop: it outlives the loop's use of it
   // The arm and what drives it, rebuilt together by replaceArm() (destroyed loop first).
   std::unique_ptr<hw::Arm> m_arm;

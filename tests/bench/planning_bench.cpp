@@ -8,6 +8,7 @@
 #include "core/model/kinematics.h"
 #include "core/planning/live_steering.h"
 #include "core/planning/path_presets.h"
+#include "core/planning/tip_motion.h"
 #include "core/planning/tip_following_planner.h"
 #include "tests/support/test_arm.h"
 
@@ -73,5 +74,32 @@ void BM_LiveSteeringCycle(benchmark::State& state) {
   state.counters["leader_pieces"] = st.leader().pieces();
 }
 BENCHMARK(BM_LiveSteeringCycle);
+
+// One Cartesian jog step for 12 joints and the feed (issue 15): the analytic tip Jacobian, the
+// weighted damped least-squares step, the limits (cable lengths) and the forward kinematics. From a
+// tip jogged 30 mm sideways, the velocity turning every cycle (a stick).
+void BM_CartesianJogStep(benchmark::State& state) {
+  using namespace cdhm::planning;
+  const auto& arm = cdhm::test::defaultArm();
+  Eigen::VectorXd l0(arm.cables());
+  cdhm::model::cablePathLengths(arm, Eigen::VectorXd::Zero(arm.angles()), l0);
+  TipMotion jog(arm, l0);
+  SteerStop why;
+  if (!jog.begin(TipMotion::Mode::kJog, Eigen::VectorXd::Zero(arm.angles()), 0.3, why)) state.SkipWithError(why.reason.data());
+  Eigen::VectorXd desired(arm.angles());
+  double feed = 0;
+  jog.setCommand(Eigen::Vector3d(0, 0.01, 0.005));
+  for (int k = 0; k < 300; ++k) jog.step(0.01, desired, feed);
+  long k = 0;
+  for (auto _ : state) {
+    const double phase = 0.05 * static_cast<double>(k++);
+    jog.setCommand(0.01 * Eigen::Vector3d(0.3 * std::sin(phase), std::cos(phase), std::sin(phase)));
+    jog.step(0.01, desired, feed);
+    benchmark::DoNotOptimize(desired.data());
+    benchmark::ClobberMemory();
+  }
+  if (jog.stopCount() > 0) state.SkipWithError(jog.lastStop().reason.data());
+}
+BENCHMARK(BM_CartesianJogStep);
 
 }  // namespace

@@ -8,6 +8,7 @@
 
 #include <SDL.h>
 
+#include <QComboBox>
 #include <QLabel>
 #include <QTest>
 #include <numbers>
@@ -115,6 +116,33 @@ TEST(ConsoleSteering, BeginIsOfferedOnlyWhileRunningAndEndReleasesFirst) {
   c.release(Qt::Key_W);
   c.release(Qt::Key_Space);
   EXPECT_EQ(c.snap().state, runtime::State::kRunning);
+}
+
+TEST(ConsoleSteering, CartesianJogFromTheKeysMovesTheTipSidewaysAndModesChangeAtRest) {
+  Console c;
+  c.enableAndStart();
+  auto* mode = c.window.findChild<QComboBox*>("steerMode");
+  ASSERT_NE(mode, nullptr);
+  mode->setCurrentIndex(static_cast<int>(runtime::ArmSnapshot::SteerState::Mode::kJog));
+  c.click("steerBegin");
+  ASSERT_TRUE(waitFor([&] { return c.steer().active; }, 5)) << c.steer().refusal.data();
+  EXPECT_EQ(c.steer().mode, runtime::ArmSnapshot::SteerState::Mode::kJog);
+  ASSERT_TRUE(waitFor([&] { return c.steer().tip_m.x() > 1.0; }, 2));  // published
+  const Eigen::Vector3d start = c.steer().tip_m;
+  // Space and A: the tip toward +y at the jog speed (20 mm/s), the feed stays.
+  c.press(Qt::Key_Space);
+  c.press(Qt::Key_A);
+  EXPECT_NEAR(c.panel()->input().yaw_rad_per_m, 0.02, 1e-12);  // y speed, in the jog's axes
+  ASSERT_TRUE(waitFor([&] { return c.steer().tip_m.y() > start.y() + 0.01; }, 5));
+  c.release(Qt::Key_A);
+  c.release(Qt::Key_Space);
+  ASSERT_TRUE(waitFor([&] { return !c.steer().moving; }, 2));
+  const Eigen::Vector3d moved = c.steer().tip_m - start;
+  EXPECT_LT(std::abs(moved.x()) + std::abs(moved.z()), 0.05 * moved.y());
+  // At rest: follow the leader from this shape.
+  mode->setCurrentIndex(static_cast<int>(runtime::ArmSnapshot::SteerState::Mode::kFollow));
+  ASSERT_TRUE(waitFor([&] { return c.steer().mode == runtime::ArmSnapshot::SteerState::Mode::kFollow; }, 2));
+  EXPECT_TRUE(c.steer().active);
 }
 
 TEST(ConsoleSteering, AVirtualGamepadSteersTheSimulatedArmAndItsDisconnectHoldsIt) {

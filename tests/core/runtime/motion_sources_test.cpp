@@ -6,10 +6,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 
+#include "core/model/kinematics.h"
 #include "core/planning/path_presets.h"
 #include "core/planning/target_sequence.h"
 #include "core/runtime/steer_source.h"
@@ -396,6 +399,84 @@ TEST(MotionSources, SteeringIsOneSourceAtATime) {
   f.loop.post(t);
   f.run(1);
   EXPECT_EQ(f.cycle.desired()[0], 5 * kDeg);
+}
+
+// Tip pointing and Cartesian jog on the simulated arm (the simulator's true angles): the tip moves
+// along the commanded axis within 5 % of the commanded distance, the base-side joints stay.
+Eigen::Vector3d trueTip(Loop& f, Eigen::Vector3d* direction = nullptr) {
+  model::ArmPose pose;
+  model::forwardKinematics(f.arm, f.hw.truth()->angles_rad, f.cycle.reading().feed_m, pose);
+  if (direction) *direction = pose.link_rotation.back().col(0);
+  return pose.tip_m;
+}
+void tipInput(Loop& f, const Eigen::Vector3d& c) {
+  Command k = Command::of(K::kSteerInput);
+  k.tip_command = {c.x(), c.y(), c.z()};
+  ASSERT_TRUE(f.loop.post(k));
+}
+// `c` for `seconds` (sent again every 50 ms, as the console does), then released; 3 s to settle.
+void holdTipInput(Loop& f, const Eigen::Vector3d& c, double seconds) {
+  for (int k = 0; k < std::lround(seconds / 0.05); ++k) {
+    tipInput(f, c);
+    f.run(5);
+  }
+  tipInput(f, Eigen::Vector3d::Zero());
+  f.run(300);
+}
+
+TEST(MotionSources, CartesianJogMovesTheTrueTipAlongTheAxisWithinFivePercent) {
+  for (int axis = 1; axis < 3; ++axis) {
+    Loop f;
+    f.run(300);  // settled at the straight targets
+    Command b = Command::of(K::kSteerBegin);
+    b.steer_mode = static_cast<std::uint8_t>(ArmSnapshot::SteerState::Mode::kJog);
+    f.loop.post(b);
+    f.run(1);
+    ASSERT_TRUE(f.snap().steer.active) << f.snap().steer.refusal.data();
+    ASSERT_EQ(f.snap().steer.mode, ArmSnapshot::SteerState::Mode::kJog);
+    const Eigen::Vector3d start = trueTip(f);
+    const Eigen::VectorXd base_start = f.hw.truth()->angles_rad.head(12);
+    Eigen::Vector3d v = Eigen::Vector3d::Zero();
+    v[axis] = 0.01;
+    holdTipInput(f, v, 4.0);  // 40 mm
+    const Eigen::Vector3d moved = trueTip(f) - start;
+    EXPECT_NEAR(moved[axis], 0.04, 0.04 * 0.05) << "axis " << axis;
+    EXPECT_LT((moved - moved[axis] * Eigen::Vector3d::Unit(axis)).norm(), 0.04 * 0.05) << "axis " << axis;
+    const double base_deg = (f.hw.truth()->angles_rad.head(12) - base_start).cwiseAbs().maxCoeff() / kDeg;
+    EXPECT_LT(base_deg, 0.5) << "axis " << axis;
+    std::printf("jog along %c: moved %.2f mm (of 40), off the axis %.2f mm, base-side joints %.3f deg\n", "xyz"[axis],
+                1000 * moved[axis], 1000 * (moved - moved[axis] * Eigen::Vector3d::Unit(axis)).norm(), base_deg);
+  }
+}
+
+TEST(MotionSources, TipPointingTurnsTheTrueTipAndHoldsTheRestOfTheBody) {
+  Loop f;
+  f.run(300);
+  Command b = Command::of(K::kSteerBegin);
+  b.steer_mode = static_cast<std::uint8_t>(ArmSnapshot::SteerState::Mode::kPoint);
+  f.loop.post(b);
+  f.run(1);
+  ASSERT_TRUE(f.snap().steer.active) << f.snap().steer.refusal.data();
+  Eigen::Vector3d d0, d;
+  trueTip(f, &d0);
+  const Eigen::VectorXd body_start = f.hw.truth()->angles_rad.head(18);
+  const double feed = f.cycle.command().feed_setpoint_m;
+  holdTipInput(f, Eigen::Vector3d(0, 0.2, 0), 1.0);  // yaw 0.2 rad/s for 1 s: 0.2 rad
+  trueTip(f, &d);
+  const double turned = std::acos(std::clamp(d.dot(d0), -1.0, 1.0));
+  EXPECT_NEAR(turned, 0.2, 0.2 * 0.05);
+  EXPECT_GT(d.y(), 0.0);  // toward the tip's +y
+  std::printf("pointing: turned %.4f rad (of 0.2), joints 1-9 moved %.3f deg\n", turned,
+              (f.hw.truth()->angles_rad.head(18) - body_start).cwiseAbs().maxCoeff() / kDeg);
+  EXPECT_LT((f.hw.truth()->angles_rad.head(18) - body_start).cwiseAbs().maxCoeff(), 0.5 * kDeg);
+  EXPECT_EQ(f.cycle.command().feed_setpoint_m, feed);
+  // Modes switch only at rest: at rest now, follow the leader begins from here.
+  Command g = Command::of(K::kSteerBegin);
+  g.steer_mode = static_cast<std::uint8_t>(ArmSnapshot::SteerState::Mode::kFollow);
+  f.loop.post(g);
+  f.run(1);
+  EXPECT_EQ(f.snap().steer.mode, ArmSnapshot::SteerState::Mode::kFollow);
+  EXPECT_TRUE(f.snap().steer.active);
 }
 
 }  // namespace

@@ -265,6 +265,7 @@ void SteeringPanel::showSnapshot(const runtime::ArmSnapshot& snapshot) {
                              .arg(s.clamped ? tr(" (clamped to %1 °/m)").arg(s.curvature_limit_per_m * kRadToDeg, 0, 'f', 1) : QString()));
   m_clamps->setText(tr("Clamped %n time(s), stopped %1 time(s)", nullptr, static_cast<int>(s.clamps)).arg(s.stops));
   m_leader->setText(tr("Leader %1 m (grown %2 m)").arg(s.leader_length_m, 0, 'f', 3).arg(s.grown_m, 0, 'f', 3));
+  m_leader->setVisible(!s.active || s.mode == Mode::kFollow);  // pointing and jog grow no leader
   m_feed_bar->setValue(static_cast<int>(std::lround(1000 * s.feed_ref_m)));
   m_feed_bar->setFormat(tr("%1 of %2 mm").arg(1000 * s.feed_ref_m, 0, 'f', 0).arg(1000 * m_arm.feed.travel_max_m, 0, 'f', 0));
   const double used = s.cable_limit_m != 0.0 ? std::clamp(s.cable_travel_m / s.cable_limit_m, 0.0, 1.0) : 0.0;

@@ -132,7 +132,7 @@ void SteerSource::publish(ArmSnapshot::SteerState& out, bool with_leader) {
   const bool follow = m_mode == Mode::kFollow;
   s.moving = moving();
   s.feed_ref_m = follow ? st.feed() : m_tip.feed();
-  s.feed_speed_m_s = follow ? st.feedSpeed() : m_tip.feedSpeed();
+  s.feed_speed_m_s = !m_active ? 0.0 : follow ? st.feedSpeed() : m_tip.feedSpeed();
   s.feed_begin_m = st.feedAtBegin();
   s.blocked = follow ? st.blockedDirection() : (m_tip.blocked() ? 1 : 0);
   // The cable nearest the steering's limit on its own side.

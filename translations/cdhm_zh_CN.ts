@@ -1839,6 +1839,38 @@ Motor %9 mm</source>
         <source>Tip pointing: A/D and R/F (the stick) turn the tip at the turn rate. Cartesian jog: W/S (the triggers) move the tip along x, A/D along y, R/F along z (the stick) at the jog speed.</source>
         <translation>末端指向：A/D 和 R/F（摇杆）以转向速率转动末端。笛卡尔点动：W/S（扳机）沿 x、A/D 沿 y、R/F 沿 z（摇杆）以点动速度移动末端。</translation>
     </message>
+    <message>
+        <source>Save the steered path</source>
+        <translation>保存操控路径</translation>
+    </message>
+    <message>
+        <source>Path files (*.json)</source>
+        <translation>路径文件（*.json）</translation>
+    </message>
+    <message>
+        <source>The steered path was not saved: %1</source>
+        <translation>操控路径未保存：%1</translation>
+    </message>
+    <message>
+        <source>Steered path saved to %1 (%2 waypoints)</source>
+        <translation>操控路径已保存到 %1（%2 个路点）</translation>
+    </message>
+    <message>
+        <source>Save steered path…</source>
+        <translation>保存操控路径…</translation>
+    </message>
+    <message>
+        <source>The leader steered so far as a path file (base frame), which a path section or the Trajectory panel traces again</source>
+        <translation>将目前操控的引导路径保存为路径文件（基座坐标系），可由路径配置或轨迹面板再次跟踪</translation>
+    </message>
+    <message>
+        <source>Repeat as a path</source>
+        <translation>作为路径重复</translation>
+    </message>
+    <message>
+        <source>Trace the steered path again as a planned path in the Trajectory panel (check, move to start, start; Reverse out retraces it)</source>
+        <translation>在轨迹面板中将操控路径作为规划路径再次跟踪（检查、移到起点、开始；“反向退出”沿原路返回）</translation>
+    </message>
 </context>
 <context>
     <name>cdhm::widgets::StepReadoutWidget</name>

@@ -3,6 +3,7 @@
 #include <QCheckBox>
 #include <QComboBox>
 #include <QEvent>
+#include <QFileDialog>
 #include <QFormLayout>
 #include <QHBoxLayout>
 #include <QLabel>
@@ -13,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/io/path_file.h"
 #include "core/planning/path_check.h"
 #include "widgets/bounded_spin_box.h"
 #include "widgets/gamepad_input.h"
@@ -88,7 +90,34 @@ SteeringPanel::SteeringPanel(const model::ArmModel& model, QWidget* parent)
   form->addRow(m_rate_label, m_rate);
   layout->addLayout(form);
 
-  // What the control thread makes of it.
+  buildReadouts(layout);
+  // Teach and repeat.
+  auto* teach = new QHBoxLayout;
+  m_save = new QPushButton;
+  m_save->setObjectName("steerSave");
+  m_repeat = new QPushButton;
+  m_repeat->setObjectName("steerRepeat");
+  teach->addWidget(m_save);
+  teach->addWidget(m_repeat);
+  layout->addLayout(teach);
+  m_help = new QLabel;
+  m_help->setObjectName("steerHelp");
+  m_help->setWordWrap(true);
+  m_help->setStyleSheet("QLabel { color: #555; }");
+  layout->addWidget(m_help);
+  layout->addStretch(1);
+  m_status = new QLabel;
+  m_status->setObjectName("steerStatus");
+
+  connectInputs();
+  retranslate();
+  showMode();
+  showSnapshot(runtime::ArmSnapshot(model));
+}
+
+// What the control thread makes of it: the feed, the curvature or the tip, the counts, the bars.
+void SteeringPanel::buildReadouts(QVBoxLayout* layout) {
+  const model::ArmModel& model = m_arm;
   m_feed = new QLabel;
   m_feed->setObjectName("steerFeed");
   m_curvature = new QLabel;
@@ -112,24 +141,16 @@ SteeringPanel::SteeringPanel(const model::ArmModel& model, QWidget* parent)
   m_stop->setWordWrap(true);
   m_stop->setStyleSheet("QLabel { color: #b00020; }");
   layout->addWidget(m_stop);
-  m_help = new QLabel;
-  m_help->setObjectName("steerHelp");
-  m_help->setWordWrap(true);
-  m_help->setStyleSheet("QLabel { color: #555; }");
-  layout->addWidget(m_help);
-  layout->addStretch(1);
-  m_status = new QLabel;
-  m_status->setObjectName("steerStatus");
-
-  connectInputs();
-  retranslate();
-  showMode();
-  showSnapshot(runtime::ArmSnapshot(model));
 }
 
 // The buttons, the keyboard, the gamepad and the boxes.
 void SteeringPanel::connectInputs() {
   connect(m_begin, &QPushButton::clicked, this, [this] { emit beginRequested(chosenMode()); });
+  connect(m_save, &QPushButton::clicked, this, [this] {
+    const QString file = QFileDialog::getSaveFileName(this, tr("Save the steered path"), "steered-path.json", tr("Path files (*.json)"));
+    if (!file.isEmpty()) saveSteeredPath(file);
+  });
+  connect(m_repeat, &QPushButton::clicked, this, [this] { emit repeatRequested(steeredPath()); });
   // Another mode while steering: asked for at once (the control thread takes it at rest only).
   connect(m_mode, &QComboBox::currentIndexChanged, this, [this] {
     showMode();
@@ -177,6 +198,27 @@ void SteeringPanel::connectInputs() {
 }
 
 int SteeringPanel::chosenMode() const { return std::max(0, m_mode->currentIndex()); }
+
+planning::PathSpec SteeringPanel::steeredPath() const {
+  planning::PathSpec spec;
+  if (m_steered.size() < 2) return spec;
+  spec.waypoints_m = m_steered;
+  // The leader leaves s = 0 along link 1 and ends along its last piece.
+  spec.start_tangent = (m_steered[1] - m_steered[0]).normalized();
+  spec.end_tangent = (m_steered.back() - m_steered[m_steered.size() - 2]).normalized();
+  return spec;
+}
+
+bool SteeringPanel::saveSteeredPath(const QString& file) {
+  try {
+    io::savePathFile(file.toStdString(), steeredPath());
+  } catch (const std::exception& e) {
+    emit message(tr("The steered path was not saved: %1").arg(QString::fromUtf8(e.what())));
+    return false;
+  }
+  emit message(tr("Steered path saved to %1 (%2 waypoints)").arg(file).arg(m_steered.size()));
+  return true;
+}
 
 void SteeringPanel::showMode() {
   using Mode = runtime::ArmSnapshot::SteerState::Mode;
@@ -244,6 +286,8 @@ void SteeringPanel::showSnapshot(const runtime::ArmSnapshot& snapshot) {
   m_begin->setEnabled(running && !s.active);
   m_end->setEnabled(s.active);
   m_mode->setEnabled(!s.moving);
+  m_save->setEnabled(m_steered.size() > 1 && !s.moving);
+  m_repeat->setEnabled(m_steered.size() > 1 && !s.active);
   if (!s.active) {
     m_state->setText(running ? tr("Off: Begin to steer from the present shape") : tr("Off: the arm is not running"));
   } else if (s.blocked != 0) {
@@ -289,6 +333,7 @@ void SteeringPanel::showSnapshot(const runtime::ArmSnapshot& snapshot) {
     ArmScene::PathOverlay o;
     o.live = true;
     o.polyline.assign(s.leader.begin(), s.leader.begin() + s.leader_points);
+    if (s.leader_points > 1) m_steered = o.polyline;
     if (s.active) o.heading.assign(s.heading.begin(), s.heading.end());
     emit overlayChanged(o);
   }
@@ -307,6 +352,10 @@ void SteeringPanel::retranslate() {
                         "along x, y, z of the base frame by every joint and the feed. Changed at rest only."));
   m_rate_label->setText(tr("Turn rate"));
   m_rate->setDescription(tr("How fast A, D, R and F turn the tip in pointing"));
+  m_save->setText(tr("Save steered path…"));
+  m_save->setToolTip(tr("The leader steered so far as a path file (base frame), which a path section or the Trajectory panel traces again"));
+  m_repeat->setText(tr("Repeat as a path"));
+  m_repeat->setToolTip(tr("Trace the steered path again as a planned path in the Trajectory panel (check, move to start, start; Reverse out retraces it)"));
   m_begin->setText(tr("Begin steering"));
   m_begin->setToolTip(tr("Steer live from the arm's present shape: the body follows the tip's path (the leader)"));
   m_end->setText(tr("End"));

@@ -10,7 +10,10 @@
 
 #include <QWidget>
 
+#include <vector>
+
 #include "core/model/arm_model.h"
+#include "core/planning/path_spec.h"
 #include "core/runtime/arm_snapshot.h"
 #include "widgets/arm_scene.h"
 
@@ -20,6 +23,7 @@ class QLabel;
 class QProgressBar;
 class QPushButton;
 class QTimer;
+class QVBoxLayout;
 
 namespace cdhm::widgets {
 
@@ -44,6 +48,10 @@ class SteeringPanel : public QWidget {
   planning::SteerCommand input() const { return m_sent; }
   /// The mode chosen (ArmSnapshot::SteerState::Mode) and the one steering is in.
   int chosenMode() const;
+  /// Teach and repeat: the last leader steered (the snapshot's 320 points, exact points of it) as a
+  /// path, base frame; empty waypoints before any. Saved as a path file (core/io/path_file.h).
+  planning::PathSpec steeredPath() const;
+  bool saveSteeredPath(const QString& file);
 
  public slots:
   void showSnapshot(const cdhm::runtime::ArmSnapshot& snapshot);
@@ -55,8 +63,10 @@ class SteeringPanel : public QWidget {
   void inputChanged(const cdhm::planning::SteerCommand& command);
   /// Pointing ((0, yaw, pitch) rad/s) and jog (m/s in the base frame): the tip's command.
   void tipChanged(const Eigen::Vector3d& command);
-  /// For the event log (an entry refused).
+  /// For the event log (an entry refused, a path saved).
   void message(const QString& text);
+  /// Repeat: trace the steered path again as a planned path (the Trajectory panel's execution).
+  void repeatRequested(const cdhm::planning::PathSpec& path);
   /// The leader and the heading for the 3D view (at most 5 Hz, only while steering or just after).
   void overlayChanged(const cdhm::widgets::ArmScene::PathOverlay& overlay);
 
@@ -64,6 +74,7 @@ class SteeringPanel : public QWidget {
   void changeEvent(QEvent* e) override;
 
  private:
+  void buildReadouts(QVBoxLayout* layout);
   void connectInputs();
   void showMode();
   void sendInput();
@@ -79,7 +90,8 @@ class SteeringPanel : public QWidget {
   std::uint32_t m_seen_stops = 0;
   QLabel *m_state, *m_feed, *m_curvature, *m_clamps, *m_leader, *m_stop, *m_help, *m_status;
   QLabel *m_speed_label, *m_curv_label, *m_rate_label, *m_feed_bar_label, *m_cable_bar_label, *m_mode_label;
-  QPushButton *m_begin, *m_end;
+  QPushButton *m_begin, *m_end, *m_save, *m_repeat;
+  std::vector<Eigen::Vector3d> m_steered;  // the last leader, for teach and repeat
   QCheckBox* m_keyboard;
   BoundedSpinBox *m_speed, *m_curv, *m_rate;
   QComboBox* m_mode;

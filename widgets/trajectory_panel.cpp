@@ -215,6 +215,11 @@ bool TrajectoryPanel::loadFile(const QString& file) {
   return check();
 }
 
+bool TrajectoryPanel::loadSpec(const planning::PathSpec& spec) {
+  fillTable(spec);
+  return check();
+}
+
 bool TrajectoryPanel::saveFile(const QString& file) {
   QString error;
   const planning::PathSpec spec = tableSpec(error);

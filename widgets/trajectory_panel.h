@@ -40,6 +40,8 @@ class TrajectoryPanel : public QWidget {
   /// Loads a path file (*.json: io/path_file.h, else CSV: planning/path_csv.h; base frame); false
   /// with the reason shown when it cannot be read.
   bool loadFile(const QString& file);
+  /// Fills the table from `spec` (base frame; e.g. a steered path) and checks it, as loadFile does.
+  bool loadSpec(const planning::PathSpec& spec);
   /// Writes the table's path (JSON for *.json, else CSV; base frame); false with the reason shown.
   bool saveFile(const QString& file);
   /// Builds the path from the table and checks it against the arm at the set feed speed. True

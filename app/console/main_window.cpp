@@ -169,6 +169,11 @@ void MainWindow::connectRequests() {
   connect(m_steering, &widgets::SteeringPanel::beginRequested, &session,
           [&session](int mode) { session.beginSteering(static_cast<runtime::ArmSnapshot::SteerState::Mode>(mode)); });
   connect(m_steering, &widgets::SteeringPanel::tipChanged, &session, &Session::moveTip);
+  // Repeat: the steered path into the Trajectory panel, which checks and traces it.
+  connect(m_steering, &widgets::SteeringPanel::repeatRequested, this, [this](const planning::PathSpec& path) {
+    m_trajectory->loadSpec(path);
+    showTrajectoryPanel();
+  });
   connect(m_steering, &widgets::SteeringPanel::endRequested, &session, &Session::endSteering);
   connect(m_steering, &widgets::SteeringPanel::inputChanged, &session, &Session::steer);
   connect(m_steering, &widgets::SteeringPanel::message, m_log, &widgets::EventLogWidget::addEvent);

@@ -21,6 +21,10 @@
 #include "widgets/gamepad_input.h"
 #include "widgets/steering_keys.h"
 #include "widgets/steering_panel.h"
+#include "widgets/trajectory_panel.h"
+#include "core/io/path_file.h"
+
+#include <QTemporaryDir>
 
 namespace cdhm::console {
 namespace {
@@ -116,6 +120,37 @@ TEST(ConsoleSteering, BeginIsOfferedOnlyWhileRunningAndEndReleasesFirst) {
   c.release(Qt::Key_W);
   c.release(Qt::Key_Space);
   EXPECT_EQ(c.snap().state, runtime::State::kRunning);
+}
+
+TEST(ConsoleSteering, TheSteeredPathIsSavedAndRepeatedAsAPlannedPath) {
+  Console c;
+  c.enableAndStart();
+  c.click("steerBegin");
+  ASSERT_TRUE(waitFor([&] { return c.steer().active; }, 5));
+  c.press(Qt::Key_Space);
+  c.press(Qt::Key_W);
+  c.press(Qt::Key_A);
+  ASSERT_TRUE(waitFor([&] { return c.steer().grown_m > 0.03; }, 10));
+  c.release(Qt::Key_A);
+  c.release(Qt::Key_W);
+  c.release(Qt::Key_Space);
+  c.click("steerEnd");
+  ASSERT_TRUE(waitFor([&] { return !c.steer().active; }, 3));
+  // Saved: a path file with the leader's points, on the feed axis at its start.
+  const planning::PathSpec steered = c.panel()->steeredPath();
+  ASSERT_EQ(steered.waypoints_m.size(), static_cast<size_t>(runtime::ArmSnapshot::SteerState::kLeaderPoints));
+  QTemporaryDir dir;
+  const QString file = dir.path() + "/steered.json";
+  ASSERT_TRUE(c.panel()->saveSteeredPath(file));
+  const planning::PathSpec loaded = io::loadPathFile(file.toStdString());
+  EXPECT_EQ(loaded.waypoints_m.size(), steered.waypoints_m.size());
+  EXPECT_NEAR(loaded.waypoints_m.front().y(), 0.0, 1e-12);
+  EXPECT_GT(loaded.waypoints_m.back().y(), 0.0);  // it turned toward +y
+  // Repeat: the Trajectory panel has it, checked and ready to trace (and to reverse out).
+  c.click("steerRepeat");
+  widgets::TrajectoryPanel* trajectory = c.window.trajectoryPanel();
+  EXPECT_EQ(trajectory->waypointCount(), runtime::ArmSnapshot::SteerState::kLeaderPoints);
+  ASSERT_TRUE(waitFor([&] { return c.snap().path.loaded; }, 5)) << trajectory->statusText().toStdString();
 }
 
 TEST(ConsoleSteering, CartesianJogFromTheKeysMovesTheTipSidewaysAndModesChangeAtRest) {

@@ -95,6 +95,10 @@
         <source>the new mode could not begin</source>
         <translation>新模式无法开始</translation>
     </message>
+    <message>
+        <source>operator: another mode</source>
+        <translation>操作员：另一种模式</translation>
+    </message>
 </context>
 <context>
     <name>Demo</name>

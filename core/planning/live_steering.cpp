@@ -128,7 +128,6 @@ void LiveSteering::step(double dt_s, Eigen::Ref<Eigen::VectorXd> desired_rad, do
   const model::FeedParams& fp = m_arm.feed;
   const double v = std::abs(m_speed_m_s);
   const double braking = v * v / (2.0 * m_accel) + v * dt_s;
-  // The ends of the stroke are known: brake to arrive there.
   const bool pushing = dir != 0 && sign(want) == dir;  // the operator asks to go on that way
   // The probe one braking distance ahead (within the stroke); a failure brakes now and stops short.
   if (pushing && m_blocked != dir) {

@@ -201,6 +201,7 @@ namespace {
     QT_TRANSLATE_NOOP("Cause", "operator: end"),
     QT_TRANSLATE_NOOP("Cause", "steering is moving the arm: release it before changing the mode"),
     QT_TRANSLATE_NOOP("Cause", "the new mode could not begin"),
+    QT_TRANSLATE_NOOP("Cause", "operator: another mode"),
 };
 }  // namespace
 

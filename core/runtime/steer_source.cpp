@@ -50,7 +50,10 @@ void SteerSource::begin(ControlCycle& cycle, const char* busy, Mode mode) {
     if (m_active) finish("the new mode could not begin");
     return refuse(why.reason.data());
   }
-  if (m_active) ++m_state.ended;  // the previous mode ends where the new one begins
+  if (m_active) {  // the previous mode ends where the new one begins
+    std::snprintf(m_state.end_cause.data(), m_state.end_cause.size(), "%s", "operator: another mode");
+    ++m_state.ended;
+  }
   m_active = true;
   m_mode = mode;
   m_ending = false;

@@ -1632,6 +1632,29 @@ Motor %9 mm</source>
     </message>
 </context>
 <context>
+    <name>cdhm::widgets::SteeringKeys</name>
+    <message>
+        <source>no key</source>
+        <translation>没有按键</translation>
+    </message>
+    <message>
+        <source>Esc is E-STOP</source>
+        <translation>Esc 为急停</translation>
+    </message>
+    <message>
+        <source>a modifier key cannot steer</source>
+        <translation>修饰键不能用于操控</translation>
+    </message>
+    <message>
+        <source>the arrow keys are the second keys of feeding and turning</source>
+        <translation>方向键已是进给和转向的第二按键</translation>
+    </message>
+    <message>
+        <source>%1 is already the key of another action</source>
+        <translation>%1 已是另一个动作的按键</translation>
+    </message>
+</context>
+<context>
     <name>cdhm::widgets::SteeringPanel</name>
     <message>
         <source>Steering: off</source>
@@ -1744,10 +1767,6 @@ Motor %9 mm</source>
         <translation>绳索行程（最接近限位者）</translation>
     </message>
     <message>
-        <source>Hold Space (dead-man) and: W/↑ feed in, S/↓ feed back, A/← turn left, D/→ turn right, R turn up, F turn down, ] and [ speed ±10 %. Letting Space go brakes the feed to a stop. Esc is E-STOP.</source>
-        <translation>按住空格（使能键）并：W/↑ 进给，S/↓ 回退，A/← 左转，D/→ 右转，R 上转，F 下转，] 和 [ 速度 ±10 %。松开空格则进给制动停止。Esc 为急停。</translation>
-    </message>
-    <message>
         <source>Gamepad connected: %1</source>
         <translation>手柄已连接：%1</translation>
     </message>
@@ -1840,10 +1859,6 @@ Motor %9 mm</source>
         <translation>末端指向模式下 A、D、R、F 转动末端的速度</translation>
     </message>
     <message>
-        <source>Tip pointing: A/D and R/F (the stick) turn the tip at the turn rate. Cartesian jog: W/S (the triggers) move the tip along x, A/D along y, R/F along z (the stick) at the jog speed.</source>
-        <translation>末端指向：A/D 和 R/F（摇杆）以转向速率转动末端。笛卡尔点动：W/S（扳机）沿 x、A/D 沿 y、R/F 沿 z（摇杆）以点动速度移动末端。</translation>
-    </message>
-    <message>
         <source>Save the steered path</source>
         <translation>保存操控路径</translation>
     </message>
@@ -1874,6 +1889,70 @@ Motor %9 mm</source>
     <message>
         <source>Trace the steered path again as a planned path in the Trajectory panel (check, move to start, start; Reverse out retraces it)</source>
         <translation>在轨迹面板中将操控路径作为规划路径再次跟踪（检查、移到起点、开始；“反向退出”沿原路返回）</translation>
+    </message>
+    <message>
+        <source>Steering keys not changed: %1</source>
+        <translation>操控按键未更改：%1</translation>
+    </message>
+    <message>
+        <source>Steering keys: dead-man %1, feed %2/%3, turn %4/%5, up/down %6/%7</source>
+        <translation>操控按键：使能键 %1，进给 %2/%3，转向 %4/%5，上/下 %6/%7</translation>
+    </message>
+    <message>
+        <source>Steering keys</source>
+        <translation>操控按键</translation>
+    </message>
+    <message>
+        <source>Dead-man (hold)</source>
+        <translation>使能键（按住）</translation>
+    </message>
+    <message>
+        <source>Feed in</source>
+        <translation>进给</translation>
+    </message>
+    <message>
+        <source>Feed back</source>
+        <translation>回退</translation>
+    </message>
+    <message>
+        <source>Turn left</source>
+        <translation>左转</translation>
+    </message>
+    <message>
+        <source>Turn right</source>
+        <translation>右转</translation>
+    </message>
+    <message>
+        <source>Turn up</source>
+        <translation>上转</translation>
+    </message>
+    <message>
+        <source>Turn down</source>
+        <translation>下转</translation>
+    </message>
+    <message>
+        <source>Faster</source>
+        <translation>加速</translation>
+    </message>
+    <message>
+        <source>Slower</source>
+        <translation>减速</translation>
+    </message>
+    <message>
+        <source>Hold %1 (dead-man) and: %2/↑ feed in, %3/↓ feed back, %4/← turn left, %5/→ turn right, %6 turn up, %7 turn down, %8 and %9 speed ±10 %. Letting the dead-man go brakes the feed to a stop. Esc is E-STOP.</source>
+        <translation>按住 %1（使能键）并：%2/↑ 进给，%3/↓ 回退，%4/← 左转，%5/→ 右转，%6 上转，%7 下转，%8 和 %9 速度 ±10 %。松开使能键则进给制动停止。Esc 为急停。</translation>
+    </message>
+    <message>
+        <source>Tip pointing: the turn keys (the stick) turn the tip at the turn rate. Cartesian jog: the feed keys (the triggers) move the tip along x, left and right along y, up and down along z (the stick) at the jog speed.</source>
+        <translation>末端指向：转向键（摇杆）以转向速率转动末端。笛卡尔点动：进给键（扳机）沿 x、左右键沿 y、上下键沿 z（摇杆）以点动速度移动末端。</translation>
+    </message>
+    <message>
+        <source>Keys…</source>
+        <translation>按键…</translation>
+    </message>
+    <message>
+        <source>Change the steering keys (kept in the settings)</source>
+        <translation>更改操控按键（保存在设置中）</translation>
     </message>
 </context>
 <context>

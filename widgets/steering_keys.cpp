@@ -2,10 +2,12 @@
 
 #include <QApplication>
 #include <QKeyEvent>
+#include <QKeySequence>
 
 namespace cdhm::widgets {
 
 SteeringKeys::SteeringKeys(QObject* parent) : QObject(parent) {
+  for (int a = 0; a < kActions; ++a) m_keys[a] = defaultKey(static_cast<Action>(a));
   // A key released while another application has the focus never reaches us: let go of all.
   connect(qApp, &QGuiApplication::applicationStateChanged, this, [this](Qt::ApplicationState state) {
     if (state != Qt::ApplicationActive) releaseAll();
@@ -25,21 +27,47 @@ void SteeringKeys::setArmed(bool armed) {
   }
 }
 
-std::uint8_t SteeringKeys::keyBit(int key) {
-  switch (key) {
-    case Qt::Key_Space: return kDeadMan;
-    case Qt::Key_W:
-    case Qt::Key_Up: return kIn;
-    case Qt::Key_S:
-    case Qt::Key_Down: return kBack;
-    case Qt::Key_A:
-    case Qt::Key_Left: return kLeft;
-    case Qt::Key_D:
-    case Qt::Key_Right: return kRight;
-    case Qt::Key_R: return kUp;
-    case Qt::Key_F: return kDown;
-    default: return 0;
-  }
+const char* SteeringKeys::actionName(Action a) {
+  static const char* const names[kActions] = {"deadman", "in", "back", "left", "right", "up", "down", "faster", "slower"};
+  return names[a];
+}
+
+int SteeringKeys::defaultKey(Action a) {
+  static const int keys[kActions] = {Qt::Key_Space, Qt::Key_W, Qt::Key_S, Qt::Key_A, Qt::Key_D,
+                                     Qt::Key_R,     Qt::Key_F, Qt::Key_BracketRight, Qt::Key_BracketLeft};
+  return keys[a];
+}
+
+bool SteeringKeys::setKey(Action a, int key, QString* why) {
+  const auto refuse = [&](const QString& reason) {
+    if (why) *why = reason;
+    return false;
+  };
+  if (key == 0 || key == Qt::Key_unknown) return refuse(tr("no key"));
+  if (key == Qt::Key_Escape) return refuse(tr("Esc is E-STOP"));
+  if (key == Qt::Key_Shift || key == Qt::Key_Control || key == Qt::Key_Alt || key == Qt::Key_Meta)
+    return refuse(tr("a modifier key cannot steer"));
+  if (key == Qt::Key_Up || key == Qt::Key_Down || key == Qt::Key_Left || key == Qt::Key_Right)
+    return refuse(tr("the arrow keys are the second keys of feeding and turning"));
+  for (int b = 0; b < kActions; ++b)
+    if (b != a && m_keys[b] == key)
+      return refuse(tr("%1 is already the key of another action").arg(QKeySequence(key).toString(QKeySequence::NativeText)));
+  releaseAll();
+  m_keys[a] = key;
+  return true;
+}
+
+QString SteeringKeys::keyText(Action a) const { return QKeySequence(m_keys[a]).toString(QKeySequence::NativeText); }
+
+std::uint8_t SteeringKeys::keyBit(int key) const {
+  if (key == m_keys[kActDeadMan]) return kDeadMan;
+  if (key == m_keys[kActIn] || key == Qt::Key_Up) return kIn;
+  if (key == m_keys[kActBack] || key == Qt::Key_Down) return kBack;
+  if (key == m_keys[kActLeft] || key == Qt::Key_Left) return kLeft;
+  if (key == m_keys[kActRight] || key == Qt::Key_Right) return kRight;
+  if (key == m_keys[kActUp]) return kUp;
+  if (key == m_keys[kActDown]) return kDown;
+  return 0;
 }
 
 planning::SteerCommand SteeringKeys::command(double feed_m_s, double curvature_rad_per_m) const {
@@ -65,8 +93,9 @@ bool SteeringKeys::eventFilter(QObject* watched, QEvent* event) {
   auto* key = static_cast<QKeyEvent*>(event);
   // Only plain keys: a modifier chord (Ctrl+S, Alt+F) is the application's.
   if (key->modifiers() & (Qt::ControlModifier | Qt::AltModifier | Qt::MetaModifier)) return false;
-  if (type == QEvent::KeyPress && (key->key() == Qt::Key_BracketRight || key->key() == Qt::Key_BracketLeft)) {
-    if (!key->isAutoRepeat()) emit scaleStep(key->key() == Qt::Key_BracketRight ? 1 : -1);
+  if (key->key() == m_keys[kActFaster] || key->key() == m_keys[kActSlower]) {
+    if (type == QEvent::ShortcutOverride) event->accept();
+    if (type == QEvent::KeyPress && !key->isAutoRepeat()) emit scaleStep(key->key() == m_keys[kActFaster] ? 1 : -1);
     return true;
   }
   const std::uint8_t bit = keyBit(key->key());

@@ -10,8 +10,12 @@
 //   A or Left / D or Right  yaw: turn the tip toward its +y (left) / −y (right)
 //   R / F               pitch: turn the tip toward its +z (up) / −z (down)
 //   ] / [               speed scale up / down by 10 %
+// The first key of each action can be changed (setKey; the console keeps them in its settings,
+// "steering/keys/<action>"); the arrows stay as second keys. Esc cannot be taken, nor one key for
+// two actions.
 
 #include <QObject>
+#include <QString>
 #include <cstdint>
 
 #include "core/planning/live_steering.h"
@@ -23,7 +27,19 @@ class SteeringKeys : public QObject {
  public:
   enum Key : std::uint8_t { kDeadMan = 1, kIn = 2, kBack = 4, kLeft = 8, kRight = 16, kUp = 32, kDown = 64 };
 
+  /// The actions whose key can be changed, in this order.
+  enum Action : std::uint8_t { kActDeadMan, kActIn, kActBack, kActLeft, kActRight, kActUp, kActDown, kActFaster, kActSlower, kActions };
+  /// The settings key of an action ("deadman", "in", …) and its default key.
+  static const char* actionName(Action a);
+  static int defaultKey(Action a);
+
   explicit SteeringKeys(QObject* parent = nullptr);
+  /// The key of `a` (a Qt::Key). False (nothing changed) for Esc, no key, a modifier, or a key
+  /// another action has; `why` says which.
+  bool setKey(Action a, int key, QString* why = nullptr);
+  int key(Action a) const { return m_keys[a]; }
+  /// "Space", "W", … as shown to the operator.
+  QString keyText(Action a) const;
   ~SteeringKeys() override;
 
   /// Takes the steering keys from now on (an event filter on the application), or gives them back.
@@ -48,7 +64,8 @@ class SteeringKeys : public QObject {
   bool eventFilter(QObject* watched, QEvent* event) override;
 
  private:
-  static std::uint8_t keyBit(int key);
+  std::uint8_t keyBit(int key) const;
+  int m_keys[kActions];
   bool m_armed = false;
   std::uint8_t m_held = 0;
 };

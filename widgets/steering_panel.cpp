@@ -3,7 +3,11 @@
 #include <QCheckBox>
 #include <QComboBox>
 #include <QEvent>
+#include <QDialog>
+#include <QDialogButtonBox>
 #include <QFileDialog>
+#include <QKeySequenceEdit>
+#include <QSettings>
 #include <QFormLayout>
 #include <QHBoxLayout>
 #include <QLabel>
@@ -59,7 +63,13 @@ SteeringPanel::SteeringPanel(const model::ArmModel& model, QWidget* parent)
   m_keyboard = new QCheckBox;
   m_keyboard->setObjectName("steerKeyboard");
   m_keyboard->setChecked(true);
-  layout->addWidget(m_keyboard);
+  m_keys_button = new QPushButton;
+  m_keys_button->setObjectName("steerKeys");
+  auto* keyboard_row = new QHBoxLayout;
+  keyboard_row->addWidget(m_keyboard, 1);
+  keyboard_row->addWidget(m_keys_button);
+  layout->addLayout(keyboard_row);
+  loadKeys();
 
   // What the keys ask for: a feed speed and a curvature, within the arm's limits.
   auto* form = new QFormLayout;
@@ -151,6 +161,7 @@ void SteeringPanel::connectInputs() {
     if (!file.isEmpty()) saveSteeredPath(file);
   });
   connect(m_repeat, &QPushButton::clicked, this, [this] { emit repeatRequested(steeredPath()); });
+  connect(m_keys_button, &QPushButton::clicked, this, &SteeringPanel::editKeys);
   // Another mode while steering: asked for at once (the control thread takes it at rest only).
   connect(m_mode, &QComboBox::currentIndexChanged, this, [this] {
     showMode();
@@ -195,6 +206,77 @@ void SteeringPanel::connectInputs() {
   });
   m_resend->setInterval(kResendMs);
   connect(m_resend, &QTimer::timeout, this, &SteeringPanel::sendInput);
+}
+
+void SteeringPanel::loadKeys() {
+  QSettings settings;
+  for (int a = 0; a < SteeringKeys::kActions; ++a) {
+    const auto action = static_cast<SteeringKeys::Action>(a);
+    const QVariant v = settings.value(QString("steering/keys/%1").arg(SteeringKeys::actionName(action)));
+    if (v.isValid()) m_keys->setKey(action, v.toInt());  // a bad one keeps the default
+  }
+}
+
+bool SteeringPanel::setKeys(const std::array<int, SteeringKeys::kActions>& keys) {
+  // All or nothing: each key checked against the others as they will be.
+  SteeringKeys trial;
+  for (int a = 0; a < SteeringKeys::kActions; ++a) trial.setKey(static_cast<SteeringKeys::Action>(a), Qt::Key_F35 - a);
+  for (int a = 0; a < SteeringKeys::kActions; ++a) {
+    QString why;
+    if (!trial.setKey(static_cast<SteeringKeys::Action>(a), keys[static_cast<std::size_t>(a)], &why)) {
+      emit message(tr("Steering keys not changed: %1").arg(why));
+      return false;
+    }
+  }
+  QSettings settings;
+  for (int a = 0; a < SteeringKeys::kActions; ++a) m_keys->setKey(static_cast<SteeringKeys::Action>(a), Qt::Key_F35 - a);
+  for (int a = 0; a < SteeringKeys::kActions; ++a) {
+    const auto action = static_cast<SteeringKeys::Action>(a);
+    m_keys->setKey(action, keys[static_cast<std::size_t>(a)]);
+    settings.setValue(QString("steering/keys/%1").arg(SteeringKeys::actionName(action)), keys[static_cast<std::size_t>(a)]);
+  }
+  retranslate();
+  emit message(tr("Steering keys: dead-man %1, feed %2/%3, turn %4/%5, up/down %6/%7")
+                   .arg(m_keys->keyText(SteeringKeys::kActDeadMan), m_keys->keyText(SteeringKeys::kActIn),
+                        m_keys->keyText(SteeringKeys::kActBack), m_keys->keyText(SteeringKeys::kActLeft),
+                        m_keys->keyText(SteeringKeys::kActRight), m_keys->keyText(SteeringKeys::kActUp),
+                        m_keys->keyText(SteeringKeys::kActDown)));
+  return true;
+}
+
+void SteeringPanel::editKeys() {
+  QDialog dialog(this);
+  dialog.setWindowTitle(tr("Steering keys"));
+  auto* form = new QFormLayout(&dialog);
+  const QString names[SteeringKeys::kActions] = {tr("Dead-man (hold)"), tr("Feed in"),   tr("Feed back"),
+                                                 tr("Turn left"),       tr("Turn right"), tr("Turn up"),
+                                                 tr("Turn down"),       tr("Faster"),    tr("Slower")};
+  QKeySequenceEdit* edits[SteeringKeys::kActions];
+  for (int a = 0; a < SteeringKeys::kActions; ++a) {
+    edits[a] = new QKeySequenceEdit(QKeySequence(m_keys->key(static_cast<SteeringKeys::Action>(a))));
+    edits[a]->setObjectName(QString("key_%1").arg(SteeringKeys::actionName(static_cast<SteeringKeys::Action>(a))));
+    form->addRow(names[a], edits[a]);
+  }
+  auto* box = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel | QDialogButtonBox::RestoreDefaults);
+  form->addRow(box);
+  connect(box, &QDialogButtonBox::accepted, &dialog, &QDialog::accept);
+  connect(box, &QDialogButtonBox::rejected, &dialog, &QDialog::reject);
+  connect(box->button(QDialogButtonBox::RestoreDefaults), &QPushButton::clicked, &dialog, [&] {
+    for (int a = 0; a < SteeringKeys::kActions; ++a)
+      edits[a]->setKeySequence(QKeySequence(SteeringKeys::defaultKey(static_cast<SteeringKeys::Action>(a))));
+  });
+  // The keyboard steering is off while the keys are edited (they would be taken otherwise).
+  const bool armed = m_keys->armed();
+  m_keys->setArmed(false);
+  if (dialog.exec() == QDialog::Accepted) {
+    std::array<int, SteeringKeys::kActions> keys{};
+    for (int a = 0; a < SteeringKeys::kActions; ++a) {
+      const QKeySequence seq = edits[a]->keySequence();
+      keys[static_cast<std::size_t>(a)] = seq.isEmpty() ? 0 : seq[0].key();  // the first key pressed
+    }
+    setKeys(keys);
+  }
+  m_keys->setArmed(armed);
 }
 
 int SteeringPanel::chosenMode() const { return std::max(0, m_mode->currentIndex()); }
@@ -367,15 +449,22 @@ void SteeringPanel::retranslate() {
   m_curv->setDescription(tr("How sharply A, D, R and F turn the tip, per metre of feed"));
   m_feed_bar_label->setText(tr("Feed in its stroke"));
   m_cable_bar_label->setText(tr("Cable travel (nearest its limit)"));
-  m_help->setText(tr("Hold Space (dead-man) and: W/↑ feed in, S/↓ feed back, A/← turn left, D/→ turn right, "
-                     "R turn up, F turn down, ] and [ speed ±10 %. Letting Space go brakes the feed to a stop. "
-                     "Esc is E-STOP.") +
+  using K = SteeringKeys;
+  m_help->setText(tr("Hold %1 (dead-man) and: %2/↑ feed in, %3/↓ feed back, %4/← turn left, %5/→ turn right, "
+                     "%6 turn up, %7 turn down, %8 and %9 speed ±10 %. Letting the dead-man go brakes the feed to a stop. "
+                     "Esc is E-STOP.")
+                      .arg(m_keys->keyText(K::kActDeadMan), m_keys->keyText(K::kActIn), m_keys->keyText(K::kActBack),
+                           m_keys->keyText(K::kActLeft), m_keys->keyText(K::kActRight), m_keys->keyText(K::kActUp),
+                           m_keys->keyText(K::kActDown), m_keys->keyText(K::kActFaster), m_keys->keyText(K::kActSlower)) +
                   "\n" +
                   tr("Gamepad: hold RB (dead-man); right trigger feeds in, left trigger back; the left stick turns the "
                      "tip; D-pad up and down: speed ±10 %. A gamepad that disconnects releases the feed.") +
                   "\n" +
-                  tr("Tip pointing: A/D and R/F (the stick) turn the tip at the turn rate. Cartesian jog: W/S (the "
-                     "triggers) move the tip along x, A/D along y, R/F along z (the stick) at the jog speed."));
+                  tr("Tip pointing: the turn keys (the stick) turn the tip at the turn rate. Cartesian jog: the feed keys "
+                     "(the triggers) move the tip along x, left and right along y, up and down along z (the stick) at the "
+                     "jog speed."));
+  m_keys_button->setText(tr("Keys…"));
+  m_keys_button->setToolTip(tr("Change the steering keys (kept in the settings)"));
   updateStatus();
 }
 

@@ -10,12 +10,14 @@
 
 #include <QWidget>
 
+#include <array>
 #include <vector>
 
 #include "core/model/arm_model.h"
 #include "core/planning/path_spec.h"
 #include "core/runtime/arm_snapshot.h"
 #include "widgets/arm_scene.h"
+#include "widgets/steering_keys.h"
 
 class QCheckBox;
 class QComboBox;
@@ -29,7 +31,6 @@ namespace cdhm::widgets {
 
 class BoundedSpinBox;
 class GamepadInput;
-class SteeringKeys;
 
 class SteeringPanel : public QWidget {
   Q_OBJECT
@@ -52,6 +53,10 @@ class SteeringPanel : public QWidget {
   /// path, base frame; empty waypoints before any. Saved as a path file (core/io/path_file.h).
   planning::PathSpec steeredPath() const;
   bool saveSteeredPath(const QString& file);
+  /// New keys for the actions of SteeringKeys (in its Action order), checked together (no Esc, no key
+  /// twice), applied and kept in the settings; false (nothing changed, said in the log) otherwise.
+  /// The Keys… dialog calls it.
+  bool setKeys(const std::array<int, SteeringKeys::kActions>& keys);
 
  public slots:
   void showSnapshot(const cdhm::runtime::ArmSnapshot& snapshot);
@@ -76,6 +81,8 @@ class SteeringPanel : public QWidget {
  private:
   void buildReadouts(QVBoxLayout* layout);
   void connectInputs();
+  void loadKeys();
+  void editKeys();
   void showMode();
   void sendInput();
   void updateStatus();
@@ -90,7 +97,7 @@ class SteeringPanel : public QWidget {
   std::uint32_t m_seen_stops = 0;
   QLabel *m_state, *m_feed, *m_curvature, *m_clamps, *m_leader, *m_stop, *m_help, *m_status;
   QLabel *m_speed_label, *m_curv_label, *m_rate_label, *m_feed_bar_label, *m_cable_bar_label, *m_mode_label;
-  QPushButton *m_begin, *m_end, *m_save, *m_repeat;
+  QPushButton *m_begin, *m_end, *m_save, *m_repeat, *m_keys_button;
   std::vector<Eigen::Vector3d> m_steered;  // the last leader, for teach and repeat
   QCheckBox* m_keyboard;
   BoundedSpinBox *m_speed, *m_curv, *m_rate;

@@ -11,6 +11,7 @@
 #include <QComboBox>
 #include <QLabel>
 #include <QTest>
+#include <array>
 #include <numbers>
 
 #include "core/sim/simulated_arm_factory.h"
@@ -151,6 +152,47 @@ TEST(ConsoleSteering, TheSteeredPathIsSavedAndRepeatedAsAPlannedPath) {
   widgets::TrajectoryPanel* trajectory = c.window.trajectoryPanel();
   EXPECT_EQ(trajectory->waypointCount(), runtime::ArmSnapshot::SteerState::kLeaderPoints);
   ASSERT_TRUE(waitFor([&] { return c.snap().path.loaded; }, 5)) << trajectory->statusText().toStdString();
+}
+
+TEST(ConsoleSteering, TheKeysAreChangedTogetherCheckedAndKeptInTheSettings) {
+  using K = widgets::SteeringKeys;
+  std::array<int, K::kActions> keys{};
+  for (int a = 0; a < K::kActions; ++a) keys[static_cast<size_t>(a)] = K::defaultKey(static_cast<K::Action>(a));
+  {
+    Console c;
+    // Refused whole: Esc, and one key for two actions.
+    auto bad = keys;
+    bad[K::kActDeadMan] = Qt::Key_Escape;
+    EXPECT_FALSE(c.panel()->setKeys(bad));
+    bad = keys;
+    bad[K::kActIn] = Qt::Key_S;  // the feed-back key
+    EXPECT_FALSE(c.panel()->setKeys(bad));
+    EXPECT_EQ(c.panel()->keys()->key(K::kActIn), Qt::Key_W);
+    // G is the dead-man and I feeds in from now on.
+    auto good = keys;
+    good[K::kActDeadMan] = Qt::Key_G;
+    good[K::kActIn] = Qt::Key_I;
+    ASSERT_TRUE(c.panel()->setKeys(good));
+    c.enableAndStart();
+    c.click("steerBegin");
+    ASSERT_TRUE(waitFor([&] { return c.steer().active; }, 5));
+    c.press(Qt::Key_Space);
+    c.press(Qt::Key_I);
+    EXPECT_EQ(c.panel()->input().feed_m_s, 0.0);  // Space is no longer the dead-man
+    c.press(Qt::Key_G);
+    EXPECT_NEAR(c.panel()->input().feed_m_s, 0.02, 1e-12);
+    c.release(Qt::Key_G);
+    c.release(Qt::Key_I);
+    c.release(Qt::Key_Space);
+    EXPECT_EQ(c.panel()->input().feed_m_s, 0.0);
+  }
+  // A console started later has them (the settings), and the defaults come back when asked.
+  {
+    Console c;
+    EXPECT_EQ(c.panel()->keys()->key(K::kActDeadMan), Qt::Key_G);
+    EXPECT_EQ(c.panel()->keys()->key(K::kActIn), Qt::Key_I);
+    EXPECT_TRUE(c.panel()->setKeys(keys));
+  }
 }
 
 TEST(ConsoleSteering, CartesianJogFromTheKeysMovesTheTipSidewaysAndModesChangeAtRest) {

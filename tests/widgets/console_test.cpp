@@ -336,7 +336,7 @@ TEST(Console, InChineseNoPanelShowsEnglish) {
   // file formats, key names, the bus, units, and the display platform's name in the 3D view's
   // placeholder (offscreen here).
   static const QRegularExpression english("[A-Za-z]{3,}");
-  static const QStringList same = {"CAN", "CSV", "PNG", "Esc", "Shift", "Hz", "mm", "deg", "offscreen", "OpenGL", "xvfb-run"};
+  static const QStringList same = {"CAN", "CSV", "PNG", "Esc", "Shift", "Space", "Hz", "mm", "deg", "offscreen", "OpenGL", "xvfb-run"};
   auto englishLeft = [&] {
     QStringList left;
     for (const QString& text : visibleTexts(&c.window)) {

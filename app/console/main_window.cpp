@@ -18,6 +18,7 @@
 #include <QVBoxLayout>
 
 #include "arm_connection.h"
+#include "estop_key.h"
 #include "core/calibration/sim_collection.h"
 #include "replay_mode.h"
 #include "widgets/arm_view_widget.h"
@@ -178,10 +179,11 @@ void MainWindow::connectRequests() {
   connect(m_steering, &widgets::SteeringPanel::inputChanged, &session, &Session::steer);
   connect(m_steering, &widgets::SteeringPanel::message, m_log, &widgets::EventLogWidget::addEvent);
   if (m_view) connect(m_steering, &widgets::SteeringPanel::overlayChanged, m_view, &widgets::ArmViewWidget::setPathOverlay);
-  // E-STOP from the keyboard, whatever has the focus.
+  // E-STOP from the keyboard, whatever has the focus, and behind a modal dialog too.
   auto* estop = new QShortcut(QKeySequence(Qt::Key_Escape), this);
   estop->setContext(Qt::ApplicationShortcut);
   connect(estop, &QShortcut::activated, &session, &Session::emergencyStop);
+  new EStopKey(this, [&session] { session.emergencyStop(); });
 
 }
 

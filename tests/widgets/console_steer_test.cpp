@@ -8,7 +8,11 @@
 
 #include <SDL.h>
 
+#include <QApplication>
 #include <QComboBox>
+#include <QDialog>
+#include <QKeySequenceEdit>
+#include <QTimer>
 #include <QLabel>
 #include <QTest>
 #include <array>
@@ -193,6 +197,28 @@ TEST(ConsoleSteering, TheKeysAreChangedTogetherCheckedAndKeptInTheSettings) {
     EXPECT_EQ(c.panel()->keys()->key(K::kActIn), Qt::Key_I);
     EXPECT_TRUE(c.panel()->setKeys(keys));
   }
+}
+
+TEST(ConsoleSteering, EscInTheKeysDialogIsEStopNotAKey) {
+  Console c;
+  c.enableAndStart();
+  bool pressed = false;
+  // Once the dialog is up: Esc in the dead-man's key editor, then close the dialog.
+  QTimer::singleShot(500, [&] {
+    QWidget* dialog = QApplication::activeModalWidget();
+    ASSERT_NE(dialog, nullptr);
+    auto* edit = dialog->findChild<QKeySequenceEdit*>("key_deadman");
+    ASSERT_NE(edit, nullptr);
+    edit->setFocus();
+    QTest::keyClick(edit, Qt::Key_Escape);
+    pressed = true;
+    EXPECT_NE(edit->keySequence(), QKeySequence(Qt::Key_Escape)) << "Esc was recorded as a key";
+    QTimer::singleShot(300, dialog, [dialog] { static_cast<QDialog*>(dialog)->reject(); });
+  });
+  c.click("steerKeys");
+  EXPECT_TRUE(pressed);
+  ASSERT_TRUE(waitFor([&] { return c.snap().state == runtime::State::kEStopped; }, 2)) << "Esc in the dialog did not E-STOP";
+  EXPECT_EQ(c.panel()->keys()->key(widgets::SteeringKeys::kActDeadMan), Qt::Key_Space);
 }
 
 TEST(ConsoleSteering, CartesianJogFromTheKeysMovesTheTipSidewaysAndModesChangeAtRest) {

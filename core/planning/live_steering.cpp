@@ -217,21 +217,26 @@ bool LiveSteering::check(const TipFollowingPlan& p, double feed_m, SteerStop& wh
         feed_m * 1e3, axis ? ": joint 1 has reached a bend and cannot leave the feed axis" : "");
     return false;
   }
-  model::cablePathLengths(m_arm, p.angles_rad, m_lengths);
-  m_check_pull = m_path_initial_m - m_lengths;
-  const double lo = cableLimitLow(), hi = cableLimitHigh();
+  return cableTravelWithinLimits(m_arm, p.angles_rad, m_path_initial_m, m_lengths, m_check_pull, why);
+}
+
+bool cableTravelWithinLimits(const model::ArmModel& arm, const Eigen::Ref<const Eigen::VectorXd>& angles_rad,
+                             const Eigen::Ref<const Eigen::VectorXd>& path_initial_m, Eigen::VectorXd& lengths_m,
+                             Eigen::VectorXd& travel_m, SteerStop& why) {
+  model::cablePathLengths(arm, angles_rad, lengths_m);
+  travel_m = path_initial_m - lengths_m;
+  const double lo = arm.motors.travel_min_m + LiveSteering::kCableMargin_m;
+  const double hi = arm.motors.travel_max_m - LiveSteering::kCableMargin_m;
   int j_hi = 0, j_lo = 0;
-  const double most = m_check_pull.maxCoeff(&j_hi), least = m_check_pull.minCoeff(&j_lo);
-  if (most > hi || least < lo) {
-    const bool over = most > hi;
-    say(why, SteerStopKind::kCableTravel,
-        "cable %d would need %+.1f mm of motor travel; steering keeps it within %+.0f to %+.0f mm (travel %+.0f to "
-        "%+.0f mm, %.0f mm kept for the controller)",
-        (over ? j_hi : j_lo) + 1, (over ? most : least) * 1e3, lo * 1e3, hi * 1e3, m_arm.motors.travel_min_m * 1e3,
-        m_arm.motors.travel_max_m * 1e3, kCableMargin_m * 1e3);
-    return false;
-  }
-  return true;
+  const double most = travel_m.maxCoeff(&j_hi), least = travel_m.minCoeff(&j_lo);
+  if (most <= hi && least >= lo) return true;
+  const bool over = most > hi;
+  say(why, SteerStopKind::kCableTravel,
+      "cable %d would need %+.1f mm of motor travel; steering keeps it within %+.0f to %+.0f mm (travel %+.0f to "
+      "%+.0f mm, %.0f mm kept for the controller)",
+      (over ? j_hi : j_lo) + 1, (over ? most : least) * 1e3, lo * 1e3, hi * 1e3, arm.motors.travel_min_m * 1e3,
+      arm.motors.travel_max_m * 1e3, LiveSteering::kCableMargin_m * 1e3);
+  return false;
 }
 
 PathDeviation LiveSteering::deviation(const Eigen::Ref<const Eigen::VectorXd>& angles_rad, double feed_m) const {

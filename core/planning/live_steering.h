@@ -154,4 +154,12 @@ class LiveSteering {
   mutable model::ArmPose m_pose;
 };
 
+/// Whether every cable's motor travel L(θ_0) − L(θ) at `angles_rad` (L(θ_0) = `path_initial_m`) is
+/// within what steering keeps to: the motors' travel less LiveSteering::kCableMargin_m. `lengths_m`
+/// and `travel_m` (one entry per cable) receive L(θ) and the travel; otherwise `why` names the cable.
+/// Shared by follow the leader and the tip's modes. @note real-time safe.
+bool cableTravelWithinLimits(const model::ArmModel& arm, const Eigen::Ref<const Eigen::VectorXd>& angles_rad,
+                             const Eigen::Ref<const Eigen::VectorXd>& path_initial_m, Eigen::VectorXd& lengths_m,
+                             Eigen::VectorXd& travel_m, SteerStop& why);
+
 }  // namespace cdhm::planning

@@ -40,6 +40,7 @@ TipMotion::TipMotion(const model::ArmModel& arm, const Eigen::Ref<const Eigen::V
       m_path_initial_m(path_initial_m),
       m_lengths(arm.cables()),
       m_pull(Eigen::VectorXd::Zero(arm.cables())),
+      m_check_pull(arm.cables()),
       m_q(Eigen::VectorXd::Zero(arm.angles())),
       m_q_next(arm.angles()),
       m_dq(arm.angles() + 1),
@@ -65,7 +66,7 @@ bool TipMotion::begin(Mode mode, const Eigen::Ref<const Eigen::VectorXd>& angles
   m_q_next = angles_rad;
   if (!check(m_q_next, feed_m, why)) return false;
   m_mode = mode;
-  m_pull = m_path_initial_m - m_lengths;
+  m_pull = m_check_pull;
   m_feed_speed_m_s = 0;
   m_q = m_q_next;
   m_feed_m = feed_m;
@@ -137,7 +138,7 @@ void TipMotion::stepJog(double dt_s) {
   m_q_next = m_q + m_dq.head(m_arm.angles());
   m_feed_next_m = m_feed_m + m_dq[m_arm.angles()];
   if (!check(m_q_next, m_feed_next_m, m_scratch)) return stopFor(m_scratch);
-  m_pull = m_path_initial_m - m_lengths;
+  m_pull = m_check_pull;
   m_feed_speed_m_s = (m_feed_next_m - m_feed_m) / dt_s;
   m_q = m_q_next;
   m_feed_m = m_feed_next_m;
@@ -163,7 +164,7 @@ void TipMotion::stepPoint(double dt_s) {
   m_q_next = m_q;
   m_q_next.tail<k>() += dq;
   if (!check(m_q_next, m_feed_m, m_scratch)) return stopFor(m_scratch);
-  m_pull = m_path_initial_m - m_lengths;
+  m_pull = m_check_pull;
   m_q = m_q_next;
   model::forwardKinematics(m_arm, m_q, m_feed_m, m_pose);
 }
@@ -184,19 +185,7 @@ bool TipMotion::check(const Eigen::VectorXd& q, double feed_m, SteerStop& why) {
         worst / 2 + 1, worst % 2 ? "beta" : "alpha", q[worst] * kRadToDeg, m_arm.controller.soft_limit_rad * kRadToDeg);
     return false;
   }
-  model::cablePathLengths(m_arm, q, m_lengths);
-  const double lo = m_arm.motors.travel_min_m + LiveSteering::kCableMargin_m;
-  const double hi = m_arm.motors.travel_max_m - LiveSteering::kCableMargin_m;
-  for (int j = 0; j < m_lengths.size(); ++j) {
-    const double pull = m_path_initial_m[j] - m_lengths[j];
-    if (pull > hi || pull < lo) {
-      say(why, SteerStopKind::kCableTravel,
-          "cable %d would need %+.1f mm of motor travel; steering keeps it within %+.0f to %+.0f mm", j + 1, pull * 1e3,
-          lo * 1e3, hi * 1e3);
-      return false;
-    }
-  }
-  return true;
+  return cableTravelWithinLimits(m_arm, q, m_path_initial_m, m_lengths, m_check_pull, why);
 }
 
 }  // namespace cdhm::planning

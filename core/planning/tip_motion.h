@@ -76,7 +76,7 @@ class TipMotion {
   const model::ArmModel& m_arm;
   Mode m_mode = Mode::kJog;
   bool m_active = false, m_blocked = false;
-  Eigen::VectorXd m_path_initial_m, m_lengths, m_pull, m_q, m_q_next, m_dq, m_w;
+  Eigen::VectorXd m_path_initial_m, m_lengths, m_pull, m_check_pull, m_q, m_q_next, m_dq, m_w;
   double m_feed_speed_m_s = 0;
   Eigen::MatrixXd m_Jp, m_Jd, m_JW;
   model::ArmPose m_pose;

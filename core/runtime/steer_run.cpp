@@ -50,8 +50,7 @@ void SteerRun::step(double t_s, double dt_s, ControlCycle& cycle, Eigen::VectorX
 }
 
 void SteerRun::centres(const Eigen::VectorXd& angles_rad, double feed_m, Eigen::Matrix3Xd& out) const {
-  model::ArmPose pose;
-  pose.resize(m_arm.joints());
+  model::ArmPose& pose = m_pose;
   model::forwardKinematics(m_arm, angles_rad, feed_m, pose);
   out.resize(3, m_arm.joints());
   for (int i = 0; i < m_arm.joints(); ++i) out.col(i) = pose.joint_center[static_cast<std::size_t>(i)];
@@ -72,7 +71,7 @@ void SteerRun::add(const Eigen::VectorXd& angles_rad, const Eigen::VectorXd* tru
     m_first_feed_m = feed_m;
     m_have_first = true;
   }
-  centres(shape, feed_m, m_last);
+  m_last_angles = shape;  // its centres are computed once, for the summary
   m_last_feed_m = feed_m;
 }
 
@@ -102,8 +101,10 @@ QJsonObject SteerRun::toJson() const {
   o["stops"] = stops;
   if (m_have_first) {
     // Where the body ended against where it was when steering began.
+    Eigen::Matrix3Xd last;
+    centres(m_last_angles, m_last_feed_m, last);
     o["return"] = QJsonObject{{"feed_mm", 1000.0 * (m_last_feed_m - m_first_feed_m)},
-                              {"joint_center_max_mm", 1000.0 * (m_last - m_first).colwise().norm().maxCoeff()},
+                              {"joint_center_max_mm", 1000.0 * (last - m_first).colwise().norm().maxCoeff()},
                               {"from", m_has_truth ? "the simulator's true angles" : "sensors"}};
   }
   return o;

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "core/model/arm_model.h"
+#include "core/model/kinematics.h"
 #include "core/planning/live_steering.h"
 #include "core/runtime/control_cycle.h"
 #include "core/runtime/experiment.h"
@@ -60,7 +61,9 @@ class SteerRun {
   ShapeStats m_all, m_in, m_back, m_truth;
   bool m_has_truth = false;
   // The shape (true where known) when steering began and at the last cycle, and their feeds.
-  Eigen::Matrix3Xd m_first, m_last;
+  Eigen::Matrix3Xd m_first;
+  Eigen::VectorXd m_last_angles;
+  mutable model::ArmPose m_pose;  // scratch of centres()
   double m_first_feed_m = 0, m_last_feed_m = 0;
   bool m_have_first = false;
 };

@@ -25,6 +25,9 @@ double trigger(double v) {
 GamepadInput::GamepadInput(QObject* parent) : QObject(parent) {
   // Events while another window has the focus too: the console is not a game in a window.
   SDL_SetHint(SDL_HINT_JOYSTICK_ALLOW_BACKGROUND_EVENTS, "1");
+  // SDL would otherwise catch SIGINT and SIGTERM for itself (an SDL_QUIT event nobody reads): the
+  // console would no longer end on `kill` or a service stop.
+  SDL_SetHint(SDL_HINT_NO_SIGNAL_HANDLERS, "1");
   m_sdl = SDL_InitSubSystem(SDL_INIT_GAMECONTROLLER) == 0;
   if (!m_sdl) return;
   openFirst();

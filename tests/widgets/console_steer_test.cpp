@@ -8,6 +8,8 @@
 
 #include <SDL.h>
 
+#include <signal.h>
+
 #include <QApplication>
 #include <QComboBox>
 #include <QDialog>
@@ -246,6 +248,22 @@ TEST(ConsoleSteering, CartesianJogFromTheKeysMovesTheTipSidewaysAndModesChangeAt
   mode->setCurrentIndex(static_cast<int>(runtime::ArmSnapshot::SteerState::Mode::kFollow));
   ASSERT_TRUE(waitFor([&] { return c.steer().mode == runtime::ArmSnapshot::SteerState::Mode::kFollow; }, 2));
   EXPECT_TRUE(c.steer().active);
+}
+
+TEST(ConsoleSteering, TheGamepadLeavesSigtermAndSigintToTheProcess) {
+  // SDL installs its own SIGINT/SIGTERM handlers unless told not to: the console would not end on
+  // kill. Found under Xvfb (kill did nothing); the dispositions must be as they were.
+  struct sigaction term_before {}, int_before {}, term_after {}, int_after {};
+  ASSERT_EQ(sigaction(SIGTERM, nullptr, &term_before), 0);
+  ASSERT_EQ(sigaction(SIGINT, nullptr, &int_before), 0);
+  {
+    widgets::GamepadInput pad;
+    ASSERT_TRUE(pad.available());
+    ASSERT_EQ(sigaction(SIGTERM, nullptr, &term_after), 0);
+    ASSERT_EQ(sigaction(SIGINT, nullptr, &int_after), 0);
+  }
+  EXPECT_EQ(term_after.sa_handler, term_before.sa_handler);
+  EXPECT_EQ(int_after.sa_handler, int_before.sa_handler);
 }
 
 TEST(ConsoleSteering, AVirtualGamepadSteersTheSimulatedArmAndItsDisconnectHoldsIt) {

@@ -58,6 +58,9 @@ find_package(Qt6 6.4 REQUIRED COMPONENTS SerialBus)
 qt_standard_project_setup()
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(mujoco REQUIRED)
+# Environments (core/env): meshes read with Assimp, clearance with FCL (Debian's libassimp-dev, libfcl-dev).
+find_package(assimp REQUIRED)
+find_package(fcl REQUIRED)
 # Debian's libmujoco-dev 2.2.2 names /usr/include/libqhull_r/ in its target without depending on the
 # qhull headers; MuJoCo's public headers do not need them, so drop the path rather than install qhull.
 get_target_property(_mujoco_includes mujoco::mujoco INTERFACE_INCLUDE_DIRECTORIES)

@@ -16,6 +16,7 @@ packages=(
   libeigen3-dev                    # linear algebra
   libsdl2-dev                      # gamepads for steering (SDL2's game-controller API)
   libmujoco-dev                    # physics of the simulated arm (MuJoCo 2.2.2)
+  libassimp-dev libfcl-dev         # environments: meshes (Assimp), clearance every cycle (FCL)
   libgtest-dev libgmock-dev        # tests
   libbenchmark-dev                 # cdhm-bench
   xvfb xauth libgl-dev             # OpenGL tests and screenshots under Xvfb

@@ -13,6 +13,7 @@
 #include "core/can/can_bus.h"
 #include "core/can/interface_spec.h"
 #include "core/hw/realtime.h"
+#include "core/env/environment_file.h"
 #include "core/io/arm_file.h"
 #include "core/can/can_arm.h"
 #include "core/runtime/experiment.h"
@@ -167,6 +168,11 @@ int runCommand(const QStringList& args) {
   parser.addPositionalArgument("EXPERIMENT.json", "The experiment file (docs/cli.md).");
   parser.addOption({"out", "Output directory (created if missing).", "DIR"});
   parser.addOption({"arm", "Arm file (default: the shipped SJTU arm).", "ARM.json"});
+  parser.addOption({"environment",
+                    "The place the arm works in (docs/environments.md), instead of the experiment's "
+                    "\"environment\": the simulated arm touches its solids, clearance is measured every cycle, "
+                    "the virtual fixture keeps the margin.",
+                    "ENV.json"});
   parser.addOption({"hardware",
                     "Run on a CAN arm in real time: socketcan (the arm file's interfaces), "
                     "socketcan:can0,can1,..., "
@@ -196,7 +202,9 @@ int runCommand(const QStringList& args) {
 
   if (!parser.isSet("hardware")) {
     const model::ArmModel arm = loadArm(parser);
-    const runtime::Experiment e = runtime::loadExperiment(experiment_path, arm);
+    runtime::Experiment e = runtime::loadExperiment(experiment_path, arm);
+    if (parser.isSet("environment"))
+      e.environment = std::make_shared<const env::Environment>(env::loadEnvironment(parser.value("environment").toStdString()));
     const runtime::ExperimentResult r = runtime::runExperiment(e, arm, out_dir);
     noteSteering(r.summary, out_dir);
     printJson(r.summary);

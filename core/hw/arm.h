@@ -76,6 +76,8 @@ struct TrafficLogTotals {
 /// Ground truth of a simulated arm, for tests and plots (absent on hardware).
 struct ArmTruth {
   Eigen::VectorXd angles_rad, tension_N, stretch_m;
+  int contacts = 0;             ///< links touching the environment's solids (docs/environments.md)
+  double contact_force_N = 0;   ///< the sum of those contacts' normal forces
 };
 
 class Arm {

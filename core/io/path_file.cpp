@@ -40,6 +40,7 @@ planning::PathSpec parsePathJson(const std::string& name, const QByteArray& byte
   const JsonReader r(name, root);
   if (r.string("format") != kFormat) r.fail("format", std::string("must be \"") + kFormat + "\"");
   if (r.integer("version") != kVersion) r.fail("version", "version " + std::to_string(r.integer("version")) + " is not known (this program reads 1)");
+  if (r.has("notes")) r.string("notes");  // free text for people
   planning::PathSpec spec;
   const QJsonArray pts = r.array("waypoints_m");
   for (qsizetype k = 0; k < pts.size(); ++k) {

@@ -18,7 +18,7 @@ add_library(cdhm_runtime
   replay_source.cpp
 )
 add_library(cdhm::runtime ALIAS cdhm_runtime)
-target_link_libraries(cdhm_runtime PUBLIC cdhm::hw cdhm::control cdhm::io cdhm::planning Qt6::Core)
+target_link_libraries(cdhm_runtime PUBLIC cdhm::hw cdhm::control cdhm::io cdhm::planning cdhm::env Qt6::Core)
 target_compile_definitions(cdhm_runtime PRIVATE CDHM_PROGRAM_VERSION="${PROJECT_VERSION}")
 
 # The experiment runner (`cdhm run`): an experiment paced cycle by cycle on any arm, and on the
@@ -27,6 +27,7 @@ target_compile_definitions(cdhm_runtime PRIVATE CDHM_PROGRAM_VERSION="${PROJECT_
 add_library(cdhm_experiment_runner
   experiment_runner.cpp
   steer_run.cpp
+  clearance_run.cpp
 )
 add_library(cdhm::experiment_runner ALIAS cdhm_experiment_runner)
 target_link_libraries(cdhm_experiment_runner PUBLIC cdhm::runtime cdhm::sim)

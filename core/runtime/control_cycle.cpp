@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/env/fixture.h"
+
 namespace cdhm::runtime {
 
 const char* stateName(State s) {
@@ -63,6 +65,7 @@ bool ControlCycle::start() {
   m_controller.resync(m_reading.motor_m);
   noteCall(m_in_step ? 'R' : 'r');
   m_consistency.restart();
+  m_fixture_reset = true;
   transition(State::kRunning, "operator: start");
   return true;
 }
@@ -108,7 +111,7 @@ int ControlCycle::setDesired(const Eigen::Ref<const Eigen::VectorXd>& desired_ra
 
 void ControlCycle::setFeedSetpoint(double feed_m) {
   if (!acceptsTargets()) return;
-  m_command.feed_setpoint_m = std::clamp(feed_m, m_arm.feed.travel_min_m, m_arm.feed.travel_max_m);
+  m_command.feed_setpoint_m = m_feed_target = std::clamp(feed_m, m_arm.feed.travel_min_m, m_arm.feed.travel_max_m);
 }
 
 void ControlCycle::transition(State to, const char* cause) {
@@ -143,7 +146,7 @@ void ControlCycle::holdMotors() {
   // left to move to after it). Between steps, the next read refreshes all three to what it
   // measures (the motors may still be moving now), unless a target is set in between.
   m_command.motor_setpoint_m = m_reading.motor_m;
-  m_command.feed_setpoint_m = m_reading.feed_m;
+  m_command.feed_setpoint_m = m_feed_target = m_reading.feed_m;
   desiredToPose();
   m_hold_pending = true;
 }
@@ -162,7 +165,7 @@ void ControlCycle::step(double t_s, double dt_s) {
   if (m_first_read) {
     // Until the first command, the motors hold where they are.
     m_command.motor_setpoint_m = m_reading.motor_m;
-    m_command.feed_setpoint_m = m_reading.feed_m;
+    m_command.feed_setpoint_m = m_feed_target = m_reading.feed_m;
     m_first_read = false;
   }
   if (m_reading.fault.active() && m_state != State::kFault) {
@@ -173,7 +176,7 @@ void ControlCycle::step(double t_s, double dt_s) {
   }
   if (m_hold_pending) {
     m_command.motor_setpoint_m = m_reading.motor_m;
-    m_command.feed_setpoint_m = m_reading.feed_m;
+    m_command.feed_setpoint_m = m_feed_target = m_reading.feed_m;
     m_hold_pending = false;
   }
   if (m_pose_pending) desiredToPose();
@@ -242,8 +245,21 @@ void ControlCycle::stepPretension(double t_s, double dt_s) {
   }
 }
 
+void ControlCycle::admitThroughFixture(double dt_s) {
+  if (m_fixture_reset) {
+    m_fixture->reset(m_reading.angles_rad, m_reading.feed_m);
+    m_fixture_reset = false;
+  }
+  // Refused: the arm stays at the last admitted configuration, under control (not frozen where
+  // the motors are: the joints would drift on by the servos' lag).
+  m_fixture->admit(m_desired, m_feed_target, dt_s);
+  m_command.feed_setpoint_m = m_fixture->feed();
+  m_controller_desired = &m_fixture->angles();
+}
+
 void ControlCycle::stepRunning(double t_s, double dt_s) {
-  m_controller.update(dt_s, m_reading.angles_rad, m_desired, m_reading.motor_m);
+  if (m_fixture) admitThroughFixture(dt_s);
+  m_controller.update(dt_s, m_reading.angles_rad, *m_controller_desired, m_reading.motor_m);
   noteCall('U');
   m_command.motor_setpoint_m = m_controller.setpoints();
   // The motors' implied angles against the sensors: the stretch model is the feedforward's

@@ -11,6 +11,10 @@
 #include "core/hw/arm.h"
 #include "core/control/sensor_consistency.h"
 
+namespace cdhm::env {
+class Fixture;
+}
+
 namespace cdhm::runtime {
 
 enum class State : std::uint8_t { kDisconnected, kConnected, kPretensioning, kReady, kRunning, kHolding, kFault, kEStopped };
@@ -55,6 +59,13 @@ class ControlCycle {
   /// the acknowledge does again), so nothing moves on by itself afterwards.
   std::uint64_t stopCount() const { return m_stops; }
 
+  /// The virtual fixture (env/fixture.h; not owned, may be null): while Running, the targets and
+  /// the feed setpoint reach the controller and the feed only as far as it admits them; where it
+  /// refuses, the arm is held at the margin under control (fixture()->stops() counts, stopText()
+  /// says why). Set before the arm runs; the same thread steps both.
+  void setFixture(env::Fixture* fixture) { m_fixture = fixture; }
+  const env::Fixture* fixture() const { return m_fixture; }
+
   /// One cycle at time t with period dt. @note real-time safe.
   void step(double t_s, double dt_s);
 
@@ -96,6 +107,8 @@ class ControlCycle {
   void latchInitialStatus(const char* cause);
   void stepPretension(double t_s, double dt_s);
   void stepRunning(double t_s, double dt_s);
+  /// The fixture's admission of this cycle's targets into the controller's and the feed's.
+  void admitThroughFixture(double dt_s);
   void holdMotors();
   void desiredToPose();
   void transition(State to, const char* cause);
@@ -107,6 +120,9 @@ class ControlCycle {
   hw::ArmReading m_reading;
   hw::ArmCommand m_command;
   Eigen::VectorXd m_desired, m_hold_angles, m_pretension_pose;
+  env::Fixture* m_fixture = nullptr;
+  bool m_fixture_reset = true;  // admission starts from the measured pose at the next Running cycle
+  double m_feed_target = 0;     // the feed setpoint asked for (the fixture admits it into m_command)
   State m_state = State::kDisconnected;
   hw::ArmFault m_fault;
   double m_fault_t_s = -1;

@@ -11,6 +11,7 @@
 
 #include "core/io/arm_file.h"
 #include "core/io/json_reader.h"
+#include "core/env/environment_file.h"
 #include "core/io/path_file.h"
 #include "core/model/units.h"
 #include "core/planning/path_csv.h"
@@ -145,14 +146,24 @@ SteerSpec readSteerSection(const io::JsonReader& r, const model::ArmModel& arm, 
   return out;
 }
 
+// `environment` (relative to the experiment file) and `fixture`.
+void readEnvironment(const io::JsonReader& root, Experiment& e) {
+  if (root.has("environment")) {
+    const std::string name = root.string("environment");
+    const QString file = QFileInfo(QString::fromStdString(root.file())).absoluteDir().filePath(QString::fromStdString(name));
+    e.environment = std::make_shared<const env::Environment>(env::loadEnvironment(file.toStdString()));
+  }
+  e.fixture = root.boolean("fixture", true);
+}
+
 // The whole file (`json`, read from `path`).
-Experiment loadExperimentJson(const std::string& path, const QJsonObject& json,
-                              const model::ArmModel& arm) {
+Experiment loadExperimentJson(const std::string& path, const QJsonObject& json, const model::ArmModel& arm) {
   const io::JsonReader root(path, json);
   Experiment e;
   e.source = path;
   e.name = root.string("name");
   root.string("notes", "");  // free text for the reader of the file
+  readEnvironment(root, e);
   e.duration_s = root.number("duration_s");
   if (!(e.duration_s > 0.0) || e.duration_s > 24 * 3600.0)
     root.fail("duration_s", "must be > 0 and at most a day, got " + std::to_string(e.duration_s));

@@ -2,11 +2,13 @@
 // EXPERIMENT.json (docs/cli.md, shared/design/experiments.md): what to run and what to ask of it.
 
 #include <Eigen/Core>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "core/env/environment.h"
 #include "core/model/arm_model.h"
 #include "core/planning/live_steering.h"
 #include "core/planning/path_spec.h"
@@ -65,6 +67,12 @@ struct Experiment {
   std::vector<Waveform> waveforms;
   std::optional<PathSpec> path;
   std::optional<SteerSpec> steer;  ///< excludes path, targets and waveforms
+  /// The place the arm works in (`"environment": "FILE"`, relative to the experiment file, or
+  /// `cdhm run --environment`): the simulated arm touches its solids, clearance is measured every
+  /// cycle, and with `fixture` (default true; `"fixture": false` turns it off) the virtual fixture
+  /// keeps the body out of its margin and a path that enters it is refused before motion.
+  std::shared_ptr<const env::Environment> environment;
+  bool fixture = true;
 
   /// Desired angles at time t (rad, [α1, β1, …]), before soft-limit clamping.
   void desiredAt(double t_s, Eigen::Ref<Eigen::VectorXd> out) const;

@@ -18,6 +18,7 @@
 #include "core/runtime/cycle_record.h"
 #include "core/runtime/pacer.h"
 #include "core/runtime/shape_stats.h"
+#include "core/runtime/clearance_run.h"
 #include "core/runtime/steer_run.h"
 #include "core/planning/path_execution.h"
 #include "core/sim/simulated_arm_factory.h"
@@ -136,7 +137,7 @@ ExperimentResult runExperiment(const Experiment& e, const model::ArmModel& base_
   model::ArmModel arm = base_arm;
   arm.controller = e.controller;
   arm.sim = e.sim;
-  const std::unique_ptr<hw::Arm> hw = sim::simulatedArmFactory()(arm);
+  const std::unique_ptr<hw::Arm> hw = sim::simulatedArmFactory(e.environment)(arm);
   return runExperimentOn(e, arm, *hw, RunSetup{}, out_dir);
 }
 
@@ -220,12 +221,12 @@ void stepPath(const Experiment& e, planning::PathExecution& exec, ControlCycle& 
 }
 
 // DIR/telemetry.csv with its header (none without a directory); throws naming what failed.
-std::unique_ptr<QFile> openTelemetry(const std::string& out_dir, const model::ArmModel& arm) {
+std::unique_ptr<QFile> openTelemetry(const std::string& out_dir, const model::ArmModel& arm, bool clearance) {
   if (out_dir.empty()) return nullptr;
   if (!QDir().mkpath(QString::fromStdString(out_dir)))
     throw std::runtime_error(out_dir + ": cannot create the output directory");
   std::unique_ptr<QFile> csv = openForWriting(QString::fromStdString(out_dir) + "/telemetry.csv");
-  csv->write((telemetryHeader(arm) + "\n").c_str());
+  csv->write((telemetryHeader(arm) + (clearance ? std::string(",") + ClearanceRun::csvHeader() : "") + "\n").c_str());
   return csv;
 }
 
@@ -260,6 +261,31 @@ QJsonObject summaryOf(const Experiment& e, const model::ArmModel& arm, const std
       {"seed", static_cast<double>(e.sim.seed)}};
 }
 
+// summary.json's note of a skipped pretension, and in real time the pacer's jitter in ms.
+void addPacingNotes(QJsonObject& out, bool pretension_skipped, bool real_time, const std::vector<double>& lateness_s) {
+  if (pretension_skipped) {
+    QJsonObject p = out["pretension"].toObject();
+    p["skipped"] =
+        "this arm reports no cable tension (the CAN protocol carries none): latched as found, "
+        "pretensioned beforehand";
+    out["pretension"] = p;
+  }
+  if (real_time) {
+    QJsonObject loop = out["loop"].toObject();
+    loop["jitter_ms"] = percentiles(lateness_s, 1000.0);
+    out["loop"] = loop;
+  }
+}
+
+// The experiment's environment, if it has one: a path into the margin is refused here, before
+// anything moves or is written.
+void makeClearanceRun(const Experiment& e, const model::ArmModel& arm, const std::optional<planning::PathExecution>& exec,
+                      std::optional<ClearanceRun>& clear) {
+  if (!e.environment) return;
+  clear.emplace(e, arm);
+  if (exec) clear->checkPath(*exec);
+}
+
 }  // namespace
 
 ExperimentResult runExperimentOn(const Experiment& e, const model::ArmModel& arm, hw::Arm& hw,
@@ -267,7 +293,10 @@ ExperimentResult runExperimentOn(const Experiment& e, const model::ArmModel& arm
   const auto wall_start = std::chrono::steady_clock::now();
   std::optional<planning::PathExecution> exec;
   makePathExecution(e, arm, exec);
+  std::optional<ClearanceRun> clear;
+  makeClearanceRun(e, arm, exec, clear);
   ControlCycle cycle(arm, hw);
+  if (clear) cycle.setFixture(clear->fixture());
   const double dt = 1.0 / e.controller.rate_hz;
 
   // Connect, then pretension (or latch at once), on the same clock. An arm that does not connect
@@ -276,7 +305,7 @@ ExperimentResult runExperimentOn(const Experiment& e, const model::ArmModel& arm
   if (!cycle.connect(error))
     throw std::runtime_error(std::string(hw.truth() ? "the simulated arm" : "the arm") +
                              " did not connect: " + error);
-  const std::unique_ptr<QFile> csv = openTelemetry(out_dir, arm);
+  const std::unique_ptr<QFile> csv = openTelemetry(out_dir, arm, clear.has_value());
   // The console's pacer (pacer.h): lockstep, or real time at the control thread's priority. Its
   // clock starts once connected.
   Pacer pacer(dt, setup.real_time);
@@ -316,7 +345,10 @@ ExperimentResult runExperimentOn(const Experiment& e, const model::ArmModel& arm
     if (steer) steer->step(t, dt, cycle, desired);
     clamped += cycle.setDesired(desired);
     cycle.step((k0 + c) * dt, dt);
-    if (cycle.state() != State::kRunning)
+    // In an environment a stop (a fault when a link is pinned against a solid, say) is a result:
+    // the arm stays held, the run goes on to its end and summary.json says when and why.
+    if (cycle.state() != State::kRunning && clear) clear->noteStop(t, stateName(cycle.state()), cycle.lastFault().text.data());
+    if (cycle.state() != State::kRunning && !clear)
       throw std::runtime_error(std::string("the run stopped in state ") + stateName(cycle.state()) + ": " +
                                cycle.lastFault().text.data());
     const hw::ArmReading& rd = cycle.reading();
@@ -324,10 +356,12 @@ ExperimentResult runExperimentOn(const Experiment& e, const model::ArmModel& arm
     captureCycle(*record, t, cycle, pose, static_cast<std::uint64_t>(k0 + c));
     TelemetryRow row;
     toTelemetryRow(*record, row);
+    if (clear) clear->add(t, pose, hw.truth());
     if (exec && exec->phase() != planning::PathPhase::kIdle)
       path_figures.add(*exec, rd.angles_rad, hw.truth() ? &hw.truth()->angles_rad : nullptr, rd.feed_m, t);
     if (steer) steer->add(rd.angles_rad, hw.truth() ? &hw.truth()->angles_rad : nullptr, rd.feed_m);
-    if (csv) csv->write((telemetryLine(row, cycle.capabilities().ground_truth) + "\n").c_str());
+    if (csv)
+      csv->write((telemetryLine(row, cycle.capabilities().ground_truth) + (clear ? "," + clear->csvCells() : "") + "\n").c_str());
     result.rows.push_back(std::move(row));
     if (setup.after_cycle) setup.after_cycle();
     c = pacer.next(k0 + c) - k0;  // after an overrun: the first slot that has not begun
@@ -336,21 +370,10 @@ ExperimentResult runExperimentOn(const Experiment& e, const model::ArmModel& arm
 
   QJsonObject out = summaryOf(e, arm, result.rows, theta0, RunFigures{cycles * dt, wall_s, rows, pacer.overruns(),
                                                                   setup.real_time, pretension_s, clamped});
-  if (e.pretension && !pretension) {
-    QJsonObject p = out["pretension"].toObject();
-    p["skipped"] =
-        "this arm reports no cable tension (the CAN protocol carries none): latched as found, "
-        "pretensioned beforehand";
-    out["pretension"] = p;
-  }
+  addPacingNotes(out, e.pretension && !pretension, setup.real_time, lateness_s);
   if (exec) out["path"] = path_figures.toJson(*exec, *e.path);
   if (steer) out["steer"] = steer->toJson();
-  if (setup.real_time) {
-    // How late the cycles started after their slots (the pacer's jitter), in ms.
-    QJsonObject loop = out["loop"].toObject();
-    loop["jitter_ms"] = percentiles(lateness_s, 1000.0);
-    out["loop"] = loop;
-  }
+  if (clear) out["clearance"] = clear->toJson();
   if (setup.annotate) setup.annotate(out);
   result.summary = out;
   if (csv) {

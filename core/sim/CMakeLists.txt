@@ -10,4 +10,4 @@ add_library(cdhm_sim
   simulated_arm.cpp
 )
 add_library(cdhm::sim ALIAS cdhm_sim)
-target_link_libraries(cdhm_sim PUBLIC cdhm::model cdhm::hw mujoco::mujoco)
+target_link_libraries(cdhm_sim PUBLIC cdhm::model cdhm::hw cdhm::env_geometry mujoco::mujoco)

@@ -7,8 +7,8 @@
 
 namespace cdhm::sim {
 
-ArmPhysics::ArmPhysics(const model::ArmModel& model)
-    : m_arm(model), m_mj(buildArmMjcf(model)), m_joint_load(model.joints(), 0.0) {
+ArmPhysics::ArmPhysics(const model::ArmModel& model, const env::Environment* environment)
+    : m_arm(model), m_mj(buildArmMjcf(model, MjcfOptions{.environment = environment})), m_joint_load(model.joints(), 0.0) {
   const int n = model.angles(), c = model.cables();
   for (int i = 1; i <= model.joints(); ++i) {
     for (const char* axis : {"alpha", "beta"}) {
@@ -45,6 +45,16 @@ void ArmPhysics::reset(const Eigen::Ref<const Eigen::VectorXd>& angles_rad, doub
 }
 
 double ArmPhysics::feed() const { return m_mj.data()->qpos[m_feed_qpos]; }
+
+double ArmPhysics::contactForce() const {
+  double sum = 0;
+  mjtNum f[6];
+  for (int c = 0; c < m_mj.data()->ncon; ++c) {
+    mj_contactForce(m_mj.model(), m_mj.data(), c, f);
+    sum += f[0];  // the normal force, in the contact's frame
+  }
+  return sum;
+}
 
 void ArmPhysics::readState() {
   const mjData* d = m_mj.data();

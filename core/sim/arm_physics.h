@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "core/env/environment.h"
 #include "core/model/arm_model.h"
 #include "core/sim/mujoco_model.h"
 
@@ -19,7 +20,8 @@ namespace cdhm::sim {
 /// Not thread-safe; one owner.
 class ArmPhysics {
  public:
-  explicit ArmPhysics(const model::ArmModel& model);
+  /// With an environment the links touch its solids (mjcf_builder.h); contacts() counts them.
+  explicit ArmPhysics(const model::ArmModel& model, const env::Environment* environment = nullptr);
 
   /// Puts the arm at rest at `angles_rad` and `feed_m`, time 0.
   void reset(const Eigen::Ref<const Eigen::VectorXd>& angles_rad, double feed_m);
@@ -42,6 +44,10 @@ class ArmPhysics {
   const Eigen::VectorXd& stretches() const { return m_stretch; }   ///< δ_j, m (negative: slack)
   const Eigen::VectorXd& pathLengths() const { return m_path; }    ///< L_j(θ), m
   double feed() const;
+  /// Contacts between the links and the environment's solids after the last step, and the sum of
+  /// their normal forces (N). 0 without an environment.
+  int contacts() const { return m_mj.data()->ncon; }
+  double contactForce() const;
   const MujocoModel& mujoco() const { return m_mj; }
 
  private:

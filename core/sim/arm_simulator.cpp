@@ -8,7 +8,8 @@ namespace {
 constexpr double kTensionGainPerS = 15.0;  // integral rate of the current-mode tension servo
 }
 
-ArmSimulator::ArmSimulator(const model::ArmModel& model) : m_arm(model), m_physics(m_arm) {
+ArmSimulator::ArmSimulator(const model::ArmModel& model, const env::Environment* environment)
+    : m_arm(model), m_physics(m_arm, environment) {
   const model::MotorParams& mp = m_arm.motors;
   // The simulator's motor frame is the assembled arm; leave room for the pretension pull-in.
   const double pre_max = m_arm.cable.max_tension_N / *std::min_element(m_arm.cable_stiffness_N_m.begin(), m_arm.cable_stiffness_N_m.end());

@@ -19,7 +19,8 @@ class ArmSimulator {
  public:
   /// Builds the model; the sensors' true calibration is the arm file's, perturbed by
   /// sim.sensor_gain_spread / sensor_offset_spread_counts with the seed. Starts at reset().
-  explicit ArmSimulator(const model::ArmModel& model);
+  /// With an environment the links touch its solids (contacts with friction, ArmPhysics).
+  explicit ArmSimulator(const model::ArmModel& model, const env::Environment* environment = nullptr);
 
   /// The straight arm at rest at time 0 as assembled: every cable pulled in by pretension_N / k_j,
   /// the feed at the start of its travel; the servos hold there.

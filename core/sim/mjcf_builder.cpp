@@ -29,6 +29,67 @@ void holeSites(std::ostringstream& out, const model::ArmModel& m, const std::str
   }
 }
 
+std::string quat(const Eigen::Matrix3d& r) {
+  const Eigen::Quaterniond q(r);
+  return num(q.w()) + " " + num(q.x()) + " " + num(q.y()) + " " + num(q.z());
+}
+
+std::string v3(const Eigen::Vector3d& v) { return vec(v.x(), v.y(), v.z()); }
+
+// The solids as static geoms of the world (contype 0, conaffinity 2: they touch the links only).
+void environmentGeoms(std::ostringstream& out, const env::Environment& e) {
+  const std::string touch = " contype=\"0\" conaffinity=\"2\" group=\"2\"";
+  for (std::size_t k = 0; k < e.solids.size(); ++k) {
+    const env::Solid& s = e.solids[k];
+    const std::string name = " name=\"env" + std::to_string(k) + "\"";
+    switch (s.shape) {
+      case env::Solid::Shape::kBox:
+        out << "    <geom" << name << " type=\"box\" pos=\"" << v3(s.center_m) << "\" quat=\"" << quat(s.rotation)
+            << "\" size=\"" << v3(0.5 * s.size_m) << "\"" << touch << "/>\n";
+        break;
+      case env::Solid::Shape::kSphere:
+        out << "    <geom" << name << " type=\"sphere\" pos=\"" << v3(s.center_m) << "\" size=\"" << num(s.radius_m) << "\""
+            << touch << "/>\n";
+        break;
+      case env::Solid::Shape::kCylinder:
+      case env::Solid::Shape::kCapsule:
+        out << "    <geom" << name << " type=\"" << (s.shape == env::Solid::Shape::kCylinder ? "cylinder" : "capsule")
+            << "\" fromto=\"" << v3(s.from_m) << " " << v3(s.to_m) << "\" size=\"" << num(s.radius_m) << "\"" << touch << "/>\n";
+        break;
+      case env::Solid::Shape::kTube:
+      case env::Solid::Shape::kTubeBend: {
+        // MuJoCo 2.2 has no midphase: a link is tested against every geom of the world, so the
+        // walls get few pieces (24 staves round, a straight tube's as long as the tube, a bend in
+        // 16 rings): the staves' corners stand 0.8 mm outside a 90 mm bore.
+        const std::vector<env::ConvexBox> pieces = env::convexWallPieces(s, 24, 16, 0.0);
+        for (std::size_t b = 0; b < pieces.size(); ++b)
+          out << "    <geom name=\"env" << k << "_" << b << "\" type=\"box\" pos=\"" << v3(pieces[b].center_m) << "\" quat=\""
+              << quat(pieces[b].rotation) << "\" size=\"" << v3(pieces[b].half_m) << "\"" << touch << "/>\n";
+        break;
+      }
+      case env::Solid::Shape::kMesh:
+        if (s.convex)
+          out << "    <geom" << name << " type=\"mesh\" mesh=\"envmesh" << k << "\"" << touch << "/>\n";
+        break;
+    }
+  }
+}
+
+// The convex meshes' vertices (MuJoCo collides a mesh by its convex hull).
+void environmentAssets(std::ostringstream& out, const env::Environment& e) {
+  bool any = false;
+  for (std::size_t k = 0; k < e.solids.size(); ++k) {
+    const env::Solid& s = e.solids[k];
+    if (s.shape != env::Solid::Shape::kMesh || !s.convex) continue;
+    if (!any) out << "  <asset>\n";
+    any = true;
+    out << "    <mesh name=\"envmesh" << k << "\" vertex=\"";
+    for (const Eigen::Vector3d& v : s.mesh.vertices) out << v3(v) << " ";
+    out << "\"/>\n";
+  }
+  if (any) out << "  </asset>\n";
+}
+
 }  // namespace
 
 std::string buildArmMjcf(const model::ArmModel& m, const MjcfOptions& options) {
@@ -39,17 +100,20 @@ std::string buildArmMjcf(const model::ArmModel& m, const MjcfOptions& options) {
   std::ostringstream out;
   out << "<mujoco model=\"cdhm\">\n"
       << "  <compiler angle=\"degree\" autolimits=\"true\"/>\n"
-      // Contacts are off: the arm moves in free space; joint limits stay active.
       << "  <option timestep=\"" << num(m.sim.timestep_s) << "\" gravity=\"0 0 " << num(-m.sim.gravity_m_s2)
-      << "\" integrator=\"Euler\">\n"
-      << "    <flag contact=\"disable\"/>\n"
-      << "  </option>\n"
+      << "\" integrator=\"Euler\">\n";
+  // Without an environment contacts are off: the arm moves in free space; joint limits stay active.
+  if (!options.environment) out << "    <flag contact=\"disable\"/>\n";
+  out << "  </option>\n"
       << "  <default>\n"
       << "    <joint damping=\"" << num(l.joint_damping_N_m_s) << "\" frictionloss=\"" << num(l.joint_friction_N_m)
       << "\" range=\"" << num(-limit_deg) << " " << num(limit_deg) << "\"/>\n"
-      << "    <geom contype=\"0\" conaffinity=\"0\" group=\"1\"/>\n"
-      << "  </default>\n"
-      << "  <worldbody>\n";
+      // The links' geoms: contype 2 meets the solids' conaffinity 2; conaffinity 0, so not each other.
+      << "    <geom contype=\"" << (options.environment ? 2 : 0) << "\" conaffinity=\"0\" group=\"1\"/>\n"
+      << "  </default>\n";
+  if (options.environment) environmentAssets(out, *options.environment);
+  out << "  <worldbody>\n";
+  if (options.environment) environmentGeoms(out, *options.environment);
   // Link 0: the base tube, on the linear actuator's slide. A large armature makes the slide
   // insensitive to the arm's reaction (a leadscrew is not back-drivable); the simulator moves it.
   std::string indent = "    ";

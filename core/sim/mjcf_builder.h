@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "core/env/environment.h"
 #include "core/model/arm_model.h"
 
 namespace cdhm::sim {
@@ -14,6 +15,11 @@ struct MjcfOptions {
   /// measure (no stiffness, no limit): the cross-check of the kinematics uses them, the physics
   /// computes cable forces from the analytic path Jacobian (docs/simulation.md says why).
   bool cable_tendons = false;
+  /// The solids the arm touches (docs/environments.md), or none: contacts are then off. Primitives
+  /// are MuJoCo's own geoms; tubes and bends their walls' boxes (env::convexWallPieces); a mesh is
+  /// a contact surface only when the file says it is convex, else it is left out of the physics.
+  /// The links' capsules touch the solids (with friction), not each other.
+  const env::Environment* environment = nullptr;
 };
 
 /// MJCF text of the arm. Bodies: "link0" (the base tube on the slide joint "feed", which moves

@@ -4,11 +4,14 @@
 
 namespace cdhm::sim {
 
-hw::ArmFactory simulatedArmFactory() {
-  return [](const model::ArmModel& m) -> std::unique_ptr<hw::Arm> { return std::make_unique<SimulatedArm>(m); };
+hw::ArmFactory simulatedArmFactory(std::shared_ptr<const env::Environment> environment) {
+  return [environment](const model::ArmModel& m) -> std::unique_ptr<hw::Arm> {
+    return std::make_unique<SimulatedArm>(m, environment);
+  };
 }
 
-SimulatedArm::SimulatedArm(const model::ArmModel& model) : m_arm(model), m_sim(model) {
+SimulatedArm::SimulatedArm(const model::ArmModel& model, std::shared_ptr<const env::Environment> environment)
+    : m_arm(model), m_env(std::move(environment)), m_sim(model, m_env.get()) {
   m_truth.angles_rad.setZero(model.angles());
   m_truth.tension_N.setZero(model.cables());
   m_truth.stretch_m.setZero(model.cables());
@@ -30,6 +33,8 @@ void SimulatedArm::read(double t_s, hw::ArmReading& out) {
   m_truth.angles_rad = m_sim.physics().angles();
   m_truth.tension_N = m_sim.physics().tensions();
   m_truth.stretch_m = m_sim.physics().stretches();
+  m_truth.contacts = m_sim.physics().contacts();
+  m_truth.contact_force_N = m_truth.contacts > 0 ? m_sim.physics().contactForce() : 0.0;
 }
 
 void SimulatedArm::write(double, const hw::ArmCommand& command) {

@@ -12,7 +12,8 @@ namespace cdhm::sim {
 /// real-time pacing (t = wall-clock time since start) are the same code.
 class SimulatedArm : public hw::Arm {
  public:
-  explicit SimulatedArm(const model::ArmModel& model);
+  /// `environment` (may be null) is kept: the arm touches its solids.
+  explicit SimulatedArm(const model::ArmModel& model, std::shared_ptr<const env::Environment> environment = nullptr);
   bool connect(std::string& error) override;
   void read(double t_s, hw::ArmReading& out) override;
   void write(double t_s, const hw::ArmCommand& command) override;
@@ -22,6 +23,7 @@ class SimulatedArm : public hw::Arm {
 
  private:
   const model::ArmModel& m_arm;
+  std::shared_ptr<const env::Environment> m_env;
   sim::ArmSimulator m_sim;
   hw::ArmTruth m_truth;
 };

@@ -25,3 +25,6 @@ add_test(NAME bench.table_smoke
 set_tests_properties(bench.table_smoke PROPERTIES TIMEOUT 60 LABELS bench)
 # The sensor-model consistency monitor: one evaluation (docs/sensor-consistency.md).
 target_sources(cdhm-bench PRIVATE consistency_bench.cpp)
+# One clearance cycle against each shipped environment (core/env, FCL).
+target_sources(cdhm-bench PRIVATE clearance_bench.cpp)
+target_link_libraries(cdhm-bench PRIVATE cdhm::env)

@@ -240,6 +240,9 @@ const QByteArray kOkExperiment = R"({"name": "ok", "duration_s": 0.1})";
 const QByteArray kOkTelemetry = "t_s,a,b\n0,1,2\n0.01,1.5,2.5\n";
 const QByteArray kPathHeader = "x_m,y_m,z_m\n";
 
+const QByteArray kEnvExperiment = R"({"name": "e", "duration_s": 0.1, "environment": "env.json"})";
+const QByteArray kEnvHead = R"({"format": "cdhm-environment", "version": 1, "name": "t", "solids": [)";
+
 QByteArray experimentWithPath(const QByteArray& path_section) {
   return R"({"name": "p", "duration_s": 1, "path": )" + path_section + "}";
 }
@@ -600,6 +603,20 @@ std::vector<Case> table() {
       {"cdhm-console", {"--can", ":can0"}, {}, {"--can ", "expected <plugin>[:<interfaces>]"}},
       {"cdhm-console", can2 + QStringList{"--arm", arm}, {{arm, armSet("can", QJsonValue::Undefined)}}, {"--can: arm.json has no can section"}},
       {"cdhm-console", {"--record", "blocker/rec"}, {blocker}, {"--record: blocker/rec: cannot create the recording directory"}},
+
+      // ---- environments (docs/environments.md): the file an experiment or --environment names
+      {"cdhm", run_ok, {{exp, kEnvExperiment}}, {"env.json: cannot be read"}},
+      {"cdhm", run_ok, {{exp, kEnvExperiment}, {"env.json", kEnvHead + R"({"name": "c", "cone": {"radius_m": 1}}]})"}},
+       {"env.json: solids[0]: unknown shape \"cone\""}},
+      {"cdhm", run_ok + QStringList{"--environment", "env.json"}, {ok_experiment, {"env.json", kEnvHead + R"({"name": "t", "tube": {"from_m": [0,0,0], "to_m": [1,0,0], "inner_radius_m": 0.1, "wall_m": -0.01}}]})"}},
+       {"env.json: solids[0].tube.wall_m: the wall must be positive"}},
+      {"cdhm", run_ok + QStringList{"--environment", "env.json"}, {ok_experiment, {"env.json", kEnvHead + R"({"name": "m", "mesh": {"file": "casing.stl"}}]})"}},
+       {"casing.stl: missing: no such mesh file"}},
+      // A planted path through a solid: refused before motion, naming where, the part and the solid.
+      {"cdhm", run_ok,
+       {{exp, R"({"name": "p", "duration_s": 20, "environment": "env.json", "path": {"waypoints_m": [[0, 0, 0], [0.5, 0, 0]], "feed_speed_mm_s": 40}})"},
+        {"env.json", kEnvHead + R"({"name": "post", "cylinder": {"from_m": [2.4, 0, -0.3], "to_m": [2.4, 0, 0.3], "radius_m": 0.05}}]})"}},
+       {"e.json: path: its body enters the margin of t at s = 0.2", "link 12 comes within", "of post (margin 20 mm"}},
   };
   return t;
 }

@@ -567,6 +567,10 @@ Bus load: %2</source>
         <source>Cartesian jog</source>
         <translation>笛卡尔点动</translation>
     </message>
+    <message>
+        <source>t = %1 s: virtual fixture: %2</source>
+        <translation>t = %1 s：虚拟夹具：%2</translation>
+    </message>
 </context>
 <context>
     <name>cdhm::widgets::ArmViewWidget</name>
@@ -609,6 +613,26 @@ Bus load: %2</source>
     <message>
         <source>Keep the camera on the arm as the feed moves it</source>
         <translation>进给移动机械臂时相机保持对准机械臂</translation>
+    </message>
+    <message>
+        <source>base</source>
+        <translation>基座</translation>
+    </message>
+    <message>
+        <source>link %1</source>
+        <translation>连杆 %1</translation>
+    </message>
+    <message>
+        <source>end effector</source>
+        <translation>末端执行器</translation>
+    </message>
+    <message>
+        <source>Clearance %1 mm: %2 to %3</source>
+        <translation>间隙 %1 mm：%2 与 %3</translation>
+    </message>
+    <message>
+        <source> (held by the virtual fixture)</source>
+        <translation>（虚拟夹具保持）</translation>
     </message>
 </context>
 <context>
@@ -2252,16 +2276,20 @@ Motor %9 mm</source>
         <translation>机械臂运行后要执行的预设（配合 --run 或 --screenshot）：%1。</translation>
     </message>
     <message>
-        <source>Path preset to load in the trajectory panel (%1); with --run or --screenshot it is traced once the arm runs.</source>
-        <translation>在轨迹面板中加载的路径预设（%1）；配合 --run 或 --screenshot 时，机械臂运行后即跟踪它。</translation>
-    </message>
-    <message>
         <source>With --can: write every CAN frame sent and received to FILE, in candump format.</source>
         <translation>与 --can 一起使用：将收发的每个 CAN 帧以 candump 格式写入 FILE。</translation>
     </message>
     <message>
         <source>With --can: home the feed at connect if it has not been homed since power-on (it retracts to its stop); without it such a connect is refused.</source>
         <translation>配合 --can：连接时若进给机构上电后尚未回零，则先回零（它会退回到限位挡块）；不加此选项时这样的连接会被拒绝。</translation>
+    </message>
+    <message>
+        <source>The place the arm works in (docs/environments.md): drawn in the 3D view, clearance every cycle, the virtual fixture keeps the margin; the simulated arm touches its solids.</source>
+        <translation>机械臂的工作环境（docs/environments.md）：在三维视图中绘制，每个周期计算间隙，虚拟夹具保持安全裕量；仿真机械臂会与其中的实体接触。</translation>
+    </message>
+    <message>
+        <source>Path preset (%1) or path file (*.json, *.csv) to load in the trajectory panel; with --run or --screenshot it is traced once the arm runs.</source>
+        <translation>要载入轨迹面板的路径预设（%1）或路径文件（*.json、*.csv）；配合 --run 或 --screenshot，机械臂运行后即跟踪该路径。</translation>
     </message>
 </context>
 </TS>

@@ -22,6 +22,39 @@ QColor elongationColor(double eps_m, double eps_desired_m, double band_m) {
   return QColor::fromRgbF(float(0.15 + 0.85 * x), float(0.8 - 0.6 * x), 0.15f);            // toward red
 }
 
+QColor clearanceColor(double clearance_m, double margin_m, const QColor& base) {
+  const double x = std::clamp((clearance_m - margin_m) / 0.05, 0.0, 1.0);  // 0 at the margin, 1 at 50 mm above
+  const QColor orange(255, 150, 40), red(235, 40, 40);
+  auto mix = [](const QColor& a, const QColor& b, double t) {
+    return QColor::fromRgbF(float(a.redF() + (b.redF() - a.redF()) * t), float(a.greenF() + (b.greenF() - a.greenF()) * t),
+                            float(a.blueF() + (b.blueF() - a.blueF()) * t), float(a.alphaF()));
+  };
+  return x < 0.25 ? mix(red, orange, x / 0.25) : mix(orange, base, (x - 0.25) / 0.75);
+}
+
+void ArmScene::setEnvironment(std::shared_ptr<const env::Environment> environment) {
+  m_env = std::move(environment);
+  m_env_triangles.clear();
+  m_env_bounds.setEmpty();
+  if (!m_env) return;
+  const QColor colours[] = {QColor(120, 170, 190, 80), QColor(170, 150, 120, 80), QColor(140, 170, 130, 80)};
+  for (std::size_t k = 0; k < m_env->solids.size(); ++k) {
+    const env::TriangleMesh mesh = env::tessellate(m_env->solids[k], 32);
+    const QColor c = colours[k % 3];
+    for (const Eigen::Vector3i& t : mesh.triangles) {
+      const Eigen::Vector3d& a = mesh.vertices[t[0]];
+      const Eigen::Vector3d& b = mesh.vertices[t[1]];
+      const Eigen::Vector3d& d = mesh.vertices[t[2]];
+      const Eigen::Vector3d n = (b - a).cross(d - a).normalized();
+      // Lit by a light above and behind the viewer, both sides alike (the inside of a pipe shows).
+      const float shade = float(0.55 + 0.45 * std::abs(n.dot(Eigen::Vector3d(0.3, -0.4, 0.86))));
+      const QColor sc = QColor::fromRgbF(float(c.redF()) * shade, float(c.greenF()) * shade, float(c.blueF()) * shade, float(c.alphaF()));
+      for (const Eigen::Vector3d* p : {&a, &b, &d}) m_env_triangles.push_back(vertex(*p, sc));
+    }
+    for (const Eigen::Vector3d& v : mesh.vertices) m_env_bounds.extend(v);
+  }
+}
+
 ArmScene::ArmScene(const model::ArmModel& model) : m_arm(model) {
   m_pose.resize(model.joints());
   m_target_pose.resize(model.joints());
@@ -73,11 +106,16 @@ void ArmScene::update(const Eigen::Ref<const Eigen::VectorXd>& angles_rad, const
   addTube({m_arm.feed.travel_min_m - 0.3, 0, -0.12}, {m_arm.feed.travel_max_m + 0.1, 0, -0.12}, 0.015, QColor(120, 120, 130));
   // Actuation box on the feed, base tube.
   addTube({feed_m - 0.3, 0, 0}, {feed_m, 0, 0}, 0.09, QColor(70, 80, 100));
-  addTube(m_pose.base_m, m_pose.proximal_disk[0], tube_r, QColor(150, 150, 160));
+  // With an environment each part is coloured by its clearance (clearanceColor).
+  const bool clear = m_clearance.valid;
+  auto partColour = [&](int part, const QColor& base) {
+    return clear && part < m_clearance.parts ? clearanceColor(m_clearance.part_distance_m[part], m_margin_m, base) : base;
+  };
+  addTube(m_pose.base_m, m_pose.proximal_disk[0], tube_r, partColour(0, QColor(150, 150, 160)));
   // Links: distal disk of joint i to the proximal disk of joint i+1 (or the tip).
   for (int i = 0; i < g.joints; ++i) {
     const Eigen::Vector3d end = i + 1 < g.joints ? m_pose.proximal_disk[i + 1] : m_pose.tip_m;
-    const QColor link = (i + 1 == selected_joint) ? QColor(255, 200, 60) : QColor(185, 190, 200);
+    const QColor link = (i + 1 == selected_joint) ? QColor(255, 200, 60) : partColour(i + 1, QColor(185, 190, 200));
     addTube(m_pose.distal_disk[i], end, tube_r, link);
     // Connection block as a short fat tube, disks as circles.
     addTube(m_pose.proximal_disk[i], m_pose.joint_center[i], tube_r * 0.45, QColor(90, 90, 100));
@@ -115,7 +153,14 @@ void ArmScene::update(const Eigen::Ref<const Eigen::VectorXd>& angles_rad, const
   for (size_t k = 1; k < o.preview.size(); ++k) addTube(o.preview[k - 1], o.preview[k], tube_r * 0.6, QColor(200, 120, 255, 90));
   for (size_t k = 1; k < o.heading.size(); ++k) addTube(o.heading[k - 1], o.heading[k], tube_r * 0.35, QColor(60, 220, 90));
   if (!o.heading.empty()) addCircle(o.heading.back(), Eigen::Matrix3d::Identity(), 0.012, QColor(60, 220, 90));
-  // Target arm last (translucent), drawn after the opaque triangles.
+  // The closest points of the arm and the environment, joined.
+  if (clear && m_clearance.solid >= 0) {
+    const QColor c = clearanceColor(m_clearance.distance_m, m_margin_m, QColor(240, 240, 240));
+    addLine(m_clearance.arm_point, m_clearance.solid_point, c);
+    addCircle(m_clearance.solid_point, Eigen::Matrix3d::Identity(), 0.006, c);
+  }
+  // Translucent last, after the opaque triangles: the environment, then the target arm.
+  m_triangles.insert(m_triangles.end(), m_env_triangles.begin(), m_env_triangles.end());
   const QColor target(80, 170, 255, 70);
   for (int i = 0; i < g.joints; ++i) {
     const Eigen::Vector3d end = i + 1 < g.joints ? m_target_pose.proximal_disk[i + 1] : m_target_pose.tip_m;

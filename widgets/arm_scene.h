@@ -6,8 +6,11 @@
 #include <QColor>
 #include <QVector3D>
 #include <deque>
+#include <memory>
 #include <vector>
 
+#include "core/env/clearance.h"
+#include "core/env/environment.h"
 #include "core/model/arm_model.h"
 #include "core/model/kinematics.h"
 
@@ -45,6 +48,19 @@ class ArmScene {
   void setPathOverlay(PathOverlay overlay) { m_overlay = std::move(overlay); }
   const PathOverlay& pathOverlay() const { return m_overlay; }
 
+  /// The place the arm works in (docs/environments.md), drawn translucent and shaded by facet;
+  /// null: none. Taken at the next update().
+  void setEnvironment(std::shared_ptr<const env::Environment> environment);
+  const env::Environment* environment() const { return m_env.get(); }
+  /// The bounds of the environment's solids (empty without one): the view frames them too.
+  const Eigen::AlignedBox3d& environmentBounds() const { return m_env_bounds; }
+  /// The clearance to draw (links coloured by theirs: grey beyond 50 mm above the margin, through
+  /// orange to red at the margin; the line between the closest points); invalid: none.
+  void setClearance(const env::ClearanceResult& clearance, double margin_m) {
+    m_clearance = clearance;
+    m_margin_m = margin_m;
+  }
+
   const std::vector<SceneVertex>& triangles() const { return m_triangles; }  ///< opaque, then translucent
   const std::vector<SceneVertex>& lines() const { return m_lines; }
   /// Joint centres of the measured arm (for picking), base frame.
@@ -60,6 +76,15 @@ class ArmScene {
   std::vector<SceneVertex> m_triangles, m_lines;
   std::deque<Eigen::Vector3d> m_trail;
   PathOverlay m_overlay;
+  std::shared_ptr<const env::Environment> m_env;
+  std::vector<SceneVertex> m_env_triangles;  // built once per environment
+  Eigen::AlignedBox3d m_env_bounds;
+  env::ClearanceResult m_clearance;
+  double m_margin_m = 0;
 };
+
+/// A link's colour for its clearance above the margin: `base` from 50 mm on, orange at the margin
+/// plus a quarter of that, red at the margin and in it.
+QColor clearanceColor(double clearance_m, double margin_m, const QColor& base);
 
 }  // namespace cdhm::widgets

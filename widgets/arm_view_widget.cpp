@@ -56,6 +56,10 @@ ArmViewWidget::ArmViewWidget(const model::ArmModel& model, QWidget* parent) : QW
   QPushButton* follow = button("cameraFollow", [this](bool on) { setFollowFeed(on); });
   follow->setCheckable(true);
   bar->addStretch(1);
+  m_clearance_label = new QLabel(m_camera_bar);
+  m_clearance_label->setObjectName("clearanceLabel");
+  m_clearance_label->hide();
+  bar->addWidget(m_clearance_label);
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
   layout->setSpacing(0);
@@ -104,6 +108,7 @@ void ArmViewWidget::fit() {
   box.extend(m_scene.tip());
   box.extend(Eigen::Vector3d(m_shown_feed - 0.3, 0, 0));
   for (const Eigen::Vector3d& p : m_scene.pathOverlay().polyline) box.extend(p);
+  if (!m_scene.environmentBounds().isEmpty()) box.extend(m_scene.environmentBounds());
   const Eigen::Vector3d c = box.center();
   m_target = QVector3D(float(c.x()), float(c.y()), float(c.z()));
   const double radius = 0.5 * box.diagonal().norm() + 0.05;
@@ -243,9 +248,16 @@ void ArmViewWidget::showSnapshot(const runtime::ArmSnapshot& s) {
   auto moved = [](const Eigen::VectorXd& a, const Eigen::VectorXd& b, double tol) {
     return a.size() != b.size() || (a - b).cwiseAbs().maxCoeff() > tol;
   };
+  showClearance(s);
+  // A millimetre of clearance changes the links' colours visibly near the margin.
+  const bool clearance_moved = s.clearance.valid && std::abs(s.clearance.now.distance_m - m_shown_clearance) > 1e-3;
   if (m_shown && !moved(s.angles_rad, m_shown_angles, kAngleRad) && !moved(s.desired_rad, m_shown_desired, kAngleRad) &&
-      !moved(s.eps_m, m_shown_eps, kEpsM) && std::abs(s.feed_m - m_shown_feed) <= kFeedM)
+      !moved(s.eps_m, m_shown_eps, kEpsM) && std::abs(s.feed_m - m_shown_feed) <= kFeedM && !clearance_moved)
     return;
+  if (s.clearance.valid) {
+    m_shown_clearance = s.clearance.now.distance_m;
+    m_scene.setClearance(s.clearance.now, s.clearance.margin_m);
+  }
   m_shown_angles = s.angles_rad;
   m_shown_desired = s.desired_rad;
   m_shown_eps = s.eps_m;
@@ -256,6 +268,29 @@ void ArmViewWidget::showSnapshot(const runtime::ArmSnapshot& s) {
     return;
   }
   rebuildScene();
+}
+
+void ArmViewWidget::setEnvironment(std::shared_ptr<const env::Environment> environment) {
+  m_clearance_label->setVisible(environment != nullptr);
+  m_scene.setEnvironment(std::move(environment));
+  m_fitted = false;  // frame the arm and the environment together at the next rebuild
+  rebuildScene();
+}
+
+QString ArmViewWidget::clearanceText() const { return m_clearance_label->isVisible() ? m_clearance_label->text() : QString(); }
+
+void ArmViewWidget::showClearance(const runtime::ArmSnapshot& s) {
+  const runtime::ArmSnapshot::ClearanceState& c = s.clearance;
+  if (!c.valid || !m_scene.environment() || c.now.solid < 0) return;
+  const int part = c.now.part, joints = m_scene.jointCenters().size() > 0 ? int(m_scene.jointCenters().size()) : 0;
+  const QString who = part == 0 ? tr("base") : part <= joints ? tr("link %1").arg(part) : tr("end effector");
+  const QString solid = QString::fromStdString(m_scene.environment()->solids[std::size_t(c.now.solid)].name);
+  QString text = tr("Clearance %1 mm: %2 to %3").arg(c.now.distance_m * 1e3, 0, 'f', 1).arg(who, solid);
+  if (c.fixture_holding) text += tr(" (held by the virtual fixture)");
+  if (text == m_clearance_label->text()) return;
+  m_clearance_label->setText(text);
+  const QColor colour = clearanceColor(c.now.distance_m, c.margin_m, palette().color(QPalette::WindowText));
+  m_clearance_label->setStyleSheet(QString("color: %1; font-weight: %2").arg(colour.name(), c.now.distance_m <= c.margin_m + 0.01 ? "bold" : "normal"));
 }
 
 void ArmViewWidget::rebuildScene() {

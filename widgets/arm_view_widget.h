@@ -22,6 +22,8 @@
 #include <QWidget>
 #include <memory>
 
+class QLabel;
+
 #include "core/runtime/arm_snapshot.h"
 #include "widgets/arm_scene.h"
 
@@ -79,6 +81,10 @@ class ArmViewWidget : public QWidget, protected QOpenGLFunctions_3_3_Core {
   /// How many frames have been rendered (a view that holds still renders none).
   std::uint64_t framesRendered() const { return m_frames; }
   void setSafeBand(double band_m);
+  /// The environment to draw (and frame with the arm); null: none.
+  void setEnvironment(std::shared_ptr<const env::Environment> environment);
+  /// "clearance 38.1 mm: link 12 – elbow" above the view (empty without an environment).
+  QString clearanceText() const;
   int selectedJoint() const { return m_selected; }
 
  public slots:
@@ -113,7 +119,9 @@ class ArmViewWidget : public QWidget, protected QOpenGLFunctions_3_3_Core {
   // What the scene shows (the last snapshot that changed it visibly): a snapshot that moves
   // nothing by a pixel (sensor noise on an arm holding still) is neither rebuilt nor redrawn.
   Eigen::VectorXd m_shown_angles, m_shown_desired, m_shown_eps;
-  double m_shown_feed = 0;
+  double m_shown_feed = 0, m_shown_clearance = 0;
+  QLabel* m_clearance_label = nullptr;
+  void showClearance(const cdhm::runtime::ArmSnapshot& s);
   bool m_shown = false;
   // At most 20 scene rebuilds and frames a second: a snapshot that comes sooner is drawn when
   // the frame time is up (the newest one then).

@@ -6,4 +6,4 @@ target_link_libraries(cdhm_armsim_plant PUBLIC cdhm::sim cdhm::can_emulation)
 target_include_directories(cdhm_armsim_plant PUBLIC ${PROJECT_SOURCE_DIR})
 
 qt_add_executable(cdhm-armsim main.cpp)
-target_link_libraries(cdhm-armsim PRIVATE cdhm::armsim_plant cdhm::can_bus cdhm::io Qt6::Core)
+target_link_libraries(cdhm-armsim PRIVATE cdhm::armsim_plant cdhm::can_bus cdhm::io cdhm::env Qt6::Core)

@@ -26,6 +26,7 @@
 #include "core/can/interface_spec.h"
 #include "core/hw/realtime.h"
 #include "core/can/virtual_bus_host.h"
+#include "core/env/environment_file.h"
 #include "core/io/arm_file.h"
 #include "core/io/json_reader.h"
 
@@ -59,6 +60,7 @@ struct Settings {
   double rate_hz = 0;
   double timeout_s = 2.0;
   int transition_syncs = cdhm::can::emulation::EmulatedDrive::kDefaultTransitionSyncs;
+  std::shared_ptr<const cdhm::env::Environment> environment;  // --environment: the solids it touches
 };
 
 void addOptions(QCommandLineParser& parser) {
@@ -83,6 +85,9 @@ void addOptions(QCommandLineParser& parser) {
                     "KIND: silence, power-off, reboot, emcy, drop, delay, duplicate, corrupt.",
                     "SPEC"});
   parser.addOption({"connect-timeout", "Seconds to wait for the interfaces (default 2).", "S"});
+  parser.addOption({"environment",
+                    "The place the arm works in (docs/environments.md): the simulated links touch its solids.",
+                    "ENV.json"});
   parser.addOption({"transition-syncs",
                     "SYNCs each enabling step and fault reset of an emulated EPOS2 takes, through its "
                     "transient states (default 5; 0: at once).",
@@ -114,6 +119,13 @@ int readSettings(QCommandLineParser& parser, Settings& s) {
                                                            : io::defaultArmFilePath());
   } catch (const io::InputError& e) {
     return badInput(e.what());
+  }
+  if (parser.isSet("environment")) {
+    try {
+      s.environment = std::make_shared<const env::Environment>(env::loadEnvironment(parser.value("environment").toStdString()));
+    } catch (const io::InputError& e) {
+      return badInput(e.what());
+    }
   }
   if (!s.file.bus_map)
     return badInput(s.file.model.source + ": the arm file has no can section (the bus map)");
@@ -233,7 +245,7 @@ int main(int argc, char* argv[]) {
   std::string error;
 
   // The plant behind the nodes, and the faults to inject.
-  armsim::SimulatorPlant plant(arm, map);
+  armsim::SimulatorPlant plant(arm, map, settings.environment.get());
   can::emulation::NodeSet nodes(map, layout.interface_of_bus, plant, 1.0 / rate_hz);
   for (int i = 0; i < nodes.driveCount(); ++i) nodes.drive(i).setTransitionSyncs(settings.transition_syncs);
   if (!addFaults(parser.values("fault"), nodes, error)) return badInput("--fault " + error);

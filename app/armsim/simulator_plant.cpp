@@ -5,8 +5,8 @@
 
 namespace cdhm::armsim {
 
-SimulatorPlant::SimulatorPlant(const model::ArmModel& arm, const can::BusMap& map)
-    : m_arm(arm), m_map(map), m_sim(arm), m_enabled(map.drives.size(), false) {
+SimulatorPlant::SimulatorPlant(const model::ArmModel& arm, const can::BusMap& map, const env::Environment* environment)
+    : m_arm(arm), m_map(map), m_sim(arm, environment), m_enabled(map.drives.size(), false) {
   m_position.setZero(arm.cables());
   m_sim.motorPositions(m_position);
   m_setpoint = m_position;

@@ -16,7 +16,8 @@ namespace cdhm::armsim {
 
 class SimulatorPlant : public can::emulation::Plant {
  public:
-  SimulatorPlant(const model::ArmModel& arm, const can::BusMap& map);
+  /// With an environment (kept by the caller) the simulated links touch its solids.
+  SimulatorPlant(const model::ArmModel& arm, const can::BusMap& map, const env::Environment* environment = nullptr);
 
   void advanceAndSample(double t_s, std::vector<std::int32_t>& drive_counts,
                         std::vector<std::uint16_t>& sensor_counts) override;

@@ -90,7 +90,7 @@ bool ArmConnection::connectCan(const QString& spec, double connect_timeout_s, QS
               .arg(QString::fromStdString(target.spec), QString::fromStdString(why));
   m_can.reset();
   std::string sim_error;
-  if (switchTo(sim::simulatedArmFactory(), sim_error)) {
+  if (switchTo(sim::simulatedArmFactory(m_session.environment()), sim_error)) {
     emit message(tr("Back on the simulated arm"));
   } else {
     error +=
@@ -106,7 +106,7 @@ bool ArmConnection::useSimulatedArm(QString& error) {
   const bool was_can = m_can.has_value();
   m_can.reset();
   std::string why;
-  const bool ok = switchTo(sim::simulatedArmFactory(), why);
+  const bool ok = switchTo(sim::simulatedArmFactory(m_session.environment()), why);
   if (ok)
     emit message(was_can ? tr("Disconnected from the CAN arm; on the simulated arm")
                          : tr("Simulated arm restarted"));

@@ -17,6 +17,7 @@
 #include "arm_connection.h"
 #include "core/can/can_arm_factory.h"
 #include "core/hw/realtime.h"
+#include "core/env/environment_file.h"
 #include "core/io/arm_file.h"
 #include "core/io/json_reader.h"
 #include "core/planning/path_presets.h"
@@ -43,6 +44,7 @@ void addOptions(QCommandLineParser& parser) {
   parser.addOption({"connect-timeout", QApplication::translate("main", "With --can: seconds to wait for each interface (default 2)."), "S"});
   parser.addOption({"can-log", QApplication::translate("main", "With --can: write every CAN frame sent and received to FILE, in candump format."), "FILE"});
   parser.addOption({"home-feed", QApplication::translate("main", "With --can: home the feed at connect if it has not been homed since power-on (it retracts to its stop); without it such a connect is refused.")});
+  parser.addOption({"environment", QApplication::translate("main", "The place the arm works in (docs/environments.md): drawn in the 3D view, clearance every cycle, the virtual fixture keeps the margin; the simulated arm touches its solids."), "FILE"});
   parser.addOption({"lang", QApplication::translate("main", "Language: en or zh_CN (default: the system's, or the last chosen)."), "LANG"});
   parser.addOption({"record", QApplication::translate("main", "Record the session to DIR (telemetry, events, header)."), "DIR"});
   parser.addOption({"demo", QApplication::translate("main", "Run the paper's experiments one after another with captions.")});
@@ -51,7 +53,7 @@ void addOptions(QCommandLineParser& parser) {
   parser.addOption({"fill-screen", QApplication::translate("main", "Fill the screen with the window (under Xvfb, which has no window manager to maximise it).")});
   parser.addOption({"run", QApplication::translate("main", "Pretension (on CAN: enable) and start the arm at launch; then run --preset or trace --path.")});
   parser.addOption({"preset", QApplication::translate("main", "Preset to run once the arm runs (with --run or --screenshot): %1.").arg(cdhm::widgets::JointTargetPanel::presetNames().join(", ")), "NAME"});
-  parser.addOption({"path", QApplication::translate("main", "Path preset to load in the trajectory panel (%1); with --run or --screenshot it is traced once the arm runs.").arg(QString::fromStdString(cdhm::planning::presetNames())), "NAME"});
+  parser.addOption({"path", QApplication::translate("main", "Path preset (%1) or path file (*.json, *.csv) to load in the trajectory panel; with --run or --screenshot it is traced once the arm runs.").arg(QString::fromStdString(cdhm::planning::presetNames())), "NAME"});
 }
 
 bool asksForHelp(int argc, char* argv[]) {
@@ -67,6 +69,9 @@ int fail(const QString& message) {
   return 2;
 }
 
+// --path names a path file rather than a preset.
+bool isPathFile(const QString& path) { return path.endsWith(".json") || path.endsWith(".csv"); }
+
 // What the command line asks for, checked before any window exists.
 struct Settings {
   bool on_can = false;  // --can wins over --sim (scripts/run.sh always passes --sim)
@@ -75,6 +80,7 @@ struct Settings {
   cdhm::io::ArmFile arm_file;
   cdhm::console::CanTarget can_target;  // on a CAN arm: its bus map placed on the interfaces
   cdhm::hw::ArmFactory factory = cdhm::sim::simulatedArmFactory();
+  std::shared_ptr<const cdhm::env::Environment> environment;
 };
 
 // Parses and checks the command line into `s`. Returns -1 to go on, else the exit status (0 after
@@ -104,14 +110,22 @@ int readSettings(QCommandLineParser& parser, Settings& s) {
   }
   s.preset = parser.value("preset");
   s.path_preset = parser.value("path");
-  if (!s.path_preset.isEmpty() && !cdhm::planning::namedPreset(s.path_preset.toStdString()))
-    return fail("--path: unknown path preset \"" + s.path_preset + "\" (known: " + QString::fromStdString(cdhm::planning::presetNames()) + ")");
+  if (!s.path_preset.isEmpty() && !isPathFile(s.path_preset) && !cdhm::planning::namedPreset(s.path_preset.toStdString()))
+    return fail("--path: unknown path preset \"" + s.path_preset + "\" (known: " + QString::fromStdString(cdhm::planning::presetNames()) + "; or a path file, *.json or *.csv)");
   if (!s.preset.isEmpty() && !cdhm::widgets::JointTargetPanel::presetNames().contains(s.preset))
     return fail("--preset: unknown preset \"" + s.preset + "\" (known: " + cdhm::widgets::JointTargetPanel::presetNames().join(", ") + ")");
   try {
     s.arm_file = cdhm::io::loadArmFileWithBusMap(parser.isSet("arm") ? parser.value("arm").toStdString() : cdhm::io::defaultArmFilePath());
   } catch (const cdhm::io::InputError& e) {
     return fail(QString::fromStdString(e.what()));
+  }
+  if (parser.isSet("environment")) {
+    try {
+      s.environment = std::make_shared<const cdhm::env::Environment>(cdhm::env::loadEnvironment(parser.value("environment").toStdString()));
+    } catch (const cdhm::io::InputError& e) {
+      return fail("--environment: " + QString::fromStdString(e.what()));
+    }
+    s.factory = cdhm::sim::simulatedArmFactory(s.environment);
   }
   s.can_spec = parser.value("can");
   if (s.on_can) {  // checked before anything opens
@@ -193,6 +207,7 @@ int main(int argc, char* argv[]) {
     language.set("en");
   }
   cdhm::runtime::Session session(arm, opt.factory);
+  session.setEnvironment(opt.environment);
   cdhm::console::ArmConnection connection(session, arm_file.bus_map, on_can ? &can_target : nullptr);
   cdhm::console::MainWindow window(session, &connection);
   window.setCurrentLanguage(language.current());
@@ -221,7 +236,7 @@ int main(int argc, char* argv[]) {
   QObject::connect(&connection, &cdhm::console::ArmConnection::aboutToSwitch, &demo, &cdhm::console::Demo::stop);
   if (!path_preset.isEmpty()) {
     window.showTrajectoryPanel();
-    if (!window.trajectoryPanel()->selectPreset(path_preset))
+    if (!(isPathFile(path_preset) ? window.trajectoryPanel()->loadFile(path_preset) : window.trajectoryPanel()->selectPreset(path_preset)))
       return fail("--path " + path_preset + ": " + window.trajectoryPanel()->statusText());
   }
   if (parser.isSet("demo")) {

@@ -124,6 +124,8 @@ void MainWindow::connectSnapshots() {
   connect(&session, &Session::event, m_log, &widgets::EventLogWidget::addEvent);
   if (m_view) {
     connect(&session, &Session::snapshotUpdated, m_view, &widgets::ArmViewWidget::showSnapshot);
+    m_view->setEnvironment(session.environment());
+    connect(&session, &Session::environmentChanged, m_view, [this, &session] { m_view->setEnvironment(session.environment()); });
     connect(m_view, &widgets::ArmViewWidget::jointSelected, m_chart, &widgets::LiveChartWidget::selectJoint);
   }
 }

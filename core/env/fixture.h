@@ -51,6 +51,8 @@ class Fixture {
   /// "link 7 would come within 22.9 mm of elbow (margin 20 mm + 3 mm for tracking)": the last stop's reason.
   const char* stopText() const { return m_text.data(); }
   std::uint64_t stops() const { return m_stops; }
+  /// The last admission was refused: the arm is held at the margin.
+  bool holding() const { return m_stopped; }
   std::uint64_t slowedCycles() const { return m_slowed; }
   const FixtureSettings& settings() const { return m_set; }
   /// Where admission stops: margin_m + tracking_m.

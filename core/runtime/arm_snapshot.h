@@ -8,6 +8,7 @@
 
 #include "core/control/cable_controller.h"
 #include "core/model/arm_model.h"
+#include "core/env/clearance.h"
 #include "core/hw/arm.h"
 #include "core/runtime/control_cycle.h"
 #include "core/runtime/cycle_record.h"
@@ -115,6 +116,16 @@ struct ArmSnapshot {
     std::array<Eigen::Vector3d, kLeaderPoints> leader{};
     std::array<Eigen::Vector3d, kHeadingPoints> heading{};  ///< where the tip is heading: 80 mm on
   } steer;
+  /// The environment (docs/environments.md): the measured body's clearance this cycle and the
+  /// virtual fixture's state. `valid` false without an environment.
+  struct ClearanceState {
+    bool valid = false;
+    env::ClearanceResult now;        ///< the measured body's: least distance, part, solid, points
+    double margin_m = 0;
+    std::uint64_t fixture_stops = 0;  ///< approaches the fixture refused; `fixture_text` says the latest
+    bool fixture_holding = false;     ///< it is refusing the targets now (the arm held at the margin)
+    std::array<char, 160> fixture_text{};
+  } clearance;
   /// ControlCycle::stopCount(): how many stops so far. A command sent with `expect_stops` set to
   /// this value is refused if the arm was stopped meanwhile (counted in `stale_commands`).
   std::uint64_t stops = 0;

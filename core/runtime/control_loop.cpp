@@ -1,5 +1,7 @@
 #include "core/runtime/control_loop.h"
 
+#include "core/env/fixture.h"
+
 #include <pthread.h>
 
 #include <algorithm>
@@ -294,6 +296,19 @@ void ControlLoop::cycleOnce(double t_s) {
   endSources();
 }
 
+void ControlLoop::publishClearance(ArmSnapshot& s) {
+  ArmSnapshot::ClearanceState& c = s.clearance;
+  c.valid = m_clearance != nullptr;
+  if (!m_clearance) return;
+  env::armBody(m_arm, m_pose, m_body);  // m_pose: the measured angles and feed, this cycle
+  m_clearance->compute(m_body, c.now);
+  c.margin_m = m_clearance->environment().margin_m;
+  if (!m_fixture) return;
+  c.fixture_stops = m_fixture->stops();
+  c.fixture_holding = m_fixture->holding() && m_cycle.state() == State::kRunning;
+  std::snprintf(c.fixture_text.data(), c.fixture_text.size(), "%s", m_fixture->stopText());
+}
+
 void ControlLoop::publish(double t_s) {
   // State transitions of this cycle, in order, for the event log (dropped only if nobody reads).
   Transition tr;
@@ -334,6 +349,7 @@ void ControlLoop::publish(double t_s) {
     std::copy(sc.status().begin(), sc.status().end(), s.consistency.status.begin());
   }
   s.targets_sequence = m_seq_state;
+  publishClearance(s);
   m_steer.publish(s.steer, m_stats.cycles % 10 == 1);  // the leader's points at a tenth of the rate
   s.stops = m_cycle.stopCount();
   s.stale_commands = m_stale_commands;

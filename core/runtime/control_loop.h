@@ -55,6 +55,14 @@ class ControlLoop {
 
   double period() const { return m_period; }
 
+  /// Before start(): the environment's clearance, computed for the measured body every cycle into
+  /// the snapshot, and the fixture the cycle admits its targets through (ControlCycle::setFixture;
+  /// either may be null). Both are the caller's and outlive the loop's use of them.
+  void setEnvironment(env::Clearance* clearance, const env::Fixture* fixture) {
+    m_clearance = clearance;
+    m_fixture = fixture;
+  }
+
   /// Any thread but the loop's: the path to trace from the next cycle on (built and checked by the
   /// caller: PathExecution's constructor is not real-time), or nullptr to drop it. The previous one
   /// is returned once the loop no longer uses it (the caller destroys it, off the loop's thread).
@@ -94,6 +102,10 @@ class ControlLoop {
   Eigen::VectorXd m_targets;
   LatestValueBox<ArmSnapshot> m_box;
   model::ArmPose m_pose;
+  env::Clearance* m_clearance = nullptr;
+  const env::Fixture* m_fixture = nullptr;
+  env::ArmBody m_body;
+  void publishClearance(ArmSnapshot& s);
   // Motion sources (architecture.md: everything that moves the arm over time is owned by the
   // cycle): the path of setPath, the target sequence of kSequenceStart and steering (kSteerBegin).
   // Each cycle they set the targets while Running, one at a time; the cycle that leaves Running (a

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <thread>
 
+#include "core/env/fixture.h"
+
 namespace cdhm::runtime {
 
 Session::Session(const model::ArmModel& model, const hw::ArmFactory& make_arm, QObject* parent)
@@ -31,6 +33,28 @@ void Session::replaceArm(const hw::ArmFactory& make_arm) {
   m_told_sequence_ends = m_told_stale = m_told_refused = 0;
   m_told_steer_stops = m_told_steer_clamps = m_told_steer_refusals = m_told_steer_ends = 0;
   m_told_steering = m_told_steer_timeout = false;
+  m_told_fixture_stops = 0;
+  attachEnvironment();
+}
+
+void Session::setEnvironment(std::shared_ptr<const env::Environment> environment) {
+  stop();
+  m_cycle->setFixture(nullptr);
+  m_loop->setEnvironment(nullptr, nullptr);
+  m_fixture.reset();
+  m_clearance.reset();
+  m_env = std::move(environment);
+  if (m_env) {
+    m_clearance = std::make_unique<env::Clearance>(*m_env, m_model);
+    m_fixture = std::make_unique<env::Fixture>(*m_clearance, env::FixtureSettings{.margin_m = m_env->margin_m});
+  }
+  attachEnvironment();
+  emit environmentChanged();
+}
+
+void Session::attachEnvironment() {
+  m_cycle->setFixture(m_fixture.get());
+  m_loop->setEnvironment(m_clearance.get(), m_fixture.get());
 }
 
 Session::~Session() {
@@ -281,6 +305,11 @@ void Session::reportSnapshotEvents(const ArmSnapshot& s) {
   if (s.refused_targets != m_told_refused) {
     tell(tr("t = %1 s: %n target(s) refused while stopped: acknowledge first", nullptr, int(s.refused_targets - m_told_refused)).arg(s.t_s, 0, 'f', 2));
     m_told_refused = s.refused_targets;
+  }
+  // The virtual fixture: each approach it stopped, with the part, the solid and the distance.
+  if (s.clearance.fixture_stops != m_told_fixture_stops) {
+    m_told_fixture_stops = s.clearance.fixture_stops;
+    tell(tr("t = %1 s: virtual fixture: %2").arg(s.t_s, 0, 'f', 2).arg(QString::fromUtf8(s.clearance.fixture_text.data())));
   }
   // Steering: its begin, stops (with the reason), clamps, refusals, a lost input and its end.
   const ArmSnapshot::SteerState& st = s.steer;

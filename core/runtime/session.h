@@ -14,6 +14,10 @@
 #include "core/runtime/arm_snapshot.h"
 #include "core/runtime/control_cycle.h"
 #include "core/runtime/control_loop.h"
+
+namespace cdhm::env {
+class Fixture;
+}
 #include "core/runtime/recorder.h"
 
 namespace cdhm::runtime {
@@ -31,6 +35,13 @@ class Session : public QObject {
   /// no target, gain, latch or motion carried over; start() connects the new arm. `make_arm` must
   /// not throw.
   void replaceArm(const hw::ArmFactory& make_arm);
+
+  /// The place the arm works in (docs/environments.md), before start(): every cycle the measured
+  /// body's clearance goes into the snapshot, and the virtual fixture admits every motion source's
+  /// targets (held at the margin, told in the event log). Kept across replaceArm(); null: none.
+  /// The simulated arm's factory takes it separately (sim::simulatedArmFactory).
+  void setEnvironment(std::shared_ptr<const env::Environment> environment);
+  const std::shared_ptr<const env::Environment>& environment() const { return m_env; }
 
   /// Connects the arm and starts the control thread; pulls snapshots at `refresh_hz` (GUI rate).
   /// Returns false with a message when the arm does not connect.
@@ -116,19 +127,26 @@ class Session : public QObject {
   void snapshotUpdated(const cdhm::runtime::ArmSnapshot& snapshot);
   /// A state transition or another event for the log, with its cause.
   void event(const QString& text);
+  /// setEnvironment() changed it (the view draws the new one).
+  void environmentChanged();
 
  private:
   // The arm's connectNotes() to the event log, after a connect.
   void reportConnectNotes();
   void pull();
   void reportSnapshotEvents(const ArmSnapshot& s);
+  void attachEnvironment();  // the clearance and fixture to the present cycle and loop
   model::ArmModel m_model;
   // What of the snapshot's counters the log has told (reset with the arm: a new loop counts from 0).
   std::uint32_t m_told_sequence_ends = 0, m_told_stale = 0, m_told_refused = 0, m_told_pretensions = 0;
   std::uint32_t m_told_steer_stops = 0, m_told_steer_clamps = 0, m_told_steer_refusals = 0, m_told_steer_ends = 0;
   bool m_told_steering = false, m_told_steer_timeout = false;
+  std::uint64_t m_told_fixture_stops = 0;
   ArmSnapshot::SteerState::Mode m_told_steer_mode = ArmSnapshot::SteerState::Mode::kFollow;
   std::unique_ptr<Recorder> m_recorder;  // before the loop: it outlives the loop's use of it
+  std::shared_ptr<const env::Environment> m_env;  // and its clearance and fixture, before the loop too
+  std::unique_ptr<env::Clearance> m_clearance;
+  std::unique_ptr<env::Fixture> m_fixture;
   // The arm and what drives it, rebuilt together by replaceArm() (destroyed loop first).
   std::unique_ptr<hw::Arm> m_arm;
   std::unique_ptr<ControlCycle> m_cycle;

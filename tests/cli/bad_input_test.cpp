@@ -612,6 +612,10 @@ std::vector<Case> table() {
        {"env.json: solids[0].tube.wall_m: the wall must be positive"}},
       {"cdhm", run_ok + QStringList{"--environment", "env.json"}, {ok_experiment, {"env.json", kEnvHead + R"({"name": "m", "mesh": {"file": "casing.stl"}}]})"}},
        {"casing.stl: missing: no such mesh file"}},
+      {"cdhm-console", {"--environment", "env.json"}, {{"env.json", kEnvHead + R"({"name": "c", "cone": {"radius_m": 1}}]})"}},
+       {"--environment: ", "env.json: solids[0]: unknown shape \"cone\""}},
+      {"cdhm-armsim", {"--can", "virtualcan:can0,can1", "--environment", "env.json"}, {{"env.json", kEnvHead + R"({"name": "s", "sphere": {"center_m": [0,0,0], "radius_m": 0}}]})"}},
+       {"env.json: solids[0].sphere.radius_m: must be positive"}},
       // A planted path through a solid: refused before motion, naming where, the part and the solid.
       {"cdhm", run_ok,
        {{exp, R"({"name": "p", "duration_s": 20, "environment": "env.json", "path": {"waypoints_m": [[0, 0, 0], [0.5, 0, 0]], "feed_speed_mm_s": 40}})"},

@@ -1,0 +1,62 @@
+// The console in an environment (issue 16), offscreen: the real MainWindow on a real Session with
+// the cluttered cell. The snapshot carries the measured body's clearance and the view says it; a
+// joint target that would swing the links into the left post is held at the margin by the virtual
+// fixture, told in the event log; a target away from the post is taken again.
+
+#include <gtest/gtest.h>
+
+#include <QLabel>
+#include <numbers>
+
+#include "core/env/environment_file.h"
+#include "core/sim/simulated_arm_factory.h"
+#include "main_window.h"
+#include "tests/support/console_window.h"
+#include "tests/support/qt_wait.h"
+#include "tests/support/test_arm.h"
+#include "widgets/event_log_widget.h"
+
+namespace cdhm::console {
+namespace {
+
+using test::waitFor;
+
+TEST(ConsoleEnvironment, TheFixtureHoldsAJointTargetAtThePostsMarginAndLetsTheArmBackAway) {
+  const auto env = std::make_shared<const env::Environment>(
+      env::loadEnvironment(test::resourcePath("environments/cluttered-cell.json")));
+  test::ConsoleWindow c(test::defaultArm(), sim::simulatedArmFactory(env));
+  c.session.setEnvironment(env);
+  c.start();
+  c.enableAndStart();
+  ASSERT_TRUE(waitFor([&] { return c.snap().clearance.valid; }, 5));
+  // The straight arm: the left post's 130 mm is the nearest.
+  EXPECT_NEAR(c.snap().clearance.now.distance_m, 0.22 - 0.05 - 0.04, 0.003);
+  QLabel* label = c.window.findChild<QLabel*>("clearanceLabel");
+  if (label) {  // the GL view is there (not where OpenGL is unavailable)
+    ASSERT_TRUE(waitFor([&] { return label->text().contains("left post"); }, 5)) << label->text().toStdString();
+  }
+
+  Eigen::VectorXd targets = Eigen::VectorXd::Zero(test::defaultArm().angles());
+  targets[0] = 10 * std::numbers::pi / 180;  // joint 1 α: links 9–10 would go through the post
+  c.session.setTargets(targets);
+  ASSERT_TRUE(waitFor([&] { return c.snap().clearance.fixture_holding; }, 15));
+  EXPECT_EQ(c.snap().clearance.fixture_stops, 1u);
+  EXPECT_EQ(c.snap().state, runtime::State::kRunning);  // held under control, not stopped
+  QTest::qWait(2000);  // settled at the margin
+  EXPECT_GE(c.snap().clearance.now.distance_m, c.snap().clearance.margin_m - 0.0015);
+  EXPECT_LT(c.snap().angles_rad[0], 6 * std::numbers::pi / 180);
+  const QStringList log = c.window.eventLog()->entries();
+  EXPECT_TRUE(log.filter("virtual fixture: link 9 would come within").size() == 1) << log.join("\n").toStdString();
+  if (label) {
+    EXPECT_TRUE(label->text().contains("virtual fixture")) << label->text().toStdString();
+  }
+
+  // Backing away is taken at once.
+  targets[0] = 0;
+  c.session.setTargets(targets);
+  ASSERT_TRUE(waitFor([&] { return !c.snap().clearance.fixture_holding && c.snap().angles_rad[0] < 1 * std::numbers::pi / 180; }, 15));
+  EXPECT_GT(c.snap().clearance.now.distance_m, 0.1);
+}
+
+}  // namespace
+}  // namespace cdhm::console

@@ -20,6 +20,7 @@ packages=(
   libgtest-dev libgmock-dev        # tests
   libbenchmark-dev                 # cdhm-bench
   xvfb xauth libgl-dev             # OpenGL tests and screenshots under Xvfb
+  fonts-wqy-microhei               # the console in 中文 (a fresh machine has no CJK font)
   can-utils                        # canplayer, to replay the CAN logs
   universal-ctags                  # scripts/check-sizes.sh (the sizes.* test)
   graphviz                         # scripts/dependency-graph.sh (docs/images/targets.svg, its test)

@@ -56,14 +56,17 @@ ArmViewWidget::ArmViewWidget(const model::ArmModel& model, QWidget* parent) : QW
   QPushButton* follow = button("cameraFollow", [this](bool on) { setFollowFeed(on); });
   follow->setCheckable(true);
   bar->addStretch(1);
-  m_clearance_label = new QLabel(m_camera_bar);
+  // The clearance on a line of its own under the buttons (the whole view's width: the text with
+  // "held by the virtual fixture" does not fit beside them).
+  m_clearance_label = new QLabel(this);
   m_clearance_label->setObjectName("clearanceLabel");
+  m_clearance_label->setContentsMargins(6, 0, 6, 2);
   m_clearance_label->hide();
-  bar->addWidget(m_clearance_label);
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
   layout->setSpacing(0);
   layout->addWidget(m_camera_bar);
+  layout->addWidget(m_clearance_label);
   layout->addWidget(container, 1);
   retranslate();
   m_frame_timer = new QTimer(this);
@@ -249,8 +252,9 @@ void ArmViewWidget::showSnapshot(const runtime::ArmSnapshot& s) {
     return a.size() != b.size() || (a - b).cwiseAbs().maxCoeff() > tol;
   };
   showClearance(s);
-  // A millimetre of clearance changes the links' colours visibly near the margin.
-  const bool clearance_moved = s.clearance.valid && std::abs(s.clearance.now.distance_m - m_shown_clearance) > 1e-3;
+  // 2.5 mm of clearance is 5 % of the links' colour ramp; the sensors' noise moves the measured
+  // clearance by ±1.5 mm at 1.3 m from joint 1, which is no information.
+  const bool clearance_moved = s.clearance.valid && std::abs(s.clearance.now.distance_m - m_shown_clearance) > 2.5e-3;
   if (m_shown && !moved(s.angles_rad, m_shown_angles, kAngleRad) && !moved(s.desired_rad, m_shown_desired, kAngleRad) &&
       !moved(s.eps_m, m_shown_eps, kEpsM) && std::abs(s.feed_m - m_shown_feed) <= kFeedM && !clearance_moved)
     return;

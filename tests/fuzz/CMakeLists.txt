@@ -21,11 +21,13 @@ cdhm_add_fuzzer(candump cdhm::can_codec)
 cdhm_add_fuzzer(arm_file cdhm::io)
 cdhm_add_fuzzer(calibration_file cdhm::io)
 # The experiment loader is compiled in here rather than linked from cdhm_runtime, so that a fuzz
-# build needs neither MuJoCo's simulated arm nor the CAN transport (it only reads io and planning).
-cdhm_add_fuzzer(experiment cdhm::io cdhm::planning)
+# build needs neither MuJoCo's simulated arm nor the CAN transport (it reads io, planning and env).
+cdhm_add_fuzzer(experiment cdhm::io cdhm::planning cdhm::env)
 target_sources(fuzz_experiment PRIVATE ${PROJECT_SOURCE_DIR}/core/runtime/experiment.cpp)
 cdhm_add_fuzzer(path_csv cdhm::planning)
+# The environment file (core/env): its loader, tessellation and the physics' wall pieces.
+cdhm_add_fuzzer(environment cdhm::env)
 
 # What the fuzz build preset builds: the targets and only the libraries they link.
 add_custom_target(cdhm_fuzzers DEPENDS fuzz_can_frame fuzz_candump fuzz_arm_file
-                                       fuzz_calibration_file fuzz_experiment fuzz_path_csv)
+                                       fuzz_calibration_file fuzz_experiment fuzz_path_csv fuzz_environment)

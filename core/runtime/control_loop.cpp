@@ -294,6 +294,21 @@ void ControlLoop::cycleOnce(double t_s) {
   stepSources();
   m_cycle.step(t_s, m_period);
   endSources();
+  pauseSourcesAtTheFixture();
+}
+
+void ControlLoop::pauseSourcesAtTheFixture() {
+  // The fixture has just begun holding the arm at the margin: no source runs on ahead of it. A
+  // path pauses (braking its feed reference; Resume or Reverse out is the operator's), steering
+  // and a target sequence end with the reason. The arm stays Running, held under control.
+  if (!m_fixture || !m_fixture->holding() || m_fixture->stops() == m_fixture_stops_seen) return;
+  m_fixture_stops_seen = m_fixture->stops();
+  char cause[160];
+  std::snprintf(cause, sizeof cause, "virtual fixture: %.130s", m_fixture->stopText());
+  if (m_path && (m_path->phase() == planning::PathPhase::kFeedingIn || m_path->phase() == planning::PathPhase::kReversing))
+    m_path->pause();
+  if (m_steer.active()) m_steer.halt(cause);
+  endSequence(ArmSnapshot::SequenceState::End::kCancelled, cause);
 }
 
 void ControlLoop::publishClearance(ArmSnapshot& s) {

@@ -106,6 +106,8 @@ class ControlLoop {
   const env::Fixture* m_fixture = nullptr;
   env::ArmBody m_body;
   void publishClearance(ArmSnapshot& s);
+  void pauseSourcesAtTheFixture();
+  std::uint64_t m_fixture_stops_seen = 0;
   // Motion sources (architecture.md: everything that moves the arm over time is owned by the
   // cycle): the path of setPath, the target sequence of kSequenceStart and steering (kSteerBegin).
   // Each cycle they set the targets while Running, one at a time; the cycle that leaves Running (a

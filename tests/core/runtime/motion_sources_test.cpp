@@ -17,6 +17,8 @@
 #include "core/planning/target_sequence.h"
 #include "core/runtime/steer_source.h"
 #include "core/runtime/control_loop.h"
+#include "core/env/fixture.h"
+#include "tests/core/env/independent_distance.h"
 #include "tests/support/faulty_arm.h"
 #include "tests/support/test_arm.h"
 
@@ -205,6 +207,42 @@ TEST(MotionSources, EStopDuringAPathStopsItForGoodAndTheFeedWhereItIs) {
   f.run(2000);
   EXPECT_EQ(f.snap().path.phase, planning::PathPhase::kDone);
   EXPECT_EQ(f.snap().path.feed_ref_m, 0.0);
+  EXPECT_LT(f.snap().feed_m, 0.002);
+}
+
+// The virtual fixture in the loop (issue 16): a path fed into a ball on the feed axis is held at
+// the margin, the path pauses (nothing runs on ahead of the arm), and Reverse out backs away.
+TEST(MotionSources, AtTheFixturesMarginAPathPausesAndReverseOutBacksAway) {
+  Loop f;
+  const env::Environment ball = env::test::oneBall({2.35, 0, 0}, 0.05);  // its surface 0.30 m ahead of the tip at 2.0 m
+  env::Clearance clearance(ball, f.arm);
+  env::Fixture fixture(clearance, env::FixtureSettings{.margin_m = 0.02});
+  f.cycle.setFixture(&fixture);
+  f.loop.setEnvironment(&clearance, &fixture);
+  planning::FeedSettings feed;
+  feed.speed_m_s = 0.05;
+  f.loop.setPath(std::make_unique<planning::PathExecution>(f.arm, planning::straightPath(0.5, planning::straightTipX(f.arm)), feed));
+  f.run(100);
+  EXPECT_NEAR(f.snap().clearance.now.distance_m, 0.35 - 0.05 - 0.04, 0.002);
+  f.loop.post(Command::of(K::kPathStart));
+  int cycles = 0;
+  while (!f.snap().clearance.fixture_holding && cycles < 3000) {
+    f.run(1);
+    ++cycles;
+  }
+  ASSERT_TRUE(f.snap().clearance.fixture_holding) << "feed " << f.snap().feed_m;
+  EXPECT_EQ(f.snap().clearance.fixture_stops, 1u);
+  EXPECT_EQ(f.snap().state, State::kRunning);  // held under control, not stopped
+  f.run(200);  // the path's feed reference brakes to rest
+  EXPECT_EQ(f.snap().path.phase, planning::PathPhase::kPaused);
+  EXPECT_GE(f.snap().clearance.now.distance_m, 0.02);  // the measured body, outside the margin
+  EXPECT_LT(f.snap().clearance.now.distance_m, 0.02 + 0.003 + 0.002);
+  EXPECT_EQ(std::string(f.snap().clearance.fixture_text.data()).rfind("link 12 would come within", 0), 0u);
+  // Backing out is admitted: the path retraces to its start.
+  f.loop.post(Command::of(K::kPathReverse));
+  f.run(1500);
+  EXPECT_EQ(f.snap().path.phase, planning::PathPhase::kDone);
+  EXPECT_FALSE(f.snap().clearance.fixture_holding);
   EXPECT_LT(f.snap().feed_m, 0.002);
 }
 

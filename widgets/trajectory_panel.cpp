@@ -1,5 +1,8 @@
 #include "widgets/trajectory_panel.h"
 
+#include "core/env/fixture.h"
+#include "core/env/path_clearance.h"
+
 #include <QComboBox>
 #include <QEvent>
 #include <QDoubleSpinBox>
@@ -293,6 +296,12 @@ bool TrajectoryPanel::check() {
       m_feed_begin = run->feedBegin();
       m_feed_end = run->feedEnd();
       m_first_pose = run->firstPose();
+      if (m_clearance) {
+        const auto issue = env::checkPathClearance(run->planner(), m_feed_begin, m_feed_end, *m_clearance, m_env->margin_m,
+                                                   env::FixtureSettings{}.tracking_m);
+        if (issue)
+          throw std::runtime_error("its body enters the margin of " + m_env->name + " at " + issue->message);
+      }
       QString text = tr("Path of %1 mm checked: the tip traces it over %2 mm of feed.")
                          .arg(run->path().length() * 1000.0, 0, 'f', 0)
                          .arg((m_feed_end - m_feed_begin) * 1000.0, 0, 'f', 0);
@@ -324,6 +333,11 @@ bool TrajectoryPanel::check() {
 }
 
 std::unique_ptr<planning::PathExecution> TrajectoryPanel::takePrepared() { return std::move(m_prepared); }
+
+void TrajectoryPanel::setEnvironment(std::shared_ptr<const env::Environment> environment) {
+  m_env = std::move(environment);
+  m_clearance = m_env ? std::make_unique<env::Clearance>(*m_env, m_model) : nullptr;
+}
 
 void TrajectoryPanel::updatePreview() {
   if (!m_preview) return;

@@ -68,6 +68,10 @@ class TrajectoryPanel : public QWidget {
   /// The planned angles at the start of the checked path (the "move to start" target).
   const Eigen::VectorXd& firstPose() const { return m_first_pose; }
 
+  /// The place the arm works in: a checked path whose body would come within its margin (and the
+  /// fixture's tracking allowance) is refused, naming where, the part and the solid. Null: none.
+  void setEnvironment(std::shared_ptr<const env::Environment> environment);
+
  signals:
   /// A checked path is ready (takePrepared()); the owner hands it to the session.
   void pathPrepared();
@@ -105,6 +109,8 @@ class TrajectoryPanel : public QWidget {
   QProgressBar* m_progress = nullptr;
   QLabel *m_status = nullptr, *m_deviation = nullptr, *m_arc = nullptr;
   std::unique_ptr<planning::PathExecution> m_prepared;   // checked, not yet handed over
+  std::shared_ptr<const env::Environment> m_env;
+  std::unique_ptr<env::Clearance> m_clearance;           // of m_env, for the check
   std::unique_ptr<planning::TipFollowingPlanner> m_preview;  // the checked path's planner
   double m_feed_begin = 0, m_feed_end = 0;
   Eigen::VectorXd m_first_pose;

@@ -51,6 +51,8 @@ MainWindow::MainWindow(runtime::Session& session, ArmConnection* connection, QWi
   m_steps = new widgets::StepReadoutWidget(arm);
   m_sensors = new widgets::SensorConsistencyWidget(arm);
   m_trajectory = new widgets::TrajectoryPanel(arm);
+  m_trajectory->setEnvironment(session.environment());
+  connect(&session, &runtime::Session::environmentChanged, m_trajectory, [this, &session] { m_trajectory->setEnvironment(session.environment()); });
   m_steering = new widgets::SteeringPanel(arm);
   if (m_connection) m_connection_dialog = new widgets::ConnectionDialog(m_connection->busNames(), m_connection->plugins(), this);
   buildDocks();

@@ -15,6 +15,7 @@
 #include "tests/support/qt_wait.h"
 #include "tests/support/test_arm.h"
 #include "widgets/event_log_widget.h"
+#include "widgets/trajectory_panel.h"
 
 namespace cdhm::console {
 namespace {
@@ -56,6 +57,33 @@ TEST(ConsoleEnvironment, TheFixtureHoldsAJointTargetAtThePostsMarginAndLetsTheAr
   c.session.setTargets(targets);
   ASSERT_TRUE(waitFor([&] { return !c.snap().clearance.fixture_holding && c.snap().angles_rad[0] < 1 * std::numbers::pi / 180; }, 15));
   EXPECT_GT(c.snap().clearance.now.distance_m, 0.1);
+}
+
+TEST(ConsoleEnvironment, TheTrajectoryPanelRefusesAPathIntoASolidNamingWhereThePartAndTheSolid) {
+  auto env = std::make_shared<env::Environment>(env::loadEnvironment(test::resourcePath("environments/cluttered-cell.json")));
+  env->name = "cell";
+  test::ConsoleWindow c(test::defaultArm(), sim::simulatedArmFactory(env));
+  c.session.setEnvironment(env);
+  widgets::TrajectoryPanel* panel = c.window.trajectoryPanel();
+  // Straight on from the tip for 0.5 m: clear of every solid of the cell, so checked and taken.
+  planning::PathSpec into;
+  for (int k = 0; k <= 25; ++k) into.waypoints_m.emplace_back(2.0 + 0.02 * k, 0, 0);
+  EXPECT_TRUE(panel->loadSpec(into)) << panel->statusText().toStdString();
+  // With a post planted in its way, the same path is refused before motion.
+  auto planted = std::make_shared<env::Environment>(*env);
+  env::Solid post;
+  post.name = "planted post";
+  post.shape = env::Solid::Shape::kCylinder;
+  post.from_m = {2.4, 0, -0.3};
+  post.to_m = {2.4, 0, 0.3};
+  post.radius_m = 0.05;
+  planted->solids.push_back(post);
+  c.session.setEnvironment(planted);
+  EXPECT_FALSE(panel->loadSpec(into));
+  const QString status = panel->statusText();
+  EXPECT_TRUE(status.contains("link 12 comes within")) << status.toStdString();
+  EXPECT_TRUE(status.contains("of planted post")) << status.toStdString();
+  EXPECT_TRUE(status.contains("s = 0.")) << status.toStdString();
 }
 
 }  // namespace

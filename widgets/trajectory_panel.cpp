@@ -299,8 +299,7 @@ bool TrajectoryPanel::check() {
       if (m_clearance) {
         const auto issue = env::checkPathClearance(run->planner(), m_feed_begin, m_feed_end, *m_clearance, m_env->margin_m,
                                                    env::FixtureSettings{}.tracking_m);
-        if (issue)
-          throw std::runtime_error("its body enters the margin of " + m_env->name + " at " + issue->message);
+        if (issue) throw std::runtime_error(issue->message);
       }
       QString text = tr("Path of %1 mm checked: the tip traces it over %2 mm of feed.")
                          .arg(run->path().length() * 1000.0, 0, 'f', 0)

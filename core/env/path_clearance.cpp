@@ -24,9 +24,11 @@ std::optional<PathClearanceIssue> checkPathClearance(const planning::TipFollowin
     issue.feed_m = feed;
     issue.s_m = plan.tip_s_m;
     issue.clearance = out;
-    char text[240];
-    std::snprintf(text, sizeof text, "s = %.3f m (feed %.3f m): %s comes within %.1f mm of %s (margin %.0f mm + %.0f mm for tracking)",
-                  plan.tip_s_m, feed, partName(clearance.arm(), out.part).c_str(), out.distance_m * 1e3,
+    char text[320];
+    std::snprintf(text, sizeof text,
+                  "its body enters the margin of %s at s = %.3f m (feed %.3f m): %s comes within %.1f mm of %s "
+                  "(margin %.0f mm + %.0f mm for tracking)",
+                  clearance.environment().name.c_str(), plan.tip_s_m, feed, partName(clearance.arm(), out.part).c_str(), out.distance_m * 1e3,
                   clearance.environment().solids[static_cast<std::size_t>(out.solid)].name.c_str(), margin_m * 1e3,
                   tracking_m * 1e3);
     issue.message = text;

@@ -16,7 +16,8 @@ struct PathClearanceIssue {
   double feed_m = 0;  ///< the feed at which it does
   double s_m = 0;     ///< the tip's arc length on the path there
   ClearanceResult clearance;
-  std::string message;  ///< "s = 0.412 m (feed 0.210 m): link 7 comes within 12.3 mm of left post (margin 20 mm + 3 mm for tracking)"
+  std::string message;  ///< "its body enters the margin of cell at s = 0.412 m (feed 0.210 m): link 7 comes within 12.3 mm
+                        ///< of left post (margin 20 mm + 3 mm for tracking)"
 };
 
 /// Plans the body at every feed from `feed_begin_m` to `feed_end_m` in steps of `step_m` (both

@@ -22,7 +22,7 @@ void ClearanceRun::checkPath(const planning::PathExecution& exec) {
   if (!m_use_fixture) return;
   const auto issue = env::checkPathClearance(exec.planner(), exec.feedBegin(), exec.feedEnd(), m_clearance, m_env.margin_m,
                                              m_fixture.settings().tracking_m);
-  if (issue) throw io::InputError(m_source, "path", "its body enters the margin of " + m_env.name + " at " + issue->message);
+  if (issue) throw io::InputError(m_source, "path", issue->message);
 }
 
 void ClearanceRun::add(double t_s, const model::ArmPose& pose, const hw::ArmTruth* truth) {

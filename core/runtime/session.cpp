@@ -33,7 +33,7 @@ void Session::replaceArm(const hw::ArmFactory& make_arm) {
   m_told_sequence_ends = m_told_stale = m_told_refused = 0;
   m_told_steer_stops = m_told_steer_clamps = m_told_steer_refusals = m_told_steer_ends = 0;
   m_told_steering = m_told_steer_timeout = false;
-  m_told_fixture_stops = 0;
+  m_told_fixture_stops = m_fixture ? m_fixture->stops() : 0;  // the fixture outlives the arm: told already
   attachEnvironment();
 }
 

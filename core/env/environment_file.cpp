@@ -10,6 +10,7 @@
 #include <set>
 
 #include "core/io/json_reader.h"
+#include "core/model/tip_camera.h"
 
 namespace cdhm::env {
 namespace {
@@ -69,7 +70,7 @@ void readMesh(const io::JsonReader& r, const std::string& env_file, Solid& s) {
     if (p.has("xyz_m")) xyz = vec3(p, "xyz_m");
     if (p.has("rpy_deg")) {
       const std::vector<double> a = p.numbers("rpy_deg", 3);
-      rot = rotationFromRpyDeg(a[0], a[1], a[2]);
+      rot = model::rotationFromRpyDeg(a[0], a[1], a[2]);
     }
     p.finish();
   }
@@ -114,7 +115,7 @@ void readShape(const io::JsonReader& r, const std::string& file, Solid& s) {
       s.size_m = {size[0], size[1], size[2]};
       if (r.has("rpy_deg")) {
         const std::vector<double> a = r.numbers("rpy_deg", 3);
-        s.rotation = rotationFromRpyDeg(a[0], a[1], a[2]);
+        s.rotation = model::rotationFromRpyDeg(a[0], a[1], a[2]);
       }
       break;
     }
@@ -204,13 +205,6 @@ Environment parse(const std::string& file, const QJsonObject& json) {
 }
 
 }  // namespace
-
-Eigen::Matrix3d rotationFromRpyDeg(double roll_deg, double pitch_deg, double yaw_deg) {
-  return (Eigen::AngleAxisd(yaw_deg * kDegToRad, Eigen::Vector3d::UnitZ()) *
-          Eigen::AngleAxisd(pitch_deg * kDegToRad, Eigen::Vector3d::UnitY()) *
-          Eigen::AngleAxisd(roll_deg * kDegToRad, Eigen::Vector3d::UnitX()))
-      .toRotationMatrix();
-}
 
 Environment loadEnvironment(const std::string& path) { return parse(path, io::readJsonObjectFile(path)); }
 

@@ -19,7 +19,5 @@ Environment loadEnvironment(const std::string& path);
 /// what mesh files are relative to (meshes are still read from disk).
 Environment loadEnvironmentFromBytes(const std::string& name, std::string_view bytes);
 
-/// Rotation of a pose's rpy_deg = [roll, pitch, yaw] (URDF's convention: Rz(yaw)·Ry(pitch)·Rx(roll)).
-Eigen::Matrix3d rotationFromRpyDeg(double roll_deg, double pitch_deg, double yaw_deg);
 
 }  // namespace cdhm::env

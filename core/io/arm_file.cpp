@@ -7,6 +7,7 @@
 
 #include "core/io/calibration_file.h"
 #include "core/io/json_reader.h"
+#include "core/model/tip_camera.h"
 #include "core/model/units.h"
 
 #ifndef CDHM_RESOURCE_DIR
@@ -186,6 +187,22 @@ void readDriveSettings(const JsonReader& d, can::DriveSettings& drive) {
   readRange(d, "cable_software_limits_m", drive.cable_software_limit_min_m,
             drive.cable_software_limit_max_m);
   d.finish();
+}
+
+// `camera` (optional): the tip camera in the end effector's frame (docs/tip-camera.md).
+void readCamera(const JsonReader& r, model::TipCamera& c) {
+  if (r.has("position_m")) {
+    const auto p = r.numbers("position_m", 3);
+    c.position_m = Eigen::Vector3d(p[0], p[1], p[2]);
+  }
+  if (r.has("rpy_deg")) {
+    const auto a = r.numbers("rpy_deg", 3);
+    c.rotation = model::rotationFromRpyDeg(a[0], a[1], a[2]);
+  }
+  c.fov_deg = r.number("fov_deg", c.fov_deg);
+  c.near_m = r.number("near_m", c.near_m);
+  c.upright = r.boolean("upright", c.upright);
+  r.finish();
 }
 
 // The `can` section. Per-entry checks that need the entry's own field path are done here; the
@@ -369,6 +386,7 @@ model::ArmModel loadArm(const std::string& path, const QJsonObject& json,
     readSimParams(s, m.sim, true);
     s.finish();
   }
+  if (root.has("camera")) readCamera(root.object("camera"), m.camera);
   std::optional<can::BusMap> bus;
   if (root.has("can")) {
     bus = readCan(root.object("can"), m.geometry.joints);

@@ -2,6 +2,7 @@ add_library(cdhm_model
   arm_model.cpp
   kinematics.cpp
   tip_jacobian.cpp
+  tip_camera.cpp
 )
 add_library(cdhm::model ALIAS cdhm_model)
 target_include_directories(cdhm_model PUBLIC ${PROJECT_SOURCE_DIR})

@@ -113,6 +113,11 @@ std::vector<ModelError> validate(const ArmModel& m) {
     c.fail("geometry.hole_radius_m", "holes at " + Checker::str(g.hole_radius_m) +
                                          " m lie outside the disk (links.tube_outer_radius_m = " +
                                          Checker::str(m.links.tube_outer_radius_m) + " m)");
+  // the tip camera
+  c.range("camera.fov_deg", m.camera.fov_deg, 10.0, 170.0);
+  c.range("camera.near_m", m.camera.near_m, 1e-4, 0.5);
+  if (!(m.camera.position_m.allFinite() && m.camera.position_m.norm() <= 1.0))
+    c.fail("camera.position_m", "must be finite and within 1 m of the tip");
   // cables
   c.positive("cables.ea_N", m.cable.ea_N);
   c.nonNegative("cables.routing_length_m", m.cable.routing_length_m);

@@ -191,6 +191,17 @@ void forEachField(Params& p, F&& f) {
   f(ControllerField{"fb_filter_time_s", "fb_filter_time_s", 1.0, false, nullptr, nullptr, 0, true}, p.fb_filter_time_s);
 }
 
+/// The tip camera of an arm file. Its own frame: it looks along +x, +z is the image's up (+y is
+/// the image's left), as the links' frames (kinematics.md). Without a `camera` section: at the tip,
+/// looking along the last link, 70° across, kept upright.
+struct TipCamera {
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();     ///< in the end effector's frame, from the tip
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();   ///< camera frame → end effector frame
+  double fov_deg = 70.0;      ///< vertical field of view
+  double near_m = 0.005;      ///< nothing nearer is drawn (the lens)
+  bool upright = true;        ///< undo the tip's roll by default (the console may turn it off)
+};
+
 /// The simulated arm (arm file section `sim`).
 struct SimParams {
   double timestep_s = 0;
@@ -212,6 +223,7 @@ struct ArmModel {
   FeedParams feed;
   ControllerParams controller;
   SimParams sim;
+  TipCamera camera;  ///< section `camera` (optional)
 
   // Derived by finalize(); constant afterwards.
   Eigen::Matrix3Xd hole_offset_m;   ///< d_j = r·(0, −sin φ_j, cos φ_j), one column per cable

@@ -390,6 +390,36 @@ TEST_F(BusMapFileTest, TheDriveTypeItsRatingsTheDriveModeAndTheFeedsHoming) {
   EXPECT_EQ(g.bus_map->drive_mode, can::DriveMode::kInterpolated);
 }
 
+TEST_F(ArmFileTest, ReadsTheTipCameraAndRefusesABadOne) {
+  const model::ArmModel arm = loadArmFile(test::resourcePath("arms/sjtu-cdhm12.json"));
+  EXPECT_DOUBLE_EQ(arm.camera.fov_deg, 70.0);
+  EXPECT_TRUE(arm.camera.upright);
+  QJsonObject o = defaultJson();
+  edit(o, "camera.position_m", QJsonArray{0.01, 0, 0.02});
+  edit(o, "camera.rpy_deg", QJsonArray{0, 0, 90});
+  edit(o, "camera.fov_deg", 50);
+  edit(o, "camera.upright", false);
+  const model::ArmModel moved = loadArmFile(write(o));
+  EXPECT_TRUE(moved.camera.position_m.isApprox(Eigen::Vector3d(0.01, 0, 0.02)));
+  EXPECT_TRUE((moved.camera.rotation * Eigen::Vector3d::UnitX()).isApprox(Eigen::Vector3d::UnitY(), 1e-12));  // yaw 90°: looks to +y
+  EXPECT_DOUBLE_EQ(moved.camera.fov_deg, 50.0);
+  EXPECT_FALSE(moved.camera.upright);
+  // Without the section: at the tip, looking along the last link, 70°, upright.
+  QJsonObject none = defaultJson();
+  none.remove("camera");
+  const model::ArmModel plain = loadArmFile(write(none));
+  EXPECT_TRUE(plain.camera.position_m.isZero());
+  EXPECT_TRUE(plain.camera.rotation.isIdentity());
+  EXPECT_DOUBLE_EQ(plain.camera.fov_deg, 70.0);
+  expectEditRefused("camera.fov_deg", 200, "camera.fov_deg", "must be in [10, 170]");
+  expectEditRefused("camera.fov_deg", 0, "camera.fov_deg", "must be in [10, 170]");
+  expectEditRefused("camera.near_m", -1, "camera.near_m", "must be in");
+  expectEditRefused("camera.position_m", QJsonArray{5, 0, 0}, "camera.position_m", "within 1 m of the tip");
+  expectEditRefused("camera.rpy_deg", QJsonArray{0, 0}, "camera.rpy_deg", "must have 3 numbers");
+  expectEditRefused("camera.upright", "yes", "camera.upright", "must be");
+  expectEditRefused("camera.zoom", 2, "camera.zoom", "is not a known field");
+}
+
 TEST_F(ArmFileTest, RefusesABadFeedHoming) {
   expectEditRefused("feed.homing.method", "magnet", "feed.homing.method", "unknown homing method \"magnet\"");
   expectEditRefused("feed.homing.offset_m", 2.0, "feed.homing.offset_m", "must be > 0 and inside the travel");

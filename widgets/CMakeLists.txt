@@ -22,6 +22,9 @@ add_library(cdhm_widgets
   calibration_wizard_sensors.cpp
   calibration_wizard_save.cpp
   sensor_consistency_widget.cpp
+  tip_camera_renderer.cpp
+  tip_camera_widget.cpp
+  camera_feed.cpp
 )
 add_library(cdhm::widgets ALIAS cdhm_widgets)
 target_link_libraries(cdhm_widgets PUBLIC cdhm::runtime Qt6::Widgets Qt6::OpenGL Qt6::OpenGLWidgets Qt6::Charts)
@@ -33,5 +36,9 @@ target_link_libraries(cdhm_widgets PRIVATE SDL2::SDL2)
 # test checks).
 find_package(Qt6 6.4 REQUIRED COMPONENTS Concurrent)
 target_link_libraries(cdhm_widgets PUBLIC cdhm::calibration Qt6::Concurrent)
+# A real tip camera (camera_feed.h): Qt Multimedia, its GStreamer backend on Debian.
+find_package(Qt6 6.4 REQUIRED COMPONENTS Multimedia)
+target_link_libraries(cdhm_widgets PUBLIC Qt6::Multimedia)
 qt_add_resources(cdhm_widgets shaders PREFIX "/" BASE ${PROJECT_SOURCE_DIR}/resources
-  FILES ${PROJECT_SOURCE_DIR}/resources/shaders/arm.vert ${PROJECT_SOURCE_DIR}/resources/shaders/arm.frag)
+  FILES ${PROJECT_SOURCE_DIR}/resources/shaders/arm.vert ${PROJECT_SOURCE_DIR}/resources/shaders/arm.frag
+        ${PROJECT_SOURCE_DIR}/resources/shaders/camera.vert ${PROJECT_SOURCE_DIR}/resources/shaders/camera.frag)

@@ -9,11 +9,11 @@ namespace cdhm::widgets {
 namespace {
 constexpr int kTubeSides = 12;
 constexpr size_t kTrailPoints = 600;
+}  // namespace
 
 SceneVertex vertex(const Eigen::Vector3d& p, const QColor& c) {
   return {float(p.x()), float(p.y()), float(p.z()), float(c.redF()), float(c.greenF()), float(c.blueF()), float(c.alphaF())};
 }
-}  // namespace
 
 QColor elongationColor(double eps_m, double eps_desired_m, double band_m) {
   // −1 (slack end of the band) … 0 (ε_d) … +1 (over-stretched end), clamped.
@@ -32,27 +32,35 @@ QColor clearanceColor(double clearance_m, double margin_m, const QColor& base) {
   return x < 0.25 ? mix(red, orange, x / 0.25) : mix(orange, base, (x - 0.25) / 0.75);
 }
 
-void ArmScene::setEnvironment(std::shared_ptr<const env::Environment> environment) {
-  m_env = std::move(environment);
-  m_env_triangles.clear();
-  m_env_bounds.setEmpty();
-  if (!m_env) return;
-  const QColor colours[] = {QColor(120, 170, 190, 80), QColor(170, 150, 120, 80), QColor(140, 170, 130, 80)};
-  for (std::size_t k = 0; k < m_env->solids.size(); ++k) {
-    const env::TriangleMesh mesh = env::tessellate(m_env->solids[k], 32);
+std::vector<SceneVertex> environmentTriangles(const env::Environment& environment, EnvironmentLook look, Eigen::AlignedBox3d* bounds) {
+  std::vector<SceneVertex> out;
+  const QColor colours[] = {QColor(120, 170, 190), QColor(170, 150, 120), QColor(140, 170, 130)};
+  const bool view = look == EnvironmentLook::kTranslucentShaded;
+  for (std::size_t k = 0; k < environment.solids.size(); ++k) {
+    const env::TriangleMesh mesh = env::tessellate(environment.solids[k], 32);
     const QColor c = colours[k % 3];
     for (const Eigen::Vector3i& t : mesh.triangles) {
       const Eigen::Vector3d& a = mesh.vertices[t[0]];
       const Eigen::Vector3d& b = mesh.vertices[t[1]];
       const Eigen::Vector3d& d = mesh.vertices[t[2]];
       const Eigen::Vector3d n = (b - a).cross(d - a).normalized();
-      // Lit by a light above and behind the viewer, both sides alike (the inside of a pipe shows).
-      const float shade = float(0.55 + 0.45 * std::abs(n.dot(Eigen::Vector3d(0.3, -0.4, 0.86))));
-      const QColor sc = QColor::fromRgbF(float(c.redF()) * shade, float(c.greenF()) * shade, float(c.blueF()) * shade, float(c.alphaF()));
-      for (const Eigen::Vector3d* p : {&a, &b, &d}) m_env_triangles.push_back(vertex(*p, sc));
+      // In the view: lit by a light above and behind the viewer, both sides alike (the inside of a
+      // pipe shows). For the camera its shader lights the facets from the lens.
+      const float shade = view ? float(0.55 + 0.45 * std::abs(n.dot(Eigen::Vector3d(0.3, -0.4, 0.86)))) : 1.0f;
+      const QColor sc = QColor::fromRgbF(float(c.redF()) * shade, float(c.greenF()) * shade, float(c.blueF()) * shade, view ? 80 / 255.0f : 1.0f);
+      for (const Eigen::Vector3d* p : {&a, &b, &d}) out.push_back(vertex(*p, sc));
     }
-    for (const Eigen::Vector3d& v : mesh.vertices) m_env_bounds.extend(v);
+    if (bounds)
+      for (const Eigen::Vector3d& v : mesh.vertices) bounds->extend(v);
   }
+  return out;
+}
+
+void ArmScene::setEnvironment(std::shared_ptr<const env::Environment> environment) {
+  m_env = std::move(environment);
+  m_env_triangles.clear();
+  m_env_bounds.setEmpty();
+  if (m_env) m_env_triangles = environmentTriangles(*m_env, EnvironmentLook::kTranslucentShaded, &m_env_bounds);
 }
 
 ArmScene::ArmScene(const model::ArmModel& model) : m_arm(model) {

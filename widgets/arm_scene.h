@@ -21,6 +21,17 @@ struct SceneVertex {
   float x, y, z, r, g, b, a;
 };
 
+/// One vertex at `p` in colour `c`.
+SceneVertex vertex(const Eigen::Vector3d& p, const QColor& c);
+
+/// How the environment's solids look: translucent with a fixed light baked into each facet (the 3D
+/// view), or opaque and unlit for a shader that lights them (the tip camera).
+enum class EnvironmentLook { kTranslucentShaded, kOpaque };
+/// The solids' triangles, one colour per solid (three alternate); `bounds` (if given) is extended
+/// by their vertices.
+std::vector<SceneVertex> environmentTriangles(const env::Environment& environment, EnvironmentLook look,
+                                              Eigen::AlignedBox3d* bounds = nullptr);
+
 /// Colour of a cable for its elongation against the safe band: slack (blue) → ok (green) →
 /// over-stretched (red), with `band_m` the half-width of the safe band.
 QColor elongationColor(double eps_m, double eps_desired_m, double band_m);

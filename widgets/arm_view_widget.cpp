@@ -283,15 +283,20 @@ void ArmViewWidget::setEnvironment(std::shared_ptr<const env::Environment> envir
 
 QString ArmViewWidget::clearanceText() const { return m_clearance_label->isVisible() ? m_clearance_label->text() : QString(); }
 
-void ArmViewWidget::showClearance(const runtime::ArmSnapshot& s) {
-  const runtime::ArmSnapshot::ClearanceState& c = s.clearance;
-  if (!c.valid || !m_scene.environment() || c.now.solid < 0) return;
-  const int part = c.now.part, joints = m_scene.jointCenters().size() > 0 ? int(m_scene.jointCenters().size()) : 0;
+QString ArmViewWidget::clearanceCaption(const runtime::ArmSnapshot::ClearanceState& c, const env::Environment* environment, int joints) {
+  if (!c.valid || !environment || c.now.solid < 0 || std::size_t(c.now.solid) >= environment->solids.size()) return {};
+  const int part = c.now.part;
   const QString who = part == 0 ? tr("base") : part <= joints ? tr("link %1").arg(part) : tr("end effector");
-  const QString solid = QString::fromStdString(m_scene.environment()->solids[std::size_t(c.now.solid)].name);
+  const QString solid = QString::fromStdString(environment->solids[std::size_t(c.now.solid)].name);
   QString text = tr("Clearance %1 mm: %2 to %3").arg(c.now.distance_m * 1e3, 0, 'f', 1).arg(who, solid);
   if (c.fixture_holding) text += tr(" (held by the virtual fixture)");
-  if (text == m_clearance_label->text()) return;
+  return text;
+}
+
+void ArmViewWidget::showClearance(const runtime::ArmSnapshot& s) {
+  const runtime::ArmSnapshot::ClearanceState& c = s.clearance;
+  const QString text = clearanceCaption(c, m_scene.environment(), int(m_scene.jointCenters().size()));
+  if (text.isEmpty() || text == m_clearance_label->text()) return;
   m_clearance_label->setText(text);
   const QColor colour = clearanceColor(c.now.distance_m, c.margin_m, palette().color(QPalette::WindowText));
   m_clearance_label->setStyleSheet(QString("color: %1; font-weight: %2").arg(colour.name(), c.now.distance_m <= c.margin_m + 0.01 ? "bold" : "normal"));

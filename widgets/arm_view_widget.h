@@ -85,6 +85,10 @@ class ArmViewWidget : public QWidget, protected QOpenGLFunctions_3_3_Core {
   void setEnvironment(std::shared_ptr<const env::Environment> environment);
   /// "clearance 38.1 mm: link 12 – elbow" above the view (empty without an environment).
   QString clearanceText() const;
+  /// "Clearance 38.1 mm: link 12 to elbow (held by the virtual fixture)", translated; empty
+  /// without a valid clearance (the view's label and the tip camera's overlay).
+  static QString clearanceCaption(const cdhm::runtime::ArmSnapshot::ClearanceState& clearance, const env::Environment* environment,
+                                  int joints);
   int selectedJoint() const { return m_selected; }
 
  public slots:

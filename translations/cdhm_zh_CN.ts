@@ -124,6 +124,21 @@
     </message>
 </context>
 <context>
+    <name>QObject</name>
+    <message>
+        <source>Tip camera unavailable: no offscreen OpenGL context could be made.</source>
+        <translation>尖端相机不可用：无法创建离屏 OpenGL 上下文。</translation>
+    </message>
+    <message>
+        <source>Tip camera unavailable: OpenGL 3.3 core is needed.</source>
+        <translation>尖端相机不可用：需要 OpenGL 3.3 核心模式。</translation>
+    </message>
+    <message>
+        <source>Tip camera unavailable: its shaders did not build (%1).</source>
+        <translation>尖端相机不可用：着色器编译失败（%1）。</translation>
+    </message>
+</context>
+<context>
     <name>cdhm::console::ArmConnection</name>
     <message>
         <source>The arm file has no can section (the buses, drives and boards): this arm runs simulated only.</source>
@@ -364,6 +379,18 @@ Bus load: %2</source>
     <message>
         <source>Steering</source>
         <translation>实时操控</translation>
+    </message>
+    <message>
+        <source>Tip camera: %1 snapshots in the recording</source>
+        <translation>尖端相机：记录中有 %1 张快照</translation>
+    </message>
+    <message>
+        <source>Tip camera snapshots not recorded: %1</source>
+        <translation>尖端相机快照未记录：%1</translation>
+    </message>
+    <message>
+        <source>Tip camera</source>
+        <translation>尖端相机</translation>
     </message>
 </context>
 <context>
@@ -1050,6 +1077,29 @@ Motor %9 mm</source>
     <message>
         <source>Close</source>
         <translation>关闭</translation>
+    </message>
+</context>
+<context>
+    <name>cdhm::widgets::CameraFeed</name>
+    <message>
+        <source>file %1</source>
+        <translation>文件 %1</translation>
+    </message>
+    <message>
+        <source>camera %1: %2</source>
+        <translation>相机 %1：%2</translation>
+    </message>
+    <message>
+        <source>--camera: &quot;%1&quot; is neither a file nor a camera here (cameras found: %2)</source>
+        <translation>--camera：“%1”既不是文件也不是本机的相机（找到的相机：%2）</translation>
+    </message>
+    <message>
+        <source>none</source>
+        <translation>无</translation>
+    </message>
+    <message>
+        <source>camera %1 (%2)</source>
+        <translation>相机 %1（%2）</translation>
     </message>
 </context>
 <context>
@@ -2019,6 +2069,61 @@ Motor %9 mm</source>
     </message>
 </context>
 <context>
+    <name>cdhm::widgets::TipCameraWidget</name>
+    <message>
+        <source>Keep upright</source>
+        <translation>保持正立</translation>
+    </message>
+    <message>
+        <source>Undo the tip&apos;s roll so that up in the image is up in the world</source>
+        <translation>抵消尖端的滚转，使图像的上方即世界的上方</translation>
+    </message>
+    <message>
+        <source>Simulated camera (rendered from the tip)</source>
+        <translation>仿真相机（从尖端渲染）</translation>
+    </message>
+    <message>
+        <source>Feed %1 mm</source>
+        <translation>进给 %1 mm</translation>
+    </message>
+    <message>
+        <source>Heading %1° yaw, %2° pitch</source>
+        <translation>朝向：偏航 %1°，俯仰 %2°</translation>
+    </message>
+    <message>
+        <source>Roll %1° undone</source>
+        <translation>滚转 %1° 已抵消</translation>
+    </message>
+    <message>
+        <source>Looking vertically: the roll cannot be undone</source>
+        <translation>竖直观察：无法抵消滚转</translation>
+    </message>
+    <message>
+        <source>Roll %1° (the image rolls with the tip)</source>
+        <translation>滚转 %1°（图像随尖端滚转）</translation>
+    </message>
+    <message>
+        <source>Waiting for %1…</source>
+        <translation>正在等待 %1…</translation>
+    </message>
+    <message>
+        <source>No environment: the simulated camera has nothing to see (cdhm-console --environment FILE, or --camera SOURCE for a real one)</source>
+        <translation>没有环境：仿真相机无物可见（cdhm-console --environment FILE，或用 --camera SOURCE 接真实相机）</translation>
+    </message>
+    <message>
+        <source>No image yet</source>
+        <translation>尚无图像</translation>
+    </message>
+    <message>
+        <source>%1/camera: cannot be created</source>
+        <translation>%1/camera：无法创建</translation>
+    </message>
+    <message>
+        <source>%1: %2</source>
+        <translation>%1：%2</translation>
+    </message>
+</context>
+<context>
     <name>cdhm::widgets::TrajectoryPanel</name>
     <message>
         <source>Load path</source>
@@ -2290,6 +2395,10 @@ Motor %9 mm</source>
     <message>
         <source>Path preset (%1) or path file (*.json, *.csv) to load in the trajectory panel; with --run or --screenshot it is traced once the arm runs.</source>
         <translation>要载入轨迹面板的路径预设（%1）或路径文件（*.json、*.csv）；配合 --run 或 --screenshot，机械臂运行后即跟踪该路径。</translation>
+    </message>
+    <message>
+        <source>The tip camera&apos;s image from SOURCE instead of the simulated one: a camera (its id, e.g. /dev/video0, its name, or default) or a video file or stream URL (docs/tip-camera.md).</source>
+        <translation>尖端相机图像取自 SOURCE 而非仿真：相机（其 id，如 /dev/video0，其名称，或 default）或视频文件、流 URL（docs/tip-camera.md）。</translation>
     </message>
 </context>
 </TS>

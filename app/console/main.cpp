@@ -2,7 +2,7 @@
 // or on a CAN arm (--can PLUGIN[:IFACES], the syntax of `cdhm run --hardware`).
 //
 //   cdhm-console [--sim | --can PLUGIN[:IFACES] [--connect-timeout S] [--can-log FILE] [--home-feed]] [--arm FILE]
-//                [--lang en|zh_CN] [--record DIR] [--demo]
+//                [--environment FILE] [--camera SOURCE] [--lang en|zh_CN] [--record DIR] [--demo]
 //                [--screenshot FILE [--after-s S] [--preset NAME] [--path NAME]]
 
 #include <QApplication>
@@ -18,6 +18,8 @@
 #include "core/can/can_arm_factory.h"
 #include "core/hw/realtime.h"
 #include "core/env/environment_file.h"
+#include "widgets/camera_feed.h"
+#include "widgets/tip_camera_widget.h"
 #include "core/io/arm_file.h"
 #include "core/io/json_reader.h"
 #include "core/planning/path_presets.h"
@@ -45,6 +47,7 @@ void addOptions(QCommandLineParser& parser) {
   parser.addOption({"can-log", QApplication::translate("main", "With --can: write every CAN frame sent and received to FILE, in candump format."), "FILE"});
   parser.addOption({"home-feed", QApplication::translate("main", "With --can: home the feed at connect if it has not been homed since power-on (it retracts to its stop); without it such a connect is refused.")});
   parser.addOption({"environment", QApplication::translate("main", "The place the arm works in (docs/environments.md): drawn in the 3D view, clearance every cycle, the virtual fixture keeps the margin; the simulated arm touches its solids."), "FILE"});
+  parser.addOption({"camera", QApplication::translate("main", "The tip camera's image from SOURCE instead of the simulated one: a camera (its id, e.g. /dev/video0, its name, or default) or a video file or stream URL (docs/tip-camera.md)."), "SOURCE"});
   parser.addOption({"lang", QApplication::translate("main", "Language: en or zh_CN (default: the system's, or the last chosen)."), "LANG"});
   parser.addOption({"record", QApplication::translate("main", "Record the session to DIR (telemetry, events, header)."), "DIR"});
   parser.addOption({"demo", QApplication::translate("main", "Run the paper's experiments one after another with captions.")});
@@ -81,6 +84,7 @@ struct Settings {
   cdhm::console::CanTarget can_target;  // on a CAN arm: its bus map placed on the interfaces
   cdhm::hw::ArmFactory factory = cdhm::sim::simulatedArmFactory();
   std::shared_ptr<const cdhm::env::Environment> environment;
+  std::unique_ptr<cdhm::widgets::CameraFeed> camera;  // --camera
 };
 
 // Parses and checks the command line into `s`. Returns -1 to go on, else the exit status (0 after
@@ -126,6 +130,10 @@ int readSettings(QCommandLineParser& parser, Settings& s) {
       return fail("--environment: " + QString::fromStdString(e.what()));
     }
     s.factory = cdhm::sim::simulatedArmFactory(s.environment);
+  }
+  if (parser.isSet("camera")) {
+    QString error;
+    if (!(s.camera = cdhm::widgets::CameraFeed::open(parser.value("camera"), error))) return fail(error);
   }
   s.can_spec = parser.value("can");
   if (s.on_can) {  // checked before anything opens
@@ -211,6 +219,7 @@ int main(int argc, char* argv[]) {
   cdhm::console::ArmConnection connection(session, arm_file.bus_map, on_can ? &can_target : nullptr);
   cdhm::console::MainWindow window(session, &connection);
   window.setCurrentLanguage(language.current());
+  if (opt.camera) window.setCameraFeed(std::move(opt.camera));
   QObject::connect(&window, &cdhm::console::MainWindow::languageRequested, &language, [&language, &window](const QString& l) {
     if (language.set(l)) QSettings().setValue("ui/language", l);
     window.setCurrentLanguage(language.current());

@@ -34,6 +34,8 @@
 #include "widgets/sensor_consistency_widget.h"
 #include "widgets/steering_panel.h"
 #include "widgets/step_readout_widget.h"
+#include "widgets/tip_camera_widget.h"
+#include "widgets/camera_feed.h"
 #include "widgets/trajectory_panel.h"
 
 namespace cdhm::console {
@@ -54,6 +56,7 @@ MainWindow::MainWindow(runtime::Session& session, ArmConnection* connection, QWi
   m_trajectory->setEnvironment(session.environment());
   connect(&session, &runtime::Session::environmentChanged, m_trajectory, [this, &session] { m_trajectory->setEnvironment(session.environment()); });
   m_steering = new widgets::SteeringPanel(arm);
+  m_camera = new widgets::TipCameraWidget(arm);
   if (m_connection) m_connection_dialog = new widgets::ConnectionDialog(m_connection->busNames(), m_connection->plugins(), this);
   buildDocks();
   buildMenus();
@@ -82,6 +85,18 @@ MainWindow::MainWindow(runtime::Session& session, ArmConnection* connection, QWi
   retranslate();
   showArm();
   restoreSettings();
+  showCameraWhenUseful();
+}
+
+void MainWindow::setCameraFeed(std::unique_ptr<widgets::CameraFeed> feed) {
+  m_camera->setFeed(std::move(feed));
+  showCameraWhenUseful();
+}
+
+// The tip camera's dock shows when it has something to show: a real camera, or an environment for
+// the simulated one to see (the View menu opens it otherwise).
+void MainWindow::showCameraWhenUseful() {
+  if (auto* d = findChild<QDockWidget*>("dockCamera")) d->setVisible(m_camera->feed() || m_session.environment());
 }
 
 // Central: the 3D view (or the reason it cannot be shown) under a caption line.
@@ -124,6 +139,25 @@ void MainWindow::connectSnapshots() {
   connect(&session, &Session::snapshotUpdated, m_steering, &widgets::SteeringPanel::showSnapshot);
   connect(&session, &Session::snapshotUpdated, this, &MainWindow::showStatus);
   connect(&session, &Session::event, m_log, &widgets::EventLogWidget::addEvent);
+  // The tip camera: the pose, the environment and the path it draws; snapshots into recordings.
+  connect(&session, &Session::snapshotUpdated, m_camera, &widgets::TipCameraWidget::showSnapshot);
+  m_camera->setEnvironment(session.environment());
+  connect(&session, &Session::environmentChanged, m_camera, [this, &session] {
+    m_camera->setEnvironment(session.environment());
+    showCameraWhenUseful();
+  });
+  connect(m_trajectory, &widgets::TrajectoryPanel::overlayChanged, m_camera, &widgets::TipCameraWidget::setPathOverlay);
+  connect(m_steering, &widgets::SteeringPanel::overlayChanged, m_camera, &widgets::TipCameraWidget::setPathOverlay);
+  connect(m_camera, &widgets::TipCameraWidget::message, m_log, &widgets::EventLogWidget::addEvent);
+  connect(&session, &Session::recordingChanged, m_camera, [this](const QString& dir) {
+    if (dir.isEmpty()) {
+      const int n = m_camera->snapshotsWritten();
+      m_camera->stopSnapshots();
+      if (n > 0) m_log->addEvent(tr("Tip camera: %1 snapshots in the recording").arg(n));
+      return;
+    }
+    if (QString error; !m_camera->startSnapshots(dir, error)) m_log->addEvent(tr("Tip camera snapshots not recorded: %1").arg(error));
+  });
   if (m_view) {
     connect(&session, &Session::snapshotUpdated, m_view, &widgets::ArmViewWidget::showSnapshot);
     m_view->setEnvironment(session.environment());
@@ -202,6 +236,7 @@ void MainWindow::restoreSettings() {
   const double band = settings.value("gauges/safe_band_mm", 2.0).toDouble() / 1000.0;
   m_gauges->setSafeBand(band);
   if (m_view) m_view->setSafeBand(band);
+  m_camera->setUpright(settings.value("camera/upright", m_session.model().camera.upright).toBool());
 }
 
 MainWindow::~MainWindow() = default;
@@ -223,13 +258,15 @@ void MainWindow::buildDocks() {
   tabifyDockWidget(trajectory, dock(m_steering, QString(), "dockSteering", Qt::LeftDockWidgetArea));
   targets->raise();
   dock(m_gauges, QString(), "dockGauges", Qt::BottomDockWidgetArea);
+  auto* camera = dock(m_camera, QString(), "dockCamera", Qt::RightDockWidgetArea);
   auto* chart = dock(m_chart, QString(), "dockCharts", Qt::RightDockWidgetArea);
+  splitDockWidget(camera, chart, Qt::Vertical);
   auto* steps = dock(m_steps, QString(), "dockSteps", Qt::RightDockWidgetArea);
   splitDockWidget(chart, steps, Qt::Vertical);
   tabifyDockWidget(steps, dock(m_sensors, QString(), "dockSensors", Qt::RightDockWidgetArea));
   steps->raise();
   // The charts get most of the column: the step readout and the sensor table scroll.
-  resizeDocks({chart, steps}, {3, 2}, Qt::Vertical);
+  resizeDocks({camera, chart, steps}, {3, 3, 2}, Qt::Vertical);
   auto* log = dock(m_log, QString(), "dockLog", Qt::BottomDockWidgetArea);
   tabifyDockWidget(findChild<QDockWidget*>("dockGauges"), log);
   findChild<QDockWidget*>("dockGauges")->raise();
@@ -284,7 +321,7 @@ void MainWindow::retranslate() {
   setWindowTitle(tr("CDHM operator console — %1").arg(QString::fromStdString(m_session.model().name)));
   const std::pair<const char*, QString> titles[] = {
       {"dockOperation", tr("Operation")},     {"dockTargets", tr("Joint targets")}, {"dockController", tr("Controller")}, {"dockTrajectory", tr("Trajectory")}, {"dockSteering", tr("Steering")},
-      {"dockGauges", tr("Cable elongations")}, {"dockCharts", tr("Live charts")},  {"dockSteps", tr("Step response")}, {"dockSensors", tr("Sensors")},
+      {"dockGauges", tr("Cable elongations")}, {"dockCharts", tr("Live charts")},  {"dockSteps", tr("Step response")}, {"dockSensors", tr("Sensors")}, {"dockCamera", tr("Tip camera")},
       {"dockLog", tr("Event log")}};
   // While replaying: the panels the recording feeds say so; the others that the live arm is held.
   const bool replay = m_replay && m_replay->active();
@@ -463,6 +500,7 @@ void MainWindow::saveSettings() const {
   settings.setValue("chart/window_s", m_chart->windowSeconds());
   settings.setValue("chart/mode", static_cast<int>(m_chart->mode()));
   settings.setValue("gauges/safe_band_mm", m_gauges->safeBand() * 1000.0);
+  settings.setValue("camera/upright", m_camera->upright());
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {

@@ -25,6 +25,8 @@ class EventLogWidget;
 class StepReadoutWidget;
 class TrajectoryPanel;
 class SteeringPanel;
+class TipCameraWidget;
+class CameraFeed;
 class SensorConsistencyWidget;
 }  // namespace cdhm::widgets
 
@@ -50,6 +52,9 @@ class MainWindow : public QMainWindow {
   widgets::ControllerPanel* controllerPanel() const { return m_controller; }
   widgets::TrajectoryPanel* trajectoryPanel() const { return m_trajectory; }
   widgets::SteeringPanel* steeringPanel() const { return m_steering; }
+  widgets::TipCameraWidget* tipCamera() const { return m_camera; }
+  /// The tip camera's frames from a real camera (--camera); its dock shows.
+  void setCameraFeed(std::unique_ptr<widgets::CameraFeed> feed);
   /// Shows and raises the trajectory dock.
   void showTrajectoryPanel();
   /// Nullptr where OpenGL is unavailable (the placeholder is shown instead).
@@ -112,6 +117,8 @@ class MainWindow : public QMainWindow {
   widgets::SensorConsistencyWidget* m_sensors = nullptr;
   widgets::TrajectoryPanel* m_trajectory = nullptr;
   widgets::SteeringPanel* m_steering = nullptr;
+  widgets::TipCameraWidget* m_camera = nullptr;
+  void showCameraWhenUseful();
   QLabel *m_caption, *m_replay_banner, *m_status_state, *m_status_loop, *m_status_bus, *m_status_rec;
   QByteArray m_default_state;
   QMenu *m_file_menu = nullptr, *m_view_menu = nullptr, *m_language_menu = nullptr, *m_arm_menu = nullptr;

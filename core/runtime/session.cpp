@@ -77,6 +77,7 @@ bool Session::startRecording(const std::string& dir, std::string& error) {
   }
   m_loop->setRecorder(m_recorder.get());
   emit event(tr("Recording to %1").arg(QString::fromStdString(dir)));
+  emit recordingChanged(QString::fromStdString(dir));
   return true;
 }
 
@@ -89,6 +90,7 @@ void Session::stopRecording() {
   if (const auto& can = m_recorder->canLogTotals(); can.lines > 0)
     emit event(tr("CAN log of the recording: %1 frames").arg(can.lines));
   m_recorder.reset();
+  emit recordingChanged(QString());
 }
 
 bool Session::start(std::string& error, double refresh_hz) {

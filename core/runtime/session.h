@@ -129,6 +129,9 @@ class Session : public QObject {
   void event(const QString& text);
   /// setEnvironment() changed it (the view draws the new one).
   void environmentChanged();
+  /// A recording started into `dir`, or (empty) stopped: what the console adds to it follows (the
+  /// tip camera's snapshots).
+  void recordingChanged(const QString& dir);
 
  private:
   // The arm's connectNotes() to the event log, after a connect.

@@ -16,6 +16,12 @@
 #include "tests/support/test_arm.h"
 #include "widgets/event_log_widget.h"
 #include "widgets/trajectory_panel.h"
+#include "widgets/camera_feed.h"
+#include "widgets/tip_camera_widget.h"
+#include "tests/support/test_video.h"
+
+#include <QFile>
+#include <QTemporaryDir>
 
 namespace cdhm::console {
 namespace {
@@ -84,6 +90,42 @@ TEST(ConsoleEnvironment, TheTrajectoryPanelRefusesAPathIntoASolidNamingWhereTheP
   EXPECT_TRUE(status.contains("link 12 comes within")) << status.toStdString();
   EXPECT_TRUE(status.contains("of planted post")) << status.toStdString();
   EXPECT_TRUE(status.contains("s = 0.")) << status.toStdString();
+}
+
+// The tip camera in the console: a real camera's frames (here a file, as --camera plays it) with
+// the pipe's clearance in its overlay, and a recording started from the console gets its snapshots.
+TEST(ConsoleEnvironment, ARecordingGetsTheTipCamerasSnapshotsWithTheClearance) {
+  const auto env = std::make_shared<const env::Environment>(env::loadEnvironment(test::resourcePath("environments/pipe-elbow.json")));
+  test::ConsoleWindow c(test::defaultArm(), sim::simulatedArmFactory(env));
+  c.session.setEnvironment(env);
+  QTemporaryDir dir;
+  QString error;
+  std::unique_ptr<widgets::CameraFeed> feed = widgets::CameraFeed::open(test::makeTestVideo(dir.path(), "0xff808080"), error);
+  ASSERT_TRUE(feed) << error.toStdString();
+  widgets::TipCameraWidget* camera = c.window.tipCamera();
+  ASSERT_NE(camera, nullptr);
+  c.window.setCameraFeed(std::move(feed));
+  c.start();
+  c.enableAndStart();
+  ASSERT_TRUE(waitFor([&] { return !camera->cameraImage().isNull(); }, 15));
+  ASSERT_TRUE(waitFor([&] { return camera->overlayLines().join("\n").contains("to inlet"); }, 10)) << camera->overlayLines().join("\n").toStdString();
+  std::string rec_error;
+  const std::string rec = (dir.path() + "/rec").toStdString();
+  ASSERT_TRUE(c.session.startRecording(rec, rec_error)) << rec_error;
+  ASSERT_TRUE(waitFor([&] { return camera->snapshotsWritten() >= 2; }, 10));
+  c.session.stopRecording();
+  QFile csv(dir.path() + "/rec/camera.csv");
+  ASSERT_TRUE(csv.open(QIODevice::ReadOnly));
+  const QStringList rows = QString::fromUtf8(csv.readAll()).split('\n', Qt::SkipEmptyParts);
+  ASSERT_GE(rows.size(), 3);
+  const QStringList first = rows[1].split(',');
+  ASSERT_EQ(first.size(), 7) << rows[1].toStdString();
+  EXPECT_EQ(first[1], "camera/000001.jpg");
+  EXPECT_EQ(first[2], "camera");
+  EXPECT_FALSE(first[4].isEmpty()) << "the clearance at the snapshot";
+  EXPECT_TRUE(QFile::exists(dir.path() + "/rec/camera/000002.jpg"));
+  EXPECT_TRUE(QFile::exists(dir.path() + "/rec/telemetry.csv")) << "the camera's files beside the recording's own";
+  EXPECT_EQ(c.window.eventLog()->entries().filter("Tip camera:").size(), 1) << c.window.eventLog()->entries().join("\n").toStdString();
 }
 
 }  // namespace

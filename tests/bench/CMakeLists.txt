@@ -27,4 +27,6 @@ set_tests_properties(bench.table_smoke PROPERTIES TIMEOUT 60 LABELS bench)
 target_sources(cdhm-bench PRIVATE consistency_bench.cpp)
 # One clearance cycle against each shipped environment (core/env, FCL).
 target_sources(cdhm-bench PRIVATE clearance_bench.cpp)
+# One frame of the simulated tip camera (widgets, OpenGL on Xvfb in a child process).
+target_sources(cdhm-bench PRIVATE camera_bench.cpp)
 target_link_libraries(cdhm-bench PRIVATE cdhm::env)

@@ -101,6 +101,11 @@ const std::vector<Figure>& figures() {
                  "the same against cluttered-cell (7 primitives)", "≤ 100 µs", 100e-6),
       timeFigure("BM_ClearanceCycle/engine_annulus",
                  "the same against engine-annulus (36 solids), the arm in the port", "≤ 100 µs", 100e-6),
+      {"BM_TipCameraRender",
+       "the simulated tip camera: one 640×480 frame of pipe-elbow from the tip (Mesa llvmpipe on Xvfb, "
+       "read back), poses along the centreline; the dock renders at most 10 a second, only while the tip moves",
+       "≤ 20 ms (10 frames a second ≤ 20 % of one core)",
+       timePerIteration, [](const Run& r) { return check(seconds(r) <= 20e-3); }},
       {"BM_LoopJitter/1000",
        "control loop at 1 kHz, simulated arm in real time, 2 s: jitter |start − deadline|, overruns",
        "p99 < 1 ms (the period), no overruns", jitter,

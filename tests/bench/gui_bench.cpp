@@ -10,6 +10,7 @@
 #include "core/sim/simulated_arm_factory.h"
 #include "main_window.h"
 #include "tests/bench/bench_app.h"
+#include "tests/bench/xvfb.h"
 #include "tests/support/test_arm.h"
 #include "widgets/joint_target_panel.h"
 
@@ -95,22 +96,17 @@ double total(const std::map<std::string, double>& m) {
 void BM_ConsoleProcessCpu(benchmark::State& state) {
   cdhm::bench::app();
   const bool moving = state.range(0) == 1;
-  const QString xvfb = QStandardPaths::findExecutable("Xvfb");
-  if (xvfb.isEmpty()) {
-    state.SkipWithError("Xvfb is not installed (scripts/setup.sh installs it)");
-    return;
-  }
-  // A display number nobody uses.
-  int display = 90;
-  while (display < 120 && QFile::exists(QString("/tmp/.X11-unix/X%1").arg(display))) ++display;
   for (auto _ : state) {
     QProcess server;
-    server.start(xvfb, {QString(":%1").arg(display), "-screen", "0", "1920x1080x24", "-nolisten", "tcp"});
-    for (int k = 0; k < 100 && !QFile::exists(QString("/tmp/.X11-unix/X%1").arg(display)); ++k) QThread::msleep(50);
+    const QString display = cdhm::bench::startXvfb(server);
+    if (display.isEmpty()) {
+      state.SkipWithError("Xvfb is not installed (scripts/setup.sh installs it)");
+      return;
+    }
     QTemporaryDir home;  // fresh settings: the default layout
     QProcess console;
     QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
-    env.insert("DISPLAY", QString(":%1").arg(display));
+    env.insert("DISPLAY", display);
     env.insert("QT_QPA_PLATFORM", "xcb");
     env.insert("HOME", home.path());
     env.insert("XDG_CONFIG_HOME", home.path());

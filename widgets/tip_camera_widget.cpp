@@ -49,8 +49,6 @@ class CameraScreen : public QWidget {
 // One decimal, never "-0.0" (a tiny negative rounded: -0 + 0 is +0).
 QString oneDecimal(double v) { return QString::number(std::round(v * 10.0) / 10.0 + 0.0, 'f', 1); }
 
-double angleBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return std::acos(std::clamp(a.dot(b), -1.0, 1.0)); }
-
 }  // namespace
 
 TipCameraWidget::TipCameraWidget(const model::ArmModel& model, QWidget* parent)
@@ -76,6 +74,12 @@ TipCameraWidget::TipCameraWidget(const model::ArmModel& model, QWidget* parent)
   m_render_timer = new QTimer(this);
   m_render_timer->setSingleShot(true);
   connect(m_render_timer, &QTimer::timeout, this, &TipCameraWidget::render);
+  m_overlay_timer = new QTimer(this);
+  m_overlay_timer->setSingleShot(true);
+  m_overlay_timer->setInterval(250);
+  connect(m_overlay_timer, &QTimer::timeout, this, [this] {
+    if (overlayLines() != m_painted_lines) m_screen->update();
+  });
   m_snapshot_timer = new QTimer(this);
   m_snapshot_timer->setInterval(kSnapshotMs);
   connect(m_snapshot_timer, &QTimer::timeout, this, &TipCameraWidget::takeSnapshot);
@@ -136,28 +140,29 @@ void TipCameraWidget::setUpright(bool on) {
 
 void TipCameraWidget::showSnapshot(const runtime::ArmSnapshot& s) {
   m_t_s = s.t_s;
-  const bool caption_changed = ArmViewWidget::clearanceCaption(s.clearance, m_env.get(), m_arm.joints()) !=
-                               ArmViewWidget::clearanceCaption(m_clearance, m_env.get(), m_arm.joints());
   m_clearance = s.clearance;
-  const bool feed_changed = std::abs(s.feed_m - m_feed_m) >= 5e-4;
   m_feed_m = s.feed_m;
-  model::forwardKinematics(m_arm, s.angles_rad, s.feed_m, m_pose);
-  const model::CameraView v = tipCameraView(m_pose, m_arm.camera, m_upright);
-  // A visible change: 0.5 mm of the lens or 0.1° of its line of sight or its up (the sensors' noise
-  // on an arm holding still moves the tip by less than that, docs/performance.md).
-  constexpr double kMoveM = 5e-4, kTurnRad = 0.1 * 3.14159265358979323846 / 180.0;
-  const bool moved = !m_have_pose || (v.eye - m_view.eye).norm() > kMoveM || angleBetween(v.forward, m_view.forward) > kTurnRad ||
-                     angleBetween(v.up, m_view.up) > kTurnRad;
+  // The overlay's figures at most 4 times a second, when they changed (the clearance's last digit
+  // moves with the sensors' noise every snapshot).
+  if (!m_overlay_timer->isActive()) m_overlay_timer->start();
+  // A visible change, by the 3D view's measure: 0.15° of any joint or 0.5 mm of feed. The sensors'
+  // noise on an arm holding still moves the angles by up to 0.1° (docs/performance.md); summed over
+  // 24 angles it would turn the line of sight by more than a pixel (0.15° here) every snapshot,
+  // which re-rendered 10 frames a second holding still (13 % of a core).
+  constexpr double kAngleRad = 0.15 * 3.14159265358979323846 / 180.0, kFeedM = 5e-4;
+  const bool moved = !m_have_pose || m_shown_angles.size() != s.angles_rad.size() ||
+                     (s.angles_rad - m_shown_angles).cwiseAbs().maxCoeff() > kAngleRad || std::abs(s.feed_m - m_shown_feed) > kFeedM;
   m_have_pose = true;
   if (moved) {
-    m_view = v;
+    m_shown_angles = s.angles_rad;
+    m_shown_feed = s.feed_m;
+    model::forwardKinematics(m_arm, m_shown_angles, m_shown_feed, m_pose);
+    m_view = tipCameraView(m_pose, m_arm.camera, m_upright);
     m_dirty = true;
   }
   if (m_dirty && !m_feed) {
     if (!m_since_render.isValid() || m_since_render.elapsed() >= kMinRenderMs) render();
     else if (!m_render_timer->isActive()) m_render_timer->start(int(kMinRenderMs - m_since_render.elapsed()));
-  } else if (caption_changed || feed_changed || moved) {
-    m_screen->update();  // the overlay's figures
   }
 }
 
@@ -255,6 +260,7 @@ void TipCameraWidget::paintOverlay(QPainter& p, const QRect& area, const QFont& 
   p.drawLine(c + QPointF(0, r / 2), c + QPointF(0, 2 * r));
   // The figures on a dark strip at the bottom, the clearance in its colour.
   const QStringList lines = overlayLines();
+  m_painted_lines = lines;
   const int line_h = QFontMetrics(font).height(), n = int(lines.size());
   const QRect strip(area.left(), area.bottom() + 1 - line_h * n - 8, w, line_h * n + 8);
   p.fillRect(strip, QColor(0, 0, 0, 150));

@@ -81,6 +81,8 @@ class TipCameraWidget : public QWidget {
   void takeSnapshot();
   const model::ArmModel& m_arm;
   model::ArmPose m_pose;
+  Eigen::VectorXd m_shown_angles;  // the angles and feed of the view rendered last
+  double m_shown_feed = 0;
   model::CameraView m_view;
   runtime::ArmSnapshot::ClearanceState m_clearance;
   std::shared_ptr<const env::Environment> m_env;
@@ -95,6 +97,8 @@ class TipCameraWidget : public QWidget {
   QCheckBox* m_upright_box = nullptr;
   QLabel* m_source = nullptr;
   QTimer* m_render_timer = nullptr;
+  QTimer* m_overlay_timer = nullptr;
+  mutable QStringList m_painted_lines;  // the overlay as last painted
   QElapsedTimer m_since_render;
   // Snapshots.
   QString m_snapshot_dir;

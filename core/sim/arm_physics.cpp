@@ -1,5 +1,7 @@
 #include "core/sim/arm_physics.h"
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "core/model/kinematics.h"
@@ -31,7 +33,69 @@ ArmPhysics::ArmPhysics(const model::ArmModel& model, const env::Environment* env
   m_damping.resize(c);
   for (int j = 0; j < c; ++j) m_damping[j] = model.cable_stiffness_N_m[j] * model.cable.damping_time_s;
   m_jacobian.setZero(c, n);
+  // The environment's pieces (group 2, mjcf_builder.cpp) and the geoms that touch them.
+  const mjModel* mm = m_mj.model();
+  for (int g = 0; g < mm->ngeom; ++g) {
+    if (mm->geom_group[g] == 2) {
+      m_env_geoms.push_back(g);
+      m_env_conaffinity.push_back(mm->geom_conaffinity[g]);
+    } else if (mm->geom_contype[g] != 0) {
+      m_link_geoms.push_back(g);
+    }
+  }
   reset(Eigen::VectorXd::Zero(n), model.feed.travel_min_m);
+}
+
+namespace {
+// Distance from a box geom to the axis of a capsule geom sampled every ≤ 20 mm (MuJoCo's row-major
+// frames): at most `spacing`/2 more than the true distance to the segment (the distance to a box is
+// convex along the segment, with slope at most 1).
+double boxToCapsuleAxis(const mjModel* m, const mjData* d, int box, int capsule, double& spacing) {
+  using RowMajor3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
+  const Eigen::Map<const Eigen::Vector3d> centre(d->geom_xpos + 3 * box), half(m->geom_size + 3 * box);
+  const Eigen::Map<const RowMajor3> R(d->geom_xmat + 9 * box), Rc(d->geom_xmat + 9 * capsule);
+  const Eigen::Map<const Eigen::Vector3d> mid(d->geom_xpos + 3 * capsule);
+  const Eigen::Vector3d axis = Rc.col(2);  // a capsule lies along its frame's z
+  const double half_length = m->geom_size[3 * capsule + 1];
+  const int n = 1 + int(std::ceil(2 * half_length / 0.02));
+  spacing = n > 1 ? 2 * half_length / (n - 1) : 0.0;
+  double best = 1e300;
+  for (int k = 0; k < n; ++k) {
+    const Eigen::Vector3d p = mid + axis * (n > 1 ? -half_length + spacing * k : 0.0);
+    const Eigen::Vector3d q = R.transpose() * (p - centre);
+    best = std::min(best, (q.cwiseAbs() - half).cwiseMax(0.0).norm());
+  }
+  return best;
+}
+}  // namespace
+
+void ArmPhysics::cullEnvironment() {
+  m_steps_since_cull = 0;
+  if (m_env_geoms.empty()) return;
+  mjModel* m = m_mj.model();
+  const mjData* d = m_mj.data();
+  m_active_env_geoms = 0;
+  for (std::size_t k = 0; k < m_env_geoms.size(); ++k) {
+    const int g = m_env_geoms[k];
+    const Eigen::Map<const Eigen::Vector3d> c(d->geom_xpos + 3 * g);
+    bool near = false;
+    for (const int l : m_link_geoms) {
+      // Their bounding spheres first (MuJoCo's own test, with the margin).
+      const double reach = m->geom_rbound[g] + m->geom_rbound[l] + kCullMarginM;
+      if ((c - Eigen::Map<const Eigen::Vector3d>(d->geom_xpos + 3 * l)).squaredNorm() >= reach * reach) continue;
+      // A wall piece or a box against the capsule itself: a pipe's pieces round a link that keeps
+      // to the bore are all further than the margin (their bounding spheres are not).
+      if (m->geom_type[g] == mjGEOM_BOX && m->geom_type[l] == mjGEOM_CAPSULE) {
+        double spacing = 0;
+        const double gap = boxToCapsuleAxis(m, d, g, l, spacing) - m->geom_size[3 * l];
+        if (gap >= kCullMarginM + 0.5 * spacing) continue;
+      }
+      near = true;
+      break;
+    }
+    m->geom_conaffinity[g] = near ? m_env_conaffinity[k] : 0;
+    m_active_env_geoms += near;
+  }
 }
 
 void ArmPhysics::reset(const Eigen::Ref<const Eigen::VectorXd>& angles_rad, double feed_m) {
@@ -42,6 +106,7 @@ void ArmPhysics::reset(const Eigen::Ref<const Eigen::VectorXd>& angles_rad, doub
   d->qpos[m_feed_qpos] = feed_m;
   mj_forward(m, d);
   readState();
+  cullEnvironment();
 }
 
 double ArmPhysics::feed() const { return m_mj.data()->qpos[m_feed_qpos]; }
@@ -103,6 +168,7 @@ void ArmPhysics::step(const Eigen::Ref<const Eigen::VectorXd>& pull_m,
   // The leadscrew feed is not back-drivable: it is placed, not pushed.
   d->qpos[m_feed_qpos] = feed_m;
   d->qvel[m_feed_dof] = feed_rate_m_s;
+  if (++m_steps_since_cull >= kCullSteps) cullEnvironment();  // geom_xpos of the last step
   mj_step(m, d);
   readState();
 }

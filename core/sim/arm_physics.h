@@ -49,9 +49,28 @@ class ArmPhysics {
   int contacts() const { return m_mj.data()->ncon; }
   double contactForce() const;
   const MujocoModel& mujoco() const { return m_mj; }
+  /// The environment's pieces (geoms) the links may touch now: the rest are set aside (below).
+  int activeEnvironmentGeoms() const { return m_active_env_geoms; }
+
+  /// How often the pieces near the links are chosen again (steps), and the room they are chosen
+  /// with (m): 10 steps of 1 ms, 20 mm.
+  static constexpr int kCullSteps = 10;
+  static constexpr double kCullMarginM = 0.02;
 
  private:
   void readState();
+  // MuJoCo 2.2 has no midphase: every step it tests each link against each of the environment's
+  // pieces (pipe-elbow's wall is 432) by their bounding spheres and, where those meet (a link in a
+  // pipe meets every long stave round it), by the exact box–capsule test; that cost the control
+  // thread more than the rest of the physics (the pipe-elbow run: 33 s; with no piece at all, 9 s).
+  // Every kCullSteps steps a piece further than kCullMarginM from every link (bounding spheres,
+  // then for boxes the capsule's axis sampled every 20 mm) is set aside (conaffinity 0, which
+  // MuJoCo filters before any geometry): nothing on the arm moves 20 mm in 10 ms, and MuJoCo makes
+  // a contact only at a distance of 0 (no geom margin), so the contacts are the same.
+  void cullEnvironment();
+  std::vector<int> m_env_geoms, m_link_geoms;
+  std::vector<int> m_env_conaffinity;
+  int m_steps_since_cull = 0, m_active_env_geoms = 0;
   const model::ArmModel& m_arm;
   MujocoModel m_mj;
   std::vector<int> m_qpos, m_dof;  // per angle index [α1, β1, …]

@@ -120,5 +120,35 @@ TEST(ArmPhysics, GravityDroopOfTheLockedArmIsPlausible) {
   RecordProperty("tip_droop_mm", std::to_string(-pose.tip_m.z() * 1000));
 }
 
+// The environment's pieces far from every link are set aside every 10 steps (MuJoCo 2.2 has no
+// midphase); the ones near a link stay, and a link pressed into a solid touches it.
+TEST(ArmPhysics, OnlyTheEnvironmentsPiecesNearALinkAreTested) {
+  const model::ArmModel& arm = test::defaultArm();
+  env::Environment pipe;
+  env::Solid tube;
+  tube.name = "inlet";
+  tube.shape = env::Solid::Shape::kTube;
+  tube.from_m = Eigen::Vector3d(1.3, 0, 0);  // the last links of the straight arm at feed 0 are in it
+  tube.to_m = Eigen::Vector3d(2.25, 0, 0);
+  tube.inner_radius_m = 0.09;
+  tube.wall_m = 0.005;
+  pipe.solids.push_back(tube);
+  ArmPhysics in_pipe(arm, &pipe);
+  EXPECT_EQ(in_pipe.activeEnvironmentGeoms(), 0) << "the straight arm keeps 50 mm from the bore, more than the 20 mm kept";
+  // A box whose top is 1 mm into the tip link: it and nothing else is tested, and it is touched.
+  env::Environment block = pipe;
+  env::Solid box;
+  box.name = "block";
+  box.shape = env::Solid::Shape::kBox;
+  const double tip_x = arm.feed.travel_min_m + arm.geometry.base_tube_length_m + arm.joints() * arm.geometry.linkPitch();
+  box.center_m = Eigen::Vector3d(tip_x - 0.05, 0, -arm.links.tube_outer_radius_m - 0.05 + 0.001);
+  box.size_m = Eigen::Vector3d(0.05, 0.2, 0.1);
+  block.solids.push_back(box);
+  ArmPhysics touching(arm, &block);
+  EXPECT_EQ(touching.activeEnvironmentGeoms(), 1);
+  hold(touching, assembledPull(arm), 0.02);
+  EXPECT_GT(touching.contacts(), 0);
+}
+
 }  // namespace
 }  // namespace cdhm::sim

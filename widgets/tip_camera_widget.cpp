@@ -121,7 +121,12 @@ void TipCameraWidget::setEnvironment(std::shared_ptr<const env::Environment> env
 }
 
 void TipCameraWidget::setPathOverlay(const ArmScene::PathOverlay& overlay) {
-  m_renderer->setPath(overlay.polyline.empty() ? overlay.heading : overlay.polyline);
+  // The panels send their overlay again for the scrubber and the swept shapes: only a new path
+  // (or a leader that grew) is drawn again.
+  const std::vector<Eigen::Vector3d>& path = overlay.polyline.empty() ? overlay.heading : overlay.polyline;
+  if (path == m_path) return;
+  m_path = path;
+  m_renderer->setPath(m_path);
   m_dirty = true;
   if (m_have_pose && !m_render_timer->isActive()) m_render_timer->start(kMinRenderMs);
 }
@@ -132,7 +137,7 @@ void TipCameraWidget::setUpright(bool on) {
     const QSignalBlocker quiet(m_upright_box);
     m_upright_box->setChecked(on);
   }
-  m_view = tipCameraView(m_pose, m_arm.camera, m_upright);
+  if (m_have_pose) m_view = tipCameraView(m_pose, m_arm.camera, m_upright);  // the pose is set by the first snapshot
   m_dirty = true;
   if (m_have_pose && !m_feed) render();
   m_screen->update();

@@ -83,6 +83,7 @@ class TipCameraWidget : public QWidget {
   model::ArmPose m_pose;
   Eigen::VectorXd m_shown_angles;  // the angles and feed of the view rendered last
   double m_shown_feed = 0;
+  std::vector<Eigen::Vector3d> m_path;  // the path drawn
   model::CameraView m_view;
   runtime::ArmSnapshot::ClearanceState m_clearance;
   std::shared_ptr<const env::Environment> m_env;

@@ -20,6 +20,7 @@ packages=(
   qt6-multimedia-dev               # a real tip camera (--camera): Qt Multimedia, its GStreamer backend
   gstreamer1.0-plugins-base gstreamer1.0-plugins-good gstreamer1.0-gl gstreamer1.0-x  # decoding, cameras (v4l2)
   gstreamer1.0-tools               # gst-launch-1.0: the tip-camera test makes its test video with it
+  liburdfdom-tools                 # check_urdf: the test of cdhm export-urdf
   libgtest-dev libgmock-dev        # tests
   libbenchmark-dev                 # cdhm-bench
   xvfb xauth libgl-dev             # OpenGL tests and screenshots under Xvfb

@@ -11,4 +11,5 @@ int simCheckCommand(const QStringList& args);
 int recordCommand(const QStringList& args);
 int calibrateCommand(const QStringList& args);
 int replayCommand(const QStringList& args);
+int exportUrdfCommand(const QStringList& args);
 }  // namespace cdhm::cli

@@ -24,6 +24,7 @@ const std::map<QString, Command>& commands() {
       {"record", {cdhm::cli::recordCommand, "record the simulated arm in real time (telemetry, events, header)"}},
       {"run", {cdhm::cli::runCommand, "run an experiment file on the simulated arm (summary.json, telemetry.csv)"}},
       {"calibrate", {cdhm::cli::calibrateCommand, "fit the joint sensors' ADC mappings and write the calibration file"}},
+      {"export-urdf", {cdhm::cli::exportUrdfCommand, "write the arm as URDF (RViz2, Foxglove, check_urdf)"}},
       {"replay", {cdhm::cli::replayCommand, "replay a recording through the controller with other gains (offline tuning)"}},
   };
   return table;

@@ -4,6 +4,7 @@ add_library(cdhm_io
   arm_file.cpp
   calibration_file.cpp
   path_file.cpp
+  urdf.cpp
 )
 add_library(cdhm::io ALIAS cdhm_io)
 target_link_libraries(cdhm_io PUBLIC cdhm::model Qt6::Core)

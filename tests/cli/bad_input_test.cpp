@@ -273,6 +273,9 @@ std::vector<Case> table() {
 
       // ---- the arm file (--arm of every program; its loader is shared, so most rows use one)
       {"cdhm", {"kinematics", "--arm", "absent.json"}, {}, {"absent.json: cannot be read: No such file or directory"}},
+      {"cdhm", {"export-urdf", "--arm", "absent.json"}, {}, {"absent.json: cannot be read: No such file or directory"}},
+      {"cdhm", {"export-urdf", "--out", "nodir/arm.urdf"}, {}, {"nodir/arm.urdf: cannot be written"}},
+      {"cdhm", {"export-urdf", "--bogus"}, {}, {"Unknown option 'bogus'"}},
       {"cdhm", {"kinematics", "--arm", "adir"}, {{"adir/x", "x"}}, {"adir: cannot be read"}},
       {"cdhm", {"kinematics", "--arm", arm}, {{arm, ""}}, {"arm.json: malformed JSON at line 1, column 1"}},
       {"cdhm", {"kinematics", "--arm", arm}, {{arm, kNotJson}}, {"arm.json: malformed JSON at line 1, column"}},

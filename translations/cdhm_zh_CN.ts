@@ -2122,6 +2122,16 @@ Motor %9 mm</source>
         <source>%1: %2</source>
         <translation>%1：%2</translation>
     </message>
+    <message numerus="yes">
+        <source>REPLAY: the recording&apos;s %n snapshot(s)</source>
+        <translation>
+            <numerusform>回放：记录中的 %n 张快照</numerusform>
+        </translation>
+    </message>
+    <message>
+        <source>No snapshot yet at this time of the recording</source>
+        <translation>记录的此时刻尚无快照</translation>
+    </message>
 </context>
 <context>
     <name>cdhm::widgets::TrajectoryPanel</name>

@@ -2,6 +2,7 @@
 
 #include <QCheckBox>
 #include <QDir>
+#include <QFileInfo>
 #include <QEvent>
 #include <QHBoxLayout>
 #include <QLabel>
@@ -9,6 +10,7 @@
 #include <QThreadPool>
 #include <QVBoxLayout>
 #include <QtConcurrent>
+#include <algorithm>
 #include <cmath>
 
 #include "widgets/arm_view_widget.h"
@@ -93,7 +95,9 @@ TipCameraWidget::~TipCameraWidget() { stopSnapshots(); }
 void TipCameraWidget::retranslate() {
   m_upright_box->setText(tr("Keep upright"));
   m_upright_box->setToolTip(tr("Undo the tip's roll so that up in the image is up in the world"));
-  m_source->setText(m_feed ? m_feed->description() : tr("Simulated camera (rendered from the tip)"));
+  m_source->setText(!m_recorded.empty() ? tr("REPLAY: the recording's %n snapshot(s)", nullptr, int(m_recorded.size()))
+                    : m_feed            ? m_feed->description()
+                                        : tr("Simulated camera (rendered from the tip)"));
   m_screen->update();
 }
 
@@ -145,6 +149,7 @@ void TipCameraWidget::setUpright(bool on) {
 
 void TipCameraWidget::showSnapshot(const runtime::ArmSnapshot& s) {
   m_t_s = s.t_s;
+  if (!m_recorded.empty()) showRecordedAt(s.t_s);
   m_clearance = s.clearance;
   m_feed_m = s.feed_m;
   // The overlay's figures at most 4 times a second, when they changed (the clearance's last digit
@@ -172,7 +177,7 @@ void TipCameraWidget::showSnapshot(const runtime::ArmSnapshot& s) {
 }
 
 void TipCameraWidget::render() {
-  if (m_feed || !m_have_pose) return;
+  if (m_feed || !m_have_pose || !m_recorded.empty()) return;
   if (!m_env) {  // nothing to see: the overlay says so
     m_image = {};
     m_screen->update();
@@ -196,7 +201,7 @@ void TipCameraWidget::render() {
 }
 
 void TipCameraWidget::showFrame(const QImage& frame) {
-  if (frame.isNull()) return;
+  if (frame.isNull() || !m_recorded.empty()) return;
   if (!m_upright || !m_have_pose || m_view.roll_rad == 0.0) {
     m_image = frame;
   } else {
@@ -249,7 +254,8 @@ void TipCameraWidget::paintOverlay(QPainter& p, const QRect& area, const QFont& 
   const int h = area.height(), w = area.width();
   if (m_image.isNull()) {
     p.setPen(QColor(220, 220, 220));
-    const QString why = m_feed                   ? tr("Waiting for %1…").arg(m_feed->description())
+    const QString why = !m_recorded.empty()      ? tr("No snapshot yet at this time of the recording")
+                        : m_feed                   ? tr("Waiting for %1…").arg(m_feed->description())
                         : !m_unavailable.isEmpty() ? m_unavailable
                         : !m_env                   ? tr("No environment: the simulated camera has nothing to see (cdhm-console --environment FILE, or --camera SOURCE for a real one)")
                                                    : tr("No image yet");
@@ -321,6 +327,48 @@ void TipCameraWidget::takeSnapshot() {
             << QString::number(m_feed_m * 1e3, 'f', 1) << ',' << clearance << ','
             << QString::number(m_view.roll_rad * 180.0 / 3.14159265358979323846, 'f', 1) << ',' << (m_upright ? 1 : 0) << '\n';
   m_csv_out.flush();
+}
+
+bool TipCameraWidget::showRecorded(const QString& dir) {
+  QFile csv(dir + "/camera.csv");
+  if (!csv.open(QIODevice::ReadOnly | QIODevice::Text)) return false;
+  std::vector<Recorded> rows;
+  // t_s,file,…: written by startSnapshots in time order; a line cut by a kill is skipped.
+  const QStringList lines = QString::fromUtf8(csv.readAll()).split('\n', Qt::SkipEmptyParts);
+  for (qsizetype k = 1; k < lines.size(); ++k) {
+    const QStringList f = lines[k].split(',');
+    bool ok = false;
+    const double t = f.value(0).toDouble(&ok);
+    if (f.size() < 2 || !ok || f[1].isEmpty() || !QFileInfo::exists(dir + "/" + f[1])) continue;
+    rows.push_back({t, dir + "/" + f[1]});
+  }
+  if (rows.empty()) return false;
+  m_recorded = std::move(rows);
+  m_recorded_shown = -1;
+  m_image = {};
+  retranslate();
+  return true;
+}
+
+void TipCameraWidget::clearRecorded() {
+  if (m_recorded.empty()) return;
+  m_recorded.clear();
+  m_recorded_shown = -1;
+  m_image = {};
+  m_dirty = true;
+  retranslate();
+  if (m_have_pose) render();
+}
+
+void TipCameraWidget::showRecordedAt(double t_s) {
+  // The last snapshot at or before t (a JPEG read only when another one is due).
+  const auto after = std::upper_bound(m_recorded.begin(), m_recorded.end(), t_s, [](double t, const Recorded& r) { return t < r.t_s; });
+  const int k = int(after - m_recorded.begin()) - 1;
+  if (k == m_recorded_shown) return;
+  m_recorded_shown = k;
+  m_image = k >= 0 ? QImage(m_recorded[std::size_t(k)].file) : QImage();
+  ++m_image_serial;
+  m_screen->update();
 }
 
 }  // namespace cdhm::widgets

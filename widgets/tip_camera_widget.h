@@ -64,6 +64,13 @@ class TipCameraWidget : public QWidget {
   void stopSnapshots();
   int snapshotsWritten() const { return m_snapshots; }
 
+  /// Replay: the snapshots a recording has (`dir`/camera.csv) are shown from now on, the one taken
+  /// last at or before each snapshot's time, instead of the live image; false (and nothing
+  /// changed) when it has none. clearRecorded() goes back to the live camera.
+  bool showRecorded(const QString& dir);
+  void clearRecorded();
+  bool showingRecorded() const { return !m_recorded.empty(); }
+
  public slots:
   void showSnapshot(const cdhm::runtime::ArmSnapshot& snapshot);
   /// A frame of the real camera (CameraFeed, or a test): turned upright by the tip's roll.
@@ -108,6 +115,14 @@ class TipCameraWidget : public QWidget {
   QTimer* m_snapshot_timer = nullptr;
   int m_snapshots = 0;
   QThreadPool m_writer;  // writes the JPEGs off the GUI thread
+  // Replay: the recording's snapshots (time, file), and the one shown.
+  struct Recorded {
+    double t_s;
+    QString file;
+  };
+  std::vector<Recorded> m_recorded;
+  int m_recorded_shown = -1;
+  void showRecordedAt(double t_s);
 };
 
 }  // namespace cdhm::widgets

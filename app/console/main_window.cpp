@@ -70,6 +70,7 @@ MainWindow::MainWindow(runtime::Session& session, ArmConnection* connection, QWi
 
   connectSnapshots();
   m_replay->setPanels(m_view, m_gauges, m_chart);
+  m_replay->setCamera(m_camera);
   connect(m_replay, &ReplayMode::message, m_log, &widgets::EventLogWidget::addEvent);
   connect(m_replay, &ReplayMode::activeChanged, this, &MainWindow::showReplayMode);
   connectRequests();

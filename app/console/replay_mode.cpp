@@ -7,6 +7,7 @@
 #include <QSettings>
 
 #include "widgets/arm_view_widget.h"
+#include "widgets/tip_camera_widget.h"
 #include "widgets/cable_gauge_widget.h"
 #include "widgets/live_chart_widget.h"
 #include "widgets/replay_bar.h"
@@ -43,6 +44,8 @@ void ReplayMode::setPanels(widgets::ArmViewWidget* view, widgets::CableGaugeWidg
   m_gauges = gauges;
   m_chart = chart;
 }
+
+void ReplayMode::setCamera(widgets::TipCameraWidget* camera) { m_camera = camera; }
 
 void ReplayMode::route(bool replay) {
   using runtime::ReplaySource;
@@ -96,6 +99,19 @@ bool ReplayMode::open(const QString& dir, QString& error) {
   }
   if (!m_active) route(true);
   m_active = true;
+  // The tip camera follows the recording when it has snapshots (camera.csv), else stays live.
+  if (m_camera) {
+    if (m_camera_replayed) {
+      m_source.disconnect(m_camera);
+      m_camera->clearRecorded();
+      connect(&m_session, &runtime::Session::snapshotUpdated, m_camera, &widgets::TipCameraWidget::showSnapshot);
+    }
+    m_camera_replayed = m_camera->showRecorded(dir);
+    if (m_camera_replayed) {
+      disconnect(&m_session, &runtime::Session::snapshotUpdated, m_camera, &widgets::TipCameraWidget::showSnapshot);
+      connect(&m_source, &runtime::ReplaySource::snapshotUpdated, m_camera, &widgets::TipCameraWidget::showSnapshot);
+    }
+  }
   m_name = QFileInfo(QDir::cleanPath(dir)).fileName();
   m_bar->setRecording(m_name, m_source.duration());
   m_bar->setPlaying(false);
@@ -127,6 +143,12 @@ void ReplayMode::backToLive() {
   if (!m_active) return;
   m_source.pause();
   route(false);
+  if (m_camera && m_camera_replayed) {
+    m_source.disconnect(m_camera);
+    m_camera->clearRecorded();
+    connect(&m_session, &runtime::Session::snapshotUpdated, m_camera, &widgets::TipCameraWidget::showSnapshot);
+    m_camera_replayed = false;
+  }
   m_source.close();
   m_active = false;
   m_bar->hide();

@@ -19,6 +19,7 @@ class ArmViewWidget;
 class CableGaugeWidget;
 class LiveChartWidget;
 class ReplayBar;
+class TipCameraWidget;
 }  // namespace cdhm::widgets
 
 namespace cdhm::console {
@@ -34,6 +35,8 @@ class ReplayMode : public QObject {
   /// be connected to the session's snapshotUpdated as MainWindow connects them.
   void setPanels(widgets::ArmViewWidget* view, widgets::CableGaugeWidget* gauges,
                  widgets::LiveChartWidget* chart);
+  /// The tip camera's dock: a recording with camera snapshots shows them in it while replaying.
+  void setCamera(widgets::TipCameraWidget* camera);
   widgets::ReplayBar* bar() const;
   runtime::ReplaySource& source() { return m_source; }
   bool active() const { return m_active; }
@@ -61,6 +64,8 @@ class ReplayMode : public QObject {
   QPointer<widgets::ArmViewWidget> m_view;
   QPointer<widgets::CableGaugeWidget> m_gauges;
   QPointer<widgets::LiveChartWidget> m_chart;
+  QPointer<widgets::TipCameraWidget> m_camera;
+  bool m_camera_replayed = false;  // the camera follows the recording (it has snapshots)
   bool m_active = false;
   QString m_name;
 };

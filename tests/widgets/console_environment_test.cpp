@@ -19,6 +19,7 @@
 #include "widgets/camera_feed.h"
 #include "widgets/tip_camera_widget.h"
 #include "tests/support/test_video.h"
+#include "replay_mode.h"
 
 #include <QFile>
 #include <QTemporaryDir>
@@ -126,6 +127,14 @@ TEST(ConsoleEnvironment, ARecordingGetsTheTipCamerasSnapshotsWithTheClearance) {
   EXPECT_TRUE(QFile::exists(dir.path() + "/rec/camera/000002.jpg"));
   EXPECT_TRUE(QFile::exists(dir.path() + "/rec/telemetry.csv")) << "the camera's files beside the recording's own";
   EXPECT_EQ(c.window.eventLog()->entries().filter("Tip camera:").size(), 1) << c.window.eventLog()->entries().join("\n").toStdString();
+  // Replayed, the dock shows the recording's snapshots; back to the live arm, the live camera.
+  QString replay_error;
+  ASSERT_TRUE(c.window.replay()->open(dir.path() + "/rec", replay_error)) << replay_error.toStdString();
+  EXPECT_TRUE(camera->showingRecorded());
+  ASSERT_TRUE(waitFor([&] { return !camera->cameraImage().isNull(); }, 5));
+  c.window.replay()->backToLive();
+  EXPECT_FALSE(camera->showingRecorded());
+  ASSERT_TRUE(waitFor([&] { return !camera->cameraImage().isNull(); }, 10)) << "the file camera again";
 }
 
 }  // namespace

@@ -292,5 +292,43 @@ TEST(TipCamera, RecordingsGetASnapshotASecondWhenTheImageChanges) {
   EXPECT_TRUE(error.contains("/proc/no-such/rec")) << error.toStdString();
 }
 
+// Replay: a recording's snapshots are shown by their time, the last one at or before it.
+TEST(TipCamera, AReplayShowsTheRecordingsSnapshotsByTheirTime) {
+  QTemporaryDir dir;
+  ASSERT_TRUE(QDir().mkpath(dir.path() + "/camera"));
+  QImage red(320, 240, QImage::Format_RGB32), green(320, 240, QImage::Format_RGB32);
+  red.fill(QColor(200, 30, 30));
+  green.fill(QColor(30, 200, 30));
+  ASSERT_TRUE(red.save(dir.path() + "/camera/000001.jpg"));
+  ASSERT_TRUE(green.save(dir.path() + "/camera/000002.jpg"));
+  QFile csv(dir.path() + "/camera.csv");
+  ASSERT_TRUE(csv.open(QIODevice::WriteOnly));
+  csv.write("t_s,file,source,feed_mm,clearance_mm,roll_deg,upright\n10.000,camera/000001.jpg,camera,0.0,,0.0,1\n"
+            "11.000,camera/000002.jpg,camera,1.0,,0.0,1\n12.0,camera/0000");  // the last line cut by a kill
+  csv.close();
+  const model::ArmModel& arm = test::defaultArm();
+  TipCameraWidget dock(arm);
+  QTemporaryDir none;
+  EXPECT_FALSE(dock.showRecorded(none.path())) << "a recording without camera.csv";
+  EXPECT_FALSE(dock.showingRecorded());
+  ASSERT_TRUE(dock.showRecorded(dir.path()));
+  runtime::ArmSnapshot s(arm);
+  const auto at = [&](double t) {
+    s.t_s = t;
+    dock.showSnapshot(s);
+    return dock.cameraImage();
+  };
+  EXPECT_TRUE(at(9.0).isNull()) << "before the first snapshot";
+  EXPECT_GT(at(10.5).pixelColor(160, 120).red(), 150);
+  EXPECT_GT(at(11.0).pixelColor(160, 120).green(), 150);
+  EXPECT_GT(at(30.0).pixelColor(160, 120).green(), 150) << "the cut line is skipped";
+  EXPECT_GT(at(10.0).pixelColor(160, 120).red(), 150) << "scrubbed back";
+  dock.showFrame(green);  // a live frame meanwhile does not replace the recording's
+  EXPECT_GT(dock.cameraImage().pixelColor(160, 120).red(), 150);
+  dock.clearRecorded();
+  EXPECT_FALSE(dock.showingRecorded());
+  EXPECT_TRUE(dock.cameraImage().isNull());
+}
+
 }  // namespace
 }  // namespace cdhm::widgets

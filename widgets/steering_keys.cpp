@@ -10,20 +10,29 @@ SteeringKeys::SteeringKeys(QObject* parent) : QObject(parent) {
   for (int a = 0; a < kActions; ++a) m_keys[a] = defaultKey(static_cast<Action>(a));
   // A key released while another application has the focus never reaches us: let go of all.
   connect(qApp, &QGuiApplication::applicationStateChanged, this, [this](Qt::ApplicationState state) {
-    if (state != Qt::ApplicationActive) releaseAll();
+    if (state != Qt::ApplicationActive) {
+      releaseAll();
+      m_draining = 0;
+      if (!m_armed) qApp->removeEventFilter(this);
+    }
   });
 }
 
-SteeringKeys::~SteeringKeys() { setArmed(false); }
+SteeringKeys::~SteeringKeys() { qApp->removeEventFilter(this); }
 
 void SteeringKeys::setArmed(bool armed) {
   if (armed == m_armed) return;
   m_armed = armed;
   if (armed) {
+    m_draining = 0;
     qApp->installEventFilter(this);
   } else {
-    qApp->removeEventFilter(this);
+    // Keys still held when steering ends (an E-STOP with the dead-man down) are swallowed until
+    // they are let go: else the held Space's auto-repeat would reach whatever button the focus
+    // moved to when steering ended (the E-STOP button, Acknowledge, Start) and click it on release.
+    m_draining = m_held;
     releaseAll();
+    if (m_draining == 0) qApp->removeEventFilter(this);
   }
 }
 
@@ -100,6 +109,21 @@ bool SteeringKeys::eventFilter(QObject* watched, QEvent* event) {
   }
   const std::uint8_t bit = keyBit(key->key());
   if (bit == 0) return false;
+  if (!m_armed) {  // draining: only the keys held when steering ended, until their release
+    if (!(m_draining & bit)) return false;
+    if (type == QEvent::ShortcutOverride) {
+      event->accept();
+      return true;
+    }
+    if (type == QEvent::KeyPress && !key->isAutoRepeat()) {  // a new press: its release was missed
+      m_draining &= static_cast<std::uint8_t>(~bit);
+      if (m_draining == 0) qApp->removeEventFilter(this);
+      return false;
+    }
+    if (type == QEvent::KeyRelease && !key->isAutoRepeat()) m_draining &= static_cast<std::uint8_t>(~bit);
+    if (m_draining == 0) qApp->removeEventFilter(this);
+    return true;
+  }
   // Taken before any widget or shortcut sees it (a spin box's arrows, a button's Space).
   if (type == QEvent::ShortcutOverride) {
     event->accept();

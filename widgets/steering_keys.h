@@ -42,7 +42,8 @@ class SteeringKeys : public QObject {
   QString keyText(Action a) const;
   ~SteeringKeys() override;
 
-  /// Takes the steering keys from now on (an event filter on the application), or gives them back.
+  /// Takes the steering keys from now on (an event filter on the application), or gives them back;
+  /// keys still held then are swallowed until they are let go.
   void setArmed(bool armed);
   bool armed() const { return m_armed; }
   bool deadMan() const { return (m_held & kDeadMan) != 0; }
@@ -68,6 +69,7 @@ class SteeringKeys : public QObject {
   int m_keys[kActions];
   bool m_armed = false;
   std::uint8_t m_held = 0;
+  std::uint8_t m_draining = 0;  // keys held when disarmed, swallowed until released (Key bits)
 };
 
 }  // namespace cdhm::widgets

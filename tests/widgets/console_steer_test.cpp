@@ -16,6 +16,7 @@
 #include <QKeySequenceEdit>
 #include <QTimer>
 #include <QLabel>
+#include <QLineEdit>
 #include <QTest>
 #include <array>
 #include <numbers>
@@ -100,6 +101,32 @@ TEST(ConsoleSteering, TheKeyboardSteersTheSimulatedArmOnlyWhileTheDeadManIsHeld)
   EXPECT_FALSE(c.panel()->keys()->armed());
   c.release(Qt::Key_W);
   c.release(Qt::Key_Space);
+}
+
+// Steering ended (an E-STOP) with keys still held: their auto-repeat and release go to nobody
+// until they are let go, not into whatever widget has the focus then; a new press afterwards does.
+TEST(ConsoleSteering, KeysHeldWhenSteeringEndsAreSwallowedUntilReleased) {
+  widgets::SteeringKeys keys;
+  QLineEdit edit;
+  edit.show();
+  edit.setFocus();
+  auto send = [&](QEvent::Type type, int key, const QString& text, bool repeat) {
+    QKeyEvent e(type, key, Qt::NoModifier, text, repeat);
+    QApplication::sendEvent(&edit, &e);
+  };
+  keys.setArmed(true);
+  send(QEvent::KeyPress, Qt::Key_Space, " ", false);
+  send(QEvent::KeyPress, Qt::Key_W, "w", false);
+  EXPECT_TRUE(keys.deadMan());
+  keys.setArmed(false);  // steering ended with Space and W down
+  EXPECT_EQ(keys.held(), 0) << "nothing steers once disarmed";
+  for (int k = 0; k < 5; ++k) send(QEvent::KeyPress, Qt::Key_W, "w", true);  // W's auto-repeat
+  send(QEvent::KeyRelease, Qt::Key_W, "w", false);
+  send(QEvent::KeyPress, Qt::Key_Space, " ", true);
+  send(QEvent::KeyRelease, Qt::Key_Space, " ", false);
+  EXPECT_EQ(edit.text(), QString()) << "the held keys did not type into the focused field";
+  send(QEvent::KeyPress, Qt::Key_W, "w", false);  // a new press, once let go, is the field's again
+  EXPECT_EQ(edit.text(), QString("w"));
 }
 
 TEST(ConsoleSteering, BeginIsOfferedOnlyWhileRunningAndEndReleasesFirst) {

@@ -24,13 +24,12 @@ CameraFeed::~CameraFeed() {
 
 std::unique_ptr<CameraFeed> CameraFeed::open(const QString& source, QString& error, QObject* parent) {
   std::unique_ptr<CameraFeed> feed(new CameraFeed(parent));
-  const QUrl url(source);
   const bool is_url = source.contains("://");
   if (QFileInfo(source).isFile() || is_url) {
     feed->m_player = new QMediaPlayer(feed.get());
     feed->m_player->setVideoSink(feed->m_sink);
     feed->m_player->setLoops(QMediaPlayer::Infinite);
-    feed->m_player->setSource(is_url ? url : QUrl::fromLocalFile(QFileInfo(source).absoluteFilePath()));
+    feed->m_player->setSource(is_url ? QUrl(source) : QUrl::fromLocalFile(QFileInfo(source).absoluteFilePath()));
     feed->m_description = tr("file %1").arg(is_url ? source : QFileInfo(source).fileName());
     connect(feed->m_player, &QMediaPlayer::errorOccurred, feed.get(),
             [f = feed.get(), source](QMediaPlayer::Error, const QString& text) { emit f->failed(tr("camera %1: %2").arg(source, text)); });
@@ -61,8 +60,8 @@ std::unique_ptr<CameraFeed> CameraFeed::open(const QString& source, QString& err
 }
 
 void CameraFeed::onFrame(const QVideoFrame& video) {
-  // Converting a frame costs the GUI thread a copy of the image: at most max_fps a second.
-  if (!video.isValid() || (m_since_frame.isValid() && m_since_frame.elapsed() < m_min_interval_ms)) return;
+  // Converting a frame costs the GUI thread a copy of the image: at most 15 a second.
+  if (!video.isValid() || (m_since_frame.isValid() && m_since_frame.elapsed() < kMinIntervalMs)) return;
   m_since_frame.start();
   const QImage image = video.toImage();
   if (image.isNull()) return;

@@ -1,8 +1,8 @@
 #pragma once
 // A real tip camera's frames through Qt Multimedia: a capture device (QCamera, e.g. a USB or
 // borescope camera on /dev/video0) or a file or stream (QMediaPlayer: a recorded inspection, an
-// RTSP camera, the test video), into a QVideoSink. Frames are converted for painting at most
-// `max_fps` a second, on the GUI thread. The console's `--camera SOURCE` (docs/tip-camera.md).
+// RTSP camera, the test video), into a QVideoSink. Frames are converted for painting at most 15 a
+// second, on the GUI thread. The console's `--camera SOURCE` (docs/tip-camera.md).
 
 #include <QElapsedTimer>
 #include <QImage>
@@ -32,7 +32,6 @@ class CameraFeed : public QObject {
   bool isFile() const { return m_player != nullptr; }
   /// Frames converted so far.
   std::uint64_t framesShown() const { return m_frames; }
-  void setMaxFps(double fps) { m_min_interval_ms = fps > 0 ? qint64(1000.0 / fps) : 0; }
 
  signals:
   void frame(const QImage& image);
@@ -48,7 +47,7 @@ class CameraFeed : public QObject {
   QCamera* m_camera = nullptr;
   QMediaCaptureSession* m_session = nullptr;
   QElapsedTimer m_since_frame;
-  qint64 m_min_interval_ms = 66;  // 15 frames a second
+  static constexpr qint64 kMinIntervalMs = 66;  // 15 frames a second
   std::uint64_t m_frames = 0;
 };
 

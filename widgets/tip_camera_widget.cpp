@@ -24,7 +24,7 @@ constexpr QSize kRenderSize(640, 480);  // the camera's 4:3 image
 constexpr int kMinRenderMs = 100;       // at most 10 renders a second
 constexpr int kSnapshotMs = 1000;       // at most one snapshot a second
 
-// The screen: the composed image scaled into the widget, its aspect kept.
+// The screen: the camera image scaled into the widget, its aspect kept, the overlay over it.
 class CameraScreen : public QWidget {
  public:
   explicit CameraScreen(TipCameraWidget& owner) : QWidget(&owner), m_owner(owner) {
@@ -235,16 +235,6 @@ QStringList TipCameraWidget::overlayLines() const {
   else if (m_upright) lines << tr("Looking vertically: the roll cannot be undone");
   else lines << tr("Roll %1° (the image rolls with the tip)").arg(roll);
   return lines;
-}
-
-QImage TipCameraWidget::composed() const {
-  QImage out = m_image.isNull() ? QImage(kRenderSize, QImage::Format_RGB32) : m_image.convertToFormat(QImage::Format_RGB32);
-  if (m_image.isNull()) out.fill(Qt::black);
-  QPainter p(&out);
-  QFont font = p.font();
-  font.setPixelSize(std::max(10, out.height() / 26));
-  paintOverlay(p, out.rect(), font);
-  return out;
 }
 
 void TipCameraWidget::paintOverlay(QPainter& p, const QRect& area, const QFont& font) const {

@@ -45,8 +45,6 @@ class TipCameraWidget : public QWidget {
 
   /// The camera's image as shown, upright when asked, without the overlay; null before the first.
   const QImage& cameraImage() const { return m_image; }
-  /// What the dock shows: the image with its overlay.
-  QImage composed() const;
   /// Paints the overlay (the centre cross, the figures, why there is no image) over `area`.
   void paintOverlay(QPainter& painter, const QRect& area, const QFont& font) const;
   /// The overlay's lines ("Feed 541 mm", "Clearance …", "Heading …", "Roll …").

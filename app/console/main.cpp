@@ -19,7 +19,6 @@
 #include "core/hw/realtime.h"
 #include "core/env/environment_file.h"
 #include "widgets/camera_feed.h"
-#include "widgets/tip_camera_widget.h"
 #include "core/io/arm_file.h"
 #include "core/io/json_reader.h"
 #include "core/planning/path_presets.h"

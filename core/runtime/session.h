@@ -14,11 +14,11 @@
 #include "core/runtime/arm_snapshot.h"
 #include "core/runtime/control_cycle.h"
 #include "core/runtime/control_loop.h"
+#include "core/runtime/recorder.h"
 
 namespace cdhm::env {
 class Fixture;
 }
-#include "core/runtime/recorder.h"
 
 namespace cdhm::runtime {
 

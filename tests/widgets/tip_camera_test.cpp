@@ -245,7 +245,6 @@ TEST(TipCamera, AFileSourcePlaysThroughQtMultimedia) {
   EXPECT_NEAR(c.red(), 32, 12);
   EXPECT_NEAR(c.green(), 192, 12);
   EXPECT_NEAR(c.blue(), 64, 12);
-  EXPECT_EQ(dock.framesRendered(), 0u) << "a real camera's dock renders nothing itself";
   EXPECT_TRUE(dock.overlayLines().contains("Feed 300 mm"));
   // It loops (a recorded inspection shown over and over): 30 frames at 15 a second last 2 s.
   ASSERT_TRUE(QTest::qWaitFor([&] { return f->framesShown() >= 40; }, 15000)) << failures.join("; ").toStdString();

@@ -5,6 +5,8 @@ add_library(cdhm_io
   calibration_file.cpp
   path_file.cpp
   urdf.cpp
+  mcap_writer.cpp
+  mcap_reader.cpp
 )
 add_library(cdhm::io ALIAS cdhm_io)
 target_link_libraries(cdhm_io PUBLIC cdhm::model Qt6::Core)
@@ -13,3 +15,8 @@ target_compile_definitions(cdhm_io PRIVATE CDHM_RESOURCE_DIR="${CDHM_RESOURCE_DI
 target_link_libraries(cdhm_io PUBLIC cdhm::can_codec)
 # A path on its own as JSON (path_file.h) is a planning::PathSpec.
 target_link_libraries(cdhm_io PUBLIC cdhm::planning)
+# MCAP (mcap.h): chunks compressed with zstd (Debian's libzstd), CRC32 from zlib.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+find_package(ZLIB REQUIRED)
+target_link_libraries(cdhm_io PRIVATE PkgConfig::ZSTD ZLIB::ZLIB)

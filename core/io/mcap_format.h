@@ -1,0 +1,93 @@
+#pragma once
+// What the MCAP writer and reader share (mcap.h): the magic, the opcodes, the CRC and the
+// little-endian serialization of the specification's types. Internal to core/io.
+
+#include <zlib.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+#include "core/io/mcap.h"
+
+namespace cdhm::io::mcap::detail {
+
+
+inline constexpr char kMagic[8] = {'\x89', 'M', 'C', 'A', 'P', '0', '\r', '\n'};
+enum Op : std::uint8_t {
+  kHeader = 0x01,
+  kFooter = 0x02,
+  kSchema = 0x03,
+  kChannel = 0x04,
+  kMessage = 0x05,
+  kChunk = 0x06,
+  kMessageIndex = 0x07,
+  kChunkIndex = 0x08,
+  kAttachment = 0x09,
+  kAttachmentIndex = 0x0A,
+  kStatistics = 0x0B,
+  kMetadata = 0x0C,
+  kMetadataIndex = 0x0D,
+  kSummaryOffset = 0x0E,
+  kDataEnd = 0x0F,
+};
+inline constexpr std::size_t kFooterRecordBytes = 1 + 8 + 8 + 8 + 4;
+
+inline std::uint32_t crc32Of(std::uint32_t crc, std::string_view bytes) {
+  // zlib's crc32 is the CRC-32 (ISO-HDLC) the specification names; it takes at most uInt a call.
+  while (!bytes.empty()) {
+    const std::size_t n = std::min<std::size_t>(bytes.size(), 1u << 30);
+    crc = static_cast<std::uint32_t>(
+        ::crc32(crc, reinterpret_cast<const Bytef*>(bytes.data()), static_cast<uInt>(n)));
+    bytes.remove_prefix(n);
+  }
+  return crc;
+}
+
+// ---- Serialization (little-endian, length-prefixed strings, maps and arrays) ----------------
+
+inline void putU8(std::string& s, std::uint8_t v) { s.push_back(static_cast<char>(v)); }
+template <typename T>
+void putLe(std::string& s, T v) {
+  for (std::size_t k = 0; k < sizeof(T); ++k) s.push_back(static_cast<char>((v >> (8 * k)) & 0xFF));
+}
+inline void putString(std::string& s, std::string_view v) {
+  putLe<std::uint32_t>(s, static_cast<std::uint32_t>(v.size()));
+  s.append(v);
+}
+inline void putKeyValues(std::string& s, const KeyValues& m) {
+  std::string body;
+  for (const auto& [k, v] : m) {
+    putString(body, k);
+    putString(body, v);
+  }
+  putString(s, body);
+}
+inline std::string record(Op op, const std::string& content) {
+  std::string r;
+  r.reserve(9 + content.size());
+  putU8(r, op);
+  putLe<std::uint64_t>(r, content.size());
+  r += content;
+  return r;
+}
+inline std::string schemaRecord(const Schema& s) {
+  std::string c;
+  putLe<std::uint16_t>(c, s.id);
+  putString(c, s.name);
+  putString(c, s.encoding);
+  putString(c, s.data);
+  return record(kSchema, c);
+}
+inline std::string channelRecord(const Channel& ch) {
+  std::string c;
+  putLe<std::uint16_t>(c, ch.id);
+  putLe<std::uint16_t>(c, ch.schema_id);
+  putString(c, ch.topic);
+  putString(c, ch.message_encoding);
+  putKeyValues(c, ch.metadata);
+  return record(kChannel, c);
+}
+
+}  // namespace cdhm::io::mcap::detail

@@ -21,6 +21,8 @@ packages=(
   gstreamer1.0-plugins-base gstreamer1.0-plugins-good gstreamer1.0-gl gstreamer1.0-x  # decoding, cameras (v4l2)
   gstreamer1.0-tools               # gst-launch-1.0: the tip-camera test makes its test video with it
   liburdfdom-tools                 # check_urdf: the test of cdhm export-urdf
+  libzstd-dev                      # MCAP recordings: chunks compressed with zstd
+  nodejs                           # the tests' independent MCAP reader (@mcap/core, tests/node)
   libgtest-dev libgmock-dev        # tests
   libbenchmark-dev                 # cdhm-bench
   xvfb xauth libgl-dev             # OpenGL tests and screenshots under Xvfb
@@ -46,6 +48,12 @@ if [ ${#missing[@]} -gt 0 ]; then
   "${sudo[@]}" apt-get update -qq
   DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
   echo "setup: packages installed"
+fi
+
+# The tests' independent readers and clients from the npm registry (tests/node/package-lock.json).
+if [ "$preset" != fuzz ] && [ ! -f tests/node/node_modules/.package-lock.json ]; then
+  echo "setup: installing tests/node's npm packages"
+  npm ci --prefix tests/node --no-audit --no-fund --loglevel=error
 fi
 
 cmake --preset "$preset" >/dev/null

@@ -14,6 +14,8 @@ add_library(cdhm_runtime
   steer_source.cpp
   recorder.cpp
   recording.cpp
+  mcap_recording.cpp
+  mcap_recording_reader.cpp
   replay.cpp
   replay_source.cpp
 )

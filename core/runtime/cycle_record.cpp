@@ -28,6 +28,7 @@ void captureCycle(CycleRecord& r, double t_s, const ControlCycle& control, const
     r.desired_rad[k] = desired[k];
     r.angles_rad[k] = rd.angles_rad[k];
     r.ctl_desired_rad[k] = ctl_desired[k];
+    r.sensor_counts[k] = k < rd.sensor_counts.size() ? rd.sensor_counts[k] : 0;
   }
   for (int j = 0; j < m; ++j) {
     r.motor_m[j] = motor[j];

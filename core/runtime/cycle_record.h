@@ -22,6 +22,7 @@ struct CycleRecord {
   double t_s = 0;
   // experiments.md's telemetry columns, in SI units.
   std::array<double, kMaxAngles> desired_rad{}, angles_rad{};
+  std::array<int, kMaxAngles> sensor_counts{};  ///< the reading's raw ADC counts (0 where it has none)
   std::array<double, kMaxCables> motor_m{};    ///< l_jm since the initial status
   std::array<double, kMaxCables> eps_m{};      ///< ε_j
   std::array<double, kMaxCables> tension_N{};  ///< the reading's: simulated truth, or the drives' estimate

@@ -9,6 +9,7 @@
 
 #include "core/control/cable_controller.h"
 #include "core/model/units.h"
+#include "core/runtime/mcap_recording.h"
 #include "core/runtime/recording.h"
 #include "core/runtime/telemetry.h"
 
@@ -34,8 +35,9 @@ Recorder::Recorder(const model::ArmModel& model) : m_arm(model) {}
 
 Recorder::~Recorder() { stop(); }
 
+
 bool Recorder::start(const std::string& dir, const QJsonObject& extra, std::string& error,
-                     hw::Arm* traffic) {
+                     hw::Arm* traffic, RecordingFormats formats) {
   if (m_running.load()) return true;
   if (!fitsCycleRecord(m_arm)) {
     error = "the arm has more joints or cables than a recording can hold";
@@ -45,23 +47,36 @@ bool Recorder::start(const std::string& dir, const QJsonObject& extra, std::stri
     error = dir + ": cannot create the recording directory";
     return false;
   }
+  if (!formats.csv && !formats.mcap) {
+    error = "a recording needs CSV or MCAP (both were turned off)";
+    return false;
+  }
   m_dir = dir;
-  m_csv.open(dir + "/telemetry.csv", std::ios::out | std::ios::trunc);
+  m_formats = formats;
   m_events.open(dir + "/events.log", std::ios::out | std::ios::trunc);
-  m_controller.open(dir + "/controller.jsonl", std::ios::out | std::ios::trunc);
+  if (formats.csv) {
+    m_csv.open(dir + "/telemetry.csv", std::ios::out | std::ios::trunc);
+    m_controller.open(dir + "/controller.jsonl", std::ios::out | std::ios::trunc);
+  }
   auto close_all = [this] {
     m_csv.close();
     m_events.close();
     m_controller.close();
+    if (m_mcap) m_mcap->close({});
+    m_mcap.reset();
   };
-  if (!m_csv || !m_events || !m_controller) {
+  if (!m_events || (formats.csv && (!m_csv || !m_controller))) {
     error = dir + ": cannot write the recording files (" + std::strerror(errno) + ")";
     close_all();
     return false;
   }
   // The header says what was recorded with what: enough to read the CSV and redo the run.
-  QJsonObject files{
-      {"telemetry", "telemetry.csv"}, {"events", "events.log"}, {"controller", "controller.jsonl"}};
+  QJsonObject files{{"events", "events.log"}};
+  if (formats.csv) {
+    files["telemetry"] = "telemetry.csv";
+    files["controller"] = "controller.jsonl";
+  }
+  if (formats.mcap) files["mcap"] = kMcapFileName;
   if (traffic) files["can"] = "can.log";
   m_header = QJsonObject{{"format", "cdhm-recording"},
                          {"version", kRecordingFormatVersion},
@@ -84,9 +99,19 @@ bool Recorder::start(const std::string& dir, const QJsonObject& extra, std::stri
     close_all();
     return false;
   }
+  if (formats.mcap) {
+    m_mcap = std::make_unique<McapRecordingWriter>(m_arm);
+    if (!m_mcap->open(dir + "/" + kMcapFileName, m_header, error)) {
+      if (traffic) traffic->stopTrafficLog();
+      close_all();
+      return false;
+    }
+  }
   m_can = traffic;
-  m_csv << telemetryHeader(m_arm) << ',' << recordingColumnsHeader(m_arm) << '\n';
-  m_csv.flush();
+  if (formats.csv) {
+    m_csv << telemetryHeader(m_arm) << ',' << recordingColumnsHeader(m_arm) << '\n';
+    m_csv.flush();
+  }
   {
     std::lock_guard lock(m_mutex);
     m_error.clear();
@@ -95,6 +120,7 @@ bool Recorder::start(const std::string& dir, const QJsonObject& extra, std::stri
   m_state_ready = false;
   m_state_taken = false;
   m_state_written = false;
+  m_mcap_state_written = false;
   m_params_written = false;
   m_rows = 0;
   m_dropped = 0;
@@ -124,6 +150,14 @@ void Recorder::stop() {
   m_header["dropped"] = static_cast<double>(m_dropped.load());
   m_header["error"] = QString::fromStdString(error());
   writeHeader(m_dir, m_header);  // best effort: the start's header stays otherwise
+  if (m_mcap) {
+    // What the stop adds to the header, as the MCAP file's last metadata.
+    QJsonObject end;
+    for (const char* k : {"stopped", "rows", "dropped", "error", "can"})
+      if (m_header.contains(k)) end[k] = m_header[k];
+    m_mcap->close(end);
+    m_mcap.reset();
+  }
   m_header = {};
 }
 
@@ -144,8 +178,7 @@ void Recorder::setControllerState(std::uint64_t cycle, std::span<const double> s
 
 void Recorder::event(const std::string& text) {
   std::lock_guard lock(m_mutex);
-  m_pending_events.push_back(
-      QDateTime::currentDateTime().toString(Qt::ISODateWithMs).toStdString() + "  " + text);
+  m_pending_events.emplace_back(QDateTime::currentMSecsSinceEpoch(), text);
 }
 
 std::string Recorder::error() const {
@@ -203,6 +236,22 @@ void Recorder::writerMain() {
     done = m_stop.load();
     bool wrote = false;
     while (m_running.load() && m_queue.pop(s)) {
+      if (m_mcap) {
+        m_mcap->cycle(s);
+        if (!m_mcap_state_written && m_state_ready.load(std::memory_order_acquire)) {
+          m_mcap->controllerState(m_state_cycle, m_state);  // at the log time of the cycle just written
+          m_mcap_state_written = true;
+        }
+        if (!m_mcap->error().empty()) {
+          fail(std::string(kMcapFileName) + ": write failed");
+          break;
+        }
+      }
+      if (!m_formats.csv) {
+        m_rows.fetch_add(1, std::memory_order_relaxed);
+        wrote = true;
+        continue;
+      }
       toTelemetryRow(s, row);
       // experiments.md's columns, then the control cycle's (recording.h).
       line = telemetryLine(row, s.has_truth);
@@ -239,24 +288,28 @@ void Recorder::writerMain() {
       m_rows.fetch_add(1, std::memory_order_relaxed);
       wrote = true;
     }
-    std::vector<std::string> events;
+    std::vector<std::pair<std::int64_t, std::string>> events;
     {
       std::lock_guard lock(m_mutex);
       events.swap(m_pending_events);
     }
-    for (const auto& e : events) m_events << e << '\n';
+    for (const auto& [ms, text] : events) {
+      m_events << QDateTime::fromMSecsSinceEpoch(ms).toString(Qt::ISODateWithMs).toStdString() << "  " << text << '\n';
+      if (m_mcap) m_mcap->event(text, LogLevel::kInfo, static_cast<std::uint64_t>(ms) * 1000000u);
+    }
     const auto now = std::chrono::steady_clock::now();
     if (now - last_flush >= kFlushPeriod || done) {
       m_csv.flush();
       m_events.flush();
       m_controller.flush();
-      if (m_running.load() && (!m_csv || !m_events || !m_controller)) fail("flush failed");
+      if (m_running.load() && (!m_events || (m_formats.csv && (!m_csv || !m_controller)))) fail("flush failed");
       if (m_running.load() && m_can && m_can->trafficLogFailed())
         fail("can.log: write failed");
       last_flush = now;
     }
     if (!wrote && !done) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
+  if (m_mcap) m_mcap->flush(true);
   m_csv.close();
   m_events.close();
   m_controller.close();

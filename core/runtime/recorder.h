@@ -2,11 +2,12 @@
 // Recording a run (issue: recording and replay): the telemetry CSV of experiments.md at the control
 // rate with the control cycle's own exact columns, the controller's state and parameters, the
 // events, a JSON header (arm, gains, versions) and, on a CAN arm, the CAN traffic in candump format
-// (recording.h, docs/recording.md). Written by a thread of its own from a bounded queue (the CAN log
-// by the CAN I/O thread). The control thread never waits for the disk: a full queue drops samples
-// (counted) and a write error stops the recording with an error, while the loop keeps its rate.
-// Files are flushed to the operating system at least every 100 ms, so a crash or kill loses at most
-// that.
+// (recording.h, docs/recording.md); and all of it as MCAP (recording.mcap, mcap_recording.h).
+// Written by a thread of its own from a bounded queue (the CAN log by the CAN I/O thread). The
+// control thread never waits for the disk: a full queue drops samples (counted) and a write error
+// stops the recording with an error, while the loop keeps its rate. The text files are flushed to
+// the operating system at least every 100 ms, the MCAP file at every chunk (every 0.5 s of
+// cycles), so a crash or kill loses at most that.
 
 #include <QJsonObject>
 #include <QString>
@@ -14,6 +15,7 @@
 #include <atomic>
 #include <cstdint>
 #include <fstream>
+#include <memory>
 #include <mutex>
 #include <span>
 #include <string>
@@ -27,6 +29,14 @@
 
 namespace cdhm::runtime {
 
+class McapRecordingWriter;
+
+/// What a recording writes besides header.json and events.log.
+struct RecordingFormats {
+  bool csv = true;   ///< telemetry.csv and controller.jsonl
+  bool mcap = true;  ///< recording.mcap (mcap_recording.h): the same cycles, events and controller
+};
+
 class Recorder {
  public:
   explicit Recorder(const model::ArmModel& model);
@@ -37,7 +47,8 @@ class Recorder {
   /// …). With `traffic` (a connected arm whose capabilities have traffic_log: a CAN arm), can.log
   /// gets every frame it sends and receives from now on (written by the arm's I/O thread).
   /// Returns false with `error` naming the file and the reason; nothing is started then.
-  bool start(const std::string& dir, const QJsonObject& extra, std::string& error, hw::Arm* traffic = nullptr);
+  bool start(const std::string& dir, const QJsonObject& extra, std::string& error, hw::Arm* traffic = nullptr,
+             RecordingFormats formats = {});
   /// Writes what is queued, closes the files (can.log too) and joins the thread; header.json then
   /// also says when it stopped, the rows, the drops and the CAN log's totals.
   void stop();
@@ -71,6 +82,8 @@ class Recorder {
   std::atomic<bool> m_running{false}, m_stop{false};
   std::atomic<std::uint64_t> m_rows{0}, m_dropped{0};
   std::ofstream m_csv, m_events, m_controller;
+  RecordingFormats m_formats;
+  std::unique_ptr<McapRecordingWriter> m_mcap;  // writer thread (and start/stop)
   std::string m_dir;
   QJsonObject m_header;  // as written at the start; completed at the stop
   hw::Arm* m_can = nullptr;  // the arm whose traffic can.log gets
@@ -79,11 +92,11 @@ class Recorder {
   std::vector<double> m_state;
   std::uint64_t m_state_cycle = 0;
   std::atomic<bool> m_state_ready{false}, m_state_taken{false};
-  bool m_state_written = false, m_params_written = false;
+  bool m_state_written = false, m_mcap_state_written = false, m_params_written = false;
   model::ControllerParams m_last_params;  // writer thread
   mutable std::mutex m_mutex;  // guards m_error and the pending events (not used by push)
   std::string m_error;
-  std::vector<std::string> m_pending_events;
+  std::vector<std::pair<std::int64_t, std::string>> m_pending_events;  // Unix ms, line
 };
 
 }  // namespace cdhm::runtime

@@ -12,6 +12,7 @@
 #include "core/io/arm_file.h"
 #include "core/io/json_reader.h"
 #include "core/model/units.h"
+#include "core/runtime/mcap_recording.h"
 #include "core/runtime/telemetry.h"
 
 namespace cdhm::runtime {
@@ -158,9 +159,11 @@ const model::ControllerParams* Recording::paramsAt(std::uint64_t cycle) const {
 
 QJsonObject readRecordingHeader(const std::string& dir) {
   const QFileInfo info(QString::fromStdString(dir));
-  if (!info.exists()) throw io::InputError(dir, "", "no such directory");
-  if (!info.isDir())
-    throw io::InputError(dir, "", "not a directory (a recording is a directory with header.json)");
+  if (!info.exists()) throw io::InputError(dir, "", "no such directory or file");
+  if (!info.isDir()) {
+    if (isMcapFile(dir)) return readMcapRecordingHeader(dir);
+    throw io::InputError(dir, "", "neither a recording directory (with header.json) nor an MCAP file");
+  }
   const std::string path = dir + "/header.json";
   if (!QFileInfo::exists(QString::fromStdString(path)))
     throw io::InputError(path, "", "missing: " + dir + " is not a recording directory");
@@ -358,9 +361,14 @@ void readControllerLog(Recording& rec, const std::string& dir) {
 }  // namespace
 
 Recording loadRecording(const std::string& dir, const model::ArmModel& arm) {
+  if (!QFileInfo(QString::fromStdString(dir)).isDir() && isMcapFile(dir)) return loadMcapRecording(dir, arm);
   Recording rec;
   rec.dir = dir;
   rec.header = readRecordingHeader(dir);
+  // Recorded without the CSV: the MCAP file.
+  const QJsonObject files = rec.header.value("files").toObject();
+  if (!files.contains("telemetry") && files.contains("mcap"))
+    return loadMcapRecording(dir + "/" + files.value("mcap").toString().toStdString(), arm);
   rec.version = rec.header.value("version").toInt(1);
   rec.arm_file = rec.header.value("arm_file").toString().toStdString();
   rec.rate_hz = rec.header.value("rate_hz").toDouble(arm.controller.rate_hz);

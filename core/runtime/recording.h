@@ -90,12 +90,15 @@ struct Recording {
   const model::ControllerParams* paramsAt(std::uint64_t cycle) const;
 };
 
-/// header.json of the recording in `dir`; throws io::InputError naming the file (a missing
-/// directory, a directory that is no recording, a malformed header).
+/// header.json of the recording in `dir` (or of the MCAP file `dir`: mcap_recording.h); throws
+/// io::InputError naming the file (a missing directory, a directory that is no recording, a
+/// malformed header).
 QJsonObject readRecordingHeader(const std::string& dir);
 
 /// The whole recording for `arm`, the arm it was made with (the telemetry header must be that
-/// arm's). Throws io::InputError naming the file, the line and the column.
+/// arm's): from telemetry.csv and controller.jsonl, or from recording.mcap where the directory has
+/// no CSV, or from the MCAP file `dir` itself. Throws io::InputError naming the file, the line and
+/// the column (the message and the field in MCAP).
 Recording loadRecording(const std::string& dir, const model::ArmModel& arm);
 
 /// A recorded cycle as a snapshot for the panels (`out` sized for the arm).

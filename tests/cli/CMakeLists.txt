@@ -6,3 +6,9 @@ add_dependencies(cli_test cdhm cdhm-plot)
 # 2, the message, and nothing changed on disk (tests/support/run_program.h).
 cdhm_add_test(bad_input_test SOURCES bad_input_test.cpp LIBS Qt6::Core)
 add_dependencies(bad_input_test cdhm cdhm-plot cdhm-console cdhm-armsim)
+
+# The MCAP recordings read by an independent reader from the npm registry (@mcap/core under Node,
+# tests/node; scripts/setup.sh installs it).
+cdhm_add_test(mcap_node_test SOURCES mcap_node_test.cpp LIBS cdhm::runtime cdhm::io)
+target_compile_definitions(mcap_node_test PRIVATE CDHM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(mcap_node_test cdhm)

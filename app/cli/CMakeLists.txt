@@ -7,6 +7,7 @@ qt_add_executable(cdhm
   record_command.cpp
   calibrate_command.cpp
   replay_command.cpp
+  convert_command.cpp
   export_urdf_command.cpp
 )
 target_link_libraries(cdhm PRIVATE cdhm::calibration_sim cdhm::experiment_runner cdhm::can_arm cdhm::runtime cdhm::io cdhm::model Qt6::Core)

@@ -8,6 +8,8 @@
 #include <cstdio>
 
 #include "core/io/arm_file.h"
+#include "core/io/json_reader.h"
+#include "core/runtime/recording.h"
 
 namespace cdhm::cli {
 
@@ -29,6 +31,24 @@ model::ArmModel loadArm(const QCommandLineParser& parser) {
   const std::string path =
       parser.isSet("arm") ? parser.value("arm").toStdString() : io::defaultArmFilePath();
   return io::loadArmFile(path);
+}
+
+model::ArmModel loadRecordingArm(const QCommandLineParser& parser, const std::string& recording) {
+  const QJsonObject header = runtime::readRecordingHeader(recording);
+  if (parser.isSet("arm")) return io::loadArmFile(parser.value("arm").toStdString());
+  const std::string where = QFileInfo(QString::fromStdString(recording)).isDir() ? recording + "/header.json" : recording;
+  const std::string arm_path = header.value("arm_file").toString().toStdString();
+  if (arm_path.empty()) throw io::InputError(where, "arm_file", "is missing: give --arm");
+  if (!QFileInfo::exists(QString::fromStdString(arm_path)))
+    throw io::InputError(where, "arm_file", "\"" + arm_path + "\" does not exist here: give --arm");
+  return io::loadArmFile(arm_path);
+}
+
+void checkOutputFile(const QString& path, const char* option) {
+  const QFileInfo info(path);
+  if (info.isDir()) throw UsageError{std::string("--") + option + ": " + path.toStdString() + " is a directory"};
+  if (!info.absoluteDir().exists())
+    throw UsageError{std::string("--") + option + ": the directory of " + path.toStdString() + " does not exist"};
 }
 
 std::vector<double> parseNumberList(const QString& text, const char* option) {

@@ -25,6 +25,14 @@ bool parseArguments(QCommandLineParser& parser, const QStringList& args, int max
 /// Loads the arm given by --arm, or the default arm file.
 model::ArmModel loadArm(const QCommandLineParser& parser);
 
+/// The arm a recording (a directory or an MCAP file, `recording`) was made with: --arm, or the
+/// arm file its header names; throws io::InputError naming the header when that is missing here.
+model::ArmModel loadRecordingArm(const QCommandLineParser& parser, const std::string& recording);
+
+/// Throws UsageError naming `option` when `path` cannot be created as a file (its directory
+/// missing, a directory in its place), without creating anything.
+void checkOutputFile(const QString& path, const char* option);
+
 /// Parses a list of comma-separated numbers; throws UsageError naming `option` on a bad entry.
 std::vector<double> parseNumberList(const QString& text, const char* option);
 

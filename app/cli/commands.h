@@ -12,4 +12,5 @@ int recordCommand(const QStringList& args);
 int calibrateCommand(const QStringList& args);
 int replayCommand(const QStringList& args);
 int exportUrdfCommand(const QStringList& args);
+int convertCommand(const QStringList& args);
 }  // namespace cdhm::cli

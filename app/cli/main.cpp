@@ -25,6 +25,7 @@ const std::map<QString, Command>& commands() {
       {"run", {cdhm::cli::runCommand, "run an experiment file on the simulated arm (summary.json, telemetry.csv)"}},
       {"calibrate", {cdhm::cli::calibrateCommand, "fit the joint sensors' ADC mappings and write the calibration file"}},
       {"export-urdf", {cdhm::cli::exportUrdfCommand, "write the arm as URDF (RViz2, Foxglove, check_urdf)"}},
+      {"convert", {cdhm::cli::convertCommand, "convert a CSV recording into an MCAP recording (Foxglove, PlotJuggler)"}},
       {"replay", {cdhm::cli::replayCommand, "replay a recording through the controller with other gains (offline tuning)"}},
   };
   return table;

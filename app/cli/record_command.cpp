@@ -1,6 +1,7 @@
-// `cdhm record --out DIR [--seconds S | --cycles N] [--arm ARM.json]`: runs the simulated arm in
-// real time on the control thread (a slow sine on joint 1) and records it as the console does
-// (recorder.h): DIR/telemetry.csv, DIR/events.log, DIR/header.json. For recording tests and data to
+// `cdhm record --out DIR [--seconds S | --cycles N] [--arm ARM.json] [--formats csv,mcap]`: runs
+// the simulated arm in real time on the control thread (a slow sine on joint 1) and records it as
+// the console does (recorder.h): DIR/telemetry.csv, DIR/controller.jsonl, DIR/recording.mcap,
+// DIR/events.log, DIR/header.json. For recording tests and data to
 // replay. --cycles stops after that many control cycles however long the machine takes for them
 // (a slow or instrumented build runs fewer a second).
 
@@ -25,6 +26,7 @@ int recordCommand(const QStringList& args) {
   parser.addOption({"seconds", "How long to record (default 10, at most 3600).", "S"});
   parser.addOption({"cycles", "Record at least this many control cycles instead, however long they take (at most 360000).", "N"});
   parser.addOption({"arm", "Arm file (default: the shipped SJTU arm).", "ARM.json"});
+  parser.addOption({"formats", "What to write: csv, mcap or csv,mcap (default).", "LIST"});
   if (!parseArguments(parser, args, 0)) return kOk;
   if (!parser.isSet("out")) throw UsageError{"missing --out DIR"};
   double seconds = 10;
@@ -42,6 +44,13 @@ int recordCommand(const QStringList& args) {
     cycles = static_cast<long>(v[0]);
     seconds = 3600;
   }
+  runtime::RecordingFormats formats;
+  if (parser.isSet("formats")) {
+    const QStringList list = parser.value("formats").split(',');
+    formats = {list.contains("csv"), list.contains("mcap")};
+    for (const QString& f : list)
+      if (f != "csv" && f != "mcap") throw UsageError{"--formats: unknown format \"" + f.toStdString() + "\" (csv, mcap)"};
+  }
   const model::ArmModel arm = loadArm(parser);
   sim::SimulatedArm hw(arm);
   runtime::ControlCycle cycle(arm, hw);
@@ -49,7 +58,7 @@ int recordCommand(const QStringList& args) {
   runtime::Recorder recorder(arm);
   std::string error;
   if (!cycle.connect(error)) throw std::runtime_error(error);
-  if (!recorder.start(parser.value("out").toStdString(), QJsonObject{{"command", args.join(' ')}}, error))
+  if (!recorder.start(parser.value("out").toStdString(), QJsonObject{{"command", args.join(' ')}}, error, nullptr, formats))
     throw UsageError{"--out: " + error};
   loop.setRecorder(&recorder);
   using K = runtime::Command::Kind;

@@ -57,17 +57,7 @@ int replayCommand(const QStringList& args) {
   }
   // The recording names its arm file; --arm gives another copy of it.
   const std::string dir = QDir::cleanPath(parser.positionalArguments().front()).toStdString();
-  const QJsonObject header = runtime::readRecordingHeader(dir);
-  std::string arm_path = parser.value("arm").toStdString();
-  if (arm_path.empty()) {
-    arm_path = header.value("arm_file").toString().toStdString();
-    if (arm_path.empty())
-      throw io::InputError(dir + "/header.json", "arm_file", "is missing: give --arm");
-    if (!QFileInfo::exists(QString::fromStdString(arm_path)))
-      throw io::InputError(dir + "/header.json", "arm_file",
-                           "\"" + arm_path + "\" does not exist here: give --arm");
-  }
-  const model::ArmModel arm = io::loadArmFile(arm_path);
+  const model::ArmModel arm = loadRecordingArm(parser, dir);
   const runtime::Recording recording = runtime::loadRecording(dir, arm);
   const runtime::ReplayResult result = runtime::replayController(recording, arm, overrides);
 

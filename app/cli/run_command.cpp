@@ -1,8 +1,10 @@
-// `cdhm run EXPERIMENT.json --out DIR [--arm ARM.json] [--hardware PLUGIN[:IFACES] [--can-log
-// FILE] [--home-feed] [--drive-mode position|interpolated]]`: an experiment on the simulated arm in lockstep, or with --hardware on a CAN arm in real
-// time (the real arm on socketcan, or cdhm-armsim on virtualcan); writes DIR/summary.json and
-// DIR/telemetry.csv and prints the summary (docs/cli.md).
+// `cdhm run EXPERIMENT.json --out DIR [--arm ARM.json] [--mcap FILE] [--hardware PLUGIN[:IFACES]
+// [--can-log FILE] [--home-feed] [--drive-mode position|interpolated]]`: an experiment on the
+// simulated arm in lockstep, or with --hardware on a CAN arm in real time (the real arm on
+// socketcan, or cdhm-armsim on virtualcan); writes DIR/summary.json and DIR/telemetry.csv (and
+// with --mcap the run as an MCAP recording) and prints the summary (docs/cli.md).
 
+#include <QFileInfo>
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <cstdio>
@@ -141,6 +143,7 @@ int runOnHardware(const QCommandLineParser& parser, const std::string& experimen
                  "cdhm run: the CAN protocol carries no cable tension, so the pretension step is "
                  "skipped: the arm "
                  "is latched as found and must be pretensioned beforehand\n");
+  setup.mcap_path = parser.value("mcap").toStdString();
   const runtime::ExperimentResult r = runtime::runExperimentOn(e, arm, hw, setup, out_dir);
   hw.disconnect();  // drives disabled, nodes pre-operational, interfaces closed
   std::uint64_t tx = 0, rx = 0;
@@ -168,6 +171,7 @@ int runCommand(const QStringList& args) {
   parser.addPositionalArgument("EXPERIMENT.json", "The experiment file (docs/cli.md).");
   parser.addOption({"out", "Output directory (created if missing).", "DIR"});
   parser.addOption({"arm", "Arm file (default: the shipped SJTU arm).", "ARM.json"});
+  parser.addOption({"mcap", "Also write the run as an MCAP recording (docs/mcap.md).", "FILE"});
   parser.addOption({"environment",
                     "The place the arm works in (docs/environments.md), instead of the experiment's "
                     "\"environment\": the simulated arm touches its solids, clearance is measured every cycle, "
@@ -199,13 +203,16 @@ int runCommand(const QStringList& args) {
   const std::string experiment_path = parser.positionalArguments().first().toStdString();
   const std::string out_dir = parser.value("out").toStdString();
   checkOutputDirectory(parser.value("out"), "out");
+  // --mcap DIR/run.mcap: the file may go into the output directory the run creates.
+  if (parser.isSet("mcap") && QFileInfo(parser.value("mcap")).absolutePath() != QFileInfo(parser.value("out")).absoluteFilePath())
+    checkOutputFile(parser.value("mcap"), "mcap");
 
   if (!parser.isSet("hardware")) {
     const model::ArmModel arm = loadArm(parser);
     runtime::Experiment e = runtime::loadExperiment(experiment_path, arm);
     if (parser.isSet("environment"))
       e.environment = std::make_shared<const env::Environment>(env::loadEnvironment(parser.value("environment").toStdString()));
-    const runtime::ExperimentResult r = runtime::runExperiment(e, arm, out_dir);
+    const runtime::ExperimentResult r = runtime::runExperiment(e, arm, out_dir, parser.value("mcap").toStdString());
     noteSteering(r.summary, out_dir);
     printJson(r.summary);
     return kOk;

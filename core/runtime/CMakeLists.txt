@@ -16,6 +16,7 @@ add_library(cdhm_runtime
   recording.cpp
   mcap_recording.cpp
   mcap_recording_reader.cpp
+  mcap_convert.cpp
   replay.cpp
   replay_source.cpp
 )

@@ -2,6 +2,7 @@
 
 #include <QDir>
 #include <QFile>
+#include <QFileInfo>
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <chrono>
@@ -16,6 +17,8 @@
 #include "core/model/units.h"
 #include "core/runtime/control_cycle.h"
 #include "core/runtime/cycle_record.h"
+#include "core/runtime/mcap_recording.h"
+#include "core/runtime/recording.h"
 #include "core/runtime/pacer.h"
 #include "core/runtime/shape_stats.h"
 #include "core/runtime/clearance_run.h"
@@ -133,12 +136,15 @@ QJsonObject percentiles(std::vector<double> samples, double scale) {
   return QJsonObject{{"p50", at(0.50)}, {"p99", at(0.99)}, {"max", scale * samples.back()}};
 }
 
-ExperimentResult runExperiment(const Experiment& e, const model::ArmModel& base_arm, const std::string& out_dir) {
+ExperimentResult runExperiment(const Experiment& e, const model::ArmModel& base_arm, const std::string& out_dir,
+                               const std::string& mcap_path) {
   model::ArmModel arm = base_arm;
   arm.controller = e.controller;
   arm.sim = e.sim;
   const std::unique_ptr<hw::Arm> hw = sim::simulatedArmFactory(e.environment)(arm);
-  return runExperimentOn(e, arm, *hw, RunSetup{}, out_dir);
+  RunSetup setup;
+  setup.mcap_path = mcap_path;
+  return runExperimentOn(e, arm, *hw, setup, out_dir);
 }
 
 namespace {
@@ -277,6 +283,47 @@ void addPacingNotes(QJsonObject& out, bool pretension_skipped, bool real_time, c
   }
 }
 
+// `cdhm run --mcap FILE`: the run's cycles as an MCAP recording, its summary as the closing
+// metadata. Throws naming the file when it cannot be written.
+class RunMcap {
+ public:
+  RunMcap(const std::string& path, const Experiment& e, const model::ArmModel& arm) : m_writer(arm) {
+    if (path.empty()) return;
+    const QJsonObject header{{"format", "cdhm-recording"},
+                             {"version", kRecordingFormatVersion},
+                             {"arm_file", QString::fromStdString(arm.source)},
+                             {"arm", QString::fromStdString(arm.name)},
+                             {"rate_hz", arm.controller.rate_hz},
+                             {"arm_controller", controllerParamsToJson(arm.controller)},
+                             {"experiment", QString::fromStdString(e.name)},
+                             {"files", QJsonObject{{"mcap", QFileInfo(QString::fromStdString(path)).fileName()}}}};
+    std::string error;
+    if (!m_writer.open(path, header, error, 0)) throw std::runtime_error("--mcap: " + error);
+  }
+  /// After each cycle; the controller's state with the first.
+  void cycle(const CycleRecord& r, const ControlCycle& control) {
+    if (!m_writer.isOpen()) return;
+    m_writer.cycle(r);
+    if (!m_state_written) {
+      std::vector<double> state(control.controller().stateSize());
+      control.controller().saveState(state);
+      m_writer.controllerState(r.cycle, state);
+      m_state_written = true;
+    }
+  }
+  /// With summary.json less its wall time (a lockstep run's file is then the same for a seed).
+  void close(QJsonObject summary, long rows) {
+    if (!m_writer.isOpen()) return;
+    summary.remove("wall_time_s");
+    if (!m_writer.close(QJsonObject{{"rows", static_cast<double>(rows)}, {"summary", summary}}))
+      throw std::runtime_error("--mcap: " + m_writer.error());
+  }
+
+ private:
+  McapRecordingWriter m_writer;
+  bool m_state_written = false;
+};
+
 // The experiment's environment, if it has one: a path into the margin is refused here, before
 // anything moves or is written.
 void makeClearanceRun(const Experiment& e, const model::ArmModel& arm, const std::optional<planning::PathExecution>& exec,
@@ -328,6 +375,7 @@ ExperimentResult runExperimentOn(const Experiment& e, const model::ArmModel& arm
   model::ArmPose pose;
   pose.resize(arm.joints());
   const auto record = std::make_unique<CycleRecord>();  // the cycle's one record, as the console's
+  RunMcap mcap(setup.mcap_path, e, arm);
   int clamped = 0;
   result.rows.reserve(static_cast<size_t>(cycles) + 1);
   long rows = 0;
@@ -354,6 +402,7 @@ ExperimentResult runExperimentOn(const Experiment& e, const model::ArmModel& arm
     const hw::ArmReading& rd = cycle.reading();
     model::forwardKinematics(arm, rd.angles_rad, rd.feed_m, pose);
     captureCycle(*record, t, cycle, pose, static_cast<std::uint64_t>(k0 + c));
+    mcap.cycle(*record, cycle);
     TelemetryRow row;
     toTelemetryRow(*record, row);
     if (clear) clear->add(t, pose, hw.truth());
@@ -376,6 +425,7 @@ ExperimentResult runExperimentOn(const Experiment& e, const model::ArmModel& arm
   if (clear) out["clearance"] = clear->toJson();
   if (setup.annotate) setup.annotate(out);
   result.summary = out;
+  mcap.close(out, rows);
   if (csv) {
     csv->close();
     auto js = openForWriting(QString::fromStdString(out_dir) + "/summary.json");

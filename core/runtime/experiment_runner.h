@@ -24,7 +24,8 @@ struct ExperimentResult {
 /// experiment's). With a non-empty `out_dir`, writes out_dir/telemetry.csv (streamed) and
 /// out_dir/summary.json. Throws std::runtime_error when the run cannot complete (a fault, an
 /// unwritable directory).
-ExperimentResult runExperiment(const Experiment& experiment, const model::ArmModel& arm, const std::string& out_dir);
+ExperimentResult runExperiment(const Experiment& experiment, const model::ArmModel& arm, const std::string& out_dir,
+                               const std::string& mcap_path = {});
 
 /// How runExperimentOn paces the cycles.
 struct RunSetup {
@@ -40,6 +41,9 @@ struct RunSetup {
   std::function<void()> on_start;
   /// Called after every cycle of the experiment (e.g. to sample the CAN arm's latency).
   std::function<void()> after_cycle;
+  /// Also writes the run as an MCAP recording here (mcap_recording.h; log times from 0, the
+  /// experiment's simulated or paced time, so a lockstep run's file is the same for a seed).
+  std::string mcap_path;
 };
 
 /// {"p50", "p99", "max"} of `samples` times `scale` (nulls when there are none): the real-time

@@ -56,7 +56,8 @@ McapRecordingWriter::~McapRecordingWriter() {
 }
 
 bool McapRecordingWriter::open(const std::string& path, const QJsonObject& header, std::string& error,
-                               bool wall_clock) {
+                               std::int64_t epoch_ns) {
+  const bool wall_clock = epoch_ns == kWallClock;
   io::mcap::Writer::Options options;
   options.library = std::string("cdhm ") + CDHM_PROGRAM_VERSION;
   options.chunk_bytes = SIZE_MAX;  // chunks end at cycle boundaries (flush)
@@ -64,9 +65,8 @@ bool McapRecordingWriter::open(const std::string& path, const QJsonObject& heade
     error = m_writer.error();
     return false;
   }
-  m_wall_clock = wall_clock;
   m_epoch_set = !wall_clock;
-  m_epoch_ns = 0;
+  m_epoch_ns = wall_clock ? 0 : epoch_ns;
   m_params_written = false;
   m_chunk_open = false;
   m_last_scene_t = -1e300;
@@ -85,17 +85,18 @@ bool McapRecordingWriter::open(const std::string& path, const QJsonObject& heade
                                     "/arm/controller_state", "json");
   m_robot = m_writer.addChannel(m_writer.addSchema("std_msgs/msg/String", json, mcap_json::robotDescriptionSchema()),
                                 "/robot_description", "json");
-  const std::uint64_t now_ns = static_cast<std::uint64_t>(QDateTime::currentMSecsSinceEpoch()) * 1000000u;
+  const std::uint64_t now_ns =
+      wall_clock ? static_cast<std::uint64_t>(QDateTime::currentMSecsSinceEpoch()) * 1000000u : static_cast<std::uint64_t>(epoch_ns);
   m_writer.addMetadata({"cdhm.recording", {{"header_json", compact(header)}, {"format", "cdhm-recording"}}});
   // The arm file as it was read (its bytes), for whoever opens the file without our tree.
   QFile arm_file(QString::fromStdString(m_arm.source));
   if (!m_arm.source.empty() && arm_file.open(QIODevice::ReadOnly))
-    m_writer.attach({wall_clock ? now_ns : 0, wall_clock ? now_ns : 0, "arm.json", "application/json",
+    m_writer.attach({now_ns, now_ns, "arm.json", "application/json",
                      arm_file.readAll().toStdString()});
   // The URDF once, at the start (log time of the first cycle is not known yet: the epoch or 0).
   m_buf.clear();
   Out(m_buf).open('{').key("data").str(io::armUrdf(m_arm)).close('}');
-  m_writer.write(m_robot, wall_clock ? now_ns : 0, wall_clock ? now_ns : 0, m_buf);
+  m_writer.write(m_robot, now_ns, now_ns, m_buf);
   if (!m_writer.flush()) {
     error = m_writer.error();
     return false;
@@ -253,7 +254,7 @@ void McapRecordingWriter::controllerState(std::uint64_t cycle, std::span<const d
 
 void McapRecordingWriter::event(const std::string& text, LogLevel level, std::uint64_t unix_ns) {
   if (!isOpen()) return;
-  const std::uint64_t t = unix_ns && m_wall_clock ? unix_ns : m_last_time;
+  const std::uint64_t t = unix_ns ? unix_ns : m_last_time;
   m_buf.clear();
   Out o(m_buf);
   o.open('{').key("timestamp").time(t).key("level").integer(static_cast<std::uint64_t>(level)).key("message").str(text);

@@ -46,16 +46,19 @@ class McapRecordingWriter {
   explicit McapRecordingWriter(const model::ArmModel& arm);
   ~McapRecordingWriter();
 
-  /// Creates `path` with the header, schemas, channels, the arm file and the URDF. Log times are
-  /// `epoch_ns` + t_s (ns): the console's and `cdhm record`'s the wall clock at the first cycle
-  /// (0 here means that), `cdhm run`'s 0 (simulated time, runs byte-identical for a seed).
+  /// Log times come from the wall clock at the first cycle (the console, `cdhm record`).
+  static constexpr std::int64_t kWallClock = -1;
+  /// Creates `path` with the header, schemas, channels, the arm file and the URDF. A cycle's log
+  /// time is epoch_ns + t_s (ns): kWallClock takes the wall clock at the first cycle; `cdhm run`
+  /// gives 0 (simulated time: a run's file is the same for a seed), `cdhm convert` the recording's
+  /// start.
   bool open(const std::string& path, const QJsonObject& header, std::string& error,
-            bool wall_clock = true);
+            std::int64_t epoch_ns = kWallClock);
   /// One control cycle: joints, cables, tip, state, and the scene when due.
   void cycle(const CycleRecord& s);
   /// The controller's state after `cycle` (once, before or with that cycle).
   void controllerState(std::uint64_t cycle, std::span<const double> state);
-  /// An event at wall-clock `unix_ns` (0: at the last cycle's log time).
+  /// An event at `unix_ns` (Unix time; 0: at the last cycle's log time).
   void event(const std::string& text, LogLevel level = LogLevel::kInfo, std::uint64_t unix_ns = 0);
   /// Closes the open chunk and flushes when it holds kChunkSeconds of cycles or kChunkBytes;
   /// `force`: now. A process killed after it loses nothing written before.
@@ -76,7 +79,7 @@ class McapRecordingWriter {
   io::mcap::Writer m_writer;
   std::uint16_t m_joints = 0, m_cables = 0, m_tip = 0, m_state = 0, m_scene = 0, m_events = 0,
                 m_params = 0, m_ctl_state = 0, m_robot = 0;
-  bool m_wall_clock = true, m_epoch_set = false, m_params_written = false;
+  bool m_epoch_set = false, m_params_written = false;
   std::int64_t m_epoch_ns = 0;
   std::uint64_t m_last_time = 0, m_chunk_first_time = 0;
   bool m_chunk_open = false;
@@ -86,6 +89,11 @@ class McapRecordingWriter {
   Eigen::VectorXd m_origin, m_zero;  // the references /arm/cables last gave
   std::string m_buf;  // the message being built (reused)
 };
+
+/// `cdhm convert`: the recording `rec` (read from its CSV) as an MCAP file at `path`, with its
+/// events.log, log times from its header's start. Throws io::InputError / std::runtime_error
+/// naming the file.
+void writeMcapRecording(const Recording& rec, const model::ArmModel& arm, const std::string& path);
 
 /// Whether `path` is an MCAP file (its first bytes are the magic).
 bool isMcapFile(const std::string& path);

@@ -529,6 +529,36 @@ std::vector<Case> table() {
        }(),
        {"arm.json: geometry.cables: must be 3 x geometry.joints"}},
 
+      // ---- MCAP recordings (cdhm replay FILE.mcap, a directory recorded without the CSV)
+      {"cdhm", {"replay", "rec/recording.mcap", "--out", out}, recordingWith("rec", {{"recording.mcap", [] {
+         QByteArray b = made().recording.at("recording.mcap");
+         b[b.size() / 2] = static_cast<char>(b[b.size() / 2] ^ 0x20);
+         return b;
+       }()}}),
+       {"rec/recording.mcap: byte "}},
+      {"cdhm", {"replay", "rec/recording.mcap", "--out", out}, recordingWith("rec", {{"recording.mcap", made().recording.at("recording.mcap").left(40)}}),
+       {"rec/recording.mcap: metadata: no cdhm.recording record"}},
+      {"cdhm", {"replay", "x.mcap", "--out", out}, {{"x.mcap", "not an MCAP file\n"}},
+       {"x.mcap: neither a recording directory (with header.json) nor an MCAP file"}},
+      {"cdhm", {"replay", "rec", "--out", out}, recordingWith("rec", {{"telemetry.csv", QByteArray()}, {"controller.jsonl", QByteArray()},
+                                                                     {"header.json", headerWith("files", QJsonObject{{"mcap", "recording.mcap"}})},
+                                                                     {"recording.mcap", QByteArray("\x89MCAP0\r\n", 8)}}),
+       {"rec/recording.mcap: metadata: no cdhm.recording record"}},
+      // ---- cdhm convert, cdhm run --mcap
+      {"cdhm", {"convert", "rec"}, recordingWith("rec"), {"missing --mcap FILE"}},
+      {"cdhm", {"convert", "--mcap", "x.mcap"}, {}, {"missing RECORDING_DIR"}},
+      {"cdhm", {"convert", "absent", "--mcap", "x.mcap"}, {}, {"RECORDING_DIR: absent is not a directory"}},
+      {"cdhm", {"convert", "rec", "--mcap", "nodir/x.mcap"}, recordingWith("rec"), {"--mcap: the directory of nodir/x.mcap does not exist"}},
+      {"cdhm", {"convert", "rec", "--mcap", "adir"}, [] {
+         auto f = recordingWith("rec");
+         f.push_back({"adir/x", "x"});
+         return f;
+       }(),
+       {"--mcap: adir is a directory"}},
+      {"cdhm", {"convert", "rec", "--mcap", "x.mcap"}, recordingWith("rec", {{"telemetry.csv", telemetryWithCell(6, 4, "oops")}}),
+       {"rec/telemetry.csv: line 6, column 4"}},
+      {"cdhm", {"run", exp, "--out", out, "--mcap", "nodir/x.mcap"}, {ok_experiment}, {"--mcap: the directory of nodir/x.mcap does not exist"}},
+
       // ---- cdhm replay: its arguments
       {"cdhm", {"replay", "--out", out}, {}, {"missing RECORDING_DIR"}},
       {"cdhm", {"replay", "rec"}, recordingWith("rec"), {"missing --out DIR"}},

@@ -6,6 +6,7 @@
 #include <signal.h>
 
 #include <QDir>
+#include <QFile>
 #include <QFileInfo>
 #include <QJsonArray>
 #include <QJsonDocument>
@@ -13,14 +14,21 @@
 #include <QProcess>
 #include <QTemporaryDir>
 #include <QThread>
+#include <cmath>
 
 #include "core/io/arm_file.h"
 #include "core/io/mcap.h"
 #include "core/runtime/mcap_recording.h"
 #include "core/runtime/recording.h"
+#include "core/runtime/telemetry.h"
 #include "tests/support/run_program.h"
 
 namespace {
+
+QByteArray readAll(const QString& path) {
+  QFile f(path);
+  return f.open(QIODevice::ReadOnly) ? f.readAll() : QByteArray();
+}
 
 const QString kNodeDir = QStringLiteral(CDHM_SOURCE_DIR "/tests/node");
 
@@ -88,6 +96,50 @@ TEST(McapNode, AFileCutBySigkillYieldsEveryCompleteChunkUpToTheLastFlush) {
   EXPECT_EQ(f.chunks, static_cast<std::uint32_t>(report["chunks"].toInt()));
   const cdhm::runtime::Recording r = cdhm::runtime::loadMcapRecording(path.toStdString(), arm);
   EXPECT_EQ(static_cast<int>(r.rows.size()), cycles);
+}
+
+// An older recording (CSV only) converted: the independent reader finds it as the recorder's own.
+TEST(McapNode, ACsvRecordingConvertedReadsAsTheCsv) {
+  QTemporaryDir dir;
+  const cdhm::test::ProgramResult r =
+      cdhm::test::runProgram("cdhm", {"record", "--out", dir.path(), "--cycles", "200", "--formats", "csv"});
+  ASSERT_EQ(r.code, 0) << r.describe();
+  ASSERT_FALSE(QFileInfo::exists(dir.filePath(cdhm::runtime::kMcapFileName)));
+  const cdhm::test::ProgramResult c =
+      cdhm::test::runProgram("cdhm", {"convert", dir.path(), "--mcap", dir.filePath(cdhm::runtime::kMcapFileName)});
+  ASSERT_EQ(c.code, 0) << c.describe();
+  const QJsonObject report = check(dir.path(), false);
+  ASSERT_FALSE(report.isEmpty());
+  EXPECT_EQ(report["cycles"].toInt(), cdhm::runtime::readRecordingHeader(dir.path().toStdString())["rows"].toInt());
+  EXPECT_EQ(report["compared"].toInt(), 4 * report["cycles"].toInt());
+  // events.log's lines became /arm/events.
+  EXPECT_EQ(report["counts"].toObject()["/arm/events"].toInt(), QString(readAll(dir.filePath("events.log"))).count('\n'));
+}
+
+// `cdhm run --mcap`: the run's cycles, as its telemetry.csv has them; a lockstep run's file is the
+// same byte for byte for a seed (log times from 0).
+TEST(McapNode, ARunsMcapFileHoldsItsTelemetryAndIsTheSameForASeed) {
+  QTemporaryDir dir;
+  const QString exp = CDHM_RESOURCE_DIR "/experiments/single-joint-alpha-step.json";
+  for (const char* n : {"a", "b"}) {
+    const cdhm::test::ProgramResult r = cdhm::test::runProgram(
+        "cdhm", {"run", exp, "--out", dir.filePath(n), "--mcap", dir.filePath(QString(n) + "/run.mcap")});
+    ASSERT_EQ(r.code, 0) << r.describe();
+  }
+  EXPECT_EQ(readAll(dir.filePath("a/run.mcap")), readAll(dir.filePath("b/run.mcap")));
+  const cdhm::model::ArmModel arm = cdhm::io::loadArmFile(cdhm::io::defaultArmFilePath());
+  const cdhm::runtime::Recording rec = cdhm::runtime::loadRecording(dir.filePath("a/run.mcap").toStdString(), arm);
+  const auto rows = cdhm::runtime::readTelemetryCsv(dir.filePath("a/telemetry.csv").toStdString(), arm);
+  ASSERT_EQ(rec.rows.size(), rows.size());
+  ASSERT_GT(rows.size(), 100u);
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    // To 1e-9 in SI units (rad, m), or the CSV's own 10 significant digits of degrees and mm.
+    for (int q = 0; q < arm.angles(); ++q)
+      ASSERT_NEAR(rec.rows[k].angles_rad[q], rows[k].angle_deg[q] * M_PI / 180, 1e-9 + 1e-9 * std::abs(rows[k].angle_deg[q]));
+    for (int j = 0; j < arm.cables(); ++j)
+      ASSERT_NEAR(rec.rows[k].eps_m[j] * 1000, rows[k].eps_mm[j], 1e-6 + 1e-9 * std::abs(rows[k].eps_mm[j]));
+  }
+  EXPECT_TRUE(rec.has_controller);
 }
 
 }  // namespace

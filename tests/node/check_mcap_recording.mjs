@@ -98,7 +98,7 @@ function compare(topic, m) {
     if (m.state !== cells[col.state]) fail(`${where}: state ${m.state}, CSV ${cells[col.state]}`);
     if (m.calls !== cells[col.calls]) fail(`${where}: calls`);
   }
-  near(m.t_s, num(cells, "t_s"), 5e-7, `${where} t_s`);  // the CSV prints the time to 1 µs
+  near(m.t_s, num(cells, "t_s"), 5e-7 + 1e-12, `${where} t_s`);  // the CSV prints the time to 1 µs (%.6f)
   ++compared;
 }
 

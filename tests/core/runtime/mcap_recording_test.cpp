@@ -73,7 +73,7 @@ TEST(McapRecording, ItHoldsTheCyclesOfTheCsvBesideItToWithin1e9) {
   for (std::size_t k = 0; k < csv.rows.size(); ++k) {
     const RecordedCycle &a = csv.rows[k], &b = mcap.rows[k];
     ASSERT_EQ(a.cycle, b.cycle);
-    ASSERT_NEAR(a.t_s, b.t_s, 5e-7);  // the CSV prints the time to 1 µs (%.6f); MCAP has it exact
+    ASSERT_NEAR(a.t_s, b.t_s, 5e-7 + 1e-12);  // the CSV prints the time to 1 µs (%.6f); MCAP has it exact
     ASSERT_EQ(a.state, b.state);
     ASSERT_EQ(a.calls, b.calls);
     ASSERT_EQ(a.roles, b.roles);

@@ -392,6 +392,10 @@ Bus load: %2</source>
         <source>Tip camera</source>
         <translation>尖端相机</translation>
     </message>
+    <message>
+        <source>Open &amp;MCAP recording…</source>
+        <translation>打开 &amp;MCAP 记录…</translation>
+    </message>
 </context>
 <context>
     <name>cdhm::console::ReplayMode</name>
@@ -410,6 +414,14 @@ Bus load: %2</source>
     <message>
         <source>Back to the live arm</source>
         <translation>已返回实时机械臂</translation>
+    </message>
+    <message>
+        <source>Open MCAP recording</source>
+        <translation>打开 MCAP 记录</translation>
+    </message>
+    <message>
+        <source>MCAP recordings (*.mcap)</source>
+        <translation>MCAP 记录 (*.mcap)</translation>
     </message>
 </context>
 <context>

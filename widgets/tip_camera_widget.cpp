@@ -9,6 +9,7 @@
 #include <QPainter>
 #include <QThreadPool>
 #include <QVBoxLayout>
+#include <QBuffer>
 #include <QtConcurrent>
 #include <algorithm>
 #include <cmath>
@@ -311,7 +312,15 @@ void TipCameraWidget::takeSnapshot() {
   if (m_snapshot_dir.isEmpty() || m_image.isNull() || m_image_serial == m_saved_serial) return;
   m_saved_serial = m_image_serial;
   const QString name = QString("camera/%1.jpg").arg(++m_snapshots, 6, 10, QChar('0'));
-  (void)QtConcurrent::run(&m_writer, [image = m_image, path = m_snapshot_dir + "/" + name] { image.save(path, "JPEG", 85); });
+  (void)QtConcurrent::run(&m_writer, [image = m_image, path = m_snapshot_dir + "/" + name, t = m_t_s, sink = m_sink] {
+    QByteArray jpeg;
+    QBuffer buffer(&jpeg);
+    buffer.open(QIODevice::WriteOnly);
+    if (!image.save(&buffer, "JPEG", 85)) return;
+    QFile file(path);
+    if (file.open(QIODevice::WriteOnly)) file.write(jpeg);
+    if (sink) sink(t, jpeg);
+  });
   const QString clearance = m_clearance.valid ? QString::number(m_clearance.now.distance_m * 1e3, 'f', 1) : QString();
   m_csv_out << QString::number(m_t_s, 'f', 3) << ',' << name << ',' << (m_image_is_frame ? "camera" : "simulated") << ','
             << QString::number(m_feed_m * 1e3, 'f', 1) << ',' << clearance << ','

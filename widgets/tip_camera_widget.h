@@ -11,6 +11,7 @@
 #include <QImage>
 #include <QTextStream>
 #include <QThreadPool>
+#include <functional>
 #include <QTimer>
 #include <QWidget>
 #include <memory>
@@ -61,6 +62,9 @@ class TipCameraWidget : public QWidget {
   bool startSnapshots(const QString& dir, QString& error);
   void stopSnapshots();
   int snapshotsWritten() const { return m_snapshots; }
+  /// Called with each snapshot's control time and JPEG bytes as it is written (on the writer's
+  /// thread): the MCAP recording's /arm/camera (Recorder::image).
+  void setSnapshotSink(std::function<void(double t_s, const QByteArray& jpeg)> sink) { m_sink = std::move(sink); }
 
   /// Replay: the snapshots a recording has (`dir`/camera.csv) are shown from now on, the one taken
   /// last at or before each snapshot's time, instead of the live image; false (and nothing
@@ -113,6 +117,7 @@ class TipCameraWidget : public QWidget {
   QTimer* m_snapshot_timer = nullptr;
   int m_snapshots = 0;
   QThreadPool m_writer;  // writes the JPEGs off the GUI thread
+  std::function<void(double, const QByteArray&)> m_sink;
   // Replay: the recording's snapshots (time, file), and the one shown.
   struct Recorded {
     double t_s;

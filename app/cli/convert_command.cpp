@@ -14,10 +14,12 @@ namespace cdhm::cli {
 
 int convertCommand(const QStringList& args) {
   QCommandLineParser parser;
-  parser.setApplicationDescription("Converts a CSV recording into an MCAP recording (docs/mcap.md).");
+  parser.setApplicationDescription(
+      "Converts a CSV recording into an MCAP recording (docs/mcap.md).");
   parser.addPositionalArgument("RECORDING_DIR", "A recording directory with telemetry.csv.");
   parser.addOption({"mcap", "The MCAP file to write.", "FILE"});
-  parser.addOption({"arm", "Arm file (default: the one the recording's header names).", "ARM.json"});
+  parser.addOption(
+      {"arm", "Arm file (default: the one the recording's header names).", "ARM.json"});
   if (!parseArguments(parser, args, 1)) return kOk;
   if (parser.positionalArguments().isEmpty()) throw UsageError{"missing RECORDING_DIR"};
   if (!parser.isSet("mcap")) throw UsageError{"missing --mcap FILE"};
@@ -29,10 +31,11 @@ int convertCommand(const QStringList& args) {
   const runtime::Recording rec = runtime::loadRecording(dir, arm);
   const std::string out = parser.value("mcap").toStdString();
   runtime::writeMcapRecording(rec, arm, out);
-  printJson(QJsonObject{{"recording", QString::fromStdString(dir)},
-                        {"mcap", QString::fromStdString(out)},
-                        {"cycles", static_cast<double>(rec.rows.size())},
-                        {"bytes", static_cast<double>(QFileInfo(QString::fromStdString(out)).size())}});
+  printJson(
+      QJsonObject{{"recording", QString::fromStdString(dir)},
+                  {"mcap", QString::fromStdString(out)},
+                  {"cycles", static_cast<double>(rec.rows.size())},
+                  {"bytes", static_cast<double>(QFileInfo(QString::fromStdString(out)).size())}});
   return kOk;
 }
 

@@ -150,6 +150,7 @@ void MainWindow::connectSnapshots() {
   connect(m_trajectory, &widgets::TrajectoryPanel::overlayChanged, m_camera, &widgets::TipCameraWidget::setPathOverlay);
   connect(m_steering, &widgets::SteeringPanel::overlayChanged, m_camera, &widgets::TipCameraWidget::setPathOverlay);
   connect(m_camera, &widgets::TipCameraWidget::message, m_log, &widgets::EventLogWidget::addEvent);
+  m_camera->setSnapshotSink([&session](double t_s, const QByteArray& jpeg) { session.recordImage(t_s, jpeg.toStdString()); });
   connect(&session, &Session::recordingChanged, m_camera, [this](const QString& dir) {
     if (dir.isEmpty()) {
       const int n = m_camera->snapshotsWritten();
@@ -282,6 +283,8 @@ void MainWindow::buildMenus() {
   connect(m_record, &QAction::toggled, this, &MainWindow::toggleRecording);
   m_open_recording = m_file_menu->addAction(QString(), QKeySequence::Open, this, [this] { m_replay->chooseAndOpen(this); });
   m_open_recording->setObjectName("openRecording");
+  m_open_mcap = m_file_menu->addAction(QString(), this, [this] { m_replay->chooseAndOpen(this, true); });
+  m_open_mcap->setObjectName("openMcap");
   m_quit = m_file_menu->addAction(QString(), QKeySequence::Quit, this, &QWidget::close);
   m_view_menu = menuBar()->addMenu(QString());
   m_view_menu->setObjectName("viewMenu");
@@ -339,6 +342,7 @@ void MainWindow::retranslate() {
   m_quit->setText(tr("&Quit"));
   m_record->setText(tr("&Record"));
   m_open_recording->setText(tr("&Open recording…"));
+  m_open_mcap->setText(tr("Open &MCAP recording…"));
   m_view_menu->setTitle(tr("&View"));
   if (m_iso) {
     m_iso->setText(tr("Isometric view"));

@@ -128,6 +128,7 @@ class MainWindow : public QMainWindow {
   QAction* m_record = nullptr;
   ReplayMode* m_replay = nullptr;
   QAction* m_open_recording = nullptr;
+  QAction* m_open_mcap = nullptr;
   QAction *m_quit = nullptr, *m_iso = nullptr, *m_top = nullptr, *m_side = nullptr, *m_restore = nullptr;
 };
 

@@ -106,7 +106,7 @@ bool ReplayMode::open(const QString& dir, QString& error) {
       m_camera->clearRecorded();
       connect(&m_session, &runtime::Session::snapshotUpdated, m_camera, &widgets::TipCameraWidget::showSnapshot);
     }
-    m_camera_replayed = m_camera->showRecorded(dir);
+    m_camera_replayed = m_camera->showRecorded(QFileInfo(dir).isDir() ? dir : QFileInfo(dir).absolutePath());
     if (m_camera_replayed) {
       disconnect(&m_session, &runtime::Session::snapshotUpdated, m_camera, &widgets::TipCameraWidget::showSnapshot);
       connect(&m_source, &runtime::ReplaySource::snapshotUpdated, m_camera, &widgets::TipCameraWidget::showSnapshot);
@@ -126,11 +126,12 @@ bool ReplayMode::open(const QString& dir, QString& error) {
   return true;
 }
 
-void ReplayMode::chooseAndOpen(QWidget* parent) {
+void ReplayMode::chooseAndOpen(QWidget* parent, bool mcap) {
   QSettings settings;
   const QString start =
       settings.value("recording/directory", QDir::homePath() + "/cdhm-recordings").toString();
-  const QString dir = QFileDialog::getExistingDirectory(parent, tr("Open recording"), start);
+  const QString dir = mcap ? QFileDialog::getOpenFileName(parent, tr("Open MCAP recording"), start, tr("MCAP recordings (*.mcap)"))
+                           : QFileDialog::getExistingDirectory(parent, tr("Open recording"), start);
   if (dir.isEmpty()) return;
   QString error;
   if (!open(dir, error)) {

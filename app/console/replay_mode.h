@@ -43,11 +43,12 @@ class ReplayMode : public QObject {
   /// The replayed recording's directory name (empty while not replaying).
   QString recordingName() const { return m_active ? m_name : QString(); }
 
-  /// Opens the recording in `dir` and shows it in the panels (its first cycle, paused). False
+  /// Opens the recording in `dir` (a directory, or an MCAP file) and shows it in the panels (its first cycle, paused). False
   /// with `error` (file, line, reason) when it cannot; the console stays as it was.
   bool open(const QString& dir, QString& error);
-  /// Asks for a recording directory (under `parent`), opens it, reports a failure in a message box.
-  void chooseAndOpen(QWidget* parent);
+  /// Asks for a recording directory (or with `mcap` an MCAP file: docs/mcap.md) under `parent`,
+  /// opens it, reports a failure in a message box.
+  void chooseAndOpen(QWidget* parent, bool mcap = false);
   /// The panels back on the live arm.
   void backToLive();
 

@@ -1,8 +1,10 @@
-// cdhm-plot: plots columns of a telemetry CSV (experiments.md) against t_s and saves a PNG, for
-// docs/experiments.md and reviews. Runs offscreen; Qt Charts on the raster engine.
+// cdhm-plot: plots columns of a telemetry CSV (experiments.md), or numbers of an MCAP recording's
+// messages (docs/mcap.md), against t_s and saves a PNG, for docs/experiments.md and reviews. Runs
+// offscreen; Qt Charts on the raster engine.
 //
 //   cdhm-plot TELEMETRY.csv --out FILE.png --columns alpha_des_deg_1,alpha_deg_1
 //             [--title TEXT] [--ylabel TEXT] [--size 1000x500] [--from-s T] [--to-s T]
+//   cdhm-plot RECORDING.mcap --topic /arm/joints --columns measured_rad[0],desired_rad[0] --out FILE.png
 //
 // Exit status 0, 2 for bad input (a message names the argument, file, line or column), 1 otherwise.
 
@@ -18,6 +20,9 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/runtime/mcap_recording.h"
+#include "mcap_columns.h"
+
 namespace {
 
 int fail(const QString& message) {
@@ -26,7 +31,7 @@ int fail(const QString& message) {
 }
 
 struct Options {
-  QString path, out, title, ylabel;
+  QString path, out, title, ylabel, topic;
   QStringList columns;
   int width = 1000, height = 500;
   double from_s = -1e300, to_s = 1e300;
@@ -36,7 +41,8 @@ struct Options {
 bool parseOptions(QCommandLineParser& parser, Options& o, QString& error) {
   parser.setApplicationDescription("Plots telemetry CSV columns against t_s into a PNG.");
   parser.addHelpOption();
-  parser.addPositionalArgument("TELEMETRY.csv", "A telemetry file written by cdhm run.");
+  parser.addPositionalArgument("TELEMETRY.csv", "A telemetry file written by cdhm run, or an MCAP recording (with --topic).");
+  parser.addOption({"topic", "With an MCAP file: the topic whose messages to plot; --columns are JSON paths (measured_rad[0]).", "TOPIC"});
   parser.addOption({"out", "PNG file to write.", "FILE"});
   parser.addOption({"columns", "Comma-separated column names to plot.", "LIST"});
   parser.addOption({"title", "Chart title.", "TEXT"});
@@ -72,6 +78,7 @@ bool parseOptions(QCommandLineParser& parser, Options& o, QString& error) {
   o.title = parser.value("title");
   o.ylabel = parser.value("ylabel");
   o.columns = parser.value("columns").split(',');
+  o.topic = parser.value("topic");
   return true;
 }
 
@@ -163,7 +170,22 @@ int main(int argc, char* argv[]) {
   QString error;
   if (!parseOptions(parser, o, error)) return error.isEmpty() ? 0 : fail(error);
   Data d;
-  if (!readColumns(o, d, error)) return fail(error);
+  if (cdhm::runtime::isMcapFile(o.path.toStdString())) {
+    if (o.topic.isEmpty()) return fail(o.path + " is an MCAP file: give --topic");
+    if (!readMcapColumns(o.path, o.topic, o.columns, o.from_s, o.to_s, d.points, error)) return fail(error);
+    for (const auto& series : d.points)
+      for (const QPointF& p : series) {
+        d.ymin = std::min(d.ymin, p.y());
+        d.ymax = std::max(d.ymax, p.y());
+        d.tmin = std::min(d.tmin, p.x());
+        d.tmax = std::max(d.tmax, p.x());
+      }
+    if (d.tmax < d.tmin) return fail(o.path + ": no messages in the time range");
+  } else if (!o.topic.isEmpty()) {
+    return fail("--topic: " + o.path + " is not an MCAP file");
+  } else if (!readColumns(o, d, error)) {
+    return fail(error);
+  }
   if (!savePlot(o, d)) return fail(o.out + ": cannot be written");
   return 0;
 }

@@ -85,7 +85,8 @@ class Writer {
   bool isOpen() const { return m_file != nullptr; }
 
   /// Registers a schema (written into the chunk open now, and into the summary). Ids from 1.
-  std::uint16_t addSchema(const std::string& name, const std::string& encoding, const std::string& data);
+  std::uint16_t addSchema(const std::string& name, const std::string& encoding,
+                          const std::string& data);
   /// Registers a channel on `schema_id` (0: none). Ids from 1.
   std::uint16_t addChannel(std::uint16_t schema_id, const std::string& topic,
                            const std::string& message_encoding, const KeyValues& metadata = {});
@@ -121,6 +122,8 @@ class Writer {
   };
   void put(const std::string& bytes);  // to the file, counted into the data-section CRC
   void closeChunk();
+  std::string statisticsRecord();
+  std::string chunkIndexRecord(const ChunkIndex& ci) const;
   std::FILE* m_file = nullptr;
   std::string m_path, m_error;
   Options m_options;

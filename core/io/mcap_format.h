@@ -9,10 +9,10 @@
 #include <string>
 #include <string_view>
 
+#include "core/io/json_reader.h"
 #include "core/io/mcap.h"
 
 namespace cdhm::io::mcap::detail {
-
 
 inline constexpr char kMagic[8] = {'\x89', 'M', 'C', 'A', 'P', '0', '\r', '\n'};
 enum Op : std::uint8_t {
@@ -89,5 +89,63 @@ inline std::string channelRecord(const Channel& ch) {
   putKeyValues(c, ch.metadata);
   return record(kChannel, c);
 }
+
+// The reader's cursor over one record's content: every read that would run past its end throws
+// io::InputError(path, "byte N", what).
+class Cursor {
+ public:
+  Cursor(std::string_view bytes, const std::string& path, std::uint64_t base, const char* what)
+      : m_b(bytes), m_path(path), m_base(base), m_what(what) {}
+  [[noreturn]] void fail(const std::string& why) const {
+    throw InputError(m_path, "byte " + std::to_string(m_base + m_at),
+                     std::string(m_what) + ": " + why);
+  }
+  std::string_view take(std::uint64_t n) {
+    if (n > m_b.size() - m_at) fail("a field runs past the end of the record");
+    const std::string_view v = m_b.substr(m_at, static_cast<std::size_t>(n));
+    m_at += static_cast<std::size_t>(n);
+    return v;
+  }
+  template <typename T>
+  T le() {
+    const std::string_view v = take(sizeof(T));
+    T out = 0;
+    for (std::size_t k = 0; k < sizeof(T); ++k)
+      out |= static_cast<T>(static_cast<T>(static_cast<unsigned char>(v[k])) << (8 * k));
+    return out;
+  }
+  std::string string() {
+    const std::uint32_t n = le<std::uint32_t>();
+    return std::string(take(n));
+  }
+  KeyValues keyValues() {
+    Cursor in(take(le<std::uint32_t>()), m_path, m_base + m_at, m_what);
+    KeyValues m;
+    while (!in.done()) {
+      std::string k = in.string();
+      m[std::move(k)] = in.string();
+    }
+    return m;
+  }
+  std::map<std::uint16_t, std::uint64_t> u16u64Map() {
+    Cursor in(take(le<std::uint32_t>()), m_path, m_base + m_at, m_what);
+    std::map<std::uint16_t, std::uint64_t> m;
+    while (!in.done()) {
+      const auto k = in.le<std::uint16_t>();
+      m[k] = in.le<std::uint64_t>();
+    }
+    return m;
+  }
+  std::string_view rest() { return take(m_b.size() - m_at); }
+  bool done() const { return m_at == m_b.size(); }
+  std::uint64_t offset() const { return m_base + m_at; }
+
+ private:
+  std::string_view m_b;
+  const std::string& m_path;
+  std::uint64_t m_base;
+  std::size_t m_at = 0;
+  const char* m_what;
+};
 
 }  // namespace cdhm::io::mcap::detail

@@ -12,63 +12,6 @@ namespace cdhm::io::mcap {
 using namespace detail;
 namespace {
 
-// ---- Reading: a cursor over one record's content that throws on a short read ----------------
-
-class Cursor {
- public:
-  Cursor(std::string_view bytes, const std::string& path, std::uint64_t base, const char* what)
-      : m_b(bytes), m_path(path), m_base(base), m_what(what) {}
-  [[noreturn]] void fail(const std::string& why) const {
-    throw InputError(m_path, "byte " + std::to_string(m_base + m_at), std::string(m_what) + ": " + why);
-  }
-  std::string_view take(std::uint64_t n) {
-    if (n > m_b.size() - m_at) fail("a field runs past the end of the record");
-    const std::string_view v = m_b.substr(m_at, static_cast<std::size_t>(n));
-    m_at += static_cast<std::size_t>(n);
-    return v;
-  }
-  template <typename T>
-  T le() {
-    const std::string_view v = take(sizeof(T));
-    T out = 0;
-    for (std::size_t k = 0; k < sizeof(T); ++k)
-      out |= static_cast<T>(static_cast<T>(static_cast<unsigned char>(v[k])) << (8 * k));
-    return out;
-  }
-  std::string string() {
-    const std::uint32_t n = le<std::uint32_t>();
-    return std::string(take(n));
-  }
-  KeyValues keyValues() {
-    Cursor in(take(le<std::uint32_t>()), m_path, m_base + m_at, m_what);
-    KeyValues m;
-    while (!in.done()) {
-      std::string k = in.string();
-      m[std::move(k)] = in.string();
-    }
-    return m;
-  }
-  std::map<std::uint16_t, std::uint64_t> u16u64Map() {
-    Cursor in(take(le<std::uint32_t>()), m_path, m_base + m_at, m_what);
-    std::map<std::uint16_t, std::uint64_t> m;
-    while (!in.done()) {
-      const auto k = in.le<std::uint16_t>();
-      m[k] = in.le<std::uint64_t>();
-    }
-    return m;
-  }
-  std::string_view rest() { return take(m_b.size() - m_at); }
-  bool done() const { return m_at == m_b.size(); }
-  std::uint64_t offset() const { return m_base + m_at; }
-
- private:
-  std::string_view m_b;
-  const std::string& m_path;
-  std::uint64_t m_base;
-  std::size_t m_at = 0;
-  const char* m_what;
-};
-
 struct RawRecord {
   std::uint8_t op = 0;
   std::uint64_t offset = 0;  // of the opcode, in the file (or in the chunk's records)
@@ -78,29 +21,47 @@ struct RawRecord {
 
 const char* opName(std::uint8_t op) {
   switch (op) {
-    case kHeader: return "header";
-    case kFooter: return "footer";
-    case kSchema: return "schema";
-    case kChannel: return "channel";
-    case kMessage: return "message";
-    case kChunk: return "chunk";
-    case kMessageIndex: return "message index";
-    case kChunkIndex: return "chunk index";
-    case kAttachment: return "attachment";
-    case kAttachmentIndex: return "attachment index";
-    case kStatistics: return "statistics";
-    case kMetadata: return "metadata";
-    case kMetadataIndex: return "metadata index";
-    case kSummaryOffset: return "summary offset";
-    case kDataEnd: return "data end";
-    default: return "record";
+    case kHeader:
+      return "header";
+    case kFooter:
+      return "footer";
+    case kSchema:
+      return "schema";
+    case kChannel:
+      return "channel";
+    case kMessage:
+      return "message";
+    case kChunk:
+      return "chunk";
+    case kMessageIndex:
+      return "message index";
+    case kChunkIndex:
+      return "chunk index";
+    case kAttachment:
+      return "attachment";
+    case kAttachmentIndex:
+      return "attachment index";
+    case kStatistics:
+      return "statistics";
+    case kMetadata:
+      return "metadata";
+    case kMetadataIndex:
+      return "metadata index";
+    case kSummaryOffset:
+      return "summary offset";
+    case kDataEnd:
+      return "data end";
+    default:
+      return "record";
   }
 }
 
 // The reader's state while it walks the file.
 class Parser {
  public:
-  Parser(std::string_view bytes, const std::string& path) : m_b(bytes), m_path(path) { m_f.path = path; }
+  Parser(std::string_view bytes, const std::string& path) : m_b(bytes), m_path(path) {
+    m_f.path = path;
+  }
   File run();
 
  private:
@@ -109,8 +70,8 @@ class Parser {
   }
   // The record at `at` within `bytes` (whose first byte is `base` in the file); false when it runs
   // past the end (`cut_ok`: the file was cut there) — a fault otherwise.
-  bool next(std::string_view bytes, std::uint64_t base, std::uint64_t& at, RawRecord& r, bool cut_ok,
-            const char* where);
+  bool next(std::string_view bytes, std::uint64_t base, std::uint64_t& at, RawRecord& r,
+            bool cut_ok, const char* where);
   void schema(const RawRecord& r);
   void channel(const RawRecord& r);
   void message(const RawRecord& r, std::uint64_t in_chunk_offset);
@@ -120,6 +81,9 @@ class Parser {
   void metadata(const RawRecord& r);
   void summary(std::uint64_t from, std::uint64_t to, std::uint64_t summary_start,
                std::uint64_t offsets_start);
+  void chunkIndex(const RawRecord& r, Cursor& in, std::size_t index);
+  void statistics(const RawRecord& r, Cursor& in);
+  void footer(std::uint64_t summary_from);
 
   std::string_view m_b;
   const std::string& m_path;
@@ -128,7 +92,8 @@ class Parser {
   struct ChunkSeen {
     std::uint64_t offset, length, compressed, uncompressed, start, end;
     std::string compression;
-    std::map<std::uint64_t, std::pair<std::uint16_t, std::uint64_t>> messages;  // offset → channel, time
+    std::map<std::uint64_t, std::pair<std::uint16_t, std::uint64_t>>
+        messages;                                    // offset → channel, time
     std::map<std::uint16_t, std::uint64_t> indexes;  // channel → message index record offset
     std::uint64_t index_bytes = 0;
   };
@@ -148,7 +113,8 @@ bool Parser::next(std::string_view bytes, std::uint64_t base, std::uint64_t& at,
     fail(base + at, std::string("a record's opcode and length run past the end of the ") + where);
   }
   r.op = static_cast<std::uint8_t>(bytes[static_cast<std::size_t>(at)]);
-  Cursor len(bytes.substr(static_cast<std::size_t>(at + 1), 8), m_path, base + at + 1, opName(r.op));
+  Cursor len(bytes.substr(static_cast<std::size_t>(at + 1), 8), m_path, base + at + 1,
+             opName(r.op));
   const std::uint64_t n = len.le<std::uint64_t>();
   if (n > left - 9) {
     if (cut_ok) return false;
@@ -173,7 +139,8 @@ void Parser::schema(const RawRecord& r) {
   const auto it = m_f.schemas.find(s.id);
   if (it != m_f.schemas.end()) {
     if (it->second.name != s.name || it->second.encoding != s.encoding || it->second.data != s.data)
-      fail(r.offset, "schema " + std::to_string(s.id) + " differs from an earlier schema of that id");
+      fail(r.offset,
+           "schema " + std::to_string(s.id) + " differs from an earlier schema of that id");
     return;
   }
   m_f.schemas[s.id] = std::move(s);
@@ -194,7 +161,8 @@ void Parser::channel(const RawRecord& r) {
   if (it != m_f.channels.end()) {
     if (it->second.topic != c.topic || it->second.schema_id != c.schema_id ||
         it->second.message_encoding != c.message_encoding || it->second.metadata != c.metadata)
-      fail(r.offset, "channel " + std::to_string(c.id) + " differs from an earlier channel of that id");
+      fail(r.offset,
+           "channel " + std::to_string(c.id) + " differs from an earlier channel of that id");
     return;
   }
   m_f.channels[c.id] = std::move(c);
@@ -242,8 +210,7 @@ void Parser::chunk(const RawRecord& r) {
   } else if (c.compression == "zstd") {
     plain.resize(static_cast<std::size_t>(c.uncompressed));
     const std::size_t got = ZSTD_decompress(plain.data(), plain.size(), data.data(), data.size());
-    if (ZSTD_isError(got))
-      fail(data_at, std::string("chunk: zstd: ") + ZSTD_getErrorName(got));
+    if (ZSTD_isError(got)) fail(data_at, std::string("chunk: zstd: ") + ZSTD_getErrorName(got));
     if (got != c.uncompressed)
       fail(data_at, "chunk: zstd gave " + std::to_string(got) + " bytes, the chunk says " +
                         std::to_string(c.uncompressed));
@@ -262,9 +229,15 @@ void Parser::chunk(const RawRecord& r) {
     // Places inside the chunk are given as the chunk's offset plus the offset in its records.
     inner.offset = r.offset + start;
     switch (inner.op) {
-      case kSchema: schema(inner); break;
-      case kChannel: channel(inner); break;
-      case kMessage: message(inner, start); break;
+      case kSchema:
+        schema(inner);
+        break;
+      case kChannel:
+        channel(inner);
+        break;
+      case kMessage:
+        message(inner, start);
+        break;
       default:
         if (inner.op < 0x80)
           fail(r.offset, std::string("chunk holds a ") + opName(inner.op) + " record (offset " +
@@ -284,8 +257,9 @@ void Parser::messageIndex(const RawRecord& r) {
     const std::uint64_t t = entries.le<std::uint64_t>(), off = entries.le<std::uint64_t>();
     const auto it = c.messages.find(off);
     if (it == c.messages.end() || it->second.first != channel || it->second.second != t)
-      fail(r.offset, "message index of channel " + std::to_string(channel) + ": (" + std::to_string(t) +
-                         ", " + std::to_string(off) + ") is no message of that channel and time in the chunk");
+      fail(r.offset, "message index of channel " + std::to_string(channel) + ": (" +
+                         std::to_string(t) + ", " + std::to_string(off) +
+                         ") is no message of that channel and time in the chunk");
   }
   c.indexes[channel] = r.offset;
   c.index_bytes += r.length;
@@ -316,14 +290,64 @@ void Parser::metadata(const RawRecord& r) {
   m_metadata_at.push_back({r.offset, r.length});
 }
 
+void Parser::chunkIndex(const RawRecord& r, Cursor& in, std::size_t index) {
+  const std::uint64_t start = in.le<std::uint64_t>(), end = in.le<std::uint64_t>();
+  const std::uint64_t offset = in.le<std::uint64_t>(), length = in.le<std::uint64_t>();
+  const auto offsets = in.u16u64Map();
+  const std::uint64_t index_length = in.le<std::uint64_t>();
+  const std::string compression = in.string();
+  const std::uint64_t compressed = in.le<std::uint64_t>(), uncompressed = in.le<std::uint64_t>();
+  if (index >= m_chunks.size())
+    fail(r.offset, "chunk index for a chunk the data section does not have");
+  const ChunkSeen& c = m_chunks[index];
+  if (offset != c.offset || length != c.length || start != c.start || end != c.end ||
+      compression != c.compression || compressed != c.compressed ||
+      uncompressed != c.uncompressed || index_length != c.index_bytes || offsets != c.indexes)
+    fail(r.offset, "chunk index does not describe the chunk at byte " + std::to_string(c.offset));
+}
+
+void Parser::statistics(const RawRecord& r, Cursor& in) {
+  if (m_f.has_statistics) fail(r.offset, "a second statistics record");
+  Statistics& s = m_f.statistics;
+  s.message_count = in.le<std::uint64_t>();
+  s.schema_count = in.le<std::uint16_t>();
+  s.channel_count = in.le<std::uint32_t>();
+  s.attachment_count = in.le<std::uint32_t>();
+  s.metadata_count = in.le<std::uint32_t>();
+  s.chunk_count = in.le<std::uint32_t>();
+  s.message_start_time = in.le<std::uint64_t>();
+  s.message_end_time = in.le<std::uint64_t>();
+  s.channel_message_counts = in.u16u64Map();
+  m_f.has_statistics = true;
+  if (s.message_count != m_f.messages.size())
+    fail(r.offset, "statistics: " + std::to_string(s.message_count) + " messages, the file has " +
+                       std::to_string(m_f.messages.size()));
+  if (s.chunk_count != m_f.chunks)
+    fail(r.offset, "statistics: " + std::to_string(s.chunk_count) + " chunks, the file has " +
+                       std::to_string(m_f.chunks));
+  if (s.attachment_count != m_f.attachments.size() || s.metadata_count != m_f.metadata.size())
+    fail(r.offset, "statistics: attachment or metadata count differs from the file's");
+  if (!s.channel_message_counts.empty()) {
+    std::map<std::uint16_t, std::uint64_t> counted;
+    for (const Message& m : m_f.messages) ++counted[m.channel_id];
+    for (const auto& [id, n] : s.channel_message_counts)
+      if (counted[id] != n)
+        fail(r.offset, "statistics: channel " + std::to_string(id) + " has " +
+                           std::to_string(counted[id]) + " messages, the statistics say " +
+                           std::to_string(n));
+  }
+}
+
 void Parser::summary(std::uint64_t from, std::uint64_t to, std::uint64_t summary_start,
                      std::uint64_t offsets_start) {
   if (summary_start != 0 && summary_start != from)
     fail(to, "footer: summary_start " + std::to_string(summary_start) +
                  " is not where the summary begins (" + std::to_string(from) + ")");
-  if (summary_start == 0 && from != to) fail(to, "footer: summary_start 0 but a summary follows the data end");
+  if (summary_start == 0 && from != to)
+    fail(to, "footer: summary_start 0 but a summary follows the data end");
   if (offsets_start != 0 && (offsets_start < from || offsets_start > to))
-    fail(to, "footer: summary_offset_start " + std::to_string(offsets_start) + " is outside the summary");
+    fail(to, "footer: summary_offset_start " + std::to_string(offsets_start) +
+                 " is outside the summary");
   std::uint64_t at = from;
   RawRecord r;
   std::set<std::uint8_t> groups_done;
@@ -337,35 +361,30 @@ void Parser::summary(std::uint64_t from, std::uint64_t to, std::uint64_t summary
     if (r.op != group) {
       if (group) groups[group] = {group_start, r.offset - group_start};
       if (r.op != kSummaryOffset && groups_done.count(r.op))
-        fail(r.offset, std::string("summary: the ") + opName(r.op) + " records are not grouped together");
+        fail(r.offset,
+             std::string("summary: the ") + opName(r.op) + " records are not grouped together");
       groups_done.insert(r.op);
       group = r.op;
       group_start = r.offset;
     }
     if (offsets_start && (r.offset >= offsets_start) != (r.op == kSummaryOffset))
-      fail(r.offset, std::string("summary: a ") + opName(r.op) + " record on the wrong side of summary_offset_start");
+      fail(r.offset, std::string("summary: a ") + opName(r.op) +
+                         " record on the wrong side of summary_offset_start");
     Cursor in(r.content, m_path, r.offset + 9, opName(r.op));
     switch (r.op) {
-      case kSchema: schema(r); break;
-      case kChannel: channel(r); break;
-      case kChunkIndex: {
-        const std::uint64_t start = in.le<std::uint64_t>(), end = in.le<std::uint64_t>();
-        const std::uint64_t offset = in.le<std::uint64_t>(), length = in.le<std::uint64_t>();
-        const auto offsets = in.u16u64Map();
-        const std::uint64_t index_length = in.le<std::uint64_t>();
-        const std::string compression = in.string();
-        const std::uint64_t compressed = in.le<std::uint64_t>(), uncompressed = in.le<std::uint64_t>();
-        if (chunk_index >= m_chunks.size()) fail(r.offset, "chunk index for a chunk the data section does not have");
-        const ChunkSeen& c = m_chunks[chunk_index++];
-        if (offset != c.offset || length != c.length || start != c.start || end != c.end ||
-            compression != c.compression || compressed != c.compressed || uncompressed != c.uncompressed ||
-            index_length != c.index_bytes || offsets != c.indexes)
-          fail(r.offset, "chunk index does not describe the chunk at byte " + std::to_string(c.offset));
+      case kSchema:
+        schema(r);
         break;
-      }
+      case kChannel:
+        channel(r);
+        break;
+      case kChunkIndex:
+        chunkIndex(r, in, chunk_index++);
+        break;
       case kAttachmentIndex: {
         const std::uint64_t offset = in.le<std::uint64_t>(), length = in.le<std::uint64_t>();
-        if (attachment_index >= m_attachment_at.size() || m_attachment_at[attachment_index].offset != offset ||
+        if (attachment_index >= m_attachment_at.size() ||
+            m_attachment_at[attachment_index].offset != offset ||
             m_attachment_at[attachment_index].length != length)
           fail(r.offset, "attachment index points at no attachment");
         ++attachment_index;
@@ -373,55 +392,55 @@ void Parser::summary(std::uint64_t from, std::uint64_t to, std::uint64_t summary
       }
       case kMetadataIndex: {
         const std::uint64_t offset = in.le<std::uint64_t>(), length = in.le<std::uint64_t>();
-        if (metadata_index >= m_metadata_at.size() || m_metadata_at[metadata_index].offset != offset ||
+        if (metadata_index >= m_metadata_at.size() ||
+            m_metadata_at[metadata_index].offset != offset ||
             m_metadata_at[metadata_index].length != length)
           fail(r.offset, "metadata index points at no metadata record");
         ++metadata_index;
         break;
       }
-      case kStatistics: {
-        if (m_f.has_statistics) fail(r.offset, "a second statistics record");
-        Statistics& s = m_f.statistics;
-        s.message_count = in.le<std::uint64_t>();
-        s.schema_count = in.le<std::uint16_t>();
-        s.channel_count = in.le<std::uint32_t>();
-        s.attachment_count = in.le<std::uint32_t>();
-        s.metadata_count = in.le<std::uint32_t>();
-        s.chunk_count = in.le<std::uint32_t>();
-        s.message_start_time = in.le<std::uint64_t>();
-        s.message_end_time = in.le<std::uint64_t>();
-        s.channel_message_counts = in.u16u64Map();
-        m_f.has_statistics = true;
-        if (s.message_count != m_f.messages.size())
-          fail(r.offset, "statistics: " + std::to_string(s.message_count) + " messages, the file has " +
-                             std::to_string(m_f.messages.size()));
-        if (s.chunk_count != m_f.chunks)
-          fail(r.offset, "statistics: " + std::to_string(s.chunk_count) + " chunks, the file has " +
-                             std::to_string(m_f.chunks));
-        if (s.attachment_count != m_f.attachments.size() || s.metadata_count != m_f.metadata.size())
-          fail(r.offset, "statistics: attachment or metadata count differs from the file's");
-        if (!s.channel_message_counts.empty()) {
-          std::map<std::uint16_t, std::uint64_t> counted;
-          for (const Message& m : m_f.messages) ++counted[m.channel_id];
-          for (const auto& [id, n] : s.channel_message_counts)
-            if (counted[id] != n)
-              fail(r.offset, "statistics: channel " + std::to_string(id) + " has " + std::to_string(counted[id]) +
-                                 " messages, the statistics say " + std::to_string(n));
-        }
+      case kStatistics:
+        statistics(r, in);
         break;
-      }
       case kSummaryOffset: {
         const std::uint8_t op = in.le<std::uint8_t>();
         const std::uint64_t start = in.le<std::uint64_t>(), length = in.le<std::uint64_t>();
-        if (!groups.count(op) && op != group) fail(r.offset, "summary offset for a group the summary lacks");
+        if (!groups.count(op) && op != group)
+          fail(r.offset, "summary offset for a group the summary lacks");
         if (groups.count(op) && groups[op] != std::make_pair(start, length))
-          fail(r.offset, std::string("summary offset of the ") + opName(op) + " group is not where the group is");
+          fail(r.offset, std::string("summary offset of the ") + opName(op) +
+                             " group is not where the group is");
         break;
       }
       default:
         if (r.op < 0x80) fail(r.offset, std::string("summary holds a ") + opName(r.op) + " record");
     }
   }
+}
+
+// The footer (its length, the summary's CRC) and the summary before it.
+void Parser::footer(std::uint64_t summary_from) {
+  const std::uint64_t size = m_b.size(), tail = 8 + kFooterRecordBytes;
+  const std::uint64_t footer_at = size - tail;
+  Cursor footer(m_b.substr(static_cast<std::size_t>(footer_at + 9), kFooterRecordBytes - 9), m_path,
+                footer_at + 9, "footer");
+  {
+    Cursor len(m_b.substr(static_cast<std::size_t>(footer_at + 1), 8), m_path, footer_at + 1,
+               "footer");
+    if (len.le<std::uint64_t>() != kFooterRecordBytes - 9)
+      fail(footer_at, "footer: its length is not 20");
+  }
+  const std::uint64_t summary_start = footer.le<std::uint64_t>(),
+                      offsets_start = footer.le<std::uint64_t>();
+  const std::uint32_t summary_crc = footer.le<std::uint32_t>();
+  if (summary_crc != 0) {
+    const std::uint64_t from = summary_start ? summary_start : footer_at;
+    if (from > footer_at) fail(footer_at, "footer: summary_start past the footer");
+    if (crc32Of(0, m_b.substr(static_cast<std::size_t>(from),
+                              static_cast<std::size_t>(footer_at + 9 + 16 - from))) != summary_crc)
+      fail(footer_at, "footer: the summary's CRC32 does not match");
+  }
+  summary(summary_from, footer_at, summary_start, offsets_start);
 }
 
 File Parser::run() {
@@ -441,7 +460,8 @@ File Parser::run() {
     m_f.cut = "cut short within its header";
     return std::move(m_f);
   }
-  if (r.op != kHeader) fail(8, std::string("the first record is a ") + opName(r.op) + ", not the header");
+  if (r.op != kHeader)
+    fail(8, std::string("the first record is a ") + opName(r.op) + ", not the header");
   {
     Cursor in(r.content, m_path, r.offset + 9, "header");
     m_f.profile = in.string();
@@ -462,9 +482,15 @@ File Parser::run() {
     const bool after_chunk = m_after_chunk;
     m_after_chunk = false;
     switch (r.op) {
-      case kSchema: schema(r); break;
-      case kChannel: channel(r); break;
-      case kMessage: message(r, UINT64_MAX); break;
+      case kSchema:
+        schema(r);
+        break;
+      case kChannel:
+        channel(r);
+        break;
+      case kMessage:
+        message(r, UINT64_MAX);
+        break;
       case kChunk:
         chunk(r);
         m_after_chunk = true;
@@ -474,8 +500,12 @@ File Parser::run() {
         messageIndex(r);
         m_after_chunk = true;
         break;
-      case kAttachment: attachment(r); break;
-      case kMetadata: metadata(r); break;
+      case kAttachment:
+        attachment(r);
+        break;
+      case kMetadata:
+        metadata(r);
+        break;
       case kDataEnd: {
         Cursor in(r.content, m_path, r.offset + 9, "data end");
         const std::uint32_t crc = in.le<std::uint32_t>();
@@ -485,45 +515,26 @@ File Parser::run() {
         summary_from = at;
         break;
       }
-      case kHeader:
-      case kFooter:
-      case kChunkIndex:
-      case kAttachmentIndex:
-      case kStatistics:
-      case kMetadataIndex:
-      case kSummaryOffset:
-        fail(r.offset, std::string("a ") + opName(r.op) + " record in the data section");
-      default: break;  // private or future records: skipped
+      default:  // the summary's and the file's own records may not be here; others are skipped
+        if (r.op <= kDataEnd)
+          fail(r.offset, std::string("a ") + opName(r.op) + " record in the data section");
     }
     if (data_end) break;
   }
   if (!data_end) {
     if (m_f.complete) fail(at, "no data end record before the footer");
     m_f.complete = false;
-    m_f.cut = "cut short at byte " + std::to_string(size) + " (no data end, no footer): " +
-              std::to_string(m_f.chunks) + " complete chunks read";
+    m_f.cut = "cut short at byte " + std::to_string(size) +
+              " (no data end, no footer): " + std::to_string(m_f.chunks) + " complete chunks read";
     return std::move(m_f);
   }
   if (!m_f.complete) {
     // A data end but no footer: a summary cut short. The data are whole; the summary is ignored.
-    m_f.cut = "cut short in its summary at byte " + std::to_string(size) + ": the data are complete";
+    m_f.cut =
+        "cut short in its summary at byte " + std::to_string(size) + ": the data are complete";
     return std::move(m_f);
   }
-  const std::uint64_t footer_at = size - tail;
-  Cursor footer(m_b.substr(static_cast<std::size_t>(footer_at + 9), kFooterRecordBytes - 9), m_path, footer_at + 9, "footer");
-  {
-    Cursor len(m_b.substr(static_cast<std::size_t>(footer_at + 1), 8), m_path, footer_at + 1, "footer");
-    if (len.le<std::uint64_t>() != kFooterRecordBytes - 9) fail(footer_at, "footer: its length is not 20");
-  }
-  const std::uint64_t summary_start = footer.le<std::uint64_t>(), offsets_start = footer.le<std::uint64_t>();
-  const std::uint32_t summary_crc = footer.le<std::uint32_t>();
-  if (summary_crc != 0) {
-    const std::uint64_t from = summary_start ? summary_start : footer_at;
-    if (from > footer_at) fail(footer_at, "footer: summary_start past the footer");
-    if (crc32Of(0, m_b.substr(static_cast<std::size_t>(from), static_cast<std::size_t>(footer_at + 9 + 16 - from))) != summary_crc)
-      fail(footer_at, "footer: the summary's CRC32 does not match");
-  }
-  summary(summary_from, footer_at, summary_start, offsets_start);
+  footer(summary_from);
   return std::move(m_f);
 }
 
@@ -545,7 +556,8 @@ File readFile(const std::string& path) {
   while (in.read(buf, sizeof buf) || in.gcount() > 0) {
     bytes.append(buf, static_cast<std::size_t>(in.gcount()));
     if (bytes.size() > kMaxFileBytes)
-      throw InputError(path, "", "larger than " + std::to_string(kMaxFileBytes >> 20) + " MiB (not read)");
+      throw InputError(path, "",
+                       "larger than " + std::to_string(kMaxFileBytes >> 20) + " MiB (not read)");
   }
   return parse(bytes, path);
 }

@@ -41,7 +41,8 @@ void Writer::put(const std::string& bytes) {
   m_offset += bytes.size();
 }
 
-std::uint16_t Writer::addSchema(const std::string& name, const std::string& encoding, const std::string& data) {
+std::uint16_t Writer::addSchema(const std::string& name, const std::string& encoding,
+                                const std::string& data) {
   Schema s{static_cast<std::uint16_t>(m_schemas.size() + 1), name, encoding, data};
   m_chunk += schemaRecord(s);
   m_schemas.push_back(std::move(s));
@@ -50,7 +51,8 @@ std::uint16_t Writer::addSchema(const std::string& name, const std::string& enco
 
 std::uint16_t Writer::addChannel(std::uint16_t schema_id, const std::string& topic,
                                  const std::string& message_encoding, const KeyValues& metadata) {
-  Channel c{static_cast<std::uint16_t>(m_channels.size() + 1), schema_id, topic, message_encoding, metadata};
+  Channel c{static_cast<std::uint16_t>(m_channels.size() + 1), schema_id, topic, message_encoding,
+            metadata};
   m_chunk += channelRecord(c);
   m_channels.push_back(std::move(c));
   m_sequence.push_back(0);
@@ -71,8 +73,10 @@ void Writer::write(std::uint16_t channel_id, std::uint64_t log_time, std::uint64
   m_chunk_index[channel_id].emplace_back(log_time, offset);
   if (!m_chunk_has_messages || log_time < m_chunk_start) m_chunk_start = log_time;
   if (!m_chunk_has_messages || log_time > m_chunk_end) m_chunk_end = log_time;
-  if (m_stats.message_count == 0 || log_time < m_stats.message_start_time) m_stats.message_start_time = log_time;
-  if (m_stats.message_count == 0 || log_time > m_stats.message_end_time) m_stats.message_end_time = log_time;
+  if (m_stats.message_count == 0 || log_time < m_stats.message_start_time)
+    m_stats.message_start_time = log_time;
+  if (m_stats.message_count == 0 || log_time > m_stats.message_end_time)
+    m_stats.message_end_time = log_time;
   m_chunk_has_messages = true;
   ++m_stats.message_count;
   ++m_stats.channel_message_counts[channel_id];
@@ -87,8 +91,8 @@ void Writer::closeChunk() {
     // A context kept for the writer's life would save its set-up per chunk; at ~1 chunk a second
     // ZSTD_compress's own is not worth the state.
     packed.resize(ZSTD_compressBound(m_chunk.size()));
-    const std::size_t n = ZSTD_compress(packed.data(), packed.size(), m_chunk.data(), m_chunk.size(),
-                                        m_options.zstd_level);
+    const std::size_t n = ZSTD_compress(packed.data(), packed.size(), m_chunk.data(),
+                                        m_chunk.size(), m_options.zstd_level);
     if (ZSTD_isError(n)) {
       m_error = m_path + ": zstd: " + ZSTD_getErrorName(n);
       return;
@@ -106,8 +110,14 @@ void Writer::closeChunk() {
   putString(c, compression);
   putLe<std::uint64_t>(c, packed.size());
   c += packed;
-  ChunkIndex ci{m_chunk_has_messages ? m_chunk_start : 0, m_chunk_has_messages ? m_chunk_end : 0,
-                m_offset, 0, 0, packed.size(), m_chunk.size(), {}};
+  ChunkIndex ci{m_chunk_has_messages ? m_chunk_start : 0,
+                m_chunk_has_messages ? m_chunk_end : 0,
+                m_offset,
+                0,
+                0,
+                packed.size(),
+                m_chunk.size(),
+                {}};
   std::string out = record(kChunk, c);
   ci.length = out.size();
   for (const auto& [channel, entries] : m_chunk_index) {
@@ -166,6 +176,46 @@ bool Writer::flush() {
   return m_error.empty();
 }
 
+std::string Writer::chunkIndexRecord(const ChunkIndex& ci) const {
+  std::string c;
+  putLe<std::uint64_t>(c, ci.start_time);
+  putLe<std::uint64_t>(c, ci.end_time);
+  putLe<std::uint64_t>(c, ci.offset);
+  putLe<std::uint64_t>(c, ci.length);
+  std::string offsets;
+  for (const auto& [id, off] : ci.index_offsets) {
+    putLe<std::uint16_t>(offsets, id);
+    putLe<std::uint64_t>(offsets, off);
+  }
+  putString(c, offsets);
+  putLe<std::uint64_t>(c, ci.index_length);
+  putString(c, m_options.compress ? "zstd" : "");
+  putLe<std::uint64_t>(c, ci.compressed);
+  putLe<std::uint64_t>(c, ci.uncompressed);
+  return record(kChunkIndex, c);
+}
+
+std::string Writer::statisticsRecord() {
+  m_stats.schema_count = static_cast<std::uint16_t>(m_schemas.size());
+  m_stats.channel_count = static_cast<std::uint32_t>(m_channels.size());
+  std::string c;
+  putLe<std::uint64_t>(c, m_stats.message_count);
+  putLe<std::uint16_t>(c, m_stats.schema_count);
+  putLe<std::uint32_t>(c, m_stats.channel_count);
+  putLe<std::uint32_t>(c, m_stats.attachment_count);
+  putLe<std::uint32_t>(c, m_stats.metadata_count);
+  putLe<std::uint32_t>(c, m_stats.chunk_count);
+  putLe<std::uint64_t>(c, m_stats.message_start_time);
+  putLe<std::uint64_t>(c, m_stats.message_end_time);
+  std::string counts;
+  for (const auto& [id, n] : m_stats.channel_message_counts) {
+    putLe<std::uint16_t>(counts, id);
+    putLe<std::uint64_t>(counts, n);
+  }
+  putString(c, counts);
+  return record(kStatistics, c);
+}
+
 bool Writer::close() {
   if (!m_file) return m_error.empty();
   closeChunk();
@@ -190,44 +240,8 @@ bool Writer::close() {
   for (const Channel& ch : m_channels) g += channelRecord(ch);
   group(kChannel, g);
   g.clear();
-  {
-    m_stats.schema_count = static_cast<std::uint16_t>(m_schemas.size());
-    m_stats.channel_count = static_cast<std::uint32_t>(m_channels.size());
-    std::string c;
-    putLe<std::uint64_t>(c, m_stats.message_count);
-    putLe<std::uint16_t>(c, m_stats.schema_count);
-    putLe<std::uint32_t>(c, m_stats.channel_count);
-    putLe<std::uint32_t>(c, m_stats.attachment_count);
-    putLe<std::uint32_t>(c, m_stats.metadata_count);
-    putLe<std::uint32_t>(c, m_stats.chunk_count);
-    putLe<std::uint64_t>(c, m_stats.message_start_time);
-    putLe<std::uint64_t>(c, m_stats.message_end_time);
-    std::string counts;
-    for (const auto& [id, n] : m_stats.channel_message_counts) {
-      putLe<std::uint16_t>(counts, id);
-      putLe<std::uint64_t>(counts, n);
-    }
-    putString(c, counts);
-    group(kStatistics, record(kStatistics, c));
-  }
-  for (const ChunkIndex& ci : m_chunk_indexes) {
-    std::string c;
-    putLe<std::uint64_t>(c, ci.start_time);
-    putLe<std::uint64_t>(c, ci.end_time);
-    putLe<std::uint64_t>(c, ci.offset);
-    putLe<std::uint64_t>(c, ci.length);
-    std::string offsets;
-    for (const auto& [id, off] : ci.index_offsets) {
-      putLe<std::uint16_t>(offsets, id);
-      putLe<std::uint64_t>(offsets, off);
-    }
-    putString(c, offsets);
-    putLe<std::uint64_t>(c, ci.index_length);
-    putString(c, m_options.compress ? "zstd" : "");
-    putLe<std::uint64_t>(c, ci.compressed);
-    putLe<std::uint64_t>(c, ci.uncompressed);
-    g += record(kChunkIndex, c);
-  }
+  group(kStatistics, statisticsRecord());
+  for (const ChunkIndex& ci : m_chunk_indexes) g += chunkIndexRecord(ci);
   group(kChunkIndex, g);
   g.clear();
   for (const Placed& p : m_attachments) {

@@ -15,8 +15,8 @@ namespace {
 
 // A recorded row back into the record the recorder queued (cycle_record.h). A format-1 recording
 // has no controller columns: the controller's side is what it shows (setpoints unknown: NaN).
-void toRecord(const RecordedCycle& r, const Recording& rec, std::size_t index, const model::ArmModel& arm,
-              CycleRecord& out) {
+void toRecord(const RecordedCycle& r, const Recording& rec, std::size_t index,
+              const model::ArmModel& arm, CycleRecord& out) {
   const int n = arm.angles(), c = arm.cables();
   const bool exact = r.ctl_setpoint_m.size() == c;
   out.angles = n;
@@ -55,30 +55,37 @@ void toRecord(const RecordedCycle& r, const Recording& rec, std::size_t index, c
 void writeMcapRecording(const Recording& rec, const model::ArmModel& arm, const std::string& path) {
   if (rec.rows.empty()) throw io::InputError(rec.dir, "", "no cycle recorded: nothing to convert");
   // Log times from the recording's start (its header), the first row at that time.
-  const QDateTime started = QDateTime::fromString(rec.header.value("started").toString(), Qt::ISODateWithMs);
+  const QDateTime started =
+      QDateTime::fromString(rec.header.value("started").toString(), Qt::ISODateWithMs);
   const std::int64_t start_ns = started.isValid() ? started.toMSecsSinceEpoch() * 1000000 : 0;
   const std::int64_t epoch_ns = start_ns - std::llround(rec.rows.front().t_s * 1e9);
   QJsonObject header = rec.header;
   header["converted_from"] = QString::fromStdString(rec.dir);
   McapRecordingWriter w(arm);
   std::string error;
-  if (!w.open(path, header, error, std::max<std::int64_t>(0, epoch_ns))) throw std::runtime_error(error);
+  if (!w.open(path, header, error, std::max<std::int64_t>(0, epoch_ns)))
+    throw std::runtime_error(error);
   auto record = std::make_unique<CycleRecord>();
   for (std::size_t k = 0; k < rec.rows.size(); ++k) {
     toRecord(rec.rows[k], rec, k, arm, *record);
     w.cycle(*record);
-    if (rec.has_controller && record->cycle == rec.state_cycle) w.controllerState(rec.state_cycle, rec.state);
+    if (rec.has_controller && record->cycle == rec.state_cycle)
+      w.controllerState(rec.state_cycle, rec.state);
   }
   // The events, at their times ("2026-12-23T20:17:03.123  text").
-  QFile events(QString::fromStdString(rec.dir + "/" + rec.header.value("files").toObject().value("events").toString("events.log").toStdString()));
+  QFile events(QString::fromStdString(
+      rec.dir + "/" +
+      rec.header.value("files").toObject().value("events").toString("events.log").toStdString()));
   if (events.open(QIODevice::ReadOnly | QIODevice::Text)) {
     QTextStream in(&events);
     while (!in.atEnd()) {
       const QString line = in.readLine();
       const int gap = line.indexOf("  ");
       const QDateTime t = QDateTime::fromString(line.left(gap), Qt::ISODateWithMs);
-      const std::uint64_t ns = t.isValid() ? static_cast<std::uint64_t>(t.toMSecsSinceEpoch()) * 1000000u : 0;
-      w.event((gap > 0 && t.isValid() ? line.mid(gap + 2) : line).toStdString(), LogLevel::kInfo, ns);
+      const std::uint64_t ns =
+          t.isValid() ? static_cast<std::uint64_t>(t.toMSecsSinceEpoch()) * 1000000u : 0;
+      w.event((gap > 0 && t.isValid() ? line.mid(gap + 2) : line).toStdString(), LogLevel::kInfo,
+              ns);
     }
   }
   QJsonObject end;

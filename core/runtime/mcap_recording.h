@@ -12,10 +12,11 @@
 //   /arm/controller_params  cdhm.ControllerParams at the first cycle and every change (exact)
 //   /arm/controller_state   cdhm.ControllerState  once: the controller's state (exact)
 //   /robot_description      std_msgs/msg/String   once: the arm as URDF (core/io/urdf.h)
+//   /arm/camera             foxglove.CompressedImage the console's tip-camera snapshots (≤ 1/s)
 // Metadata "cdhm.recording" holds header.json; "cdhm.recording.end" what the stop adds. The arm
-// file is attached (arm.json). A cycle's quantities are written to 1e-10 (SI units: 0.1 nm, 0.1 nrad;
-// mcap_schemas.h), the controller's state and parameters exactly (the shortest decimals that read
-// back as the same doubles); NaN and infinities as null. loadMcapRecording gives what the CSV
+// file is attached (arm.json). A cycle's quantities are written to 1e-10 (SI units: 0.1 nm, 0.1
+// nrad; mcap_schemas.h), the controller's state and parameters exactly (the shortest decimals that
+// read back as the same doubles); NaN and infinities as null. loadMcapRecording gives what the CSV
 // gives to 1e-10.
 // QtCore only.
 
@@ -29,6 +30,7 @@
 #include "core/model/arm_model.h"
 #include "core/model/kinematics.h"
 #include "core/runtime/cycle_record.h"
+#include "core/runtime/mcap_schemas.h"
 #include "core/runtime/recording.h"
 
 namespace cdhm::runtime {
@@ -58,6 +60,9 @@ class McapRecordingWriter {
   void cycle(const CycleRecord& s);
   /// The controller's state after `cycle` (once, before or with that cycle).
   void controllerState(std::uint64_t cycle, std::span<const double> state);
+  /// A tip-camera image (JPEG) at control time `t_s`: /arm/camera, foxglove.CompressedImage in
+  /// frame "tip_camera" (the URDF's), its channel added with the first.
+  void image(double t_s, const std::string& jpeg);
   /// An event at `unix_ns` (Unix time; 0: at the last cycle's log time).
   void event(const std::string& text, LogLevel level = LogLevel::kInfo, std::uint64_t unix_ns = 0);
   /// Closes the open chunk and flushes when it holds kChunkSeconds of cycles or kChunkBytes;
@@ -75,10 +80,17 @@ class McapRecordingWriter {
  private:
   std::uint64_t logTime(double t_s) const;
   void writeScene(const CycleRecord& s, std::uint64_t t);
+  void writeJoints(const CycleRecord& s, std::uint64_t t);
+  void writeCables(const CycleRecord& s, std::uint64_t t);
+  void writeTip(const CycleRecord& s, std::uint64_t t);
+  void writeState(const CycleRecord& s, std::uint64_t t);
+  void writeParams(const CycleRecord& s, std::uint64_t t);
+  /// `{"timestamp":…,"t_s":…,"cycle":…` of the message built in m_buf (cleared).
+  mcap_json::Out& begin(mcap_json::Out& o, const CycleRecord& s, std::uint64_t t);
   const model::ArmModel& m_arm;
   io::mcap::Writer m_writer;
   std::uint16_t m_joints = 0, m_cables = 0, m_tip = 0, m_state = 0, m_scene = 0, m_events = 0,
-                m_params = 0, m_ctl_state = 0, m_robot = 0;
+                m_params = 0, m_ctl_state = 0, m_robot = 0, m_camera = 0;
   bool m_epoch_set = false, m_params_written = false;
   std::int64_t m_epoch_ns = 0;
   std::uint64_t m_last_time = 0, m_chunk_first_time = 0;
@@ -87,7 +99,7 @@ class McapRecordingWriter {
   model::ControllerParams m_last_params;
   model::ArmPose m_pose;
   Eigen::VectorXd m_origin, m_zero;  // the references /arm/cables last gave
-  std::string m_buf;  // the message being built (reused)
+  std::string m_buf;                 // the message being built (reused)
 };
 
 /// `cdhm convert`: the recording `rec` (read from its CSV) as an MCAP file at `path`, with its
@@ -104,5 +116,8 @@ QJsonObject readMcapRecordingHeader(const std::string& path);
 /// controller state, parameters; RecordedCycle::line is the cycle's index from 1). A file cut
 /// short gives its complete cycles. Throws io::InputError naming the file and what is wrong.
 Recording loadMcapRecording(const std::string& path, const model::ArmModel& arm);
+/// The same from a file already read (`path` for messages): the fuzz target's entry.
+Recording mcapRecordingOf(const io::mcap::File& file, const std::string& path,
+                          const model::ArmModel& arm);
 
 }  // namespace cdhm::runtime

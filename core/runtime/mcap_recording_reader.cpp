@@ -19,10 +19,12 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // One message's JSON, with what is wrong named by its topic and index.
 class MessageReader {
  public:
-  MessageReader(const std::string& path, const std::string& topic, std::size_t index, const std::string& data)
+  MessageReader(const std::string& path, const std::string& topic, std::size_t index,
+                const std::string& data)
       : m_path(path), m_where(topic + " message " + std::to_string(index + 1)) {
     QJsonParseError err{};
-    const QJsonDocument doc = QJsonDocument::fromJson(QByteArray::fromRawData(data.data(), static_cast<qsizetype>(data.size())), &err);
+    const QJsonDocument doc = QJsonDocument::fromJson(
+        QByteArray::fromRawData(data.data(), static_cast<qsizetype>(data.size())), &err);
     if (!doc.isObject()) fail("", "not a JSON object (" + err.errorString().toStdString() + ")");
     m_o = doc.object();
   }
@@ -36,7 +38,8 @@ class MessageReader {
   }
   std::uint64_t cycle() const {
     const double c = number("cycle");
-    if (c < 0 || c != std::floor(c) || c > 9.007199254740992e15) fail("cycle", "not a cycle number");
+    if (c < 0 || c != std::floor(c) || c > 9.007199254740992e15)
+      fail("cycle", "not a cycle number");
     return static_cast<std::uint64_t>(c);
   }
   std::string string(const char* key) const {
@@ -90,17 +93,69 @@ QJsonObject headerOf(const io::mcap::File& f, const std::string& path) {
   for (const io::mcap::Metadata& m : f.metadata) {
     if (m.name != "cdhm.recording") continue;
     const auto it = m.values.find("header_json");
-    if (it == m.values.end()) throw io::InputError(path, "metadata cdhm.recording", "has no header_json");
+    if (it == m.values.end())
+      throw io::InputError(path, "metadata cdhm.recording", "has no header_json");
     QJsonParseError err{};
     const QJsonDocument doc = QJsonDocument::fromJson(QByteArray::fromStdString(it->second), &err);
     if (!doc.isObject())
-      throw io::InputError(path, "metadata cdhm.recording.header_json", "not a JSON object (" + err.errorString().toStdString() + ")");
+      throw io::InputError(path, "metadata cdhm.recording.header_json",
+                           "not a JSON object (" + err.errorString().toStdString() + ")");
     const QJsonObject h = doc.object();
     if (h.value("format").toString() != "cdhm-recording")
-      throw io::InputError(path, "metadata cdhm.recording.header_json.format", "is not \"cdhm-recording\"");
+      throw io::InputError(path, "metadata cdhm.recording.header_json.format",
+                           "is not \"cdhm-recording\"");
     return h;
   }
-  throw io::InputError(path, "metadata", "no cdhm.recording record: not a recording of this program");
+  throw io::InputError(path, "metadata",
+                       "no cdhm.recording record: not a recording of this program");
+}
+
+// The /arm/cables, /arm/tip or /arm/state message of the cycle `r` (its /arm/joints read):
+// `parts` counts what of the cycle was read, `origin` and `zero` the references last given.
+void readPart(const MessageReader& in, const std::string& t, int c, RecordedCycle& r, int& parts,
+              Eigen::VectorXd& origin, Eigen::VectorXd& zero) {
+  if (t == "/arm/cables") {
+    if (parts != 1) in.fail("", "out of order: /arm/cables follows /arm/joints");
+    r.motor_m = in.numbers("motor_m", c);
+    if (in.object().contains("motor_origin_m")) {
+      origin = in.numbers("motor_origin_m", c);
+      zero = in.numbers("setpoint_zero_m", c);
+    }
+    if (origin.size() != c) in.fail("motor_origin_m", "missing in the first message");
+    r.ctl_motor_m = r.motor_m + origin;
+    r.eps_m = in.numbers("eps_m", c);
+    const std::string roles = in.string("role");
+    if (roles.size() != static_cast<std::size_t>(c) ||
+        roles.find_first_not_of("PF") != std::string::npos)
+      in.fail("role", "\"" + roles + "\": one P or F per cable");
+    for (char ch : roles)
+      r.roles.push_back(ch == 'F' ? control::CableRole::kFollower : control::CableRole::kPuller);
+    r.tension_N = in.object().value("tension_N").isNull() ? Eigen::VectorXd::Constant(c, kNaN)
+                                                          : in.numbers("tension_N", c);
+    r.ctl_tension_N = in.boolean("pretension") ? r.tension_N : Eigen::VectorXd::Constant(c, kNaN);
+    r.ctl_setpoint_m = in.numbers("setpoint_m", c);
+    r.cmd_mm = (r.ctl_setpoint_m - zero) * 1000.0;
+    parts = 2;
+  } else if (t == "/arm/tip") {
+    if (parts != 2) in.fail("", "out of order: /arm/tip follows /arm/cables");
+    const QJsonObject p = in.object().value("pose").toObject().value("position").toObject();
+    for (int d = 0; d < 3; ++d) {
+      const QJsonValue v = p.value(QString(QChar('x' + d)));
+      if (!v.isDouble())
+        in.fail(std::string("pose.position.") + char('x' + d), "missing or not a number");
+      r.tip_m[d] = v.toDouble();
+    }
+    r.feed_m = in.number("feed_m");
+    parts = 3;
+  } else {
+    if (parts != 3) in.fail("", "out of order: /arm/state follows /arm/tip");
+    const std::string state = in.string("state");
+    if (!parseState(state, r.state)) in.fail("state", "unknown state \"" + state + "\"");
+    r.calls = in.string("calls");
+    if (r.calls.find_first_not_of("rRLTU!") != std::string::npos)
+      in.fail("calls", "\"" + r.calls + "\": letters of rRLTU");
+    parts = 4;
+  }
 }
 
 }  // namespace
@@ -111,35 +166,47 @@ bool isMcapFile(const std::string& path) {
   return in.read(magic, 8) && std::string_view(magic, 8) == std::string_view("\x89MCAP0\r\n", 8);
 }
 
-QJsonObject readMcapRecordingHeader(const std::string& path) { return headerOf(io::mcap::readFile(path), path); }
+QJsonObject readMcapRecordingHeader(const std::string& path) {
+  return headerOf(io::mcap::readFile(path), path);
+}
 
 Recording loadMcapRecording(const std::string& path, const model::ArmModel& arm) {
-  const io::mcap::File f = io::mcap::readFile(path);
+  return mcapRecordingOf(io::mcap::readFile(path), path, arm);
+}
+
+Recording mcapRecordingOf(const io::mcap::File& f, const std::string& path,
+                          const model::ArmModel& arm) {
   Recording rec;
   rec.dir = QFileInfo(QString::fromStdString(path)).absolutePath().toStdString();
   rec.header = headerOf(f, path);
   rec.version = kRecordingFormatVersion;
+  rec.source = path;
+  rec.exact = false;
   rec.arm_file = rec.header.value("arm_file").toString().toStdString();
   rec.rate_hz = rec.header.value("rate_hz").toDouble(arm.controller.rate_hz);
   std::map<std::uint16_t, std::string> topic;
   for (const char* t : {"/arm/joints", "/arm/cables", "/arm/tip", "/arm/state"}) {
     const io::mcap::Channel* c = f.channel(t);
-    if (!c) throw io::InputError(path, std::string("channel ") + t, "missing: not a recording of this program");
+    if (!c)
+      throw io::InputError(path, std::string("channel ") + t,
+                           "missing: not a recording of this program");
     if (c->message_encoding != "json")
-      throw io::InputError(path, std::string("channel ") + t, "encoding \"" + c->message_encoding + "\", not json");
+      throw io::InputError(path, std::string("channel ") + t,
+                           "encoding \"" + c->message_encoding + "\", not json");
   }
   for (const auto& [id, c] : f.channels) topic[id] = c.topic;
   const int n = arm.angles(), c = arm.cables();
   std::map<std::string, std::size_t> counts;
   // The parts of a cycle come in the writer's order: joints, cables, tip, state.
-  int parts = 4;  // of rows.back()
+  int parts = 4;                 // of rows.back()
   Eigen::VectorXd origin, zero;  // the references /arm/cables last gave
   for (const io::mcap::Message& m : f.messages) {
     const std::string& t = topic[m.channel_id];
     const std::size_t index = counts[t]++;
     if (t == "/arm/joints") {
       const MessageReader in(path, t, index, m.data);
-      if (parts != 4 && !rec.rows.empty()) in.fail("", "cycle " + std::to_string(rec.rows.back().cycle) + " is incomplete");
+      if (parts != 4 && !rec.rows.empty())
+        in.fail("", "cycle " + std::to_string(rec.rows.back().cycle) + " is incomplete");
       RecordedCycle r;
       r.line = static_cast<int>(rec.rows.size()) + 1;
       r.t_s = in.number("t_s");
@@ -164,60 +231,26 @@ Recording loadMcapRecording(const std::string& path, const model::ArmModel& arm)
     if (t == "/arm/controller_state") {
       const MessageReader in(path, t, index, m.data);
       rec.state_cycle = in.cycle();
-      const Eigen::VectorXd s = in.numbers("state", static_cast<int>(in.object().value("state").toArray().size()));
+      const Eigen::VectorXd s =
+          in.numbers("state", static_cast<int>(in.object().value("state").toArray().size()));
       rec.state.assign(s.data(), s.data() + s.size());
       rec.has_controller = true;
       continue;
     }
-    if (t != "/arm/cables" && t != "/arm/tip" && t != "/arm/state") continue;  // scene, events, URDF
+    if (t != "/arm/cables" && t != "/arm/tip" && t != "/arm/state")
+      continue;  // scene, events, URDF
     const MessageReader in(path, t, index, m.data);
     const std::uint64_t cycle = in.cycle();
     if (rec.rows.empty() || rec.rows.back().cycle != cycle || parts == 4)
-      in.fail("cycle", "cycle " + std::to_string(cycle) + " without its /arm/joints message before it");
+      in.fail("cycle",
+              "cycle " + std::to_string(cycle) + " without its /arm/joints message before it");
     RecordedCycle& r = rec.rows.back();
-    if (t == "/arm/cables") {
-      if (parts != 1) in.fail("", "out of order: /arm/cables follows /arm/joints");
-      r.motor_m = in.numbers("motor_m", c);
-      if (in.object().contains("motor_origin_m")) {
-        origin = in.numbers("motor_origin_m", c);
-        zero = in.numbers("setpoint_zero_m", c);
-      }
-      if (origin.size() != c) in.fail("motor_origin_m", "missing in the first message");
-      r.ctl_motor_m = r.motor_m + origin;
-      r.eps_m = in.numbers("eps_m", c);
-      const std::string roles = in.string("role");
-      if (roles.size() != static_cast<std::size_t>(c) || roles.find_first_not_of("PF") != std::string::npos)
-        in.fail("role", "\"" + roles + "\": one P or F per cable");
-      for (char ch : roles) r.roles.push_back(ch == 'F' ? control::CableRole::kFollower : control::CableRole::kPuller);
-      r.tension_N = in.object().value("tension_N").isNull() ? Eigen::VectorXd::Constant(c, kNaN)
-                                                            : in.numbers("tension_N", c);
-      r.ctl_tension_N = in.boolean("pretension") ? r.tension_N : Eigen::VectorXd::Constant(c, kNaN);
-      r.ctl_setpoint_m = in.numbers("setpoint_m", c);
-      r.cmd_mm = (r.ctl_setpoint_m - zero) * 1000.0;
-      parts = 2;
-    } else if (t == "/arm/tip") {
-      if (parts != 2) in.fail("", "out of order: /arm/tip follows /arm/cables");
-      const QJsonObject p = in.object().value("pose").toObject().value("position").toObject();
-      for (int d = 0; d < 3; ++d) {
-        const QJsonValue v = p.value(QString(QChar('x' + d)));
-        if (!v.isDouble()) in.fail(std::string("pose.position.") + char('x' + d), "missing or not a number");
-        r.tip_m[d] = v.toDouble();
-      }
-      r.feed_m = in.number("feed_m");
-      parts = 3;
-    } else {
-      if (parts != 3) in.fail("", "out of order: /arm/state follows /arm/tip");
-      const std::string state = in.string("state");
-      if (!parseState(state, r.state)) in.fail("state", "unknown state \"" + state + "\"");
-      r.calls = in.string("calls");
-      if (r.calls.find_first_not_of("rRLTU!") != std::string::npos)
-        in.fail("calls", "\"" + r.calls + "\": letters of rRLTU");
-      parts = 4;
-    }
+    readPart(in, t, c, r, parts, origin, zero);
   }
   // A file cut short may end within a cycle: that cycle is dropped (the CSV's last line alike).
   if (parts != 4 && !rec.rows.empty()) {
-    if (f.complete) throw io::InputError(path, "cycle " + std::to_string(rec.rows.back().cycle), "is incomplete");
+    if (f.complete)
+      throw io::InputError(path, "cycle " + std::to_string(rec.rows.back().cycle), "is incomplete");
     rec.rows.pop_back();
   }
   if (!f.complete) rec.header["mcap_cut"] = QString::fromStdString(f.cut);

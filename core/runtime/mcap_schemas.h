@@ -1,10 +1,10 @@
 #pragma once
 // The JSON schemas of the MCAP recording's topics (mcap_recording.h), and a small JSON writer for
 // its messages: numbers as the shortest decimals that read back as the same doubles, or quantities
-// to 1e-10 (std::to_chars); non-finite numbers as null. Hand-built rather than through QJsonDocument because it runs for
-// every control cycle on the recorder's thread (at 1 kHz) and QJsonValue rounds to 17 digits.
-// The foxglove.* schemas are written here from Foxglove's published message definitions
-// (docs.foxglove.dev, "Schemas"); only the fields we fill are listed.
+// to 1e-10 (std::to_chars); non-finite numbers as null. Hand-built rather than through
+// QJsonDocument because it runs for every control cycle on the recorder's thread (at 1 kHz) and
+// QJsonValue rounds to 17 digits. The foxglove.* schemas are written here from Foxglove's published
+// message definitions (docs.foxglove.dev, "Schemas"); only the fields we fill are listed.
 
 #include <charconv>
 #include <cmath>
@@ -138,9 +138,11 @@ inline std::string numberArray(std::string_view what) {
          std::string(what) + "\"}";
 }
 
-inline std::string objectSchema(std::string_view title, std::string_view description, const std::string& properties) {
-  return std::string(R"({"$schema":"https://json-schema.org/draft/2020-12/schema","title":")") + std::string(title) +
-         R"(","description":")" + std::string(description) + R"(","type":"object","properties":{)" + properties + "}}";
+inline std::string objectSchema(std::string_view title, std::string_view description,
+                                const std::string& properties) {
+  return std::string(R"({"$schema":"https://json-schema.org/draft/2020-12/schema","title":")") +
+         std::string(title) + R"(","description":")" + std::string(description) +
+         R"(","type":"object","properties":{)" + properties + "}}";
 }
 
 inline std::string common() {
@@ -149,22 +151,28 @@ inline std::string common() {
 }
 
 inline std::string jointSchema() {
-  return objectSchema("cdhm.JointState", "The joints of one control cycle, [alpha_1, beta_1, ...]",
-                      common() + R"("desired_rad":)" + numberArray("desired angles shown, rad") +
-                          R"(,"measured_rad":)" + numberArray("measured (calibrated sensor) angles, rad") +
-                          R"(,"controller_desired_rad":)" + numberArray("the desired angles the controller was given, rad") +
-                          R"(,"sensor_counts":{"type":"array","items":{"type":"integer"},"description":"raw ADC counts"})");
+  return objectSchema(
+      "cdhm.JointState", "The joints of one control cycle, [alpha_1, beta_1, ...]",
+      common() + R"("desired_rad":)" + numberArray("desired angles shown, rad") +
+          R"(,"measured_rad":)" + numberArray("measured (calibrated sensor) angles, rad") +
+          R"(,"controller_desired_rad":)" +
+          numberArray("the desired angles the controller was given, rad") +
+          R"(,"sensor_counts":{"type":"array","items":{"type":"integer"},"description":"raw ADC counts"})");
 }
 
 inline std::string cableSchema() {
   return objectSchema(
       "cdhm.CableState", "The cables of one control cycle, cable 1 first",
-      common() + R"("motor_m":)" + numberArray("l_jm since the initial status, m") + R"(,"eps_m":)" + numberArray("elongation, m") +
+      common() + R"("motor_m":)" + numberArray("l_jm since the initial status, m") +
+          R"(,"eps_m":)" + numberArray("elongation, m") +
           R"(,"role":{"type":"string","description":"P (puller) or F (follower) per cable"},"tension_N":)" +
-          numberArray("tension where measured (null: not measured), N") + R"(,"pretension":{"type":"boolean"},"setpoint_m":)" +
-          numberArray("setpoints sent, m") + R"(,"motor_origin_m":)" +
-          numberArray("where it moved (first message, latch): absolute motor positions are motor_m plus this, m") +
-          R"(,"setpoint_zero_m":)" + numberArray("where it moved: the commands are setpoint_m minus this, m"));
+          numberArray("tension where measured (null: not measured), N") +
+          R"(,"pretension":{"type":"boolean"},"setpoint_m":)" + numberArray("setpoints sent, m") +
+          R"(,"motor_origin_m":)" +
+          numberArray("where it moved (first message, latch): absolute motor positions are motor_m "
+                      "plus this, m") +
+          R"(,"setpoint_zero_m":)" +
+          numberArray("where it moved: the commands are setpoint_m minus this, m"));
 }
 
 inline std::string vector3() {
@@ -179,23 +187,28 @@ inline std::string color() {
 }
 
 inline std::string tipSchema() {
-  return objectSchema("foxglove.PoseInFrame", "The tip's pose (forward kinematics of the measured angles and feed)",
+  return objectSchema("foxglove.PoseInFrame",
+                      "The tip's pose (forward kinematics of the measured angles and feed)",
                       common() + R"("frame_id":{"type":"string"},"pose":)" + pose() +
                           R"(,"feed_m":{"type":"number","description":"feed, m"})");
 }
 
 inline std::string stateSchema() {
-  return objectSchema("cdhm.ArmState", "The controller's state machine in one control cycle",
-                      common() + R"("state":{"type":"string"},"calls":{"type":"string","description":"controller calls of the cycle, letters of rRLTU!"},"controller":{"type":"string"},"measures_tension":{"type":"boolean"})");
+  return objectSchema(
+      "cdhm.ArmState", "The controller's state machine in one control cycle",
+      common() +
+          R"("state":{"type":"string"},"calls":{"type":"string","description":"controller calls of the cycle, letters of rRLTU!"},"controller":{"type":"string"},"measures_tension":{"type":"boolean"})");
 }
 
 inline std::string paramsSchema() {
-  return objectSchema("cdhm.ControllerParams", "The controller's parameters from a cycle on (SI units, exact)",
+  return objectSchema("cdhm.ControllerParams",
+                      "The controller's parameters from a cycle on (SI units, exact)",
                       common() + R"("params":{"type":"object"})");
 }
 
 inline std::string controllerStateSchema() {
-  return objectSchema("cdhm.ControllerState", "The controller's whole state after a cycle (for the exact replay)",
+  return objectSchema("cdhm.ControllerState",
+                      "The controller's whole state after a cycle (for the exact replay)",
                       common() + R"("state":)" + numberArray("CableController::saveState"));
 }
 
@@ -206,28 +219,40 @@ inline std::string logSchema() {
           R"(,"level":{"type":"integer","description":"1 DEBUG, 2 INFO, 3 WARNING, 4 ERROR, 5 FATAL"},"message":{"type":"string"},"name":{"type":"string"},"file":{"type":"string"},"line":{"type":"integer","minimum":0})");
 }
 
+inline std::string imageSchema() {
+  return objectSchema(
+      "foxglove.CompressedImage", "A compressed image",
+      R"("timestamp":)" + std::string(kTime) +
+          R"(,"frame_id":{"type":"string"},"data":{"type":"string","contentEncoding":"base64"},"format":{"type":"string"})");
+}
+
 inline std::string robotDescriptionSchema() {
   return objectSchema("std_msgs/msg/String", "The arm as URDF", R"("data":{"type":"string"})");
 }
 
 inline std::string sceneSchema() {
   const std::string primitive_pose = R"("pose":)" + pose() + R"(,"color":)" + color();
-  const std::string cylinder = R"({"type":"object","properties":{)" + primitive_pose + R"(,"size":)" + vector3() +
-                               R"(,"bottom_scale":{"type":"number"},"top_scale":{"type":"number"}}})";
-  const std::string line = R"({"type":"object","properties":{"type":{"type":"integer","description":"0 LINE_STRIP, 1 LINE_LOOP, 2 LINE_LIST"},)" +
-                           primitive_pose + R"(,"thickness":{"type":"number"},"scale_invariant":{"type":"boolean"},"points":{"type":"array","items":)" +
-                           vector3() + R"(},"colors":{"type":"array","items":)" + color() +
-                           R"(},"indices":{"type":"array","items":{"type":"integer"}}}})";
+  const std::string cylinder =
+      R"({"type":"object","properties":{)" + primitive_pose + R"(,"size":)" + vector3() +
+      R"(,"bottom_scale":{"type":"number"},"top_scale":{"type":"number"}}})";
+  const std::string line =
+      R"({"type":"object","properties":{"type":{"type":"integer","description":"0 LINE_STRIP, 1 LINE_LOOP, 2 LINE_LIST"},)" +
+      primitive_pose +
+      R"(,"thickness":{"type":"number"},"scale_invariant":{"type":"boolean"},"points":{"type":"array","items":)" +
+      vector3() + R"(},"colors":{"type":"array","items":)" + color() +
+      R"(},"indices":{"type":"array","items":{"type":"integer"}}}})";
   const std::string none = R"({"type":"array","items":{"type":"object"}})";
   const std::string entity =
       R"({"type":"object","properties":{"timestamp":)" + std::string(kTime) +
       R"(,"frame_id":{"type":"string"},"id":{"type":"string"},"lifetime":)" + std::string(kTime) +
-      R"(,"frame_locked":{"type":"boolean"},"metadata":)" + none + R"(,"arrows":)" + none + R"(,"cubes":)" + none +
-      R"(,"spheres":)" + none + R"(,"cylinders":{"type":"array","items":)" + cylinder +
-      R"(},"lines":{"type":"array","items":)" + line + R"(},"triangles":)" + none + R"(,"texts":)" + none +
-      R"(,"models":)" + none + "}}";
-  return objectSchema("foxglove.SceneUpdate", "The arm's links, disks and cables as primitives",
-                      R"("deletions":{"type":"array","items":{"type":"object"}},"entities":{"type":"array","items":)" + entity + "}");
+      R"(,"frame_locked":{"type":"boolean"},"metadata":)" + none + R"(,"arrows":)" + none +
+      R"(,"cubes":)" + none + R"(,"spheres":)" + none + R"(,"cylinders":{"type":"array","items":)" +
+      cylinder + R"(},"lines":{"type":"array","items":)" + line + R"(},"triangles":)" + none +
+      R"(,"texts":)" + none + R"(,"models":)" + none + "}}";
+  return objectSchema(
+      "foxglove.SceneUpdate", "The arm's links, disks and cables as primitives",
+      R"("deletions":{"type":"array","items":{"type":"object"}},"entities":{"type":"array","items":)" +
+          entity + "}");
 }
 
 }  // namespace cdhm::runtime::mcap_json

@@ -181,6 +181,12 @@ void Recorder::event(const std::string& text) {
   m_pending_events.emplace_back(QDateTime::currentMSecsSinceEpoch(), text);
 }
 
+void Recorder::image(double t_s, std::string jpeg) {
+  if (!m_running.load() || !m_formats.mcap) return;
+  std::lock_guard lock(m_mutex);
+  if (m_pending_images.size() < 16) m_pending_images.emplace_back(t_s, std::move(jpeg));  // ≤ 1/s: never more
+}
+
 std::string Recorder::error() const {
   std::lock_guard lock(m_mutex);
   return m_error;
@@ -289,10 +295,14 @@ void Recorder::writerMain() {
       wrote = true;
     }
     std::vector<std::pair<std::int64_t, std::string>> events;
+    std::vector<std::pair<double, std::string>> images;
     {
       std::lock_guard lock(m_mutex);
       events.swap(m_pending_events);
+      images.swap(m_pending_images);
     }
+    if (m_mcap)
+      for (const auto& [t_s, jpeg] : images) m_mcap->image(t_s, jpeg);
     for (const auto& [ms, text] : events) {
       m_events << QDateTime::fromMSecsSinceEpoch(ms).toString(Qt::ISODateWithMs).toStdString() << "  " << text << '\n';
       if (m_mcap) m_mcap->event(text, LogLevel::kInfo, static_cast<std::uint64_t>(ms) * 1000000u);

@@ -63,6 +63,9 @@ class Recorder {
   void setControllerState(std::uint64_t cycle, std::span<const double> state);
   /// Any thread: an event line for events.log (allocates; not for the control thread).
   void event(const std::string& text);
+  /// Any thread: a tip-camera image (JPEG) at control time `t_s` for the MCAP file's /arm/camera
+  /// (dropped without MCAP or while not recording). Allocates; not for the control thread.
+  void image(double t_s, std::string jpeg);
 
   std::uint64_t rowsWritten() const { return m_rows.load(); }
   std::uint64_t dropped() const { return m_dropped.load(); }
@@ -97,6 +100,7 @@ class Recorder {
   mutable std::mutex m_mutex;  // guards m_error and the pending events (not used by push)
   std::string m_error;
   std::vector<std::pair<std::int64_t, std::string>> m_pending_events;  // Unix ms, line
+  std::vector<std::pair<double, std::string>> m_pending_images;       // t_s, JPEG
 };
 
 }  // namespace cdhm::runtime

@@ -372,6 +372,7 @@ Recording loadRecording(const std::string& dir, const model::ArmModel& arm) {
   rec.version = rec.header.value("version").toInt(1);
   rec.arm_file = rec.header.value("arm_file").toString().toStdString();
   rec.rate_hz = rec.header.value("rate_hz").toDouble(arm.controller.rate_hz);
+  rec.source = dir + "/" + files.value("telemetry").toString("telemetry.csv").toStdString();
   if (readTelemetry(rec, dir, arm)) readControllerLog(rec, dir);
   return rec;
 }

@@ -79,6 +79,10 @@ struct Recording {
   QJsonObject header;
   int version = 1;
   std::string arm_file;  ///< as the header names it
+  /// What the cycles were read from: telemetry.csv (exact), or an MCAP file (quantities to 1e-10,
+  /// mcap_recording.h: a replay is then not bit for bit).
+  std::string source;
+  bool exact = true;
   double rate_hz = 0;
   std::vector<RecordedCycle> rows;
   // controller.jsonl (format 2): the state after cycle `state_cycle`, and the parameter changes.

@@ -257,6 +257,9 @@ QJsonObject replaySummary(const Recording& rec, const model::ArmModel& arm,
                             {"cycles_missing", static_cast<double>(missing)}});
   QJsonObject o{
       {"recording", QString::fromStdString(rec.dir)},
+      {"read_from", QString::fromStdString(rec.source)},
+      {"inputs", rec.exact ? "exact (telemetry.csv, controller.jsonl)"
+                           : "to 1e-10 (an MCAP file: a replay is not bit for bit; docs/mcap.md)"},
       {"arm_file", QString::fromStdString(arm.source)},
       {"rows", static_cast<double>(rec.rows.size())},
       {"first_replayed_line", r.first_row < rec.rows.size() ? rec.rows[r.first_row].line : 0},

@@ -99,6 +99,10 @@ class Session : public QObject {
   void stopRecording();
   /// The recorder while recording (rows written, dropped, a write error), else nullptr.
   const Recorder* recorder() const { return m_recorder && m_recorder->recording() ? m_recorder.get() : nullptr; }
+  /// Any thread: a tip-camera image (JPEG) for the recording's MCAP file (Recorder::image).
+  void recordImage(double t_s, std::string jpeg) {
+    if (m_recorder) m_recorder->image(t_s, std::move(jpeg));
+  }
 
   const model::ArmModel& model() const { return m_model; }
   /// The newest snapshot pulled (GUI thread).

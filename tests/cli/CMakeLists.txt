@@ -11,4 +11,4 @@ add_dependencies(bad_input_test cdhm cdhm-plot cdhm-console cdhm-armsim)
 # tests/node; scripts/setup.sh installs it).
 cdhm_add_test(mcap_node_test SOURCES mcap_node_test.cpp LIBS cdhm::runtime cdhm::io)
 target_compile_definitions(mcap_node_test PRIVATE CDHM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(mcap_node_test cdhm)
+add_dependencies(mcap_node_test cdhm cdhm-plot)

@@ -544,6 +544,16 @@ std::vector<Case> table() {
                                                                      {"header.json", headerWith("files", QJsonObject{{"mcap", "recording.mcap"}})},
                                                                      {"recording.mcap", QByteArray("\x89MCAP0\r\n", 8)}}),
        {"rec/recording.mcap: metadata: no cdhm.recording record"}},
+      // ---- cdhm-plot on an MCAP recording
+      {"cdhm-plot", {"r.mcap", "--out", "p.png", "--columns", "a"}, {{"r.mcap", made().recording.at("recording.mcap")}},
+       {"r.mcap is an MCAP file: give --topic"}},
+      {"cdhm-plot", {"r.mcap", "--out", "p.png", "--columns", "a", "--topic", "/x"}, {{"r.mcap", made().recording.at("recording.mcap")}},
+       {"--topic: r.mcap has no topic \"/x\" (it has: /arm/joints"}},
+      {"cdhm-plot", {"r.mcap", "--out", "p.png", "--columns", "measured_rad[", "--topic", "/arm/joints"},
+       {{"r.mcap", made().recording.at("recording.mcap")}}, {"--columns: \"measured_rad[\" is not a path"}},
+      {"cdhm-plot", {"r.mcap", "--out", "p.png", "--columns", "measured_rad[99]", "--topic", "/arm/joints"},
+       {{"r.mcap", made().recording.at("recording.mcap")}}, {"--columns: \"measured_rad[99]\" is no number in /arm/joints's messages"}},
+      {"cdhm-plot", {"t.csv", "--out", "p.png", "--columns", "a", "--topic", "/arm/joints"}, {telemetry}, {"--topic: t.csv is not an MCAP file"}},
       // ---- cdhm convert, cdhm run --mcap
       {"cdhm", {"convert", "rec"}, recordingWith("rec"), {"missing --mcap FILE"}},
       {"cdhm", {"convert", "--mcap", "x.mcap"}, {}, {"missing RECORDING_DIR"}},

@@ -35,7 +35,8 @@ const QString kNodeDir = QStringLiteral(CDHM_SOURCE_DIR "/tests/node");
 // Runs the checker on `dir`; its one line of JSON.
 QJsonObject check(const QString& dir, bool cut) {
   if (!QFileInfo::exists(kNodeDir + "/node_modules/@mcap/core")) {
-    ADD_FAILURE() << "tests/node/node_modules has no @mcap/core: run scripts/setup.sh (npm ci --prefix tests/node)";
+    ADD_FAILURE() << "tests/node/node_modules has no @mcap/core: run scripts/setup.sh (npm ci "
+                     "--prefix tests/node)";
     return {};
   }
   QProcess node;
@@ -50,7 +51,8 @@ QJsonObject check(const QString& dir, bool cut) {
 
 TEST(McapNode, TheIndexedAndTheStreamReaderReadARecordingAsTheCsvBesideIt) {
   QTemporaryDir dir;
-  const cdhm::test::ProgramResult r = cdhm::test::runProgram("cdhm", {"record", "--out", dir.path(), "--cycles", "300"});
+  const cdhm::test::ProgramResult r =
+      cdhm::test::runProgram("cdhm", {"record", "--out", dir.path(), "--cycles", "300"});
   ASSERT_EQ(r.code, 0) << r.describe();
   const QJsonObject header = cdhm::runtime::readRecordingHeader(dir.path().toStdString());
   const QJsonObject report = check(dir.path(), false);
@@ -58,8 +60,9 @@ TEST(McapNode, TheIndexedAndTheStreamReaderReadARecordingAsTheCsvBesideIt) {
   const int cycles = report["cycles"].toInt();
   EXPECT_GE(cycles, 300);
   EXPECT_EQ(cycles, header["rows"].toInt());
-  EXPECT_EQ(report["compared"].toInt(), 4 * cycles);  // joints, cables, tip, state: each against its row
-  EXPECT_GE(report["chunks"].toInt(), 6);             // ≥ 3 s at a chunk every 0.5 s
+  EXPECT_EQ(report["compared"].toInt(),
+            4 * cycles);                   // joints, cables, tip, state: each against its row
+  EXPECT_GE(report["chunks"].toInt(), 6);  // ≥ 3 s at a chunk every 0.5 s
   EXPECT_TRUE(report["footer"].toBool() && report["done"].toBool());
   EXPECT_GE(report["window_joints"].toInt(), 9);  // 100 ms at 100 Hz, found through the index
   EXPECT_TRUE(report["metadata"].toArray().contains("cdhm.recording"));
@@ -101,19 +104,21 @@ TEST(McapNode, AFileCutBySigkillYieldsEveryCompleteChunkUpToTheLastFlush) {
 // An older recording (CSV only) converted: the independent reader finds it as the recorder's own.
 TEST(McapNode, ACsvRecordingConvertedReadsAsTheCsv) {
   QTemporaryDir dir;
-  const cdhm::test::ProgramResult r =
-      cdhm::test::runProgram("cdhm", {"record", "--out", dir.path(), "--cycles", "200", "--formats", "csv"});
+  const cdhm::test::ProgramResult r = cdhm::test::runProgram(
+      "cdhm", {"record", "--out", dir.path(), "--cycles", "200", "--formats", "csv"});
   ASSERT_EQ(r.code, 0) << r.describe();
   ASSERT_FALSE(QFileInfo::exists(dir.filePath(cdhm::runtime::kMcapFileName)));
-  const cdhm::test::ProgramResult c =
-      cdhm::test::runProgram("cdhm", {"convert", dir.path(), "--mcap", dir.filePath(cdhm::runtime::kMcapFileName)});
+  const cdhm::test::ProgramResult c = cdhm::test::runProgram(
+      "cdhm", {"convert", dir.path(), "--mcap", dir.filePath(cdhm::runtime::kMcapFileName)});
   ASSERT_EQ(c.code, 0) << c.describe();
   const QJsonObject report = check(dir.path(), false);
   ASSERT_FALSE(report.isEmpty());
-  EXPECT_EQ(report["cycles"].toInt(), cdhm::runtime::readRecordingHeader(dir.path().toStdString())["rows"].toInt());
+  EXPECT_EQ(report["cycles"].toInt(),
+            cdhm::runtime::readRecordingHeader(dir.path().toStdString())["rows"].toInt());
   EXPECT_EQ(report["compared"].toInt(), 4 * report["cycles"].toInt());
   // events.log's lines became /arm/events.
-  EXPECT_EQ(report["counts"].toObject()["/arm/events"].toInt(), QString(readAll(dir.filePath("events.log"))).count('\n'));
+  EXPECT_EQ(report["counts"].toObject()["/arm/events"].toInt(),
+            QString(readAll(dir.filePath("events.log"))).count('\n'));
 }
 
 // `cdhm run --mcap`: the run's cycles, as its telemetry.csv has them; a lockstep run's file is the
@@ -123,23 +128,34 @@ TEST(McapNode, ARunsMcapFileHoldsItsTelemetryAndIsTheSameForASeed) {
   const QString exp = CDHM_RESOURCE_DIR "/experiments/single-joint-alpha-step.json";
   for (const char* n : {"a", "b"}) {
     const cdhm::test::ProgramResult r = cdhm::test::runProgram(
-        "cdhm", {"run", exp, "--out", dir.filePath(n), "--mcap", dir.filePath(QString(n) + "/run.mcap")});
+        "cdhm",
+        {"run", exp, "--out", dir.filePath(n), "--mcap", dir.filePath(QString(n) + "/run.mcap")});
     ASSERT_EQ(r.code, 0) << r.describe();
   }
   EXPECT_EQ(readAll(dir.filePath("a/run.mcap")), readAll(dir.filePath("b/run.mcap")));
   const cdhm::model::ArmModel arm = cdhm::io::loadArmFile(cdhm::io::defaultArmFilePath());
-  const cdhm::runtime::Recording rec = cdhm::runtime::loadRecording(dir.filePath("a/run.mcap").toStdString(), arm);
-  const auto rows = cdhm::runtime::readTelemetryCsv(dir.filePath("a/telemetry.csv").toStdString(), arm);
+  const cdhm::runtime::Recording rec =
+      cdhm::runtime::loadRecording(dir.filePath("a/run.mcap").toStdString(), arm);
+  const auto rows =
+      cdhm::runtime::readTelemetryCsv(dir.filePath("a/telemetry.csv").toStdString(), arm);
   ASSERT_EQ(rec.rows.size(), rows.size());
   ASSERT_GT(rows.size(), 100u);
   for (std::size_t k = 0; k < rows.size(); ++k) {
     // To 1e-9 in SI units (rad, m), or the CSV's own 10 significant digits of degrees and mm.
     for (int q = 0; q < arm.angles(); ++q)
-      ASSERT_NEAR(rec.rows[k].angles_rad[q], rows[k].angle_deg[q] * M_PI / 180, 1e-9 + 1e-9 * std::abs(rows[k].angle_deg[q]));
+      ASSERT_NEAR(rec.rows[k].angles_rad[q], rows[k].angle_deg[q] * M_PI / 180,
+                  1e-9 + 1e-9 * std::abs(rows[k].angle_deg[q]));
     for (int j = 0; j < arm.cables(); ++j)
-      ASSERT_NEAR(rec.rows[k].eps_m[j] * 1000, rows[k].eps_mm[j], 1e-6 + 1e-9 * std::abs(rows[k].eps_mm[j]));
+      ASSERT_NEAR(rec.rows[k].eps_m[j] * 1000, rows[k].eps_mm[j],
+                  1e-6 + 1e-9 * std::abs(rows[k].eps_mm[j]));
   }
   EXPECT_TRUE(rec.has_controller);
+  // cdhm-plot decodes its messages: the step of joint 1 plotted from /arm/joints.
+  const cdhm::test::ProgramResult p = cdhm::test::runProgram(
+      "cdhm-plot", {dir.filePath("a/run.mcap"), "--topic", "/arm/joints", "--columns",
+                    "desired_rad[0],measured_rad[0]", "--out", dir.filePath("plot.png")});
+  ASSERT_EQ(p.code, 0) << p.describe();
+  EXPECT_TRUE(readAll(dir.filePath("plot.png")).startsWith("\x89PNG"));
 }
 
 }  // namespace

@@ -28,6 +28,9 @@ cdhm_add_fuzzer(path_csv cdhm::planning)
 # The environment file (core/env): its loader, tessellation and the physics' wall pieces.
 cdhm_add_fuzzer(environment cdhm::env)
 
+# MCAP (core/io) and the recording read from it (core/runtime: no MuJoCo, no QtSerialBus).
+cdhm_add_fuzzer(mcap cdhm::runtime)
+
 # What the fuzz build preset builds: the targets and only the libraries they link.
 add_custom_target(cdhm_fuzzers DEPENDS fuzz_can_frame fuzz_candump fuzz_arm_file
-                                       fuzz_calibration_file fuzz_experiment fuzz_path_csv fuzz_environment)
+                                       fuzz_calibration_file fuzz_experiment fuzz_path_csv fuzz_environment fuzz_mcap)

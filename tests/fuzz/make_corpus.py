@@ -163,3 +163,93 @@ put("path_csv", "duplicate-point.csv", "0,0,0\n0,0,0\n")
 put("path_csv", "bad-number.csv", "x_m,y_m,z_m\n0,0,0\n0.1,abc,0\n")
 put("path_csv", "one-point.csv", "1,2,3\n")
 put("path_csv", "far-waypoint.csv", "2.0,0,0\n3.1,5.00,0\n0.03,99.9,0.2\n")
+
+# --- mcap: files written here from the MCAP specification (uncompressed chunks; a second writer,
+# independent of core/io's), a recording of the shipped arm's shape among them; and, if present,
+# a real recording (tests/fuzz/corpus/mcap/recorded.mcap, `cdhm record --cycles 3 --formats mcap`).
+import zlib
+
+MAGIC = b"\x89MCAP0\r\n"
+
+
+def rec(op, content):
+    return struct.pack("<BQ", op, len(content)) + content
+
+
+def s(text):
+    b = text.encode() if isinstance(text, str) else text
+    return struct.pack("<I", len(b)) + b
+
+
+def kv(d):
+    body = b"".join(s(k) + s(v) for k, v in d.items())
+    return struct.pack("<I", len(body)) + body
+
+
+def mcap(topics, messages, metadata=None, summary=True, cut=None):
+    """topics: [(topic, schema_name)]; messages: [(channel index 0-based, log_time, json text)]."""
+    out = bytearray(MAGIC + rec(1, s("") + s("make_corpus")))
+    chunk = bytearray()
+    schemas, channels = [], []
+    for i, (topic, schema) in enumerate(topics):
+        schemas.append(rec(3, struct.pack("<H", i + 1) + s(schema) + s("jsonschema") + s('{"type":"object"}')))
+        channels.append(rec(4, struct.pack("<HH", i + 1, i + 1) + s(topic) + s("json") + kv({})))
+        chunk += schemas[-1] + channels[-1]
+    index = {}
+    for ch, t, text in messages:
+        index.setdefault(ch + 1, []).append((t, len(chunk)))
+        chunk += rec(5, struct.pack("<HIQQ", ch + 1, 0, t, t) + text.encode())
+    times = [t for _, t, _ in messages] or [0]
+    chunk_at = len(out)
+    out += rec(6, struct.pack("<QQQI", min(times), max(times), len(chunk), zlib.crc32(chunk)) + s("") +
+               struct.pack("<Q", len(chunk)) + chunk)
+    chunk_len = len(out) - chunk_at
+    offsets = {}
+    for ch, entries in index.items():
+        offsets[ch] = len(out)
+        out += rec(7, struct.pack("<H", ch) + struct.pack("<I", 16 * len(entries)) +
+                   b"".join(struct.pack("<QQ", t, o) for t, o in entries))
+    index_len = len(out) - chunk_at - chunk_len
+    meta_at = len(out)
+    if metadata:
+        out += rec(12, s(metadata[0]) + kv(metadata[1]))
+    meta_len = len(out) - meta_at
+    out += rec(15, struct.pack("<I", zlib.crc32(out)))
+    summary_at = len(out)
+    if summary:
+        out += b"".join(schemas) + b"".join(channels)
+        counts = b"".join(struct.pack("<HQ", ch, len(e)) for ch, e in sorted(index.items()))
+        out += rec(11, struct.pack("<QHIIIIQQ", len(messages), len(topics), len(topics), 0, 1 if metadata else 0, 1,
+                                   min(times), max(times)) + s(counts))
+        om = b"".join(struct.pack("<HQ", ch, o) for ch, o in sorted(offsets.items()))
+        out += rec(8, struct.pack("<QQQQ", min(times), max(times), chunk_at, chunk_len) + s(om) +
+                   struct.pack("<Q", index_len) + s("") + struct.pack("<QQ", len(chunk), len(chunk)))
+        if metadata:
+            out += rec(13, struct.pack("<QQ", meta_at, meta_len) + s(metadata[0]))
+    footer = struct.pack("<BQQQ", 2, 20, summary_at if summary else 0, 0)
+    out += footer + struct.pack("<I", zlib.crc32(bytes(out[summary_at:]) + footer[0:0]))
+    # The footer's CRC covers the summary and the footer up to summary_offset_start.
+    out = out[:-4] + struct.pack("<I", zlib.crc32(bytes(out[summary_at:-4])))
+    out += MAGIC
+    return bytes(out[:cut] if cut else out)
+
+
+put("mcap", "empty.mcap", mcap([], []))
+put("mcap", "two-topics.mcap", mcap([("/a", "test.A"), ("/b", "test.B")],
+                                    [(0, 10, '{"k":1}'), (1, 20, '{"k":2}'), (0, 30, '{"k":3}')]))
+put("mcap", "no-summary.mcap", mcap([("/a", "test.A")], [(0, 5, "{}")], summary=False))
+put("mcap", "cut.mcap", mcap([("/a", "test.A")], [(0, 5, "{}"), (0, 6, "{}")], cut=120))
+z24, z36 = json.dumps([0.0] * 24), json.dumps([0.001] * 36)
+cycle = lambda n: [
+    (0, n, '{"t_s":%g,"cycle":%d,"desired_rad":%s,"measured_rad":%s,"controller_desired_rad":%s,"sensor_counts":%s}'
+     % (n * 0.01, n, z24, z24, z24, json.dumps([2048] * 24))),
+    (1, n, '{"t_s":%g,"cycle":%d,"motor_m":%s,"eps_m":%s,"role":"%s","tension_N":%s,"pretension":false,'
+           '"setpoint_m":%s,"motor_origin_m":%s,"setpoint_zero_m":%s}'
+     % (n * 0.01, n, z36, z36, "P" * 18 + "F" * 18, z36, z36, z36, z36)),
+    (2, n, '{"t_s":%g,"cycle":%d,"pose":{"position":{"x":1,"y":0,"z":0}},"feed_m":0}' % (n * 0.01, n)),
+    (3, n, '{"t_s":%g,"cycle":%d,"state":"Running","calls":"rR"}' % (n * 0.01, n)),
+]
+header = json.dumps({"format": "cdhm-recording", "version": 2, "rate_hz": 100})
+put("mcap", "recording.mcap", mcap([("/arm/joints", "cdhm.JointState"), ("/arm/cables", "cdhm.CableState"),
+                                    ("/arm/tip", "foxglove.PoseInFrame"), ("/arm/state", "cdhm.ArmState")],
+                                   cycle(1) + cycle(2), metadata=("cdhm.recording", {"header_json": header})))

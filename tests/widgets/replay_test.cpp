@@ -174,6 +174,26 @@ TEST(ConsoleReplay, ShowsItsModeOnEveryPanelAndHoldsTheLiveArm) {
   EXPECT_TRUE(c.window.operation()->button("start")->isEnabled());
 }
 
+// File → Open MCAP recording…: the console's own recording.mcap replays the same cycles as its CSV.
+TEST(ConsoleReplay, TheRecordingsMcapFileReplaysTheSameCycles) {
+  Replaying c;
+  QString error;
+  ASSERT_TRUE(c.window.replay()->open(c.dir, error)) << error.toStdString();
+  const runtime::Recording csv = c.window.replay()->source().recording();
+  c.window.replay()->backToLive();
+  ASSERT_TRUE(c.window.replay()->open(c.dir + "/recording.mcap", error)) << error.toStdString();
+  const runtime::Recording& mcap = c.window.replay()->source().recording();
+  EXPECT_FALSE(mcap.exact);
+  ASSERT_EQ(mcap.rows.size(), csv.rows.size());
+  for (std::size_t k = 0; k < csv.rows.size(); k += 17) {
+    EXPECT_EQ(mcap.rows[k].cycle, csv.rows[k].cycle);
+    EXPECT_EQ(mcap.rows[k].state, csv.rows[k].state);
+    for (int j = 0; j < c.session.model().cables(); ++j) EXPECT_NEAR(mcap.rows[k].eps_m[j], csv.rows[k].eps_m[j], 1e-9);
+  }
+  EXPECT_TRUE(c.window.replay()->bar()->isVisible());
+  EXPECT_EQ(c.window.replay()->recordingName(), "recording.mcap");
+}
+
 TEST(ConsoleReplay, ARecordingThatDoesNotLoadLeavesTheConsoleLive) {
   runtime::Session session(test::defaultArm(), sim::simulatedArmFactory());
   MainWindow window(session);

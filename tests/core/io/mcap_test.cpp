@@ -23,7 +23,7 @@ std::string slurp(const std::string& path) {
 struct Written {
   std::string bytes;
   std::vector<std::size_t> messages_after_chunk;  // messages complete once each chunk is written
-  std::vector<std::uint64_t> chunk_end_offset;     // file size after each chunk (and its indexes)
+  std::vector<std::uint64_t> chunk_end_offset;    // file size after each chunk (and its indexes)
 };
 
 // Two schemas, three channels, 900 messages in chunks of ~4 kB, an attachment and metadata.
@@ -44,7 +44,8 @@ Written writeSample(const std::string& path, bool compress) {
   for (int k = 0; k < 900; ++k) {
     const std::uint16_t ch = k % 3 == 0 ? a : (k % 3 == 1 ? b : c);
     w.write(ch, 1000 + static_cast<std::uint64_t>(k) * 10, 2000 + static_cast<std::uint64_t>(k),
-            "{\"k\":" + std::to_string(k) + ",\"pad\":\"" + std::string(static_cast<std::size_t>(k % 40), 'x') + "\"}");
+            "{\"k\":" + std::to_string(k) + ",\"pad\":\"" +
+                std::string(static_cast<std::size_t>(k % 40), 'x') + "\"}");
     if (w.openChunkBytes() >= 4096) {
       EXPECT_TRUE(w.flush());
       out.messages_after_chunk.push_back(static_cast<std::size_t>(k) + 1);
@@ -95,7 +96,8 @@ TEST(Mcap, WhatIsWrittenReadsBackWithItsSummary) {
     EXPECT_EQ(f.statistics.message_start_time, 1000u);
     EXPECT_EQ(f.statistics.message_end_time, 1000u + 899 * 10);
   }
-  EXPECT_LT(slurp(dir.filePath("z.mcap").toStdString()).size(), slurp(dir.filePath("raw.mcap").toStdString()).size() / 2);
+  EXPECT_LT(slurp(dir.filePath("z.mcap").toStdString()).size(),
+            slurp(dir.filePath("raw.mcap").toStdString()).size() / 2);
 }
 
 // A writer killed at any byte: the reader gives every chunk written before the cut, and says so.
@@ -105,7 +107,8 @@ TEST(Mcap, AFileCutAnywhereYieldsEveryCompleteChunkBeforeTheCut) {
   const Written wr = writeSample(path, true);
   ASSERT_GE(wr.chunk_end_offset.size(), 5u);
   std::size_t checked = 0;
-  for (std::size_t len = 8; len < wr.bytes.size(); len += (len < 200 || len + 400 > wr.bytes.size() ? 1 : 37)) {
+  for (std::size_t len = 8; len < wr.bytes.size();
+       len += (len < 200 || len + 400 > wr.bytes.size() ? 1 : 37)) {
     const File f = parse(std::string_view(wr.bytes).substr(0, len), "cut.mcap");
     ASSERT_FALSE(f.complete) << len;
     ASSERT_FALSE(f.cut.empty());

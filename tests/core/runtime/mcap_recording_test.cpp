@@ -47,7 +47,8 @@ void record(const std::string& dir, int cycles, RecordingFormats formats = {}) {
   ASSERT_EQ(recorder.rowsWritten(), static_cast<std::uint64_t>(cycles));
 }
 
-void expectNear(const Eigen::VectorXd& a, const Eigen::VectorXd& b, double tol, const char* what, std::uint64_t cycle) {
+void expectNear(const Eigen::VectorXd& a, const Eigen::VectorXd& b, double tol, const char* what,
+                std::uint64_t cycle) {
   ASSERT_EQ(a.size(), b.size()) << what;
   for (Eigen::Index k = 0; k < a.size(); ++k) {
     if (std::isnan(a[k]) || std::isnan(b[k])) {
@@ -73,7 +74,8 @@ TEST(McapRecording, ItHoldsTheCyclesOfTheCsvBesideItToWithin1e9) {
   for (std::size_t k = 0; k < csv.rows.size(); ++k) {
     const RecordedCycle &a = csv.rows[k], &b = mcap.rows[k];
     ASSERT_EQ(a.cycle, b.cycle);
-    ASSERT_NEAR(a.t_s, b.t_s, 5e-7 + 1e-12);  // the CSV prints the time to 1 µs (%.6f); MCAP has it exact
+    ASSERT_NEAR(a.t_s, b.t_s,
+                5e-7 + 1e-12);  // the CSV prints the time to 1 µs (%.6f); MCAP has it exact
     ASSERT_EQ(a.state, b.state);
     ASSERT_EQ(a.calls, b.calls);
     ASSERT_EQ(a.roles, b.roles);

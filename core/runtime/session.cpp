@@ -64,7 +64,10 @@ Session::~Session() {
 
 bool Session::startRecording(const std::string& dir, std::string& error) {
   stopRecording();
-  m_recorder = std::make_unique<Recorder>(m_model);
+  {
+    std::lock_guard lock(m_recorder_mutex);
+    m_recorder = std::make_unique<Recorder>(m_model);
+  }
   const QJsonObject extra{{"controller", QJsonObject{{"k_theta_per_s", m_model.controller.k_theta_per_s},
                                                      {"k_eps_per_s", m_model.controller.k_eps_per_s},
                                                      {"rate_hz", m_model.controller.rate_hz}}},
@@ -72,6 +75,7 @@ bool Session::startRecording(const std::string& dir, std::string& error) {
   // An arm with bus traffic (CAN) records it too (can.log, from the arm's I/O thread).
   if (!m_recorder->start(dir, extra, error, m_arm->capabilities().traffic_log ? m_arm.get() : nullptr)) {
     emit event(tr("Recording not started: %1").arg(QString::fromStdString(error)));
+    std::lock_guard lock(m_recorder_mutex);
     m_recorder.reset();
     return false;
   }
@@ -83,14 +87,22 @@ bool Session::startRecording(const std::string& dir, std::string& error) {
 
 void Session::stopRecording() {
   if (!m_recorder) return;
+  // Said first, so that what writes into the recording from other threads (the tip camera's
+  // snapshots) finishes while it is open.
+  emit recordingChanged(QString());
   m_loop->detachRecorder();
   m_recorder->stop();
   const auto rows = m_recorder->rowsWritten(), dropped = m_recorder->dropped();
   emit event(tr("Recording stopped: %1 rows written, %2 dropped").arg(rows).arg(dropped));
   if (const auto& can = m_recorder->canLogTotals(); can.lines > 0)
     emit event(tr("CAN log of the recording: %1 frames").arg(can.lines));
+  std::lock_guard lock(m_recorder_mutex);
   m_recorder.reset();
-  emit recordingChanged(QString());
+}
+
+void Session::recordImage(double t_s, std::string jpeg) {
+  std::lock_guard lock(m_recorder_mutex);
+  if (m_recorder) m_recorder->image(t_s, std::move(jpeg));
 }
 
 bool Session::start(std::string& error, double refresh_hz) {

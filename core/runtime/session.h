@@ -7,6 +7,7 @@
 #include <QTimer>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <string>
 
 #include "core/model/arm_model.h"
@@ -100,9 +101,7 @@ class Session : public QObject {
   /// The recorder while recording (rows written, dropped, a write error), else nullptr.
   const Recorder* recorder() const { return m_recorder && m_recorder->recording() ? m_recorder.get() : nullptr; }
   /// Any thread: a tip-camera image (JPEG) for the recording's MCAP file (Recorder::image).
-  void recordImage(double t_s, std::string jpeg) {
-    if (m_recorder) m_recorder->image(t_s, std::move(jpeg));
-  }
+  void recordImage(double t_s, std::string jpeg);
 
   const model::ArmModel& model() const { return m_model; }
   /// The newest snapshot pulled (GUI thread).
@@ -151,6 +150,7 @@ class Session : public QObject {
   std::uint64_t m_told_fixture_stops = 0;
   ArmSnapshot::SteerState::Mode m_told_steer_mode = ArmSnapshot::SteerState::Mode::kFollow;
   std::unique_ptr<Recorder> m_recorder;  // before the loop: it outlives the loop's use of it
+  std::mutex m_recorder_mutex;  // m_recorder made and dropped against recordImage's threads
   std::shared_ptr<const env::Environment> m_env;  // and its clearance and fixture, before the loop too
   std::unique_ptr<env::Clearance> m_clearance;
   std::unique_ptr<env::Fixture> m_fixture;

@@ -5,10 +5,13 @@
 
 #include <gtest/gtest.h>
 
+#include <QJsonDocument>
+#include <QJsonObject>
 #include <QLabel>
 #include <numbers>
 
 #include "core/env/environment_file.h"
+#include "core/io/mcap.h"
 #include "core/sim/simulated_arm_factory.h"
 #include "main_window.h"
 #include "tests/support/console_window.h"
@@ -127,6 +130,23 @@ TEST(ConsoleEnvironment, ARecordingGetsTheTipCamerasSnapshotsWithTheClearance) {
   EXPECT_TRUE(QFile::exists(dir.path() + "/rec/camera/000002.jpg"));
   EXPECT_TRUE(QFile::exists(dir.path() + "/rec/telemetry.csv")) << "the camera's files beside the recording's own";
   EXPECT_EQ(c.window.eventLog()->entries().filter("Tip camera:").size(), 1) << c.window.eventLog()->entries().join("\n").toStdString();
+  // The same snapshots, every one, on the MCAP file's /arm/camera (foxglove.CompressedImage).
+  const io::mcap::File mcap = io::mcap::readFile(rec + "/recording.mcap");
+  const io::mcap::Channel* images = mcap.channel("/arm/camera");
+  ASSERT_NE(images, nullptr);
+  EXPECT_EQ(mcap.schemas.at(images->schema_id).name, "foxglove.CompressedImage");
+  int image_messages = 0;
+  for (const io::mcap::Message& m : mcap.messages) {
+    if (m.channel_id != images->id) continue;
+    ++image_messages;
+    const QJsonObject o = QJsonDocument::fromJson(QByteArray::fromStdString(m.data)).object();
+    EXPECT_EQ(o["format"].toString(), "jpeg");
+    EXPECT_EQ(o["frame_id"].toString(), "tip_camera");
+    const QImage jpeg = QImage::fromData(QByteArray::fromBase64(o["data"].toString().toLatin1()), "JPEG");
+    EXPECT_FALSE(jpeg.isNull());
+  }
+  EXPECT_EQ(image_messages, camera->snapshotsWritten());
+  EXPECT_EQ(image_messages, rows.size() - 1);  // camera.csv's rows under its header
   // Replayed, the dock shows the recording's snapshots; back to the live arm, the live camera.
   QString replay_error;
   ASSERT_TRUE(c.window.replay()->open(dir.path() + "/rec", replay_error)) << replay_error.toStdString();

@@ -172,7 +172,7 @@ const std::vector<Figure>& figures() {
                 " allocations in " + integer(counter(r, "cycles")) + " cycles";
        },
        [](const Run& r) { return check(counter(r, "allocations") == 0 && counter(r, "capture_ns") <= 10000); }},
-      {"BM_RecorderWriter",
+      {"BM_RecorderWriter/0",
        "recording, writer thread: telemetry.csv + controller.jsonl of real rows (12 joints), 5000 "
        "rows pushed as fast as the queue takes them, until stop() has closed the files",
        "≥ 1000 rows/s (keeps up with a 1 kHz loop), no drop",
@@ -186,6 +186,30 @@ const std::vector<Figure>& figures() {
        [](const Run& r) {
          return check(counter(r, "rows_per_s") >= 1000 && counter(r, "dropped") == 0 &&
                       counter(r, "failed") == 0);
+       }},
+      {"BM_RecorderWriter/1",
+       "the same, recording.mcap alone (JSON topics, zstd chunks: docs/mcap.md)",
+       "≥ 1000 rows/s (keeps up with a 1 kHz loop), no drop",
+       [](const Run& r) {
+         const double kb = counter(r, "kB_per_sim_s");
+         return integer(counter(r, "rows_per_s")) + " rows/s; " + integer(counter(r, "mcap_bytes_per_row")) +
+                " bytes per cycle; " + num(kb) + " kB per simulated second at " + integer(counter(r, "rate_hz")) +
+                " Hz (" + num(kb * 3.6) + " MB/h); " + integer(counter(r, "dropped")) + " dropped";
+       },
+       [](const Run& r) {
+         return check(counter(r, "rows_per_s") >= 1000 && counter(r, "dropped") == 0 && counter(r, "failed") == 0);
+       }},
+      {"BM_RecorderWriter/2",
+       "the same, both (every recording's default): the MCAP file's size against the CSV's",
+       "≥ 1000 rows/s; recording.mcap ≤ 1/5 of telemetry.csv (issue 17's goal)",
+       [](const Run& r) {
+         return integer(counter(r, "rows_per_s")) + " rows/s; MCAP " + integer(counter(r, "mcap_bytes_per_row")) +
+                " / CSV " + integer(counter(r, "bytes_per_row")) + " bytes per cycle = " +
+                num(counter(r, "mcap_bytes_per_row") / counter(r, "bytes_per_row")) + " of the CSV";
+       },
+       [](const Run& r) {
+         return check(counter(r, "rows_per_s") >= 1000 && counter(r, "dropped") == 0 && counter(r, "failed") == 0 &&
+                      counter(r, "mcap_bytes_per_row") * 5 <= counter(r, "bytes_per_row"));
        }},
       {"BM_CanLogLine", "recording, CAN I/O thread: one candump line of can.log per frame",
        "≥ 10 000 lines/s (a 1 Mbit/s bus carries ≤ ≈ 9 000 frames/s)",

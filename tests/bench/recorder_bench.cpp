@@ -213,16 +213,19 @@ void BM_CaptureCycle(benchmark::State& state) {
 BENCHMARK(BM_CaptureCycle)->UseManualTime()->Iterations(500)->Unit(benchmark::kMicrosecond);
 
 // The writer thread: 5000 rows (50 s at the arm file's 100 Hz) pushed as fast as the queue takes
-// them, from the first push until stop() has written, flushed and closed every file.
+// them, from the first push until stop() has written, flushed and closed every file. Argument:
+// what is written: 0 the CSV (telemetry.csv, controller.jsonl), 1 the MCAP file, 2 both (the
+// default of every recording). rows_per_s is what the writer sustains: ≥ 1000 keeps up with 1 kHz.
 void BM_RecorderWriter(benchmark::State& state) {
   const auto& rows = realRows();
   const model::ArmModel& arm = test::defaultArm();
   constexpr std::uint64_t kRows = 5000;
+  const runtime::RecordingFormats formats{state.range(0) != 1, state.range(0) != 0};
   for (auto _ : state) {
     QTemporaryDir dir;
     runtime::Recorder rec(arm);
     std::string error;
-    if (!rec.start(dir.path().toStdString(), {}, error)) {
+    if (!rec.start(dir.path().toStdString(), {}, error, nullptr, formats)) {
       state.SkipWithError(error.c_str());
       return;
     }
@@ -243,9 +246,11 @@ void BM_RecorderWriter(benchmark::State& state) {
     state.SetIterationTime(elapsed);
     const std::uint64_t bytes = recordingBytes(dir.path());
     const double csv_bytes = static_cast<double>(QFileInfo(dir.path() + "/telemetry.csv").size());
+    const double mcap_bytes = static_cast<double>(QFileInfo(dir.path() + "/recording.mcap").size());
     state.counters["rows_per_s"] = static_cast<double>(rec.rowsWritten()) / elapsed;
     state.counters["MB_per_s"] = static_cast<double>(bytes - bytes0) / elapsed / 1e6;
     state.counters["bytes_per_row"] = csv_bytes / static_cast<double>(kRows);
+    state.counters["mcap_bytes_per_row"] = mcap_bytes / static_cast<double>(kRows);
     state.counters["rate_hz"] = arm.controller.rate_hz;
     state.counters["kB_per_sim_s"] =
         static_cast<double>(bytes - bytes0) / (static_cast<double>(kRows) * dt) / 1e3;
@@ -254,7 +259,7 @@ void BM_RecorderWriter(benchmark::State& state) {
     state.counters["failed"] = rec.error().empty() ? 0 : 1;
   }
 }
-BENCHMARK(BM_RecorderWriter)->Iterations(1)->UseManualTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RecorderWriter)->Arg(0)->Arg(1)->Arg(2)->Iterations(1)->UseManualTime()->Unit(benchmark::kMillisecond);
 
 // can.log (written by the CAN I/O thread): one candump line per frame sent or received.
 void BM_CanLogLine(benchmark::State& state) {

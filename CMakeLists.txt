@@ -55,6 +55,8 @@ endif()
 find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets Charts OpenGL OpenGLWidgets Test LinguistTools)
 # QCanBusDevice (socketcan for real buses, virtualcan for runs without hardware): core/can, app/armsim.
 find_package(Qt6 6.4 REQUIRED COMPONENTS SerialBus)
+# The live monitor over the Foxglove WebSocket protocol (core/monitor): QWebSocketServer, TLS.
+find_package(Qt6 6.4 REQUIRED COMPONENTS WebSockets Network)
 qt_standard_project_setup()
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(mujoco REQUIRED)

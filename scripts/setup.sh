@@ -22,6 +22,8 @@ packages=(
   gstreamer1.0-tools               # gst-launch-1.0: the tip-camera test makes its test video with it
   liburdfdom-tools                 # check_urdf: the test of cdhm export-urdf
   libzstd-dev                      # MCAP recordings: chunks compressed with zstd
+  qt6-websockets-dev               # the live monitor (Foxglove WebSocket protocol)
+  openssl                          # the monitor's TLS test makes its certificate with it
   nodejs                           # the tests' independent MCAP reader (@mcap/core, tests/node)
   libgtest-dev libgmock-dev        # tests
   libbenchmark-dev                 # cdhm-bench

@@ -425,6 +425,29 @@ Bus load: %2</source>
     </message>
 </context>
 <context>
+    <name>cdhm::monitor::MonitorWorker</name>
+    <message>
+        <source>Monitor: a TLS handshake failed: %1</source>
+        <translation>监视器：TLS 握手失败：%1</translation>
+    </message>
+    <message>
+        <source>Monitor: refused %1: %2</source>
+        <translation>监视器：拒绝了 %1：%2</translation>
+    </message>
+    <message>
+        <source>Monitor: %1 is watching</source>
+        <translation>监视器：%1 正在观看</translation>
+    </message>
+    <message>
+        <source>Monitor: refused %1 from %2 (read-only)</source>
+        <translation>监视器：拒绝了来自 %2 的 %1（只读）</translation>
+    </message>
+    <message>
+        <source>Monitor: %1 left (%2 messages sent, %3 dropped)</source>
+        <translation>监视器：%1 已离开（已发送 %2 条消息，丢弃 %3 条）</translation>
+    </message>
+</context>
+<context>
     <name>cdhm::runtime::Session</name>
     <message>
         <source>Connection failed: %1</source>
@@ -2421,6 +2444,40 @@ Motor %9 mm</source>
     <message>
         <source>The tip camera&apos;s image from SOURCE instead of the simulated one: a camera (its id, e.g. /dev/video0, its name, or default) or a video file or stream URL (docs/tip-camera.md).</source>
         <translation>尖端相机图像取自 SOURCE 而非仿真：相机（其 id，如 /dev/video0，其名称，或 default）或视频文件、流 URL（docs/tip-camera.md）。</translation>
+    </message>
+    <message>
+        <source>Serve the arm live and read-only over the Foxglove WebSocket protocol on PORT (loopback), or ADDR:PORT (* for every interface): docs/monitor.md. Needs --monitor-token-file.</source>
+        <translation>通过 Foxglove WebSocket 协议在 PORT（本机回环）或 ADDR:PORT（* 表示所有接口）上实时、只读地提供机械臂数据：docs/monitor.md。需要 --monitor-token-file。</translation>
+    </message>
+    <message>
+        <source>The token the monitor&apos;s clients give as ?token= (the file&apos;s first line, at least 8 characters).</source>
+        <translation>监视器客户端以 ?token= 提供的令牌（文件的第一行，至少 8 个字符）。</translation>
+    </message>
+    <message>
+        <source>With --monitor: TLS (wss://) with this PEM certificate (and --monitor-key).</source>
+        <translation>与 --monitor 一起：使用此 PEM 证书（及 --monitor-key）启用 TLS（wss://）。</translation>
+    </message>
+    <message>
+        <source>With --monitor: the certificate&apos;s PEM private key.</source>
+        <translation>与 --monitor 一起：证书的 PEM 私钥。</translation>
+    </message>
+    <message>
+        <source>With --monitor: at most N clients at once (default 20).</source>
+        <translation>与 --monitor 一起：同时最多 N 个客户端（默认 20）。</translation>
+    </message>
+    <message>
+        <source>Monitor %1: nobody watching</source>
+        <translation>监视器 %1：无人观看</translation>
+    </message>
+    <message>
+        <source>Monitor: serving the arm read-only on %1</source>
+        <translation>监视器：在 %1 上只读地提供机械臂数据</translation>
+    </message>
+    <message numerus="yes">
+        <source>Monitor: %n watching</source>
+        <translation>
+            <numerusform>监视器：%n 人正在观看</numerusform>
+        </translation>
     </message>
 </context>
 </TS>

@@ -13,7 +13,8 @@ target_link_libraries(cdhm_console_ui PUBLIC cdhm::widgets cdhm::runtime cdhm::s
 file(GLOB cdhm_translated_sources
   ${PROJECT_SOURCE_DIR}/widgets/*.cpp ${PROJECT_SOURCE_DIR}/widgets/*.h
   ${PROJECT_SOURCE_DIR}/app/console/*.cpp ${PROJECT_SOURCE_DIR}/app/console/*.h
-  ${PROJECT_SOURCE_DIR}/core/runtime/session.cpp ${PROJECT_SOURCE_DIR}/core/runtime/session.h)
+  ${PROJECT_SOURCE_DIR}/core/runtime/session.cpp ${PROJECT_SOURCE_DIR}/core/runtime/session.h
+  ${PROJECT_SOURCE_DIR}/core/monitor/monitor_worker.cpp)
 qt_add_translations(cdhm_console_ui
   TS_FILES ${PROJECT_SOURCE_DIR}/translations/cdhm_zh_CN.ts
   SOURCES ${cdhm_translated_sources}
@@ -21,4 +22,5 @@ qt_add_translations(cdhm_console_ui
   RESOURCE_PREFIX /i18n)
 
 qt_add_executable(cdhm-console main.cpp)
-target_link_libraries(cdhm-console PRIVATE cdhm::console_ui)
+# --monitor: the live, read-only monitor (core/monitor, docs/monitor.md).
+target_link_libraries(cdhm-console PRIVATE cdhm::console_ui cdhm::monitor)

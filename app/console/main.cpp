@@ -3,28 +3,33 @@
 //
 //   cdhm-console [--sim | --can PLUGIN[:IFACES] [--connect-timeout S] [--can-log FILE] [--home-feed]] [--arm FILE]
 //                [--environment FILE] [--camera SOURCE] [--lang en|zh_CN] [--record DIR] [--demo]
-//                [--screenshot FILE [--after-s S] [--preset NAME] [--path NAME]]
+//                [--monitor [ADDR:]PORT --monitor-token-file FILE [--monitor-cert FILE --monitor-key FILE]
+//                 [--monitor-clients N]] [--screenshot FILE [--after-s S] [--preset NAME] [--path NAME]]
 
 #include <QApplication>
 #include <QCommandLineParser>
+#include <QLabel>
 #include <QPixmap>
 #include <QScreen>
 #include <QSettings>
+#include <QStatusBar>
 #include <QTimer>
 #include <cstdio>
 #include <numbers>
+#include <optional>
 
 #include "arm_connection.h"
 #include "core/can/can_arm_factory.h"
 #include "core/hw/realtime.h"
 #include "core/env/environment_file.h"
-#include "widgets/camera_feed.h"
 #include "core/io/arm_file.h"
 #include "core/io/json_reader.h"
+#include "core/monitor/monitor.h"
 #include "core/planning/path_presets.h"
 #include "core/runtime/session.h"
 #include "core/sim/simulated_arm_factory.h"
 #include "demo.h"
+#include "widgets/camera_feed.h"
 #include "language.h"
 #include "main_window.h"
 #include "widgets/arm_view_widget.h"
@@ -49,6 +54,11 @@ void addOptions(QCommandLineParser& parser) {
   parser.addOption({"camera", QApplication::translate("main", "The tip camera's image from SOURCE instead of the simulated one: a camera (its id, e.g. /dev/video0, its name, or default) or a video file or stream URL (docs/tip-camera.md)."), "SOURCE"});
   parser.addOption({"lang", QApplication::translate("main", "Language: en or zh_CN (default: the system's, or the last chosen)."), "LANG"});
   parser.addOption({"record", QApplication::translate("main", "Record the session to DIR (telemetry, events, header)."), "DIR"});
+  parser.addOption({"monitor", QApplication::translate("main", "Serve the arm live and read-only over the Foxglove WebSocket protocol on PORT (loopback), or ADDR:PORT (* for every interface): docs/monitor.md. Needs --monitor-token-file."), "[ADDR:]PORT"});
+  parser.addOption({"monitor-token-file", QApplication::translate("main", "The token the monitor's clients give as ?token= (the file's first line, at least 8 characters)."), "FILE"});
+  parser.addOption({"monitor-cert", QApplication::translate("main", "With --monitor: TLS (wss://) with this PEM certificate (and --monitor-key)."), "FILE"});
+  parser.addOption({"monitor-key", QApplication::translate("main", "With --monitor: the certificate's PEM private key."), "FILE"});
+  parser.addOption({"monitor-clients", QApplication::translate("main", "With --monitor: at most N clients at once (default 20)."), "N"});
   parser.addOption({"demo", QApplication::translate("main", "Run the paper's experiments one after another with captions.")});
   parser.addOption({"screenshot", QApplication::translate("main", "Save the whole window to FILE after --after-s seconds and exit."), "FILE"});
   parser.addOption({"after-s", QApplication::translate("main", "Seconds to run before the screenshot (default 8)."), "S"});
@@ -84,7 +94,65 @@ struct Settings {
   cdhm::hw::ArmFactory factory = cdhm::sim::simulatedArmFactory();
   std::shared_ptr<const cdhm::env::Environment> environment;
   std::unique_ptr<cdhm::widgets::CameraFeed> camera;  // --camera
+  std::optional<cdhm::monitor::MonitorOptions> monitor;  // --monitor
 };
+
+// The --monitor options into `s.monitor`; false with the message.
+bool readMonitorOptions(const QCommandLineParser& parser, Settings& s, QString& error) {
+  const bool any = parser.isSet("monitor-token-file") || parser.isSet("monitor-cert") || parser.isSet("monitor-key") ||
+                   parser.isSet("monitor-clients");
+  if (!parser.isSet("monitor")) {
+    if (any) error = "--monitor-token-file, --monitor-cert, --monitor-key and --monitor-clients need --monitor";
+    return !any;
+  }
+  cdhm::monitor::MonitorOptions o;
+  if (!cdhm::monitor::parseMonitorAddress(parser.value("monitor"), o, error)) return false;
+  if (!parser.isSet("monitor-token-file")) return error = "--monitor needs --monitor-token-file FILE (the clients' token)", false;
+  if (!cdhm::monitor::readTokenFile(parser.value("monitor-token-file"), o.token, error))
+    return error = "--monitor-token-file: " + error, false;
+  if (parser.isSet("monitor-cert") != parser.isSet("monitor-key"))
+    return error = "--monitor-cert and --monitor-key go together (TLS needs both)", false;
+  o.cert_file = parser.value("monitor-cert");
+  o.key_file = parser.value("monitor-key");
+  if (parser.isSet("monitor-clients")) {
+    bool ok = false;
+    o.max_clients = parser.value("monitor-clients").toInt(&ok);
+    if (!ok || o.max_clients < 1 || o.max_clients > 100) return error = "--monitor-clients: expected a whole number in [1, 100]", false;
+  }
+  s.monitor = o;
+  return true;
+}
+
+// The live monitor (docs/monitor.md): fed the session's snapshots and events, its clients in the
+// status bar, what it refuses in the event log. Null with `error` when it cannot listen.
+std::unique_ptr<cdhm::monitor::Monitor> startMonitor(const cdhm::monitor::MonitorOptions& options, cdhm::runtime::Session& session,
+                                                     cdhm::console::MainWindow& window, QString& error) {
+  auto monitor = std::make_unique<cdhm::monitor::Monitor>(session.model(), options);
+  if (!monitor->start(error)) return nullptr;
+  cdhm::monitor::Monitor* m = monitor.get();
+  QObject::connect(&session, &cdhm::runtime::Session::snapshotUpdated, m, &cdhm::monitor::Monitor::offer);
+  QObject::connect(&session, &cdhm::runtime::Session::event, m, [m](const QString& text) { m->offerEvent(text); });
+  QObject::connect(m, &cdhm::monitor::Monitor::message, window.eventLog(), &cdhm::widgets::EventLogWidget::addEvent);
+  auto* label = new QLabel(&window);
+  label->setObjectName("monitorWatchers");
+  window.statusBar()->addPermanentWidget(label);
+  auto show = [m, label] {
+    QStringList peers;
+    for (const cdhm::monitor::ClientInfo& c : m->clients()) peers << c.peer;
+    const int n = static_cast<int>(peers.size());
+    if (n == 0)
+      label->setText(QApplication::translate("main", "Monitor %1: nobody watching").arg(m->url()));
+    else
+      label->setText(QApplication::translate("main", "Monitor: %n watching", nullptr, n));
+    label->setToolTip(peers.join("\n"));
+  };
+  QObject::connect(m, &cdhm::monitor::Monitor::clientsChanged, label, show);
+  show();
+  window.eventLog()->addEvent(QApplication::translate("main", "Monitor: serving the arm read-only on %1").arg(m->url()));
+  std::fprintf(stderr, "cdhm-console: monitor on %s\n", qPrintable(m->url()));
+  std::fflush(stderr);
+  return monitor;
+}
 
 // Parses and checks the command line into `s`. Returns -1 to go on, else the exit status (0 after
 // --help, 2 for bad input, said on stderr).
@@ -130,6 +198,7 @@ int readSettings(QCommandLineParser& parser, Settings& s) {
     }
     s.factory = cdhm::sim::simulatedArmFactory(s.environment);
   }
+  if (QString error; !readMonitorOptions(parser, s, error)) return fail(error);
   if (parser.isSet("camera")) {
     QString error;
     if (!(s.camera = cdhm::widgets::CameraFeed::open(parser.value("camera"), error))) return fail(error);
@@ -239,6 +308,9 @@ int main(int argc, char* argv[]) {
   if (on_can) std::fputs("cdhm-console: connected to the CAN arm\n", stderr);
   if (parser.isSet("record") && !session.startRecording(parser.value("record").toStdString(), error))
     return fail("--record: " + QString::fromStdString(error));
+  std::unique_ptr<cdhm::monitor::Monitor> monitor;
+  if (QString monitor_error; opt.monitor && !(monitor = startMonitor(*opt.monitor, session, window, monitor_error)))
+    return fail(monitor_error);
   cdhm::console::Demo demo(session, window);
   QObject::connect(&demo, &cdhm::console::Demo::message, window.eventLog(), &cdhm::widgets::EventLogWidget::addEvent);
   QObject::connect(&connection, &cdhm::console::ArmConnection::aboutToSwitch, &demo, &cdhm::console::Demo::stop);

@@ -291,11 +291,12 @@ void McapRecordingWriter::writeParams(const CycleRecord& s, std::uint64_t t) {
   m_params_written = true;
 }
 
-void McapRecordingWriter::writeScene(const CycleRecord& s, std::uint64_t t) {
-  m_buf.clear();
-  Out o(m_buf);
-  const model::Geometry& g = m_arm.geometry;
-  const double tube_d = 2 * m_arm.links.tube_outer_radius_m, disk_d = 2 * g.hole_radius_m * 1.15;
+void sceneMessage(std::string& out, const model::ArmModel& arm, const model::ArmPose& pose,
+                  const double* eps_m, int cables, std::uint64_t t) {
+  out.clear();
+  Out o(out);
+  const model::Geometry& g = arm.geometry;
+  const double tube_d = 2 * arm.links.tube_outer_radius_m, disk_d = 2 * g.hole_radius_m * 1.15;
   o.open('{').key("deletions").raw("[]").key("entities").open('[').item().open('{');
   o.key("timestamp").time(t).key("frame_id").str("base").key("id").str("arm");
   o.key("lifetime")
@@ -310,31 +311,31 @@ void McapRecordingWriter::writeScene(const CycleRecord& s, std::uint64_t t) {
   const char* link = R"({"r":0.73,"g":0.75,"b":0.78,"a":1})";
   const char* block = R"({"r":0.35,"g":0.35,"b":0.4,"a":1})";
   const char* disk = R"({"r":0.8,"g":0.8,"b":0.85,"a":1})";
-  cylinder(o, m_pose.base_m, m_pose.proximal_disk[0], tube_d, 0, link);
+  cylinder(o, pose.base_m, pose.proximal_disk[0], tube_d, 0, link);
   for (int i = 0; i < g.joints; ++i) {
-    const Eigen::Vector3d end = i + 1 < g.joints ? m_pose.proximal_disk[i + 1] : m_pose.tip_m;
-    cylinder(o, m_pose.distal_disk[i], end, tube_d, 0, link);
-    cylinder(o, m_pose.proximal_disk[i], m_pose.distal_disk[i], tube_d * 0.45, 0, block);
+    const Eigen::Vector3d end = i + 1 < g.joints ? pose.proximal_disk[i + 1] : pose.tip_m;
+    cylinder(o, pose.distal_disk[i], end, tube_d, 0, link);
+    cylinder(o, pose.proximal_disk[i], pose.distal_disk[i], tube_d * 0.45, 0, block);
     // Disks: 3 mm thick, across the link's axis (its frame's x).
-    const Eigen::Vector3d xp = m_pose.link_rotation[i].col(0) * 0.0015,
-                          xd = m_pose.link_rotation[i + 1].col(0) * 0.0015;
-    cylinder(o, m_pose.proximal_disk[i] - xp, m_pose.proximal_disk[i] + xp, disk_d, 0, disk);
-    cylinder(o, m_pose.distal_disk[i] - xd, m_pose.distal_disk[i] + xd, disk_d, 0, disk);
+    const Eigen::Vector3d xp = pose.link_rotation[i].col(0) * 0.0015,
+                          xd = pose.link_rotation[i + 1].col(0) * 0.0015;
+    cylinder(o, pose.proximal_disk[i] - xp, pose.proximal_disk[i] + xp, disk_d, 0, disk);
+    cylinder(o, pose.distal_disk[i] - xd, pose.distal_disk[i] + xd, disk_d, 0, disk);
   }
   o.close(']').key("lines").open('[');
   // Cables: through the hole of every disk up to their anchor, coloured by elongation.
-  for (int j = 0; j < s.cables && j < m_arm.cables(); ++j) {
-    const Eigen::Vector3d d = m_arm.hole_offset_m.col(j);
+  for (int j = 0; j < cables && j < arm.cables(); ++j) {
+    const Eigen::Vector3d d = arm.hole_offset_m.col(j);
     o.item().open('{').key("type").raw("0").key("pose").raw(
         R"({"position":{"x":0,"y":0,"z":0},"orientation":{"x":0,"y":0,"z":0,"w":1}})");
     o.key("thickness").raw("0.0015").key("scale_invariant").raw("false").key("points").open('[');
-    point(o, m_pose.base_m + d);
-    for (int i = 0; i < m_arm.cable_joint[j]; ++i) {
-      point(o, m_pose.proximal_disk[i] + m_pose.link_rotation[i] * d);
-      point(o, m_pose.distal_disk[i] + m_pose.link_rotation[i + 1] * d);
+    point(o, pose.base_m + d);
+    for (int i = 0; i < arm.cable_joint[j]; ++i) {
+      point(o, pose.proximal_disk[i] + pose.link_rotation[i] * d);
+      point(o, pose.distal_disk[i] + pose.link_rotation[i + 1] * d);
     }
     o.close(']').key("color");
-    cableColour(o, s.eps_m[j], m_arm.controller.eps_desired_m);
+    cableColour(o, eps_m[j], arm.controller.eps_desired_m);
     o.key("colors").raw("[]").key("indices").raw("[]").close('}');
   }
   o.close(']')
@@ -347,6 +348,10 @@ void McapRecordingWriter::writeScene(const CycleRecord& s, std::uint64_t t) {
       .close('}')
       .close(']')
       .close('}');
+}
+
+void McapRecordingWriter::writeScene(const CycleRecord& s, std::uint64_t t) {
+  sceneMessage(m_buf, m_arm, m_pose, s.eps_m.data(), s.cables, t);
   m_writer.write(m_scene, t, t, m_buf);
 }
 

@@ -102,6 +102,11 @@ class McapRecordingWriter {
   std::string m_buf;                 // the message being built (reused)
 };
 
+/// /arm/scene's foxglove.SceneUpdate of the arm at `pose` (its cables coloured by `eps_m`, `cables`
+/// values) at log time `t` into `out`: the recording's and the live monitor's (core/monitor).
+void sceneMessage(std::string& out, const model::ArmModel& arm, const model::ArmPose& pose,
+                  const double* eps_m, int cables, std::uint64_t t);
+
 /// `cdhm convert`: the recording `rec` (read from its CSV) as an MCAP file at `path`, with its
 /// events.log, log times from its header's start. Throws io::InputError / std::runtime_error
 /// naming the file.

@@ -398,6 +398,75 @@ Bus load: %2</source>
     </message>
 </context>
 <context>
+    <name>cdhm::console::MonitorControl</name>
+    <message>
+        <source>Live &amp;monitor…</source>
+        <translation>实时&amp;监视器…</translation>
+    </message>
+    <message>
+        <source>Monitor: serving the arm read-only on %1</source>
+        <translation>监视器：在 %1 上只读地提供机械臂数据</translation>
+    </message>
+    <message>
+        <source>Monitor: stopped</source>
+        <translation>监视器：已停止</translation>
+    </message>
+    <message>
+        <source>Monitor %1: nobody watching</source>
+        <translation>监视器 %1：无人观看</translation>
+    </message>
+    <message numerus="yes">
+        <source>Monitor: %n watching</source>
+        <translation>
+            <numerusform>监视器：%n 人正在观看</numerusform>
+        </translation>
+    </message>
+    <message>
+        <source>Live monitor</source>
+        <translation>实时监视器</translation>
+    </message>
+    <message>
+        <source>Serve the arm read-only (Foxglove WebSocket)</source>
+        <translation>只读地提供机械臂数据（Foxglove WebSocket）</translation>
+    </message>
+    <message>
+        <source>This computer only (loopback)</source>
+        <translation>仅本机（回环）</translation>
+    </message>
+    <message>
+        <source>Every network interface</source>
+        <translation>所有网络接口</translation>
+    </message>
+    <message>
+        <source>Start at launch</source>
+        <translation>启动时开始</translation>
+    </message>
+    <message>
+        <source>Port</source>
+        <translation>端口</translation>
+    </message>
+    <message>
+        <source>Listen on</source>
+        <translation>监听于</translation>
+    </message>
+    <message>
+        <source>Token file</source>
+        <translation>令牌文件</translation>
+    </message>
+    <message>
+        <source>TLS certificate (PEM, optional)</source>
+        <translation>TLS 证书（PEM，可选）</translation>
+    </message>
+    <message>
+        <source>TLS key (PEM, optional)</source>
+        <translation>TLS 私钥（PEM，可选）</translation>
+    </message>
+    <message>
+        <source>Monitor not started: %1</source>
+        <translation>监视器未启动：%1</translation>
+    </message>
+</context>
+<context>
     <name>cdhm::console::ReplayMode</name>
     <message>
         <source>Cannot open the recording %1: %2</source>
@@ -2464,20 +2533,6 @@ Motor %9 mm</source>
     <message>
         <source>With --monitor: at most N clients at once (default 20).</source>
         <translation>与 --monitor 一起：同时最多 N 个客户端（默认 20）。</translation>
-    </message>
-    <message>
-        <source>Monitor %1: nobody watching</source>
-        <translation>监视器 %1：无人观看</translation>
-    </message>
-    <message>
-        <source>Monitor: serving the arm read-only on %1</source>
-        <translation>监视器：在 %1 上只读地提供机械臂数据</translation>
-    </message>
-    <message numerus="yes">
-        <source>Monitor: %n watching</source>
-        <translation>
-            <numerusform>监视器：%n 人正在观看</numerusform>
-        </translation>
     </message>
 </context>
 </TS>

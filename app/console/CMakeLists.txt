@@ -1,11 +1,12 @@
 # The console's window, demo and languages as a library, so that tests drive the real MainWindow.
-add_library(cdhm_console_ui STATIC main_window.cpp estop_key.cpp demo.cpp language.cpp arm_connection.cpp replay_mode.cpp)
+add_library(cdhm_console_ui STATIC main_window.cpp estop_key.cpp demo.cpp language.cpp arm_connection.cpp replay_mode.cpp
+            monitor_control.cpp)
 add_library(cdhm::console_ui ALIAS cdhm_console_ui)
 target_include_directories(cdhm_console_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # The console composes: the panels, the loop, and both arms through their factories (the calibration
 # wizard's collection on the simulator too).
 target_link_libraries(cdhm_console_ui PUBLIC cdhm::widgets cdhm::runtime cdhm::sim cdhm::can_arm
-                      cdhm::calibration_sim cdhm::io Qt6::Widgets)
+                      cdhm::calibration_sim cdhm::io cdhm::monitor Qt6::Widgets)
 
 # Translations: every user-visible string of the console, its panels and the session.
 # `cmake --build … --target update_translations` rewrites the .ts files in the source tree (by
@@ -22,5 +23,4 @@ qt_add_translations(cdhm_console_ui
   RESOURCE_PREFIX /i18n)
 
 qt_add_executable(cdhm-console main.cpp)
-# --monitor: the live, read-only monitor (core/monitor, docs/monitor.md).
-target_link_libraries(cdhm-console PRIVATE cdhm::console_ui cdhm::monitor)
+target_link_libraries(cdhm-console PRIVATE cdhm::console_ui)

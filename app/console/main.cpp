@@ -8,11 +8,9 @@
 
 #include <QApplication>
 #include <QCommandLineParser>
-#include <QLabel>
 #include <QPixmap>
 #include <QScreen>
 #include <QSettings>
-#include <QStatusBar>
 #include <QTimer>
 #include <cstdio>
 #include <numbers>
@@ -32,6 +30,7 @@
 #include "widgets/camera_feed.h"
 #include "language.h"
 #include "main_window.h"
+#include "monitor_control.h"
 #include "widgets/arm_view_widget.h"
 #include "widgets/event_log_widget.h"
 #include "widgets/joint_target_panel.h"
@@ -123,36 +122,6 @@ bool readMonitorOptions(const QCommandLineParser& parser, Settings& s, QString& 
   return true;
 }
 
-// The live monitor (docs/monitor.md): fed the session's snapshots and events, its clients in the
-// status bar, what it refuses in the event log. Null with `error` when it cannot listen.
-std::unique_ptr<cdhm::monitor::Monitor> startMonitor(const cdhm::monitor::MonitorOptions& options, cdhm::runtime::Session& session,
-                                                     cdhm::console::MainWindow& window, QString& error) {
-  auto monitor = std::make_unique<cdhm::monitor::Monitor>(session.model(), options);
-  if (!monitor->start(error)) return nullptr;
-  cdhm::monitor::Monitor* m = monitor.get();
-  QObject::connect(&session, &cdhm::runtime::Session::snapshotUpdated, m, &cdhm::monitor::Monitor::offer);
-  QObject::connect(&session, &cdhm::runtime::Session::event, m, [m](const QString& text) { m->offerEvent(text); });
-  QObject::connect(m, &cdhm::monitor::Monitor::message, window.eventLog(), &cdhm::widgets::EventLogWidget::addEvent);
-  auto* label = new QLabel(&window);
-  label->setObjectName("monitorWatchers");
-  window.statusBar()->addPermanentWidget(label);
-  auto show = [m, label] {
-    QStringList peers;
-    for (const cdhm::monitor::ClientInfo& c : m->clients()) peers << c.peer;
-    const int n = static_cast<int>(peers.size());
-    if (n == 0)
-      label->setText(QApplication::translate("main", "Monitor %1: nobody watching").arg(m->url()));
-    else
-      label->setText(QApplication::translate("main", "Monitor: %n watching", nullptr, n));
-    label->setToolTip(peers.join("\n"));
-  };
-  QObject::connect(m, &cdhm::monitor::Monitor::clientsChanged, label, show);
-  show();
-  window.eventLog()->addEvent(QApplication::translate("main", "Monitor: serving the arm read-only on %1").arg(m->url()));
-  std::fprintf(stderr, "cdhm-console: monitor on %s\n", qPrintable(m->url()));
-  std::fflush(stderr);
-  return monitor;
-}
 
 // Parses and checks the command line into `s`. Returns -1 to go on, else the exit status (0 after
 // --help, 2 for bad input, said on stderr).
@@ -308,8 +277,9 @@ int main(int argc, char* argv[]) {
   if (on_can) std::fputs("cdhm-console: connected to the CAN arm\n", stderr);
   if (parser.isSet("record") && !session.startRecording(parser.value("record").toStdString(), error))
     return fail("--record: " + QString::fromStdString(error));
-  std::unique_ptr<cdhm::monitor::Monitor> monitor;
-  if (QString monitor_error; opt.monitor && !(monitor = startMonitor(*opt.monitor, session, window, monitor_error)))
+  // The live monitor: --monitor, else File → Live monitor…'s "Start at launch".
+  cdhm::console::MonitorControl monitor(session, window);
+  if (QString monitor_error; opt.monitor ? !monitor.start(*opt.monitor, monitor_error) : !monitor.startFromSettings(monitor_error))
     return fail(monitor_error);
   cdhm::console::Demo demo(session, window);
   QObject::connect(&demo, &cdhm::console::Demo::message, window.eventLog(), &cdhm::widgets::EventLogWidget::addEvent);

@@ -48,6 +48,8 @@ class MainWindow : public QMainWindow {
   widgets::LiveChartWidget* chart() const { return m_chart; }
   widgets::OperationPanel* operation() const { return m_operation; }
   widgets::EventLogWidget* eventLog() const { return m_log; }
+  /// File menu, for what main() composes into it (the live monitor's action).
+  QMenu* fileMenu() const { return m_file_menu; }
   widgets::StepReadoutWidget* stepReadout() const { return m_steps; }
   widgets::ControllerPanel* controllerPanel() const { return m_controller; }
   widgets::TrajectoryPanel* trajectoryPanel() const { return m_trajectory; }

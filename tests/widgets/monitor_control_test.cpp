@@ -1,0 +1,93 @@
+// File → Live monitor… (app/console/monitor_control.h): the dialog starts the monitor with what
+// was entered, remembers it, stops it again; a token file that cannot be used is said, and nothing
+// serves. The protocol itself: tests/cli/monitor_node_test.cpp.
+
+#include <gtest/gtest.h>
+
+#include <QCheckBox>
+#include <QDialog>
+#include <QDialogButtonBox>
+#include <QFile>
+#include <QLabel>
+#include <QLineEdit>
+#include <QMessageBox>
+#include <QPushButton>
+#include <QSettings>
+#include <QSpinBox>
+#include <QTemporaryDir>
+#include <QTimer>
+#include <functional>
+
+#include "app/console/monitor_control.h"
+#include "core/sim/simulated_arm_factory.h"
+#include "tests/support/console_window.h"
+#include "tests/support/test_arm.h"
+#include "widgets/event_log_widget.h"
+
+namespace cdhm::console {
+namespace {
+
+// Answers the dialog once it is up: `fill` sets its fields, then OK; a warning that follows is
+// closed.
+void answerDialog(const std::function<void(QDialog&)>& fill) {
+  QTimer::singleShot(50, [fill] {
+    for (QWidget* w : QApplication::topLevelWidgets())
+      if (auto* d = qobject_cast<QDialog*>(w);
+          d && d->objectName() == "monitorDialog" && d->isVisible()) {
+        fill(*d);
+        d->findChild<QDialogButtonBox*>()->button(QDialogButtonBox::Ok)->click();
+        QTimer::singleShot(50, [] {
+          for (QWidget* m : QApplication::topLevelWidgets())
+            if (auto* box = qobject_cast<QMessageBox*>(m); box && box->isVisible()) box->accept();
+        });
+        return;
+      }
+    ADD_FAILURE() << "no monitor dialog";
+  });
+}
+
+TEST(ConsoleMonitor, TheDialogStartsRemembersAndStopsTheMonitor) {
+  test::ConsoleWindow c(test::defaultArm(), sim::simulatedArmFactory());
+  MonitorControl control(c.session, c.window);
+  QTemporaryDir dir;
+  QFile token(dir.filePath("token"));
+  ASSERT_TRUE(token.open(QIODevice::WriteOnly));
+  token.write("a-token-for-the-dialog\n");
+  token.close();
+  answerDialog([&](QDialog& d) {
+    d.findChild<QCheckBox*>("serve")->setChecked(true);
+    d.findChild<QSpinBox*>("port")->setValue(0);
+    d.findChild<QLineEdit*>("tokenFile")->setText(dir.filePath("token"));
+    d.findChild<QCheckBox*>("atLaunch")->setChecked(true);
+  });
+  control.configure();
+  ASSERT_NE(control.monitor(), nullptr) << c.window.eventLog()->entries().join("\n").toStdString();
+  EXPECT_GT(control.monitor()->port(), 0);
+  auto* label = c.window.findChild<QLabel*>("monitorWatchers");
+  ASSERT_NE(label, nullptr);
+  EXPECT_TRUE(label->isVisible());
+  EXPECT_TRUE(label->text().contains("nobody watching")) << label->text().toStdString();
+  EXPECT_TRUE(QSettings().value("monitor/enabled").toBool());
+  EXPECT_EQ(QSettings().value("monitor/token_file").toString(), dir.filePath("token"));
+  // Stopped from the dialog.
+  answerDialog([](QDialog& d) { d.findChild<QCheckBox*>("serve")->setChecked(false); });
+  control.configure();
+  EXPECT_EQ(control.monitor(), nullptr);
+  EXPECT_FALSE(label->isVisible());
+  // A short token: said, nothing serves.
+  QFile bad(dir.filePath("bad"));
+  ASSERT_TRUE(bad.open(QIODevice::WriteOnly));
+  bad.write("short\n");
+  bad.close();
+  answerDialog([&](QDialog& d) {
+    d.findChild<QCheckBox*>("serve")->setChecked(true);
+    d.findChild<QLineEdit*>("tokenFile")->setText(dir.filePath("bad"));
+  });
+  control.configure();
+  EXPECT_EQ(control.monitor(), nullptr);
+  EXPECT_FALSE(c.window.eventLog()->entries().filter("Monitor not started").isEmpty());
+  QSettings().remove("monitor");
+}
+
+}  // namespace
+}  // namespace cdhm::console

@@ -102,11 +102,21 @@ for (const c of s.channels) {
 }
 const subs = {};
 for (const c of s.channels) subs[s.client.subscribe(c.id)] = c.topic;
+// Until the arm runs (the console pretensions first; an instrumented build takes longer), then 2 s.
+const stateNow = () => {
+  const m = s.messages.filter((x) => subs[x.subscriptionId] === "/arm/state").pop();
+  return m ? JSON.parse(decoder.decode(m.data)).state : undefined;
+};
+for (let k = 0; k < 1200 && stateNow() !== "Running"; ++k) await sleep(100);
+if (stateNow() !== "Running") fail("the arm did not run within 120 s (state " + stateNow() + ")");
+const from = s.messages.length;
 const t0 = Date.now();
 await sleep(2000);
 const window = (Date.now() - t0) / 1000;
 const by = {};
-for (const m of s.messages) (by[subs[m.subscriptionId]] ??= []).push(JSON.parse(decoder.decode(m.data)));
+for (const m of s.messages.slice(from)) (by[subs[m.subscriptionId]] ??= []).push(JSON.parse(decoder.decode(m.data)));
+// The URDF came once, when subscribed.
+by["/robot_description"] = s.messages.filter((m) => subs[m.subscriptionId] === "/robot_description").map((m) => JSON.parse(decoder.decode(m.data)));
 for (const t of ["/arm/joints", "/arm/cables", "/arm/tip", "/arm/state", "/arm/scene", "/robot_description"])
   if (!by[t]?.length) fail("no message on " + t);
 const joints = by["/arm/joints"], states = by["/arm/state"];

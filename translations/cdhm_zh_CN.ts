@@ -465,6 +465,10 @@ Bus load: %2</source>
         <source>Monitor not started: %1</source>
         <translation>监视器未启动：%1</translation>
     </message>
+    <message>
+        <source>Browse…</source>
+        <translation>浏览…</translation>
+    </message>
 </context>
 <context>
     <name>cdhm::console::ReplayMode</name>

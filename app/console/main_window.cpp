@@ -151,6 +151,12 @@ void MainWindow::connectSnapshots() {
   connect(m_steering, &widgets::SteeringPanel::overlayChanged, m_camera, &widgets::TipCameraWidget::setPathOverlay);
   connect(m_camera, &widgets::TipCameraWidget::message, m_log, &widgets::EventLogWidget::addEvent);
   m_camera->setSnapshotSink([&session](double t_s, const QByteArray& jpeg) { session.recordImage(t_s, jpeg.toStdString()); });
+  // File → Record shows whether the session records, however it started (--record, the menu).
+  connect(&session, &Session::recordingChanged, this, [this](const QString& dir) {
+    if (!m_record) return;
+    const QSignalBlocker block(m_record);
+    m_record->setChecked(!dir.isEmpty());
+  });
   connect(&session, &Session::recordingChanged, m_camera, [this](const QString& dir) {
     if (dir.isEmpty()) {
       const int n = m_camera->snapshotsWritten();

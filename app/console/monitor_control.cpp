@@ -6,9 +6,11 @@
 #include <QDialogButtonBox>
 #include <QFileDialog>
 #include <QFormLayout>
+#include <QHBoxLayout>
 #include <QLineEdit>
 #include <QMenu>
 #include <QMessageBox>
+#include <QPushButton>
 #include <QSettings>
 #include <QSpinBox>
 #include <QStatusBar>
@@ -119,12 +121,27 @@ void MonitorControl::configure() {
   auto* at_launch = new QCheckBox(tr("Start at launch"), &dialog);
   at_launch->setObjectName("atLaunch");
   at_launch->setChecked(s.value("monitor/enabled", false).toBool());
+  // A file field with its Browse… button.
+  auto withBrowse = [&dialog](QLineEdit* field, const QString& title) {
+    auto* row = new QWidget(&dialog);
+    auto* h = new QHBoxLayout(row);
+    h->setContentsMargins(0, 0, 0, 0);
+    h->addWidget(field, 1);
+    auto* browse = new QPushButton(tr("Browse…"), row);
+    h->addWidget(browse);
+    connect(browse, &QPushButton::clicked, field, [field, title, &dialog] {
+      const QString f = QFileDialog::getOpenFileName(&dialog, title, field->text());
+      if (!f.isEmpty()) field->setText(f);
+    });
+    return row;
+  };
   form->addRow(serve);
   form->addRow(tr("Port"), port);
   form->addRow(tr("Listen on"), where);
-  form->addRow(tr("Token file"), token);
-  form->addRow(tr("TLS certificate (PEM, optional)"), cert);
-  form->addRow(tr("TLS key (PEM, optional)"), key);
+  form->addRow(tr("Token file"), withBrowse(token, tr("Token file")));
+  form->addRow(tr("TLS certificate (PEM, optional)"),
+               withBrowse(cert, tr("TLS certificate (PEM, optional)")));
+  form->addRow(tr("TLS key (PEM, optional)"), withBrowse(key, tr("TLS key (PEM, optional)")));
   form->addRow(at_launch);
   auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel, &dialog);
   form->addRow(buttons);

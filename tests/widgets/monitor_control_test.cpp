@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <QAction>
 #include <QCheckBox>
 #include <QDialog>
 #include <QDialogButtonBox>
@@ -87,6 +88,19 @@ TEST(ConsoleMonitor, TheDialogStartsRemembersAndStopsTheMonitor) {
   EXPECT_EQ(control.monitor(), nullptr);
   EXPECT_FALSE(c.window.eventLog()->entries().filter("Monitor not started").isEmpty());
   QSettings().remove("monitor");
+}
+
+// File → Record shows a recording however it started (here the session's own, as --record does).
+TEST(ConsoleMonitor, TheRecordActionShowsARecordingStartedElsewhere) {
+  test::ConsoleWindow c(test::defaultArm(), sim::simulatedArmFactory());
+  QAction* record = c.window.findChild<QAction*>("record");
+  ASSERT_NE(record, nullptr);
+  QTemporaryDir dir;
+  std::string error;
+  ASSERT_TRUE(c.session.startRecording((dir.path() + "/rec").toStdString(), error)) << error;
+  EXPECT_TRUE(record->isChecked());
+  c.session.stopRecording();
+  EXPECT_FALSE(record->isChecked());
 }
 
 }  // namespace

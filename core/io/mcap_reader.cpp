@@ -83,6 +83,11 @@ class Parser {
                std::uint64_t offsets_start);
   void chunkIndex(const RawRecord& r, Cursor& in, std::size_t index);
   void statistics(const RawRecord& r, Cursor& in);
+  struct Placed {
+    std::uint64_t offset, length;
+  };
+  void placed(const RawRecord& r, Cursor& in, const std::vector<Placed>& seen, std::size_t index,
+              const char* what);
   void footer(std::uint64_t summary_from);
 
   std::string_view m_b;
@@ -99,9 +104,6 @@ class Parser {
   };
   std::vector<ChunkSeen> m_chunks;
   bool m_after_chunk = false;  // message index records may follow only a chunk (or one another)
-  struct Placed {
-    std::uint64_t offset, length;
-  };
   std::vector<Placed> m_attachment_at, m_metadata_at;
 };
 
@@ -338,6 +340,14 @@ void Parser::statistics(const RawRecord& r, Cursor& in) {
   }
 }
 
+// An attachment or metadata index: the `index`-th such record of the data section, where it is.
+void Parser::placed(const RawRecord& r, Cursor& in, const std::vector<Placed>& seen,
+                    std::size_t index, const char* what) {
+  const std::uint64_t offset = in.le<std::uint64_t>(), length = in.le<std::uint64_t>();
+  if (index >= seen.size() || seen[index].offset != offset || seen[index].length != length)
+    fail(r.offset, std::string(what) + " index points at no " + what);
+}
+
 void Parser::summary(std::uint64_t from, std::uint64_t to, std::uint64_t summary_start,
                      std::uint64_t offsets_start) {
   if (summary_start != 0 && summary_start != from)
@@ -381,24 +391,12 @@ void Parser::summary(std::uint64_t from, std::uint64_t to, std::uint64_t summary
       case kChunkIndex:
         chunkIndex(r, in, chunk_index++);
         break;
-      case kAttachmentIndex: {
-        const std::uint64_t offset = in.le<std::uint64_t>(), length = in.le<std::uint64_t>();
-        if (attachment_index >= m_attachment_at.size() ||
-            m_attachment_at[attachment_index].offset != offset ||
-            m_attachment_at[attachment_index].length != length)
-          fail(r.offset, "attachment index points at no attachment");
-        ++attachment_index;
+      case kAttachmentIndex:
+        placed(r, in, m_attachment_at, attachment_index++, "attachment");
         break;
-      }
-      case kMetadataIndex: {
-        const std::uint64_t offset = in.le<std::uint64_t>(), length = in.le<std::uint64_t>();
-        if (metadata_index >= m_metadata_at.size() ||
-            m_metadata_at[metadata_index].offset != offset ||
-            m_metadata_at[metadata_index].length != length)
-          fail(r.offset, "metadata index points at no metadata record");
-        ++metadata_index;
+      case kMetadataIndex:
+        placed(r, in, m_metadata_at, metadata_index++, "metadata record");
         break;
-      }
       case kStatistics:
         statistics(r, in);
         break;

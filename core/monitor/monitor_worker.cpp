@@ -303,20 +303,7 @@ void MonitorWorker::publish() {
   model::forwardKinematics(m_arm, s.angles_rad, s.feed_m, m_pose);
   {
     Out o(m_buf);
-    const Eigen::Quaterniond q(m_pose.link_rotation.back());
-    begin(o).key("frame_id").str("base").key("pose").open('{').key("position").open('{');
-    o.key("x").q(s.tip_m[0]).key("y").q(s.tip_m[1]).key("z").q(s.tip_m[2]).close('}');
-    o.key("orientation")
-        .open('{')
-        .key("x")
-        .q(q.x())
-        .key("y")
-        .q(q.y())
-        .key("z")
-        .q(q.z())
-        .key("w")
-        .q(q.w());
-    o.close('}').close('}').key("feed_m").q(s.feed_m).close('}');
+    runtime::tipFields(begin(o), m_pose, s.tip_m, s.feed_m).close('}');
     toAll(kTip);
   }
   {
@@ -344,16 +331,7 @@ void MonitorWorker::publish() {
 
 void MonitorWorker::publishEvent(const QString& text, int level) {
   const std::uint64_t t = nowNs();
-  m_buf.clear();
-  Out o(m_buf);
-  o.open('{')
-      .key("timestamp")
-      .time(t)
-      .key("level")
-      .integer(static_cast<std::uint64_t>(level))
-      .key("message")
-      .str(text.toStdString());
-  o.key("name").str("cdhm").key("file").str("").key("line").integer(0).close('}');
+  runtime::logMessage(m_buf, t, level, text.toStdString());
   for (auto& cl : m_clients) send(*cl, kEvents, t, m_buf);
 }
 

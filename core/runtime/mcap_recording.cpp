@@ -241,20 +241,8 @@ void McapRecordingWriter::writeTip(const CycleRecord& s, std::uint64_t t) {
   model::forwardKinematics(m_arm, angles, s.feed_m, m_pose);
   {
     Out o(m_buf);
-    const Eigen::Quaterniond q(m_pose.link_rotation.back());
-    begin(o, s, t).key("frame_id").str("base").key("pose").open('{').key("position").open('{');
-    o.key("x").q(s.tip_m[0]).key("y").q(s.tip_m[1]).key("z").q(s.tip_m[2]).close('}');
-    o.key("orientation")
-        .open('{')
-        .key("x")
-        .q(q.x())
-        .key("y")
-        .q(q.y())
-        .key("z")
-        .q(q.z())
-        .key("w")
-        .q(q.w());
-    o.close('}').close('}').key("feed_m").q(s.feed_m).close('}');
+    tipFields(begin(o, s, t), m_pose, Eigen::Vector3d(s.tip_m[0], s.tip_m[1], s.tip_m[2]), s.feed_m)
+        .close('}');
     m_writer.write(m_tip, t, t, m_buf);
   }
 }
@@ -289,6 +277,39 @@ void McapRecordingWriter::writeParams(const CycleRecord& s, std::uint64_t t) {
   m_writer.write(m_params, t, t, m_buf);
   m_last_params = s.params;
   m_params_written = true;
+}
+
+void logMessage(std::string& out, std::uint64_t t, int level, const std::string& text) {
+  out.clear();
+  Out o(out);
+  o.open('{').key("timestamp").time(t).key("level").integer(static_cast<std::uint64_t>(level));
+  o.key("message")
+      .str(text)
+      .key("name")
+      .str("cdhm")
+      .key("file")
+      .str("")
+      .key("line")
+      .integer(0)
+      .close('}');
+}
+
+Out& tipFields(Out& o, const model::ArmPose& pose, const Eigen::Vector3d& tip_m, double feed_m) {
+  const Eigen::Quaterniond q(pose.link_rotation.back());
+  o.key("frame_id").str("base").key("pose").open('{').key("position").open('{');
+  o.key("x").q(tip_m.x()).key("y").q(tip_m.y()).key("z").q(tip_m.z()).close('}');
+  o.key("orientation")
+      .open('{')
+      .key("x")
+      .q(q.x())
+      .key("y")
+      .q(q.y())
+      .key("z")
+      .q(q.z())
+      .key("w")
+      .q(q.w())
+      .close('}');
+  return o.close('}').key("feed_m").q(feed_m);
 }
 
 void sceneMessage(std::string& out, const model::ArmModel& arm, const model::ArmPose& pose,
@@ -398,16 +419,7 @@ void McapRecordingWriter::image(double t_s, const std::string& jpeg) {
 void McapRecordingWriter::event(const std::string& text, LogLevel level, std::uint64_t unix_ns) {
   if (!isOpen()) return;
   const std::uint64_t t = unix_ns ? unix_ns : m_last_time;
-  m_buf.clear();
-  Out o(m_buf);
-  o.open('{')
-      .key("timestamp")
-      .time(t)
-      .key("level")
-      .integer(static_cast<std::uint64_t>(level))
-      .key("message")
-      .str(text);
-  o.key("name").str("cdhm").key("file").str("").key("line").integer(0).close('}');
+  logMessage(m_buf, t, static_cast<int>(level), text);
   m_writer.write(m_events, t, t, m_buf);
 }
 

@@ -102,6 +102,14 @@ class McapRecordingWriter {
   std::string m_buf;                 // the message being built (reused)
 };
 
+/// /arm/events' foxglove.Log of `text` at `t` (ns) into `out`.
+void logMessage(std::string& out, std::uint64_t t, int level, const std::string& text);
+
+/// /arm/tip's fields after its timestamp (foxglove.PoseInFrame in "base": the tip's position, the
+/// last link's orientation from `pose`, and the feed), into an open object.
+mcap_json::Out& tipFields(mcap_json::Out& o, const model::ArmPose& pose,
+                          const Eigen::Vector3d& tip_m, double feed_m);
+
 /// /arm/scene's foxglove.SceneUpdate of the arm at `pose` (its cables coloured by `eps_m`, `cables`
 /// values) at log time `t` into `out`: the recording's and the live monitor's (core/monitor).
 void sceneMessage(std::string& out, const model::ArmModel& arm, const model::ArmPose& pose,

@@ -79,16 +79,6 @@ class MessageReader {
   QJsonObject m_o;
 };
 
-bool parseState(const std::string& name, State& out) {
-  for (State s : {State::kDisconnected, State::kConnected, State::kPretensioning, State::kReady,
-                  State::kRunning, State::kHolding, State::kFault, State::kEStopped})
-    if (name == stateName(s)) {
-      out = s;
-      return true;
-    }
-  return false;
-}
-
 QJsonObject headerOf(const io::mcap::File& f, const std::string& path) {
   for (const io::mcap::Metadata& m : f.metadata) {
     if (m.name != "cdhm.recording") continue;
@@ -150,7 +140,7 @@ void readPart(const MessageReader& in, const std::string& t, int c, RecordedCycl
   } else {
     if (parts != 3) in.fail("", "out of order: /arm/state follows /arm/tip");
     const std::string state = in.string("state");
-    if (!parseState(state, r.state)) in.fail("state", "unknown state \"" + state + "\"");
+    if (!parseStateName(state, r.state)) in.fail("state", "unknown state \"" + state + "\"");
     r.calls = in.string("calls");
     if (r.calls.find_first_not_of("rRLTU!") != std::string::npos)
       in.fail("calls", "\"" + r.calls + "\": letters of rRLTU");

@@ -33,16 +33,6 @@ void splitCells(std::string_view line, std::vector<std::string_view>& cells) {
   }
 }
 
-bool parseStateName(std::string_view name, State& out) {
-  for (State s : {State::kDisconnected, State::kConnected, State::kPretensioning, State::kReady,
-                  State::kRunning, State::kHolding, State::kFault, State::kEStopped})
-    if (name == stateName(s)) {
-      out = s;
-      return true;
-    }
-  return false;
-}
-
 // A JSON number, or the strings appendExact writes for the others.
 bool jsonToDouble(const QJsonValue& v, double& out) {
   if (v.isDouble()) {
@@ -146,6 +136,16 @@ model::ControllerParams controllerParamsFromJson(const QJsonObject& o, const std
   model::forEachField(p, [&](const model::ControllerField& f, double& v) { v = r.number(f.key); });
   r.finish();
   return p;
+}
+
+bool parseStateName(std::string_view name, State& out) {
+  for (State s : {State::kDisconnected, State::kConnected, State::kPretensioning, State::kReady,
+                  State::kRunning, State::kHolding, State::kFault, State::kEStopped})
+    if (name == stateName(s)) {
+      out = s;
+      return true;
+    }
+  return false;
 }
 
 const model::ControllerParams* Recording::paramsAt(std::uint64_t cycle) const {

@@ -40,6 +40,9 @@ void appendExact(std::string& s, double v);
 /// Reads what appendExact wrote (also any decimal number); false for anything else.
 bool parseExact(std::string_view text, double& out);
 
+/// The state named as stateName() names it; false for another name.
+bool parseStateName(std::string_view name, State& out);
+
 /// The controller parameters in their internal units (rad, m, s), exactly.
 QJsonObject controllerParamsToJson(const model::ControllerParams& params);
 /// Reads controllerParamsToJson's object; throws io::InputError naming `file` and `field`.

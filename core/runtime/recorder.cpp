@@ -35,7 +35,6 @@ Recorder::Recorder(const model::ArmModel& model) : m_arm(model) {}
 
 Recorder::~Recorder() { stop(); }
 
-
 bool Recorder::start(const std::string& dir, const QJsonObject& extra, std::string& error,
                      hw::Arm* traffic, RecordingFormats formats) {
   if (m_running.load()) return true;
@@ -184,7 +183,8 @@ void Recorder::event(const std::string& text) {
 void Recorder::image(double t_s, std::string jpeg) {
   if (!m_running.load() || !m_formats.mcap) return;
   std::lock_guard lock(m_mutex);
-  if (m_pending_images.size() < 16) m_pending_images.emplace_back(t_s, std::move(jpeg));  // ≤ 1/s: never more
+  // They come at most once a second: more than 16 waiting means the writer is stuck; dropped.
+  if (m_pending_images.size() < 16) m_pending_images.emplace_back(t_s, std::move(jpeg));
 }
 
 std::string Recorder::error() const {

@@ -53,7 +53,9 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 # The tests' independent readers and clients from the npm registry (tests/node/package-lock.json).
-if [ "$preset" != fuzz ] && [ ! -f tests/node/node_modules/.package-lock.json ]; then
+# (again when package-lock.json is newer than what was installed).
+if [ "$preset" != fuzz ] && { [ ! -f tests/node/node_modules/.package-lock.json ] ||
+                              [ tests/node/package-lock.json -nt tests/node/node_modules/.package-lock.json ]; }; then
   echo "setup: installing tests/node's npm packages"
   npm ci --prefix tests/node --no-audit --no-fund --loglevel=error
 fi

@@ -377,6 +377,8 @@ void ControlLoop::publish(double t_s) {
       m_cycle.controller().saveState(m_controller_state);
       rec->setControllerState(m_stats.cycles, m_controller_state);
     }
+    record.loop = {m_stats.cycles, m_stats.overruns, m_stats.achieved_rate_hz, m_stats.jitter_p99_s, m_stats.jitter_max_s,
+                   m_stats.cycle_time_max_s};
     rec->push(record);
   }
   m_recorder_users.fetch_sub(1);

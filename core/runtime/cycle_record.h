@@ -38,6 +38,12 @@ struct CycleRecord {
   std::array<double, kMaxCables> ctl_motor_m{};          ///< the reading's absolute motor positions
   std::array<double, kMaxCables> setpoint_m{}, cmd_m{};  ///< setpoints sent; the same − the latched zero
   model::ControllerParams params;
+  /// The control loop's timing when the record was queued (ControlLoop's LoopStats, its window):
+  /// for the recording's /arm/state. Zero where no loop paces the cycles.
+  struct Loop {
+    std::uint64_t cycles = 0, overruns = 0;
+    double achieved_rate_hz = 0, jitter_p99_s = 0, jitter_max_s = 0, cycle_time_max_s = 0;
+  } loop;
 };
 
 /// Whether an arm of this size fits a record.

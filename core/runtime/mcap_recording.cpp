@@ -254,6 +254,9 @@ void McapRecordingWriter::writeState(const CycleRecord& s, std::uint64_t t) {
       .str(io::controllerTypeName(s.params.type))
       .key("measures_tension")
       .raw(s.has_truth ? "true" : "false");
+  o.key("loop").open('{').key("cycles").integer(s.loop.cycles).key("overruns").integer(s.loop.overruns);
+  o.key("achieved_rate_hz").num(s.loop.achieved_rate_hz).key("jitter_p99_s").num(s.loop.jitter_p99_s);
+  o.key("jitter_max_s").num(s.loop.jitter_max_s).key("cycle_time_max_s").num(s.loop.cycle_time_max_s).close('}');
   o.close('}');
   m_writer.write(m_state, t, t, m_buf);
 }

@@ -197,7 +197,8 @@ inline std::string stateSchema() {
   return objectSchema(
       "cdhm.ArmState", "The controller's state machine in one control cycle",
       common() +
-          R"("state":{"type":"string"},"calls":{"type":"string","description":"controller calls of the cycle, letters of rRLTU!"},"controller":{"type":"string"},"measures_tension":{"type":"boolean"})");
+          R"("state":{"type":"string"},"calls":{"type":"string","description":"controller calls of the cycle, letters of rRLTU!"},"controller":{"type":"string"},"measures_tension":{"type":"boolean"},)" +
+          R"("loop":{"type":"object","description":"the control loop's timing over its recent window","properties":{"cycles":{"type":"integer"},"overruns":{"type":"integer"},"achieved_rate_hz":{"type":"number"},"jitter_p99_s":{"type":"number"},"jitter_max_s":{"type":"number"},"cycle_time_max_s":{"type":"number"}}})");
 }
 
 inline std::string paramsSchema() {

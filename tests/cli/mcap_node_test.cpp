@@ -68,6 +68,8 @@ TEST(McapNode, TheIndexedAndTheStreamReaderReadARecordingAsTheCsvBesideIt) {
   EXPECT_TRUE(report["metadata"].toArray().contains("cdhm.recording"));
   EXPECT_TRUE(report["attachments"].toArray().contains("arm.json"));
   EXPECT_EQ(report["counts"].toObject()["/robot_description"].toInt(), 1);
+  // /arm/state carries the loop's timing (cdhm record paces it at the arm file's 100 Hz).
+  EXPECT_GT(report["loop"].toObject()["achieved_rate_hz"].toDouble(), 50) << QJsonDocument(report).toJson().toStdString();
 }
 
 TEST(McapNode, AFileCutBySigkillYieldsEveryCompleteChunkUpToTheLastFlush) {

@@ -59,6 +59,7 @@ const num = (cells, name) => (cells[col[name]] === "" ? NaN : Number(cells[col[n
 
 // One decoded message against its CSV row.
 let compared = 0;
+let lastLoop = null;
 function compare(topic, m) {
   if (!["/arm/joints", "/arm/cables", "/arm/tip", "/arm/state"].includes(topic)) return;
   const cells = rows.get(m.cycle);
@@ -97,6 +98,11 @@ function compare(topic, m) {
   } else if (topic === "/arm/state") {
     if (m.state !== cells[col.state]) fail(`${where}: state ${m.state}, CSV ${cells[col.state]}`);
     if (m.calls !== cells[col.calls]) fail(`${where}: calls`);
+    // The loop's timing rides along (zero where no loop paced the cycles: cdhm convert, cdhm run):
+    // its cycle count is the record's own.
+    if (typeof m.loop?.cycles !== "number" || (m.loop.cycles !== 0 && m.loop.cycles !== m.cycle))
+      fail(`${where}: loop.cycles ${m.loop?.cycles}`);
+    lastLoop = m.loop;
   }
   near(m.t_s, num(cells, "t_s"), 5e-7 + 1e-12, `${where} t_s`);  // the CSV prints the time to 1 µs (%.6f)
   ++compared;
@@ -153,7 +159,7 @@ for (const t of ["/arm/cables", "/arm/tip", "/arm/state"])
 const seen = cyclesOf["/arm/joints"] ?? [];
 for (let k = 1; k < seen.length; ++k) if (seen[k] !== seen[k - 1] + 1) fail(`cycle ${seen[k]} after ${seen[k - 1]}`);
 
-const report = { cycles, chunks, compared, counts: streamCounts, footer, done: stream.done() };
+const report = { cycles, chunks, compared, counts: streamCounts, footer, done: stream.done(), loop: lastLoop };
 if (cut) {
   if (footer) fail("the cut file has its footer");
   if (cycles === 0) fail("no complete chunk before the cut");

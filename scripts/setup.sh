@@ -52,6 +52,11 @@ if [ ${#missing[@]} -gt 0 ]; then
   echo "setup: packages installed"
 fi
 
+# npm comes with the nodejs of NodeSource (this machine kind's); Debian's own nodejs has it apart.
+if [ "$preset" != fuzz ] && ! command -v npm >/dev/null; then
+  if [ "$(id -u)" -eq 0 ]; then sudo=(); else sudo=(sudo); fi
+  DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends npm >/dev/null
+fi
 # The tests' independent readers and clients from the npm registry (tests/node/package-lock.json).
 # (again when package-lock.json is newer than what was installed).
 if [ "$preset" != fuzz ] && { [ ! -f tests/node/node_modules/.package-lock.json ] ||

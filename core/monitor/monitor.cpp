@@ -103,6 +103,7 @@ void Monitor::offer(const runtime::ArmSnapshot& s) {
   if (!m_worker) return;
   {
     std::lock_guard lock(m_mutex);
+    if (m_clients.isEmpty()) return;  // nobody watching: no copy, no wake-up (the worker keeps m_clients)
     m_latest = s;
     m_fresh = true;
     if (m_wake_pending) return;

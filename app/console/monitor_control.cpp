@@ -4,6 +4,7 @@
 #include <QComboBox>
 #include <QDialog>
 #include <QDialogButtonBox>
+#include <QEvent>
 #include <QFileDialog>
 #include <QFormLayout>
 #include <QHBoxLayout>
@@ -22,7 +23,7 @@ namespace cdhm::console {
 
 MonitorControl::MonitorControl(runtime::Session& session, MainWindow& window)
     : QObject(&window), m_session(session), m_window(window) {
-  m_action = new QAction(tr("Live &monitor…"), this);
+  m_action = new QAction(this);
   m_action->setObjectName("liveMonitor");
   connect(m_action, &QAction::triggered, this, &MonitorControl::configure);
   if (QMenu* file = window.fileMenu()) {
@@ -33,6 +34,18 @@ MonitorControl::MonitorControl(runtime::Session& session, MainWindow& window)
   m_label->setObjectName("monitorWatchers");
   window.statusBar()->addPermanentWidget(m_label);
   m_label->hide();
+  retranslate();
+  window.installEventFilter(this);
+}
+
+void MonitorControl::retranslate() {
+  m_action->setText(tr("Live &monitor…"));
+  showWatchers();
+}
+
+bool MonitorControl::eventFilter(QObject* watched, QEvent* event) {
+  if (watched == &m_window && event->type() == QEvent::LanguageChange) retranslate();
+  return QObject::eventFilter(watched, event);
 }
 
 MonitorControl::~MonitorControl() = default;

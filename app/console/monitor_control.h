@@ -30,7 +30,12 @@ class MonitorControl : public QObject {
   /// The settings' monitor, if monitor/enabled: started at launch (false with `error` on failure).
   bool startFromSettings(QString& error);
 
+ protected:
+  /// The window's language changed (View → Language): the action and the status text again.
+  bool eventFilter(QObject* watched, QEvent* event) override;
+
  private:
+  void retranslate();
   void showWatchers();
   runtime::Session& m_session;
   MainWindow& m_window;

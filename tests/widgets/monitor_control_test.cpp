@@ -17,6 +17,7 @@
 #include <QSpinBox>
 #include <QTemporaryDir>
 #include <QTimer>
+#include <QTranslator>
 #include <functional>
 
 #include "app/console/monitor_control.h"
@@ -88,6 +89,38 @@ TEST(ConsoleMonitor, TheDialogStartsRemembersAndStopsTheMonitor) {
   EXPECT_EQ(control.monitor(), nullptr);
   EXPECT_FALSE(c.window.eventLog()->entries().filter("Monitor not started").isEmpty());
   QSettings().remove("monitor");
+}
+
+// View → Language switches the monitor's menu entry and status text too, live.
+TEST(ConsoleMonitor, ItsActionAndStatusFollowALanguageSwitch) {
+  test::ConsoleWindow c(test::defaultArm(), sim::simulatedArmFactory());
+  MonitorControl control(c.session, c.window);
+  QTemporaryDir dir;
+  QFile token(dir.filePath("token"));
+  ASSERT_TRUE(token.open(QIODevice::WriteOnly));
+  token.write("a-token-for-the-dialog\n");
+  token.close();
+  monitor::MonitorOptions o;
+  o.port = 0;
+  QString error;
+  ASSERT_TRUE(monitor::readTokenFile(dir.filePath("token"), o.token, error)) << error.toStdString();
+  ASSERT_TRUE(control.start(o, error)) << error.toStdString();
+  QAction* action = c.window.findChild<QAction*>("liveMonitor");
+  auto* label = c.window.findChild<QLabel*>("monitorWatchers");
+  ASSERT_TRUE(action && label);
+  EXPECT_EQ(action->text(), "Live &monitor…");
+  QTranslator zh;
+  ASSERT_TRUE(zh.load(":/i18n/cdhm_zh_CN.qm"));
+  QApplication::installTranslator(&zh);  // posts LanguageChange, delivered to every window
+  QCoreApplication::sendPostedEvents();
+  QCoreApplication::processEvents();
+  EXPECT_EQ(action->text(), QString("实时&监视器…"));
+  EXPECT_TRUE(label->text().contains("无人观看")) << label->text().toStdString();
+  QApplication::removeTranslator(&zh);
+  QCoreApplication::sendPostedEvents();
+  QCoreApplication::processEvents();
+  EXPECT_EQ(action->text(), "Live &monitor…");
+  EXPECT_TRUE(label->text().contains("nobody watching")) << label->text().toStdString();
 }
 
 // File → Record shows a recording however it started (here the session's own, as --record does).

@@ -139,7 +139,7 @@ void MainWindow::connectSnapshots() {
   connect(&session, &Session::snapshotUpdated, m_trajectory, &widgets::TrajectoryPanel::showSnapshot);
   connect(&session, &Session::snapshotUpdated, m_steering, &widgets::SteeringPanel::showSnapshot);
   connect(&session, &Session::snapshotUpdated, this, &MainWindow::showStatus);
-  connect(&session, &Session::event, m_log, &widgets::EventLogWidget::addEvent);
+  connect(&session, &Session::eventLogged, m_log, &widgets::EventLogWidget::addEvent);
   // The tip camera: the pose, the environment and the path it draws; snapshots into recordings.
   connect(&session, &Session::snapshotUpdated, m_camera, &widgets::TipCameraWidget::showSnapshot);
   m_camera->setEnvironment(session.environment());

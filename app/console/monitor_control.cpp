@@ -57,7 +57,7 @@ bool MonitorControl::start(const monitor::MonitorOptions& options, QString& erro
   m_monitor = std::move(m);
   monitor::Monitor* mon = m_monitor.get();
   connect(&m_session, &runtime::Session::snapshotUpdated, mon, &monitor::Monitor::offer);
-  connect(&m_session, &runtime::Session::event, mon,
+  connect(&m_session, &runtime::Session::eventLogged, mon,
           [mon](const QString& text) { mon->offerEvent(text); });
   connect(mon, &monitor::Monitor::message, m_window.eventLog(), &widgets::EventLogWidget::addEvent);
   connect(mon, &monitor::Monitor::clientsChanged, this, &MonitorControl::showWatchers);

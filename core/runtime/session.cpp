@@ -74,13 +74,13 @@ bool Session::startRecording(const std::string& dir, std::string& error) {
                           {"simulated", m_arm->capabilities().ground_truth}};
   // An arm with bus traffic (CAN) records it too (can.log, from the arm's I/O thread).
   if (!m_recorder->start(dir, extra, error, m_arm->capabilities().traffic_log ? m_arm.get() : nullptr)) {
-    emit event(tr("Recording not started: %1").arg(QString::fromStdString(error)));
+    emit eventLogged(tr("Recording not started: %1").arg(QString::fromStdString(error)));
     std::lock_guard lock(m_recorder_mutex);
     m_recorder.reset();
     return false;
   }
   m_loop->setRecorder(m_recorder.get());
-  emit event(tr("Recording to %1").arg(QString::fromStdString(dir)));
+  emit eventLogged(tr("Recording to %1").arg(QString::fromStdString(dir)));
   emit recordingChanged(QString::fromStdString(dir));
   return true;
 }
@@ -93,9 +93,9 @@ void Session::stopRecording() {
   m_loop->detachRecorder();
   m_recorder->stop();
   const auto rows = m_recorder->rowsWritten(), dropped = m_recorder->dropped();
-  emit event(tr("Recording stopped: %1 rows written, %2 dropped").arg(rows).arg(dropped));
+  emit eventLogged(tr("Recording stopped: %1 rows written, %2 dropped").arg(rows).arg(dropped));
   if (const auto& can = m_recorder->canLogTotals(); can.lines > 0)
-    emit event(tr("CAN log of the recording: %1 frames").arg(can.lines));
+    emit eventLogged(tr("CAN log of the recording: %1 frames").arg(can.lines));
   std::lock_guard lock(m_recorder_mutex);
   m_recorder.reset();
 }
@@ -109,7 +109,7 @@ bool Session::start(std::string& error, double refresh_hz) {
   if (m_loop->running()) return true;
   if (m_cycle->state() == State::kDisconnected) {
     if (!m_cycle->connect(error)) {
-      emit event(tr("Connection failed: %1").arg(QString::fromStdString(error)));
+      emit eventLogged(tr("Connection failed: %1").arg(QString::fromStdString(error)));
       return false;
     }
     reportConnectNotes();
@@ -137,7 +137,7 @@ bool Session::startServingEvents(std::string& error, double refresh_hz) {
     m_connecting = false;
     if (!ok) {
       error = why;
-      emit event(tr("Connection failed: %1").arg(QString::fromStdString(error)));
+      emit eventLogged(tr("Connection failed: %1").arg(QString::fromStdString(error)));
       return false;
     }
     reportConnectNotes();
@@ -146,7 +146,7 @@ bool Session::startServingEvents(std::string& error, double refresh_hz) {
 }
 
 void Session::reportConnectNotes() {
-  for (const std::string& note : m_arm->connectNotes()) emit event(QString::fromStdString(note));
+  for (const std::string& note : m_arm->connectNotes()) emit eventLogged(QString::fromStdString(note));
 }
 
 void Session::stop() {
@@ -156,13 +156,13 @@ void Session::stop() {
 
 bool Session::post(const Command& command) {
   if (m_loop->post(command)) return true;
-  emit event(tr("Command dropped: the control thread's queue is full"));
+  emit eventLogged(tr("Command dropped: the control thread's queue is full"));
   return false;
 }
 
 void Session::emergencyStop() {
   m_loop->emergencyStop();
-  emit event(tr("E-STOP pressed"));
+  emit eventLogged(tr("E-STOP pressed"));
 }
 
 bool Session::setTargets(const Eigen::Ref<const Eigen::VectorXd>& targets_rad) {
@@ -274,7 +274,7 @@ void Session::pull() {
                              .arg(t.t_s, 0, 'f', 2)
                              .arg(stateDisplayName(t.from), stateDisplayName(t.to), causeText(t.cause.data()));
     if (m_recorder) m_recorder->event(text.toStdString());
-    emit event(text);
+    emit eventLogged(text);
   }
   // Sensor-consistency warnings, for the log and the recording (a stuck sensor has also held the
   // arm: its fault comes as a transition above).
@@ -282,11 +282,11 @@ void Session::pull() {
   while (m_loop->takeSensorWarning(w)) {
     const QString text = tr("t = %1 s: %2").arg(w.t_s, 0, 'f', 2).arg(sensorWarningText(w));
     if (m_recorder) m_recorder->event(text.toStdString());
-    emit event(text);
+    emit eventLogged(text);
   }
   // A recording that failed (disk full, unwritable) says so once, and the loop goes on.
   if (m_recorder && !m_recorder->recording() && !m_recorder->error().empty()) {
-    emit event(tr("Recording error: %1").arg(QString::fromStdString(m_recorder->error())));
+    emit eventLogged(tr("Recording error: %1").arg(QString::fromStdString(m_recorder->error())));
     m_loop->detachRecorder();
     m_recorder.reset();
   }
@@ -298,7 +298,7 @@ void Session::pull() {
 void Session::reportSnapshotEvents(const ArmSnapshot& s) {
   auto tell = [this](const QString& text) {
     if (m_recorder) m_recorder->event(text.toStdString());
-    emit event(text);
+    emit eventLogged(text);
   };
   // How the last target sequence ended (several in one refresh: the last one is told).
   const ArmSnapshot::SequenceState& q = s.targets_sequence;

@@ -129,7 +129,7 @@ class Session : public QObject {
   /// A newer snapshot is available (emitted at most at the refresh rate).
   void snapshotUpdated(const cdhm::runtime::ArmSnapshot& snapshot);
   /// A state transition or another event for the log, with its cause.
-  void event(const QString& text);
+  void eventLogged(const QString& text);
   /// setEnvironment() changed it (the view draws the new one).
   void environmentChanged();
   /// A recording started into `dir`, or (empty) stopped: what the console adds to it follows (the

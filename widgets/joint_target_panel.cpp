@@ -89,9 +89,9 @@ QWidget* JointTargetPanel::buildTargetTable() {
         markEdited(k, std::abs(v - m_commanded[k] / kDegToRad) >= kSameDeg);
       });
       connect(spin, &BoundedSpinBox::entryRefused, this, [this, k, spin](const QString& entry) {
-        m_note = tr("%1: %2 refused, the range is %3").arg(axisName(k), entry, spin->rangeText());
-        m_status->setText(statusText());
-        emit message(m_note);
+        emit message(setNote([this, k, spin, entry] {
+          return tr("%1: %2 refused, the range is %3").arg(axisName(k), entry, spin->rangeText());
+        }));
       });
       grid->addWidget(spin, i + 1, 1 + 2 * axis);
       grid->addWidget(slider, i + 1, 2 + 2 * axis);
@@ -216,9 +216,10 @@ Eigen::VectorXd JointTargetPanel::editedTargets() const {
 bool JointTargetPanel::setEdited(int joint, model::Axis axis, double deg) {
   BoundedSpinBox* spin = spinBox(joint, axis);
   if (!(deg >= spin->minimum() && deg <= spin->maximum())) {
-    m_note = tr("%1: %2 refused, the range is %3").arg(axisName(2 * (joint - 1) + int(axis))).arg(deg).arg(spin->rangeText());
-    m_status->setText(statusText());
-    emit message(m_note);
+    const int k = 2 * (joint - 1) + int(axis);
+    emit message(setNote([this, k, deg, spin] {
+      return tr("%1: %2 refused, the range is %3").arg(axisName(k)).arg(deg).arg(spin->rangeText());
+    }));
     return false;
   }
   spin->setValue(deg);
@@ -239,17 +240,21 @@ void JointTargetPanel::markEdited(int k, bool edited) {
 void JointTargetPanel::apply() {
   const Eigen::VectorXd t = editedTargets();
   // The event log names what changed: joint, axis, from and to.
-  QStringList changes;
-  int first = -1;
+  struct Change {
+    int k;
+    double from_deg, to_deg;
+  };
+  std::vector<Change> changes;
   for (int k = 0; k < m_arm.angles(); ++k)
-    if (std::abs(t[k] - m_commanded[k]) / kDegToRad >= kSameDeg) {
-      changes << tr("%1 %2° → %3°").arg(axisName(k)).arg(m_commanded[k] / kDegToRad, 0, 'f', 2).arg(t[k] / kDegToRad, 0, 'f', 2);
-      if (first < 0) first = k;
-    }
+    if (std::abs(t[k] - m_commanded[k]) / kDegToRad >= kSameDeg) changes.push_back({k, m_commanded[k] / kDegToRad, t[k] / kDegToRad});
   emit targetsRequested(t);
-  if (first >= 0) emit jointOperated(first / 2 + 1);
-  m_note = changes.isEmpty() ? tr("Targets applied (unchanged)") : tr("Targets applied: %1").arg(changes.join(", "));
-  emit message(m_note);
+  if (!changes.empty()) emit jointOperated(changes.front().k / 2 + 1);
+  emit message(setNote([this, changes] {
+    if (changes.empty()) return tr("Targets applied (unchanged)");
+    QStringList text;
+    for (const Change& c : changes) text << tr("%1 %2° → %3°").arg(axisName(c.k)).arg(c.from_deg, 0, 'f', 2).arg(c.to_deg, 0, 'f', 2);
+    return tr("Targets applied: %1").arg(text.join(", "));
+  }));
   // The editors now hold what was commanded; the next snapshots confirm it.
   m_commanded = t;
   for (int k = 0; k < m_arm.angles(); ++k) markEdited(k, false);
@@ -258,8 +263,10 @@ void JointTargetPanel::apply() {
 
 void JointTargetPanel::zeroAll() {
   for (auto* s : m_spins) s->setValue(0);
-  m_note = editedCount() > 0 ? tr("Zero filled in: Apply sends it") : QString();
-  m_status->setText(statusText());
+  if (editedCount() > 0)
+    setNote([] { return tr("Zero filled in: Apply sends it"); });
+  else
+    setNote({});
 }
 
 void JointTargetPanel::holdCurrent() {
@@ -306,6 +313,12 @@ void JointTargetPanel::showSequence(const runtime::ArmSnapshot::SequenceState& q
   if (changed) m_status->setText(statusText());
 }
 
+QString JointTargetPanel::setNote(std::function<QString()> note) {
+  m_note = std::move(note);
+  m_status->setText(statusText());
+  return m_note ? m_note() : QString();
+}
+
 QString JointTargetPanel::statusText() const {
   using End = runtime::ArmSnapshot::SequenceState::End;
   const runtime::ArmSnapshot::SequenceState& q = m_sequence;
@@ -324,14 +337,15 @@ QString JointTargetPanel::statusText() const {
   QStringList lines;
   if (!line.isEmpty()) lines << line;
   if (const int n = editedCount(); n > 0) lines << tr("%n target(s) edited, not applied (bold)", nullptr, n);
-  if (!m_note.isEmpty()) lines << m_note;
+  if (m_note)
+    if (QString note = m_note(); !note.isEmpty()) lines << note;
   return lines.join('\n');
 }
 
 bool JointTargetPanel::startPreset(const QString& name) {
   planning::TargetSequence seq;
   if (!planning::presetSequence(name.toStdString(), seq)) return false;
-  m_note.clear();
+  m_note = nullptr;
   emit sequenceRequested(seq, Eigen::VectorXd::Zero(m_arm.angles()), false);
   return true;
 }
@@ -346,12 +360,10 @@ bool JointTargetPanel::startGenerator() {
   // again against the targets it has when it starts.
   const std::string why = seq.check(m_arm.angles(), m_arm.controller.soft_limit_rad, m_commanded);
   if (!why.empty()) {
-    m_note = tr("Generator refused: %1").arg(runtime::Session::causeText(why.c_str()));
-    m_status->setText(statusText());
-    emit message(m_note);
+    emit message(setNote([why] { return tr("Generator refused: %1").arg(runtime::Session::causeText(why.c_str())); }));
     return false;
   }
-  m_note.clear();
+  m_note = nullptr;
   emit sequenceRequested(seq, m_commanded, true);
   emit jointOperated(k / 2 + 1);
   return true;

@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 #include <QWidget>
+#include <functional>
 #include <vector>
 
 #include "core/planning/target_sequence.h"
@@ -88,7 +89,11 @@ class JointTargetPanel : public QWidget {
   QComboBox* m_presets;
   QGroupBox* m_gen_box;
   runtime::ArmSnapshot::SequenceState m_sequence;  // the last one shown
-  QString m_note;  // the last refusal or action, shown under the sequence line
+  // The last refusal or action, shown under the sequence line: kept as how to write it, so that a
+  // language switch rewrites it too. Empty: none.
+  std::function<QString()> m_note;
+  /// Sets the note, shows it and returns its text (for message()).
+  QString setNote(std::function<QString()> note);
 };
 
 }  // namespace cdhm::widgets

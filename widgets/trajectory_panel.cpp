@@ -122,6 +122,7 @@ QGroupBox* TrajectoryPanel::buildRunBox() {
   m_arc = new QLabel(m_run_box);
   m_deviation = new QLabel(m_run_box);
   m_status = new QLabel(m_run_box);
+  m_status->setObjectName("pathStatus");
   m_status->setWordWrap(true);
   rg->addWidget(m_arc, 3, 0, 1, 4);
   rg->addWidget(m_deviation, 4, 0, 1, 4);
@@ -195,7 +196,7 @@ void TrajectoryPanel::retranslate() {
   m_reverse->setText(tr("Reverse out"));
   m_stop->setText(tr("Stop"));
   m_progress->setFormat(tr("%p %"));
-  if (m_status_text.isEmpty()) m_status->setText(tr("No path checked yet."));
+  m_status->setText(m_status_text ? m_status_text() : tr("No path checked yet."));
 }
 
 bool TrajectoryPanel::selectPreset(const QString& name) {
@@ -301,12 +302,14 @@ bool TrajectoryPanel::check() {
                                                    env::FixtureSettings{}.tracking_m);
         if (issue) throw std::runtime_error(issue->message);
       }
-      QString text = tr("Path of %1 mm checked: the tip traces it over %2 mm of feed.")
-                         .arg(run->path().length() * 1000.0, 0, 'f', 0)
-                         .arg((m_feed_end - m_feed_begin) * 1000.0, 0, 'f', 0);
-      if (!run->warnings().empty()) text += QLatin1Char(' ') + tr("Warning: %1").arg(QString::fromStdString(run->warnings().front()));
+      const double length_mm = run->path().length() * 1000.0, feed_mm = (m_feed_end - m_feed_begin) * 1000.0;
+      const QString warning = run->warnings().empty() ? QString() : QString::fromStdString(run->warnings().front());
       m_prepared = std::move(run);
-      setStatus(text, false);
+      setStatus([length_mm, feed_mm, warning] {
+        QString text = tr("Path of %1 mm checked: the tip traces it over %2 mm of feed.").arg(length_mm, 0, 'f', 0).arg(feed_mm, 0, 'f', 0);
+        if (!warning.isEmpty()) text += QLatin1Char(' ') + tr("Warning: %1").arg(warning);
+        return text;
+      }, false);
     } catch (const std::exception& e) {
       error = tr("Refused: %1").arg(QString::fromStdString(e.what()));
     }
@@ -369,12 +372,12 @@ void TrajectoryPanel::showSnapshot(const runtime::ArmSnapshot& s) {
     setStatus(tr("Start refused: %1").arg(QString::fromUtf8(p.refusal.data())), true);
   } else if (p.phase != m_phase) {
     switch (p.phase) {
-      case planning::PathPhase::kFeedingIn: setStatus(tr("Feeding in."), false); break;
-      case planning::PathPhase::kReversing: setStatus(tr("Backing out along the path."), false); break;
-      case planning::PathPhase::kPaused: setStatus(tr("Paused."), false); break;
-      case planning::PathPhase::kAtEnd: setStatus(tr("At the end of the path."), false); break;
-      case planning::PathPhase::kDone: setStatus(tr("Back at the start."), false); break;
-      case planning::PathPhase::kStopped: setStatus(tr("Stopped."), false); break;
+      case planning::PathPhase::kFeedingIn: setStatus([] { return tr("Feeding in."); }, false); break;
+      case planning::PathPhase::kReversing: setStatus([] { return tr("Backing out along the path."); }, false); break;
+      case planning::PathPhase::kPaused: setStatus([] { return tr("Paused."); }, false); break;
+      case planning::PathPhase::kAtEnd: setStatus([] { return tr("At the end of the path."); }, false); break;
+      case planning::PathPhase::kDone: setStatus([] { return tr("Back at the start."); }, false); break;
+      case planning::PathPhase::kStopped: setStatus([] { return tr("Stopped."); }, false); break;
       case planning::PathPhase::kIdle: break;
     }
   }
@@ -396,9 +399,13 @@ void TrajectoryPanel::updateButtons(planning::PathPhase phase, bool loaded) {
 }
 
 void TrajectoryPanel::setStatus(const QString& text, bool error) {
-  m_status_text = text;
+  setStatus([text] { return text; }, error);
+}
+
+void TrajectoryPanel::setStatus(std::function<QString()> text, bool error) {
+  m_status_text = std::move(text);
   m_status_error = error;
-  m_status->setText(text);
+  m_status->setText(m_status_text());
   m_status->setStyleSheet(error ? QStringLiteral("color: #d04040;") : QString());
 }
 
@@ -407,7 +414,7 @@ void TrajectoryPanel::changeEvent(QEvent* e) {
   QWidget::changeEvent(e);
 }
 
-QString TrajectoryPanel::statusText() const { return m_status_text; }
+QString TrajectoryPanel::statusText() const { return m_status_text ? m_status_text() : QString(); }
 double TrajectoryPanel::progressPercent() const { return m_progress->value() / 10.0; }
 QString TrajectoryPanel::deviationText() const { return m_deviation->text(); }
 int TrajectoryPanel::waypointCount() const { return m_table->rowCount(); }

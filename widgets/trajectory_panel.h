@@ -9,6 +9,7 @@
 // paths and asks for commands through signals; MainWindow hands a prepared path to the session.
 
 #include <QWidget>
+#include <functional>
 #include <memory>
 
 #include "core/model/arm_model.h"
@@ -93,6 +94,8 @@ class TrajectoryPanel : public QWidget {
   planning::PathSpec tableSpec(QString& error) const;
   void updatePreview();
   void setStatus(const QString& text, bool error);
+  /// A status written again in the new language on a language switch.
+  void setStatus(std::function<QString()> text, bool error);
   void updateButtons(planning::PathPhase phase, bool loaded);
   void changeEvent(QEvent* e) override;
 
@@ -117,7 +120,7 @@ class TrajectoryPanel : public QWidget {
   ArmScene::PathOverlay m_overlay;
   std::uint32_t m_refusals_seen = 0;
   bool m_status_error = false;
-  QString m_status_text;
+  std::function<QString()> m_status_text;  // empty: nothing checked yet
   planning::PathPhase m_phase = planning::PathPhase::kIdle;
   bool m_loaded = false;
 };

@@ -4,11 +4,13 @@
 
 #include <QApplication>
 #include <QComboBox>
+#include <QLabel>
 #include <QDoubleSpinBox>
 #include <QLineEdit>
 #include <QPushButton>
 #include <QSignalSpy>
 #include <QTest>
+#include <QTranslator>
 #include <numbers>
 
 #include "tests/support/form_labels.h"
@@ -78,6 +80,29 @@ TEST(JointTargetPanel, TypedEntriesBeyondTheRangeAreRefusedVisiblyNeverChangedIn
   EXPECT_EQ(box->value(), 27.5);
   EXPECT_FALSE(box->marked());
   EXPECT_EQ(p.editedCount(), 1);
+}
+
+// A live switch of language (View → Language) rewrites the panel's last note in the new one: it
+// is kept as how to write it, not as the text it was first written in.
+void switchLanguage(QTranslator* to) {
+  if (to) QApplication::installTranslator(to);  // posts LanguageChange to every top-level widget
+  QCoreApplication::sendPostedEvents();
+  QCoreApplication::processEvents();
+}
+
+TEST(JointTargetPanel, ItsLastNoteFollowsALanguageSwitch) {
+  JointTargetPanel p(test::defaultArm());
+  EXPECT_FALSE(p.setEdited(1, model::Axis::kAlpha, 30));
+  const QLabel* shown = p.findChild<QLabel*>("targetStatus");  // what the operator reads
+  ASSERT_NE(shown, nullptr);
+  EXPECT_TRUE(shown->text().contains("J1 α: 30 refused, the range is")) << shown->text().toStdString();
+  QTranslator zh;
+  ASSERT_TRUE(zh.load(":/i18n/cdhm_zh_CN.qm"));
+  switchLanguage(&zh);
+  EXPECT_TRUE(shown->text().contains(QString::fromUtf8("J1 α：30 被拒绝，范围为"))) << shown->text().toStdString();
+  QApplication::removeTranslator(&zh);
+  switchLanguage(nullptr);
+  EXPECT_TRUE(shown->text().contains("J1 α: 30 refused, the range is")) << shown->text().toStdString();
 }
 
 TEST(JointTargetPanel, TheEditorsMirrorTheCommandedTargetsAndZeroAllOnlyFillsThem) {

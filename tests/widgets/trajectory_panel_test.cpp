@@ -5,8 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include <QApplication>
+#include <QLabel>
 #include <QTableWidget>
 #include <QTemporaryDir>
+#include <QTranslator>
 
 #include "core/io/arm_file.h"
 #include "tests/support/test_arm.h"
@@ -38,6 +41,25 @@ TEST(TrajectoryPanel, APresetIsCheckedAndDrawnWithItsMarkersAndSweptShape) {
   EXPECT_NEAR(run->feedBegin(), 0.0, 1e-12);
   EXPECT_FALSE(p.takePrepared()) << "handed over once";
   EXPECT_FALSE(p.selectPreset("spiral"));
+}
+
+// A live language switch rewrites the status line in the new language.
+TEST(TrajectoryPanel, ItsStatusFollowsALanguageSwitch) {
+  TrajectoryPanel p(test::defaultArm());
+  ASSERT_TRUE(p.selectPreset("paper-like")) << p.statusText().toStdString();
+  const QLabel* shown = p.findChild<QLabel*>("pathStatus");
+  ASSERT_NE(shown, nullptr);
+  EXPECT_TRUE(shown->text().startsWith("Path of ")) << shown->text().toStdString();
+  QTranslator zh;
+  ASSERT_TRUE(zh.load(":/i18n/cdhm_zh_CN.qm"));
+  QApplication::installTranslator(&zh);  // posts LanguageChange to every top-level widget
+  QCoreApplication::sendPostedEvents();
+  QCoreApplication::processEvents();
+  EXPECT_TRUE(shown->text().startsWith(QString::fromUtf8("已检查长度"))) << shown->text().toStdString();
+  QApplication::removeTranslator(&zh);
+  QCoreApplication::sendPostedEvents();
+  QCoreApplication::processEvents();
+  EXPECT_TRUE(shown->text().startsWith("Path of ")) << shown->text().toStdString();
 }
 
 TEST(TrajectoryPanel, BadEntriesAndImpossiblePathsAreRefusedSayingWhere) {

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds the `fuzz` preset (clang, libFuzzer, ASan + UBSan) and runs every fuzz target of
-# tests/fuzz for SECONDS_PER_TARGET seconds each, one after the other, on a COPY of its seed corpus
-# (tests/fuzz/corpus/<target>/ is never written). Fails on any crash, sanitizer report, leak,
+# tests/fuzz for SECONDS_PER_TARGET seconds each, as many at once as there are cores (FUZZ_JOBS=N
+# sets it; a libFuzzer run is one thread), on a COPY of its seed corpus (tests/fuzz/corpus/<target>/
+# is never written). Fails on any crash, sanitizer report, leak,
 # timeout (an input running over 10 s) or out-of-memory, and prints the path of the input that did
 # it; replay it with `build/fuzz/bin/fuzz_<target> FILE`.
 # Usage: scripts/fuzz.sh [SECONDS_PER_TARGET] [TARGET...]   (default 60 s; every target)
@@ -32,22 +33,26 @@ symbolizer="$(command -v llvm-symbolizer || command -v llvm-symbolizer-14 || tru
 [ -n "$symbolizer" ] && export ASAN_SYMBOLIZER_PATH="$symbolizer"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}"
 
-failed=()
-echo "fuzz.sh: ${#targets[@]} targets, ${seconds} s each; runs in $out"
-for t in "${targets[@]}"; do
-  exe="$bin/fuzz_$t"
-  if [ ! -x "$exe" ] || [ ! -d "tests/fuzz/corpus/$t" ]; then
-    echo "fuzz.sh: no target $t (expected $exe and tests/fuzz/corpus/$t/)" >&2
-    failed+=("$t")
-    continue
-  fi
-  run="$out/$t"
+jobs="${FUZZ_JOBS:-$(nproc)}"
+if ! [[ "$jobs" =~ ^[0-9]+$ ]] || [ "$jobs" -lt 1 ]; then
+  echo "fuzz.sh: FUZZ_JOBS must be a whole number of at least 1, not '$jobs'" >&2
+  exit 2
+fi
+
+# One target: its run in $out/<target>/, its one-line verdict (and, when it failed, the lines that
+# say why) in $out/<target>/result, whose first word is ok or FAIL.
+fuzz_one() {
+  local t="$1" exe="$bin/fuzz_$1" run="$out/$1"
   mkdir -p "$run/corpus" "$run/crashes" "$run/cwd"
+  if [ ! -x "$exe" ] || [ ! -d "tests/fuzz/corpus/$t" ]; then
+    echo "FAIL no target $t (expected $exe and tests/fuzz/corpus/$t/)" > "$run/result"
+    return
+  fi
   cp -R "tests/fuzz/corpus/$t/." "$run/corpus/"
+  local seeds rc=0 crash stats corpus
   seeds=$(find "$run/corpus" -type f | wc -l)
   # An empty working directory: files an input names (an arm file's calibration_file, an
   # experiment's path file) are looked up there.
-  rc=0
   (cd "$run/cwd" && "$exe" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
       -print_final_stats=1 -artifact_prefix="$run/crashes/" "$run/corpus") > "$run/log" 2>&1 || rc=$?
   # What libFuzzer saves for a finding (slow-unit-* files are only reported, not failures).
@@ -56,15 +61,39 @@ for t in "${targets[@]}"; do
   stats=$( (grep -E '^#[0-9]+[[:space:]]+DONE' "$run/log" || true) | tail -n 1 |
       sed -E 's/^#([0-9]+)[[:space:]]+DONE[[:space:]]+/\1 runs, /')
   if [ "$rc" -ne 0 ] || [ -n "$crash" ]; then
-    echo "fuzz.sh: FAIL fuzz_$t (exit $rc)"
-    (grep -E 'ERROR: |FUZZ_CHECK|runtime error|SUMMARY' "$run/log" || true) | head -n 8 | sed 's/^/    /'
-    echo "    crash input: ${crash:-none saved (see $run/log)}"
-    echo "    log: $run/log"
-    failed+=("$t")
+    {
+      echo "FAIL fuzz_$t (exit $rc)"
+      (grep -E 'ERROR: |FUZZ_CHECK|runtime error|SUMMARY' "$run/log" || true) | head -n 8 | sed 's/^/    /'
+      echo "    crash input: ${crash:-none saved (see $run/log)}"
+      echo "    log: $run/log"
+    } > "$run/result"
   else
     corpus=$(find "$run/corpus" -type f | wc -l)
-    echo "fuzz.sh: ok   fuzz_$t: ${stats:-?}; corpus $seeds -> $corpus inputs"
+    echo "ok   fuzz_$t: ${stats:-?}; corpus $seeds -> $corpus inputs" > "$run/result"
   fi
+}
+
+echo "fuzz.sh: ${#targets[@]} targets, ${seconds} s each, $jobs at a time; runs in $out"
+running=0
+for t in "${targets[@]}"; do
+  if [ "$running" -ge "$jobs" ]; then
+    wait -n || true
+    running=$((running - 1))
+  fi
+  fuzz_one "$t" &
+  running=$((running + 1))
+done
+wait
+# The verdicts in the targets' order, whatever order they finished in.
+failed=()
+for t in "${targets[@]}"; do
+  result="$out/$t/result"
+  if [ -f "$result" ]; then
+    sed '1s/^/fuzz.sh: /' "$result"
+  else
+    echo "fuzz.sh: FAIL fuzz_$t: its run left no verdict (see $out/$t/)"
+  fi
+  [ -f "$result" ] && [ "$(head -c 2 "$result")" = "ok" ] || failed+=("$t")
 done
 if [ ${#failed[@]} -gt 0 ]; then
   echo "fuzz.sh: ${#failed[@]} of ${#targets[@]} targets failed: ${failed[*]}"

@@ -1,13 +1,19 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# Under the sanitizers the tests' own code (everything built in tests/) compiles at -O1, after the
-# preset's -O2, which stays on the libraries the tests run: code generation, not parsing, is what a
-# sanitized -O2 build spends its time on (measured on tests/cli/bad_input_test.cpp, 2 cores: 44 s
-# at -O2 -g, 35 s at -O2 -g1, 22 s at -O1 -g1), and CI builds this preset on a fresh machine.
-if(CDHM_SANITIZE)
-  add_compile_options(-O1)
+if(CDHM_BUILD_BENCH)
+  # Before the flags below: the benchmarks measure the preset's optimised build.
+  add_subdirectory(bench)
 endif()
+
+# The tests' own code (everything built in tests/ but the benchmarks) compiles at -O1 with line
+# tables (-g1: a failure's stack keeps file and line), after the preset's flags, which stay on the
+# libraries, the apps and cdhm-armsim the tests run: the build spends its time in code generation,
+# not parsing, and CI builds two presets on a fresh machine. Measured on 2 cores:
+# tests/cli/bad_input_test.cpp sanitized 44 s at -O2 -g, 35 s at -O2 -g1, 22 s at -O1 -g1; in the
+# default preset 21.5 s at -O2 -g, 13.7 s at -O1 -g, 10.0 s at -O1 -g1 (tests/widgets/console_test.cpp
+# 11.6, 10.1, 8.1 s).
+add_compile_options(-O1 -g1)
 
 # A test binary per source folder of the tree, linking the real libraries.
 function(cdhm_add_test name)
@@ -22,9 +28,6 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(cli)
-if(CDHM_BUILD_BENCH)
-  add_subdirectory(bench)
-endif()
 
 # What the sanitize preset's ctest leaves out (CMakePresets.json, testPresets "sanitize"), because
 # it is real-time by nature and ASan + UBSan slow every process 2-5x on 2 cores (measured,

@@ -74,5 +74,9 @@ find_program(CDHM_LUPDATE lupdate HINTS /usr/lib/qt6/bin ${QT6_INSTALL_PREFIX}/b
 if(CDHM_LUPDATE)
   add_test(NAME translations.zh_CN_complete COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/translations_check.sh ${CDHM_LUPDATE} ${PROJECT_SOURCE_DIR})
 endif()
-add_subdirectory(integration)
-add_subdirectory(soak)
+# Not built under the sanitizers: the sanitize preset's ctest leaves every test of these out (labels
+# `can` and `soak`, above), and CI builds that preset from scratch.
+if(NOT CDHM_SANITIZE)
+  add_subdirectory(integration)
+  add_subdirectory(soak)
+endif()

@@ -45,19 +45,22 @@ if(XVFB_RUN)
 endif()
 
 # The console on a CAN arm: cdhm-armsim over virtualcan (and cdhm-console --can as a process). Like
-# the integration tests: one virtualcan user at a time (RESOURCE_LOCK), both CI cores.
-find_package(Qt6 6.4 REQUIRED COMPONENTS Network)
-add_executable(console_can_test
-  console_can_test.cpp
-  console_fault_test.cpp
-  ${PROJECT_SOURCE_DIR}/tests/support/qt_test_main.cpp)
-target_link_libraries(console_can_test PRIVATE cdhm::console_ui cdhm::widgets Qt6::Network GTest::gtest Qt6::Test)
-target_include_directories(console_can_test PRIVATE ${PROJECT_SOURCE_DIR})
-target_compile_definitions(console_can_test PRIVATE CDHM_RESOURCE_DIR="${CDHM_RESOURCE_DIR}"
-                                                    CDHM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
-add_dependencies(console_can_test cdhm-console cdhm-armsim)
-gtest_discover_tests(console_can_test DISCOVERY_TIMEOUT 30
-                     PROPERTIES TIMEOUT 180 RESOURCE_LOCK cdhm_virtualcan PROCESSORS 2 LABELS can)
+# the integration tests: one virtualcan user at a time (RESOURCE_LOCK), both CI cores. Label `can`:
+# not built under the sanitizers, whose ctest leaves it out (tests/CMakeLists.txt).
+if(NOT CDHM_SANITIZE)
+  find_package(Qt6 6.4 REQUIRED COMPONENTS Network)
+  add_executable(console_can_test
+    console_can_test.cpp
+    console_fault_test.cpp
+    ${PROJECT_SOURCE_DIR}/tests/support/qt_test_main.cpp)
+  target_link_libraries(console_can_test PRIVATE cdhm::console_ui cdhm::widgets Qt6::Network GTest::gtest Qt6::Test)
+  target_include_directories(console_can_test PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(console_can_test PRIVATE CDHM_RESOURCE_DIR="${CDHM_RESOURCE_DIR}"
+                                                      CDHM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  add_dependencies(console_can_test cdhm-console cdhm-armsim)
+  gtest_discover_tests(console_can_test DISCOVERY_TIMEOUT 30
+                       PROPERTIES TIMEOUT 180 RESOURCE_LOCK cdhm_virtualcan PROCESSORS 2 LABELS can)
+endif()
 
 # The "Sensors" panel (sensor-consistency residuals) on its own, offscreen.
 add_executable(sensor_consistency_widget_test

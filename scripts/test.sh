@@ -8,7 +8,7 @@
 #                              (scripts/fuzz.sh, on copies of tests/fuzz/corpus)
 #   scripts/test.sh STAGE...   only those stages; also: tsan (the threading tests under
 #                              ThreadSanitizer, ctest -L threads), soak (scripts/soak.sh, 60 min)
-# The whole of CI takes about 27 minutes on the 2-core development machine (docs/reliability.md, "CI time").
+# The whole of CI takes about 40 minutes on the 2-core development machine (docs/reliability.md, "CI time").
 # The real-time tests (label `can`: the runs over virtualcan against cdhm-armsim in its own process
 # at 100 Hz; label `realtime`: the console's loop-timing test) run after the others, on a
 # quiet machine, and a failed one runs up to twice more (ctest --repeat until-pass:3): a shared VM

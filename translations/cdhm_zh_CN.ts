@@ -2443,6 +2443,14 @@ Motor %9 mm</source>
         <source>Straight</source>
         <translation>直线</translation>
     </message>
+    <message>
+        <source>Choose a preset…</source>
+        <translation>选择预设…</translation>
+    </message>
+    <message>
+        <source>A path needs at least 2 waypoints, the table has %1: choose a preset, load a file or add waypoints</source>
+        <translation>路径至少需要 2 个路径点，表中只有 %1 个：请选择预设、加载文件或添加路径点</translation>
+    </message>
 </context>
 <context>
     <name>main</name>

@@ -66,6 +66,8 @@ QGroupBox* TrajectoryPanel::buildPathBox() {
   auto* pg = new QGridLayout(m_path_box);
   m_preset_label = new QLabel(m_path_box);
   m_preset = new QComboBox(m_path_box);
+  // First an entry that is no preset: the combo never names a path the table does not hold.
+  m_preset->addItem(QString(), QString());
   for (const char* p : kPresets) m_preset->addItem(QString::fromLatin1(p), QString::fromLatin1(p));
   m_load = new QPushButton(m_path_box);
   m_save = new QPushButton(m_path_box);
@@ -178,6 +180,7 @@ void TrajectoryPanel::retranslate() {
   // The presets by name for the operator (their data stays the file and command-line name).
   const std::pair<const char*, QString> preset_names[] = {{"paper-like", tr("Paper-like curve")}, {"arc", tr("Arc")},
                                                           {"s-curve", tr("S-curve")}, {"helix", tr("Helix")}, {"straight", tr("Straight")}};
+  m_preset->setItemText(0, tr("Choose a preset…"));
   for (const auto& [id, text] : preset_names)
     if (const int k = m_preset->findData(QString::fromLatin1(id)); k >= 0) m_preset->setItemText(k, text);
   m_load->setText(tr("Load…"));
@@ -216,11 +219,13 @@ bool TrajectoryPanel::loadFile(const QString& file) {
     setStatus(tr("Cannot load %1: %2").arg(file, QString::fromStdString(e.what())), true);
     return false;
   }
+  m_preset->setCurrentIndex(0);  // the table holds the file's path, not a preset
   return check();
 }
 
 bool TrajectoryPanel::loadSpec(const planning::PathSpec& spec) {
   fillTable(spec);
+  m_preset->setCurrentIndex(0);
   return check();
 }
 
@@ -258,6 +263,10 @@ void TrajectoryPanel::fillTable(const planning::PathSpec& spec) {
 
 planning::PathSpec TrajectoryPanel::tableSpec(QString& error) const {
   planning::PathSpec spec;
+  if (const int rows = m_table->rowCount(); rows < 2) {
+    error = tr("A path needs at least 2 waypoints, the table has %1: choose a preset, load a file or add waypoints").arg(rows);
+    return {};
+  }
   for (int row = 0; row < m_table->rowCount(); ++row) {
     Eigen::Vector3d w;
     for (int c = 0; c < 3; ++c) {

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <QApplication>
+#include <QComboBox>
 #include <QLabel>
 #include <QTableWidget>
 #include <QTemporaryDir>
@@ -60,6 +61,26 @@ TEST(TrajectoryPanel, ItsStatusFollowsALanguageSwitch) {
   QCoreApplication::sendPostedEvents();
   QCoreApplication::processEvents();
   EXPECT_TRUE(shown->text().startsWith("Path of ")) << shown->text().toStdString();
+}
+
+// A fresh panel names no preset while its table is empty (it showed "Paper-like curve" over an
+// empty table), and checking the empty table says what to do, not a path file's field name.
+TEST(TrajectoryPanel, AFreshPanelNamesNoPresetAndCheckingItsEmptyTableSaysWhatToDo) {
+  TrajectoryPanel p(test::defaultArm());
+  const QComboBox* preset = p.findChild<QComboBox*>("pathPreset");
+  ASSERT_NE(preset, nullptr);
+  EXPECT_EQ(preset->currentText(), QString::fromUtf8("Choose a preset…"));
+  EXPECT_EQ(p.waypointCount(), 0);
+  EXPECT_FALSE(p.check());
+  EXPECT_EQ(p.statusText(), "A path needs at least 2 waypoints, the table has 0: choose a preset, load a file or add waypoints");
+  ASSERT_TRUE(p.selectPreset("arc")) << p.statusText().toStdString();
+  EXPECT_EQ(preset->currentText(), "Arc");
+  // A path from elsewhere (a file, the command line) is not the preset the combo showed.
+  QTemporaryDir dir;
+  const QString file = dir.filePath("arc.csv");
+  ASSERT_TRUE(p.saveFile(file)) << p.statusText().toStdString();
+  ASSERT_TRUE(p.loadFile(file)) << p.statusText().toStdString();
+  EXPECT_EQ(preset->currentText(), QString::fromUtf8("Choose a preset…"));
 }
 
 TEST(TrajectoryPanel, BadEntriesAndImpossiblePathsAreRefusedSayingWhere) {

@@ -12,6 +12,9 @@
 namespace cdhm::widgets {
 namespace {
 constexpr double kKeepS = 15.0;
+// A target that moved less than this from one snapshot to the next held (a step's target does not
+// move at all; a 10° sine at 30 snapshots a second moves up to 0.26° between two).
+constexpr double kHoldDeg = 0.01;
 }  // namespace
 
 StepReadoutWidget::StepReadoutWidget(const model::ArmModel& model, QWidget* parent)
@@ -40,30 +43,28 @@ QString StepReadoutWidget::cell(int row, int column) const { return m_table->ite
 
 void StepReadoutWidget::addSnapshot(const runtime::ArmSnapshot& s) {
   if (s.state != runtime::State::kRunning) return;
-  // While a path is traced the targets move every cycle: those are not steps. The data of that
-  // time is kept (a step after it is analysed from its own start).
+  // While a path is traced or the arm steered the targets move every cycle: those are not steps.
+  // The data of that time is kept (a step after it is analysed from its own start).
   using P = planning::PathPhase;
-  const bool tracing = s.path.loaded && s.path.phase != P::kIdle && s.path.phase != P::kDone &&
-                       !(s.path.phase == P::kStopped && s.path.feed_ref_m == s.feed_m);
+  const bool tracing = (s.path.loaded && s.path.phase != P::kIdle && s.path.phase != P::kDone &&
+                        !(s.path.phase == P::kStopped && s.path.feed_ref_m == s.feed_m)) ||
+                       s.steer.active;
   // Time going back: a new run (the console switched arms); the steps analysed so far stay listed.
   if (!m_t.empty() && s.t_s < m_t.back()) {
     m_t.clear();
     for (auto& d : m_desired) d.clear();
     for (auto& a : m_actual) a.clear();
     m_pending.clear();
+    m_candidates.clear();
   }
+  // Last snapshot's jumps: a step where the target held since, a motion where it moved on.
+  std::vector<Candidate> candidates;
+  candidates.swap(m_candidates);
+  for (const Candidate& c : candidates)
+    if (!tracing && std::abs(s.desired_rad[c.index] * kRadToDeg - c.value) <= kHoldDeg) startStep(c.index, c.t_start);
   for (int k = 0; k < m_arm.angles(); ++k) {
     const double d = s.desired_rad[k] * kRadToDeg;
-    // A new step on this axis: analyse the one before it first.
-    if (!tracing && !m_desired[k].empty() && std::abs(d - m_desired[k].back()) > 0.2) {
-      for (size_t p = 0; p < m_pending.size(); ++p)
-        if (m_pending[p].index == k) {
-          analyse(m_pending[p]);
-          m_pending.erase(m_pending.begin() + long(p));
-          break;
-        }
-      m_pending.push_back({k, s.t_s});
-    }
+    if (!tracing && !m_desired[k].empty() && std::abs(d - m_desired[k].back()) > 0.2) m_candidates.push_back({k, s.t_s, d});
   }
   m_t.push_back(s.t_s);
   for (int k = 0; k < m_arm.angles(); ++k) {
@@ -85,6 +86,17 @@ void StepReadoutWidget::addSnapshot(const runtime::ArmSnapshot& s) {
       ++p;
     }
   }
+}
+
+void StepReadoutWidget::startStep(int index, double t_start) {
+  // A new step on this axis: analyse the one before it first.
+  for (size_t p = 0; p < m_pending.size(); ++p)
+    if (m_pending[p].index == index) {
+      analyse(m_pending[p]);
+      m_pending.erase(m_pending.begin() + long(p));
+      break;
+    }
+  m_pending.push_back({index, t_start});
 }
 
 void StepReadoutWidget::analyse(const Pending& p) {

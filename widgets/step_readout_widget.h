@@ -32,11 +32,20 @@ class StepReadoutWidget : public QWidget {
     int index;       // angle index [α1, β1, …]
     double t_start;  // when the target changed
   };
+  struct Candidate {
+    int index;
+    double t_start;  // when the target jumped
+    double value;    // to what (°)
+  };
   void analyse(const Pending& p);
+  void startStep(int index, double t_start);
   const model::ArmModel& m_arm;
   std::deque<double> m_t;
   std::vector<std::deque<double>> m_desired, m_actual;
   std::vector<Pending> m_pending;
+  // A target that jumped at the last snapshot: a step if it holds at this one, else a motion (a
+  // sine, a ramp) whose every snapshot moves the target, and not analysed.
+  std::vector<Candidate> m_candidates;
   QTableWidget* m_table;
   static constexpr double kWaitS = 4.0;  // analyse a step this long after it (or at the next one)
 };

@@ -15,6 +15,7 @@ add_executable(widgets_test
   calibration_wizard_test.cpp
   tip_camera_test.cpp
   monitor_control_test.cpp
+  step_readout_test.cpp
   ${PROJECT_SOURCE_DIR}/tests/support/qt_test_main.cpp)
 find_package(SDL2 REQUIRED)  # the virtual gamepad of console_steer_test.cpp
 target_link_libraries(widgets_test PRIVATE cdhm::console_ui cdhm::widgets GTest::gtest Qt6::Test SDL2::SDL2)

@@ -30,6 +30,7 @@ namespace {
 constexpr int kScrubSteps = 1000;
 constexpr int kSweptShapes = 8;
 const char* const kPresets[] = {"paper-like", "arc", "s-curve", "helix", "straight"};
+constexpr double kReadoutPeriodS = 0.25;  // the tip's place and deviation, written at most 4 times a second
 
 std::vector<Eigen::Vector3d> shapeOf(const planning::TipFollowingPlan& plan) {
   std::vector<Eigen::Vector3d> pts;
@@ -369,13 +370,17 @@ void TrajectoryPanel::showSnapshot(const runtime::ArmSnapshot& s) {
     return;
   }
   m_progress->setValue(static_cast<int>(std::lround(p.progress * 1000.0)));
-  m_arc->setText(tr("Tip at %1 mm along the path, feed %2 mm")
-                     .arg(p.tip_s_m * 1000.0, 0, 'f', 0)
-                     .arg(p.feed_ref_m * 1000.0, 0, 'f', 0));
-  m_deviation->setText(tr("Deviation: tip %1 mm, worst joint centre %2 mm (joint %3)")
-                           .arg(p.tip_error_m * 1000.0, 0, 'f', 1)
-                           .arg(p.max_center_error_m * 1000.0, 0, 'f', 1)
-                           .arg(p.worst_joint));
+  if (s.t_s - m_readout_t_s >= kReadoutPeriodS || s.t_s < m_readout_t_s || p.phase != m_phase) {
+    m_readout_t_s = s.t_s;
+    // Whole millimetres: + 0.0 writes a tip just behind the path's start as 0, not -0.
+    m_arc->setText(tr("Tip at %1 mm along the path, feed %2 mm")
+                       .arg(std::round(p.tip_s_m * 1000.0) + 0.0, 0, 'f', 0)
+                       .arg(std::round(p.feed_ref_m * 1000.0) + 0.0, 0, 'f', 0));
+    m_deviation->setText(tr("Deviation: tip %1 mm, worst joint centre %2 mm (joint %3)")
+                             .arg(p.tip_error_m * 1000.0, 0, 'f', 1)
+                             .arg(p.max_center_error_m * 1000.0, 0, 'f', 1)
+                             .arg(p.worst_joint));
+  }
   if (p.refusals != m_refusals_seen) {
     m_refusals_seen = p.refusals;
     setStatus(tr("Start refused: %1").arg(QString::fromUtf8(p.refusal.data())), true);

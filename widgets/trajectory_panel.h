@@ -119,6 +119,9 @@ class TrajectoryPanel : public QWidget {
   Eigen::VectorXd m_first_pose;
   ArmScene::PathOverlay m_overlay;
   std::uint32_t m_refusals_seen = 0;
+  // When the tip's place and deviation were last written (snapshot time): at most 4 times a second,
+  // the deviation's sensor noise (mm at the tip) relaid the panel at every snapshot.
+  double m_readout_t_s = -1e9;
   bool m_status_error = false;
   std::function<QString()> m_status_text;  // empty: nothing checked yet
   planning::PathPhase m_phase = planning::PathPhase::kIdle;

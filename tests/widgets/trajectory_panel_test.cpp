@@ -153,5 +153,40 @@ TEST(TrajectoryPanel, ShowsProgressDeviationAndWhyAStartWasRefused) {
   EXPECT_TRUE(p.statusText().contains("Start refused: joint 3")) << p.statusText().toStdString();
 }
 
+// Holding still, the deviation from the path changes at every snapshot with the sensors' noise
+// (1 to 5 mm at the tip, measured in the console E-stopped); the panel writes it at most 4 times a
+// second instead of relaying itself 30 times, and a tip just behind the start reads 0 mm, not -0.
+TEST(TrajectoryPanel, TheTipsPlaceAndDeviationAreWrittenAtMostFourTimesASecond) {
+  const model::ArmModel& arm = test::defaultArm();
+  TrajectoryPanel p(arm);
+  ASSERT_TRUE(p.selectPreset("paper-like"));
+  runtime::ArmSnapshot s(arm);
+  s.path.loaded = true;
+  s.path.phase = planning::PathPhase::kIdle;
+  s.path.tip_s_m = -0.0003;
+  s.path.worst_joint = 12;
+  int writes = 0;
+  QString shown;
+  for (int n = 0; n < 60; ++n) {  // 2 s of snapshots at 30 Hz
+    s.t_s = 10.0 + n / 30.0;
+    s.path.tip_error_m = 0.001 + 0.0001 * (n % 7);
+    p.showSnapshot(s);
+    if (p.deviationText() != shown) ++writes, shown = p.deviationText();
+  }
+  EXPECT_GE(writes, 7);
+  EXPECT_LE(writes, 9);
+  const QLabel* arc = nullptr;
+  for (const QLabel* l : p.findChildren<QLabel*>())
+    if (l->text().startsWith("Tip at ")) arc = l;
+  ASSERT_NE(arc, nullptr);
+  EXPECT_EQ(arc->text(), "Tip at 0 mm along the path, feed 0 mm");
+  // A change of phase is written at once.
+  s.t_s += 0.01;
+  s.path.phase = planning::PathPhase::kFeedingIn;
+  s.path.tip_error_m = 0.0042;
+  p.showSnapshot(s);
+  EXPECT_TRUE(p.deviationText().contains("tip 4.2 mm")) << p.deviationText().toStdString();
+}
+
 }  // namespace
 }  // namespace cdhm::widgets

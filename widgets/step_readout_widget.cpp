@@ -31,6 +31,7 @@ StepReadoutWidget::StepReadoutWidget(const model::ArmModel& model, QWidget* pare
 
 void StepReadoutWidget::retranslate() {
   m_table->setHorizontalHeaderLabels({tr("Joint"), tr("Axis"), tr("Target (°)"), tr("Settling (s)"), tr("Overshoot (°)"), tr("Steady error (°)")});
+  for (int row = 0; row < m_table->rowCount(); ++row) fillRow(row);  // the rows in the new language too
 }
 
 void StepReadoutWidget::changeEvent(QEvent* e) {
@@ -110,16 +111,22 @@ void StepReadoutWidget::analyse(const Pending& p) {
   }
   const auto steps = control::analyseSteps(t, d, a, 0.2, 0.5);
   if (steps.empty()) return;
-  const control::StepFigures& f = steps.front();
+  m_rows.push_front({p.index, steps.front()});
+  if (m_rows.size() > kRowsShown) m_rows.pop_back();
   m_table->insertRow(0);
-  const QStringList values = {QString::number(p.index / 2 + 1),
-                              p.index % 2 ? tr("β") : tr("α"),
+  fillRow(0);
+  while (m_table->rowCount() > int(kRowsShown)) m_table->removeRow(m_table->rowCount() - 1);
+}
+
+void StepReadoutWidget::fillRow(int row) {
+  const auto& [index, f] = m_rows[static_cast<std::size_t>(row)];
+  const QStringList values = {QString::number(index / 2 + 1),
+                              index % 2 ? tr("β") : tr("α"),
                               QString::number(f.target, 'f', 2),
                               f.settling_time_s ? QString::number(*f.settling_time_s, 'f', 2) : tr("not settled"),
                               QString::number(f.overshoot, 'f', 2),
                               QString::number(f.steady_error, 'f', 3)};
-  for (int c = 0; c < values.size(); ++c) m_table->setItem(0, c, new QTableWidgetItem(values[c]));
-  while (m_table->rowCount() > 50) m_table->removeRow(m_table->rowCount() - 1);
+  for (int c = 0; c < values.size(); ++c) m_table->setItem(row, c, new QTableWidgetItem(values[c]));
 }
 
 }  // namespace cdhm::widgets

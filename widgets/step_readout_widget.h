@@ -6,6 +6,7 @@
 #include <deque>
 #include <vector>
 
+#include "core/control/step_analysis.h"
 #include "core/runtime/arm_snapshot.h"
 
 class QTableWidget;
@@ -39,6 +40,7 @@ class StepReadoutWidget : public QWidget {
   };
   void analyse(const Pending& p);
   void startStep(int index, double t_start);
+  void fillRow(int row);
   const model::ArmModel& m_arm;
   std::deque<double> m_t;
   std::vector<std::deque<double>> m_desired, m_actual;
@@ -46,6 +48,9 @@ class StepReadoutWidget : public QWidget {
   // A target that jumped at the last snapshot: a step if it holds at this one, else a motion (a
   // sine, a ramp) whose every snapshot moves the target, and not analysed.
   std::vector<Candidate> m_candidates;
+  // What the table shows, newest first (written again on a language switch).
+  std::deque<std::pair<int, control::StepFigures>> m_rows;
+  static constexpr std::size_t kRowsShown = 50;
   QTableWidget* m_table;
   static constexpr double kWaitS = 4.0;  // analyse a step this long after it (or at the next one)
 };

@@ -6,6 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <QApplication>
+#include <QTranslator>
+
 #include <cmath>
 #include <numbers>
 
@@ -18,9 +21,9 @@ constexpr double kDeg = std::numbers::pi / 180;
 constexpr double kSnapshotS = 1.0 / 30;  // the console's snapshot rate
 
 // Feeds `seconds` of snapshots: α1's target from `target_deg(t)`, the measured angle a first-order
-// lag of it (time constant 0.15 s), every other axis at 0.
+// lag of it (time constant `tau_s`), every other axis at 0.
 template <typename Target>
-void feed(StepReadoutWidget& w, double seconds, Target target_deg, bool steering = false) {
+void feed(StepReadoutWidget& w, double seconds, Target target_deg, bool steering = false, double tau_s = 0.15) {
   const int n = test::defaultArm().angles();
   runtime::ArmSnapshot s;
   s.state = runtime::State::kRunning;
@@ -30,7 +33,7 @@ void feed(StepReadoutWidget& w, double seconds, Target target_deg, bool steering
   double actual = 0;
   for (double t = 0; t < seconds; t += kSnapshotS) {
     const double d = target_deg(t);
-    actual += (d - actual) * (1 - std::exp(-kSnapshotS / 0.15));
+    actual += (d - actual) * (1 - std::exp(-kSnapshotS / tau_s));
     s.t_s = t;
     s.desired_rad[0] = d * kDeg;
     s.angles_rad[0] = actual * kDeg;
@@ -71,6 +74,24 @@ TEST(StepReadout, TargetsThatJumpWhileSteeringAreNoSteps) {
   StepReadoutWidget w(test::defaultArm());
   feed(w, 10.0, [](double t) { return std::floor(t) * 1.0; }, /*steering=*/true);
   EXPECT_EQ(w.rowCount(), 0);
+}
+
+// The rows already shown are written again in the new language on a live switch.
+TEST(StepReadout, ItsRowsFollowALanguageSwitch) {
+  StepReadoutWidget w(test::defaultArm());
+  feed(w, 6.0, [](double t) { return t < 1.0 ? 0.0 : 10.0; }, false, /*tau_s=*/5.0);  // too slow to settle in 4 s
+  ASSERT_EQ(w.rowCount(), 1);
+  EXPECT_EQ(w.cell(0, 3), "not settled");
+  QTranslator zh;
+  ASSERT_TRUE(zh.load(":/i18n/cdhm_zh_CN.qm"));
+  QApplication::installTranslator(&zh);
+  QCoreApplication::sendPostedEvents();
+  QCoreApplication::processEvents();
+  EXPECT_EQ(w.cell(0, 3), QString::fromUtf8("未稳定"));
+  QApplication::removeTranslator(&zh);
+  QCoreApplication::sendPostedEvents();
+  QCoreApplication::processEvents();
+  EXPECT_EQ(w.cell(0, 3), "not settled");
 }
 
 }  // namespace

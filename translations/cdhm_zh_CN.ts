@@ -1387,6 +1387,10 @@ Motor %9 mm</source>
         <source>Puller–follower with feedforward (default)</source>
         <translation>带前馈的主从控制（默认）</translation>
     </message>
+    <message>
+        <source>%1: %2 refused, the range is %3</source>
+        <translation>%1：%2 被拒绝，范围为 %3</translation>
+    </message>
 </context>
 <context>
     <name>cdhm::widgets::JointTargetPanel</name>

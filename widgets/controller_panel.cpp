@@ -2,19 +2,22 @@
 
 #include <QComboBox>
 #include <QEvent>
-#include <QDoubleSpinBox>
 #include <QFormLayout>
 #include <QLabel>
 #include <QPushButton>
 
 #include "core/io/arm_file.h"
 #include "core/model/units.h"
+#include "widgets/bounded_spin_box.h"
 
 namespace cdhm::widgets {
 namespace {
 
-QDoubleSpinBox* spin(double lo, double hi, int decimals, const QString& suffix) {
-  auto* s = new QDoubleSpinBox;
+// Typed entries beyond the range are refused visibly and the box keeps its value, never turned
+// into another number (a plain QDoubleSpinBox made "500" mm/s into 5 and "-1" 1/s into 1, and
+// Apply sent those).
+BoundedSpinBox* spin(double lo, double hi, int decimals, const QString& suffix) {
+  auto* s = new BoundedSpinBox;
   s->setRange(lo, hi);
   s->setDecimals(decimals);
   s->setSuffix(suffix);
@@ -34,6 +37,12 @@ ControllerPanel::ControllerPanel(const model::ArmModel& model, QWidget* parent) 
   m_speed = spin(0.1, model.motors.max_speed_m_s * 1000, 2, QString());
   m_rate = new QLabel;
   m_status = new QLabel;
+  m_status->setObjectName("controllerStatus");
+  for (BoundedSpinBox* box : boxes())
+    connect(box, &BoundedSpinBox::entryRefused, this, [this, box](const QString& entry) {
+      m_status->setText(tr("%1: %2 refused, the range is %3").arg(labelOf(box), entry, box->rangeText()));
+      emit message(m_status->text());
+    });
   m_status->setWordWrap(true);
   auto* apply_btn = m_apply = new QPushButton;
   apply_btn->setObjectName("applyController");
@@ -70,6 +79,7 @@ void ControllerPanel::retranslate() {
   m_dz_beta->setSuffix(tr(" °"));
   m_eps_d->setSuffix(tr(" mm"));
   m_speed->setSuffix(tr(" mm/s"));
+  for (BoundedSpinBox* box : boxes()) box->setDescription(labelOf(box));
   m_rate->setText(tr("%1 Hz (set at connection)").arg(m_arm.controller.rate_hz));
   m_apply->setText(tr("Apply"));
 }
@@ -106,6 +116,13 @@ model::ControllerParams ControllerPanel::edited(QString* error) const {
                               : tr("%1: %2").arg(QString::fromStdString(problems[0].field), QString::fromStdString(problems[0].reason));
   }
   return p;
+}
+
+std::array<BoundedSpinBox*, 6> ControllerPanel::boxes() const { return {m_k_theta, m_k_eps, m_dz_alpha, m_dz_beta, m_eps_d, m_speed}; }
+
+QString ControllerPanel::labelOf(QWidget* field) const {
+  const auto* label = qobject_cast<QLabel*>(m_form->labelForField(field));
+  return label ? label->text() : QString();
 }
 
 void ControllerPanel::apply() {

@@ -4,16 +4,18 @@
 // Values are checked with the same validation as the arm file before anything is sent.
 
 #include <QWidget>
+#include <array>
 
 #include "core/model/arm_model.h"
 
 class QComboBox;
-class QDoubleSpinBox;
 class QLabel;
 class QFormLayout;
 class QPushButton;
 
 namespace cdhm::widgets {
+
+class BoundedSpinBox;
 
 class ControllerPanel : public QWidget {
   Q_OBJECT
@@ -39,7 +41,9 @@ class ControllerPanel : public QWidget {
   QFormLayout* m_form;
   QPushButton* m_apply;
   QComboBox* m_type;
-  QDoubleSpinBox *m_k_theta, *m_k_eps, *m_dz_alpha, *m_dz_beta, *m_eps_d, *m_speed;
+  BoundedSpinBox *m_k_theta, *m_k_eps, *m_dz_alpha, *m_dz_beta, *m_eps_d, *m_speed;
+  std::array<BoundedSpinBox*, 6> boxes() const;
+  QString labelOf(QWidget* field) const;  // the form's label of a field, as shown
   QLabel *m_rate, *m_status;
 };
 

@@ -24,4 +24,17 @@ inline QStringList formLabels(const QWidget* root) {
   return out;
 }
 
+/// The field of the form row labelled `label` under `root`, or null: what an operator finds by its
+/// label.
+inline QWidget* formField(const QWidget* root, const QString& label) {
+  for (const QFormLayout* form : root->findChildren<QFormLayout*>())
+    for (int row = 0; row < form->rowCount(); ++row) {
+      const QLayoutItem* l = form->itemAt(row, QFormLayout::LabelRole);
+      const auto* text = l ? qobject_cast<const QLabel*>(l->widget()) : nullptr;
+      const QLayoutItem* field = form->itemAt(row, QFormLayout::FieldRole);
+      if (text && field && text->text() == label) return field->widget();
+    }
+  return nullptr;
+}
+
 }  // namespace cdhm::test

@@ -199,6 +199,40 @@ TEST(ControllerPanel, RefusesInvalidParametersAndSendsValidOnes) {
   EXPECT_TRUE(error.isEmpty()) << error.toStdString();
 }
 
+// What the operator types beyond a range is refused where it was typed and the box keeps its
+// value: a plain spin box made "500" mm/s into 5 and "-1" 1/s into 1, and Apply sent those.
+TEST(ControllerPanel, TypedEntriesBeyondTheRangeAreRefusedNeverChangedIntoAnotherNumber) {
+  const auto& arm = test::defaultArm();
+  ControllerPanel p(arm);
+  p.show();
+  QApplication::setActiveWindow(&p);
+  QSignalSpy params(&p, &ControllerPanel::paramsRequested), messages(&p, &ControllerPanel::message);
+  auto* speed = qobject_cast<BoundedSpinBox*>(test::formField(&p, "Cable speed limit"));
+  auto* gain = qobject_cast<BoundedSpinBox*>(test::formField(&p, "k_θ (angle gain)"));
+  ASSERT_TRUE(speed && gain);
+  const double speed_before = speed->value(), gain_before = gain->value();
+  EXPECT_TRUE(typeInto(speed, "500").startsWith("500"));
+  EXPECT_EQ(speed->value(), speed_before);
+  EXPECT_TRUE(speed->marked());
+  ASSERT_EQ(messages.count(), 1);
+  const QString refusal = messages.takeFirst().at(0).toString();
+  EXPECT_TRUE(refusal.startsWith("Cable speed limit: 500 refused, the range is 0.10")) << refusal.toStdString();
+  EXPECT_TRUE(typeInto(gain, "-1").startsWith("-1"));
+  EXPECT_EQ(gain->value(), gain_before);
+  EXPECT_TRUE(gain->marked());
+  QTest::mouseClick(p.findChild<QPushButton*>("applyController"), Qt::LeftButton);
+  ASSERT_EQ(params.count(), 1);
+  auto sent = params.takeFirst().at(0).value<model::ControllerParams>();
+  EXPECT_DOUBLE_EQ(sent.max_speed_m_s, speed_before / 1000) << "the value the box kept, not 5 nor 500 mm/s";
+  EXPECT_DOUBLE_EQ(sent.k_theta_per_s, gain_before) << "not 1 nor -1";
+  typeInto(speed, "8");
+  EXPECT_FALSE(speed->marked());
+  QTest::mouseClick(p.findChild<QPushButton*>("applyController"), Qt::LeftButton);
+  ASSERT_EQ(params.count(), 1);
+  sent = params.takeFirst().at(0).value<model::ControllerParams>();
+  EXPECT_DOUBLE_EQ(sent.max_speed_m_s, 0.008);
+}
+
 TEST(OperationPanel, ButtonsFollowTheStateAndTheBannerNamesTheFault) {
   const auto& arm = test::defaultArm();
   OperationPanel p;

@@ -2455,6 +2455,10 @@ Motor %9 mm</source>
         <source>A path needs at least 2 waypoints, the table has %1: choose a preset, load a file or add waypoints</source>
         <translation>路径至少需要 2 个路径点，表中只有 %1 个：请选择预设、加载文件或添加路径点</translation>
     </message>
+    <message>
+        <source>Feed speed: %1 refused, the range is %2</source>
+        <translation>进给速度：%1 被拒绝，范围为 %2</translation>
+    </message>
 </context>
 <context>
     <name>main</name>

@@ -22,11 +22,11 @@
 #include "core/calibration/arm_calibration.h"
 #include "core/calibration/collection.h"
 #include "core/model/arm_model.h"
+#include "widgets/bounded_spin_box.h"
 
 class QCheckBox;
 class QChart;
 class QChartView;
-class QDoubleSpinBox;
 class QFormLayout;
 class QLabel;
 class QLineEdit;
@@ -160,7 +160,7 @@ class CalibrationWizard : public QDialog {
   QPushButton *m_collect, *m_cancel, *m_browse_pairs, *m_load;
   QLineEdit* m_pairs_path;
   QProgressBar* m_progress;
-  QDoubleSpinBox* m_max_residual;
+  BoundedSpinBox* m_max_residual;
   // Page 2
   QLabel *m_summary, *m_problem, *m_blocked, *m_rejected_label;
   QListWidget* m_list;

@@ -8,7 +8,6 @@
 #include <QChartView>
 #include <QCheckBox>
 #include <QDir>
-#include <QDoubleSpinBox>
 #include <QElapsedTimer>
 #include <QEvent>
 #include <QFileDialog>
@@ -81,7 +80,7 @@ QWidget* CalibrationWizard::buildSourcePage() {
   m_load = new QPushButton;
   m_load->setObjectName("load");
   m_threshold_label = new QLabel;
-  m_max_residual = new QDoubleSpinBox;
+  m_max_residual = new BoundedSpinBox;  // an entry beyond the range is refused, not changed
   m_max_residual->setObjectName("maxResidualDeg");
   m_max_residual->setDecimals(3);
   m_max_residual->setRange(0.001, 10.0);

@@ -2,7 +2,6 @@
 
 #include <QCheckBox>
 #include <QComboBox>
-#include <QDoubleSpinBox>
 #include <QEvent>
 #include <QFormLayout>
 #include <QHBoxLayout>
@@ -11,6 +10,8 @@
 #include <QPushButton>
 #include <QRegularExpression>
 #include <QVBoxLayout>
+
+#include "widgets/bounded_spin_box.h"
 
 namespace cdhm::widgets {
 namespace {
@@ -35,7 +36,7 @@ ConnectionDialog::ConnectionDialog(const QStringList& bus_names, const QStringLi
   for (const QString& p : orderedPlugins(plugins)) m_plugin->addItem(p, p);
   m_interfaces = new QLineEdit;
   m_interfaces->setObjectName("interfaces");
-  m_timeout = new QDoubleSpinBox;
+  m_timeout = new BoundedSpinBox;  // an entry beyond the range is refused, not changed
   m_timeout->setObjectName("connectTimeout");
   m_timeout->setRange(0.1, 60);
   m_timeout->setDecimals(1);

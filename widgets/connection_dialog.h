@@ -10,7 +10,6 @@
 #include <QStringList>
 
 class QComboBox;
-class QDoubleSpinBox;
 class QFormLayout;
 class QLabel;
 class QCheckBox;
@@ -18,6 +17,8 @@ class QLineEdit;
 class QPushButton;
 
 namespace cdhm::widgets {
+
+class BoundedSpinBox;
 
 class ConnectionDialog : public QDialog {
   Q_OBJECT
@@ -76,7 +77,7 @@ class ConnectionDialog : public QDialog {
   QFormLayout* m_form;
   QComboBox* m_plugin;
   QLineEdit* m_interfaces;
-  QDoubleSpinBox* m_timeout;
+  BoundedSpinBox* m_timeout;
   QLineEdit* m_log;
   QCheckBox* m_home_feed;
   QLabel *m_hint, *m_arm, *m_status;

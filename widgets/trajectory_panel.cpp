@@ -5,7 +5,6 @@
 
 #include <QComboBox>
 #include <QEvent>
-#include <QDoubleSpinBox>
 #include <QFileDialog>
 #include <QGridLayout>
 #include <QGroupBox>
@@ -23,6 +22,7 @@
 #include "core/planning/path_csv.h"
 #include "core/planning/path_presets.h"
 #include "core/planning/tip_following_planner.h"
+#include "widgets/bounded_spin_box.h"
 
 namespace cdhm::widgets {
 namespace {
@@ -102,11 +102,15 @@ QGroupBox* TrajectoryPanel::buildRunBox() {
   m_run_box = new QGroupBox(this);
   auto* rg = new QGridLayout(m_run_box);
   m_speed_label = new QLabel(m_run_box);
-  m_speed = new QDoubleSpinBox(m_run_box);
+  m_speed = new BoundedSpinBox(m_run_box);  // an entry beyond the feed's speed is refused, not changed
+  m_speed->setObjectName("pathFeedSpeed");
   m_speed->setRange(1.0, model.feed.max_speed_m_s * 1000.0);
   m_speed->setDecimals(1);
   m_speed->setValue(std::min(20.0, model.feed.max_speed_m_s * 1000.0));
   m_speed->setSuffix(QStringLiteral(" mm/s"));
+  connect(m_speed, &BoundedSpinBox::entryRefused, this, [this](const QString& entry) {
+    setStatus(tr("Feed speed: %1 refused, the range is %2").arg(entry, m_speed->rangeText()), true);
+  });
   rg->addWidget(m_speed_label, 0, 0);
   rg->addWidget(m_speed, 0, 1);
   m_to_start = new QPushButton(m_run_box);

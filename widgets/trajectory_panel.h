@@ -19,7 +19,6 @@
 #include "widgets/arm_scene.h"
 
 class QComboBox;
-class QDoubleSpinBox;
 class QLabel;
 class QProgressBar;
 class QPushButton;
@@ -28,6 +27,8 @@ class QTableWidget;
 class QGroupBox;
 
 namespace cdhm::widgets {
+
+class BoundedSpinBox;
 
 class TrajectoryPanel : public QWidget {
   Q_OBJECT
@@ -106,7 +107,7 @@ class TrajectoryPanel : public QWidget {
   QComboBox* m_preset = nullptr;
   QPushButton *m_load = nullptr, *m_save = nullptr, *m_add = nullptr, *m_remove = nullptr, *m_check = nullptr;
   QTableWidget* m_table = nullptr;
-  QDoubleSpinBox* m_speed = nullptr;
+  BoundedSpinBox* m_speed = nullptr;
   QSlider* m_scrub = nullptr;
   QPushButton *m_to_start = nullptr, *m_start = nullptr, *m_pause = nullptr, *m_reverse = nullptr, *m_stop = nullptr;
   QProgressBar* m_progress = nullptr;

@@ -10,10 +10,12 @@
 #include <QLabel>
 #include <QTableWidget>
 #include <QTemporaryDir>
+#include <QTest>
 #include <QTranslator>
 
 #include "core/io/arm_file.h"
 #include "tests/support/test_arm.h"
+#include "widgets/bounded_spin_box.h"
 
 namespace cdhm::widgets {
 namespace {
@@ -81,6 +83,25 @@ TEST(TrajectoryPanel, AFreshPanelNamesNoPresetAndCheckingItsEmptyTableSaysWhatTo
   ASSERT_TRUE(p.saveFile(file)) << p.statusText().toStdString();
   ASSERT_TRUE(p.loadFile(file)) << p.statusText().toStdString();
   EXPECT_EQ(preset->currentText(), QString::fromUtf8("Choose a preset…"));
+}
+
+// A feed speed typed beyond the feed's limit is refused and said, the box keeps its value (a
+// plain spin box made "500" into 50).
+TEST(TrajectoryPanel, AFeedSpeedBeyondTheLimitIsRefusedNotChanged) {
+  TrajectoryPanel p(test::defaultArm());
+  p.show();
+  QApplication::setActiveWindow(&p);
+  auto* speed = p.findChild<BoundedSpinBox*>("pathFeedSpeed");
+  ASSERT_NE(speed, nullptr);
+  const double before = speed->value();
+  speed->setFocus();
+  speed->selectAll();
+  QTest::keyClicks(speed, "500");
+  QTest::keyClick(speed, Qt::Key_Return);
+  EXPECT_EQ(speed->value(), before);
+  EXPECT_DOUBLE_EQ(p.feedSpeed(), before / 1000);
+  EXPECT_TRUE(speed->marked());
+  EXPECT_TRUE(p.statusText().startsWith("Feed speed: 500 refused, the range is 1.0")) << p.statusText().toStdString();
 }
 
 TEST(TrajectoryPanel, BadEntriesAndImpossiblePathsAreRefusedSayingWhere) {

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
+
 #include <QAction>
 #include <QCheckBox>
 #include <QDialog>
@@ -17,11 +19,11 @@
 #include <QSpinBox>
 #include <QTemporaryDir>
 #include <QTimer>
-#include <QTranslator>
 #include <functional>
 
 #include "app/console/monitor_control.h"
 #include "core/sim/simulated_arm_factory.h"
+#include "language.h"
 #include "tests/support/console_window.h"
 #include "tests/support/test_arm.h"
 #include "widgets/event_log_widget.h"
@@ -48,14 +50,17 @@ void answerDialog(const std::function<void(QDialog&)>& fill) {
   });
 }
 
+// A token file (or any small file) with `text`; false where it cannot be written.
+bool writeFile(const QString& path, const char* text) {
+  QFile f(path);
+  return f.open(QIODevice::WriteOnly) && f.write(text) == qint64(std::strlen(text));
+}
+
 TEST(ConsoleMonitor, TheDialogStartsRemembersAndStopsTheMonitor) {
   test::ConsoleWindow c(test::defaultArm(), sim::simulatedArmFactory());
   MonitorControl control(c.session, c.window);
   QTemporaryDir dir;
-  QFile token(dir.filePath("token"));
-  ASSERT_TRUE(token.open(QIODevice::WriteOnly));
-  token.write("a-token-for-the-dialog\n");
-  token.close();
+  ASSERT_TRUE(writeFile(dir.filePath("token"), "a-token-for-the-dialog\n"));
   answerDialog([&](QDialog& d) {
     d.findChild<QCheckBox*>("serve")->setChecked(true);
     d.findChild<QSpinBox*>("port")->setValue(0);
@@ -77,10 +82,7 @@ TEST(ConsoleMonitor, TheDialogStartsRemembersAndStopsTheMonitor) {
   EXPECT_EQ(control.monitor(), nullptr);
   EXPECT_FALSE(label->isVisible());
   // A short token: said, nothing serves.
-  QFile bad(dir.filePath("bad"));
-  ASSERT_TRUE(bad.open(QIODevice::WriteOnly));
-  bad.write("short\n");
-  bad.close();
+  ASSERT_TRUE(writeFile(dir.filePath("bad"), "short\n"));
   answerDialog([&](QDialog& d) {
     d.findChild<QCheckBox*>("serve")->setChecked(true);
     d.findChild<QLineEdit*>("tokenFile")->setText(dir.filePath("bad"));
@@ -96,10 +98,7 @@ TEST(ConsoleMonitor, ItsActionAndStatusFollowALanguageSwitch) {
   test::ConsoleWindow c(test::defaultArm(), sim::simulatedArmFactory());
   MonitorControl control(c.session, c.window);
   QTemporaryDir dir;
-  QFile token(dir.filePath("token"));
-  ASSERT_TRUE(token.open(QIODevice::WriteOnly));
-  token.write("a-token-for-the-dialog\n");
-  token.close();
+  ASSERT_TRUE(writeFile(dir.filePath("token"), "a-token-for-the-dialog\n"));
   monitor::MonitorOptions o;
   o.port = 0;
   QString error;
@@ -109,16 +108,13 @@ TEST(ConsoleMonitor, ItsActionAndStatusFollowALanguageSwitch) {
   auto* label = c.window.findChild<QLabel*>("monitorWatchers");
   ASSERT_TRUE(action && label);
   EXPECT_EQ(action->text(), "Live &monitor…");
-  QTranslator zh;
-  ASSERT_TRUE(zh.load(":/i18n/cdhm_zh_CN.qm"));
-  QApplication::installTranslator(&zh);  // posts LanguageChange, delivered to every window
-  QCoreApplication::sendPostedEvents();
-  QCoreApplication::processEvents();
+  console::Language language;  // what View → Language sets
+  ASSERT_TRUE(language.set("zh_CN"));
+  QApplication::processEvents();
   EXPECT_EQ(action->text(), QString("实时&监视器…"));
   EXPECT_TRUE(label->text().contains("无人观看")) << label->text().toStdString();
-  QApplication::removeTranslator(&zh);
-  QCoreApplication::sendPostedEvents();
-  QCoreApplication::processEvents();
+  ASSERT_TRUE(language.set("en"));
+  QApplication::processEvents();
   EXPECT_EQ(action->text(), "Live &monitor…");
   EXPECT_TRUE(label->text().contains("nobody watching")) << label->text().toStdString();
 }

@@ -10,9 +10,9 @@
 #include <QPushButton>
 #include <QSignalSpy>
 #include <QTest>
-#include <QTranslator>
 #include <numbers>
 
+#include "language.h"
 #include "tests/support/form_labels.h"
 #include "tests/support/test_arm.h"
 #include "widgets/controller_panel.h"
@@ -84,11 +84,6 @@ TEST(JointTargetPanel, TypedEntriesBeyondTheRangeAreRefusedVisiblyNeverChangedIn
 
 // A live switch of language (View → Language) rewrites the panel's last note in the new one: it
 // is kept as how to write it, not as the text it was first written in.
-void switchLanguage(QTranslator* to) {
-  if (to) QApplication::installTranslator(to);  // posts LanguageChange to every top-level widget
-  QCoreApplication::sendPostedEvents();
-  QCoreApplication::processEvents();
-}
 
 TEST(JointTargetPanel, ItsLastNoteFollowsALanguageSwitch) {
   JointTargetPanel p(test::defaultArm());
@@ -96,12 +91,12 @@ TEST(JointTargetPanel, ItsLastNoteFollowsALanguageSwitch) {
   const QLabel* shown = p.findChild<QLabel*>("targetStatus");  // what the operator reads
   ASSERT_NE(shown, nullptr);
   EXPECT_TRUE(shown->text().contains("J1 α: 30 refused, the range is")) << shown->text().toStdString();
-  QTranslator zh;
-  ASSERT_TRUE(zh.load(":/i18n/cdhm_zh_CN.qm"));
-  switchLanguage(&zh);
+  console::Language language;  // what View → Language sets
+  ASSERT_TRUE(language.set("zh_CN"));
+  QApplication::processEvents();
   EXPECT_TRUE(shown->text().contains(QString::fromUtf8("J1 α：30 被拒绝，范围为"))) << shown->text().toStdString();
-  QApplication::removeTranslator(&zh);
-  switchLanguage(nullptr);
+  ASSERT_TRUE(language.set("en"));
+  QApplication::processEvents();
   EXPECT_TRUE(shown->text().contains("J1 α: 30 refused, the range is")) << shown->text().toStdString();
 }
 

@@ -7,11 +7,11 @@
 #include <gtest/gtest.h>
 
 #include <QApplication>
-#include <QTranslator>
 
 #include <cmath>
 #include <numbers>
 
+#include "language.h"
 #include "tests/support/test_arm.h"
 
 namespace cdhm::widgets {
@@ -82,15 +82,12 @@ TEST(StepReadout, ItsRowsFollowALanguageSwitch) {
   feed(w, 6.0, [](double t) { return t < 1.0 ? 0.0 : 10.0; }, false, /*tau_s=*/5.0);  // too slow to settle in 4 s
   ASSERT_EQ(w.rowCount(), 1);
   EXPECT_EQ(w.cell(0, 3), "not settled");
-  QTranslator zh;
-  ASSERT_TRUE(zh.load(":/i18n/cdhm_zh_CN.qm"));
-  QApplication::installTranslator(&zh);
-  QCoreApplication::sendPostedEvents();
-  QCoreApplication::processEvents();
+  console::Language language;  // what View → Language sets
+  ASSERT_TRUE(language.set("zh_CN"));
+  QApplication::processEvents();
   EXPECT_EQ(w.cell(0, 3), QString::fromUtf8("未稳定"));
-  QApplication::removeTranslator(&zh);
-  QCoreApplication::sendPostedEvents();
-  QCoreApplication::processEvents();
+  ASSERT_TRUE(language.set("en"));
+  QApplication::processEvents();
   EXPECT_EQ(w.cell(0, 3), "not settled");
 }
 

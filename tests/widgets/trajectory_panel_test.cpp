@@ -11,9 +11,9 @@
 #include <QTableWidget>
 #include <QTemporaryDir>
 #include <QTest>
-#include <QTranslator>
 
 #include "core/io/arm_file.h"
+#include "language.h"
 #include "tests/support/test_arm.h"
 #include "widgets/bounded_spin_box.h"
 
@@ -53,15 +53,12 @@ TEST(TrajectoryPanel, ItsStatusFollowsALanguageSwitch) {
   const QLabel* shown = p.findChild<QLabel*>("pathStatus");
   ASSERT_NE(shown, nullptr);
   EXPECT_TRUE(shown->text().startsWith("Path of ")) << shown->text().toStdString();
-  QTranslator zh;
-  ASSERT_TRUE(zh.load(":/i18n/cdhm_zh_CN.qm"));
-  QApplication::installTranslator(&zh);  // posts LanguageChange to every top-level widget
-  QCoreApplication::sendPostedEvents();
-  QCoreApplication::processEvents();
+  console::Language language;  // what View → Language sets
+  ASSERT_TRUE(language.set("zh_CN"));
+  QApplication::processEvents();
   EXPECT_TRUE(shown->text().startsWith(QString::fromUtf8("已检查长度"))) << shown->text().toStdString();
-  QApplication::removeTranslator(&zh);
-  QCoreApplication::sendPostedEvents();
-  QCoreApplication::processEvents();
+  ASSERT_TRUE(language.set("en"));
+  QApplication::processEvents();
   EXPECT_TRUE(shown->text().startsWith("Path of ")) << shown->text().toStdString();
 }
 

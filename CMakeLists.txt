@@ -89,5 +89,5 @@ endif()
 # The libraries' link closures, for the layering test (cmake/link_closure.cmake).
 include(cmake/link_closure.cmake)
 cdhm_write_link_closure(${CMAKE_BINARY_DIR}/layering/link_closure.txt
-  cdhm_model cdhm_hw cdhm_io cdhm_control cdhm_planning cdhm_runtime cdhm_calibration cdhm_widgets
-  cdhm_console_ui)
+  cdhm_model cdhm_hw cdhm_io cdhm_control cdhm_planning cdhm_runtime cdhm_record cdhm_experiment
+  cdhm_session cdhm_calibration cdhm_widgets cdhm_console_ui)

@@ -8,7 +8,7 @@ src="$2"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 cp "$src/translations/cdhm_zh_CN.ts" "$tmp/check.ts"
-out=$("$lupdate" -I"$src" "$src/widgets" "$src/app/console" "$src/core/runtime/session.cpp" "$src/core/runtime/session.h" "$src/core/monitor/monitor_worker.cpp" \
+out=$("$lupdate" -I"$src" "$src/widgets" "$src/app/console" "$src/core/session/session.cpp" "$src/core/session/session.h" "$src/core/monitor/monitor_worker.cpp" \
       -ts "$tmp/check.ts" -target-language zh_CN -locations none -no-obsolete 2>&1)
 echo "$out" | tail -1
 if ! echo "$out" | grep -q "(0 new and"; then

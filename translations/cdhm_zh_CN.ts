@@ -521,7 +521,7 @@ Bus load: %2</source>
     </message>
 </context>
 <context>
-    <name>cdhm::runtime::Session</name>
+    <name>cdhm::session::Session</name>
     <message>
         <source>Connection failed: %1</source>
         <translation>连接失败：%1</translation>

@@ -27,7 +27,7 @@ add_library(cdhm_widgets
   camera_feed.cpp
 )
 add_library(cdhm::widgets ALIAS cdhm_widgets)
-target_link_libraries(cdhm_widgets PUBLIC cdhm::runtime Qt6::Widgets Qt6::OpenGL Qt6::OpenGLWidgets Qt6::Charts)
+target_link_libraries(cdhm_widgets PUBLIC cdhm::session cdhm::runtime Qt6::Widgets Qt6::OpenGL Qt6::OpenGLWidgets Qt6::Charts)
 # Gamepads for steering (gamepad_input.h): SDL2's game-controller API, Debian's libsdl2.
 find_package(SDL2 REQUIRED)
 target_link_libraries(cdhm_widgets PRIVATE SDL2::SDL2)

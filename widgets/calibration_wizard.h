@@ -8,7 +8,7 @@
 // figures, rejected points and a residual plot; a poor fit is used only when its own "accept"
 // box is ticked, a refused sensor blocks saving with its reason; (3) the calibration file
 // (toCalibrationFile) written to a chosen path. The running session's sensor mappings cannot be
-// changed at run time (runtime::Session keeps its model), so the wizard saves only and says how
+// changed at run time (session::Session keeps its model), so the wizard saves only and says how
 // the arm file takes the file in. docs/calibration.md.
 
 #include <QDialog>

@@ -15,7 +15,7 @@
 #include <limits>
 
 #include "core/model/units.h"
-#include "core/runtime/session.h"
+#include "core/session/session.h"
 #include "widgets/bounded_spin_box.h"
 
 namespace cdhm::widgets {
@@ -171,7 +171,7 @@ void JointTargetPanel::retranslate() {
   m_hold->setText(tr("Hold current"));
   m_hold->setToolTip(tr("Make the measured pose the targets, at once"));
   for (int k = 0; k < presetNames().size(); ++k)
-    m_presets->setItemText(k, runtime::Session::sequenceDisplayName(presetNames().at(k).toStdString()));
+    m_presets->setItemText(k, session::Session::sequenceDisplayName(presetNames().at(k).toStdString()));
   m_run_preset->setText(tr("Run preset"));
   m_gen_axis->setItemText(0, tr("α"));
   m_gen_axis->setItemText(1, tr("β"));
@@ -322,7 +322,7 @@ QString JointTargetPanel::setNote(std::function<QString()> note) {
 QString JointTargetPanel::statusText() const {
   using End = runtime::ArmSnapshot::SequenceState::End;
   const runtime::ArmSnapshot::SequenceState& q = m_sequence;
-  const QString name = runtime::Session::sequenceDisplayName(q.name.data());
+  const QString name = session::Session::sequenceDisplayName(q.name.data());
   QString line;
   if (q.active) {
     line = std::isfinite(q.duration_s) ? tr("Running: %1, %2 of %3 s").arg(name).arg(q.elapsed_s, 0, 'f', 1).arg(q.duration_s, 0, 'f', 1)
@@ -330,9 +330,9 @@ QString JointTargetPanel::statusText() const {
   } else if (q.last_end == End::kDone) {
     line = tr("%1 done").arg(name);
   } else if (q.last_end == End::kCancelled) {
-    line = tr("%1 stopped at %2 s: %3").arg(name).arg(q.elapsed_s, 0, 'f', 1).arg(runtime::Session::causeText(q.last_cause.data()));
+    line = tr("%1 stopped at %2 s: %3").arg(name).arg(q.elapsed_s, 0, 'f', 1).arg(session::Session::causeText(q.last_cause.data()));
   } else if (q.last_end == End::kRefused) {
-    line = tr("%1 refused: %2").arg(name, runtime::Session::causeText(q.last_cause.data()));
+    line = tr("%1 refused: %2").arg(name, session::Session::causeText(q.last_cause.data()));
   }
   QStringList lines;
   if (!line.isEmpty()) lines << line;
@@ -360,7 +360,7 @@ bool JointTargetPanel::startGenerator() {
   // again against the targets it has when it starts.
   const std::string why = seq.check(m_arm.angles(), m_arm.controller.soft_limit_rad, m_commanded);
   if (!why.empty()) {
-    emit message(setNote([why] { return tr("Generator refused: %1").arg(runtime::Session::causeText(why.c_str())); }));
+    emit message(setNote([why] { return tr("Generator refused: %1").arg(session::Session::causeText(why.c_str())); }));
     return false;
   }
   m_note = nullptr;

@@ -1,6 +1,6 @@
 #include "widgets/operation_panel.h"
 
-#include "core/runtime/session.h"
+#include "core/session/session.h"
 
 #include <QEvent>
 #include <QGridLayout>
@@ -90,7 +90,7 @@ void OperationPanel::showSnapshot(const runtime::ArmSnapshot& s) {
   using S = runtime::State;
   m_last.state = s.state;
   m_last.fault = s.fault;
-  m_state->setText(tr("State: %1").arg(runtime::Session::stateDisplayName(s.state)));
+  m_state->setText(tr("State: %1").arg(session::Session::stateDisplayName(s.state)));
   m_last.stale_since_s = s.stale_since_s;
   m_pretension->setEnabled(m_pretension_available && (s.state == S::kConnected || s.state == S::kReady));
   m_enable->setEnabled(s.state == S::kConnected);

@@ -2,7 +2,7 @@
 // The replay controls under the 3D view (File → Open recording…): which recording, play/pause, a
 // scrub slider over its length, the speed (0.25×–4×), the time and recorded state shown, and the
 // way back to the live arm. Shows what it is told and asks by signals (the console's ReplayMode
-// wires it to a runtime::ReplaySource).
+// wires it to a record::ReplaySource).
 
 #include <QWidget>
 

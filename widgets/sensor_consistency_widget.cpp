@@ -9,7 +9,7 @@
 #include <QVBoxLayout>
 
 #include "core/model/units.h"
-#include "core/runtime/session.h"
+#include "core/session/session.h"
 
 namespace cdhm::widgets {
 namespace {
@@ -46,7 +46,7 @@ void SensorConsistencyWidget::retranslate() {
   m_table->setHorizontalHeaderLabels(
       {tr("Sensor"), tr("Measured (°)"), tr("Implied (°)"), tr("Residual (°)"), tr("Status")});
   for (int r = 0; r < m_arm.angles(); ++r) {
-    m_table->item(r, kSensor)->setText(runtime::Session::sensorName(r));
+    m_table->item(r, kSensor)->setText(session::Session::sensorName(r));
     m_table->item(r, kStatus)->setText(m_valid ? statusText(m_status[r]) : QString());
   }
 }

@@ -12,6 +12,7 @@
 #include "core/calibration/arm_calibration.h"
 #include "core/calibration/pairs_csv.h"
 #include "core/calibration/sim_collection.h"
+#include "core/sim/simulated_arm_factory.h"
 #include "core/io/arm_file.h"
 #include "core/model/units.h"
 
@@ -142,7 +143,7 @@ Pairs collectOnSim(const QCommandLineParser& parser, model::ArmModel& arm, doubl
   if (parser.isSet("amplitude-deg")) so.amplitude_deg = oneNumber(parser, "amplitude-deg", 1, range_deg + 1e-9);
   if (parser.isSet("levels")) so.levels = oneInteger(parser, "levels", 2, 100);
   if (parser.isSet("samples")) so.samples_per_pose = oneInteger(parser, "samples", 1, 10000);
-  p.collected = calibration::collectOnSimulatedArm(arm, so);
+  p.collected = calibration::collectOnSimulatedArm(arm, sim::simulatedArmFactory(), so);
   p.points = p.collected.points;
   char buf[256];
   std::snprintf(buf, sizeof buf,

@@ -9,7 +9,8 @@
 
 #include "core/io/arm_file.h"
 #include "core/io/json_reader.h"
-#include "core/runtime/recording.h"
+#include "core/record/recording.h"
+#include "core/record/recording_loader.h"
 
 namespace cdhm::cli {
 
@@ -34,7 +35,7 @@ model::ArmModel loadArm(const QCommandLineParser& parser) {
 }
 
 model::ArmModel loadRecordingArm(const QCommandLineParser& parser, const std::string& recording) {
-  const QJsonObject header = runtime::readRecordingHeader(recording);
+  const QJsonObject header = record::readRecordingHeader(recording);
   if (parser.isSet("arm")) return io::loadArmFile(parser.value("arm").toStdString());
   const std::string where = QFileInfo(QString::fromStdString(recording)).isDir() ? recording + "/header.json" : recording;
   const std::string arm_path = header.value("arm_file").toString().toStdString();

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "core/model/arm_model.h"
+#include "core/record/recording_loader.h"
 
 namespace cdhm::cli {
 

@@ -7,8 +7,9 @@
 
 #include "cli_common.h"
 #include "commands.h"
-#include "core/runtime/mcap_recording.h"
-#include "core/runtime/recording.h"
+#include "core/record/mcap_recording.h"
+#include "core/record/recording.h"
+#include "core/record/recording_loader.h"
 
 namespace cdhm::cli {
 
@@ -28,9 +29,9 @@ int convertCommand(const QStringList& args) {
   if (!QFileInfo(QString::fromStdString(dir)).isDir())
     throw UsageError{"RECORDING_DIR: " + dir + " is not a directory"};
   const model::ArmModel arm = loadRecordingArm(parser, dir);
-  const runtime::Recording rec = runtime::loadRecording(dir, arm);
+  const record::Recording rec = record::loadRecording(dir, arm);
   const std::string out = parser.value("mcap").toStdString();
-  runtime::writeMcapRecording(rec, arm, out);
+  record::writeMcapRecording(rec, arm, out);
   printJson(
       QJsonObject{{"recording", QString::fromStdString(dir)},
                   {"mcap", QString::fromStdString(out)},

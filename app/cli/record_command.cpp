@@ -14,7 +14,7 @@
 #include "cli_common.h"
 #include "commands.h"
 #include "core/runtime/control_loop.h"
-#include "core/runtime/recorder.h"
+#include "core/record/recorder.h"
 #include "core/sim/simulated_arm.h"
 
 namespace cdhm::cli {
@@ -44,7 +44,7 @@ int recordCommand(const QStringList& args) {
     cycles = static_cast<long>(v[0]);
     seconds = 3600;
   }
-  runtime::RecordingFormats formats;
+  record::RecordingFormats formats;
   if (parser.isSet("formats")) {
     const QStringList list = parser.value("formats").split(',');
     formats = {list.contains("csv"), list.contains("mcap")};
@@ -55,12 +55,12 @@ int recordCommand(const QStringList& args) {
   sim::SimulatedArm hw(arm);
   runtime::ControlCycle cycle(arm, hw);
   runtime::ControlLoop loop(arm, cycle, arm.controller.rate_hz);
-  runtime::Recorder recorder(arm);
+  record::Recorder recorder(arm);
   std::string error;
   if (!cycle.connect(error)) throw std::runtime_error(error);
   if (!recorder.start(parser.value("out").toStdString(), QJsonObject{{"command", args.join(' ')}}, error, nullptr, formats))
     throw UsageError{"--out: " + error};
-  loop.setRecorder(&recorder);
+  loop.setSink(&recorder);
   using K = runtime::Command::Kind;
   loop.post(runtime::Command::of(K::kLatch));
   loop.post(runtime::Command::of(K::kStart));
@@ -81,7 +81,7 @@ int recordCommand(const QStringList& args) {
       recorder.event(std::string(runtime::stateName(tr.from)) + " -> " + runtime::stateName(tr.to) + " (" + tr.cause.data() + ")");
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  loop.detachRecorder();
+  loop.detachSink();
   loop.stop();
   recorder.stop();
   printJson(QJsonObject{{"directory", parser.value("out")},

@@ -13,8 +13,9 @@
 #include "commands.h"
 #include "core/io/arm_file.h"
 #include "core/io/json_reader.h"
-#include "core/runtime/recording.h"
-#include "core/runtime/replay.h"
+#include "core/record/recording.h"
+#include "core/record/replay.h"
+#include "core/record/recording_loader.h"
 
 namespace cdhm::cli {
 
@@ -28,7 +29,7 @@ int replayCommand(const QStringList& args) {
   parser.addOption(
       {"out", "Directory for replay.csv and summary.json (created if missing).", "DIR"});
   QStringList keys;
-  for (const std::string& key : runtime::gainKeys()) keys << QString::fromStdString(key);
+  for (const std::string& key : record::gainKeys()) keys << QString::fromStdString(key);
   parser.addOption({"gains",
                     "Parameters to replace, KEY=VALUE,...: " + keys.join(", ") +
                         " (k_theta and k_eps for short, 1/s).",
@@ -41,10 +42,10 @@ int replayCommand(const QStringList& args) {
   if (!parseArguments(parser, args, 1)) return kOk;
   if (parser.positionalArguments().isEmpty()) throw UsageError{"missing RECORDING_DIR"};
   if (!parser.isSet("out")) throw UsageError{"missing --out DIR"};
-  runtime::ParamOverrides overrides;
+  record::ParamOverrides overrides;
   if (parser.isSet("gains")) {
     std::string error;
-    if (!runtime::parseGains(parser.value("gains").toStdString(), overrides, error))
+    if (!record::parseGains(parser.value("gains").toStdString(), overrides, error))
       throw UsageError{"--gains: " + error};
   }
   if (parser.isSet("controller")) {
@@ -58,15 +59,15 @@ int replayCommand(const QStringList& args) {
   // The recording names its arm file; --arm gives another copy of it.
   const std::string dir = QDir::cleanPath(parser.positionalArguments().front()).toStdString();
   const model::ArmModel arm = loadRecordingArm(parser, dir);
-  const runtime::Recording recording = runtime::loadRecording(dir, arm);
-  const runtime::ReplayResult result = runtime::replayController(recording, arm, overrides);
+  const record::Recording recording = record::loadRecording(dir, arm);
+  const record::ReplayResult result = record::replayController(recording, arm, overrides);
 
   const QString out = parser.value("out");
   if (!QDir().mkpath(out)) throw UsageError{"--out: cannot create " + out.toStdString()};
   std::string error;
-  if (!runtime::writeReplayCsv((out + "/replay.csv").toStdString(), recording, result, error))
+  if (!record::writeReplayCsv((out + "/replay.csv").toStdString(), recording, result, error))
     throw std::runtime_error(error);
-  const QJsonObject summary = runtime::replaySummary(recording, arm, overrides, result);
+  const QJsonObject summary = record::replaySummary(recording, arm, overrides, result);
   QFile f(out + "/summary.json");
   if (!f.open(QIODevice::WriteOnly | QIODevice::Truncate) ||
       f.write(QJsonDocument(summary).toJson(QJsonDocument::Indented)) < 0)

@@ -18,8 +18,9 @@
 #include "core/env/environment_file.h"
 #include "core/io/arm_file.h"
 #include "core/can/can_arm.h"
-#include "core/runtime/experiment.h"
-#include "core/runtime/experiment_runner.h"
+#include "core/experiment/experiment.h"
+#include "core/experiment/experiment_runner.h"
+#include "core/sim/simulated_arm_factory.h"
 
 namespace cdhm::cli {
 namespace {
@@ -94,7 +95,7 @@ int runOnHardware(const QCommandLineParser& parser, const std::string& experimen
     if (!ok || !(timeout_s > 0 && timeout_s <= 60))
       throw UsageError{"--connect-timeout must be in (0, 60] s"};
   }
-  const runtime::Experiment e = runtime::loadExperiment(experiment_path, file.model);
+  const experiment::Experiment e = experiment::loadExperiment(experiment_path, file.model);
   model::ArmModel arm = file.model;
   arm.controller = e.controller;
   arm.sim = e.sim;
@@ -117,7 +118,7 @@ int runOnHardware(const QCommandLineParser& parser, const std::string& experimen
                "in real time\n",
                map.drives.size(), map.boards.size(), layout.plugin.c_str(), e.name.c_str(),
                e.duration_s);
-  runtime::RunSetup setup;
+  experiment::RunSetup setup;
   setup.real_time = true;
   // Each cycle's time from its last feedback frame to its last setpoint written (CanArm's).
   std::vector<double> latency_us;
@@ -127,7 +128,7 @@ int runOnHardware(const QCommandLineParser& parser, const std::string& experimen
   };
   setup.annotate = [&](QJsonObject& summary) {
     QJsonObject c = canSummary(hw, layout, map);
-    c["feedback_to_setpoint_us"] = runtime::percentiles(latency_us);
+    c["feedback_to_setpoint_us"] = experiment::percentiles(latency_us);
     c["drive_mode"] = map.drive_mode == can::DriveMode::kInterpolated ? "interpolated" : "position";
     c["feed_homed"] = hw.feedHomed();
     summary["can"] = c;
@@ -144,7 +145,7 @@ int runOnHardware(const QCommandLineParser& parser, const std::string& experimen
                  "skipped: the arm "
                  "is latched as found and must be pretensioned beforehand\n");
   setup.mcap_path = parser.value("mcap").toStdString();
-  const runtime::ExperimentResult r = runtime::runExperimentOn(e, arm, hw, setup, out_dir);
+  const experiment::ExperimentResult r = experiment::runExperimentOn(e, arm, hw, setup, out_dir);
   hw.disconnect();  // drives disabled, nodes pre-operational, interfaces closed
   std::uint64_t tx = 0, rx = 0;
   for (int b = 0; b < hw.transport().busCount(); ++b) {
@@ -209,10 +210,10 @@ int runCommand(const QStringList& args) {
 
   if (!parser.isSet("hardware")) {
     const model::ArmModel arm = loadArm(parser);
-    runtime::Experiment e = runtime::loadExperiment(experiment_path, arm);
+    experiment::Experiment e = experiment::loadExperiment(experiment_path, arm);
     if (parser.isSet("environment"))
       e.environment = std::make_shared<const env::Environment>(env::loadEnvironment(parser.value("environment").toStdString()));
-    const runtime::ExperimentResult r = runtime::runExperiment(e, arm, out_dir, parser.value("mcap").toStdString());
+    const experiment::ExperimentResult r = experiment::runExperiment(e, arm, sim::simulatedArmFactory, out_dir, parser.value("mcap").toStdString());
     noteSteering(r.summary, out_dir);
     printJson(r.summary);
     return kOk;

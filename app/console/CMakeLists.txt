@@ -5,7 +5,7 @@ add_library(cdhm::console_ui ALIAS cdhm_console_ui)
 target_include_directories(cdhm_console_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # The console composes: the panels, the loop, and both arms through their factories (the calibration
 # wizard's collection on the simulator too).
-target_link_libraries(cdhm_console_ui PUBLIC cdhm::widgets cdhm::runtime cdhm::sim cdhm::can_arm
+target_link_libraries(cdhm_console_ui PUBLIC cdhm::widgets cdhm::session cdhm::experiment cdhm::sim cdhm::can_arm
                       cdhm::calibration_sim cdhm::io cdhm::monitor Qt6::Widgets)
 
 # Translations: every user-visible string of the console, its panels and the session.
@@ -14,7 +14,7 @@ target_link_libraries(cdhm_console_ui PUBLIC cdhm::widgets cdhm::runtime cdhm::s
 file(GLOB cdhm_translated_sources
   ${PROJECT_SOURCE_DIR}/widgets/*.cpp ${PROJECT_SOURCE_DIR}/widgets/*.h
   ${PROJECT_SOURCE_DIR}/app/console/*.cpp ${PROJECT_SOURCE_DIR}/app/console/*.h
-  ${PROJECT_SOURCE_DIR}/core/runtime/session.cpp ${PROJECT_SOURCE_DIR}/core/runtime/session.h
+  ${PROJECT_SOURCE_DIR}/core/session/session.cpp ${PROJECT_SOURCE_DIR}/core/session/session.h
   ${PROJECT_SOURCE_DIR}/core/monitor/monitor_worker.cpp)
 qt_add_translations(cdhm_console_ui
   TS_FILES ${PROJECT_SOURCE_DIR}/translations/cdhm_zh_CN.ts

@@ -11,7 +11,7 @@ bool parseCanTarget(const model::ArmModel& model, const can::BusMap& map, const 
   return can::parseCanArmTarget(map, spec, model.controller.rate_hz, connect_timeout_s, target, error);
 }
 
-ArmConnection::ArmConnection(runtime::Session& session, std::optional<can::BusMap> bus_map,
+ArmConnection::ArmConnection(session::Session& session, std::optional<can::BusMap> bus_map,
                              const CanTarget* initial, QObject* parent)
     : QObject(parent), m_session(session), m_bus_map(std::move(bus_map)) {
   if (initial) m_can = *initial;

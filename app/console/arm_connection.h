@@ -13,7 +13,7 @@
 #include <string>
 
 #include "core/can/can_arm_factory.h"
-#include "core/runtime/session.h"
+#include "core/session/session.h"
 
 namespace cdhm::console {
 
@@ -29,7 +29,7 @@ class ArmConnection : public QObject {
  public:
   /// For `session`, whose arm is the simulated one, or the CAN arm of `initial` when given (built
   /// with can::canArmFactory). `bus_map` is the arm file's `can` section (none: simulated only).
-  ArmConnection(runtime::Session& session, std::optional<can::BusMap> bus_map,
+  ArmConnection(session::Session& session, std::optional<can::BusMap> bus_map,
                 const CanTarget* initial = nullptr, QObject* parent = nullptr);
 
   /// Whether the arm file says where the arm's CAN nodes are (without it, simulated only).
@@ -70,7 +70,7 @@ class ArmConnection : public QObject {
  private:
   bool switchTo(const hw::ArmFactory& factory, std::string& error);
   bool refuseWhileConnecting(QString& error);  // true (and the reason) while a connect runs
-  runtime::Session& m_session;
+  session::Session& m_session;
   std::optional<can::BusMap> m_bus_map;
   std::optional<CanTarget> m_can;
 };

@@ -22,8 +22,8 @@ const Stage kStages[] = {
 };
 }  // namespace
 
-Demo::Demo(runtime::Session& session, MainWindow& window, QObject* parent) : QObject(parent), m_session(session), m_window(window) {
-  connect(&m_session, &runtime::Session::snapshotUpdated, this, &Demo::onSnapshot);
+Demo::Demo(session::Session& session, MainWindow& window, QObject* parent) : QObject(parent), m_session(session), m_window(window) {
+  connect(&m_session, &session::Session::snapshotUpdated, this, &Demo::onSnapshot);
 }
 
 int Demo::stageCount() { return int(std::size(kStages)); }
@@ -47,10 +47,10 @@ void Demo::onSnapshot(const runtime::ArmSnapshot& s) {
   if (!m_running) return;
   // A stop of the arm ends the demo: nothing it would do next starts after the acknowledge.
   if (s.stops != m_stops || s.state == S::kFault || s.state == S::kEStopped || s.state == S::kHolding) {
-    m_stop_reason = tr("the arm was stopped (%1)").arg(runtime::Session::stateDisplayName(s.state));
+    m_stop_reason = tr("the arm was stopped (%1)").arg(session::Session::stateDisplayName(s.state));
   } else if (m_stage_has_sequence && s.targets_sequence.ended != m_sequence_ends &&
              s.targets_sequence.last_end != runtime::ArmSnapshot::SequenceState::End::kDone) {
-    m_stop_reason = tr("its experiment was stopped (%1)").arg(runtime::Session::causeText(s.targets_sequence.last_cause.data()));
+    m_stop_reason = tr("its experiment was stopped (%1)").arg(session::Session::causeText(s.targets_sequence.last_cause.data()));
   }
   if (!m_stop_reason.isEmpty()) {
     stop();

@@ -8,7 +8,7 @@
 
 #include <QObject>
 
-#include "core/runtime/session.h"
+#include "core/session/session.h"
 
 namespace cdhm::console {
 
@@ -17,7 +17,7 @@ class MainWindow;
 class Demo : public QObject {
   Q_OBJECT
  public:
-  Demo(runtime::Session& session, MainWindow& window, QObject* parent = nullptr);
+  Demo(session::Session& session, MainWindow& window, QObject* parent = nullptr);
   void start();
   /// Stops after the present stage's commands (the caption goes; the arm is left as it is).
   void stop();
@@ -36,7 +36,7 @@ class Demo : public QObject {
  private:
   void next();
   void onSnapshot(const runtime::ArmSnapshot& s);
-  runtime::Session& m_session;
+  session::Session& m_session;
   MainWindow& m_window;
   bool m_running = false;
   int m_stage = -1;

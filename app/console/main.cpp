@@ -24,7 +24,7 @@
 #include "core/io/json_reader.h"
 #include "core/monitor/monitor.h"
 #include "core/planning/path_presets.h"
-#include "core/runtime/session.h"
+#include "core/session/session.h"
 #include "core/sim/simulated_arm_factory.h"
 #include "demo.h"
 #include "widgets/camera_feed.h"
@@ -189,19 +189,19 @@ int readSettings(QCommandLineParser& parser, Settings& s) {
 // --run (and --screenshot): pretension (an arm that measures no tension, CAN, is latched as
 // found: pretensioned beforehand) and start; then the preset, or the path moved to its first pose
 // and traced, once the arm runs (after the pretension), not at a guessed time.
-void startAtLaunch(cdhm::runtime::Session& session, cdhm::console::MainWindow& window, const QString& preset,
+void startAtLaunch(cdhm::session::Session& session, cdhm::console::MainWindow& window, const QString& preset,
                    const QString& path_preset) {
   using K = cdhm::runtime::Command::Kind;
   session.post(cdhm::runtime::Command::of(session.capabilities().measures_tension ? K::kPretension : K::kLatch));
   session.post(cdhm::runtime::Command::of(K::kStart));
   if (!preset.isEmpty())
-    QObject::connect(&session, &cdhm::runtime::Session::snapshotUpdated, &window, [&window, preset, started = false](const cdhm::runtime::ArmSnapshot& s) mutable {
+    QObject::connect(&session, &cdhm::session::Session::snapshotUpdated, &window, [&window, preset, started = false](const cdhm::runtime::ArmSnapshot& s) mutable {
       if (started || s.state != cdhm::runtime::State::kRunning) return;
       started = true;
       window.targets()->startPreset(preset);
     });
   if (!path_preset.isEmpty())
-    QObject::connect(&session, &cdhm::runtime::Session::snapshotUpdated, &window, [&session, &window, stage = 0](const cdhm::runtime::ArmSnapshot& s) mutable {
+    QObject::connect(&session, &cdhm::session::Session::snapshotUpdated, &window, [&session, &window, stage = 0](const cdhm::runtime::ArmSnapshot& s) mutable {
       if (s.state != cdhm::runtime::State::kRunning) return;
       cdhm::widgets::TrajectoryPanel* panel = window.trajectoryPanel();
       if (stage == 0) {
@@ -251,7 +251,7 @@ int main(int argc, char* argv[]) {
     if (parser.isSet("lang")) return fail("--lang: unknown language \"" + lang + "\" (known: " + cdhm::console::Language::available().join(", ") + ")");
     language.set("en");
   }
-  cdhm::runtime::Session session(arm, opt.factory);
+  cdhm::session::Session session(arm, opt.factory);
   session.setEnvironment(opt.environment);
   cdhm::console::ArmConnection connection(session, arm_file.bus_map, on_can ? &can_target : nullptr);
   cdhm::console::MainWindow window(session, &connection);

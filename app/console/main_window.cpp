@@ -20,6 +20,7 @@
 #include "arm_connection.h"
 #include "estop_key.h"
 #include "core/calibration/sim_collection.h"
+#include "core/sim/simulated_arm_factory.h"
 #include "replay_mode.h"
 #include "widgets/arm_view_widget.h"
 #include "widgets/cable_gauge_widget.h"
@@ -39,8 +40,17 @@
 #include "widgets/trajectory_panel.h"
 
 namespace cdhm::console {
+namespace {
 
-MainWindow::MainWindow(runtime::Session& session, ArmConnection* connection, QWidget* parent)
+// The calibration wizard's collector: each joint swept on a fresh simulated arm.
+calibration::SimCollection collectOnTheSimulator(const model::ArmModel& arm, const calibration::SimCollectionOptions& o,
+                                                 const std::function<void(int joint)>& progress) {
+  return calibration::collectJointByJoint(arm, sim::simulatedArmFactory(), o, progress);
+}
+
+}  // namespace
+
+MainWindow::MainWindow(session::Session& session, ArmConnection* connection, QWidget* parent)
     : QMainWindow(parent), m_session(session), m_connection(connection) {
   const model::ArmModel& arm = session.model();
   buildCentral();
@@ -54,7 +64,7 @@ MainWindow::MainWindow(runtime::Session& session, ArmConnection* connection, QWi
   m_sensors = new widgets::SensorConsistencyWidget(arm);
   m_trajectory = new widgets::TrajectoryPanel(arm);
   m_trajectory->setEnvironment(session.environment());
-  connect(&session, &runtime::Session::environmentChanged, m_trajectory, [this, &session] { m_trajectory->setEnvironment(session.environment()); });
+  connect(&session, &session::Session::environmentChanged, m_trajectory, [this, &session] { m_trajectory->setEnvironment(session.environment()); });
   m_steering = new widgets::SteeringPanel(arm);
   m_camera = new widgets::TipCameraWidget(arm);
   if (m_connection) m_connection_dialog = new widgets::ConnectionDialog(m_connection->busNames(), m_connection->plugins(), this);
@@ -102,7 +112,7 @@ void MainWindow::showCameraWhenUseful() {
 
 // Central: the 3D view (or the reason it cannot be shown) under a caption line.
 void MainWindow::buildCentral() {
-  runtime::Session& session = m_session;
+  session::Session& session = m_session;
   const model::ArmModel& arm = session.model();
   auto* central = new QWidget;
   auto* layout = new QVBoxLayout(central);
@@ -128,8 +138,8 @@ void MainWindow::buildCentral() {
 
 // Snapshots flow to every panel (in this order) and to the status bar.
 void MainWindow::connectSnapshots() {
-  runtime::Session& session = m_session;
-  using runtime::Session;
+  session::Session& session = m_session;
+  using session::Session;
   connect(&session, &Session::snapshotUpdated, m_gauges, &widgets::CableGaugeWidget::showSnapshot);
   connect(&session, &Session::snapshotUpdated, m_chart, &widgets::LiveChartWidget::addSnapshot);
   connect(&session, &Session::snapshotUpdated, m_targets, &widgets::JointTargetPanel::showSnapshot);
@@ -176,8 +186,8 @@ void MainWindow::connectSnapshots() {
 
 // Requests flow back to the session as commands; E-STOP from the keyboard.
 void MainWindow::connectRequests() {
-  using runtime::Session;
-  runtime::Session& session = m_session;
+  using session::Session;
+  session::Session& session = m_session;
   connect(m_targets, &widgets::JointTargetPanel::targetsRequested, &session, [&session](const Eigen::VectorXd& t) { session.setTargets(t); });
   connect(m_targets, &widgets::JointTargetPanel::message, m_log, &widgets::EventLogWidget::addEvent);
   // Presets and the generator run in the control thread (a stop ends them there).
@@ -396,7 +406,7 @@ void MainWindow::showCalibrationWizard() {
   if (!m_calibration_wizard) {
     const can::BusMap* bus = m_connection ? m_connection->busMap() : nullptr;
     m_calibration_wizard = new widgets::CalibrationWizard(
-        m_session.model(), m_session.capabilities().ground_truth, calibration::collectJointByJoint,
+        m_session.model(), m_session.capabilities().ground_truth, collectOnTheSimulator,
         bus ? calibration::wiringOf(*bus, m_session.model().angles()) : std::vector<calibration::SensorWiring>{}, this);
   }
   m_calibration_wizard->setSimulatedAvailable(m_session.capabilities().ground_truth);
@@ -520,7 +530,7 @@ void MainWindow::closeEvent(QCloseEvent* event) {
 }
 
 void MainWindow::showStatus(const runtime::ArmSnapshot& s) {
-  if (const runtime::Recorder* r = m_session.recorder()) {
+  if (const record::Recorder* r = m_session.recorder()) {
     m_status_rec->setText(tr("Recording to %1: %2 rows, %3 dropped")
                               .arg(QString::fromStdString(r->directory()))
                               .arg(r->rowsWritten())
@@ -532,7 +542,7 @@ void MainWindow::showStatus(const runtime::ArmSnapshot& s) {
       m_record->setChecked(false);  // stopped by an error: the event log says why
     }
   }
-  m_status_state->setText(tr("State: %1").arg(runtime::Session::stateDisplayName(s.state)));
+  m_status_state->setText(tr("State: %1").arg(session::Session::stateDisplayName(s.state)));
   // The bus load figure is the connection's; with the readings stopped it is not what the bus does.
   if (m_connection && m_connection->onCan()) {
     const bool stale = s.stale_since_s >= 0;

@@ -6,7 +6,7 @@
 
 #include <QMainWindow>
 
-#include "core/runtime/session.h"
+#include "core/session/session.h"
 
 class QLabel;
 class QMenu;
@@ -40,7 +40,7 @@ class MainWindow : public QMainWindow {
  public:
   /// With `connection`, the Arm menu switches the session between the simulated arm and a CAN arm;
   /// without it (tests of the panels) the console stays on the session's arm.
-  explicit MainWindow(runtime::Session& session, ArmConnection* connection = nullptr, QWidget* parent = nullptr);
+  explicit MainWindow(session::Session& session, ArmConnection* connection = nullptr, QWidget* parent = nullptr);
   ~MainWindow() override;
 
   widgets::JointTargetPanel* targets() const { return m_targets; }
@@ -105,7 +105,7 @@ class MainWindow : public QMainWindow {
   /// Replay on or off: every panel says which it shows, the live arm is held and cannot be
   /// commanded (but for E-STOP) until Back to live arm.
   void showReplayMode(bool active);
-  runtime::Session& m_session;
+  session::Session& m_session;
   ArmConnection* m_connection;
   widgets::ConnectionDialog* m_connection_dialog = nullptr;
   widgets::ArmViewWidget* m_view = nullptr;

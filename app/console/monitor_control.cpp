@@ -21,7 +21,7 @@
 
 namespace cdhm::console {
 
-MonitorControl::MonitorControl(runtime::Session& session, MainWindow& window)
+MonitorControl::MonitorControl(session::Session& session, MainWindow& window)
     : QObject(&window), m_session(session), m_window(window) {
   m_action = new QAction(this);
   m_action->setObjectName("liveMonitor");
@@ -56,8 +56,8 @@ bool MonitorControl::start(const monitor::MonitorOptions& options, QString& erro
   if (!m->start(error)) return false;
   m_monitor = std::move(m);
   monitor::Monitor* mon = m_monitor.get();
-  connect(&m_session, &runtime::Session::snapshotUpdated, mon, &monitor::Monitor::offer);
-  connect(&m_session, &runtime::Session::eventLogged, mon,
+  connect(&m_session, &session::Session::snapshotUpdated, mon, &monitor::Monitor::offer);
+  connect(&m_session, &session::Session::eventLogged, mon,
           [mon](const QString& text) { mon->offerEvent(text); });
   connect(mon, &monitor::Monitor::message, m_window.eventLog(), &widgets::EventLogWidget::addEvent);
   connect(mon, &monitor::Monitor::clientsChanged, this, &MonitorControl::showWatchers);

@@ -10,7 +10,7 @@
 #include <memory>
 
 #include "core/monitor/monitor.h"
-#include "core/runtime/session.h"
+#include "core/session/session.h"
 #include "main_window.h"
 
 namespace cdhm::console {
@@ -18,7 +18,7 @@ namespace cdhm::console {
 class MonitorControl : public QObject {
   Q_OBJECT
  public:
-  MonitorControl(runtime::Session& session, MainWindow& window);
+  MonitorControl(session::Session& session, MainWindow& window);
   ~MonitorControl() override;
 
   /// Starts serving with `options` (a running monitor is stopped first); false with `error`.
@@ -37,7 +37,7 @@ class MonitorControl : public QObject {
  private:
   void retranslate();
   void showWatchers();
-  runtime::Session& m_session;
+  session::Session& m_session;
   MainWindow& m_window;
   std::unique_ptr<monitor::Monitor> m_monitor;
   QAction* m_action = nullptr;

@@ -14,21 +14,21 @@
 
 namespace cdhm::console {
 
-ReplayMode::ReplayMode(runtime::Session& session, QObject* parent)
+ReplayMode::ReplayMode(session::Session& session, QObject* parent)
     : QObject(parent),
       m_session(session),
       m_source(session.model()),
       m_bar(new widgets::ReplayBar) {
   m_bar->hide();
-  m_bar->setSpeeds(runtime::ReplaySource::speeds(), m_source.speed());
+  m_bar->setSpeeds(record::ReplaySource::speeds(), m_source.speed());
   // The bar asks, the source plays; the bar shows where the source is.
-  connect(m_bar, &widgets::ReplayBar::seekRequested, &m_source, &runtime::ReplaySource::seek);
-  connect(m_bar, &widgets::ReplayBar::playRequested, &m_source, &runtime::ReplaySource::setPlaying);
-  connect(m_bar, &widgets::ReplayBar::speedRequested, &m_source, &runtime::ReplaySource::setSpeed);
+  connect(m_bar, &widgets::ReplayBar::seekRequested, &m_source, &record::ReplaySource::seek);
+  connect(m_bar, &widgets::ReplayBar::playRequested, &m_source, &record::ReplaySource::setPlaying);
+  connect(m_bar, &widgets::ReplayBar::speedRequested, &m_source, &record::ReplaySource::setSpeed);
   connect(m_bar, &widgets::ReplayBar::liveRequested, this, &ReplayMode::backToLive);
-  connect(&m_source, &runtime::ReplaySource::positionChanged, m_bar,
+  connect(&m_source, &record::ReplaySource::positionChanged, m_bar,
           [this](double t) { m_bar->setPosition(t, m_source.snapshot().state); });
-  connect(&m_source, &runtime::ReplaySource::playingChanged, m_bar,
+  connect(&m_source, &record::ReplaySource::playingChanged, m_bar,
           &widgets::ReplayBar::setPlaying);
 }
 
@@ -48,8 +48,8 @@ void ReplayMode::setPanels(widgets::ArmViewWidget* view, widgets::CableGaugeWidg
 void ReplayMode::setCamera(widgets::TipCameraWidget* camera) { m_camera = camera; }
 
 void ReplayMode::route(bool replay) {
-  using runtime::ReplaySource;
-  using runtime::Session;
+  using record::ReplaySource;
+  using session::Session;
   // The panels that show the arm take their snapshots from one source at a time.
   if (replay) {
     if (m_gauges) {
@@ -104,12 +104,12 @@ bool ReplayMode::open(const QString& dir, QString& error) {
     if (m_camera_replayed) {
       m_source.disconnect(m_camera);
       m_camera->clearRecorded();
-      connect(&m_session, &runtime::Session::snapshotUpdated, m_camera, &widgets::TipCameraWidget::showSnapshot);
+      connect(&m_session, &session::Session::snapshotUpdated, m_camera, &widgets::TipCameraWidget::showSnapshot);
     }
     m_camera_replayed = m_camera->showRecorded(QFileInfo(dir).isDir() ? dir : QFileInfo(dir).absolutePath());
     if (m_camera_replayed) {
-      disconnect(&m_session, &runtime::Session::snapshotUpdated, m_camera, &widgets::TipCameraWidget::showSnapshot);
-      connect(&m_source, &runtime::ReplaySource::snapshotUpdated, m_camera, &widgets::TipCameraWidget::showSnapshot);
+      disconnect(&m_session, &session::Session::snapshotUpdated, m_camera, &widgets::TipCameraWidget::showSnapshot);
+      connect(&m_source, &record::ReplaySource::snapshotUpdated, m_camera, &widgets::TipCameraWidget::showSnapshot);
     }
   }
   m_name = QFileInfo(QDir::cleanPath(dir)).fileName();
@@ -147,7 +147,7 @@ void ReplayMode::backToLive() {
   if (m_camera && m_camera_replayed) {
     m_source.disconnect(m_camera);
     m_camera->clearRecorded();
-    connect(&m_session, &runtime::Session::snapshotUpdated, m_camera, &widgets::TipCameraWidget::showSnapshot);
+    connect(&m_session, &session::Session::snapshotUpdated, m_camera, &widgets::TipCameraWidget::showSnapshot);
     m_camera_replayed = false;
   }
   m_source.close();

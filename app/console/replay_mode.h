@@ -1,5 +1,5 @@
 #pragma once
-// The console's replay (File → Open recording…): a runtime::ReplaySource feeds the panels that show
+// The console's replay (File → Open recording…): a record::ReplaySource feeds the panels that show
 // the arm (3D view, cable gauges, charts) instead of the live session, under the ReplayBar's
 // control (scrub, play/pause, speed), until Back to live arm reconnects them to the session. The
 // panels that command the arm (operation, targets, controller, trajectory) stay on the live arm
@@ -9,8 +9,8 @@
 #include <QPointer>
 #include <QString>
 
-#include "core/runtime/replay_source.h"
-#include "core/runtime/session.h"
+#include "core/record/replay_source.h"
+#include "core/session/session.h"
 
 class QWidget;
 
@@ -28,7 +28,7 @@ class ReplayMode : public QObject {
   Q_OBJECT
  public:
   /// For `session`'s arm; the bar is created hidden (parent it into a layout).
-  explicit ReplayMode(runtime::Session& session, QObject* parent = nullptr);
+  explicit ReplayMode(session::Session& session, QObject* parent = nullptr);
   ~ReplayMode() override;
 
   /// The panels the replay feeds while active (`view` may be null: no OpenGL). They must already
@@ -38,7 +38,7 @@ class ReplayMode : public QObject {
   /// The tip camera's dock: a recording with camera snapshots shows them in it while replaying.
   void setCamera(widgets::TipCameraWidget* camera);
   widgets::ReplayBar* bar() const;
-  runtime::ReplaySource& source() { return m_source; }
+  record::ReplaySource& source() { return m_source; }
   bool active() const { return m_active; }
   /// The replayed recording's directory name (empty while not replaying).
   QString recordingName() const { return m_active ? m_name : QString(); }
@@ -59,8 +59,8 @@ class ReplayMode : public QObject {
 
  private:
   void route(bool replay);
-  runtime::Session& m_session;
-  runtime::ReplaySource m_source;
+  session::Session& m_session;
+  record::ReplaySource m_source;
   QPointer<widgets::ReplayBar> m_bar;  // owned by the layout it is put in (deleted with us otherwise)
   QPointer<widgets::ArmViewWidget> m_view;
   QPointer<widgets::CableGaugeWidget> m_gauges;

@@ -20,7 +20,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "core/runtime/mcap_recording.h"
+#include "core/record/mcap_recording.h"
 #include "mcap_columns.h"
 
 namespace {
@@ -170,7 +170,7 @@ int main(int argc, char* argv[]) {
   QString error;
   if (!parseOptions(parser, o, error)) return error.isEmpty() ? 0 : fail(error);
   Data d;
-  if (cdhm::runtime::isMcapFile(o.path.toStdString())) {
+  if (cdhm::record::isMcapFile(o.path.toStdString())) {
     if (o.topic.isEmpty()) return fail(o.path + " is an MCAP file: give --topic");
     if (!readMcapColumns(o.path, o.topic, o.columns, o.from_s, o.to_s, d.points, error)) return fail(error);
     for (const auto& series : d.points)

@@ -9,10 +9,10 @@ add_library(cdhm_calibration
 add_library(cdhm::calibration ALIAS cdhm_calibration)
 target_link_libraries(cdhm_calibration PUBLIC cdhm::model cdhm::io Qt6::Core)
 
-# Collecting pairs on the simulated arm (SimulatedArm + ControlCycle): a target of its own so that
-# the fit does not pull in MuJoCo.
+# Collecting pairs on the simulated arm (ControlCycle on the arm a factory makes; the program hands
+# in the simulated arm's): a target of its own so that the fit does not pull in the control loop.
 add_library(cdhm_calibration_sim
   sim_collection.cpp
 )
 add_library(cdhm::calibration_sim ALIAS cdhm_calibration_sim)
-target_link_libraries(cdhm_calibration_sim PUBLIC cdhm::calibration cdhm::runtime cdhm::sim)
+target_link_libraries(cdhm_calibration_sim PUBLIC cdhm::calibration cdhm::runtime)

@@ -45,9 +45,9 @@ std::map<std::string, double> criteriaOf(const FitOptions& o) {
           {"max_rejected_fraction", o.max_rejected_fraction}};
 }
 
-std::vector<SensorWiring> wiringOf(const can::BusMap& bus, int sensors) {
+std::vector<SensorWiring> wiringOf(const model::BusMap& bus, int sensors) {
   std::vector<SensorWiring> wiring(static_cast<std::size_t>(std::max(sensors, 0)));
-  for (const can::BoardSpec& b : bus.boards)
+  for (const model::BoardSpec& b : bus.boards)
     for (std::size_t ch = 0; ch < b.angle.size(); ++ch)
       if (b.angle[ch] >= 0 && b.angle[ch] < sensors) wiring[static_cast<std::size_t>(b.angle[ch])] = {b.node, static_cast<int>(ch)};
   return wiring;

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "core/calibration/sensor_fit.h"
-#include "core/can/bus_map.h"
+#include "core/model/bus_map.h"
 #include "core/io/calibration_file.h"
 #include "core/model/arm_model.h"
 
@@ -53,7 +53,7 @@ struct SensorWiring {
 
 /// Per sensor [α1, β1, …] of an arm of `sensors` axes, its board and channel in the bus map `bus`
 /// (the arm file's `can` section).
-std::vector<SensorWiring> wiringOf(const can::BusMap& bus, int sensors);
+std::vector<SensorWiring> wiringOf(const model::BusMap& bus, int sensors);
 
 /// The calibration file of a fit: arm name, `date` (ISO 8601; empty: now, UTC), how the data were
 /// taken (`method`), per sensor its ids (board and channel from `wiring`, when given: wiringOf),

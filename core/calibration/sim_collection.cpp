@@ -6,14 +6,14 @@
 
 #include "core/model/units.h"
 #include "core/runtime/control_cycle.h"
-#include "core/sim/simulated_arm.h"
 
 namespace cdhm::calibration {
 namespace {
 constexpr double kReachedDeg = 0.5;  // the swept joint's measured angle this near its target
 }  // namespace
 
-SimCollection collectOnSimulatedArm(const model::ArmModel& arm, const SimCollectionOptions& o) {
+SimCollection collectOnSimulatedArm(const model::ArmModel& arm, const hw::ArmFactory& make_arm,
+                                    const SimCollectionOptions& o) {
   const double soft_deg = arm.controller.soft_limit_rad * kRadToDeg;
   if (!(o.amplitude_deg > 0.0 && o.amplitude_deg <= soft_deg + 1e-9))
     throw std::invalid_argument("the sweep amplitude must be in (0, " + std::to_string(soft_deg) +
@@ -28,11 +28,15 @@ SimCollection collectOnSimulatedArm(const model::ArmModel& arm, const SimCollect
       throw std::invalid_argument("no sensor " + std::to_string(s) + " on an arm of " +
                                   std::to_string(arm.angles()));
 
-  sim::SimulatedArm hw(arm);
+  const std::unique_ptr<hw::Arm> made = make_arm(arm);
+  hw::Arm& hw = *made;
+  if (!hw.capabilities().ground_truth || !hw.truth())
+    throw std::invalid_argument("collecting calibration pairs needs an arm with ground truth (the simulated arm)");
   runtime::ControlCycle cycle(arm, hw);
   std::string error;
   if (!cycle.connect(error))
     throw std::runtime_error("the simulated arm did not connect: " + error);
+  const hw::ArmTruth& truth = *hw.truth();
   const double dt = 1.0 / arm.controller.rate_hz;
   long k = 0;
   auto step = [&] {
@@ -53,8 +57,7 @@ SimCollection collectOnSimulatedArm(const model::ArmModel& arm, const SimCollect
 
   SimCollection out;
   out.points.resize(static_cast<size_t>(arm.angles()));
-  for (int s = 0; s < arm.angles(); ++s) out.truth.push_back(hw.simulator().sensorTruth(s));
-  const auto& physics = hw.simulator().physics();
+  out.truth = truth.sensors;
   Eigen::VectorXd desired = Eigen::VectorXd::Zero(arm.angles());
   const long settle_cycles = std::max(1L, std::lround(o.settle_s / dt));
   const long max_wait = std::lround(o.max_wait_s / dt);
@@ -70,7 +73,7 @@ SimCollection collectOnSimulatedArm(const model::ArmModel& arm, const SimCollect
             buf, sizeof buf,
             ": the pose at %g° did not settle within %g s (it reads %.3f° and moves at %.2f°/s)",
             target_deg, o.max_wait_s, cycle.reading().angles_rad[sensor] * kRadToDeg,
-            physics.velocities()[sensor] * kRadToDeg);
+            truth.angle_rates_rad_s[sensor] * kRadToDeg);
         throw std::runtime_error(io::sensorName(sensor) + buf);
       }
       step();
@@ -78,7 +81,7 @@ SimCollection collectOnSimulatedArm(const model::ArmModel& arm, const SimCollect
         throw fault("the arm stopped during the calibration");
       const bool reached =
           std::abs(cycle.reading().angles_rad[sensor] * kRadToDeg - target_deg) < kReachedDeg;
-      const bool quiet = std::abs(physics.velocities()[sensor]) * kRadToDeg < o.max_rate_deg_s;
+      const bool quiet = std::abs(truth.angle_rates_rad_s[sensor]) * kRadToDeg < o.max_rate_deg_s;
       still = reached && quiet ? still + 1 : 0;
     }
   };
@@ -94,9 +97,9 @@ SimCollection collectOnSimulatedArm(const model::ArmModel& arm, const SimCollect
         step();
         if (cycle.state() != runtime::State::kRunning)
           throw fault("the arm stopped during the calibration");
-        if (std::abs(physics.velocities()[sensor]) * kRadToDeg >= o.max_rate_deg_s) continue;
+        if (std::abs(truth.angle_rates_rad_s[sensor]) * kRadToDeg >= o.max_rate_deg_s) continue;
         out.points[static_cast<size_t>(sensor)].push_back(
-            {hw.truth()->angles_rad[sensor] * kRadToDeg,
+            {truth.angles_rad[sensor] * kRadToDeg,
              static_cast<double>(cycle.reading().sensor_counts[sensor]), out.poses});
       }
       ++out.poses;
@@ -109,7 +112,8 @@ SimCollection collectOnSimulatedArm(const model::ArmModel& arm, const SimCollect
   return out;
 }
 
-SimCollection collectJointByJoint(const model::ArmModel& arm, const SimCollectionOptions& options,
+SimCollection collectJointByJoint(const model::ArmModel& arm, const hw::ArmFactory& make_arm,
+                                  const SimCollectionOptions& options,
                                   const std::function<void(int joint)>& progress) {
   SimCollection all;
   all.points.resize(static_cast<std::size_t>(arm.angles()));
@@ -118,7 +122,7 @@ SimCollection collectJointByJoint(const model::ArmModel& arm, const SimCollectio
     if (progress) progress(j);
     SimCollectionOptions o = options;
     o.sensors = {2 * j, 2 * j + 1};
-    const SimCollection c = collectOnSimulatedArm(arm, o);
+    const SimCollection c = collectOnSimulatedArm(arm, make_arm, o);
     for (int s : o.sensors)
       for (CalibrationPoint p : c.points[static_cast<std::size_t>(s)]) {
         p.pose += all.poses;

@@ -19,6 +19,8 @@ add_library(cdhm_can_codec
 )
 add_library(cdhm::can_codec ALIAS cdhm_can_codec)
 target_include_directories(cdhm_can_codec PUBLIC ${PROJECT_SOURCE_DIR})
+# The bus map is the arm file's data (core/model/bus_map.h): plain C++ too.
+target_link_libraries(cdhm_can_codec PUBLIC cdhm::model)
 # Plain C++: nothing for Qt's code generators to do.
 set_target_properties(cdhm_can_codec PROPERTIES AUTOMOC OFF AUTOUIC OFF AUTORCC OFF)
 

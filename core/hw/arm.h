@@ -76,6 +76,10 @@ struct TrafficLogTotals {
 /// Ground truth of a simulated arm, for tests and plots (absent on hardware).
 struct ArmTruth {
   Eigen::VectorXd angles_rad, tension_N, stretch_m;
+  Eigen::VectorXd angle_rates_rad_s;  ///< [α̇1, β̇1, …]
+  /// The sensors' true ADC mappings (the arm file's calibration is what the program believes):
+  /// what a calibration on the simulated arm must recover.
+  std::vector<model::SensorCalibration> sensors;
   int contacts = 0;             ///< links touching the environment's solids (docs/environments.md)
   double contact_force_N = 0;   ///< the sum of those contacts' normal forces
 };

@@ -11,8 +11,6 @@ add_library(cdhm_io
 add_library(cdhm::io ALIAS cdhm_io)
 target_link_libraries(cdhm_io PUBLIC cdhm::model Qt6::Core)
 target_compile_definitions(cdhm_io PRIVATE CDHM_RESOURCE_DIR="${CDHM_RESOURCE_DIR}")
-# The arm file's `can` section fills a can::BusMap (plain data of the pure codec library).
-target_link_libraries(cdhm_io PUBLIC cdhm::can_codec)
 # A path on its own as JSON (path_file.h) is a planning::PathSpec.
 target_link_libraries(cdhm_io PUBLIC cdhm::planning)
 # MCAP (mcap.h): chunks compressed with zstd (Debian's libzstd), CRC32 from zlib.

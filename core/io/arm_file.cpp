@@ -158,7 +158,7 @@ void readFeed(const JsonReader& r, model::FeedParams& f, double motor_counts_per
 }
 
 // `can.drive`: the settings written to every drive, and the drive type's ratings.
-void readDriveSettings(const JsonReader& d, can::DriveSettings& drive) {
+void readDriveSettings(const JsonReader& d, model::DriveSettings& drive) {
   drive.type = d.string("type");
   if (d.has("rated_current_mA")) {
     const std::vector<double> rated = d.numbers("rated_current_mA", 2);
@@ -166,12 +166,12 @@ void readDriveSettings(const JsonReader& d, can::DriveSettings& drive) {
       if (!(v >= 1 && v <= 65535 && v == std::floor(v))) d.fail("rated_current_mA", "must be [continuous, output], whole mA in 1..65535");
     drive.rated_continuous_mA = static_cast<std::uint16_t>(rated[0]);
     drive.rated_output_mA = static_cast<std::uint16_t>(rated[1]);
-  } else if (const can::DriveType* t = can::findDriveType(drive.type)) {
+  } else if (const model::DriveType* t = model::findDriveType(drive.type)) {
     drive.rated_continuous_mA = t->max_continuous_mA;
     drive.rated_output_mA = t->max_output_mA;
   } else {
     std::string known;
-    for (const can::DriveType& k : can::knownDriveTypes()) known += (known.empty() ? "" : ", ") + std::string(k.name);
+    for (const model::DriveType& k : model::knownDriveTypes()) known += (known.empty() ? "" : ", ") + std::string(k.name);
     d.fail("type", "\"" + drive.type + "\" is not a drive type known here (" + known +
                        "): give its rated_current_mA [continuous, output]");
   }
@@ -206,9 +206,9 @@ void readCamera(const JsonReader& r, model::TipCamera& c) {
 }
 
 // The `can` section. Per-entry checks that need the entry's own field path are done here; the
-// map-wide ones (duplicates, missing drives and sensors) by can::validateBusMap.
-can::BusMap readCan(const JsonReader& r, int joints) {
-  can::BusMap map;
+// map-wide ones (duplicates, missing drives and sensors) by model::validateBusMap.
+model::BusMap readCan(const JsonReader& r, int joints) {
+  model::BusMap map;
   auto nodeId = [](const JsonReader& e) {
     const int node = e.integer("node");
     if (node < 1 || node > 127)
@@ -218,14 +218,14 @@ can::BusMap readCan(const JsonReader& r, int joints) {
   const std::vector<JsonReader> buses = r.objects("buses");
   for (std::size_t b = 0; b < buses.size(); ++b) {
     const JsonReader& br = buses[b];
-    can::BusSpec bus;
+    model::BusSpec bus;
     bus.name = br.string("name");
     const int bitrate = br.integer("bitrate");
     if (bitrate <= 0) br.fail("bitrate", "must be > 0 bit/s");
     bus.bitrate_bit_s = static_cast<std::uint32_t>(bitrate);
     map.buses.push_back(bus);
     for (const JsonReader& e : br.objects("drives")) {
-      can::DriveSpec d;
+      model::DriveSpec d;
       d.bus = static_cast<int>(b);
       d.node = nodeId(e);
       const bool feed = e.boolean("feed", false);
@@ -239,12 +239,12 @@ can::BusMap readCan(const JsonReader& r, int joints) {
     }
     if (br.has("boards")) {
       for (const JsonReader& e : br.objects("boards")) {
-        can::BoardSpec board;
+        model::BoardSpec board;
         board.bus = static_cast<int>(b);
         board.node = nodeId(e);
         const QJsonArray channels = e.array("channels");
         const std::string field = e.fieldPath("channels");
-        if (channels.size() != static_cast<qsizetype>(can::kSensorChannels))
+        if (channels.size() != static_cast<qsizetype>(model::kBoardChannels))
           e.fail("channels", "must list the board's 4 channels (null for an unused one), got " +
                                  std::to_string(channels.size()));
         for (qsizetype c = 0; c < channels.size(); ++c) {
@@ -272,8 +272,8 @@ can::BusMap readCan(const JsonReader& r, int joints) {
   }
   if (r.has("drive_mode")) {
     const std::string mode = r.string("drive_mode");
-    if (mode == "position") map.drive_mode = can::DriveMode::kPosition;
-    else if (mode == "interpolated") map.drive_mode = can::DriveMode::kInterpolated;
+    if (mode == "position") map.drive_mode = model::DriveMode::kPosition;
+    else if (mode == "interpolated") map.drive_mode = model::DriveMode::kInterpolated;
     else r.fail("drive_mode", "must be \"position\" or \"interpolated\", got \"" + mode + "\"");
   }
   readDriveSettings(r.object("drive"), map.drive);
@@ -283,7 +283,7 @@ can::BusMap readCan(const JsonReader& r, int joints) {
 
 // The whole file (`json`, read from `path`); the bus map goes to `bus_map` when asked for.
 model::ArmModel loadArm(const std::string& path, const QJsonObject& json,
-                        std::optional<can::BusMap>* bus_map);
+                        std::optional<model::BusMap>* bus_map);
 
 }  // namespace
 
@@ -351,7 +351,7 @@ ArmFile loadArmFileFromBytes(const std::string& name, std::string_view bytes) {
   return f;
 }
 
-can::BusMap loadBusMap(const std::string& path) {
+model::BusMap loadBusMap(const std::string& path) {
   ArmFile f = loadArmFileWithBusMap(path);
   if (!f.bus_map)
     throw InputError(path, "can", "is missing: the arm file says nothing about the CAN buses");
@@ -360,7 +360,7 @@ can::BusMap loadBusMap(const std::string& path) {
 
 namespace {
 model::ArmModel loadArm(const std::string& path, const QJsonObject& json,
-                        std::optional<can::BusMap>* bus_map) {
+                        std::optional<model::BusMap>* bus_map) {
   const JsonReader root(path, json);
   model::ArmModel m;
   m.source = path;
@@ -387,12 +387,12 @@ model::ArmModel loadArm(const std::string& path, const QJsonObject& json,
     s.finish();
   }
   if (root.has("camera")) readCamera(root.object("camera"), m.camera);
-  std::optional<can::BusMap> bus;
+  std::optional<model::BusMap> bus;
   if (root.has("can")) {
     bus = readCan(root.object("can"), m.geometry.joints);
     std::vector<model::ModelError> errors;
-    for (const can::BusMapError& e :
-         can::validateBusMap(*bus, m.geometry.cables, 2 * m.geometry.joints))
+    for (const model::BusMapError& e :
+         model::validateBusMap(*bus, m.geometry.cables, 2 * m.geometry.joints))
       errors.push_back({"can." + e.field, e.reason});
     if (m.feed.homing.byCurrent() && m.feed.homing.current_threshold_mA >= bus->drive.peak_current_mA)
       errors.push_back({"feed.homing.current_threshold_mA",

@@ -6,7 +6,7 @@
 #include <string>
 #include <string_view>
 
-#include "core/can/bus_map.h"
+#include "core/model/bus_map.h"
 #include "core/model/arm_model.h"
 
 namespace cdhm::io {
@@ -21,7 +21,7 @@ model::ArmModel loadArmFile(const std::string& path);
 /// An arm file with its CAN bus map (section `can`: buses, drives, boards; protocol.md).
 struct ArmFile {
   model::ArmModel model;
-  std::optional<can::BusMap> bus_map;  ///< absent when the file has no `can` section
+  std::optional<model::BusMap> bus_map;  ///< absent when the file has no `can` section
 };
 
 /// Like loadArmFile, and also returns the bus map. The `can` section is optional (an arm file
@@ -38,7 +38,7 @@ ArmFile loadArmFileWithBusMap(const std::string& path);
 ArmFile loadArmFileFromBytes(const std::string& name, std::string_view bytes);
 
 /// The bus map of an arm file; throws InputError (field "can") when the file has no `can` section.
-can::BusMap loadBusMap(const std::string& path);
+model::BusMap loadBusMap(const std::string& path);
 
 /// The shipped default arm file (the paper's arm); the CLI and console fall back to it.
 std::string defaultArmFilePath();

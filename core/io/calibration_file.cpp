@@ -47,7 +47,7 @@ CalibrationSensor readSensor(const JsonReader& e, int joints) {
     if (s.board < 1 || s.board > 127)
       e.fail("board", "must be a CAN node id 1..127, got " + std::to_string(s.board));
     s.channel = e.integer("channel");
-    if (s.channel < 0 || s.channel >= static_cast<int>(can::kSensorChannels))
+    if (s.channel < 0 || s.channel >= static_cast<int>(model::kBoardChannels))
       e.fail("channel", "must be a board channel 0..3, got " + std::to_string(s.channel));
   }
   s.mapping.gain_counts_per_deg = e.number("gain_counts_per_deg");
@@ -239,12 +239,12 @@ void applyCalibrationFile(const CalibrationFile& file, model::SensorParams& sens
     sensors.calibration[static_cast<size_t>(s.index())] = s.mapping;
 }
 
-void checkCalibrationAgainstBusMap(const CalibrationFile& file, const can::BusMap& map) {
+void checkCalibrationAgainstBusMap(const CalibrationFile& file, const model::BusMap& map) {
   for (size_t k = 0; k < file.sensors.size(); ++k) {
     const CalibrationSensor& s = file.sensors[k];
     if (s.board < 0) continue;
     int board = -1, channel = -1;
-    for (const can::BoardSpec& b : map.boards)
+    for (const model::BoardSpec& b : map.boards)
       for (size_t c = 0; c < b.angle.size(); ++c)
         if (b.angle[c] == s.index()) {
           board = b.node;

@@ -10,7 +10,7 @@
 #include <string_view>
 #include <vector>
 
-#include "core/can/bus_map.h"
+#include "core/model/bus_map.h"
 #include "core/model/arm_model.h"
 
 namespace cdhm::io {
@@ -86,6 +86,6 @@ void applyCalibrationFile(const CalibrationFile& file, model::SensorParams& sens
 /// Checks the board and channel the file recorded for each sensor against the arm's bus map:
 /// a sensor now read by another channel carries another sensor's calibration. Throws InputError
 /// (the file, `sensors[k].board`).
-void checkCalibrationAgainstBusMap(const CalibrationFile& file, const can::BusMap& map);
+void checkCalibrationAgainstBusMap(const CalibrationFile& file, const model::BusMap& map);
 
 }  // namespace cdhm::io

@@ -4,7 +4,7 @@
 // copied into the project (docs/mcap.md). Only the container: records, chunks compressed with zstd
 // (Debian's libzstd), message indexes, the summary section (schemas, channels, chunk, attachment
 // and metadata indexes, statistics), summary offsets, CRC32s (zlib). What the messages mean is the
-// recording's (core/runtime/mcap_recording.h). No Qt.
+// recording's (core/record/mcap_recording.h). No Qt.
 //
 // Writer: messages go into an in-memory chunk; a chunk is closed (compressed, written with its
 // message indexes) when it holds `chunk_bytes` or on flush(), and the file is flushed to the

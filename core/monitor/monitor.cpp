@@ -54,7 +54,7 @@ bool parseMonitorAddress(const QString& text, MonitorOptions& o, QString& error)
 }
 
 Monitor::Monitor(const model::ArmModel& arm, MonitorOptions options, QObject* parent)
-    : QObject(parent), m_arm(arm), m_options(std::move(options)), m_latest(arm) {
+    : QObject(parent), m_arm(arm), m_options(std::move(options)), m_box(arm) {
   m_thread.setObjectName("cdhm-monitor");
 }
 
@@ -75,7 +75,10 @@ bool Monitor::start(QString& error) {
     return false;
   }
   m_thread.start();
-  m_worker = new MonitorWorker(*this, m_arm, m_options);
+  m_worker = new MonitorWorker(m_box, m_arm, m_options);
+  // The worker's signals, emitted on its thread, reach this one's listeners through this object.
+  connect(m_worker, &MonitorWorker::message, this, &Monitor::message);
+  connect(m_worker, &MonitorWorker::clientsChanged, this, &Monitor::clientsChanged);
   m_worker->moveToThread(&m_thread);
   bool ok = false;
   QMetaObject::invokeMethod(
@@ -102,12 +105,12 @@ QString Monitor::url() const {
 void Monitor::offer(const runtime::ArmSnapshot& s) {
   if (!m_worker) return;
   {
-    std::lock_guard lock(m_mutex);
-    if (m_clients.isEmpty()) return;  // nobody watching: no copy, no wake-up (the worker keeps m_clients)
-    m_latest = s;
-    m_fresh = true;
-    if (m_wake_pending) return;
-    m_wake_pending = true;
+    std::lock_guard lock(m_box.mutex);
+    if (m_box.clients.isEmpty()) return;  // nobody watching: no copy, no wake-up (the worker keeps the clients)
+    m_box.latest = s;
+    m_box.fresh = true;
+    if (m_box.wake_pending) return;
+    m_box.wake_pending = true;
   }
   QMetaObject::invokeMethod(m_worker, &MonitorWorker::publish, Qt::QueuedConnection);
 }
@@ -120,8 +123,8 @@ void Monitor::offerEvent(const QString& text, int level) {
 }
 
 QList<ClientInfo> Monitor::clients() const {
-  std::lock_guard lock(m_mutex);
-  return m_clients;
+  std::lock_guard lock(m_box.mutex);
+  return m_box.clients;
 }
 
 }  // namespace cdhm::monitor

@@ -22,25 +22,10 @@
 #include <mutex>
 
 #include "core/model/arm_model.h"
+#include "core/monitor/monitor_mailbox.h"
 #include "core/runtime/arm_snapshot.h"
 
 namespace cdhm::monitor {
-
-struct MonitorOptions {
-  QHostAddress address = QHostAddress::LocalHost;
-  quint16 port = 8765;          ///< 0: any free port (tests)
-  QString token;                ///< required, at least 8 characters
-  QString cert_file, key_file;  ///< both given: TLS (wss://)
-  int max_clients = 20;
-  int client_queue = 64;  ///< messages waiting per client before its oldest are dropped
-};
-
-/// What a client sees: a row of the console's "watching" list.
-struct ClientInfo {
-  QString peer;  ///< address:port
-  int subscriptions = 0;
-  quint64 sent = 0, dropped = 0;
-};
 
 class MonitorWorker;
 
@@ -52,7 +37,7 @@ bool parseMonitorAddress(const QString& text, MonitorOptions& options, QString& 
 class Monitor : public QObject {
   Q_OBJECT
  public:
-  static constexpr qint64 kMaxInFlightBytes = 256 * 1024;
+  static constexpr qint64 kMaxInFlightBytes = kMonitorMaxInFlightBytes;
 
   Monitor(const model::ArmModel& arm, MonitorOptions options, QObject* parent = nullptr);
   ~Monitor() override;
@@ -79,17 +64,13 @@ class Monitor : public QObject {
   void message(const QString& text);
 
  private:
-  friend class MonitorWorker;
   const model::ArmModel& m_arm;
   MonitorOptions m_options;
   QThread m_thread;
   MonitorWorker* m_worker = nullptr;  // lives on m_thread
   quint16 m_port = 0;
-  // The newest snapshot, and whether the worker has been told of it.
-  mutable std::mutex m_mutex;
-  runtime::ArmSnapshot m_latest;
-  bool m_fresh = false, m_wake_pending = false;
-  QList<ClientInfo> m_clients;  // as the worker last said (guarded by m_mutex)
+  // The newest snapshot and the clients, between this thread and the worker's.
+  mutable MonitorMailbox m_box;
 };
 
 }  // namespace cdhm::monitor

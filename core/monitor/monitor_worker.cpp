@@ -13,13 +13,13 @@
 
 #include "core/io/urdf.h"
 #include "core/runtime/control_cycle.h"
-#include "core/runtime/mcap_recording.h"
-#include "core/runtime/mcap_schemas.h"
+#include "core/record/mcap_recording.h"
+#include "core/record/mcap_schemas.h"
 
 namespace cdhm::monitor {
 namespace {
 
-using runtime::mcap_json::Out;
+using record::mcap_json::Out;
 constexpr const char* kSubprotocol = "foxglove.websocket.v1";
 enum Channel { kJoints = 1, kCables, kTip, kState, kScene, kEvents, kRobot };
 
@@ -42,10 +42,10 @@ QString compact(const QJsonObject& o) {
 
 }  // namespace
 
-MonitorWorker::MonitorWorker(Monitor& owner, const model::ArmModel& arm,
+MonitorWorker::MonitorWorker(MonitorMailbox& mailbox, const model::ArmModel& arm,
                              const MonitorOptions& options)
-    : m_owner(owner), m_arm(arm), m_options(options) {
-  using namespace runtime::mcap_json;
+    : m_box(mailbox), m_arm(arm), m_options(options) {
+  using namespace record::mcap_json;
   m_channels = {{kJoints, "/arm/joints", "cdhm.JointState", jointSchema()},
                 {kCables, "/arm/cables", "cdhm.CableState", cableSchema()},
                 {kTip, "/arm/tip", "foxglove.PoseInFrame", tipSchema()},
@@ -113,7 +113,7 @@ void MonitorWorker::listen(bool* ok, QString* error, quint16* port) {
   connect(m_server.get(), &QWebSocketServer::sslErrors, this,
           [this](const QList<QSslError>& errors) {
             if (!errors.isEmpty())
-              emit m_owner.message(
+              emit message(
                   tr("Monitor: a TLS handshake failed: %1").arg(errors.front().errorString()));
           });
   *port = m_server->serverPort();
@@ -143,7 +143,7 @@ void MonitorWorker::accept() {
       // Closed before anything is sent: no serverInfo, no channel, no data.
       s->close(QWebSocketProtocol::CloseCodePolicyViolated, why);
       connect(s, &QWebSocket::disconnected, s, &QObject::deleteLater);
-      emit m_owner.message(tr("Monitor: refused %1: %2").arg(peer, why));
+      emit message(tr("Monitor: refused %1: %2").arg(peer, why));
       continue;
     }
     auto client = std::make_unique<Client>();
@@ -185,7 +185,7 @@ void MonitorWorker::accept() {
                                   {"schema", QString::fromStdString(ch.schema)},
                                   {"schemaEncoding", "jsonschema"}});
     s->sendTextMessage(compact(QJsonObject{{"op", "advertise"}, {"channels", channels}}));
-    emit m_owner.message(tr("Monitor: %1 is watching").arg(peer));
+    emit message(tr("Monitor: %1 is watching").arg(peer));
     reportClients();
   }
 }
@@ -219,7 +219,7 @@ void MonitorWorker::onText(Client& c, const QString& text) {
 
 void MonitorWorker::refuse(Client& c, const QString& what) {
   status(c, 2, "refused: this monitor is read-only (" + what + ")");
-  emit m_owner.message(tr("Monitor: refused %1 from %2 (read-only)")
+  emit message(tr("Monitor: refused %1 from %2 (read-only)")
                            .arg(what, c.socket->peerAddress().toString() + ":" +
                                           QString::number(c.socket->peerPort())));
 }
@@ -248,7 +248,7 @@ void MonitorWorker::send(Client& c, int channel, std::uint64_t t_ns, const std::
 }
 
 void MonitorWorker::pump(Client& c) {
-  while (!c.queue.empty() && c.in_flight < Monitor::kMaxInFlightBytes) {
+  while (!c.queue.empty() && c.in_flight < kMonitorMaxInFlightBytes) {
     const QByteArray frame = std::move(c.queue.front());
     c.queue.pop_front();
     c.in_flight += c.socket->sendBinaryMessage(frame);
@@ -259,11 +259,11 @@ void MonitorWorker::pump(Client& c) {
 void MonitorWorker::publish() {
   runtime::ArmSnapshot s;
   {
-    std::lock_guard lock(m_owner.m_mutex);
-    m_owner.m_wake_pending = false;
-    if (!m_owner.m_fresh) return;
-    m_owner.m_fresh = false;
-    s = m_owner.m_latest;
+    std::lock_guard lock(m_box.mutex);
+    m_box.wake_pending = false;
+    if (!m_box.fresh) return;
+    m_box.fresh = false;
+    s = m_box.latest;
   }
   if (m_clients.empty() || s.t_s == m_last_t || s.angles_rad.size() != m_arm.angles()) return;
   m_last_t = s.t_s;
@@ -303,7 +303,7 @@ void MonitorWorker::publish() {
   model::forwardKinematics(m_arm, s.angles_rad, s.feed_m, m_pose);
   {
     Out o(m_buf);
-    runtime::tipFields(begin(o), m_pose, s.tip_m, s.feed_m).close('}');
+    record::tipFields(begin(o), m_pose, s.tip_m, s.feed_m).close('}');
     toAll(kTip);
   }
   {
@@ -322,8 +322,8 @@ void MonitorWorker::publish() {
         .close('}');
     toAll(kState);
   }
-  if (s.t_s - m_last_scene_t >= 1.0 / runtime::kSceneHz - 1e-9) {
-    runtime::sceneMessage(m_buf, m_arm, m_pose, s.eps_m.data(), c, t);
+  if (s.t_s - m_last_scene_t >= 1.0 / record::kSceneHz - 1e-9) {
+    record::sceneMessage(m_buf, m_arm, m_pose, s.eps_m.data(), c, t);
     toAll(kScene);
     m_last_scene_t = s.t_s;
   }
@@ -331,14 +331,14 @@ void MonitorWorker::publish() {
 
 void MonitorWorker::publishEvent(const QString& text, int level) {
   const std::uint64_t t = nowNs();
-  runtime::logMessage(m_buf, t, level, text.toStdString());
+  record::logMessage(m_buf, t, level, text.toStdString());
   for (auto& cl : m_clients) send(*cl, kEvents, t, m_buf);
 }
 
 void MonitorWorker::drop(QWebSocket* socket) {
   for (auto it = m_clients.begin(); it != m_clients.end(); ++it)
     if ((*it)->socket == socket) {
-      emit m_owner.message(
+      emit message(
           tr("Monitor: %1 left (%2 messages sent, %3 dropped)")
               .arg(socket->peerAddress().toString() + ":" + QString::number(socket->peerPort()))
               .arg((*it)->sent)
@@ -356,10 +356,10 @@ void MonitorWorker::reportClients() {
     list.append({c->socket->peerAddress().toString() + ":" + QString::number(c->socket->peerPort()),
                  static_cast<int>(c->subscriptions.size()), c->sent, c->dropped});
   {
-    std::lock_guard lock(m_owner.m_mutex);
-    m_owner.m_clients = list;
+    std::lock_guard lock(m_box.mutex);
+    m_box.clients = list;
   }
-  emit m_owner.clientsChanged();
+  emit clientsChanged();
 }
 
 }  // namespace cdhm::monitor

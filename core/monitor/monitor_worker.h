@@ -1,6 +1,6 @@
 #pragma once
 // The monitor's server (monitor.h), on the monitor's thread: the WebSocket server, its clients,
-// the protocol. Internal to core/monitor.
+// the protocol. Internal to core/monitor; it shares only the mailbox with the Monitor.
 
 #include <QObject>
 #include <QWebSocket>
@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "core/model/kinematics.h"
-#include "core/monitor/monitor.h"
+#include "core/monitor/monitor_mailbox.h"
 
 namespace cdhm::monitor {
 
@@ -27,8 +27,14 @@ struct MonitorChannel {
 class MonitorWorker : public QObject {
   Q_OBJECT
  public:
-  MonitorWorker(Monitor& owner, const model::ArmModel& arm, const MonitorOptions& options);
+  MonitorWorker(MonitorMailbox& mailbox, const model::ArmModel& arm, const MonitorOptions& options);
   ~MonitorWorker() override;
+
+ signals:
+  /// A line for the event log (Monitor::message).
+  void message(const QString& text);
+  /// The clients changed (Monitor::clientsChanged).
+  void clientsChanged();
 
  public slots:
   /// Listens; the result in `ok` and `error` (called blocking from Monitor::start).
@@ -55,7 +61,7 @@ class MonitorWorker : public QObject {
   void reportClients();
   Client* find(QWebSocket* socket);
 
-  Monitor& m_owner;
+  MonitorMailbox& m_box;
   const model::ArmModel& m_arm;
   MonitorOptions m_options;
   std::unique_ptr<QWebSocketServer> m_server;

@@ -12,7 +12,7 @@
 
 #include "core/runtime/pacer.h"
 #include "core/runtime/cycle_record.h"
-#include "core/runtime/recorder.h"
+#include "core/runtime/cycle_sink.h"
 
 namespace cdhm::runtime {
 namespace {
@@ -40,10 +40,10 @@ ControlLoop::ControlLoop(const model::ArmModel& model, ControlCycle& cycle, doub
 
 ControlLoop::~ControlLoop() { stop(); }
 
-void ControlLoop::detachRecorder() {
-  m_recorder.store(nullptr);
+void ControlLoop::detachSink() {
+  m_sink.store(nullptr);
   // Any cycle that took the old pointer finishes with it; later ones see nullptr.
-  while (m_recorder_users.load() != 0) std::this_thread::yield();
+  while (m_sink_users.load() != 0) std::this_thread::yield();
 }
 
 void ControlLoop::start() {
@@ -331,7 +331,7 @@ void ControlLoop::publish(double t_s) {
   control::SensorWarning sw;
   while (m_cycle.sensorConsistency().takeWarning(m_next_sensor_warning, sw)) m_sensor_warnings.push(sw);
   ArmSnapshot& s = m_box.writeSlot();
-  // The cycle's one record (cycle_record.h): the snapshot takes it, and the recorder below.
+  // The cycle's one record (cycle_record.h): the snapshot takes it, and the sink below.
   const hw::ArmReading& r = m_cycle.reading();
   model::forwardKinematics(m_arm, r.angles_rad, r.feed_m, m_pose);
   CycleRecord& record = *m_record;
@@ -371,8 +371,8 @@ void ControlLoop::publish(double t_s) {
   s.refused_targets = m_refused_targets;
   s.refused_pretensions = m_refused_pretensions;
   s.sequence = ++m_sequence;
-  m_recorder_users.fetch_add(1);
-  if (Recorder* rec = m_recorder.load()) {
+  m_sink_users.fetch_add(1);
+  if (CycleSink* rec = m_sink.load()) {
     if (m_capture_state.exchange(false)) {
       m_cycle.controller().saveState(m_controller_state);
       rec->setControllerState(m_stats.cycles, m_controller_state);
@@ -381,7 +381,7 @@ void ControlLoop::publish(double t_s) {
                    m_stats.cycle_time_max_s};
     rec->push(record);
   }
-  m_recorder_users.fetch_sub(1);
+  m_sink_users.fetch_sub(1);
   m_box.publish();
 }
 

@@ -18,7 +18,7 @@
 
 namespace cdhm::runtime {
 
-class Recorder;
+class CycleSink;
 struct CycleRecord;
 
 class ControlLoop {
@@ -70,15 +70,15 @@ class ControlLoop {
   /// present angles (refused far from its first pose: snapshot().path.refusal says why).
   std::unique_ptr<planning::PathExecution> setPath(std::unique_ptr<planning::PathExecution> path);
 
-  /// Any thread: from the next cycle on, every cycle is queued to `recorder` (the first one with
-  /// the controller's state after it, for the replay).
-  void setRecorder(Recorder* recorder) {
+  /// Any thread: from the next cycle on, every cycle's record goes to `sink` (a recording; the
+  /// first one with the controller's state after it, for the replay).
+  void setSink(CycleSink* sink) {
     m_capture_state.store(true);
-    m_recorder.store(recorder);
+    m_sink.store(sink);
   }
-  /// Any thread but the loop's: stops recording and returns once the loop no longer uses the
-  /// recorder (it may then be destroyed).
-  void detachRecorder();
+  /// Any thread but the loop's: detaches the sink and returns once the loop no longer uses it (it
+  /// may then be destroyed).
+  void detachSink();
 
  private:
   void threadMain();
@@ -132,8 +132,8 @@ class ControlLoop {
   std::unique_ptr<planning::PathExecution> m_path_owner, m_retired_path;
   ArmSnapshot::PathState m_path_state;
   SteerSource m_steer;
-  std::atomic<Recorder*> m_recorder{nullptr};
-  std::atomic<int> m_recorder_users{0};
+  std::atomic<CycleSink*> m_sink{nullptr};
+  std::atomic<int> m_sink_users{0};
   std::unique_ptr<CycleRecord> m_record;  // the cycle's one record, preallocated (it is large)
   std::vector<double> m_controller_state;  // preallocated: CableController::saveState's
   std::atomic<bool> m_capture_state{false};

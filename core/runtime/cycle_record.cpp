@@ -49,31 +49,4 @@ void captureCycle(CycleRecord& r, double t_s, const ControlCycle& control, const
   r.params = c.params();
 }
 
-void toTelemetryRow(const CycleRecord& r, TelemetryRow& row) {
-  const int n = r.angles, m = r.cables;
-  if (row.desired_deg.size() != n) {
-    row.desired_deg.resize(n);
-    row.angle_deg.resize(n);
-  }
-  if (row.motor_mm.size() != m) {
-    row.motor_mm.resize(m);
-    row.eps_mm.resize(m);
-    row.tension_N.resize(m);
-    row.role.resize(m);
-  }
-  row.t_s = r.t_s;
-  for (int k = 0; k < n; ++k) {
-    row.desired_deg[k] = r.desired_rad[k] * kRadToDeg;
-    row.angle_deg[k] = r.angles_rad[k] * kRadToDeg;
-  }
-  for (int j = 0; j < m; ++j) {
-    row.motor_mm[j] = r.motor_m[j] * 1000.0;
-    row.eps_mm[j] = r.eps_m[j] * 1000.0;
-    row.tension_N[j] = r.tension_N[j];
-    row.role[j] = r.role[j];
-  }
-  row.feed_mm = r.feed_m * 1000.0;
-  for (int d = 0; d < 3; ++d) row.tip_mm[d] = r.tip_m[d] * 1000.0;
-}
-
 }  // namespace cdhm::runtime

@@ -11,7 +11,6 @@
 #include "core/model/arm_model.h"
 #include "core/model/kinematics.h"
 #include "core/runtime/control_cycle.h"
-#include "core/runtime/telemetry.h"
 
 namespace cdhm::runtime {
 
@@ -54,9 +53,5 @@ bool fitsCycleRecord(const model::ArmModel& arm);
 /// per cycle). The arm must fit (fitsCycleRecord). @note real-time safe: no allocation.
 void captureCycle(CycleRecord& record, double t_s, const ControlCycle& control, const model::ArmPose& pose,
                   std::uint64_t cycle);
-
-/// The telemetry columns of `record` in experiments.md's units (degrees, millimetres) into `row`,
-/// which is resized only when its size differs (a row reused every cycle does not allocate).
-void toTelemetryRow(const CycleRecord& record, TelemetryRow& row);
 
 }  // namespace cdhm::runtime

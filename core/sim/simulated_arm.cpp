@@ -15,6 +15,8 @@ SimulatedArm::SimulatedArm(const model::ArmModel& model, std::shared_ptr<const e
   m_truth.angles_rad.setZero(model.angles());
   m_truth.tension_N.setZero(model.cables());
   m_truth.stretch_m.setZero(model.cables());
+  m_truth.angle_rates_rad_s.setZero(model.angles());
+  for (int s = 0; s < model.angles(); ++s) m_truth.sensors.push_back(m_sim.sensorTruth(s));
 }
 
 bool SimulatedArm::connect(std::string&) { return true; }
@@ -33,6 +35,7 @@ void SimulatedArm::read(double t_s, hw::ArmReading& out) {
   m_truth.angles_rad = m_sim.physics().angles();
   m_truth.tension_N = m_sim.physics().tensions();
   m_truth.stretch_m = m_sim.physics().stretches();
+  m_truth.angle_rates_rad_s = m_sim.physics().velocities();
   m_truth.contacts = m_sim.physics().contacts();
   m_truth.contact_force_N = m_truth.contacts > 0 ? m_sim.physics().contactForce() : 0.0;
 }

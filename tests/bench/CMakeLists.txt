@@ -1,6 +1,6 @@
 find_package(benchmark REQUIRED)
 add_executable(cdhm-bench bench_main.cpp kinematics_bench.cpp sim_bench.cpp controller_bench.cpp loop_bench.cpp gui_bench.cpp)
-target_link_libraries(cdhm-bench PRIVATE cdhm::model cdhm::io cdhm::sim cdhm::control cdhm::runtime cdhm::experiment_runner cdhm::can_arm cdhm::console_ui Qt6::Test benchmark::benchmark)
+target_link_libraries(cdhm-bench PRIVATE cdhm::model cdhm::io cdhm::sim cdhm::control cdhm::runtime cdhm::record cdhm::experiment cdhm::session cdhm::can_arm cdhm::console_ui Qt6::Test benchmark::benchmark)
 target_include_directories(cdhm-bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(cdhm-bench PRIVATE CDHM_RESOURCE_DIR="${CDHM_RESOURCE_DIR}")
 target_sources(cdhm-bench PRIVATE planning_bench.cpp)

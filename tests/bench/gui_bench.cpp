@@ -25,7 +25,7 @@ double threadCpuSeconds() {
 void BM_GuiThreadCpuPerSecond(benchmark::State& state) {
   cdhm::bench::app();
   for (auto _ : state) {
-    cdhm::runtime::Session session(cdhm::test::defaultArm(), cdhm::sim::simulatedArmFactory());
+    cdhm::session::Session session(cdhm::test::defaultArm(), cdhm::sim::simulatedArmFactory());
     cdhm::console::MainWindow window(session);
     window.resize(1600, 1000);
     window.show();

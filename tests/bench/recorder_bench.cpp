@@ -1,4 +1,4 @@
-// Recording (core/runtime/recorder.h): what the control thread pays to hand one row to the
+// Recording (core/record/recorder.h): what the control thread pays to hand one row to the
 // recorder (the push: a copy into a lock-free queue, no allocation, no lock), what the writer
 // thread sustains (rows/s and MB/s of telemetry.csv + controller.jsonl for the 12-joint arm), the
 // bytes a simulated second costs at the arm file's rate, and the CAN log's cost per frame line.
@@ -21,7 +21,7 @@
 #include "core/model/kinematics.h"
 #include "core/runtime/control_loop.h"
 #include "core/runtime/cycle_record.h"
-#include "core/runtime/recorder.h"
+#include "core/record/recorder.h"
 #include "core/sim/simulated_arm.h"
 #include "tests/support/test_arm.h"
 
@@ -125,7 +125,7 @@ void BM_RecorderPush(benchmark::State& state) {
   const auto& rows = realRows();
   if (!mallocCounterWorks(state)) return;
   QTemporaryDir dir;
-  runtime::Recorder rec(test::defaultArm());
+  record::Recorder rec(test::defaultArm());
   std::string error;
   if (!rec.start(dir.path().toStdString(), {}, error)) {
     state.SkipWithError(error.c_str());
@@ -220,10 +220,10 @@ void BM_RecorderWriter(benchmark::State& state) {
   const auto& rows = realRows();
   const model::ArmModel& arm = test::defaultArm();
   constexpr std::uint64_t kRows = 5000;
-  const runtime::RecordingFormats formats{state.range(0) != 1, state.range(0) != 0};
+  const record::RecordingFormats formats{state.range(0) != 1, state.range(0) != 0};
   for (auto _ : state) {
     QTemporaryDir dir;
-    runtime::Recorder rec(arm);
+    record::Recorder rec(arm);
     std::string error;
     if (!rec.start(dir.path().toStdString(), {}, error, nullptr, formats)) {
       state.SkipWithError(error.c_str());

@@ -9,7 +9,7 @@ add_dependencies(bad_input_test cdhm cdhm-plot cdhm-console cdhm-armsim)
 
 # The MCAP recordings read by an independent reader from the npm registry (@mcap/core under Node,
 # tests/node; scripts/setup.sh installs it).
-cdhm_add_test(mcap_node_test SOURCES mcap_node_test.cpp LIBS cdhm::runtime cdhm::io)
+cdhm_add_test(mcap_node_test SOURCES mcap_node_test.cpp LIBS cdhm::record cdhm::io)
 target_compile_definitions(mcap_node_test PRIVATE CDHM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(mcap_node_test cdhm cdhm-plot)
 

@@ -18,9 +18,10 @@
 
 #include "core/io/arm_file.h"
 #include "core/io/mcap.h"
-#include "core/runtime/mcap_recording.h"
-#include "core/runtime/recording.h"
-#include "core/runtime/telemetry.h"
+#include "core/record/mcap_recording.h"
+#include "core/record/recording.h"
+#include "core/record/telemetry.h"
+#include "core/record/recording_loader.h"
 #include "tests/support/run_program.h"
 
 namespace {
@@ -54,7 +55,7 @@ TEST(McapNode, TheIndexedAndTheStreamReaderReadARecordingAsTheCsvBesideIt) {
   const cdhm::test::ProgramResult r =
       cdhm::test::runProgram("cdhm", {"record", "--out", dir.path(), "--cycles", "300"});
   ASSERT_EQ(r.code, 0) << r.describe();
-  const QJsonObject header = cdhm::runtime::readRecordingHeader(dir.path().toStdString());
+  const QJsonObject header = cdhm::record::readRecordingHeader(dir.path().toStdString());
   const QJsonObject report = check(dir.path(), false);
   ASSERT_FALSE(report.isEmpty());
   const int cycles = report["cycles"].toInt();
@@ -78,7 +79,7 @@ TEST(McapNode, AFileCutBySigkillYieldsEveryCompleteChunkUpToTheLastFlush) {
   rec.start(cdhm::test::programPath("cdhm"), {"record", "--out", dir.path(), "--seconds", "60"});
   ASSERT_TRUE(rec.waitForStarted());
   // Until the file holds a few chunks (a chunk every 0.5 s of control time), then kill -9.
-  const QString path = dir.filePath(cdhm::runtime::kMcapFileName);
+  const QString path = dir.filePath(cdhm::record::kMcapFileName);
   for (int k = 0; k < 400; ++k) {
     QThread::msleep(50);
     if (QFileInfo(path).size() > 150000) break;
@@ -99,7 +100,7 @@ TEST(McapNode, AFileCutBySigkillYieldsEveryCompleteChunkUpToTheLastFlush) {
   EXPECT_FALSE(f.complete);
   EXPECT_NE(f.cut.find("cut short"), std::string::npos) << f.cut;
   EXPECT_EQ(f.chunks, static_cast<std::uint32_t>(report["chunks"].toInt()));
-  const cdhm::runtime::Recording r = cdhm::runtime::loadMcapRecording(path.toStdString(), arm);
+  const cdhm::record::Recording r = cdhm::record::loadMcapRecording(path.toStdString(), arm);
   EXPECT_EQ(static_cast<int>(r.rows.size()), cycles);
 }
 
@@ -109,14 +110,14 @@ TEST(McapNode, ACsvRecordingConvertedReadsAsTheCsv) {
   const cdhm::test::ProgramResult r = cdhm::test::runProgram(
       "cdhm", {"record", "--out", dir.path(), "--cycles", "200", "--formats", "csv"});
   ASSERT_EQ(r.code, 0) << r.describe();
-  ASSERT_FALSE(QFileInfo::exists(dir.filePath(cdhm::runtime::kMcapFileName)));
+  ASSERT_FALSE(QFileInfo::exists(dir.filePath(cdhm::record::kMcapFileName)));
   const cdhm::test::ProgramResult c = cdhm::test::runProgram(
-      "cdhm", {"convert", dir.path(), "--mcap", dir.filePath(cdhm::runtime::kMcapFileName)});
+      "cdhm", {"convert", dir.path(), "--mcap", dir.filePath(cdhm::record::kMcapFileName)});
   ASSERT_EQ(c.code, 0) << c.describe();
   const QJsonObject report = check(dir.path(), false);
   ASSERT_FALSE(report.isEmpty());
   EXPECT_EQ(report["cycles"].toInt(),
-            cdhm::runtime::readRecordingHeader(dir.path().toStdString())["rows"].toInt());
+            cdhm::record::readRecordingHeader(dir.path().toStdString())["rows"].toInt());
   EXPECT_EQ(report["compared"].toInt(), 4 * report["cycles"].toInt());
   // events.log's lines became /arm/events.
   EXPECT_EQ(report["counts"].toObject()["/arm/events"].toInt(),
@@ -136,10 +137,10 @@ TEST(McapNode, ARunsMcapFileHoldsItsTelemetryAndIsTheSameForASeed) {
   }
   EXPECT_EQ(readAll(dir.filePath("a/run.mcap")), readAll(dir.filePath("b/run.mcap")));
   const cdhm::model::ArmModel arm = cdhm::io::loadArmFile(cdhm::io::defaultArmFilePath());
-  const cdhm::runtime::Recording rec =
-      cdhm::runtime::loadRecording(dir.filePath("a/run.mcap").toStdString(), arm);
+  const cdhm::record::Recording rec =
+      cdhm::record::loadRecording(dir.filePath("a/run.mcap").toStdString(), arm);
   const auto rows =
-      cdhm::runtime::readTelemetryCsv(dir.filePath("a/telemetry.csv").toStdString(), arm);
+      cdhm::record::readTelemetryCsv(dir.filePath("a/telemetry.csv").toStdString(), arm);
   ASSERT_EQ(rec.rows.size(), rows.size());
   ASSERT_GT(rows.size(), 100u);
   for (std::size_t k = 0; k < rows.size(); ++k) {

@@ -16,20 +16,18 @@ endfunction()
 # against a request) and the candump log line parser: core/can.
 cdhm_add_fuzzer(can_frame cdhm::can_codec)
 cdhm_add_fuzzer(candump cdhm::can_codec)
-# The file loaders: arm file and calibration file (core/io), experiment (core/runtime), path CSV
-# (core/planning).
+# The file loaders: arm file and calibration file (core/io), experiment (core/experiment), path
+# CSV (core/planning).
 cdhm_add_fuzzer(arm_file cdhm::io)
 cdhm_add_fuzzer(calibration_file cdhm::io)
-# The experiment loader is compiled in here rather than linked from cdhm_runtime, so that a fuzz
-# build needs neither MuJoCo's simulated arm nor the CAN transport (it reads io, planning and env).
-cdhm_add_fuzzer(experiment cdhm::io cdhm::planning cdhm::env)
-target_sources(fuzz_experiment PRIVATE ${PROJECT_SOURCE_DIR}/core/runtime/experiment.cpp)
+# The experiments' library names neither MuJoCo's simulated arm nor the CAN transport.
+cdhm_add_fuzzer(experiment cdhm::experiment)
 cdhm_add_fuzzer(path_csv cdhm::planning)
 # The environment file (core/env): its loader, tessellation and the physics' wall pieces.
 cdhm_add_fuzzer(environment cdhm::env)
 
-# MCAP (core/io) and the recording read from it (core/runtime: no MuJoCo, no QtSerialBus).
-cdhm_add_fuzzer(mcap cdhm::runtime)
+# MCAP (core/io) and the recording read from it (core/record: no MuJoCo, no QtSerialBus).
+cdhm_add_fuzzer(mcap cdhm::record)
 
 # What the fuzz build preset builds: the targets and only the libraries they link.
 add_custom_target(cdhm_fuzzers DEPENDS fuzz_can_frame fuzz_candump fuzz_arm_file

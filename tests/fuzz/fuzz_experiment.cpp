@@ -1,4 +1,4 @@
-// The experiment loader (core/runtime/experiment.h) on untrusted bytes, through
+// The experiment loader (core/experiment/experiment.h) on untrusted bytes, through
 // loadExperimentFromBytes, checked against the shipped arm: the same loader as loadExperiment after
 // the file is read.
 //
@@ -18,7 +18,7 @@
 #include "core/io/arm_file.h"
 #include "core/io/json_reader.h"
 #include "core/planning/path.h"
-#include "core/runtime/experiment.h"
+#include "core/experiment/experiment.h"
 #include "tests/fuzz/fuzz_check.h"
 
 namespace {
@@ -32,12 +32,12 @@ const cdhm::model::ArmModel& shippedArm() {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  using cdhm::runtime::Experiment;
+  using cdhm::experiment::Experiment;
   const cdhm::model::ArmModel& arm = shippedArm();
   const std::string_view bytes(reinterpret_cast<const char*>(data), size);
   Experiment e;
   try {
-    e = cdhm::runtime::loadExperimentFromBytes(kName, bytes, arm);
+    e = cdhm::experiment::loadExperimentFromBytes(kName, bytes, arm);
   } catch (const cdhm::io::InputError& err) {
     FUZZ_CHECK(!err.reason().empty(), "refused without a reason: %s", err.what());
     FUZZ_CHECK(!err.file().empty(), "the refusal names no file: %s", err.what());

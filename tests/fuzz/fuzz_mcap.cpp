@@ -1,4 +1,4 @@
-// The MCAP reader (core/io/mcap.h) and the recording read from it (core/runtime/mcap_recording.h)
+// The MCAP reader (core/io/mcap.h) and the recording read from it (core/record/mcap_recording.h)
 // on untrusted bytes: io::mcap::parse, then mcapRecordingOf for the shipped arm.
 //
 // Properties: nothing crashes, reads out of bounds, allocates without bound or hits undefined
@@ -14,7 +14,7 @@
 #include "core/io/arm_file.h"
 #include "core/io/json_reader.h"
 #include "core/io/mcap.h"
-#include "core/runtime/mcap_recording.h"
+#include "core/record/mcap_recording.h"
 #include "tests/fuzz/fuzz_check.h"
 
 namespace {
@@ -45,9 +45,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                static_cast<unsigned long long>(f.statistics.message_count), f.messages.size());
   FUZZ_CHECK(f.complete == f.cut.empty(), "complete %d but cut \"%s\"", f.complete, f.cut.c_str());
   try {
-    const runtime::Recording rec = runtime::mcapRecordingOf(f, kName, arm);
+    const record::Recording rec = record::mcapRecordingOf(f, kName, arm);
     for (std::size_t k = 0; k < rec.rows.size(); ++k) {
-      const runtime::RecordedCycle& r = rec.rows[k];
+      const record::RecordedCycle& r = rec.rows[k];
       FUZZ_CHECK(r.angles_rad.size() == arm.angles() && r.ctl_setpoint_m.size() == arm.cables() &&
                      r.roles.size() == static_cast<std::size_t>(arm.cables()),
                  "row %zu has another arm's sizes", k);

@@ -9,7 +9,7 @@ add_executable(can_integration_test
   recording_can_test.cpp
   ${PROJECT_SOURCE_DIR}/tests/support/qt_core_test_main.cpp
 )
-target_link_libraries(can_integration_test PRIVATE cdhm::runtime cdhm::experiment_runner cdhm::can_arm cdhm::sim cdhm::can_emulation Qt6::Network Qt6::Test GTest::gtest)
+target_link_libraries(can_integration_test PRIVATE cdhm::runtime cdhm::experiment cdhm::session cdhm::can_arm cdhm::sim cdhm::can_emulation Qt6::Network Qt6::Test GTest::gtest)
 target_include_directories(can_integration_test PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(can_integration_test PRIVATE CDHM_RESOURCE_DIR="${CDHM_RESOURCE_DIR}"
                                                         CDHM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")

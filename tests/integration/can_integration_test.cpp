@@ -25,8 +25,9 @@
 
 #include "core/can/candump.h"
 #include "core/can/emulation/node_set.h"
-#include "core/runtime/experiment.h"
-#include "core/runtime/experiment_runner.h"
+#include "core/experiment/experiment.h"
+#include "core/experiment/experiment_runner.h"
+#include "core/sim/simulated_arm_factory.h"
 #include "tests/integration/armsim_process.h"
 #include "tests/support/fake_can_device.h"
 #include "tests/support/ideal_plant.h"
@@ -42,7 +43,7 @@ const QRegularExpression kCandump(
 struct Stats {
   double mean = 0, sd = 0;
 };
-Stats statsOf(const std::vector<runtime::TelemetryRow>& rows, int axis, double from_s) {
+Stats statsOf(const std::vector<record::TelemetryRow>& rows, int axis, double from_s) {
   std::vector<double> v;
   for (const auto& r : rows)
     if (r.t_s >= from_s) v.push_back(r.angle_deg[axis]);
@@ -63,10 +64,10 @@ void sixJointSequenceOverCanLikeTheLockstepRun(can::DriveMode mode) {
   const io::ArmFile& f = shippedArm();
   // The paper's six-joint sequence, whole (16 s in real time). The arm is latched as found in both
   // runs: the CAN protocol carries no tension for the pretension step.
-  runtime::Experiment e = runtime::loadExperiment(
+  experiment::Experiment e = experiment::loadExperiment(
       std::string(CDHM_RESOURCE_DIR) + "/experiments/six-joint-sequence.json", f.model);
   e.pretension = false;
-  const runtime::ExperimentResult lockstep = runtime::runExperiment(e, f.model, "");
+  const experiment::ExperimentResult lockstep = experiment::runExperiment(e, f.model, sim::simulatedArmFactory, "");
 
   Armsim sim;
   ASSERT_TRUE(sim.start({"--transition-syncs", QString::number(kTransitionSyncs)})) << sim.output().toStdString();
@@ -76,10 +77,10 @@ void sixJointSequenceOverCanLikeTheLockstepRun(can::DriveMode mode) {
   arm.controller = e.controller;
   arm.sim = e.sim;
   Console console(sim.spec(), log, e.controller.rate_hz, mode);
-  runtime::RunSetup setup;
+  experiment::RunSetup setup;
   setup.real_time = true;
-  const runtime::ExperimentResult can =
-      runtime::runExperimentOn(e, arm, *console.can_arm, setup, "");
+  const experiment::ExperimentResult can =
+      experiment::runExperimentOn(e, arm, *console.can_arm, setup, "");
 
   // The same run, cycle for cycle (a late cycle may skip a slot).
   // (On a loaded machine the real-time loop may fall behind and skip slots: the rows then skip
@@ -98,7 +99,7 @@ void sixJointSequenceOverCanLikeTheLockstepRun(can::DriveMode mode) {
   EXPECT_LE(static_cast<double>(console.can_arm->counters().missed), 0.01 * feedbacks_expected)
       << "of " << feedbacks_expected << " node-cycles";
   EXPECT_FALSE(console.can_arm->fault().active()) << console.can_arm->fault().text.data();
-  // The bars of the lockstep run (tests/core/runtime/experiment_bars_test.cpp), reached over CAN:
+  // The bars of the lockstep run (tests/core/experiment/experiment_bars_test.cpp), reached over CAN:
   // every stepped joint at 10° ± 0.1° at the end, the others at 0 ± 0.1°, every cable within the
   // paper's ±2 mm.
   const QJsonArray joints = can.summary["joints"].toArray();
@@ -245,7 +246,7 @@ TEST(CdhmRunHardware, WritesTheSameSummaryAndTelemetryAsTheLockstepRun) {
   // The same telemetry columns; the tension columns are empty (no tension over CAN).
   EXPECT_EQ(firstLine(dir.path() + "/lockstep/telemetry.csv"),
             firstLine(dir.path() + "/hw/telemetry.csv"));
-  const auto rows = runtime::readTelemetryCsv((dir.path() + "/hw/telemetry.csv").toStdString(),
+  const auto rows = record::readTelemetryCsv((dir.path() + "/hw/telemetry.csv").toStdString(),
                                               shippedArm().model);
   // One row a cycle up to the end of the experiment (a late cycle skips the slots it missed).
   ASSERT_FALSE(rows.empty());

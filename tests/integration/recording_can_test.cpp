@@ -26,9 +26,10 @@
 #include <numbers>
 
 #include "core/can/candump.h"
-#include "core/runtime/recording.h"
-#include "core/runtime/replay.h"
-#include "core/runtime/session.h"
+#include "core/record/recording.h"
+#include "core/record/replay.h"
+#include "core/session/session.h"
+#include "core/record/recording_loader.h"
 #include "tests/integration/armsim_process.h"
 #include "tests/support/qt_wait.h"
 
@@ -67,7 +68,7 @@ class CanRecording : public ::testing::Test {
       return std::make_unique<can::CanArm>(arm, *shippedArm().bus_map, s->layout,
                                                std::make_unique<can::QtCanTransport>(t), o);
     };
-    s->session = std::make_unique<runtime::Session>(f.model, factory);
+    s->session = std::make_unique<session::Session>(f.model, factory);
     ASSERT_TRUE(s->session->start(error)) << error;
     s->session->post(runtime::Command::of(runtime::Command::Kind::kLatch));
     s->session->post(runtime::Command::of(runtime::Command::Kind::kStart));
@@ -95,7 +96,7 @@ class CanRecording : public ::testing::Test {
   struct Shared {
     Armsim sim;
     can::BusLayout layout;
-    std::unique_ptr<runtime::Session> session;
+    std::unique_ptr<session::Session> session;
     QTemporaryDir tmp;
     QString dir;
     bool recorded = false;
@@ -177,9 +178,9 @@ TEST_F(CanRecording, CanLogReplaysThroughCanplayer) {
 
 TEST_F(CanRecording, TheRecordedControllerReplaysExactly) {
   const io::ArmFile& f = shippedArm();
-  const runtime::Recording rec = runtime::loadRecording(s->dir.toStdString(), f.model);
-  const runtime::ReplayResult r = runtime::replayController(rec, f.model, {});
-  const QJsonObject summary = runtime::replaySummary(rec, f.model, {}, r);
+  const record::Recording rec = record::loadRecording(s->dir.toStdString(), f.model);
+  const record::ReplayResult r = record::replayController(rec, f.model, {});
+  const QJsonObject summary = record::replaySummary(rec, f.model, {}, r);
   EXPECT_TRUE(summary["identical"].toBool()) << QJsonDocument(summary).toJson().toStdString();
   std::map<std::string, int> states;  // of the cycles replayed (from the second on)
   for (std::size_t k = r.first_row; k < rec.rows.size(); ++k)

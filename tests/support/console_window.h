@@ -14,7 +14,7 @@
 
 #include "app/console/arm_connection.h"
 #include "app/console/main_window.h"
-#include "core/runtime/session.h"
+#include "core/session/session.h"
 #include "tests/support/qt_wait.h"
 
 namespace cdhm::test {
@@ -57,7 +57,7 @@ struct ConsoleWindow {
   }
 
   hw::Arm* arm = nullptr;  // the one the factory made for the session (before any switch)
-  runtime::Session session;
+  session::Session session;
   std::unique_ptr<console::ArmConnection> connection;  // with a bus map only
   console::MainWindow window;
 };

@@ -40,6 +40,15 @@
 
 namespace cdhm::widgets {
 namespace {
+// The console's collector: collectJointByJoint on the simulated arm.
+calibration::Collector onTheSimulator() {
+  return [](const model::ArmModel& arm, const calibration::SimCollectionOptions& o,
+            const std::function<void(int)>& progress) {
+    return calibration::collectJointByJoint(arm, sim::simulatedArmFactory(), o, progress);
+  };
+}
+}  // namespace
+namespace {
 
 using calibration::ArmPoints;
 using calibration::CalibrationPoint;
@@ -96,7 +105,7 @@ TEST(CalibrationWizard, ARefusedSensorIsNamedWithItsReasonAndBlocksSaving) {
   glitch(p, kGlitching, 4);
   unplug(p, kUnplugged);
   Files files;
-  CalibrationWizard w(arm(), true, calibration::collectJointByJoint);
+  CalibrationWizard w(arm(), true, onTheSimulator());
   w.setPairsPath(files.pairs(p));
   w.setSavePath(files.out());
   QTest::mouseClick(w.button("load"), Qt::LeftButton);
@@ -144,7 +153,7 @@ TEST(CalibrationWizard, TheResidualPlotShowsThePointsUsedAndTheSavedFileHoldsThe
   ArmPoints p = syntheticPairs();
   glitch(p, 3, 30);  // joint 2 beta: 3 glitches of 90, rejected, still usable
   Files files;
-  CalibrationWizard w(arm(), true, calibration::collectJointByJoint);
+  CalibrationWizard w(arm(), true, onTheSimulator());
   w.setPairsPath(files.pairs(p));
   w.setSavePath(files.out());
   ASSERT_TRUE(w.loadPairs()) << w.statusText().toStdString();
@@ -219,7 +228,7 @@ TEST(CalibrationWizard, APoorSensorIsWrittenOnlyWhenItsAcceptBoxIsTicked) {
   ArmPoints p = syntheticPairs();
   glitch(p, kGlitching, 4);
   Files files;
-  CalibrationWizard w(arm(), true, calibration::collectJointByJoint);
+  CalibrationWizard w(arm(), true, onTheSimulator());
   w.setPairsPath(files.pairs(p));
   w.setSavePath(files.out());
   ASSERT_TRUE(w.loadPairs());
@@ -287,7 +296,7 @@ TEST(CalibrationWizard, APoorSensorIsWrittenOnlyWhenItsAcceptBoxIsTicked) {
 
 TEST(CalibrationWizard, ABadCsvIsRefusedWithItsFileAndLineAndNothingIsWritten) {
   Files files;
-  CalibrationWizard w(arm(), false, calibration::collectJointByJoint);
+  CalibrationWizard w(arm(), false, onTheSimulator());
   w.setSavePath(files.out());
   // A good load first: a bad one afterwards must not leave it behind.
   w.setPairsPath(files.pairs(syntheticPairs()));
@@ -334,7 +343,7 @@ TEST(CalibrationWizard, TheDefaultFileIsBesideTheArmFileWhichNamesItRelativeToIt
   QTemporaryDir dir;
   model::ArmModel a = arm();
   a.source = dir.filePath("arm.json").toStdString();
-  CalibrationWizard w(a, false, calibration::collectJointByJoint);
+  CalibrationWizard w(a, false, onTheSimulator());
   EXPECT_EQ(w.findChild<QLineEdit*>("savePath")->text(), dir.filePath("sjtu-cdhm-12-wu-et-al-calibration.json"));
   EXPECT_EQ(w.armFileReference(), "sjtu-cdhm-12-wu-et-al-calibration.json");
   w.setSavePath(dir.filePath("cal/today.json"));
@@ -345,7 +354,7 @@ TEST(CalibrationWizard, TheDefaultFileIsBesideTheArmFileWhichNamesItRelativeToIt
 }
 
 TEST(CalibrationWizard, OnACanArmTheSimulatorIsNotOffered) {
-  CalibrationWizard w(arm(), false, calibration::collectJointByJoint);
+  CalibrationWizard w(arm(), false, onTheSimulator());
   EXPECT_TRUE(w.findChild<QLineEdit*>("savePath")
                   ->text()
                   .endsWith("/sjtu-cdhm-12-wu-et-al-calibration.json"))
@@ -368,7 +377,7 @@ TEST(CalibrationWizard, CollectsOnTheSimulatorOffTheGuiThreadWithProgressAndCanc
   quick.levels = 3;
   quick.samples_per_pose = 5;
   {
-    CalibrationWizard w(arm(), true, calibration::collectJointByJoint);
+    CalibrationWizard w(arm(), true, onTheSimulator());
     w.setCollectionOptions(quick);
     QElapsedTimer clock;
     clock.start();
@@ -397,7 +406,7 @@ TEST(CalibrationWizard, CollectsOnTheSimulatorOffTheGuiThreadWithProgressAndCanc
     EXPECT_GT(ticks, 5) << "events ran during the collection";
     std::printf("cancelled after %.1f s\n", clock.elapsed() / 1000.0);
   }
-  CalibrationWizard w(arm(), true, calibration::collectJointByJoint);
+  CalibrationWizard w(arm(), true, onTheSimulator());
   w.setCollectionOptions(quick);
   w.startCollection();
   // A hang guard, not a bar: 27 s on the optimised build, about 6 times that under the sanitizers.
@@ -422,7 +431,7 @@ namespace {
 
 TEST(Console, TheArmMenuOpensTheCalibrationWizard) {
   const io::ArmFile f = io::loadArmFileWithBusMap(test::resourcePath("arms/sjtu-cdhm12.json"));
-  runtime::Session session(f.model, sim::simulatedArmFactory());
+  session::Session session(f.model, sim::simulatedArmFactory());
   ArmConnection connection(session, f.bus_map);
   MainWindow window(session, &connection);
   auto* action = window.findChild<QAction*>("calibrateSensors");

@@ -160,7 +160,7 @@ const io::ArmFile& shippedArmFile() {
 TEST(Console, TheArmMenuOpensTheConnectionDialogAndARefusedSpecLeavesTheSimulatedArmRunning) {
   using K = runtime::Command::Kind;
   const io::ArmFile& f = shippedArmFile();
-  runtime::Session session(f.model, sim::simulatedArmFactory());
+  session::Session session(f.model, sim::simulatedArmFactory());
   ArmConnection connection(session, f.bus_map);
   MainWindow window(session, &connection);
   window.show();
@@ -197,7 +197,7 @@ TEST(Console, TheArmMenuOpensTheConnectionDialogAndARefusedSpecLeavesTheSimulate
 }
 
 TEST(Console, AnArmFileWithoutACanSectionRunsSimulatedOnly) {
-  runtime::Session session(test::defaultArm(), sim::simulatedArmFactory());
+  session::Session session(test::defaultArm(), sim::simulatedArmFactory());
   ArmConnection connection(session, std::nullopt);
   MainWindow window(session, &connection);
   auto* action = window.findChild<QAction*>("connectCan");

@@ -89,7 +89,7 @@ TEST(ConsoleOnCanFaults, TheGuiThreadFrozenFor500msTheLoopAndTheBusKeepTheirRate
   can::CanArm* can_arm = nullptr;
   // Destroyed before cdhm-armsim stops (a clean release, the recording closed).
   struct Gui {
-    runtime::Session session;
+    session::Session session;
     ArmConnection connection;
     MainWindow window;
     Gui(const io::ArmFile& f, const hw::ArmFactory& make, const CanTarget& target)
@@ -103,7 +103,7 @@ TEST(ConsoleOnCanFaults, TheGuiThreadFrozenFor500msTheLoopAndTheBusKeepTheirRate
         return arm;
       },
       target);
-  runtime::Session& session = gui->session;
+  session::Session& session = gui->session;
   MainWindow& window = gui->window;
   window.resize(1400, 900);
   window.show();

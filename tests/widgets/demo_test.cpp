@@ -27,7 +27,7 @@ using test::waitFor;
 
 TEST(Demo, PretensionsThenTheFirstExperimentMovesTheArm) {
   const model::ArmModel& arm = test::defaultArm();
-  runtime::Session session(arm, sim::simulatedArmFactory());
+  session::Session session(arm, sim::simulatedArmFactory());
   MainWindow window(session);
   window.show();
   std::string error;

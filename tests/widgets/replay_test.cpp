@@ -68,14 +68,14 @@ TEST(ConsoleReplay, ScrubbingToATimeShowsThatRecordedCycleInTheGaugesAndCharts) 
   ASSERT_TRUE(replay->open(c.dir, error)) << error.toStdString();
   EXPECT_TRUE(replay->active());
   EXPECT_TRUE(replay->bar()->isVisible());
-  const runtime::Recording& rec = replay->source().recording();
+  const record::Recording& rec = replay->source().recording();
   // The scrubbing below needs 1.5 s of rows; the recording spans at least 260 loop cycles.
   ASSERT_GT(rec.rows.size(), 200u);
 
   // The operator drags the slider to 1.20 s.
   replay->bar()->slider()->setValue(120);
   const std::size_t k = replay->source().row();
-  const runtime::RecordedCycle& row = rec.rows[k];
+  const record::RecordedCycle& row = rec.rows[k];
   EXPECT_LE(row.t_s - rec.rows.front().t_s, 1.20 + 1e-9);
   EXPECT_GT(rec.rows[k + 1].t_s - rec.rows.front().t_s, 1.20 - 1e-9);
   EXPECT_TRUE(replay->bar()->timeText().startsWith("1."))
@@ -86,7 +86,7 @@ TEST(ConsoleReplay, ScrubbingToATimeShowsThatRecordedCycleInTheGaugesAndCharts) 
   widgets::CableGaugeWidget* gauges = c.window.gauges();
   const double band = 0.002;
   gauges->setSafeBand(band);
-  auto showsRow = [&](const runtime::RecordedCycle& r) {
+  auto showsRow = [&](const record::RecordedCycle& r) {
     for (int j = 0; j < c.session.model().cables(); ++j) {
       if (gauges->roleLetter(j) !=
           (r.roles[j] == control::CableRole::kPuller ? QChar('P') : QChar('F')))
@@ -179,10 +179,10 @@ TEST(ConsoleReplay, TheRecordingsMcapFileReplaysTheSameCycles) {
   Replaying c;
   QString error;
   ASSERT_TRUE(c.window.replay()->open(c.dir, error)) << error.toStdString();
-  const runtime::Recording csv = c.window.replay()->source().recording();
+  const record::Recording csv = c.window.replay()->source().recording();
   c.window.replay()->backToLive();
   ASSERT_TRUE(c.window.replay()->open(c.dir + "/recording.mcap", error)) << error.toStdString();
-  const runtime::Recording& mcap = c.window.replay()->source().recording();
+  const record::Recording& mcap = c.window.replay()->source().recording();
   EXPECT_FALSE(mcap.exact);
   ASSERT_EQ(mcap.rows.size(), csv.rows.size());
   for (std::size_t k = 0; k < csv.rows.size(); k += 17) {
@@ -195,7 +195,7 @@ TEST(ConsoleReplay, TheRecordingsMcapFileReplaysTheSameCycles) {
 }
 
 TEST(ConsoleReplay, ARecordingThatDoesNotLoadLeavesTheConsoleLive) {
-  runtime::Session session(test::defaultArm(), sim::simulatedArmFactory());
+  session::Session session(test::defaultArm(), sim::simulatedArmFactory());
   MainWindow window(session);
   QTemporaryDir tmp;
   QString error;
@@ -215,7 +215,7 @@ TEST(ConsoleReplay, ShowsTheRecordedPoseInThe3DViewOnDisplay) {
   QString error;
   ASSERT_TRUE(c.window.replay()->open(c.dir, error)) << error.toStdString();
   c.window.replay()->bar()->slider()->setValue(80);
-  const runtime::RecordedCycle& row =
+  const record::RecordedCycle& row =
       c.window.replay()->source().recording().rows[c.window.replay()->source().row()];
   QTest::qWait(300);  // the live arm keeps sending snapshots meanwhile
   EXPECT_LT((c.window.armView()->scene().tip() - row.tip_m).norm(), 1e-6);

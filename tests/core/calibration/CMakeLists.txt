@@ -6,4 +6,4 @@ cdhm_add_test(calibration_test
     arm_calibration_test.cpp
     calibration_file_test.cpp
     sim_calibration_test.cpp
-  LIBS cdhm::calibration_sim)
+  LIBS cdhm::calibration_sim cdhm::sim)

@@ -4,6 +4,7 @@
 // the true ones.
 
 #include "core/calibration/sim_collection.h"
+#include "core/sim/simulated_arm_factory.h"
 
 #include <gtest/gtest.h>
 
@@ -44,7 +45,7 @@ void expectCalibratedAnglesAgreeWithTheTruthOverTheRange(const SimCollection& c)
 
 TEST(SimCalibration, RecoversKnownSensorErrorsAndCalibratedAnglesAgreeWithTheTruthWithin005Deg) {
   const auto t0 = std::chrono::steady_clock::now();
-  const SimCollection c = collectOnSimulatedArm(armWithSensorErrors());
+  const SimCollection c = collectOnSimulatedArm(armWithSensorErrors(), sim::simulatedArmFactory());
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("collection: %d poses, %.1f s simulated in %.1f s\n", c.poses, c.sim_time_s, wall);
   {
@@ -161,7 +162,7 @@ TEST(SimCalibration, BadDataIsRefusedWithTheSensorNamedAndAnOutlierIsRejectedWit
   // Five axes swept (≈ 30 s simulated); the others have no pairs and are refused as such.
   SimCollectionOptions o;
   o.sensors = {0, 5, 8, 13, 20};
-  const SimCollection c = collectOnSimulatedArm(armWithSensorErrors(), o);
+  const SimCollection c = collectOnSimulatedArm(armWithSensorErrors(), sim::simulatedArmFactory(), o);
   EXPECT_EQ(c.poses, 5 * 9);
   ArmPoints p = c.points;
   for (CalibrationPoint& q : p[13]) q.counts = 0;  // joint 7 beta unplugged: its input reads 0
@@ -209,13 +210,13 @@ TEST(SimCalibration, BadDataIsRefusedWithTheSensorNamedAndAnOutlierIsRejectedWit
 TEST(SimCollectionOptions, BadOptionsAreRefusedBeforeAnythingRuns) {
   SimCollectionOptions o;
   o.amplitude_deg = 29;  // beyond the 28° soft limit
-  EXPECT_THROW(collectOnSimulatedArm(test::defaultArm(), o), std::invalid_argument);
+  EXPECT_THROW(collectOnSimulatedArm(test::defaultArm(), sim::simulatedArmFactory(), o), std::invalid_argument);
   o = {};
   o.levels = 1;
-  EXPECT_THROW(collectOnSimulatedArm(test::defaultArm(), o), std::invalid_argument);
+  EXPECT_THROW(collectOnSimulatedArm(test::defaultArm(), sim::simulatedArmFactory(), o), std::invalid_argument);
   o = {};
   o.sensors = {24};
-  EXPECT_THROW(collectOnSimulatedArm(test::defaultArm(), o), std::invalid_argument);
+  EXPECT_THROW(collectOnSimulatedArm(test::defaultArm(), sim::simulatedArmFactory(), o), std::invalid_argument);
 }
 
 }  // namespace
@@ -231,7 +232,7 @@ TEST(SimCalibration, ACancelEndsTheCollectionInTheCycleItIsSeen) {
   o.sensors = {0};
   long asked = 0;
   o.cancelled = [&] { return ++asked > 250; };  // 2.5 s of simulated time in
-  EXPECT_THROW(collectOnSimulatedArm(test::defaultArm(), o), CollectionCancelled);
+  EXPECT_THROW(collectOnSimulatedArm(test::defaultArm(), sim::simulatedArmFactory(), o), CollectionCancelled);
   EXPECT_EQ(asked, 251) << "asked once a cycle, and nothing after the cancel";
 }
 
@@ -245,7 +246,7 @@ TEST(SimCalibration, JointByJointSweepsEveryJointAndMergesThePairsFaithfully) {
   o.samples_per_pose = 2;
   o.amplitude_deg = 3;
   std::vector<int> progress;
-  const SimCollection all = collectJointByJoint(arm, o, [&](int joint) { progress.push_back(joint); });
+  const SimCollection all = collectJointByJoint(arm, sim::simulatedArmFactory(), o, [&](int joint) { progress.push_back(joint); });
   std::vector<int> expected(static_cast<std::size_t>(arm.joints()) + 1);
   for (std::size_t j = 0; j < expected.size(); ++j) expected[j] = static_cast<int>(j);
   EXPECT_EQ(progress, expected);
@@ -261,7 +262,7 @@ TEST(SimCalibration, JointByJointSweepsEveryJointAndMergesThePairsFaithfully) {
   // Joint 4 alone gives the same pairs, its poses counted from 0.
   SimCollectionOptions one = o;
   one.sensors = {6, 7};
-  const SimCollection alone = collectOnSimulatedArm(arm, one);
+  const SimCollection alone = collectOnSimulatedArm(arm, sim::simulatedArmFactory(), one);
   const int offset = all.points[6].front().pose - alone.points[6].front().pose;
   for (int s : one.sensors) {
     const auto& merged = all.points[static_cast<std::size_t>(s)];

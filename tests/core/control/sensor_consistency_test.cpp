@@ -21,12 +21,13 @@
 #include "core/model/kinematics.h"
 #include "core/runtime/control_cycle.h"
 #include "core/runtime/control_loop.h"
-#include "core/runtime/experiment.h"
+#include "core/experiment/experiment.h"
 #include "core/planning/path_execution.h"
 #include "core/sim/simulated_arm.h"
 #include "tests/support/test_arm.h"
 
 namespace cdhm::runtime {
+using namespace experiment;
 namespace {
 
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;

@@ -247,23 +247,23 @@ class BusMapFileTest : public ArmFileTest {
 TEST_F(BusMapFileTest, TheShippedArmCarriesThePapersFourBusLayout) {
   const ArmFile f = loadArmFileWithBusMap(test::resourcePath("arms/sjtu-cdhm12.json"));
   ASSERT_TRUE(f.bus_map);
-  const can::BusMap& m = *f.bus_map;
+  const model::BusMap& m = *f.bus_map;
   ASSERT_EQ(m.buses.size(), 4u);
-  for (const can::BusSpec& b : m.buses) EXPECT_EQ(b.bitrate_bit_s, 1000000u);
+  for (const model::BusSpec& b : m.buses) EXPECT_EQ(b.bitrate_bit_s, 1000000u);
   ASSERT_EQ(m.drives.size(), 37u);
   ASSERT_EQ(m.boards.size(), 6u);
   // Cable 10 is node 10 on can1; the feed is node 37 on can3; board 0x41 reads joints 1 and 2.
-  const can::DriveSpec& c10 = m.drives[static_cast<std::size_t>(m.driveIndex(9))];
+  const model::DriveSpec& c10 = m.drives[static_cast<std::size_t>(m.driveIndex(9))];
   EXPECT_EQ(c10.node, 10);
   EXPECT_EQ(m.buses[static_cast<std::size_t>(c10.bus)].name, "can1");
-  const can::DriveSpec& feed = m.drives[static_cast<std::size_t>(m.driveIndex(can::DriveSpec::kFeed))];
+  const model::DriveSpec& feed = m.drives[static_cast<std::size_t>(m.driveIndex(model::DriveSpec::kFeed))];
   EXPECT_EQ(feed.node, 37);
   EXPECT_EQ(m.buses[static_cast<std::size_t>(feed.bus)].name, "can3");
   EXPECT_EQ(m.boards[0].node, 0x41);
   EXPECT_EQ(m.boards[0].angle, (std::array<int, 4>{0, 1, 2, 3}));
   EXPECT_EQ(m.boards[5].angle, (std::array<int, 4>{20, 21, 22, 23}));
   EXPECT_DOUBLE_EQ(m.drive.max_following_error_m, 0.002);
-  EXPECT_TRUE(can::validateBusMap(m, 36, 24).empty());
+  EXPECT_TRUE(model::validateBusMap(m, 36, 24).empty());
   // The encoder scale the bus map relies on: counts per metre of cable from the motors section.
   EXPECT_NEAR(f.model.motors.countsPerMetre(), 2048 * 4.4 / 0.001, 1e-6);
 }
@@ -359,7 +359,7 @@ TEST_F(BusMapFileTest, TheDriveTypeItsRatingsTheDriveModeAndTheFeedsHoming) {
   EXPECT_EQ(f.bus_map->drive.type, "EPOS2 70/10");
   EXPECT_EQ(f.bus_map->drive.rated_continuous_mA, 10000);
   EXPECT_EQ(f.bus_map->drive.rated_output_mA, 25000);
-  EXPECT_EQ(f.bus_map->drive_mode, can::DriveMode::kPosition) << "Position Mode unless the file says otherwise";
+  EXPECT_EQ(f.bus_map->drive_mode, model::DriveMode::kPosition) << "Position Mode unless the file says otherwise";
   EXPECT_EQ(f.model.feed.homing.method, model::FeedHoming::Method::kCurrentNegative);
   EXPECT_DOUBLE_EQ(f.model.feed.homePositionM(), 0.005);
   EXPECT_DOUBLE_EQ(f.model.feed.encoder_counts_per_rev, 2048);
@@ -387,7 +387,7 @@ TEST_F(BusMapFileTest, TheDriveTypeItsRatingsTheDriveModeAndTheFeedsHoming) {
   o["can"] = can;
   const ArmFile g = loadArmFileWithBusMap(write(o));
   EXPECT_EQ(g.bus_map->drive.rated_output_mA, 5000);
-  EXPECT_EQ(g.bus_map->drive_mode, can::DriveMode::kInterpolated);
+  EXPECT_EQ(g.bus_map->drive_mode, model::DriveMode::kInterpolated);
 }
 
 TEST_F(ArmFileTest, ReadsTheTipCameraAndRefusesABadOne) {

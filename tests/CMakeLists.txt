@@ -49,9 +49,11 @@ add_subdirectory(cli)
 #   calibration_test and CalibrationWizard.*, the path and feed in ControlLoop.TracesAPath… and
 #   MotionSources.*, the monitor in the other SensorConsistency tests.
 
-# The layers (architecture.md): core/ free of QtGui and QtWidgets; the loop, the panels and the
-# console know the arms only through the seam and its factories; neither the loop's library nor
-# the panels' links MuJoCo or QtSerialBus. And the check fails on a planted violation of each rule.
+# The layers (architecture.md): core/ free of QtGui and QtWidgets; nothing in core/ but sim and can
+# names either arm, the panels neither, the console only their factories; no library of core/ (but
+# theirs) nor the panels' links MuJoCo or QtSerialBus; the rooms of core/ include downward only and
+# no components of core/ include each other in a circle. And the check fails on a planted violation
+# of each rule.
 add_test(NAME layering.check
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                  -DLINK_CLOSURE=${CMAKE_BINARY_DIR}/layering/link_closure.txt

@@ -15,6 +15,8 @@
 #include <QWheelEvent>
 #include <cmath>
 
+#include "widgets/number_text.h"
+
 namespace cdhm::widgets {
 
 void setDefaultGlFormat() {
@@ -288,7 +290,7 @@ QString ArmViewWidget::clearanceCaption(const runtime::ArmSnapshot::ClearanceSta
   const int part = c.now.part;
   const QString who = part == 0 ? tr("base") : part <= joints ? tr("link %1").arg(part) : tr("end effector");
   const QString solid = QString::fromStdString(environment->solids[std::size_t(c.now.solid)].name);
-  QString text = tr("Clearance %1 mm: %2 to %3").arg(c.now.distance_m * 1e3, 0, 'f', 1).arg(who, solid);
+  QString text = tr("Clearance %1 mm: %2 to %3").arg(fixedText(c.now.distance_m * 1e3, 1)).arg(who, solid);
   if (c.fixture_holding) text += tr(" (held by the virtual fixture)");
   return text;
 }

@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "widgets/arm_scene.h"
+#include "widgets/number_text.h"
 
 namespace cdhm::widgets {
 
@@ -62,7 +63,7 @@ void CableGaugeWidget::showSnapshot(const runtime::ArmSnapshot& s) {
       m_alarms[j] = a;
       continue;
     }
-    const QString eps = tr("%1 mm").arg((m_eps_m[j] - m_arm.controller.eps_desired_m) * 1000, 0, 'f', 2);
+    const QString eps = tr("%1 mm").arg(fixedText((m_eps_m[j] - m_arm.controller.eps_desired_m) * 1000, 2));
     if (a == Alarm::kNone)
       emit bandChanged(tr("t = %1 s: cable %2 back within the ±%3 mm band (ε − ε_d %4)").arg(s.t_s, 0, 'f', 2).arg(j + 1).arg(m_band_m * 1000, 0, 'f', 1).arg(eps));
     else
@@ -92,7 +93,7 @@ QString CableGaugeWidget::summaryText() const {
   return tr("Worst: cable %1 (J%2) %3 mm from ε_d    Bars: ε − ε_d, ±%4 mm; green: the ±%5 mm band; red frame: outside it; P puller, F follower")
       .arg(w + 1)
       .arg(w % m_arm.joints() + 1)
-      .arg((m_eps_m[w] - m_arm.controller.eps_desired_m) * 1000, 0, 'f', 2)
+      .arg(fixedText((m_eps_m[w] - m_arm.controller.eps_desired_m) * 1000, 2))
       .arg(1.5 * m_band_m * 1000, 0, 'f', 1)
       .arg(m_band_m * 1000, 0, 'f', 1);
 }
@@ -145,7 +146,7 @@ void CableGaugeWidget::paintEvent(QPaintEvent*) {
     // The number where the bar is wide enough for it (mm from ε_d).
     if (r.width() >= 30) {
       p.setPen(QColor(235, 235, 235));
-      p.drawText(r.adjusted(0, 2, 0, 0), Qt::AlignHCenter | Qt::AlignTop, QString::number(rel * 1000, 'f', 1));
+      p.drawText(r.adjusted(0, 2, 0, 0), Qt::AlignHCenter | Qt::AlignTop, barText(j));
     }
   }
   if (stale()) p.fillRect(rect(), QColor(128, 128, 128, 150));
@@ -158,24 +159,30 @@ void CableGaugeWidget::paintEvent(QPaintEvent*) {
   }
 }
 
+QString CableGaugeWidget::barText(int j) const {
+  return oneDecimal((m_eps_m[j] - m_arm.controller.eps_desired_m) * 1000);
+}
+
+QString CableGaugeWidget::toolTipText(int j) const {
+  const QString tension = std::isnan(m_tension_N[j]) ? tr("n/a") : tr("%1 N").arg(oneDecimal(m_tension_N[j]));
+  return tr("Cable %1 (joint %2, local #%3)\nHole angle %4°\nε %5 mm (ε_d %6 mm)\nRole: %7\nTension %8\nMotor %9 mm")
+      .arg(j + 1)
+      .arg(m_arm.cable_joint[j])
+      .arg(j / m_arm.joints() + 1)
+      .arg(m_arm.hole_angle_rad[j] * 180 / std::numbers::pi, 0, 'f', 0)
+      .arg(fixedText(m_eps_m[j] * 1000, 3))
+      .arg(m_arm.controller.eps_desired_m * 1000, 0, 'f', 2)
+      .arg(m_roles[j] == control::CableRole::kPuller ? tr("puller") : tr("follower"))
+      .arg(tension)
+      .arg(fixedText(m_motor_m[j] * 1000, 3));
+}
+
 bool CableGaugeWidget::event(QEvent* e) {
   if (e->type() == QEvent::ToolTip) {
     auto* help = static_cast<QHelpEvent*>(e);
     for (int j = 0; j < m_arm.cables(); ++j) {
       if (!gaugeRect(j).adjusted(-1, 0, 1, 16).contains(help->pos())) continue;
-      const QString tension = std::isnan(m_tension_N[j]) ? tr("n/a") : tr("%1 N").arg(m_tension_N[j], 0, 'f', 1);
-      QToolTip::showText(help->globalPos(),
-                         tr("Cable %1 (joint %2, local #%3)\nHole angle %4°\nε %5 mm (ε_d %6 mm)\nRole: %7\nTension %8\nMotor %9 mm")
-                             .arg(j + 1)
-                             .arg(m_arm.cable_joint[j])
-                             .arg(j / m_arm.joints() + 1)
-                             .arg(m_arm.hole_angle_rad[j] * 180 / std::numbers::pi, 0, 'f', 0)
-                             .arg(m_eps_m[j] * 1000, 0, 'f', 3)
-                             .arg(m_arm.controller.eps_desired_m * 1000, 0, 'f', 2)
-                             .arg(m_roles[j] == control::CableRole::kPuller ? tr("puller") : tr("follower"))
-                             .arg(tension)
-                             .arg(m_motor_m[j] * 1000, 0, 'f', 3),
-                         this);
+      QToolTip::showText(help->globalPos(), toolTipText(j), this);
       return true;
     }
     QToolTip::hideText();

@@ -29,6 +29,9 @@ class CableGaugeWidget : public QWidget {
   /// +1.14 mm …"), as drawn.
   int worstCable() const;
   QString summaryText() const;
+  /// The number on cable j's bar (ε − ε_d, mm, one decimal; never "-0.0") and its tooltip.
+  QString barText(int j) const;
+  QString toolTipText(int j) const;
   /// Whether the gauges show stale data (greyed: a CAN fault stopped the readings).
   bool stale() const { return m_stale_since_s >= 0; }
 

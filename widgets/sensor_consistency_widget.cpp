@@ -10,6 +10,7 @@
 
 #include "core/model/units.h"
 #include "core/runtime/session.h"
+#include "widgets/number_text.h"
 
 namespace cdhm::widgets {
 namespace {
@@ -90,9 +91,9 @@ void SensorConsistencyWidget::showSnapshot(const runtime::ArmSnapshot& s) {
   }
   m_valid = true;
   for (int r = 0; r < m_arm.angles(); ++r) {
-    m_table->item(r, kMeasured)->setText(QString::number(s.angles_rad[r] * kRadToDeg, 'f', 2));
-    m_table->item(r, kImplied)->setText(QString::number(c.implied_rad[r] * kRadToDeg, 'f', 2));
-    m_table->item(r, kResidual)->setText(QString::number(c.residual_rad[r] * kRadToDeg, 'f', 2));
+    m_table->item(r, kMeasured)->setText(fixedText(s.angles_rad[r] * kRadToDeg, 2));
+    m_table->item(r, kImplied)->setText(fixedText(c.implied_rad[r] * kRadToDeg, 2));
+    m_table->item(r, kResidual)->setText(fixedText(c.residual_rad[r] * kRadToDeg, 2));
     if (c.status[r] == m_status[r] && !m_table->item(r, kStatus)->text().isEmpty()) continue;
     m_status[r] = c.status[r];
     m_table->item(r, kStatus)->setText(statusText(c.status[r]));

@@ -23,6 +23,7 @@
 #include "widgets/bounded_spin_box.h"
 #include "widgets/gamepad_input.h"
 #include "widgets/steering_keys.h"
+#include "widgets/number_text.h"
 
 namespace cdhm::widgets {
 namespace {
@@ -378,16 +379,16 @@ void SteeringPanel::showSnapshot(const runtime::ArmSnapshot& snapshot) {
   } else {
     m_state->setText(s.mode == Mode::kFollow ? tr("Steering (follow the leader)") : m_mode->itemText(static_cast<int>(s.mode)));
   }
-  m_feed->setText(tr("Feed %1 mm at %2 mm/s").arg(1000 * s.feed_ref_m, 0, 'f', 1).arg(1000 * s.feed_speed_m_s, 0, 'f', 1));
+  m_feed->setText(tr("Feed %1 mm at %2 mm/s").arg(fixedText(1000 * s.feed_ref_m, 1)).arg(fixedText(1000 * s.feed_speed_m_s, 1)));
   if (s.active && s.mode != Mode::kFollow)
     m_curvature->setText(tr("Tip at (%1, %2, %3) mm, pointing %4° left, %5° up")
-                             .arg(1000 * s.tip_m.x(), 0, 'f', 1).arg(1000 * s.tip_m.y(), 0, 'f', 1).arg(1000 * s.tip_m.z(), 0, 'f', 1)
-                             .arg(std::atan2(s.tip_direction.y(), s.tip_direction.x()) * kRadToDeg, 0, 'f', 1)
-                             .arg(std::asin(std::clamp(s.tip_direction.z(), -1.0, 1.0)) * kRadToDeg, 0, 'f', 1));
+                             .arg(fixedText(1000 * s.tip_m.x(), 1)).arg(fixedText(1000 * s.tip_m.y(), 1)).arg(fixedText(1000 * s.tip_m.z(), 1))
+                             .arg(fixedText(std::atan2(s.tip_direction.y(), s.tip_direction.x()) * kRadToDeg, 1))
+                             .arg(fixedText(std::asin(std::clamp(s.tip_direction.z(), -1.0, 1.0)) * kRadToDeg, 1)));
   else
     m_curvature->setText(tr("Curvature: yaw %1 °/m, pitch %2 °/m%3")
-                             .arg(s.applied.yaw_rad_per_m * kRadToDeg, 0, 'f', 1)
-                             .arg(s.applied.pitch_rad_per_m * kRadToDeg, 0, 'f', 1)
+                             .arg(fixedText(s.applied.yaw_rad_per_m * kRadToDeg, 1))
+                             .arg(fixedText(s.applied.pitch_rad_per_m * kRadToDeg, 1))
                              .arg(s.clamped ? tr(" (clamped to %1 °/m)").arg(s.curvature_limit_per_m * kRadToDeg, 0, 'f', 1) : QString()));
   m_clamps->setText(tr("Clamped %n time(s), stopped %1 time(s)", nullptr, static_cast<int>(s.clamps)).arg(s.stops));
   m_leader->setText(tr("Leader %1 m (grown %2 m)").arg(s.leader_length_m, 0, 'f', 3).arg(s.grown_m, 0, 'f', 3));
@@ -398,7 +399,7 @@ void SteeringPanel::showSnapshot(const runtime::ArmSnapshot& snapshot) {
   m_cable_bar->setValue(static_cast<int>(std::lround(100 * used)));
   m_cable_bar->setFormat(s.tightest_cable > 0 ? tr("cable %1: %2 of %3 mm")
                                                      .arg(s.tightest_cable)
-                                                     .arg(1000 * s.cable_travel_m, 0, 'f', 1)
+                                                     .arg(fixedText(1000 * s.cable_travel_m, 1))
                                                      .arg(1000 * s.cable_limit_m, 0, 'f', 0)
                                                : QString());
   m_cable_bar->setStyleSheet(used > 0.9 ? "QProgressBar::chunk { background: #c62828; }" : QString());

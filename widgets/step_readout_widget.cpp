@@ -8,6 +8,7 @@
 
 #include "core/control/step_analysis.h"
 #include "core/model/units.h"
+#include "widgets/number_text.h"
 
 namespace cdhm::widgets {
 namespace {
@@ -122,10 +123,10 @@ void StepReadoutWidget::fillRow(int row) {
   const auto& [index, f] = m_rows[static_cast<std::size_t>(row)];
   const QStringList values = {QString::number(index / 2 + 1),
                               index % 2 ? tr("β") : tr("α"),
-                              QString::number(f.target, 'f', 2),
+                              fixedText(f.target, 2),
                               f.settling_time_s ? QString::number(*f.settling_time_s, 'f', 2) : tr("not settled"),
-                              QString::number(f.overshoot, 'f', 2),
-                              QString::number(f.steady_error, 'f', 3)};
+                              fixedText(f.overshoot, 2),
+                              fixedText(f.steady_error, 3)};
   for (int c = 0; c < values.size(); ++c) m_table->setItem(row, c, new QTableWidgetItem(values[c]));
 }
 

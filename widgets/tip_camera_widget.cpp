@@ -16,6 +16,7 @@
 
 #include "widgets/arm_view_widget.h"
 #include "widgets/camera_feed.h"
+#include "widgets/number_text.h"
 #include "widgets/tip_camera_renderer.h"
 
 namespace cdhm::widgets {
@@ -48,9 +49,6 @@ class CameraScreen : public QWidget {
  private:
   TipCameraWidget& m_owner;
 };
-
-// One decimal, never "-0.0" (a tiny negative rounded: -0 + 0 is +0).
-QString oneDecimal(double v) { return QString::number(std::round(v * 10.0) / 10.0 + 0.0, 'f', 1); }
 
 }  // namespace
 

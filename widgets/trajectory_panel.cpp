@@ -23,6 +23,7 @@
 #include "core/planning/path_presets.h"
 #include "core/planning/tip_following_planner.h"
 #include "widgets/bounded_spin_box.h"
+#include "widgets/number_text.h"
 
 namespace cdhm::widgets {
 namespace {
@@ -258,7 +259,7 @@ void TrajectoryPanel::fillTable(const planning::PathSpec& spec) {
     const Eigen::Vector3d w = spec.waypoints_m[k] - Eigen::Vector3d(m_x0, 0, 0);
     const int row = m_table->rowCount();
     m_table->insertRow(row);
-    for (int c = 0; c < 3; ++c) m_table->setItem(row, c, new QTableWidgetItem(QString::number(w[c] * 1000.0, 'f', 1)));
+    for (int c = 0; c < 3; ++c) m_table->setItem(row, c, new QTableWidgetItem(fixedText(w[c] * 1000.0, 1)));
     QString marker;
     for (const planning::MarkerSpec& m : spec.markers)
       if (m.waypoint == static_cast<int>(k)) marker = QString::fromStdString(m.name);
@@ -376,13 +377,13 @@ void TrajectoryPanel::showSnapshot(const runtime::ArmSnapshot& s) {
   m_progress->setValue(static_cast<int>(std::lround(p.progress * 1000.0)));
   if (s.t_s - m_readout_t_s >= kReadoutPeriodS || s.t_s < m_readout_t_s || p.phase != m_phase) {
     m_readout_t_s = s.t_s;
-    // Whole millimetres: + 0.0 writes a tip just behind the path's start as 0, not -0.
+    // Whole millimetres: a tip just behind the path's start reads 0, not -0 (number_text.h).
     m_arc->setText(tr("Tip at %1 mm along the path, feed %2 mm")
-                       .arg(std::round(p.tip_s_m * 1000.0) + 0.0, 0, 'f', 0)
-                       .arg(std::round(p.feed_ref_m * 1000.0) + 0.0, 0, 'f', 0));
+                       .arg(fixedText(p.tip_s_m * 1000.0, 0))
+                       .arg(fixedText(p.feed_ref_m * 1000.0, 0)));
     m_deviation->setText(tr("Deviation: tip %1 mm, worst joint centre %2 mm (joint %3)")
-                             .arg(p.tip_error_m * 1000.0, 0, 'f', 1)
-                             .arg(p.max_center_error_m * 1000.0, 0, 'f', 1)
+                             .arg(fixedText(p.tip_error_m * 1000.0, 1))
+                             .arg(fixedText(p.max_center_error_m * 1000.0, 1))
                              .arg(p.worst_joint));
   }
   if (p.refusals != m_refusals_seen) {

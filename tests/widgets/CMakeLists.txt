@@ -3,6 +3,7 @@ add_executable(widgets_test
   cable_gauge_widget_test.cpp
   arm_view_widget_test.cpp
   live_chart_widget_test.cpp
+  number_text_test.cpp
   panels_test.cpp
   console_test.cpp
   console_stop_test.cpp

@@ -5,6 +5,7 @@ add_library(cdhm_widgets
   arm_view_widget.cpp
   cable_gauge_widget.cpp
   live_chart_widget.cpp
+  nice_axis.cpp
   number_text.cpp
   bounded_spin_box.cpp
   joint_target_panel.cpp

@@ -1,5 +1,6 @@
 #include "widgets/live_chart_widget.h"
 
+#include <QCategoryAxis>
 #include <QChart>
 #include <QChartView>
 #include <QCheckBox>
@@ -20,6 +21,7 @@
 #include <cmath>
 
 #include "core/model/units.h"
+#include "widgets/number_text.h"
 
 namespace cdhm::widgets {
 namespace {
@@ -30,10 +32,11 @@ LiveChartWidget::LiveChartWidget(const model::ArmModel& model, QWidget* parent) 
   m_chart = new QChart();
   m_chart->legend()->setAlignment(Qt::AlignTop);
   m_x = new QValueAxis();
-  m_y = new QValueAxis();
+  m_y = new QCategoryAxis();
 
   m_chart->addAxis(m_x, Qt::AlignBottom);
   m_chart->addAxis(m_y, Qt::AlignLeft);
+  applyTimeTicks();
   m_view = new QChartView(m_chart, this);
   m_view->setRenderHint(QPainter::Antialiasing, false);
   m_view->viewport()->installEventFilter(this);
@@ -126,7 +129,25 @@ void LiveChartWidget::setWindowSeconds(int seconds) {
   const int idx = m_window_box->findData(m_window_s);
   if (idx >= 0 && idx != m_window_box->currentIndex()) m_window_box->setCurrentIndex(idx);
   m_x->setRange(-m_window_s, 0);
+  applyTimeTicks();
   m_dirty = m_moving = true;
+}
+
+void LiveChartWidget::applyTimeTicks() {
+  // A tick every 2, 5, 10 or 20 s (10, 30, 60, 120 s windows), anchored at 0: set once per window,
+  // never per frame (the relative axis keeps its range; a replay's scrolls under fixed ticks).
+  const NiceAxis t = niceAxis(-m_window_s, 0, 6);
+  applyNiceTicks(*m_x, t.step, t.decimals);
+}
+
+void LiveChartWidget::updateValueAxis(double lo, double hi) {
+  // Round ends and a label on every step; the range stays while the data fits it (no jump per
+  // frame), with at least the sensors' noise as margin (0.1°, 0.2 mm, 2 mm).
+  const double margin = mode() == Mode::kAngles ? 0.1 : mode() == Mode::kElongations ? 0.2 : 2.0;
+  m_y_nice = followNiceAxis(m_y_nice, m_y_nice_valid, lo, hi, 6, margin);
+  m_y_nice_valid = true;
+  applyNiceAxis(*m_y, m_y_nice);
+  m_y_span = m_y_nice.max - m_y_nice.min;
 }
 
 void LiveChartWidget::setPaused(bool paused) {
@@ -187,6 +208,7 @@ void LiveChartWidget::rebuildSeries() {
     m_series.push_back(s);
   }
   m_x->setRange(-m_window_s, 0);
+  m_y_nice_valid = false;  // another quantity: a range of its own
   m_dirty = m_moving = true;
   refresh();
 }
@@ -238,6 +260,7 @@ void LiveChartWidget::addSnapshot(const runtime::ArmSnapshot& s) {
 void LiveChartWidget::clear() {
   m_samples.clear();
   m_newest_t = 0;
+  m_y_nice_valid = false;
   m_dirty = m_moving = true;
 }
 
@@ -302,11 +325,7 @@ void LiveChartWidget::refresh() {
     m_series[k]->replace(pts);
   }
   if (m_recording_time) m_x->setRange(t0, m_newest_t);
-  if (hi >= lo) {
-    const double pad = std::max(0.05, 0.08 * (hi - lo));
-    m_y->setRange(lo - pad, hi + pad);
-    m_y_span = hi - lo + 2 * pad;
-  }
+  if (hi >= lo) updateValueAxis(lo, hi);
   m_drawn_last.assign(m_series.size(), 0.0);
   if (!m_samples.empty())
     for (std::size_t k = 0; k < m_series.size(); ++k) m_drawn_last[k] = valueOf(m_samples.back(), int(k));
@@ -330,14 +349,11 @@ QString LiveChartWidget::cursorText() const {
   };
   if (std::isnan(m_cursor_a)) return tr("Click: cursor A, Shift+click: cursor B");
   const double va = valueAt(m_cursor_a);
-  if (std::isnan(m_cursor_b)) return tr("A: t %1 s, %2").arg(m_cursor_a, 0, 'f', 2).arg(va, 0, 'f', 3);
+  if (std::isnan(m_cursor_b)) return tr("A: t %1 s, %2").arg(fixedText(m_cursor_a, 2), fixedText(va, 3));
   const double vb = valueAt(m_cursor_b);
   return tr("A: %1 s  B: %2 s  Δt %3 s  Δ %4 (%5)")
-      .arg(m_cursor_a, 0, 'f', 2)
-      .arg(m_cursor_b, 0, 'f', 2)
-      .arg(m_cursor_b - m_cursor_a, 0, 'f', 3)
-      .arg(vb - va, 0, 'f', 3)
-      .arg(m_series.empty() ? QString() : m_series[0]->name());
+      .arg(fixedText(m_cursor_a, 2), fixedText(m_cursor_b, 2), fixedText(m_cursor_b - m_cursor_a, 3),
+           fixedText(vb - va, 3), m_series.empty() ? QString() : m_series[0]->name());
 }
 
 bool LiveChartWidget::eventFilter(QObject* watched, QEvent* event) {

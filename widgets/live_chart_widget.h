@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/runtime/arm_snapshot.h"
+#include "widgets/nice_axis.h"
 
 class QChart;
 class QChartView;
@@ -20,6 +21,7 @@ class QLabel;
 class QPushButton;
 class QLineSeries;
 class QTimer;
+class QCategoryAxis;
 class QValueAxis;
 
 namespace cdhm::widgets {
@@ -53,6 +55,8 @@ class LiveChartWidget : public QWidget {
   QList<QPointF> seriesPoints(int k) const;
   int sampleCount() const { return static_cast<int>(m_samples.size()); }
   int selectedJoint() const { return m_joint; }
+  /// The value axis as last set: round ends, a label on every step (nice_axis.h).
+  const NiceAxis& valueAxis() const { return m_y_nice; }
   /// The note shown while the data is stale (a CAN fault stopped the readings), or empty.
   QString staleText() const;
 
@@ -74,13 +78,18 @@ class LiveChartWidget : public QWidget {
     std::vector<float> values;  // the quantities of every mode for the selected joint
   };
   void rebuildSeries();
+  void applyTimeTicks();
+  void updateValueAxis(double lo, double hi);
   void retranslate();
   double valueOf(const Sample& s, int series) const;
   const model::ArmModel& m_arm;
   std::deque<Sample> m_samples;
   QChart* m_chart;
   QChartView* m_view;
-  QValueAxis *m_x, *m_y;
+  QValueAxis* m_x;    // time: fixed at [-window, 0] s live, ticked every nice step
+  QCategoryAxis* m_y;  // values: a nice range that moves only when the data leaves it
+  NiceAxis m_y_nice;
+  bool m_y_nice_valid = false;  // false: the next refresh takes a range of its own
   std::vector<QLineSeries*> m_series;
   QComboBox *m_mode_box, *m_window_box, *m_joint_box;
   QLabel* m_stale;

@@ -13,15 +13,14 @@
 #include <QChartView>
 #include <QCommandLineParser>
 #include <QFile>
-#include <QLineSeries>
 #include <QPixmap>
 #include <QTextStream>
-#include <QValueAxis>
 #include <cmath>
 #include <cstdio>
 
 #include "core/runtime/mcap_recording.h"
 #include "mcap_columns.h"
+#include "plot_chart.h"
 
 namespace {
 
@@ -83,10 +82,7 @@ bool parseOptions(QCommandLineParser& parser, Options& o, QString& error) {
 }
 
 // The wanted columns of the telemetry CSV against t_s within the time range.
-struct Data {
-  QList<QList<QPointF>> points;  // per column
-  double ymin = 1e300, ymax = -1e300, tmin = 1e300, tmax = -1e300;
-};
+using Data = cdhm::plot::PlotData;
 
 bool readColumns(const Options& o, Data& d, QString& error) {
   QFile file(o.path);
@@ -129,32 +125,9 @@ bool readColumns(const Options& o, Data& d, QString& error) {
   return true;
 }
 
-// The chart of `d` (each series handed its points with one replace()), as a PNG.
+// The chart of `d` (plot_chart.h), as a PNG.
 bool savePlot(const Options& o, const Data& d) {
-  auto* chart = new QChart();
-  QList<QLineSeries*> series;
-  for (int s = 0; s < o.columns.size(); ++s) {
-    auto* line = new QLineSeries(chart);
-    line->setName(o.columns[s].trimmed());
-    line->replace(d.points[s]);
-    chart->addSeries(line);
-    series.append(line);
-  }
-  auto* x = new QValueAxis();
-  x->setTitleText("t (s)");
-  x->setRange(d.tmin, d.tmax);
-  auto* y = new QValueAxis();
-  y->setTitleText(o.ylabel);
-  const double pad = std::max(1e-9, 0.05 * (d.ymax - d.ymin));
-  y->setRange(d.ymin - pad, d.ymax + pad);
-  chart->addAxis(x, Qt::AlignBottom);
-  chart->addAxis(y, Qt::AlignLeft);
-  for (auto* s : series) {
-    s->attachAxis(x);
-    s->attachAxis(y);
-  }
-  chart->setTitle(o.title);
-  QChartView view(chart);  // owns the chart
+  QChartView view(cdhm::plot::makePlotChart(d, {o.title, o.ylabel, o.columns}));  // owns the chart
   view.setRenderHint(QPainter::Antialiasing);
   view.resize(o.width, o.height);
   return view.grab().save(o.out, "PNG");

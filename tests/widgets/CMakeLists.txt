@@ -3,6 +3,7 @@ add_executable(widgets_test
   cable_gauge_widget_test.cpp
   arm_view_widget_test.cpp
   live_chart_widget_test.cpp
+  nice_axis_test.cpp
   number_text_test.cpp
   panels_test.cpp
   console_test.cpp
@@ -19,7 +20,7 @@ add_executable(widgets_test
   step_readout_test.cpp
   ${PROJECT_SOURCE_DIR}/tests/support/qt_test_main.cpp)
 find_package(SDL2 REQUIRED)  # the virtual gamepad of console_steer_test.cpp
-target_link_libraries(widgets_test PRIVATE cdhm::console_ui cdhm::widgets GTest::gtest Qt6::Test SDL2::SDL2)
+target_link_libraries(widgets_test PRIVATE cdhm::console_ui cdhm::widgets cdhm::plot_chart GTest::gtest Qt6::Test SDL2::SDL2)
 target_include_directories(widgets_test PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(widgets_test PRIVATE CDHM_RESOURCE_DIR="${CDHM_RESOURCE_DIR}")
 gtest_discover_tests(widgets_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300

@@ -184,6 +184,10 @@
         <source>A connection is under way: wait for it to end.</source>
         <translation>正在连接：请等待其结束。</translation>
     </message>
+    <message>
+        <source>No arm: the CAN arm on %1 did not connect. Arm → Connect to CAN arm… tries again; Arm → Simulated arm runs the simulated one.</source>
+        <translation>未连接机械臂：%1 上的 CAN 机械臂未能连接。“机械臂 → 连接 CAN 机械臂…”可重试；“机械臂 → 仿真机械臂”改为运行仿真机械臂。</translation>
+    </message>
 </context>
 <context>
     <name>cdhm::console::Demo</name>
@@ -395,6 +399,18 @@ Bus load: %2</source>
     <message>
         <source>Open &amp;MCAP recording…</source>
         <translation>打开 &amp;MCAP 记录…</translation>
+    </message>
+    <message>
+        <source>No arm connected</source>
+        <translation>未连接机械臂</translation>
+    </message>
+    <message>
+        <source>No arm: the CAN arm did not connect (the Connect dialog says why)</source>
+        <translation>未连接机械臂：CAN 机械臂未能连接（原因见连接对话框）</translation>
+    </message>
+    <message>
+        <source>&quot;Home the feed&quot; is ticked: Connect homes it (the feed retracts to its stop).</source>
+        <translation>已勾选“若进给机构上电后尚未回零，则先回零”：点击“连接”将使进给机构回零（它会退回到限位挡块）。</translation>
     </message>
 </context>
 <context>
@@ -1303,6 +1319,10 @@ Motor %9 mm</source>
     <message>
         <source>Home the feed if it has not been homed since power-on (it retracts to its stop)</source>
         <translation>若进给机构上电后尚未回零，则先回零（它会退回到限位挡块）</translation>
+    </message>
+    <message>
+        <source>The console runs on no arm: the CAN arm did not connect. Connect again, or choose the simulated arm.</source>
+        <translation>控制台当前未连接任何机械臂：CAN 机械臂未能连接。请重新连接，或选择仿真机械臂。</translation>
     </message>
 </context>
 <context>
@@ -2495,10 +2515,6 @@ Motor %9 mm</source>
         <translation>将会话记录到 DIR（遥测、事件、文件头）。</translation>
     </message>
     <message>
-        <source>Run on a CAN arm instead: socketcan (the arm file&apos;s interfaces), socketcan:can0,can1,..., or virtualcan:can0,can1 against cdhm-armsim.</source>
-        <translation>改为在 CAN 机械臂上运行：socketcan（机械臂文件中的接口）、socketcan:can0,can1,...，或 virtualcan:can0,can1（连接 cdhm-armsim）。</translation>
-    </message>
-    <message>
         <source>With --can: seconds to wait for each interface (default 2).</source>
         <translation>与 --can 一起使用：等待每个接口的秒数（默认 2）。</translation>
     </message>
@@ -2553,6 +2569,10 @@ Motor %9 mm</source>
     <message>
         <source>With --monitor: at most N clients at once (default 20).</source>
         <translation>与 --monitor 一起：同时最多 N 个客户端（默认 20）。</translation>
+    </message>
+    <message>
+        <source>Run on a CAN arm instead: socketcan (the arm file&apos;s interfaces), socketcan:can0,can1,..., or virtualcan:can0,can1 against cdhm-armsim. An arm that does not connect leaves the window open on no arm, with the reason (also on stderr) and the Connect dialog; with --screenshot the console exits with status 2 instead.</source>
+        <translation>改为在 CAN 机械臂上运行：socketcan（机械臂文件中的接口）、socketcan:can0,can1,...，或 virtualcan:can0,can1（连接 cdhm-armsim）。机械臂未能连接时，窗口保持打开且不连接任何机械臂，并显示原因（同时输出到 stderr）和连接对话框；使用 --screenshot 时控制台则以退出状态 2 结束。</translation>
     </message>
 </context>
 </TS>

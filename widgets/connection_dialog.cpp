@@ -119,7 +119,10 @@ void ConnectionDialog::retranslate() {
   m_connect->setText(tr("Connect"));
   m_simulated->setText(tr("Simulated arm"));
   m_close->setText(tr("Close"));
-  setArm(m_spec);
+  if (m_no_arm)
+    setNoArm();
+  else
+    setArm(m_spec);
 }
 
 void ConnectionDialog::changeEvent(QEvent* e) {
@@ -142,6 +145,12 @@ void ConnectionDialog::setPlugin(const QString& plugin) {
   if (index < 0) return;
   m_plugin->setCurrentIndex(index);
   m_interfaces->setText(defaultInterfaces(plugin, m_bus_names));
+}
+
+void ConnectionDialog::setSpec(const QString& spec) {
+  setPlugin(spec.section(':', 0, 0));
+  // The rest, colons and all (virtualcan's tcp://host:port/can0): the plugin's default if none.
+  if (const QString interfaces = spec.section(':', 1); !interfaces.isEmpty()) setInterfaces(interfaces);
 }
 
 QString ConnectionDialog::interfaces() const { return m_interfaces->text(); }
@@ -206,15 +215,24 @@ void ConnectionDialog::requestConnect() {
   for (QPushButton* b : {m_connect, m_simulated, m_close}) b->setEnabled(false);
   emit connectRequested(s, connectTimeout(), canLog(), homeFeed());
   for (QPushButton* b : {m_connect, m_simulated, m_close}) b->setEnabled(true);
-  m_simulated->setEnabled(!m_spec.isEmpty());
+  m_simulated->setEnabled(!m_spec.isEmpty() || m_no_arm);
 }
 
 void ConnectionDialog::showResult(bool connected, const QString& text) {
   showStatus(text, !connected);
 }
 
+void ConnectionDialog::setNoArm() {
+  m_spec.clear();
+  m_no_arm = true;
+  m_arm->setText(tr("The console runs on no arm: the CAN arm did not connect. Connect again, or "
+                    "choose the simulated arm."));
+  m_simulated->setEnabled(true);
+}
+
 void ConnectionDialog::setArm(const QString& spec) {
   m_spec = spec;
+  m_no_arm = false;
   m_arm->setText(spec.isEmpty() ? tr("The console runs on the simulated arm.")
                                 : tr("The console runs on the CAN arm on %1.").arg(spec));
   m_simulated->setEnabled(!spec.isEmpty());

@@ -32,6 +32,8 @@ class ConnectionDialog : public QDialog {
   /// channels in Qt 6.4) where the buses are squeezed onto can0,can1.
   static QString defaultInterfaces(const QString& plugin, const QStringList& bus_names);
 
+  /// Fills the plugin and interfaces from "PLUGIN[:IFACES]" (a spec that did not connect).
+  void setSpec(const QString& spec);
   QString plugin() const;
   /// Selects `plugin` (if offered) and puts its default interfaces in the field.
   void setPlugin(const QString& plugin);
@@ -61,6 +63,8 @@ class ConnectionDialog : public QDialog {
   void showResult(bool connected, const QString& text);
   /// What the console runs on now: a CAN arm on `spec`, or (empty) the simulated arm.
   void setArm(const QString& spec);
+  /// The console runs on no arm (a CAN arm did not connect at launch): Simulated arm is offered.
+  void setNoArm();
 
  signals:
   void connectRequested(const QString& spec, double connect_timeout_s, const QString& can_log, bool home_feed);
@@ -73,7 +77,8 @@ class ConnectionDialog : public QDialog {
   void retranslate();
   void showStatus(const QString& text, bool error);
   QStringList m_bus_names;
-  QString m_spec;  // the CAN arm the console runs on, empty: the simulated arm
+  QString m_spec;  // the CAN arm the console runs on, empty: the simulated arm (or no arm)
+  bool m_no_arm = false;
   QFormLayout* m_form;
   QComboBox* m_plugin;
   QLineEdit* m_interfaces;

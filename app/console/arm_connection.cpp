@@ -42,6 +42,37 @@ QString ArmConnection::busLoadSummary() const {
   return m_can ? QString::fromStdString(m_can->bus_load_summary) : QString();
 }
 
+bool ArmConnection::needsFeedHoming(const QString& reason) {
+  // The CAN arm's reasons (core/can/can_arm_connect.cpp): a feed not homed since power-on, or one
+  // outside its limits that homing would bring in.
+  return reason.contains(QLatin1String("has not been homed since power-on")) ||
+         reason.contains(QLatin1String("Home the feed (connect with homing)"));
+}
+
+bool ArmConnection::connectAtLaunch(QString& error) {
+  std::string why;
+  if (m_session.startServingEvents(why)) {
+    m_connected = true;
+    return true;
+  }
+  error = QString::fromStdString(why);
+  std::optional<CanTarget> target = std::move(m_can);
+  m_can.reset();
+  leaveOnNoArm(target ? std::move(*target) : CanTarget{}, error);
+  return false;
+}
+
+void ArmConnection::leaveOnNoArm(CanTarget target, const QString& reason) {
+  // The arm that did not connect stays built and Disconnected: nothing runs, nothing is sent.
+  m_connected = false;
+  m_failure = reason;
+  m_failed = std::move(target);
+  emit message(tr("No arm: the CAN arm on %1 did not connect. Arm → Connect to CAN arm… tries "
+                  "again; Arm → Simulated arm runs the simulated one.")
+                   .arg(QString::fromStdString(m_failed->spec)));
+  emit switched();
+}
+
 bool ArmConnection::switchTo(const hw::ArmFactory& factory, std::string& error) {
   emit aboutToSwitch();
   m_session.replaceArm(factory);
@@ -80,8 +111,12 @@ bool ArmConnection::connectCan(const QString& spec, double connect_timeout_s, QS
   emit message(tr("Connecting to the CAN arm on %1 (bus load: %2)")
                    .arg(QString::fromStdString(target.spec),
                         QString::fromStdString(target.bus_load_report)));
+  const bool was_connected = m_connected;
   if (switchTo(can::canArmFactory(*m_bus_map, target), why)) {
     m_can = std::move(target);
+    m_connected = true;
+    m_failure.clear();
+    m_failed.reset();
     emit message(tr("Connected to the CAN arm on %1").arg(spec));
     emit switched();
     return true;
@@ -89,6 +124,11 @@ bool ArmConnection::connectCan(const QString& spec, double connect_timeout_s, QS
   error = tr("Not connected to %1: %2")
               .arg(QString::fromStdString(target.spec), QString::fromStdString(why));
   m_can.reset();
+  // On no arm before: on no arm still (the operator asked for a CAN arm, not for the simulator).
+  if (!was_connected) {
+    leaveOnNoArm(std::move(target), QString::fromStdString(why));
+    return false;
+  }
   std::string sim_error;
   if (switchTo(sim::simulatedArmFactory(m_session.environment()), sim_error)) {
     emit message(tr("Back on the simulated arm"));
@@ -103,15 +143,20 @@ bool ArmConnection::connectCan(const QString& spec, double connect_timeout_s, QS
 
 bool ArmConnection::useSimulatedArm(QString& error) {
   if (refuseWhileConnecting(error)) return false;
-  const bool was_can = m_can.has_value();
+  const bool was_can = m_can.has_value(), was_connected = m_connected;
   m_can.reset();
   std::string why;
   const bool ok = switchTo(sim::simulatedArmFactory(m_session.environment()), why);
-  if (ok)
-    emit message(was_can ? tr("Disconnected from the CAN arm; on the simulated arm")
-                         : tr("Simulated arm restarted"));
-  else
-    error = tr("The simulated arm did not start: %1").arg(QString::fromStdString(why));
+  m_connected = ok;
+  if (ok) {
+    m_failure.clear();
+    m_failed.reset();
+    emit message(was_can         ? tr("Disconnected from the CAN arm; on the simulated arm")
+                 : was_connected ? tr("Simulated arm restarted")
+                                 : tr("Back on the simulated arm"));
+  } else {
+    error = m_failure = tr("The simulated arm did not start: %1").arg(QString::fromStdString(why));
+  }
   emit switched();
   return ok;
 }

@@ -4,7 +4,9 @@
 // Connect to CAN arm…). Switching stops the session cleanly (a CAN arm's drives are disabled, its
 // nodes left pre-operational and its interfaces closed), builds the other arm and connects it from
 // the startup state: nothing of the old arm's state, targets or motion carries over. A CAN arm that
-// does not connect leaves the console back on the simulated arm, with the reason.
+// does not connect leaves the console back on the simulated arm, with the reason; one that does
+// not connect at launch (`cdhm-console --can`), or from there, leaves it on no arm (Disconnected,
+// nothing runs) until a connect succeeds or the operator picks the simulated arm.
 
 #include <QObject>
 #include <QString>
@@ -41,6 +43,19 @@ class ArmConnection : public QObject {
   /// The arm file's bus names (the interfaces the buses normally run on), in file order.
   QStringList busNames() const;
   bool onCan() const { return m_can.has_value(); }
+  /// Whether the session runs on an arm (false: on no arm, after a CAN arm did not connect at
+  /// launch). failure() is then the reason, failedTarget() the CAN arm that was asked for.
+  bool connected() const { return m_connected; }
+  QString failure() const { return m_failure; }
+  const CanTarget* failedTarget() const { return m_failed ? &*m_failed : nullptr; }
+  /// Whether a connect's reason is the feed that needs homing (not homed since power-on, or
+  /// outside its limits where homing brings it in): "Home the feed" would get it connected.
+  static bool needsFeedHoming(const QString& reason);
+
+  /// Connects the session's arm as built (cdhm-console at launch; Session::startServingEvents).
+  /// False with the reason in `error`: the console is then on no arm (connected() false), told in
+  /// the event log, and switched() is emitted.
+  bool connectAtLaunch(QString& error);
   /// The CAN arm's spec and bus load, in full and in short (empty on the simulated arm).
   QString spec() const;
   QString busLoadReport() const;
@@ -48,7 +63,7 @@ class ArmConnection : public QObject {
 
   /// Switches to the CAN arm of `spec`, connecting within `connect_timeout_s` per interface. A bad
   /// spec changes nothing; a CAN arm that does not connect leaves the session back on the
-  /// simulated arm. Either way false with the reason in `error`. Returns when connected or not;
+  /// simulated arm (on no arm where it was on no arm). Either way false with the reason in `error`. Returns when connected or not;
   /// meanwhile the connect runs on a thread of its own and the GUI thread goes on handling events
   /// (Session::startServingEvents); another connect or switch asked meanwhile is refused. With
   /// `can_log`, every frame goes to that file (candump format, as `--can-log`).
@@ -70,9 +85,13 @@ class ArmConnection : public QObject {
  private:
   bool switchTo(const hw::ArmFactory& factory, std::string& error);
   bool refuseWhileConnecting(QString& error);  // true (and the reason) while a connect runs
+  void leaveOnNoArm(CanTarget target, const QString& reason);
   runtime::Session& m_session;
   std::optional<can::BusMap> m_bus_map;
   std::optional<CanTarget> m_can;
+  bool m_connected = true;
+  QString m_failure;
+  std::optional<CanTarget> m_failed;  // on no arm: the CAN arm that did not connect
 };
 
 }  // namespace cdhm::console

@@ -45,7 +45,7 @@ void addOptions(QCommandLineParser& parser) {
   parser.addHelpOption();
   parser.addOption({"sim", QApplication::translate("main", "Run on the embedded simulated arm (default).")});
   parser.addOption({"arm", QApplication::translate("main", "Arm file (default: the shipped SJTU arm)."), "FILE"});
-  parser.addOption({"can", QApplication::translate("main", "Run on a CAN arm instead: socketcan (the arm file's interfaces), socketcan:can0,can1,..., or virtualcan:can0,can1 against cdhm-armsim."), "PLUGIN[:IFACES]"});
+  parser.addOption({"can", QApplication::translate("main", "Run on a CAN arm instead: socketcan (the arm file's interfaces), socketcan:can0,can1,..., or virtualcan:can0,can1 against cdhm-armsim. An arm that does not connect leaves the window open on no arm, with the reason (also on stderr) and the Connect dialog; with --screenshot the console exits with status 2 instead."), "PLUGIN[:IFACES]"});
   parser.addOption({"connect-timeout", QApplication::translate("main", "With --can: seconds to wait for each interface (default 2)."), "S"});
   parser.addOption({"can-log", QApplication::translate("main", "With --can: write every CAN frame sent and received to FILE, in candump format."), "FILE"});
   parser.addOption({"home-feed", QApplication::translate("main", "With --can: home the feed at connect if it has not been homed since power-on (it retracts to its stop); without it such a connect is refused.")});
@@ -214,6 +214,27 @@ void startAtLaunch(cdhm::runtime::Session& session, cdhm::console::MainWindow& w
     });
 }
 
+// Connects the arm main() built. A CAN arm that does not connect: the reason on stderr and in the
+// window, which stays open on no arm with the Connect dialog (an operator who started the console
+// from a launcher sees it; `connected` false); a screenshot has nobody to see it: exit status 2.
+// Returns -1 to go on, else the exit status.
+int connectArm(cdhm::runtime::Session& session, cdhm::console::ArmConnection& connection, const Settings& s,
+               bool screenshot, bool& connected) {
+  connected = true;
+  if (!s.on_can) {
+    std::string error;
+    return session.startServingEvents(error) ? -1 : fail(QString::fromStdString(error));
+  }
+  if (QString why; !(connected = connection.connectAtLaunch(why))) {
+    if (screenshot) return fail("--can " + s.can_spec + ": " + why);
+    std::fprintf(stderr, "cdhm-console: --can %s: %s\n", qPrintable(s.can_spec), qPrintable(why));
+    std::fputs("cdhm-console: not connected: the window stays open on no arm, with the Connect dialog\n", stderr);
+    return -1;
+  }
+  std::fputs("cdhm-console: connected to the CAN arm\n", stderr);
+  return -1;
+}
+
 }  // namespace
 
 int main(int argc, char* argv[]) {
@@ -273,9 +294,11 @@ int main(int argc, char* argv[]) {
   if (std::string why; !cdhm::hw::lockMemory(&why)) std::fprintf(stderr, "cdhm-console: %s\n", why.c_str());
   if (on_can) std::fprintf(stderr, "cdhm-console: connecting to the CAN arm on %s (bus load: %s)\n", qPrintable(can_spec), can_target.bus_load_report.c_str());
   // The window is up: it goes on drawing and takes E-STOP while the arm connects.
-  if (!session.startServingEvents(error)) return fail(on_can ? "--can " + can_spec + ": " + QString::fromStdString(error) : QString::fromStdString(error));
-  if (on_can) std::fputs("cdhm-console: connected to the CAN arm\n", stderr);
-  if (parser.isSet("record") && !session.startRecording(parser.value("record").toStdString(), error))
+  bool connected = true;
+  if (const int status = connectArm(session, connection, opt, screenshot, connected); status >= 0) return status;
+  if (parser.isSet("record") && !connected)
+    std::fputs("cdhm-console: --record: not started (no arm); File → Record starts it later\n", stderr);
+  else if (parser.isSet("record") && !session.startRecording(parser.value("record").toStdString(), error))
     return fail("--record: " + QString::fromStdString(error));
   // The live monitor: --monitor, else File → Live monitor…'s "Start at launch".
   cdhm::console::MonitorControl monitor(session, window);
@@ -291,7 +314,7 @@ int main(int argc, char* argv[]) {
   }
   if (parser.isSet("demo")) {
     demo.start();
-  } else if (screenshot || parser.isSet("run")) {
+  } else if ((screenshot || parser.isSet("run")) && connected) {
     startAtLaunch(session, window, preset, path_preset);
   }
   if (screenshot) {

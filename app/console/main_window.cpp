@@ -364,7 +364,11 @@ void MainWindow::retranslate() {
     m_use_simulated->setText(tr("Simulated arm"));
     m_calibrate->setText(tr("Calibrate sensors…"));
   }
-  if (m_connection && m_connection->onCan()) {
+  if (m_connection && !m_connection->connected()) {
+    m_status_bus->setText(tr("No arm connected"));
+    m_status_bus->setToolTip(m_connection->failure());
+    m_status_state->setText(tr("State: %1").arg(runtime::Session::stateDisplayName(runtime::State::kDisconnected)));
+  } else if (m_connection && m_connection->onCan()) {
     m_status_bus->setText(tr("CAN arm — bus load %1").arg(m_connection->busLoadSummary()));
     m_status_bus->setToolTip(tr("%1\nBus load: %2").arg(m_connection->spec(), m_connection->busLoadReport()));
   } else {
@@ -418,12 +422,45 @@ void MainWindow::prepareArmSwitch() {
 
 void MainWindow::showArm() {
   const bool on_can = m_connection && m_connection->onCan();
+  const bool no_arm = m_connection && !m_connection->connected();
   // No pretension step on an arm that measures no tension (CAN: it would pull blind).
   m_operation->setPretensionAvailable(m_session.capabilities().measures_tension);
   if (m_connection_dialog) m_connection_dialog->setArm(on_can ? m_connection->spec() : QString());
-  if (m_use_simulated) m_use_simulated->setEnabled(on_can);
+  if (m_use_simulated) m_use_simulated->setEnabled(on_can || no_arm);
   if (m_calibration_wizard) m_calibration_wizard->setSimulatedAvailable(m_session.capabilities().ground_truth);
   retranslate();
+  // On no arm the status bar says so until an arm runs.
+  const QString no_arm_message = tr("No arm: the CAN arm did not connect (the Connect dialog says why)");
+  if (no_arm) {
+    statusBar()->showMessage(no_arm_message);
+    showNoArm();
+  } else if (statusBar()->currentMessage() == no_arm_message) {
+    statusBar()->clearMessage();
+  }
+}
+
+void MainWindow::showNoArm() {
+  // On no arm (a CAN arm did not connect at launch): the Connect dialog open on what was asked
+  // for, with the reason.
+  m_connection_dialog->setNoArm();
+  if (const CanTarget* t = m_connection->failedTarget()) {
+    m_connection_dialog->setSpec(QString::fromStdString(t->spec));
+    m_connection_dialog->setConnectTimeout(t->connect_timeout_s);
+    m_connection_dialog->setCanLog(QString::fromStdString(t->log_path));
+    m_connection_dialog->setHomeFeed(t->home_feed);
+  }
+  showConnectFailure(m_connection->failure());
+  showConnectionDialog();
+}
+
+void MainWindow::showConnectFailure(const QString& reason) {
+  // A feed that needs homing: "Home the feed" ticked, and said, so that Connect gets it connected.
+  QString text = reason;
+  if (ArmConnection::needsFeedHoming(reason)) {
+    m_connection_dialog->setHomeFeed(true);
+    text += "\n" + tr("\"Home the feed\" is ticked: Connect homes it (the feed retracts to its stop).");
+  }
+  m_connection_dialog->showResult(false, text);
 }
 
 void MainWindow::connectCan(const QString& spec, double connect_timeout_s, const QString& can_log, bool home_feed) {
@@ -435,7 +472,7 @@ void MainWindow::connectCan(const QString& spec, double connect_timeout_s, const
     m_connection_dialog->showResult(true, tr("Connected to the CAN arm on %1. Bus load: %2")
                                               .arg(m_connection->spec(), m_connection->busLoadReport()));
   } else {
-    m_connection_dialog->showResult(false, error);
+    showConnectFailure(error);
     statusBar()->showMessage(tr("Not connected to the CAN arm: see the connection dialog"), 10000);
   }
 }

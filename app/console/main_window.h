@@ -100,6 +100,10 @@ class MainWindow : public QMainWindow {
   void showStatus(const runtime::ArmSnapshot& s);
   void prepareArmSwitch();
   void showArm();
+  void showNoArm();
+  /// The reason a CAN arm did not connect, in the Connect dialog ("Home the feed" ticked where
+  /// that is the reason).
+  void showConnectFailure(const QString& reason);
   void connectCan(const QString& spec, double connect_timeout_s, const QString& can_log, bool home_feed);
   void useSimulatedArm();
   /// Replay on or off: every panel says which it shows, the live arm is held and cannot be

@@ -4,8 +4,12 @@
 //    the CAN arm (startup state, nothing carried over), the boards' joint angles arrive and follow a
 //    target, and Simulated arm switches back with the drives released cleanly (no EMCY).
 //  - A CAN arm that does not answer: the reason in the dialog, the console back on the simulated arm.
-//  - `cdhm-console --can`: runs on cdhm-armsim; an unknown plugin, a missing interface and no
-//    arm on the bus are exit status 2 with a message naming what and where.
+//  - One that does not connect at launch (a bus nobody serves, an unhomed feed): the window on no
+//    arm, the reason in the event log, the status bar and the Connect dialog ("Home the feed"
+//    ticked where that is the reason, and Connect then homes it).
+//  - `cdhm-console --can`: runs on cdhm-armsim; a bad spec is exit status 2 with a message naming
+//    what and where, and so are connects that fail (an unknown plugin, a missing interface, no arm
+//    on the bus) with --screenshot; without it the console stays up on no arm.
 // Every test here uses virtualcan: ctest runs them under the integration tests' RESOURCE_LOCK.
 
 #include <gtest/gtest.h>
@@ -14,6 +18,7 @@
 #include <QElapsedTimer>
 #include <QFileInfo>
 #include <QLabel>
+#include <QProcess>
 #include <QPushButton>
 #include <QStatusBar>
 #include <QTemporaryDir>
@@ -260,6 +265,101 @@ TEST(ConsoleOnCan, TheWindowGoesOnHandlingEventsWhileAConnectWaitsForABusThatNev
   EXPECT_NE(c.session.truth(), nullptr) << "back on the simulated arm";
 }
 
+// ---- a CAN arm that does not connect at launch ---------------------------------------------------
+
+// The console as main() builds it for `cdhm-console --can SPEC`, before it connects.
+struct LaunchedOnCan {
+  explicit LaunchedOnCan(const CanTarget& t)
+      : target(t),
+        session(test::shippedArm().model, can::canArmFactory(*test::shippedArm().bus_map, t)),
+        connection(session, test::shippedArm().bus_map, &target),
+        window(session, &connection) {
+    window.resize(1400, 900);
+    window.show();
+  }
+  QString statusBarText() const {
+    QStringList texts{window.statusBar()->currentMessage()};
+    for (const QLabel* l : window.statusBar()->findChildren<QLabel*>()) texts << l->text();
+    return texts.join(" | ");
+  }
+  const runtime::ArmSnapshot& snap() const { return session.snapshot(); }
+  CanTarget target;
+  runtime::Session session;
+  ArmConnection connection;
+  MainWindow window;
+};
+
+CanTarget targetFor(const std::string& spec, double timeout_s) {
+  CanTarget t;
+  std::string error;
+  EXPECT_TRUE(parseCanTarget(test::shippedArm().model, *test::shippedArm().bus_map, spec, timeout_s, t, error)) << error;
+  return t;
+}
+
+TEST(ConsoleOnCan, ABusNobodyServesAtLaunchLeavesTheWindowOnNoArmWithTheReasonAndTheDialog) {
+  const std::string base = "tcp://127.0.0.1:" + std::to_string(test::freePort());
+  LaunchedOnCan c(targetFor("virtualcan:" + base + "/can0," + base + "/can1", 1.0));
+  QString why;
+  EXPECT_FALSE(c.connection.connectAtLaunch(why));
+  EXPECT_TRUE(why.contains("no boot-up") || why.contains("not connected within 1.0 s")) << why.toStdString();
+  // On no arm: nothing runs, nothing to operate.
+  EXPECT_FALSE(c.connection.connected());
+  EXPECT_FALSE(c.connection.onCan());
+  EXPECT_EQ(c.snap().state, runtime::State::kDisconnected);
+  EXPECT_FALSE(c.window.findChild<QPushButton*>("enable")->isEnabled());
+  // The reason in the event log and the status bar, and the Connect dialog open on what was asked.
+  const QString log = c.window.eventLog()->entries().join('\n');
+  EXPECT_TRUE(log.contains(why)) << log.toStdString();
+  EXPECT_TRUE(log.contains("No arm: the CAN arm on virtualcan:")) << log.toStdString();
+  EXPECT_TRUE(c.statusBarText().contains("No arm connected")) << c.statusBarText().toStdString();
+  EXPECT_TRUE(c.statusBarText().contains("No arm: the CAN arm did not connect")) << c.statusBarText().toStdString();
+  widgets::ConnectionDialog* d = c.window.connectionDialog();
+  ASSERT_TRUE(d->isVisible());
+  EXPECT_EQ(d->statusText(), why);
+  EXPECT_TRUE(d->armText().contains("no arm")) << d->armText().toStdString();
+  EXPECT_EQ(d->plugin(), "virtualcan");
+  EXPECT_EQ(d->interfaces(), QString::fromStdString(base + "/can0," + base + "/can1"));
+  EXPECT_DOUBLE_EQ(d->connectTimeout(), 1.0);
+  EXPECT_FALSE(d->homeFeed()) << "the feed is not the reason";
+  EXPECT_TRUE(d->button("simulatedArm")->isEnabled());
+  // Connect again, still nobody there: still on no arm, not on the simulated arm.
+  QTest::mouseClick(d->button("connect"), Qt::LeftButton);
+  EXPECT_FALSE(c.connection.connected());
+  EXPECT_EQ(c.session.truth(), nullptr);
+  EXPECT_TRUE(d->statusText().contains("Not connected to virtualcan:")) << d->statusText().toStdString();
+  // Simulated arm: it runs, and the status bar no longer says no arm.
+  QTest::mouseClick(d->button("simulatedArm"), Qt::LeftButton);
+  EXPECT_TRUE(c.connection.connected());
+  EXPECT_NE(c.session.truth(), nullptr);
+  const std::uint64_t seq = c.snap().sequence;
+  EXPECT_TRUE(waitFor([&] { return c.snap().sequence > seq + 10; }, 10)) << "the simulated arm runs";
+  EXPECT_FALSE(c.statusBarText().contains("No arm")) << c.statusBarText().toStdString();
+}
+
+TEST(ConsoleOnCan, AnUnhomedFeedAtLaunchOpensTheDialogWithHomeTheFeedTickedAndConnectHomesIt) {
+  test::Armsim sim;  // its feed counts from 0 at power-on: not homed
+  ASSERT_TRUE(sim.start()) << sim.output().toStdString();
+  LaunchedOnCan c(targetFor(sim.spec(), 5.0));  // without --home-feed
+  QString why;
+  EXPECT_FALSE(c.connection.connectAtLaunch(why));
+  EXPECT_TRUE(why.contains("has not been homed since power-on")) << why.toStdString();
+  EXPECT_TRUE(ArmConnection::needsFeedHoming(why));
+  widgets::ConnectionDialog* d = c.window.connectionDialog();
+  ASSERT_TRUE(d->isVisible());
+  EXPECT_TRUE(d->homeFeed()) << "ready: the reason is the feed";
+  EXPECT_TRUE(d->statusText().contains(why)) << d->statusText().toStdString();
+  EXPECT_TRUE(d->statusText().contains("\"Home the feed\" is ticked")) << d->statusText().toStdString();
+  // Connect: the feed is homed and the console runs on the CAN arm.
+  QTest::mouseClick(d->button("connect"), Qt::LeftButton);
+  EXPECT_TRUE(c.connection.connected()) << d->statusText().toStdString();
+  EXPECT_TRUE(c.connection.onCan());
+  EXPECT_TRUE(c.window.eventLog()->entries().join('\n').contains("homed: it went to its stop"));
+  EXPECT_TRUE(waitFor([&] { return c.snap().state == runtime::State::kConnected; }, 10));
+  EXPECT_FALSE(c.statusBarText().contains("No arm")) << c.statusBarText().toStdString();
+  QString error;
+  EXPECT_TRUE(c.connection.useSimulatedArm(error)) << error.toStdString();  // drives released
+}
+
 // ---- cdhm-console --can, as a process -------------------------------------------------------------
 
 struct Proc {
@@ -304,8 +404,12 @@ TEST(ConsoleCommandLine, RunsOnArmsimWithCan) {
 }
 
 TEST(ConsoleCommandLine, CanErrorsAreExitStatus2NamingWhatAndWhere) {
-  // An unknown plugin.
-  Proc p = runConsole({"--can", "nosuchcan:can0,can1"});
+  // Connects that fail: with --screenshot (nobody to see the window) exit status 2 and the reason
+  // (without it the window stays open on no arm: ACanArmThatDoesNotConnectLeavesTheWindowOpen…).
+  QTemporaryDir dir;
+  const QStringList shot = {"--screenshot", dir.path() + "/console.png"};
+  // An unknown plugin (found at connect).
+  Proc p = runConsole(QStringList{"--can", "nosuchcan:can0,can1"} + shot);
   EXPECT_EQ(p.code, 2) << p.err.toStdString();
   EXPECT_TRUE(p.err.contains("--can nosuchcan:can0,can1")) << p.err.toStdString();
   EXPECT_TRUE(p.err.contains("nosuchcan:can0: No such plugin")) << p.err.toStdString();
@@ -316,17 +420,17 @@ TEST(ConsoleCommandLine, CanErrorsAreExitStatus2NamingWhatAndWhere) {
   EXPECT_TRUE(p.err.contains("5 interfaces for the arm file's 4 buses")) << p.err.toStdString();
   // A missing interface (virtualcan has two channels), on a port of its own.
   const std::string base = "tcp://127.0.0.1:" + std::to_string(test::freePort());
-  p = runConsole({"--can", QString::fromStdString("virtualcan:" + base + "/can0," + base + "/can1," + base + "/can2")});
+  p = runConsole(QStringList{"--can", QString::fromStdString("virtualcan:" + base + "/can0," + base + "/can1," + base + "/can2")} + shot);
   EXPECT_EQ(p.code, 2) << p.err.toStdString();
   EXPECT_TRUE(p.err.contains(QString::fromStdString("virtualcan:" + base + "/can2"))) << p.err.toStdString();
   // No arm on the bus: the nodes that did not answer, and what to do.
-  p = runConsole({"--can", QString::fromStdString("virtualcan:" + base + "/can0," + base + "/can1"), "--connect-timeout", "3"});
+  p = runConsole(QStringList{"--can", QString::fromStdString("virtualcan:" + base + "/can0," + base + "/can1"), "--connect-timeout", "3"} + shot);
   EXPECT_EQ(p.code, 2) << p.err.toStdString();
   EXPECT_TRUE(p.err.contains("no boot-up")) << p.err.toStdString();
   EXPECT_TRUE(p.err.contains("drive 1 (cable 1) on can0")) << p.err.toStdString();
   // Nothing answers at the bus's address within the connect timeout (TEST-NET-1: never routed;
   // where the network says so at once, that is the message instead).
-  p = runConsole({"--can", "virtualcan:tcp://192.0.2.1:35468/can0,tcp://192.0.2.1:35468/can1", "--connect-timeout", "1"});
+  p = runConsole(QStringList{"--can", "virtualcan:tcp://192.0.2.1:35468/can0,tcp://192.0.2.1:35468/can1", "--connect-timeout", "1"} + shot);
   EXPECT_EQ(p.code, 2) << p.err.toStdString();
   EXPECT_TRUE(p.err.contains("virtualcan:tcp://192.0.2.1:35468/can0: ")) << p.err.toStdString();
   // Options that need --can, or that --can excludes.
@@ -342,6 +446,33 @@ TEST(ConsoleCommandLine, CanErrorsAreExitStatus2NamingWhatAndWhere) {
   p = runConsole({"--can", "virtualcan:can0,can1", "--connect-timeout", "0"});
   EXPECT_EQ(p.code, 2) << p.err.toStdString();
   EXPECT_TRUE(p.err.contains("--connect-timeout")) << p.err.toStdString();
+}
+
+TEST(ConsoleCommandLine, ACanArmThatDoesNotConnectLeavesTheWindowOpenOnNoArm) {
+  // Started as from a desktop launcher: no --screenshot. The reason on stderr, and the console
+  // stays up (its window open on no arm) until the operator closes it.
+  const std::string base = "tcp://127.0.0.1:" + std::to_string(test::freePort());
+  QTemporaryDir home;
+  QProcess p;
+  QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+  env.insert("QT_QPA_PLATFORM", "offscreen");
+  env.insert("HOME", home.path());
+  env.insert("XDG_CONFIG_HOME", home.path());
+  p.setProcessEnvironment(env);
+  p.start(test::binPath("cdhm-console"),
+          {"--can", QString::fromStdString("virtualcan:" + base + "/can0," + base + "/can1"), "--connect-timeout", "1"});
+  ASSERT_TRUE(p.waitForStarted(10000));
+  QByteArray err;
+  ASSERT_TRUE(waitFor([&] {
+    err += p.readAllStandardError();
+    return err.contains("the window stays open on no arm") || p.state() == QProcess::NotRunning;
+  }, 60)) << err.toStdString();
+  EXPECT_TRUE(err.contains("--can virtualcan:" + QByteArray::fromStdString(base) + "/can0")) << err.toStdString();
+  EXPECT_TRUE(err.contains("no boot-up") || err.contains("not connected within 1.0 s")) << err.toStdString();
+  QTest::qWait(1500);
+  EXPECT_EQ(p.state(), QProcess::Running) << "the console is still up: " << err.toStdString();
+  p.terminate();
+  EXPECT_TRUE(p.waitForFinished(20000));
 }
 
 }  // namespace

@@ -37,6 +37,15 @@ LiveChartWidget::LiveChartWidget(const model::ArmModel& model, QWidget* parent) 
   m_chart->addAxis(m_x, Qt::AlignBottom);
   m_chart->addAxis(m_y, Qt::AlignLeft);
   applyTimeTicks();
+  // Paused, a zoom or a scroll gets round ticks of its own range (live, the ranges are ours).
+  connect(m_x, &QValueAxis::rangeChanged, this, [this](qreal lo, qreal hi) {
+    if (!m_paused) return;
+    const NiceAxis t = niceAxis(lo, hi, 6);
+    applyNiceTicks(*m_x, t.step, t.decimals);
+  });
+  connect(m_y, &QValueAxis::rangeChanged, this, [this](qreal lo, qreal hi) {
+    if (m_paused) applyNiceLabels(*m_y, niceAxis(lo, hi, 6));
+  });
   m_view = new QChartView(m_chart, this);
   m_view->setRenderHint(QPainter::Antialiasing, false);
   m_view->viewport()->installEventFilter(this);
@@ -157,6 +166,7 @@ void LiveChartWidget::setPaused(bool paused) {
   m_view->setRubberBand(paused ? QChartView::RectangleRubberBand : QChartView::NoRubberBand);
   if (!paused) {
     m_x->setRange(-m_window_s, 0);
+    applyTimeTicks();
     m_dirty = m_moving = true;
   }
 }

@@ -79,6 +79,11 @@ NiceAxis followNiceAxis(const NiceAxis& current, bool current_valid, double lo, 
 }
 
 void applyNiceAxis(QCategoryAxis& axis, const NiceAxis& nice) {
+  applyNiceLabels(axis, nice);
+  if (axis.min() != nice.min || axis.max() != nice.max) axis.setRange(nice.min, nice.max);
+}
+
+void applyNiceLabels(QCategoryAxis& axis, const NiceAxis& nice) {
   const QStringList labels = nice.labels();
   if (axis.categoriesLabels() != labels || axis.startValue() != nice.min) {
     for (const QString& label : axis.categoriesLabels()) axis.remove(label);
@@ -89,7 +94,6 @@ void applyNiceAxis(QCategoryAxis& axis, const NiceAxis& nice) {
     for (int k = 0; k < labels.size(); ++k)
       axis.append(labels[k], ticks[static_cast<std::size_t>(k)]);
   }
-  if (axis.min() != nice.min || axis.max() != nice.max) axis.setRange(nice.min, nice.max);
 }
 
 void applyNiceTicks(QValueAxis& axis, double step, int decimals) {

@@ -42,6 +42,8 @@ int decimalsForStep(double step);
 /// Puts `nice` on `axis`: its range, and a label on every tick (a category per tick, labels on
 /// the values). Changes nothing when the axis already shows `nice` (no relayout per frame).
 void applyNiceAxis(QCategoryAxis& axis, const NiceAxis& nice);
+/// The labels of `nice` alone, the axis' range left as it is (a zoomed range: its own labels).
+void applyNiceLabels(QCategoryAxis& axis, const NiceAxis& nice);
 
 /// Ticks of `axis` at every multiple of `step` (dynamic ticks anchored at 0, labels with
 /// `decimals`), whatever its range: for a time axis whose range scrolls. Only what changed is set.

@@ -133,6 +133,21 @@ TEST(LiveChartWidget, AxesTickAtRoundValuesAndTheValueAxisHoldsStill) {
   for (int k = 901; k <= 930; ++k) w.addSnapshot(tipAt(arm, k / 30.0, 3000.0 - (k - 900)));
   w.refresh();
   EXPECT_EQ(w.valueAxis(), a);
+  // Paused and zoomed: round ticks of the zoomed range; live again: the live axes.
+  w.setPaused(true);
+  y->setRange(2010, 2090);
+  int inside = 0;
+  for (const QString& label : y->categoriesLabels())
+    inside += y->endValue(label) >= 2010 && y->endValue(label) <= 2090;
+  EXPECT_GE(inside, 3) << y->categoriesLabels().join(' ').toStdString();
+  x->setRange(-10, -8);
+  EXPECT_DOUBLE_EQ(x->tickInterval(), 0.5);
+  EXPECT_EQ(x->labelFormat(), "%.1f");
+  w.setPaused(false);
+  w.refresh();
+  EXPECT_DOUBLE_EQ(x->tickInterval(), 5);
+  EXPECT_DOUBLE_EQ(y->min(), a.min);
+  EXPECT_EQ(y->categoriesLabels(), a.labels());
   // The angles of joint 1 from 5.0 to 12.3°: round degrees.
   w.setMode(LiveChartWidget::Mode::kAngles);
   w.selectJoint(1);

@@ -14,27 +14,11 @@ Eigen::Matrix3d rotZ(double a) {
   return R;
 }
 
-// d/da of rotZ(a).
-Eigen::Matrix3d rotZDot(double a) {
-  const double c = std::cos(a), s = std::sin(a);
-  Eigen::Matrix3d R;
-  R << -s, -c, 0, c, -s, 0, 0, 0, 0;
-  return R;
-}
-
 // Ry(−b): positive b pitches x toward +z.
 Eigen::Matrix3d rotYNeg(double b) {
   const double c = std::cos(b), s = std::sin(b);
   Eigen::Matrix3d R;
   R << c, 0, -s, 0, 1, 0, s, 0, c;
-  return R;
-}
-
-// d/db of rotYNeg(b).
-Eigen::Matrix3d rotYNegDot(double b) {
-  const double c = std::cos(b), s = std::sin(b);
-  Eigen::Matrix3d R;
-  R << -s, 0, -c, 0, 0, 0, c, 0, -s;
   return R;
 }
 
@@ -67,22 +51,77 @@ double cableSegmentLength(const ArmModel& model, int joint, int cable, double al
   return (hx + jointRotation(joint, alpha_rad, beta_rad) * (hx + d) - d).norm();
 }
 
+namespace {
+
+// The rotations of one joint as plain row-major arrays, and the products the path lengths and
+// their Jacobian need, written out with the same arithmetic in the same order as Eigen's
+// fixed-size ones, so that the results are the same bits: Eigen (3.4, SSE2) computes rows 0 and 1
+// of a 3×3 product as packets, ((a0·b0 + a1·b1) + a2·b2), and row 2 by a scalar tree reduction,
+// a0·b0 + (a1·b1 + a2·b2) (measured on random inputs: either other order differs in ~1/3 of the
+// results); dot products and norms left to right. Inlined, and with each angle's cosine and sine
+// computed once per joint instead of three times: they were half of the Jacobian's cost
+// (docs/performance.md, "Where the time went").
+using M3 = double[3][3];
+
+inline double row(const double a[3], double b0, double b1, double b2, int r) {
+  return r < 2 ? a[0] * b0 + a[1] * b1 + a[2] * b2 : a[0] * b0 + (a[1] * b1 + a[2] * b2);
+}
+
+inline void product(const M3& A, const M3& B, M3& C) {
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) C[r][c] = row(A[r], B[0][c], B[1][c], B[2][c], r);
+}
+
+inline void apply(const M3& A, const double x[3], double y[3]) {
+  for (int r = 0; r < 3; ++r) y[r] = row(A[r], x[0], x[1], x[2], r);
+}
+
+inline double dot3(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+// J_i (and with `derivatives` ∂J_i/∂α, ∂J_i/∂β) of joint `joint` (1-based) at (a, b).
+struct JointRotation {
+  M3 J, dJ_da, dJ_db;
+  JointRotation(int joint, double a, double b, bool derivatives) {
+    const double ca = std::cos(a), sa = std::sin(a), cb = std::cos(b), sb = std::sin(b);
+    const M3 Rz = {{ca, -sa, 0}, {sa, ca, 0}, {0, 0, 1}};
+    const M3 Ry = {{cb, 0, -sb}, {0, 1, 0}, {sb, 0, cb}};  // Ry(−b)
+    if (isOdd(joint)) product(Rz, Ry, J);
+    else product(Ry, Rz, J);
+    if (!derivatives) return;
+    const M3 dRz = {{-sa, -ca, 0}, {ca, -sa, 0}, {0, 0, 0}};
+    const M3 dRy = {{-sb, 0, -cb}, {0, 0, 0}, {cb, 0, -sb}};
+    if (isOdd(joint)) {
+      product(dRz, Ry, dJ_da);
+      product(Rz, dRy, dJ_db);
+    } else {
+      product(Ry, dRz, dJ_da);
+      product(dRy, Rz, dJ_db);
+    }
+  }
+};
+
+}  // namespace
+
 void cablePathLengths(const ArmModel& model, const Eigen::Ref<const Eigen::VectorXd>& angles_rad,
                       Eigen::Ref<Eigen::VectorXd> length_m) {
   checkAngles(model, angles_rad.size(), "cablePathLengths");
   checkCables(model, length_m.size(), "cablePathLengths");
   const int n_joints = model.joints();
   const double h = model.geometry.disk_height_m;
-  const Eigen::Vector3d hx(h, 0.0, 0.0);
+  const double hx[3] = {h, 0.0, 0.0};
   length_m.setZero();
   for (int i = 1; i <= n_joints; ++i) {
-    const Eigen::Matrix3d J = jointRotation(i, angles_rad[2 * (i - 1)], angles_rad[2 * (i - 1) + 1]);
-    const Eigen::Vector3d Jhx = J * hx;
-    // Every cable anchored at joint i or beyond passes joint i.
+    const JointRotation rot(i, angles_rad[2 * (i - 1)], angles_rad[2 * (i - 1) + 1], false);
+    double Jhx[3];
+    apply(rot.J, hx, Jhx);
+    // Every cable anchored at joint i or beyond passes joint i: |h·x̂ + J·h·x̂ + J·d − d|.
     for (int j = 0; j < model.cables(); ++j) {
       if (model.cable_joint[j] < i) continue;
-      const Eigen::Vector3d d = model.hole_offset_m.col(j);
-      length_m[j] += (hx + Jhx + J * d - d).norm();
+      const double d[3] = {model.hole_offset_m(0, j), model.hole_offset_m(1, j), model.hole_offset_m(2, j)};
+      double Jd[3], v[3];
+      apply(rot.J, d, Jd);
+      for (int r = 0; r < 3; ++r) v[r] = hx[r] + Jhx[r] + Jd[r] - d[r];
+      length_m[j] += std::sqrt(dot3(v, v));
     }
   }
 }
@@ -97,32 +136,27 @@ void cablePathJacobian(const ArmModel& model, const Eigen::Ref<const Eigen::Vect
                                 std::to_string(model.angles()));
   const int n_joints = model.joints();
   const double h = model.geometry.disk_height_m;
-  const Eigen::Vector3d hx(h, 0.0, 0.0);
+  const double hx[3] = {h, 0.0, 0.0};
   length_m.setZero();
   jacobian.setZero();
   for (int i = 1; i <= n_joints; ++i) {
-    const double a = angles_rad[2 * (i - 1)], b = angles_rad[2 * (i - 1) + 1];
     // J and its partial derivatives for this joint's arrangement.
-    Eigen::Matrix3d J, dJ_da, dJ_db;
-    if (isOdd(i)) {
-      J = rotZ(a) * rotYNeg(b);
-      dJ_da = rotZDot(a) * rotYNeg(b);
-      dJ_db = rotZ(a) * rotYNegDot(b);
-    } else {
-      J = rotYNeg(b) * rotZ(a);
-      dJ_da = rotYNeg(b) * rotZDot(a);
-      dJ_db = rotYNegDot(b) * rotZ(a);
-    }
+    const JointRotation rot(i, angles_rad[2 * (i - 1)], angles_rad[2 * (i - 1) + 1], true);
     for (int j = 0; j < model.cables(); ++j) {
       if (model.cable_joint[j] < i) continue;
-      const Eigen::Vector3d d = model.hole_offset_m.col(j);
-      const Eigen::Vector3d w = hx + d;  // the distal hole in the distal disk's frame, from the block
-      const Eigen::Vector3d v = hx + J * w - d;
-      const double l = v.norm();
+      const double d[3] = {model.hole_offset_m(0, j), model.hole_offset_m(1, j), model.hole_offset_m(2, j)};
+      // w: the distal hole in the distal disk's frame, from the block; v = h·x̂ + J·w − d.
+      const double w[3] = {hx[0] + d[0], hx[1] + d[1], hx[2] + d[2]};
+      double Jw[3], v[3], dw_a[3], dw_b[3];
+      apply(rot.J, w, Jw);
+      for (int r = 0; r < 3; ++r) v[r] = hx[r] + Jw[r] - d[r];
+      const double l = std::sqrt(dot3(v, v));
       length_m[j] += l;
       // ∂|v|/∂q = v·(∂J/∂q · w) / |v|
-      jacobian(j, 2 * (i - 1)) = v.dot(dJ_da * w) / l;
-      jacobian(j, 2 * (i - 1) + 1) = v.dot(dJ_db * w) / l;
+      apply(rot.dJ_da, w, dw_a);
+      apply(rot.dJ_db, w, dw_b);
+      jacobian(j, 2 * (i - 1)) = dot3(v, dw_a) / l;
+      jacobian(j, 2 * (i - 1) + 1) = dot3(v, dw_b) / l;
     }
   }
 }

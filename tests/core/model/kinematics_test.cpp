@@ -188,6 +188,57 @@ TEST(Kinematics, JacobianMatchesFiniteDifferences) {
   }
 }
 
+// cablePathLengths and cablePathJacobian write their 3×3 products out (kinematics.cpp) so that they
+// give the bits of the Eigen expressions they replaced: every shipped experiment's telemetry stays
+// byte for byte what it was (scripts/same-results.sh). The expressions, as they were, against them.
+TEST(Kinematics, WrittenOutProductsGiveTheBitsOfTheEigenExpressions) {
+  const ArmModel& arm = defaultArm();
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  Eigen::VectorXd q(arm.angles()), L(arm.cables()), LJ(arm.cables());
+  Eigen::MatrixXd J(arm.cables(), arm.angles());
+  const Eigen::Vector3d hx(arm.geometry.disk_height_m, 0.0, 0.0);
+  long compared = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    for (int k = 0; k < q.size(); ++k) q[k] = trial % 4 == 0 ? 0.0 : u(rng);
+    cablePathLengths(arm, q, L);
+    cablePathJacobian(arm, q, LJ, J);
+    Eigen::VectorXd L_ref = Eigen::VectorXd::Zero(arm.cables()), LJ_ref = L_ref;
+    Eigen::MatrixXd J_ref = Eigen::MatrixXd::Zero(arm.cables(), arm.angles());
+    for (int i = 1; i <= arm.joints(); ++i) {
+      const double a = q[2 * (i - 1)], b = q[2 * (i - 1) + 1];
+      Eigen::Matrix3d Rz, dRz, Ry, dRy;
+      Rz << std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a), 0, 0, 0, 1;
+      dRz << -std::sin(a), -std::cos(a), 0, std::cos(a), -std::sin(a), 0, 0, 0, 0;
+      Ry << std::cos(b), 0, -std::sin(b), 0, 1, 0, std::sin(b), 0, std::cos(b);
+      dRy << -std::sin(b), 0, -std::cos(b), 0, 0, 0, std::cos(b), 0, -std::sin(b);
+      const bool odd = i % 2 == 1;
+      const Eigen::Matrix3d R = odd ? Eigen::Matrix3d(Rz * Ry) : Eigen::Matrix3d(Ry * Rz);
+      const Eigen::Matrix3d dR_da = odd ? Eigen::Matrix3d(dRz * Ry) : Eigen::Matrix3d(Ry * dRz);
+      const Eigen::Matrix3d dR_db = odd ? Eigen::Matrix3d(Rz * dRy) : Eigen::Matrix3d(dRy * Rz);
+      const Eigen::Vector3d Rhx = R * hx;
+      for (int j = 0; j < arm.cables(); ++j) {
+        if (arm.cable_joint[j] < i) continue;
+        const Eigen::Vector3d d = arm.hole_offset_m.col(j);
+        L_ref[j] += (hx + Rhx + R * d - d).norm();
+        const Eigen::Vector3d w = hx + d;
+        const Eigen::Vector3d v = hx + R * w - d;
+        const double l = v.norm();
+        LJ_ref[j] += l;
+        J_ref(j, 2 * (i - 1)) = v.dot(dR_da * w) / l;
+        J_ref(j, 2 * (i - 1) + 1) = v.dot(dR_db * w) / l;
+      }
+    }
+    for (int j = 0; j < arm.cables(); ++j) {
+      ASSERT_EQ(L[j], L_ref[j]) << "trial " << trial << ", cable " << j;
+      ASSERT_EQ(LJ[j], LJ_ref[j]) << "trial " << trial << ", cable " << j;
+      for (int k = 0; k < arm.angles(); ++k) ASSERT_EQ(J(j, k), J_ref(j, k)) << "trial " << trial << ", cable " << j << ", angle " << k;
+      compared += 2 + arm.angles();
+    }
+  }
+  EXPECT_EQ(compared, 200L * arm.cables() * (2 + arm.angles()));
+}
+
 TEST(Kinematics, PathLengthsAreSumsOfSegments) {
   const ArmModel& arm = defaultArm();
   std::mt19937 rng(11);

@@ -18,7 +18,8 @@ CableController::CableController(const model::ArmModel& model, const model::Cont
                              &m_stiff_inv, &m_tension_seen, &m_tension_avg, &m_eps_unintended})
     v->setZero(c);
   for (Eigen::VectorXd* v : {&m_theta_star, &m_ref, &m_ref_rate, &m_ref_cmd, &m_desired_prev, &m_servo_state,
-                             &m_expected, &m_err_filtered, &m_friction, &m_gen0, &m_gen, &m_rate_des, &m_err, &m_step})
+                             &m_expected, &m_err_filtered, &m_friction, &m_gen0, &m_gen, &m_rate_des, &m_err, &m_step,
+                             &m_jac_angles})
     v->setZero(n);
   m_jac.setZero(c, n);
   m_friction_max.setZero(model.joints());
@@ -93,6 +94,7 @@ void CableController::saveState(std::span<double> out) const {
 
 bool CableController::restoreState(std::span<const double> in) {
   if (in.size() != stateSize()) return false;
+  m_jac_current = false;  // m_jac and m_path_ref come from `in`
   std::size_t k = 0;
   forEachState(*this, [&](auto& m) {
     using T = std::decay_t<decltype(m)>;
@@ -120,6 +122,7 @@ void CableController::latch(const Eigen::Ref<const Eigen::VectorXd>& angles_rad,
   m_tension_avg_valid = false;
   // The generalized torque of the pretension at θ_0, J(θ_0)ᵀ·T_0: the balance the feedforward keeps.
   model::cablePathJacobian(m_arm, angles_rad, m_path_ref, m_jac0);
+  m_jac_current = false;  // m_path_ref is L(θ_0) now
   // T_0: the tensions measured in the last pretension cycle (they carry gravity, so they are not
   // equal), else (no pretension, or an arm that reports no plausible tensions) the nominal one.
   const bool plausible = m_tension_seen_valid && m_tension_seen.allFinite() &&
@@ -146,6 +149,9 @@ void CableController::resync(const Eigen::Ref<const Eigen::VectorXd>& motor_m) {
 }
 
 double CableController::cableNorm(const Eigen::VectorXd& w) {
+  // J·0 is 0 to the bit (up to the sign of a zero, which |·| drops): a rate or error that is exactly
+  // zero (holding, arrived) costs no product.
+  if ((w.array() == 0.0).all()) return 0.0;
   m_tmp_c.noalias() = m_jac * w;
   return m_tmp_c.cwiseAbs().maxCoeff();
 }
@@ -204,6 +210,8 @@ void CableController::updateReference(double dt_s, const Eigen::Ref<const Eigen:
     m_expected = m_ref;
     m_desired_prev = m_ref;  // a target away from the arm is a step to it
     model::cablePathJacobian(m_arm, m_ref, m_path_ref, m_jac);
+    m_jac_angles = m_ref;
+    m_jac_current = true;
     m_eps_unintended.setZero();
     m_err_filtered.setZero();
     feedforwardAtReference();
@@ -268,7 +276,13 @@ void CableController::updateReference(double dt_s, const Eigen::Ref<const Eigen:
   m_ref_cmd = m_ref;
   // Feedforward increment: the change of the actuation that holds the arm at θ_r.
   m_dl_ff = m_l_ff;
-  model::cablePathJacobian(m_arm, m_ref, m_path_ref, m_jac);
+  // J(θ_r) and L(θ_r) are functions of θ_r alone: while the reference holds still (the arm holding,
+  // or arrived) they are the last cycle's, to the bit.
+  if (!m_jac_current || m_jac_angles != m_ref) {
+    model::cablePathJacobian(m_arm, m_ref, m_path_ref, m_jac);
+    m_jac_angles = m_ref;
+    m_jac_current = true;
+  }
   feedforwardAtReference();
   m_dl_ff = m_l_ff - m_dl_ff;
 }

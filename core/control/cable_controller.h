@@ -154,6 +154,10 @@ class CableController {
   Eigen::VectorXd m_tension0, m_gen0, m_gen, m_path_ref, m_eps_ff, m_l_ff, m_dl_ff, m_eps_unintended;
   Eigen::VectorXd m_stiff_inv, m_friction, m_friction_max;
   Eigen::MatrixXd m_jac, m_jac0;
+  /// The θ_r that m_jac and m_path_ref are J(θ_r) and L(θ_r) of, while m_jac_current (a cache: not
+  /// in the saved state, cleared where either is overwritten otherwise).
+  Eigen::VectorXd m_jac_angles;
+  bool m_jac_current = false;
   /// J_0 (J_0ᵀ J_0)⁻¹ at the straight arm: the least-norm tension change for a torque change.
   Eigen::MatrixXd m_tension_pinv;
   // ...and scratch.

@@ -53,27 +53,33 @@ double cableSegmentLength(const ArmModel& model, int joint, int cable, double al
 
 namespace {
 
-// The rotations of one joint as plain row-major arrays, and the products the path lengths and
-// their Jacobian need, written out with the same arithmetic in the same order as Eigen's
+// The rotations of one joint as plain row-major arrays, and the products the Jacobian of the path
+// lengths needs, written out with the same arithmetic in the same order as Eigen's
 // fixed-size ones, so that the results are the same bits: Eigen (3.4, SSE2) computes rows 0 and 1
 // of a 3×3 product as packets, ((a0·b0 + a1·b1) + a2·b2), and row 2 by a scalar tree reduction,
 // a0·b0 + (a1·b1 + a2·b2) (measured on random inputs: either other order differs in ~1/3 of the
 // results); dot products and norms left to right. Inlined, and with each angle's cosine and sine
-// computed once per joint instead of three times: they were half of the Jacobian's cost
-// (docs/performance.md, "Where the time went").
+// computed once per joint: Eigen's 3×3 products were calls of their own there and a fifth of a
+// `puller-follower-ff` update's time (docs/performance.md, "Where the time went"). The path lengths
+// alone keep Eigen's expressions: written out like this they were slower (Eigen computes two rows
+// at once with SSE2 there, and its calls are inlined).
 using M3 = double[3][3];
 
-inline double row(const double a[3], double b0, double b1, double b2, int r) {
-  return r < 2 ? a[0] * b0 + a[1] * b1 + a[2] * b2 : a[0] * b0 + (a[1] * b1 + a[2] * b2);
-}
+inline double row01(const double a[3], double b0, double b1, double b2) { return a[0] * b0 + a[1] * b1 + a[2] * b2; }
+inline double row2(const double a[3], double b0, double b1, double b2) { return a[0] * b0 + (a[1] * b1 + a[2] * b2); }
 
 inline void product(const M3& A, const M3& B, M3& C) {
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) C[r][c] = row(A[r], B[0][c], B[1][c], B[2][c], r);
+  for (int c = 0; c < 3; ++c) {
+    C[0][c] = row01(A[0], B[0][c], B[1][c], B[2][c]);
+    C[1][c] = row01(A[1], B[0][c], B[1][c], B[2][c]);
+    C[2][c] = row2(A[2], B[0][c], B[1][c], B[2][c]);
+  }
 }
 
 inline void apply(const M3& A, const double x[3], double y[3]) {
-  for (int r = 0; r < 3; ++r) y[r] = row(A[r], x[0], x[1], x[2], r);
+  y[0] = row01(A[0], x[0], x[1], x[2]);
+  y[1] = row01(A[1], x[0], x[1], x[2]);
+  y[2] = row2(A[2], x[0], x[1], x[2]);
 }
 
 inline double dot3(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
@@ -108,20 +114,16 @@ void cablePathLengths(const ArmModel& model, const Eigen::Ref<const Eigen::Vecto
   checkCables(model, length_m.size(), "cablePathLengths");
   const int n_joints = model.joints();
   const double h = model.geometry.disk_height_m;
-  const double hx[3] = {h, 0.0, 0.0};
+  const Eigen::Vector3d hx(h, 0.0, 0.0);
   length_m.setZero();
   for (int i = 1; i <= n_joints; ++i) {
-    const JointRotation rot(i, angles_rad[2 * (i - 1)], angles_rad[2 * (i - 1) + 1], false);
-    double Jhx[3];
-    apply(rot.J, hx, Jhx);
-    // Every cable anchored at joint i or beyond passes joint i: |h·x̂ + J·h·x̂ + J·d − d|.
+    const Eigen::Matrix3d J = jointRotation(i, angles_rad[2 * (i - 1)], angles_rad[2 * (i - 1) + 1]);
+    const Eigen::Vector3d Jhx = J * hx;
+    // Every cable anchored at joint i or beyond passes joint i.
     for (int j = 0; j < model.cables(); ++j) {
       if (model.cable_joint[j] < i) continue;
-      const double d[3] = {model.hole_offset_m(0, j), model.hole_offset_m(1, j), model.hole_offset_m(2, j)};
-      double Jd[3], v[3];
-      apply(rot.J, d, Jd);
-      for (int r = 0; r < 3; ++r) v[r] = hx[r] + Jhx[r] + Jd[r] - d[r];
-      length_m[j] += std::sqrt(dot3(v, v));
+      const Eigen::Vector3d d = model.hole_offset_m.col(j);
+      length_m[j] += (hx + Jhx + J * d - d).norm();
     }
   }
 }

@@ -83,8 +83,11 @@ const std::vector<Figure>& figures() {
                  "one controller update, 12 joints / 36 cables, `puller-follower`", "≤ 10 µs", 10e-6),
       timeFigure("controllerUpdate/puller_follower_ff",
                  "the same, `puller-follower-ff` (reference, path Jacobian at the reference, "
-                 "torque-balance feedforward)",
-                 "≤ 10 µs", 10e-6),
+                 "torque-balance feedforward), holding at its target",
+                 "≤ 5 µs", 5e-6),
+      timeFigure("controllerUpdateMoving/puller_follower_ff",
+                 "the same, the target moving every cycle (every joint on a 2 s sine of ±10°)",
+                 "≤ 5 µs", 5e-6),
       timeFigure("BM_TipFollowingPlanner", "tip-following plan, 12 joints, paper-like curve", "≤ 50 µs",
                  50e-6),
       timeFigure("BM_TipFollowingPlannerWholeArmOnHelix", "the same with all 12 joints on a helix",

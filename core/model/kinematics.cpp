@@ -76,13 +76,28 @@ inline void product(const M3& A, const M3& B, M3& C) {
   }
 }
 
-inline void apply(const M3& A, const double x[3], double y[3]) {
-  y[0] = row01(A[0], x[0], x[1], x[2]);
-  y[1] = row01(A[1], x[0], x[1], x[2]);
-  y[2] = row2(A[2], x[0], x[1], x[2]);
-}
-
 inline double dot3(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+// Rows 0 and 1 of a matrix as pairs per column (what Eigen's packets hold), row 2 as scalars: the
+// product with a vector in Eigen's order, two rows at once (GCC/Clang vector extensions: each lane
+// an ordinary IEEE operation, SSE2 on x86-64).
+typedef double Pair __attribute__((vector_size(16)));
+struct Columns {
+  Pair top[3];
+  double bottom[3];
+  explicit Columns(const M3& A) {
+    for (int k = 0; k < 3; ++k) {
+      top[k] = Pair{A[0][k], A[1][k]};
+      bottom[k] = A[2][k];
+    }
+  }
+  void apply(const double x[3], double y[3]) const {
+    const Pair t = top[0] * x[0] + top[1] * x[1] + top[2] * x[2];
+    y[0] = t[0];
+    y[1] = t[1];
+    y[2] = bottom[0] * x[0] + (bottom[1] * x[1] + bottom[2] * x[2]);
+  }
+};
 
 // J_i (and with `derivatives` ∂J_i/∂α, ∂J_i/∂β) of joint `joint` (1-based) at (a, b).
 struct JointRotation {
@@ -144,19 +159,20 @@ void cablePathJacobian(const ArmModel& model, const Eigen::Ref<const Eigen::Vect
   for (int i = 1; i <= n_joints; ++i) {
     // J and its partial derivatives for this joint's arrangement.
     const JointRotation rot(i, angles_rad[2 * (i - 1)], angles_rad[2 * (i - 1) + 1], true);
+    const Columns J(rot.J), dJ_da(rot.dJ_da), dJ_db(rot.dJ_db);
     for (int j = 0; j < model.cables(); ++j) {
       if (model.cable_joint[j] < i) continue;
       const double d[3] = {model.hole_offset_m(0, j), model.hole_offset_m(1, j), model.hole_offset_m(2, j)};
       // w: the distal hole in the distal disk's frame, from the block; v = h·x̂ + J·w − d.
       const double w[3] = {hx[0] + d[0], hx[1] + d[1], hx[2] + d[2]};
       double Jw[3], v[3], dw_a[3], dw_b[3];
-      apply(rot.J, w, Jw);
+      J.apply(w, Jw);
       for (int r = 0; r < 3; ++r) v[r] = hx[r] + Jw[r] - d[r];
       const double l = std::sqrt(dot3(v, v));
       length_m[j] += l;
       // ∂|v|/∂q = v·(∂J/∂q · w) / |v|
-      apply(rot.dJ_da, w, dw_a);
-      apply(rot.dJ_db, w, dw_b);
+      dJ_da.apply(w, dw_a);
+      dJ_db.apply(w, dw_b);
       jacobian(j, 2 * (i - 1)) = dot3(v, dw_a) / l;
       jacobian(j, 2 * (i - 1) + 1) = dot3(v, dw_b) / l;
     }

@@ -28,6 +28,7 @@ SensorConsistency::SensorConsistency(const model::ArmModel& model, const SensorC
   for (Eigen::VectorXd* v : {&m_q_work, &m_torque, &m_torque0, &m_torque_rhs}) v->setZero(n);
   for (Eigen::VectorXd* v : {&m_gravity_eps, &m_eps_total}) v->setZero(c);
   m_pose.resize(model.joints());
+  m_potential_before.assign(static_cast<std::size_t>(model.joints()) + 1, 0.0);
   m_jac.setZero(c, n);
   m_normal.setZero(n, n);
   m_ring.setZero(n, m_window);
@@ -83,18 +84,42 @@ double SensorConsistency::potential(const Eigen::Ref<const Eigen::VectorXd>& ang
   model::forwardKinematics(m_arm, angles_rad, 0.0, m_pose);
   const double half = 0.5 * m_arm.geometry.linkPitch();
   double z = 0.0;
-  for (int i = 0; i < m_arm.joints(); ++i) z += m_pose.joint_center[i].z() + half * m_pose.link_rotation[i + 1](2, 0);
+  for (int i = 0; i < m_arm.joints(); ++i) {
+    m_potential_before[static_cast<std::size_t>(i)] = z;
+    z += m_pose.joint_center[i].z() + half * m_pose.link_rotation[i + 1](2, 0);
+  }
+  return m_arm.links.mass_kg * kStandardGravity * z;
+}
+
+double SensorConsistency::potentialFrom(const Eigen::Ref<const Eigen::VectorXd>& angles_rad, int joint) {
+  // forwardKinematics' steps (core/model/kinematics.cpp) from joint `joint` on, and potential()'s sum.
+  const model::Geometry& g = m_arm.geometry;
+  const Eigen::Vector3d x = Eigen::Vector3d::UnitX();
+  const double half = 0.5 * g.linkPitch();
+  Eigen::Matrix3d R_prev = m_pose.link_rotation[joint];
+  Eigen::Vector3d P = m_pose.proximal_disk[joint];
+  double z = m_potential_before[static_cast<std::size_t>(joint)];
+  for (int i = joint + 1; i <= m_arm.joints(); ++i) {
+    const Eigen::Matrix3d R = R_prev * model::jointRotation(i, angles_rad[2 * (i - 1)], angles_rad[2 * (i - 1) + 1]);
+    const Eigen::Vector3d center = P + g.disk_height_m * (R_prev * x);
+    const Eigen::Vector3d distal = center + g.disk_height_m * (R * x);
+    z += center.z() + half * R(2, 0);
+    P = distal + g.tube_length_m * (R * x);
+    R_prev = R;
+  }
   return m_arm.links.mass_kg * kStandardGravity * z;
 }
 
 void SensorConsistency::gravityTorque(const Eigen::Ref<const Eigen::VectorXd>& angles_rad,
                                       Eigen::Ref<Eigen::VectorXd> out) {
   constexpr double kStep = 1e-6;  // rad
+  // A step of joint i's angle moves the chain from joint i on only: each stepped potential starts
+  // from the unstepped chain's frames before joint i (half the work of 24 whole chains).
   const double v0 = potential(angles_rad);
   m_q_work = angles_rad;
   for (int k = 0; k < m_arm.angles(); ++k) {
     m_q_work[k] += kStep;
-    out[k] = -(potential(m_q_work) - v0) / kStep;
+    out[k] = -(potentialFrom(m_q_work, k / 2) - v0) / kStep;
     m_q_work[k] = angles_rad[k];
   }
 }

@@ -120,7 +120,13 @@ class SensorConsistency {
   void gravityTorque(const Eigen::Ref<const Eigen::VectorXd>& angles_rad, Eigen::Ref<Eigen::VectorXd> out);
   /// computeGravityStretch() with Q_g(θ_0) as last computed.
   void gravityStretchAt(const Eigen::Ref<const Eigen::VectorXd>& angles_rad);
+  /// The links' potential energy at θ; keeps the chain's frames (m_pose) and the partial sums
+  /// before each joint (m_potential_before) for potentialFrom().
   double potential(const Eigen::Ref<const Eigen::VectorXd>& angles_rad);
+  /// The same at `angles_rad`, which equal potential()'s last angles before joint `joint`
+  /// (0-based): the chain from that joint on, from the frames and partial sum kept there. The same
+  /// arithmetic as the whole chain, so the same bits.
+  double potentialFrom(const Eigen::Ref<const Eigen::VectorXd>& angles_rad, int joint);
   void raise(SensorWarning::Kind kind, int sensor, double t_s, double residual_deg, double move_deg);
 
   const model::ArmModel& m_arm;
@@ -137,6 +143,7 @@ class SensorConsistency {
   // Gravity stretch (preallocated).
   Eigen::VectorXd m_gravity_eps, m_eps_total, m_q_work, m_torque, m_torque0, m_torque_rhs;
   model::ArmPose m_pose;
+  std::vector<double> m_potential_before;  ///< Σ of the heights of links 0..i−1 (index i)
   // Residuals and their moving mean: a ring of m_window evaluations per sensor.
   Eigen::VectorXd m_residual, m_filtered, m_sum;
   Eigen::MatrixXd m_ring;  ///< angles × window

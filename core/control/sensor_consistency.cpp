@@ -23,7 +23,8 @@ SensorConsistency::SensorConsistency(const model::ArmModel& model, const SensorC
     : m_arm(model), m_config(config), m_ldlt(model.angles()) {
   const int n = model.angles(), c = model.cables();
   m_window = std::max(1, static_cast<int>(std::lround(config.window_s / std::max(config.period_s, 1e-6))));
-  for (Eigen::VectorXd* v : {&m_implied, &m_gradient, &m_delta, &m_residual, &m_filtered, &m_sum}) v->setZero(n);
+  for (Eigen::VectorXd* v : {&m_implied, &m_gradient, &m_delta, &m_residual, &m_filtered, &m_sum, &m_factored_at})
+    v->setZero(n);
   for (Eigen::VectorXd* v : {&m_target, &m_path, &m_cable_residual}) v->setZero(c);
   for (Eigen::VectorXd* v : {&m_q_work, &m_torque, &m_torque0, &m_torque_rhs}) v->setZero(n);
   for (Eigen::VectorXd* v : {&m_gravity_eps, &m_eps_total}) v->setZero(c);
@@ -60,11 +61,16 @@ int SensorConsistency::estimate(const Eigen::Ref<const Eigen::VectorXd>& start_r
   if (start_rad.data() != m_implied.data()) m_implied = start_rad;
   int it = 0;
   for (; it < m_config.max_iterations; ++it) {
-    model::cablePathJacobian(m_arm, m_implied, m_path, m_jac);
+    // L, J, JᵀJ and its factors at the first iterate are those the gravity stretch just computed
+    // at the same angles, when it did (the same bits: a function of the angles alone).
+    if (!(it == 0 && m_factored && m_factored_at == m_implied)) {
+      model::cablePathJacobian(m_arm, m_implied, m_path, m_jac);
+      m_normal.noalias() = m_jac.transpose() * m_jac;
+      m_ldlt.compute(m_normal);
+    }
+    m_factored = false;
     m_cable_residual = m_path - m_target;
-    m_normal.noalias() = m_jac.transpose() * m_jac;
     m_gradient.noalias() = m_jac.transpose() * m_cable_residual;
-    m_ldlt.compute(m_normal);
     m_delta = m_ldlt.solve(m_gradient);
     m_implied -= m_delta;
     if (m_delta.cwiseAbs().maxCoeff() < kStepTolRad) {
@@ -138,6 +144,8 @@ void SensorConsistency::gravityStretchAt(const Eigen::Ref<const Eigen::VectorXd>
   model::cablePathJacobian(m_arm, angles_rad, m_path, m_jac);
   m_normal.noalias() = m_jac.transpose() * m_jac;
   m_ldlt.compute(m_normal);
+  m_factored_at = angles_rad;
+  m_factored = true;
   m_gradient = m_ldlt.solve(m_torque_rhs);
   m_gravity_eps.noalias() = m_jac * m_gradient;
   for (int j = 0; j < m_arm.cables(); ++j) m_gravity_eps[j] /= m_arm.cable_stiffness_N_m[j];

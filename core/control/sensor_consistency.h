@@ -140,6 +140,10 @@ class SensorConsistency {
   Eigen::VectorXd m_implied, m_target, m_path, m_cable_residual, m_gradient, m_delta;
   Eigen::MatrixXd m_jac, m_normal;
   Eigen::LDLT<Eigen::MatrixXd> m_ldlt;
+  /// m_path, m_jac, m_normal and m_ldlt are L, J, JᵀJ and its factors at m_factored_at (set by the
+  /// gravity stretch, taken by the first Gauss-Newton iteration).
+  Eigen::VectorXd m_factored_at;
+  bool m_factored = false;
   // Gravity stretch (preallocated).
   Eigen::VectorXd m_gravity_eps, m_eps_total, m_q_work, m_torque, m_torque0, m_torque_rhs;
   model::ArmPose m_pose;

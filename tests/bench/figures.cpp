@@ -74,11 +74,11 @@ const std::vector<Figure>& figures() {
       timeFigure("BM_CablePathJacobian", "path lengths + analytic 36 × 24 Jacobian", "—", 0),
       {"BM_SimulatedSecond",
        "one simulated second of the full arm, 1 kHz physics, 100 control cycles (CPU time)",
-       "≥ 20× real time (≤ 50 ms)",
+       "≥ 60× real time (≤ 16 ms: issue 34; it was ≥ 20×)",
        [](const Run& r) {
          return duration(seconds(r)) + ": " + num(counter(r, "real_time_factor")) + "× real time";
        },
-       [](const Run& r) { return check(counter(r, "real_time_factor") >= 20); }},
+       [](const Run& r) { return check(counter(r, "real_time_factor") >= 60); }},
       timeFigure("controllerUpdate/puller_follower",
                  "one controller update, 12 joints / 36 cables, `puller-follower`", "≤ 10 µs", 10e-6),
       timeFigure("controllerUpdate/puller_follower_ff",
@@ -228,7 +228,7 @@ const std::vector<Figure>& figures() {
       timeFigure("BM_SensorConsistency",
                  "sensor-model consistency monitor: one evaluation (gravity stretch, Gauss-Newton "
                  "for the 24 implied angles, moving mean, drift / stuck judgement)",
-                 "≤ 100 µs (1 % of the 10 ms at which it runs)", 100e-6),
+                 "≤ 30 µs (issue 34; 1 % of the 10 ms at which it runs is 100 µs)", 30e-6),
       {"BM_SensorConsistencyEstimate",
        "the same, Gauss-Newton alone, from the straight arm to angles up to ±11°", "—",
        [](const Run& r) {

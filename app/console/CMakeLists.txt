@@ -3,9 +3,9 @@ add_library(cdhm_console_ui STATIC main_window.cpp estop_key.cpp demo.cpp langua
             monitor_control.cpp)
 add_library(cdhm::console_ui ALIAS cdhm_console_ui)
 target_include_directories(cdhm_console_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-# The console composes: the panels, the loop, and both arms through their factories (the calibration
-# wizard's collection on the simulator too).
-target_link_libraries(cdhm_console_ui PUBLIC cdhm::widgets cdhm::session cdhm::experiment cdhm::sim cdhm::can_arm
+# The console composes: the panels, the session and its recordings, and both arms through their
+# factories (the calibration wizard's collection on the simulator too).
+target_link_libraries(cdhm_console_ui PUBLIC cdhm::widgets cdhm::session cdhm::record cdhm::sim cdhm::can_arm
                       cdhm::calibration_sim cdhm::io cdhm::monitor Qt6::Widgets)
 
 # Translations: every user-visible string of the console, its panels and the session.

@@ -11,8 +11,9 @@
 #  4. a library of core/ (but core/sim's and core/can's) or the panels' (cdhm_widgets) links MuJoCo
 #     or QtSerialBus, directly or through another library (LINK_CLOSURE, written by
 #     cmake/link_closure.cmake);
-#  5. a room of core/ includes one above it: the lower rooms (model, hw, io, control, planning,
-#     env) none of runtime, record, experiment, session, calibration, monitor; core/runtime (the
+#  5. a room of core/ includes one above it: the lower rooms (model, hw, io, control, observer
+#     (issue 30's, beside the controllers), planning, env) none of runtime, record, experiment,
+#     session, calibration, monitor; core/runtime (the
 #     loop alone) none of record, experiment, session; core/record none of experiment, session;
 #     core/experiment not session;
 #  6. components of core/ (a header and its source) include each other in a circle, directly or
@@ -117,7 +118,7 @@ function(_check_room room)
   set(bad ${bad} PARENT_SCOPE)
 endfunction()
 set(upper_rooms runtime record experiment session calibration monitor)
-foreach(room model hw io control planning env)
+foreach(room model hw io control observer planning env)
   _check_room(${room} ${upper_rooms})
 endforeach()
 _check_room(runtime record experiment session calibration monitor)

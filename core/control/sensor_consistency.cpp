@@ -59,16 +59,17 @@ int SensorConsistency::estimate(const Eigen::Ref<const Eigen::VectorXd>& start_r
   // The path lengths the motors imply: L(q̂) = L(θ_0) − l_m + ε_model.
   m_target = path_initial_m - motor_actuation_m + eps_model_m;
   if (start_rad.data() != m_implied.data()) m_implied = start_rad;
+  // L, J, JᵀJ and its factors at the first iterate are those the gravity stretch just computed at
+  // the same angles, when it did (the same bits: a function of the angles alone).
+  const bool factored = m_factored && m_factored_at == m_implied;
+  m_factored = false;
   int it = 0;
   for (; it < m_config.max_iterations; ++it) {
-    // L, J, JᵀJ and its factors at the first iterate are those the gravity stretch just computed
-    // at the same angles, when it did (the same bits: a function of the angles alone).
-    if (!(it == 0 && m_factored && m_factored_at == m_implied)) {
+    if (it > 0 || !factored) {
       model::cablePathJacobian(m_arm, m_implied, m_path, m_jac);
       m_normal.noalias() = m_jac.transpose() * m_jac;
       m_ldlt.compute(m_normal);
     }
-    m_factored = false;
     m_cable_residual = m_path - m_target;
     m_gradient.noalias() = m_jac.transpose() * m_cable_residual;
     m_delta = m_ldlt.solve(m_gradient);

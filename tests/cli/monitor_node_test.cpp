@@ -31,11 +31,7 @@ struct Console {
     EXPECT_TRUE(token.open(QIODevice::WriteOnly));
     token.write(kToken.toUtf8() + "\n");
     token.close();
-    QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
-    env.insert("QT_QPA_PLATFORM", "offscreen");
-    env.insert("HOME", dir.path());
-    env.insert("XDG_CONFIG_HOME", dir.path());
-    process.setProcessEnvironment(env);
+    process.setProcessEnvironment(cdhm::test::programEnvironment(dir.path()));
     process.start(cdhm::test::programPath("cdhm-console"),
                   QStringList{"--run", "--preset", "sine", "--monitor", "127.0.0.1:0",
                               "--monitor-token-file", dir.filePath("token")} +

@@ -50,17 +50,25 @@ struct RunOptions {
 /// The path of a program of the build.
 inline QString programPath(const QString& program) { return QString(CDHM_BIN_DIR) + "/" + program; }
 
+/// The environment a program of the build runs in from a test: offscreen unless the test's says
+/// otherwise, and (with a non-empty `home`) HOME and XDG_CONFIG_HOME there, so that no setting of
+/// the machine's user is read or written.
+inline QProcessEnvironment programEnvironment(const QString& home) {
+  QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+  if (!env.contains("QT_QPA_PLATFORM")) env.insert("QT_QPA_PLATFORM", "offscreen");
+  if (!home.isEmpty()) {
+    env.insert("HOME", home);
+    env.insert("XDG_CONFIG_HOME", home);
+  }
+  return env;
+}
+
 /// Runs `program` (a name in the build's bin directory) with `args` to completion.
 inline ProgramResult runProgram(const QString& program, const QStringList& args, const RunOptions& options = {}) {
   ProgramResult r;
   QTemporaryDir home;
   QProcess p;
-  QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
-  if (!env.contains("QT_QPA_PLATFORM")) env.insert("QT_QPA_PLATFORM", "offscreen");
-  if (options.own_home) {
-    env.insert("HOME", home.path());
-    env.insert("XDG_CONFIG_HOME", home.path());
-  }
+  QProcessEnvironment env = programEnvironment(options.own_home ? home.path() : QString());
   for (const QString& e : options.env) env.insert(e.section('=', 0, 0), e.section('=', 1));
   p.setProcessEnvironment(env);
   if (!options.working_directory.isEmpty()) p.setWorkingDirectory(options.working_directory);

@@ -454,11 +454,7 @@ TEST(ConsoleCommandLine, ACanArmThatDoesNotConnectLeavesTheWindowOpenOnNoArm) {
   const std::string base = "tcp://127.0.0.1:" + std::to_string(test::freePort());
   QTemporaryDir home;
   QProcess p;
-  QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
-  env.insert("QT_QPA_PLATFORM", "offscreen");
-  env.insert("HOME", home.path());
-  env.insert("XDG_CONFIG_HOME", home.path());
-  p.setProcessEnvironment(env);
+  p.setProcessEnvironment(test::programEnvironment(home.path()));
   p.start(test::binPath("cdhm-console"),
           {"--can", QString::fromStdString("virtualcan:" + base + "/can0," + base + "/can1"), "--connect-timeout", "1"});
   ASSERT_TRUE(p.waitForStarted(10000));

@@ -36,6 +36,7 @@
 #include "tests/integration/armsim_process.h"
 #include "tests/support/qt_wait.h"
 #include "tests/support/realtime_canary.h"
+#include "tests/support/run_program.h"
 
 namespace cdhm::console {
 namespace {
@@ -253,11 +254,7 @@ TEST(ConsoleOnCanFaults, TheConsoleKilledTheDrivesStopOnTheLostHeartbeatWithEmcy
   // The console's scripted start (the screenshot mode: enable, latch as found, start), recording
   // its events; the screenshot is 600 s away: it never comes.
   QProcess console;
-  QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
-  env.insert("QT_QPA_PLATFORM", "offscreen");
-  env.insert("HOME", dir.path());
-  env.insert("XDG_CONFIG_HOME", dir.path());
-  console.setProcessEnvironment(env);
+  console.setProcessEnvironment(test::programEnvironment(dir.path()));
   console.setProcessChannelMode(QProcess::MergedChannels);
   console.start(test::binPath("cdhm-console"), {"--can", QString::fromStdString(sim.spec()), "--home-feed", "--record", rec, "--screenshot",
                                                dir.path() + "/never.png", "--after-s", "600"});

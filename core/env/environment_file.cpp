@@ -153,6 +153,48 @@ void readShape(const io::JsonReader& r, const std::string& file, Solid& s) {
   }
 }
 
+}  // namespace
+
+std::vector<Solid> readSolids(const io::JsonReader& root, const char* key, const std::string& file) {
+  std::vector<Solid> out;
+  const std::vector<io::JsonReader> solids = root.objects(key);
+  const QJsonArray raw = root.array(key);
+  std::set<std::string> names;
+  static constexpr std::pair<const char*, Solid::Shape> kShapes[] = {
+      {"box", Solid::Shape::kBox},   {"cylinder", Solid::Shape::kCylinder}, {"sphere", Solid::Shape::kSphere},
+      {"capsule", Solid::Shape::kCapsule}, {"tube", Solid::Shape::kTube}, {"tube_bend", Solid::Shape::kTubeBend},
+      {"mesh", Solid::Shape::kMesh}};
+  for (std::size_t k = 0; k < solids.size(); ++k) {
+    const io::JsonReader& r = solids[k];
+    Solid s;
+    s.name = r.string("name");
+    if (s.name.empty()) r.fail("name", "must not be empty");
+    if (!names.insert(s.name).second) r.fail("name", "\"" + s.name + "\" names another solid too");
+    const char* found = nullptr;
+    for (const auto& [shape_key, shape] : kShapes) {
+      if (!r.has(shape_key)) continue;
+      if (found) r.fail(shape_key, std::string("a solid has one shape; this one has ") + found + " too");
+      found = shape_key;
+      s.shape = shape;
+    }
+    if (!found) {
+      std::string other;
+      for (const QString& k2 : raw[static_cast<qsizetype>(k)].toObject().keys())
+        if (k2 != "name") other = k2.toStdString();
+      r.fail(other.empty() ? std::string("shape is missing: give one of box, cylinder, sphere, capsule, tube, tube_bend, mesh")
+                           : "unknown shape \"" + other + "\" (one of box, cylinder, sphere, capsule, tube, tube_bend, mesh)");
+    }
+    const io::JsonReader shape = r.object(found);
+    readShape(shape, file, s);
+    shape.finish();
+    r.finish();
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+namespace {
+
 Environment parse(const std::string& file, const QJsonObject& json) {
   const io::JsonReader root(file, json);
   if (root.string("format") != kFormat) root.fail("format", std::string("must be \"") + kFormat + "\"");
@@ -167,39 +209,8 @@ Environment parse(const std::string& file, const QJsonObject& json) {
   }
   e.margin_m = root.number("margin_m", 0.02);
   if (!(e.margin_m >= 0) || e.margin_m > 1.0) root.fail("margin_m", "must be between 0 and 1 m");
-  const std::vector<io::JsonReader> solids = root.objects("solids");
-  if (solids.empty()) root.fail("solids", "is empty: an environment has at least one solid");
-  std::set<std::string> names;
-  static constexpr std::pair<const char*, Solid::Shape> kShapes[] = {
-      {"box", Solid::Shape::kBox},   {"cylinder", Solid::Shape::kCylinder}, {"sphere", Solid::Shape::kSphere},
-      {"capsule", Solid::Shape::kCapsule}, {"tube", Solid::Shape::kTube}, {"tube_bend", Solid::Shape::kTubeBend},
-      {"mesh", Solid::Shape::kMesh}};
-  for (std::size_t k = 0; k < solids.size(); ++k) {
-    const io::JsonReader& r = solids[k];
-    Solid s;
-    s.name = r.string("name");
-    if (s.name.empty()) r.fail("name", "must not be empty");
-    if (!names.insert(s.name).second) r.fail("name", "\"" + s.name + "\" names another solid too");
-    const char* found = nullptr;
-    for (const auto& [key, shape] : kShapes) {
-      if (!r.has(key)) continue;
-      if (found) r.fail(key, std::string("a solid has one shape; this one has ") + found + " too");
-      found = key;
-      s.shape = shape;
-    }
-    if (!found) {
-      std::string other;
-      for (const QString& key : json["solids"].toArray()[static_cast<qsizetype>(k)].toObject().keys())
-        if (key != "name") other = key.toStdString();
-      r.fail(other.empty() ? std::string("shape is missing: give one of box, cylinder, sphere, capsule, tube, tube_bend, mesh")
-                           : "unknown shape \"" + other + "\" (one of box, cylinder, sphere, capsule, tube, tube_bend, mesh)");
-    }
-    const io::JsonReader shape = r.object(found);
-    readShape(shape, file, s);
-    shape.finish();
-    r.finish();
-    e.solids.push_back(std::move(s));
-  }
+  e.solids = readSolids(root, "solids", file);
+  if (e.solids.empty()) root.fail("solids", "is empty: an environment has at least one solid");
   root.finish();
   return e;
 }

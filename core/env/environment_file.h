@@ -4,8 +4,13 @@
 
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "core/env/environment.h"
+
+namespace cdhm::io {
+class JsonReader;
+}
 
 namespace cdhm::env {
 
@@ -19,5 +24,9 @@ Environment loadEnvironment(const std::string& path);
 /// what mesh files are relative to (meshes are still read from disk).
 Environment loadEnvironmentFromBytes(const std::string& name, std::string_view bytes);
 
+/// The array of solids at `key` of `root` in the environment file's solid format (an
+/// environment's `solids`, an experiment's `sim.hidden_obstacles`), checked the same way; names
+/// unique within the array. Meshes relative to `file`. May be empty.
+std::vector<Solid> readSolids(const io::JsonReader& root, const char* key, const std::string& file);
 
 }  // namespace cdhm::env

@@ -8,6 +8,7 @@ add_library(cdhm_experiment
   experiment_runner.cpp
   steer_run.cpp
   clearance_run.cpp
+  observer_run.cpp
 )
 add_library(cdhm::experiment ALIAS cdhm_experiment)
 target_link_libraries(cdhm_experiment PUBLIC cdhm::record cdhm::runtime cdhm::io cdhm::planning cdhm::env Qt6::Core)

@@ -177,8 +177,24 @@ Experiment loadExperimentJson(const std::string& path, const QJsonObject& json, 
   if (root.has("sim")) {
     const io::JsonReader s = root.object("sim");
     io::readSimParams(s, e.sim, false);
+    if (s.has("hidden_obstacles")) {
+      auto hidden = std::make_shared<env::Environment>();
+      hidden->name = "hidden obstacles";
+      hidden->source = path;
+      hidden->solids = env::readSolids(s, "hidden_obstacles", path);
+      if (!hidden->solids.empty()) {
+        // One world for the physics: the hidden names must not clash with the environment's.
+        for (const env::Solid& h : hidden->solids)
+          if (e.environment && e.environment->find(h.name) >= 0)
+            s.fail("hidden_obstacles", "\"" + h.name + "\" also names a solid of the environment " + e.environment->source);
+        e.hidden_obstacles = hidden;
+      }
+    }
+    if (s.has("faults")) e.sim.faults = io::readCableFaults(s, "faults", arm.cables(), e.duration_s);
     s.finish();
   }
+  e.observer = arm.observer;
+  if (root.has("observer")) io::readObserverParams(root.object("observer"), e.observer);
   // The overrides must still make a valid arm.
   model::ArmModel check = arm;
   check.controller = e.controller;
@@ -259,6 +275,14 @@ Experiment loadExperimentJson(const std::string& path, const QJsonObject& json, 
 }
 
 }  // namespace
+
+std::shared_ptr<const env::Environment> Experiment::physicsEnvironment() const {
+  if (!hidden_obstacles) return environment;
+  if (!environment) return hidden_obstacles;
+  auto both = std::make_shared<env::Environment>(*environment);
+  both->solids.insert(both->solids.end(), hidden_obstacles->solids.begin(), hidden_obstacles->solids.end());
+  return both;
+}
 
 Experiment loadExperiment(const std::string& path, const model::ArmModel& arm) {
   return loadExperimentJson(path, io::readJsonObjectFile(path), arm);

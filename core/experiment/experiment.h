@@ -73,6 +73,14 @@ struct Experiment {
   /// keeps the body out of its margin and a path that enters it is refused before motion.
   std::shared_ptr<const env::Environment> environment;
   bool fixture = true;
+  /// The observer's settings: the arm file's `observer` with the experiment's overrides.
+  model::ObserverParams observer;
+  /// `sim.hidden_obstacles` (design/observer.md): solids only the simulated arm's physics knows
+  /// (not the view, the clearance, the fixture or the observer). Null when there are none.
+  std::shared_ptr<const env::Environment> hidden_obstacles;
+  /// What the simulated arm's physics touches: the environment's solids, then the hidden ones
+  /// (null when there are neither).
+  std::shared_ptr<const env::Environment> physicsEnvironment() const;
 
   /// Desired angles at time t (rad, [α1, β1, …]), before soft-limit clamping.
   void desiredAt(double t_s, Eigen::Ref<Eigen::VectorXd> out) const;

@@ -1,4 +1,6 @@
 #include "core/experiment/experiment_runner.h"
+
+#include "core/experiment/observer_run.h"
 #include "core/experiment/summary.h"
 
 #include <QDir>
@@ -142,7 +144,7 @@ ExperimentResult runExperiment(const Experiment& e, const model::ArmModel& base_
   model::ArmModel arm = base_arm;
   arm.controller = e.controller;
   arm.sim = e.sim;
-  const std::unique_ptr<hw::Arm> hw = make_arm(e.environment)(arm);
+  const std::unique_ptr<hw::Arm> hw = make_arm(e.physicsEnvironment())(arm);
   RunSetup setup;
   setup.mcap_path = mcap_path;
   return runExperimentOn(e, arm, *hw, setup, out_dir);
@@ -228,12 +230,14 @@ void stepPath(const Experiment& e, planning::PathExecution& exec, runtime::Contr
 }
 
 // DIR/telemetry.csv with its header (none without a directory); throws naming what failed.
-std::unique_ptr<QFile> openTelemetry(const std::string& out_dir, const model::ArmModel& arm, bool clearance) {
+std::unique_ptr<QFile> openTelemetry(const std::string& out_dir, const model::ArmModel& arm, bool clearance,
+                                     const ObserverRun& observer) {
   if (out_dir.empty()) return nullptr;
   if (!QDir().mkpath(QString::fromStdString(out_dir)))
     throw std::runtime_error(out_dir + ": cannot create the output directory");
   std::unique_ptr<QFile> csv = openForWriting(QString::fromStdString(out_dir) + "/telemetry.csv");
-  csv->write((record::telemetryHeader(arm) + (clearance ? std::string(",") + ClearanceRun::csvHeader() : "") + "\n").c_str());
+  csv->write((record::telemetryHeader(arm) + (clearance ? std::string(",") + ClearanceRun::csvHeader() : "") + "," +
+              observer.csvHeader() + "\n").c_str());
   return csv;
 }
 
@@ -316,6 +320,10 @@ class RunMcap {
   void close(QJsonObject summary, long rows) {
     if (!m_writer.isOpen()) return;
     summary.remove("wall_time_s");
+    // And the observer's wall-clock cost.
+    QJsonObject obs = summary["observer"].toObject();
+    obs.remove("cost_us");
+    summary["observer"] = obs;
     if (!m_writer.close(QJsonObject{{"rows", static_cast<double>(rows)}, {"summary", summary}}))
       throw std::runtime_error("--mcap: " + m_writer.error());
   }
@@ -345,6 +353,12 @@ ExperimentResult runExperimentOn(const Experiment& e, const model::ArmModel& arm
   makeClearanceRun(e, arm, exec, clear);
   runtime::ControlCycle cycle(arm, hw);
   if (clear) cycle.setFixture(clear->fixture());
+  cycle.setEnvironment(e.environment);
+  cycle.setObserverParams(e.observer);
+  std::vector<std::string> solid_names;  // the simulated arm's solids, in its truth's order
+  if (const auto world = e.physicsEnvironment())
+    for (const env::Solid& s : world->solids) solid_names.push_back(s.name);
+  ObserverRun observed(arm, hw.truth() != nullptr, std::move(solid_names));
   const double dt = 1.0 / e.controller.rate_hz;
 
   // Connect, then pretension (or latch at once), on the same clock. An arm that does not connect
@@ -353,7 +367,7 @@ ExperimentResult runExperimentOn(const Experiment& e, const model::ArmModel& arm
   if (!cycle.connect(error))
     throw std::runtime_error(std::string(hw.truth() ? "the simulated arm" : "the arm") +
                              " did not connect: " + error);
-  const std::unique_ptr<QFile> csv = openTelemetry(out_dir, arm, clear.has_value());
+  const std::unique_ptr<QFile> csv = openTelemetry(out_dir, arm, clear.has_value(), observed);
   // The console's pacer (pacer.h): lockstep, or real time at the control thread's priority. Its
   // clock starts once connected.
   runtime::Pacer pacer(dt, setup.real_time);
@@ -367,6 +381,7 @@ ExperimentResult runExperimentOn(const Experiment& e, const model::ArmModel& arm
   std::optional<SteerRun> steer;
   if (e.steer) steer.emplace(e, arm, theta0);
   cycle.start();
+  hw.startExperimentClock(k * dt);  // a simulated arm's sim.faults count from here
   if (setup.on_start) setup.on_start();
 
   // The experiment's own clock starts at 0 when Running starts.
@@ -394,10 +409,14 @@ ExperimentResult runExperimentOn(const Experiment& e, const model::ArmModel& arm
     if (steer) steer->step(t, dt, cycle, desired);
     clamped += cycle.setDesired(desired);
     cycle.step((k0 + c) * dt, dt);
+    observed.add(t, cycle.observer(), cycle.reading(), hw.truth(), cycle.observerCostUs(), k0 * dt);
+    // What the observer decided is a result too: the arm holds, the run goes on to its end.
+    const bool observer_stop = cycle.observerStops() > 0;
+    if (observer_stop) observed.noteHold(t);
     // In an environment a stop (a fault when a link is pinned against a solid, say) is a result:
     // the arm stays held, the run goes on to its end and summary.json says when and why.
     if (cycle.state() != runtime::State::kRunning && clear) clear->noteStop(t, runtime::stateName(cycle.state()), cycle.lastFault().text.data());
-    if (cycle.state() != runtime::State::kRunning && !clear)
+    if (cycle.state() != runtime::State::kRunning && !clear && !observer_stop)
       throw std::runtime_error(std::string("the run stopped in state ") + runtime::stateName(cycle.state()) + ": " +
                                cycle.lastFault().text.data());
     const hw::ArmReading& rd = cycle.reading();
@@ -411,7 +430,8 @@ ExperimentResult runExperimentOn(const Experiment& e, const model::ArmModel& arm
       path_figures.add(*exec, rd.angles_rad, hw.truth() ? &hw.truth()->angles_rad : nullptr, rd.feed_m, t);
     if (steer) steer->add(rd.angles_rad, hw.truth() ? &hw.truth()->angles_rad : nullptr, rd.feed_m);
     if (csv)
-      csv->write((record::telemetryLine(row, cycle.capabilities().ground_truth) + (clear ? "," + clear->csvCells() : "") + "\n").c_str());
+      csv->write((record::telemetryLine(row, cycle.capabilities().ground_truth) + (clear ? "," + clear->csvCells() : "") + "," +
+                  observed.csvCells() + "\n").c_str());
     result.rows.push_back(std::move(row));
     if (setup.after_cycle) setup.after_cycle();
     c = pacer.next(k0 + c) - k0;  // after an overrun: the first slot that has not begun
@@ -424,6 +444,12 @@ ExperimentResult runExperimentOn(const Experiment& e, const model::ArmModel& arm
   if (exec) out["path"] = path_figures.toJson(*exec, *e.path);
   if (steer) out["steer"] = steer->toJson();
   if (clear) out["clearance"] = clear->toJson();
+  out["observer"] = observed.observerJson();
+  if (hw.truth()) {
+    QJsonObject truth = out["truth"].toObject();
+    truth["contacts"] = observed.truthContacts();
+    out["truth"] = truth;
+  }
   if (setup.annotate) setup.annotate(out);
   result.summary = out;
   mcap.close(out, rows);

@@ -82,6 +82,13 @@ struct ArmTruth {
   std::vector<model::SensorCalibration> sensors;
   int contacts = 0;             ///< links touching the environment's solids (docs/environments.md)
   double contact_force_N = 0;   ///< the sum of those contacts' normal forces
+  /// Per link (0: the base tube, i: link i; N + 1 entries) the normal force of its contacts (N),
+  /// and the solid pressing it hardest (index into the simulated arm's solids: the environment's,
+  /// then the hidden obstacles), −1 for none.
+  Eigen::VectorXd link_contact_force_N;
+  std::vector<int> link_contact_solid;
+  double feed_m = 0;                      ///< the feed's true position
+  Eigen::Vector3d tip_m = Eigen::Vector3d::Zero();  ///< the true tip (forward kinematics of the true angles and feed)
 };
 
 class Arm {
@@ -111,6 +118,9 @@ class Arm {
     error = path + ": this arm has no bus traffic to log";
     return false;
   }
+  /// Where the experiment's clock starts (control time): a simulated arm plays its sim.faults
+  /// (design/observer.md) from there. Nothing to do for other arms. Not real-time.
+  virtual void startExperimentClock(double /*t_s*/) {}
   /// Detaches and closes the traffic log; what it wrote.
   virtual TrafficLogTotals stopTrafficLog() { return {}; }
   /// Whether writing the traffic log has failed (a full disk); any thread.

@@ -334,6 +334,52 @@ void readSimParams(const JsonReader& r, model::SimParams& s, bool all_required) 
   num("sensor_offset_spread_counts", s.sensor_offset_spread_counts);
 }
 
+void readObserverParams(const JsonReader& r, model::ObserverParams& p) {
+  if (r.has("on_contact")) {
+    const std::string v = r.string("on_contact");
+    if (v == "hold") p.on_contact = model::ObserverParams::OnContact::kHold;
+    else if (v == "report") p.on_contact = model::ObserverParams::OnContact::kReport;
+    else r.fail("on_contact", "\"" + v + "\" is not known: \"hold\" or \"report\"");
+  }
+  if (r.has("contact_threshold_N")) {
+    const double v = r.number("contact_threshold_N");
+    if (!(v > 0.0) || v > 1000.0) r.fail("contact_threshold_N", "must be > 0 and at most 1000 N, got " + std::to_string(v));
+    p.contact_threshold_N = v;
+  }
+  r.finish();
+}
+
+std::vector<model::CableFaultSpec> readCableFaults(const JsonReader& r, const char* key, int cables, double duration_s) {
+  std::vector<model::CableFaultSpec> out;
+  double last_t = -1;
+  for (const JsonReader& f : r.objects(key)) {
+    model::CableFaultSpec s;
+    s.t_s = f.number("t_s");
+    if (s.t_s < 0 || s.t_s > duration_s) f.fail("t_s", "must be within [0, duration_s] (" + std::to_string(duration_s) + " s)");
+    if (s.t_s < last_t) f.fail("t_s", "faults must be in time order");
+    last_t = s.t_s;
+    const int cable = f.integer("cable");
+    if (cable < 1 || cable > cables)
+      f.fail("cable", "cable " + std::to_string(cable) + " does not exist (the arm has cables 1.." + std::to_string(cables) + ")");
+    s.cable = cable - 1;
+    const std::string kind = f.string("kind");
+    if (kind == "break") {
+      s.kind = model::CableFaultSpec::Kind::kBreak;
+      if (f.has("slip_mm")) f.fail("slip_mm", "only a \"slip\" has slip_mm");
+    } else if (kind == "slip") {
+      s.kind = model::CableFaultSpec::Kind::kSlip;
+      const double mm = f.number("slip_mm");
+      if (!(mm > 0.0) || mm > 50.0) f.fail("slip_mm", "must be > 0 and at most 50 mm, got " + std::to_string(mm));
+      s.slip_m = mm * 1e-3;
+    } else {
+      f.fail("kind", "\"" + kind + "\" is not known: \"break\" or \"slip\"");
+    }
+    f.finish();
+    out.push_back(s);
+  }
+  return out;
+}
+
 model::ArmModel loadArmFile(const std::string& path) {
   return loadArm(path, readJsonObjectFile(path), nullptr);
 }
@@ -387,6 +433,7 @@ model::ArmModel loadArm(const std::string& path, const QJsonObject& json,
     s.finish();
   }
   if (root.has("camera")) readCamera(root.object("camera"), m.camera);
+  if (root.has("observer")) readObserverParams(root.object("observer"), m.observer);
   std::optional<model::BusMap> bus;
   if (root.has("can")) {
     bus = readCan(root.object("can"), m.geometry.joints);

@@ -59,4 +59,11 @@ void readControllerParams(const JsonReader& r, model::ControllerParams& params, 
 /// Reads simulator parameters likewise: timestep_s, gravity_m_s2, seed, sensor_gain_spread,
 /// sensor_offset_spread_counts.
 void readSimParams(const JsonReader& r, model::SimParams& params, bool all_required);
+/// Reads an `observer` section (design/observer.md) over `params`: on_contact ("hold" or
+/// "report"), contact_threshold_N (> 0, at most 1000 N). Calls finish() (unknown keys are refused).
+void readObserverParams(const JsonReader& r, model::ObserverParams& params);
+/// Reads `sim.faults` (design/observer.md) of an arm with `cables` cables: each {t_s, cable
+/// (1-based), kind "break" | "slip", slip_mm (slip only, > 0 and at most 50)}, in time order,
+/// t_s within [0, duration_s].
+std::vector<model::CableFaultSpec> readCableFaults(const JsonReader& r, const char* key, int cables, double duration_s);
 }  // namespace cdhm::io

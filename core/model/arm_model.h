@@ -202,6 +202,24 @@ struct TipCamera {
   bool upright = true;        ///< undo the tip's roll by default (the console may turn it off)
 };
 
+/// A cable fault the simulated arm plays at a time (experiment `sim.faults`, design/observer.md):
+/// a break (the cable carries no force from t_s on) or a slip (its anchor moves by slip_m at t_s,
+/// lengthening the cable).
+struct CableFaultSpec {
+  enum class Kind { kBreak, kSlip };
+  double t_s = 0;
+  int cable = 0;  ///< 0-based
+  Kind kind = Kind::kBreak;
+  double slip_m = 0;
+};
+
+/// The state observer's settings (arm file and experiment section `observer`, design/observer.md).
+struct ObserverParams {
+  enum class OnContact { kHold, kReport };
+  OnContact on_contact = OnContact::kHold;  ///< an unexpected contact holds the arm, or is only reported
+  double contact_threshold_N = 5.0;         ///< a contact is decided from this force on
+};
+
 /// The simulated arm (arm file section `sim`).
 struct SimParams {
   double timestep_s = 0;
@@ -209,6 +227,7 @@ struct SimParams {
   unsigned seed = 0;
   double sensor_gain_spread = 0;    ///< relative spread of the simulated sensors' true gains
   double sensor_offset_spread_counts = 0;
+  std::vector<CableFaultSpec> faults;  ///< experiments only (`sim.faults`), in time order
 };
 
 /// Everything the program knows about one arm. Built by the loader, then `finalize()`d.
@@ -223,6 +242,7 @@ struct ArmModel {
   FeedParams feed;
   ControllerParams controller;
   SimParams sim;
+  ObserverParams observer;  ///< section `observer` (optional)
   TipCamera camera;  ///< section `camera` (optional)
 
   // Derived by finalize(); constant afterwards.

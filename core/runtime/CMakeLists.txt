@@ -11,4 +11,4 @@ add_library(cdhm_runtime
   steer_source.cpp
 )
 add_library(cdhm::runtime ALIAS cdhm_runtime)
-target_link_libraries(cdhm_runtime PUBLIC cdhm::hw cdhm::control cdhm::io cdhm::planning cdhm::env Qt6::Core)
+target_link_libraries(cdhm_runtime PUBLIC cdhm::hw cdhm::control cdhm::observer cdhm::io cdhm::planning cdhm::env Qt6::Core)

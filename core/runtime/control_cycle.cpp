@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cassert>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 
@@ -27,7 +28,7 @@ ControlCycle::ControlCycle(const model::ArmModel& model, hw::Arm& arm)
     : m_arm(model), m_hw(arm), m_capabilities(arm.capabilities()), m_controller(model, model.controller), m_reading(model), m_command(model),
       m_desired(Eigen::VectorXd::Zero(model.angles())), m_hold_angles(Eigen::VectorXd::Zero(model.angles())),
       m_consistency(model), m_eps_model(Eigen::VectorXd::Zero(model.cables())),
-      m_theta0(Eigen::VectorXd::Zero(model.angles())) {
+      m_theta0(Eigen::VectorXd::Zero(model.angles())), m_observer(model, model.observer) {
   assert(m_capabilities.ground_truth == (arm.truth() != nullptr) && "Arm::capabilities() disagrees with truth()");
 }
 
@@ -66,6 +67,7 @@ bool ControlCycle::start() {
   noteCall(m_in_step ? 'R' : 'r');
   m_consistency.restart();
   m_fixture_reset = true;
+  m_observer.acceptPresentContact();  // the operator has seen it: only a new contact holds again
   transition(State::kRunning, "operator: start");
   return true;
 }
@@ -181,6 +183,7 @@ void ControlCycle::step(double t_s, double dt_s) {
   }
   if (m_pose_pending) desiredToPose();
   if (m_latch_pending) latchPending();
+  stepObserver(t_s, dt_s);
   switch (m_state) {
     case State::kPretensioning: stepPretension(t_s, dt_s); break;
     case State::kRunning: stepRunning(t_s, dt_s); break;
@@ -203,8 +206,43 @@ void ControlCycle::latchPending() {
   m_start_pending = false;
 }
 
+void ControlCycle::stepObserver(double t_s, double dt_s) {
+  if (!m_observer.latched() || m_state == State::kPretensioning || m_state == State::kConnected) {
+    m_observer.update(t_s, dt_s, m_reading.angles_rad, m_reading.motor_m, m_reading.feed_m, nullptr);  // the latch's mean
+    return;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  m_observer.update(t_s, dt_s, m_reading.angles_rad, m_reading.motor_m, m_reading.feed_m,
+                    m_capabilities.measures_tension ? &m_reading.tension_N : nullptr);
+  m_observer_cost_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+  // What the observer decided holds the arm in this cycle, before the controller runs: a contact
+  // like Hold (the operator may start again), a cable like a fault (acknowledge first).
+  observer::ObserverEvent e;
+  while (m_observer.takeEvent(m_observer_seen, e)) {
+    if (!e.holds) continue;
+    const bool contact = e.kind == observer::ObserverEvent::Kind::kContact;
+    if (contact && m_state == State::kRunning) {
+      transition(State::kHolding, e.text.data());
+      holdMotors();
+      ++m_observer_stops;
+    } else if (!contact && m_state != State::kFault && m_state != State::kEStopped) {
+      m_fault = {};
+      m_fault.kind = hw::ArmFault::Kind::kOther;
+      std::snprintf(m_fault.text.data(), m_fault.text.size(), "%s", e.text.data());
+      m_fault_t_s = t_s;
+      transition(State::kFault, m_fault.text.data());
+      holdMotors();
+      ++m_observer_stops;
+    }
+  }
+}
+
 void ControlCycle::latchInitialStatus(const char* cause) {
   m_controller.latch(m_reading.angles_rad, m_reading.motor_m);
+  // The observer's initial status: each cable's tension measured where the arm measures it, else
+  // the pretension's target (a CAN arm: an estimate until its drives' current says more).
+  if (m_capabilities.measures_tension) m_observer.latch(m_reading.angles_rad, m_reading.motor_m, m_reading.tension_N);
+  else m_observer.latch(m_reading.angles_rad, m_reading.motor_m, m_arm.cable.pretension_N);
   m_theta0 = m_reading.angles_rad;  // for the sensor-consistency monitor
   noteCall('L');
   m_command.motor_setpoint_m = m_reading.motor_m;

@@ -5,11 +5,13 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <memory>
 
 #include "core/control/cable_controller.h"
 #include "core/model/arm_model.h"
 #include "core/hw/arm.h"
 #include "core/control/sensor_consistency.h"
+#include "core/observer/observer.h"
 
 namespace cdhm::env {
 class Fixture;
@@ -64,6 +66,16 @@ class ControlCycle {
   /// refuses, the arm is held at the margin under control (fixture()->stops() counts, stopText()
   /// says why). Set before the arm runs; the same thread steps both.
   void setFixture(env::Fixture* fixture) { m_fixture = fixture; }
+  /// The known solids (the environment file), for the observer's expected contacts. Not real-time.
+  void setEnvironment(std::shared_ptr<const env::Environment> environment) { m_observer.setEnvironment(std::move(environment)); }
+  /// The state observer (core/observer): updated every cycle once the initial status is latched.
+  /// An unexpected contact holds the arm in that cycle (Holding, unless observer.on_contact is
+  /// "report"); a cable that breaks, slips or passes max_tension_N faults it (Fault, kind kOther).
+  const observer::Observer& observer() const { return m_observer; }
+  void setObserverParams(const model::ObserverParams& params) { m_observer.setParams(params); }
+  /// Wall time of the observer's last update (µs), and how many stops it caused.
+  double observerCostUs() const { return m_observer_cost_us; }
+  std::uint64_t observerStops() const { return m_observer_stops; }
   const env::Fixture* fixture() const { return m_fixture; }
 
   /// One cycle at time t with period dt. @note real-time safe.
@@ -112,6 +124,7 @@ class ControlCycle {
   void holdMotors();
   void desiredToPose();
   void transition(State to, const char* cause);
+  void stepObserver(double t_s, double dt_s);
   void noteCall(char call);
   const model::ArmModel& m_arm;
   hw::Arm& m_hw;
@@ -141,6 +154,9 @@ class ControlCycle {
   std::array<Transition, 32> m_transitions{};
   std::uint64_t m_transition_count = 0;
   std::uint64_t m_stops = 0;
+  observer::Observer m_observer;
+  std::uint64_t m_observer_seen = 0, m_observer_stops = 0;
+  double m_observer_cost_us = 0;
 };
 
 }  // namespace cdhm::runtime

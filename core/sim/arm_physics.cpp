@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <string>
 
 #include "core/model/kinematics.h"
@@ -35,6 +37,17 @@ ArmPhysics::ArmPhysics(const model::ArmModel& model, const env::Environment* env
   m_jacobian.setZero(c, n);
   // The environment's pieces (group 2, mjcf_builder.cpp) and the geoms that touch them.
   const mjModel* mm = m_mj.model();
+  m_geom_solid.assign(static_cast<std::size_t>(mm->ngeom), -1);
+  m_geom_link.assign(static_cast<std::size_t>(mm->ngeom), -1);
+  for (int g = 0; g < mm->ngeom; ++g) {
+    // mjcf_builder.cpp names the solids' geoms "env<k>" or "env<k>_<piece>", the links' bodies "link<i>".
+    const char* name = mj_id2name(mm, mjOBJ_GEOM, g);
+    if (name && std::strncmp(name, "env", 3) == 0) m_geom_solid[static_cast<std::size_t>(g)] = std::atoi(name + 3);
+    const char* body = mj_id2name(mm, mjOBJ_BODY, mm->geom_bodyid[g]);
+    if (body && std::strncmp(body, "link", 4) == 0) m_geom_link[static_cast<std::size_t>(g)] = std::atoi(body + 4);
+  }
+  m_broken.assign(static_cast<std::size_t>(c), false);
+  m_slip.setZero(c);
   for (int g = 0; g < mm->ngeom; ++g) {
     if (mm->geom_group[g] == 2) {
       m_env_geoms.push_back(g);
@@ -121,6 +134,27 @@ double ArmPhysics::contactForce() const {
   return sum;
 }
 
+void ArmPhysics::linkContactForces(Eigen::Ref<Eigen::VectorXd> force_N, std::vector<int>& solid) const {
+  force_N.setZero();
+  std::fill(solid.begin(), solid.end(), -1);
+  m_link_best.setZero(force_N.size());
+  const mjData* d = m_mj.data();
+  mjtNum f[6];
+  for (int c = 0; c < d->ncon; ++c) {
+    const mjContact& con = d->contact[c];
+    const int l1 = m_geom_link[static_cast<std::size_t>(con.geom1)], l2 = m_geom_link[static_cast<std::size_t>(con.geom2)];
+    const int link = l1 >= 0 ? l1 : l2;
+    const int s = l1 >= 0 ? m_geom_solid[static_cast<std::size_t>(con.geom2)] : m_geom_solid[static_cast<std::size_t>(con.geom1)];
+    if (link < 0 || link >= force_N.size()) continue;
+    mj_contactForce(m_mj.model(), d, c, f);
+    if (f[0] > m_link_best[link] || solid[static_cast<std::size_t>(link)] < 0) {  // the solid of its largest contact
+      m_link_best[link] = f[0];
+      solid[static_cast<std::size_t>(link)] = s;
+    }
+    force_N[link] += f[0];
+  }
+}
+
 void ArmPhysics::readState() {
   const mjData* d = m_mj.data();
   for (int k = 0; k < m_arm.angles(); ++k) {
@@ -133,9 +167,9 @@ void ArmPhysics::updateCables(const Eigen::Ref<const Eigen::VectorXd>& pull_m,
                               const Eigen::Ref<const Eigen::VectorXd>& pull_rate_m_s) {
   model::cablePathJacobian(m_arm, m_angles, m_path, m_jacobian);
   // Stretch and its rate; a slack cable carries exactly nothing, and never pushes.
-  m_stretch = m_path - m_path0 + pull_m;
+  m_stretch = m_path - m_path0 + pull_m - m_slip;
   for (int j = 0; j < m_arm.cables(); ++j) {
-    if (m_stretch[j] <= 0.0) {
+    if (m_stretch[j] <= 0.0 || m_broken[static_cast<std::size_t>(j)]) {
       m_tension[j] = 0.0;
       continue;
     }

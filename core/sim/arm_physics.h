@@ -48,6 +48,16 @@ class ArmPhysics {
   /// their normal forces (N). 0 without an environment.
   int contacts() const { return m_mj.data()->ncon; }
   double contactForce() const;
+  /// The normal force of every contact summed per link (index 0: the base tube, i: link i), and
+  /// for each link the solid (index into the environment's solids) pressing it hardest, −1 for
+  /// none. Sized once for the arm; allocation-free.
+  void linkContactForces(Eigen::Ref<Eigen::VectorXd> force_N, std::vector<int>& solid) const;
+
+  /// Faults (design/observer.md `sim.faults`): from now on cable `cable` (0-based) carries no
+  /// force, or its anchor has moved by `slip_m` more, lengthening it.
+  void breakCable(int cable) { m_broken[static_cast<std::size_t>(cable)] = true; }
+  void slipCable(int cable, double slip_m) { m_slip[cable] += slip_m; }
+  bool cableBroken(int cable) const { return m_broken[static_cast<std::size_t>(cable)]; }
   const MujocoModel& mujoco() const { return m_mj; }
   /// The environment's pieces (geoms) the links may touch now: the rest are set aside (below).
   int activeEnvironmentGeoms() const { return m_active_env_geoms; }
@@ -69,6 +79,10 @@ class ArmPhysics {
   // a contact only at a distance of 0 (no geom margin), so the contacts are the same.
   void cullEnvironment();
   std::vector<int> m_env_geoms, m_link_geoms;
+  std::vector<int> m_geom_solid, m_geom_link;  // per geom: its solid (environment index) or link, else −1
+  std::vector<bool> m_broken;
+  Eigen::VectorXd m_slip;
+  mutable Eigen::VectorXd m_link_best;  // linkContactForces' largest single contact per link (sized once)
   std::vector<int> m_env_conaffinity;
   int m_steps_since_cull = 0, m_active_env_geoms = 0;
   const model::ArmModel& m_arm;

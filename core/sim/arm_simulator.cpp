@@ -81,6 +81,13 @@ void ArmSimulator::advanceTo(double t_s) {
       m_pull_rate[j] = m_motors[j].velocity();
     }
     m_feed.step(m_feed_setpoint, dt);
+    // sim.faults due by this step's start.
+    while (m_fault_origin >= 0 && m_next_fault < m_arm.sim.faults.size() &&
+           m_fault_origin + m_arm.sim.faults[m_next_fault].t_s <= m_steps * dt + 0.5 * dt) {
+      const model::CableFaultSpec& f = m_arm.sim.faults[m_next_fault++];
+      if (f.kind == model::CableFaultSpec::Kind::kBreak) m_physics.breakCable(f.cable);
+      else m_physics.slipCable(f.cable, f.slip_m);
+    }
     m_physics.step(m_pull, m_pull_rate, m_feed.position(), m_feed.velocity());
     const Eigen::VectorXd& q = m_physics.angles();
     for (int k = 0; k < m_arm.angles(); ++k) m_pots[k].track(q[k], dt);

@@ -45,6 +45,9 @@ class ArmSimulator {
   double feedPosition() const;
 
   double time() const { return m_physics.time(); }
+  /// sim.faults (design/observer.md) are played at origin + their t_s of simulated time; none
+  /// before it is set (the experiment runner sets it where the experiment's clock starts).
+  void setFaultOrigin(double t_s) { m_fault_origin = t_s; }
   const ArmPhysics& physics() const { return m_physics; }
   const model::SensorCalibration& sensorTruth(int index) const { return m_pots[index].truth(); }
   const model::ArmModel& model() const { return m_arm; }
@@ -61,6 +64,8 @@ class ArmSimulator {
   bool m_tension_mode = false;
   double m_tension_target = 0;
   long m_steps = 0;
+  double m_fault_origin = -1;  // < 0: not set
+  std::size_t m_next_fault = 0;  // into m_arm.sim.faults
 };
 
 }  // namespace cdhm::sim

@@ -1,5 +1,6 @@
 #include "core/sim/simulated_arm.h"
 
+#include "core/model/kinematics.h"
 #include "core/sim/simulated_arm_factory.h"
 
 namespace cdhm::sim {
@@ -17,6 +18,9 @@ SimulatedArm::SimulatedArm(const model::ArmModel& model, std::shared_ptr<const e
   m_truth.stretch_m.setZero(model.cables());
   m_truth.angle_rates_rad_s.setZero(model.angles());
   for (int s = 0; s < model.angles(); ++s) m_truth.sensors.push_back(m_sim.sensorTruth(s));
+  m_truth.link_contact_force_N.setZero(model.joints() + 1);
+  m_truth.link_contact_solid.assign(static_cast<std::size_t>(model.joints() + 1), -1);
+  m_pose.resize(model.joints());
 }
 
 bool SimulatedArm::connect(std::string&) { return true; }
@@ -38,6 +42,10 @@ void SimulatedArm::read(double t_s, hw::ArmReading& out) {
   m_truth.angle_rates_rad_s = m_sim.physics().velocities();
   m_truth.contacts = m_sim.physics().contacts();
   m_truth.contact_force_N = m_truth.contacts > 0 ? m_sim.physics().contactForce() : 0.0;
+  m_sim.physics().linkContactForces(m_truth.link_contact_force_N, m_truth.link_contact_solid);
+  m_truth.feed_m = m_sim.physics().feed();
+  model::forwardKinematics(m_arm, m_truth.angles_rad, m_truth.feed_m, m_pose);
+  m_truth.tip_m = m_pose.tip_m;
 }
 
 void SimulatedArm::write(double, const hw::ArmCommand& command) {

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "core/hw/arm.h"
+#include "core/model/kinematics.h"
 #include "core/sim/arm_simulator.h"
 
 namespace cdhm::sim {
@@ -19,6 +20,7 @@ class SimulatedArm : public hw::Arm {
   void write(double t_s, const hw::ArmCommand& command) override;
   const hw::ArmTruth* truth() const override { return &m_truth; }
   hw::ArmCapabilities capabilities() const override { return {.measures_tension = true, .ground_truth = true}; }
+  void startExperimentClock(double t_s) override { m_sim.setFaultOrigin(t_s); }
   sim::ArmSimulator& simulator() { return m_sim; }
 
  private:
@@ -26,6 +28,7 @@ class SimulatedArm : public hw::Arm {
   std::shared_ptr<const env::Environment> m_env;
   sim::ArmSimulator m_sim;
   hw::ArmTruth m_truth;
+  model::ArmPose m_pose;
 };
 
 }  // namespace cdhm::sim

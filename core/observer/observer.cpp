@@ -1,0 +1,492 @@
+#include "core/observer/observer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "core/env/arm_body.h"
+#include "core/env/clearance.h"
+#include "core/env/environment.h"
+
+namespace cdhm::observer {
+namespace {
+constexpr double kStandardGravity = 9.80665;  // m/s² (the real arm's; sensor_consistency.cpp's too)
+// Weighted-residual cost of one more unknown in a hypothesis (the Schwarz criterion's log n at
+// the ~24 axes of a 12-joint arm is 3.2; 2 is Akaike's): a force on a link has 3, a cable or a
+// sensor 1, so a lost cable's one-dimensional pattern is not taken for a force that fits it too.
+constexpr double kParameterCost = 2.0;
+// Cycles without a decidable residual after which a contact is over (a new one is decided anew).
+constexpr int kClearCycles = 20;
+// Cycles after a cable event in which nothing else is decided: the momentum observer's residual
+// of the lost tension decays over ~3 of its time constants once the model carries it.
+constexpr int kSettleCycles = 12;
+// Least lost tension that names a cable (N): below it the friction bound absorbs it anyway.
+constexpr double kMinCableLossN = 8.0;
+}  // namespace
+
+const char* eventKindName(ObserverEvent::Kind kind) {
+  switch (kind) {
+    case ObserverEvent::Kind::kContact: return "contact";
+    case ObserverEvent::Kind::kCableBreak: return "break";
+    case ObserverEvent::Kind::kCableSlip: return "slip";
+    case ObserverEvent::Kind::kOverTension: return "over_tension";
+    case ObserverEvent::Kind::kSensor: return "sensor";
+  }
+  return "?";
+}
+
+Observer::Observer(const model::ArmModel& arm, const model::ObserverParams& params, const ObserverTuning& tuning)
+    : m_arm(arm), m_params(params), m_tuning(tuning) {
+  const int n = arm.angles(), c = arm.cables(), N = arm.joints();
+  m_est.angles_rad.setZero(n);
+  m_est.tension_N.setZero(c);
+  m_est.ext_torque_Nm.setZero(n);
+  m_est.residual_Nm.setZero(n);
+  m_est.friction_Nm.setZero(n);
+  m_theta0.setZero(n);
+  m_avg.setZero(n);
+  // One count of the sensors' noise, in rad, through the calibration's mean gain.
+  double gain = 0;
+  for (const model::SensorCalibration& cal : arm.sensors.calibration) gain += std::abs(cal.gain_counts_per_deg);
+  gain = arm.sensors.calibration.empty() ? 50.0 : gain / static_cast<double>(arm.sensors.calibration.size());
+  m_sensor_noise_rad = std::max(1.0, arm.sensors.noise_counts) / gain * 3.14159265358979323846 / 180.0;
+  m_motor0.setZero(c);
+  m_tension0.setZero(c);
+  m_path0.setZero(c);
+  m_slip_N.setZero(c);
+  m_broken.assign(static_cast<std::size_t>(c), false);
+  m_over_reported.assign(static_cast<std::size_t>(c), false);
+  m_motor_prev.setZero(c);
+  m_dmotor.setZero(c);
+  m_dtheta.setZero(n);
+  m_rates.setZero(n);
+  m_kj.setZero(c, n);
+  m_normal.setZero(n, n);
+  m_ldlt = Eigen::LDLT<Eigen::MatrixXd>(n);
+  m_pose.resize(N);
+  m_clear_pose.resize(N);
+  m_path.setZero(c);
+  m_gravity.setZero(n);
+  m_cable_torque.setZero(n);
+  m_jac.setZero(c, n);
+  m_axis.setZero(3, n);
+  m_origin.setZero(3, n);
+  m_com.setZero(3, N);
+  m_com_prev.setZero(3, N);
+  m_momentum.setZero(n);
+  m_momentum0.setZero(n);
+  m_integral.setZero(n);
+  m_r.setZero(n);
+  m_excess.setZero(n);
+  m_sigma.setZero(n, n);
+  m_llt = Eigen::LLT<Eigen::MatrixXd>(n);
+  m_cj2.setZero(n, 2);
+  m_wj.setZero(n, c);
+  m_ws.setZero(n, n);
+  m_e.setZero(n);
+  m_cj.setZero(n, 3);
+}
+
+Observer::~Observer() = default;
+
+void Observer::setEnvironment(std::shared_ptr<const env::Environment> environment) {
+  m_env = std::move(environment);
+  m_clearance.reset();
+  if (m_env && !m_env->solids.empty()) {
+    m_clearance = std::make_unique<env::Clearance>(*m_env, m_arm);
+    m_body = std::make_unique<env::ArmBody>();
+    m_clear_result = std::make_unique<env::ClearanceResult>();
+  }
+}
+
+void Observer::latch(const Eigen::Ref<const Eigen::VectorXd>& angles_rad, const Eigen::Ref<const Eigen::VectorXd>& motor_m,
+                     const Eigen::Ref<const Eigen::VectorXd>& tension_N) {
+  // The sensors' mean where it has settled (update() before the latch), else this reading.
+  const bool averaged = m_avg_samples * 0.01 >= 2 * m_tuning.fusion_time_constant_s && (m_avg - angles_rad).cwiseAbs().maxCoeff() < 0.005;
+  if (averaged) m_theta0 = m_avg;
+  else m_theta0 = angles_rad;
+  m_motor0 = motor_m;
+  m_tension0 = tension_N.cwiseMax(0.0);
+  model::cablePathLengths(m_arm, m_theta0, m_path0);
+  m_slip_N.setZero();
+  std::fill(m_broken.begin(), m_broken.end(), false);
+  std::fill(m_over_reported.begin(), m_over_reported.end(), false);
+  m_est.angles_rad = m_theta0;
+  m_motor_prev = motor_m;
+  m_latched = true;
+  m_avg_samples = 0;
+  m_first = true;
+  m_candidate_kind = m_candidate_index = -1;
+  m_candidate_cycles = 0;
+  m_accepted_link = m_reported_link = 0;
+  m_accepted_force = m_reported_force = 0;
+  m_est.contact_link = 0;
+  m_est.contact_force_N = 0;
+  m_est.valid = false;
+}
+
+void Observer::latch(const Eigen::Ref<const Eigen::VectorXd>& angles_rad, const Eigen::Ref<const Eigen::VectorXd>& motor_m,
+                     double tension_N) {
+  m_slip_N.setConstant(tension_N);  // as scratch: latch() sets it to zero again
+  latch(angles_rad, motor_m, m_slip_N);
+}
+
+void Observer::acceptPresentContact() {
+  m_accepted_link = m_est.contact_link;
+  m_accepted_force = m_est.contact_force_N;
+}
+
+void Observer::fuse(double dt_s, const Eigen::Ref<const Eigen::VectorXd>& sensor, const Eigen::Ref<const Eigen::VectorXd>& motor_m) {
+  // The motors' motion as joint motion at constant cable tension (the quasi-static balance
+  // Jᵀ·K·(J·Δθ + Δl) = 0), with J and JᵀKJ of the last cycle's fused angles.
+  m_dmotor = motor_m - m_motor_prev;
+  m_motor_prev = motor_m;
+  m_dtheta.noalias() = -(m_kj.transpose() * m_dmotor);
+  m_ldlt.solveInPlace(m_dtheta);
+  const double g = std::min(1.0, dt_s / m_tuning.fusion_time_constant_s);
+  // The motors' prediction holds while the cables' tension does not change: where it does (the
+  // arm pressed against something, a cable gone) the prediction runs off. The fused angle is kept
+  // within max_deviation of the sensor: a few of its noise, never a runaway.
+  const double bound = m_tuning.max_deviation_sigma * m_sensor_noise_rad;
+  Eigen::VectorXd& q = m_est.angles_rad;
+  for (int k = 0; k < q.size(); ++k) {
+    const double predicted = q[k] + m_dtheta[k];
+    const double next = sensor[k] - std::clamp(sensor[k] - (predicted + g * (sensor[k] - predicted)), -bound, bound);
+    m_rates[k] = (next - q[k]) / dt_s;
+    q[k] = next;
+  }
+}
+
+void Observer::kinematics(double feed_m) {
+  const model::Geometry& geo = m_arm.geometry;
+  model::forwardKinematics(m_arm, m_est.angles_rad, feed_m, m_pose);
+  m_est.tip_m = m_pose.tip_m;
+  model::cablePathJacobian(m_arm, m_est.angles_rad, m_path, m_jac);
+  // K·J and the cables' joint stiffness JᵀKJ, factored for next cycle's fusion.
+  for (int j = 0; j < m_arm.cables(); ++j) m_kj.row(j) = m_arm.cable_stiffness_N_m[j] * m_jac.row(j);
+  m_normal.noalias() = m_jac.transpose() * m_kj;
+  m_ldlt.compute(m_normal);
+  const double half = 0.5 * geo.linkPitch();
+  for (int i = 1; i <= m_arm.joints(); ++i) {
+    const Eigen::Matrix3d& Rp = m_pose.link_rotation[i - 1];
+    const double a = m_est.angles_rad[2 * (i - 1)], b = m_est.angles_rad[2 * (i - 1) + 1];
+    Eigen::Vector3d wa, wb;
+    if (i % 2 == 1) {  // R_i = R_{i−1}·Rz(α)·Ry(−β): α about the parent's z, β about −y after α
+      wa = Rp.col(2);
+      wb = -(Rp * Eigen::Vector3d(-std::sin(a), std::cos(a), 0.0));
+    } else {  // R_i = R_{i−1}·Ry(−β)·Rz(α)
+      wb = -Rp.col(1);
+      wa = Rp * Eigen::Vector3d(-std::sin(b), 0.0, std::cos(b));
+    }
+    m_axis.col(2 * (i - 1)) = wa;
+    m_axis.col(2 * (i - 1) + 1) = wb;
+    m_origin.col(2 * (i - 1)) = m_pose.joint_center[i - 1];
+    m_origin.col(2 * (i - 1) + 1) = m_pose.joint_center[i - 1];
+    m_com.col(i - 1) = m_pose.joint_center[i - 1] + half * m_pose.link_rotation[i].col(0);
+  }
+  // Gravity: Q_k = w_k · Σ_{l ≥ i} (c_l − o_k) × F_g, with the sums from the tip inward.
+  const Eigen::Vector3d Fg(0.0, 0.0, -m_arm.links.mass_kg * kStandardGravity);
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (int i = m_arm.joints(); i >= 1; --i) {
+    sum += m_com.col(i - 1);
+    const double count = m_arm.joints() - i + 1;
+    for (int ax = 0; ax < 2; ++ax) {
+      const int k = 2 * (i - 1) + ax;
+      m_gravity[k] = m_axis.col(k).dot((sum - count * m_origin.col(k)).cross(Fg));
+    }
+  }
+}
+
+void Observer::tensions() {
+  Eigen::VectorXd& T = m_est.tension_N;
+  for (int j = 0; j < m_arm.cables(); ++j) {
+    if (m_broken[static_cast<std::size_t>(j)]) {
+      T[j] = 0.0;
+      continue;
+    }
+    const double eps = (m_motor_prev[j] - m_motor0[j]) - (m_path0[j] - m_path[j]);
+    T[j] = std::max(0.0, m_tension0[j] + m_arm.cable_stiffness_N_m[j] * eps - m_slip_N[j]);
+  }
+  m_cable_torque.noalias() = -(m_jac.transpose() * T);
+}
+
+void Observer::residual(double dt_s) {
+  const int n = m_arm.angles(), N = m_arm.joints();
+  const double damping = m_arm.links.joint_damping_N_m_s;
+  const double K = 1.0 / m_tuning.residual_time_constant_s;
+  if (m_tuning.dynamics) {
+    // Generalized momentum p_k = w_k · H_i, H_i the angular momentum about joint i's centre of the
+    // links beyond it: Σ (c_l − o_i) × m·v_l + I_l·ω_l (v_l by differences of the centres, ω_l
+    // from the fused rates).
+    const double m = m_arm.links.mass_kg;
+    const Eigen::Vector3d I = m_arm.links.inertia_kg_m2;
+    Eigen::Vector3d omega_out = Eigen::Vector3d::Zero();
+    // ω of each link: Σ of the axes' rates up to it; its spin momentum in the base frame.
+    Eigen::Vector3d spin_sum = Eigen::Vector3d::Zero(), cross_sum = Eigen::Vector3d::Zero(), mv_sum = Eigen::Vector3d::Zero();
+    std::array<Eigen::Vector3d, 64> omega{};
+    for (int i = 1; i <= N; ++i) {
+      omega_out += m_axis.col(2 * (i - 1)) * m_rates[2 * (i - 1)] + m_axis.col(2 * (i - 1) + 1) * m_rates[2 * (i - 1) + 1];
+      omega[static_cast<std::size_t>(i - 1)] = omega_out;
+    }
+    for (int i = N; i >= 1; --i) {
+      const Eigen::Vector3d v = m_first ? Eigen::Vector3d::Zero() : Eigen::Vector3d((m_com.col(i - 1) - m_com_prev.col(i - 1)) / dt_s);
+      const Eigen::Matrix3d& R = m_pose.link_rotation[i];
+      spin_sum += R * I.cwiseProduct(R.transpose() * omega[static_cast<std::size_t>(i - 1)]);
+      cross_sum += m_com.col(i - 1).cross(m * v);
+      mv_sum += m * v;
+      for (int ax = 0; ax < 2; ++ax) {
+        const int k = 2 * (i - 1) + ax;
+        m_momentum[k] = m_axis.col(k).dot(cross_sum - m_origin.col(k).cross(mv_sum) + spin_sum);
+      }
+    }
+    m_com_prev = m_com;
+    if (m_first) {
+      m_momentum0 = m_momentum;
+      m_integral.setZero();
+      m_r.setZero();
+    }
+    for (int k = 0; k < n; ++k) {
+      m_integral[k] += (m_cable_torque[k] + m_gravity[k] - damping * m_rates[k] + m_r[k]) * dt_s;
+      m_r[k] = K * (m_momentum[k] - m_momentum0[k] - m_integral[k]);
+    }
+  } else {
+    const double a = m_first ? 1.0 : std::min(1.0, dt_s * K);
+    for (int k = 0; k < n; ++k) {
+      const double raw = -(m_cable_torque[k] + m_gravity[k]) + damping * m_rates[k];
+      m_r[k] += a * (raw - m_r[k]);
+    }
+  }
+  // The dry-friction bound of each joint: its pins loaded by every cable passing it.
+  const double mu_r = m_arm.links.pin_friction_coefficient * m_arm.links.pin_radius_m;
+  double load = 0.0;
+  for (int i = N; i >= 1; --i) {
+    for (int local = 0; local < 3; ++local) load += m_est.tension_N[m_arm.jointCable(i - 1, local)];
+    const double f = m_arm.links.joint_friction_N_m + mu_r * load;
+    m_est.friction_Nm[2 * (i - 1)] = m_est.friction_Nm[2 * (i - 1) + 1] = f;
+  }
+  for (int k = 0; k < n; ++k) {
+    const double r = m_r[k], f = m_est.friction_Nm[k];
+    m_excess[k] = std::abs(r) > f ? (r > 0 ? r - f : r + f) : 0.0;
+  }
+  m_est.residual_Nm = m_r;
+  m_est.ext_torque_Nm = m_excess;
+}
+
+void Observer::contactJacobian(int link, const Eigen::Vector3d& point, Eigen::Ref<Eigen::MatrixXd> out) const {
+  // The torque on axis k of a force F at `point`: w_k · ((p − o_k) × F) = (w_k × (p − o_k)) · F.
+  out.setZero();
+  for (int k = 0; k < 2 * link; ++k) out.row(k) = m_axis.col(k).cross(point - m_origin.col(k)).transpose();
+}
+
+bool Observer::expectedAt(int link) {
+  if (!m_clearance) return false;
+  m_clearance->compute(m_est.angles_rad, m_pose.base_m.x(), m_clear_pose, *m_body, *m_clear_result);
+  return m_clear_result->valid && link < m_clear_result->parts &&
+         m_clear_result->part_distance_m[static_cast<std::size_t>(link)] <= m_tuning.expected_distance_m;
+}
+
+void Observer::raise(const ObserverEvent& e) {
+  m_events[m_event_count % m_events.size()] = e;
+  ++m_event_count;
+}
+
+void Observer::isolate(double t_s) {
+  const int n = m_arm.angles(), N = m_arm.joints(), C = m_arm.cables();
+  // The residual's noise is that of the fused angles through the cables' joint stiffness (an
+  // angle error δ makes the tensions err by K·J·δ and the residual by JᵀKJ·δ: strongly correlated
+  // across the axes), plus the dry friction the model bounds but cannot know (uniform within
+  // ±F_i). The hypotheses are compared in the residual whitened by that covariance (generalized
+  // least squares): Σ = σ_θ²·(JᵀKJ)² + diag(F²/3 + floor²), Σ = L·Lᵀ.
+  const double s2 = m_tuning.angle_noise_rad * m_tuning.angle_noise_rad;
+  m_sigma.noalias() = m_normal * m_normal;
+  m_sigma *= s2;
+  for (int k = 0; k < n; ++k)
+    m_sigma(k, k) += m_est.friction_Nm[k] * m_est.friction_Nm[k] / 3.0 + m_tuning.noise_floor_Nm * m_tuning.noise_floor_Nm;
+  m_llt.compute(m_sigma);
+  m_e = m_r;
+  m_llt.matrixL().solveInPlace(m_e);
+  const double total = m_e.squaredNorm();
+  m_est.chi2 = total;
+  if (total < n + m_tuning.detect_chi2) {
+    if (m_candidate_cycles > -kClearCycles) m_candidate_cycles = std::min(0, m_candidate_cycles) - 1;
+    if (m_candidate_cycles <= -kClearCycles) {
+      m_reported_link = 0;
+      m_reported_force = 0;
+      m_accepted_link = 0;
+      m_accepted_force = 0;
+    }
+    m_est.contact_link = 0;
+    m_est.contact_force_N = 0;
+    m_candidate_kind = -1;
+    return;
+  }
+  const Eigen::VectorXd& e = m_e;
+  double best_cost = total;
+  int best_kind = -1, best_index = -1;
+  Eigen::Vector3d best_force = Eigen::Vector3d::Zero();
+  double best_scalar = 0;
+  // Hypothesis 0: one force on link l at its tube's middle, normal to the tube (a contact on its
+  // side: 2 unknowns), whitened: L⁻¹·J_cᵀ·B.
+  for (int l = 1; l <= N; ++l) {
+    contactJacobian(l, m_com.col(l - 1), m_cj);
+    const Eigen::Vector3d b1 = m_pose.link_rotation[l].col(1), b2 = m_pose.link_rotation[l].col(2);
+    m_cj2.col(0).noalias() = m_cj * b1;
+    m_cj2.col(1).noalias() = m_cj * b2;
+    m_llt.matrixL().solveInPlace(m_cj2);
+    const Eigen::Matrix2d A = m_cj2.transpose() * m_cj2;
+    const Eigen::Vector2d rhs = m_cj2.transpose() * e;
+    const Eigen::Vector2d f = A.ldlt().solve(rhs);
+    const double cost = total - f.dot(rhs) + 2 * kParameterCost;
+    if (cost < best_cost) {
+      best_cost = cost;
+      best_kind = 0;
+      best_index = l;
+      best_force = f[0] * b1 + f[1] * b2;
+    }
+  }
+  // One unknown along a whitened column: its least-squares size and what it leaves.
+  auto along = [&](const auto& column, int kind, int index, bool positive_only) {
+    const double aa = column.squaredNorm();
+    if (aa <= 0) return;
+    const double x = column.dot(e) / aa;
+    if (positive_only && x <= 0) return;
+    const double cost = total - x * x * aa + kParameterCost;
+    if (cost < best_cost) {
+      best_cost = cost;
+      best_kind = kind;
+      best_index = index;
+      best_scalar = x;
+    }
+  };
+  // Hypothesis 1: cable j carries ΔT > 0 less than its estimate: residual = J_jᵀ·ΔT.
+  m_wj = m_jac.transpose();
+  m_llt.matrixL().solveInPlace(m_wj);
+  for (int j = 0; j < C; ++j)
+    if (!m_broken[static_cast<std::size_t>(j)]) along(m_wj.col(j), 1, j, true);
+  // Hypothesis 2: sensor k reads off by δ: the residual is JᵀKJ·δ along its column.
+  m_ws = m_normal;
+  m_llt.matrixL().solveInPlace(m_ws);
+  for (int k = 0; k < n; ++k) along(m_ws.col(k), 2, k, false);
+  // The best hypothesis must explain the residual: what is left of it no more than noise.
+  const bool explained = best_kind >= 0 && best_cost < n + m_tuning.detect_chi2 && total - best_cost >= m_tuning.detect_chi2;
+  const double force = best_force.norm();
+  bool decidable = explained;
+  if (best_kind == 0) decidable &= force >= m_params.contact_threshold_N;
+  if (best_kind == 1) decidable &= best_scalar >= kMinCableLossN;
+  m_est.contact_link = best_kind == 0 && decidable ? best_index : 0;
+  m_est.contact_force_N = best_kind == 0 && decidable ? force : 0.0;
+  m_est.contact_direction = best_kind == 0 && decidable && force > 0 ? Eigen::Vector3d(best_force / force) : Eigen::Vector3d::Zero();
+  if (!decidable) {
+    m_candidate_kind = -1;
+    m_candidate_cycles = 0;
+    return;
+  }
+  // The same hypothesis (a contact's link within ±1) for persist_cycles in a row.
+  const bool same = m_candidate_kind == best_kind &&
+                    (best_kind == 0 ? std::abs(m_candidate_index - best_index) <= 1 : m_candidate_index == best_index);
+  m_candidate_cycles = same ? std::max(1, m_candidate_cycles + 1) : 1;
+  m_candidate_kind = best_kind;
+  m_candidate_index = best_index;
+  if (m_candidate_cycles < m_tuning.persist_cycles) return;
+
+  ObserverEvent ev;
+  ev.t_s = t_s;
+  if (best_kind == 0) {
+    // A new contact: another link than the one reported (or accepted), or threshold more force.
+    const int ref_link = m_reported_link ? m_reported_link : m_accepted_link;
+    const double ref_force = m_reported_link ? m_reported_force : m_accepted_force;
+    if (ref_link && std::abs(ref_link - best_index) <= 1 && force < ref_force + m_params.contact_threshold_N) return;
+    ev.kind = ObserverEvent::Kind::kContact;
+    ev.link = best_index;
+    ev.force_N = force;
+    ev.direction = m_est.contact_direction;
+    ev.expected = expectedAt(best_index);
+    ev.holds = !ev.expected && m_params.on_contact == model::ObserverParams::OnContact::kHold;
+    std::snprintf(ev.text.data(), ev.text.size(), "%s contact on link %d: %.1f N (observer)",
+                  ev.expected ? "expected" : "unexpected", best_index, force);
+    m_reported_link = best_index;
+    m_reported_force = force;
+  } else if (best_kind == 1) {
+    const int j = best_index;
+    const double T = m_est.tension_N[j];
+    ev.cable = j;
+    ev.force_N = best_scalar;
+    ev.holds = true;
+    if (best_scalar >= m_tuning.break_fraction * T) {
+      ev.kind = ObserverEvent::Kind::kCableBreak;
+      m_broken[static_cast<std::size_t>(j)] = true;
+      std::snprintf(ev.text.data(), ev.text.size(), "cable %d broke: %.0f N of tension lost (observer)", j + 1, best_scalar);
+    } else {
+      ev.kind = ObserverEvent::Kind::kCableSlip;
+      m_slip_N[j] += best_scalar;
+      ev.slip_mm = 1e3 * best_scalar / m_arm.cable_stiffness_N_m[j];
+      std::snprintf(ev.text.data(), ev.text.size(), "cable %d slipped %.1f mm: %.0f N of tension lost (observer)", j + 1,
+                    ev.slip_mm, best_scalar);
+    }
+    m_candidate_cycles = -kSettleCycles - kClearCycles;  // settle before deciding again
+  } else {
+    // A sensor the tensions disagree with: reported once per sensor until it clears; the
+    // consistency monitor judges sensors (a stuck one holds the arm there).
+    if (m_candidate_cycles != m_tuning.persist_cycles) return;
+    ev.kind = ObserverEvent::Kind::kSensor;
+    ev.sensor = best_index;
+    ev.holds = false;
+    std::snprintf(ev.text.data(), ev.text.size(), "joint %d %s sensor disagrees with the cables by %.2f deg (observer)",
+                  best_index / 2 + 1, best_index % 2 ? "beta" : "alpha", best_scalar * 180.0 / 3.14159265358979323846);
+  }
+  raise(ev);
+}
+
+void Observer::update(double t_s, double dt_s, const Eigen::Ref<const Eigen::VectorXd>& sensor_angles_rad,
+                      const Eigen::Ref<const Eigen::VectorXd>& motor_m, double feed_m, const Eigen::VectorXd* measured_tension_N) {
+  if (!(dt_s > 0)) return;
+  if (!m_latched) {
+    // Before the latch (the pretension's rest): the sensors' mean over the fusion's time
+    // constant, the latch's angles (one sample errs by the sensors' noise, and through the cables'
+    // stiffness every tension after it).
+    const double g = m_avg_samples == 0 ? 1.0 : std::min(1.0, dt_s / m_tuning.fusion_time_constant_s);
+    m_avg += g * (sensor_angles_rad - m_avg);
+    ++m_avg_samples;
+    return;
+  }
+  if (m_first) {
+    m_motor_prev = motor_m;
+    kinematics(feed_m);  // J and JᵀKJ for the first fusion
+  }
+  fuse(dt_s, sensor_angles_rad, motor_m);
+  kinematics(feed_m);
+  tensions();
+  residual(dt_s);
+  const bool settling = m_candidate_cycles < -kClearCycles;
+  if (settling) ++m_candidate_cycles;
+  else if (!m_first) isolate(t_s);
+  m_first = false;
+  m_est.valid = true;
+  // Over tension: the estimate or the arm's own measurement beyond the cables' safe working load.
+  for (int j = 0; j < m_arm.cables(); ++j) {
+    const double est = m_est.tension_N[j];
+    const double meas = measured_tension_N ? (*measured_tension_N)[j] : 0.0;
+    const double worst = std::max(est, meas);
+    if (worst <= m_arm.cable.max_tension_N || m_over_reported[static_cast<std::size_t>(j)]) continue;
+    m_over_reported[static_cast<std::size_t>(j)] = true;
+    ObserverEvent ev;
+    ev.kind = ObserverEvent::Kind::kOverTension;
+    ev.t_s = t_s;
+    ev.cable = j;
+    ev.force_N = worst;
+    ev.holds = true;
+    std::snprintf(ev.text.data(), ev.text.size(), "cable %d at %.0f N %s, beyond its %.0f N (observer)", j + 1, worst,
+                  meas >= est ? "measured" : "estimated", m_arm.cable.max_tension_N);
+    raise(ev);
+  }
+}
+
+bool Observer::takeEvent(std::uint64_t& next, ObserverEvent& out) const {
+  if (next >= m_event_count) return false;
+  if (m_event_count - next > m_events.size()) next = m_event_count - m_events.size();
+  out = m_events[next % m_events.size()];
+  ++next;
+  return true;
+}
+
+}  // namespace cdhm::observer

@@ -256,7 +256,7 @@ void SensorConsistency::judge(double t_s) {
 void SensorConsistency::raise(SensorWarning::Kind kind, int sensor, double t_s, double residual_deg,
                               double move_deg) {
   // Kept for the control thread to hand over (no allocation: a fixed ring, oldest dropped).
-  SensorWarning& w = m_warnings[m_warning_count % m_warnings.size()];
+  SensorWarning& w = m_warnings.push();
   w.kind = kind;
   w.sensor = sensor;
   w.t_s = t_s;
@@ -279,15 +279,6 @@ void SensorConsistency::raise(SensorWarning::Kind kind, int sensor, double t_s, 
                     residual_deg);
       break;
   }
-  ++m_warning_count;
-}
-
-bool SensorConsistency::takeWarning(std::uint64_t& next, SensorWarning& out) const {
-  if (next >= m_warning_count) return false;
-  if (m_warning_count - next > m_warnings.size()) next = m_warning_count - m_warnings.size();
-  out = m_warnings[next % m_warnings.size()];
-  ++next;
-  return true;
 }
 
 }  // namespace cdhm::control

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "core/model/arm_model.h"
+#include "core/model/event_ring.h"
 #include "core/model/kinematics.h"
 
 namespace cdhm::control {
@@ -110,8 +111,8 @@ class SensorConsistency {
 
   /// The warning numbered `next` (from 0), if there is one; advances `next`. Skips ahead past
   /// warnings overwritten in the 64-entry ring.
-  bool takeWarning(std::uint64_t& next, SensorWarning& out) const;
-  std::uint64_t warningCount() const { return m_warning_count; }
+  bool takeWarning(std::uint64_t& next, SensorWarning& out) const { return m_warnings.take(next, out); }
+  std::uint64_t warningCount() const { return m_warnings.count(); }
 
  private:
   void judge(double t_s);
@@ -157,8 +158,7 @@ class SensorConsistency {
   std::vector<double> m_over_since, m_under_since, m_anchor_implied;
   std::vector<int> m_anchor_count;
   std::vector<bool> m_anchor_valid;
-  std::array<SensorWarning, 64> m_warnings{};
-  std::uint64_t m_warning_count = 0;
+  model::EventRing<SensorWarning, 64> m_warnings;
 };
 
 }  // namespace cdhm::control

@@ -157,6 +157,26 @@ void readEnvironment(const io::JsonReader& root, Experiment& e) {
 }
 
 // The whole file (`json`, read from `path`).
+// The experiment's `sim` over the arm file's: its parameters, and design/observer.md's hidden
+// obstacles (named apart from the environment's solids: one world for the physics) and faults.
+void readSim(const io::JsonReader& root, const std::string& path, const model::ArmModel& arm, Experiment& e) {
+  if (!root.has("sim")) return;
+  const io::JsonReader s = root.object("sim");
+  io::readSimParams(s, e.sim, false);
+  if (s.has("hidden_obstacles")) {
+    auto hidden = std::make_shared<env::Environment>();
+    hidden->name = "hidden obstacles";
+    hidden->source = path;
+    hidden->solids = env::readSolids(s, "hidden_obstacles", path);
+    for (const env::Solid& h : hidden->solids)
+      if (e.environment && e.environment->find(h.name) >= 0)
+        s.fail("hidden_obstacles", "\"" + h.name + "\" also names a solid of the environment " + e.environment->source);
+    if (!hidden->solids.empty()) e.hidden_obstacles = hidden;
+  }
+  if (s.has("faults")) e.sim.faults = io::readCableFaults(s, "faults", arm.cables(), e.duration_s);
+  s.finish();
+}
+
 Experiment loadExperimentJson(const std::string& path, const QJsonObject& json, const model::ArmModel& arm) {
   const io::JsonReader root(path, json);
   Experiment e;
@@ -174,25 +194,7 @@ Experiment loadExperimentJson(const std::string& path, const QJsonObject& json, 
     io::readControllerParams(c, e.controller, false);
     c.finish();
   }
-  if (root.has("sim")) {
-    const io::JsonReader s = root.object("sim");
-    io::readSimParams(s, e.sim, false);
-    if (s.has("hidden_obstacles")) {
-      auto hidden = std::make_shared<env::Environment>();
-      hidden->name = "hidden obstacles";
-      hidden->source = path;
-      hidden->solids = env::readSolids(s, "hidden_obstacles", path);
-      if (!hidden->solids.empty()) {
-        // One world for the physics: the hidden names must not clash with the environment's.
-        for (const env::Solid& h : hidden->solids)
-          if (e.environment && e.environment->find(h.name) >= 0)
-            s.fail("hidden_obstacles", "\"" + h.name + "\" also names a solid of the environment " + e.environment->source);
-        e.hidden_obstacles = hidden;
-      }
-    }
-    if (s.has("faults")) e.sim.faults = io::readCableFaults(s, "faults", arm.cables(), e.duration_s);
-    s.finish();
-  }
+  readSim(root, path, arm, e);
   e.observer = arm.observer;
   if (root.has("observer")) io::readObserverParams(root.object("observer"), e.observer);
   // The overrides must still make a valid arm.

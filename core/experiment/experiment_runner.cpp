@@ -342,6 +342,22 @@ void makeClearanceRun(const Experiment& e, const model::ArmModel& arm, const std
   if (exec) clear->checkPath(*exec);
 }
 
+// A stop while Running is a result where the run has an environment (a fault when a link is pinned
+// against a solid, say: summary.json says when and why) or the observer made it (it decided a
+// contact or a cable): the arm stays held and the run goes on to its end. Any other ends the run.
+void noteStop(const runtime::ControlCycle& cycle, double t, std::optional<ClearanceRun>& clear, bool observer_stop) {
+  if (cycle.state() == runtime::State::kRunning) return;
+  if (clear) clear->noteStop(t, runtime::stateName(cycle.state()), cycle.lastFault().text.data());
+  else if (!observer_stop)
+    throw std::runtime_error(std::string("the run stopped in state ") + runtime::stateName(cycle.state()) + ": " +
+                             cycle.lastFault().text.data());
+}
+
+// One telemetry.csv line: the recording's columns, the clearance's, the observer's.
+std::string csvLine(const record::TelemetryRow& row, bool truth, const std::optional<ClearanceRun>& clear, const ObserverRun& observed) {
+  return record::telemetryLine(row, truth) + (clear ? "," + clear->csvCells() : "") + "," + observed.csvCells() + "\n";
+}
+
 }  // namespace
 
 ExperimentResult runExperimentOn(const Experiment& e, const model::ArmModel& arm, hw::Arm& hw,
@@ -353,12 +369,7 @@ ExperimentResult runExperimentOn(const Experiment& e, const model::ArmModel& arm
   makeClearanceRun(e, arm, exec, clear);
   runtime::ControlCycle cycle(arm, hw);
   if (clear) cycle.setFixture(clear->fixture());
-  cycle.setEnvironment(e.environment);
-  cycle.setObserverParams(e.observer);
-  std::vector<std::string> solid_names;  // the simulated arm's solids, in its truth's order
-  if (const auto world = e.physicsEnvironment())
-    for (const env::Solid& s : world->solids) solid_names.push_back(s.name);
-  ObserverRun observed(arm, hw.truth() != nullptr, std::move(solid_names));
+  ObserverRun observed(e, arm, hw, cycle);
   const double dt = 1.0 / e.controller.rate_hz;
 
   // Connect, then pretension (or latch at once), on the same clock. An arm that does not connect
@@ -409,16 +420,7 @@ ExperimentResult runExperimentOn(const Experiment& e, const model::ArmModel& arm
     if (steer) steer->step(t, dt, cycle, desired);
     clamped += cycle.setDesired(desired);
     cycle.step((k0 + c) * dt, dt);
-    observed.add(t, cycle.observer(), cycle.reading(), hw.truth(), cycle.observerCostUs(), k0 * dt);
-    // What the observer decided is a result too: the arm holds, the run goes on to its end.
-    const bool observer_stop = cycle.observerStops() > 0;
-    if (observer_stop) observed.noteHold(t);
-    // In an environment a stop (a fault when a link is pinned against a solid, say) is a result:
-    // the arm stays held, the run goes on to its end and summary.json says when and why.
-    if (cycle.state() != runtime::State::kRunning && clear) clear->noteStop(t, runtime::stateName(cycle.state()), cycle.lastFault().text.data());
-    if (cycle.state() != runtime::State::kRunning && !clear && !observer_stop)
-      throw std::runtime_error(std::string("the run stopped in state ") + runtime::stateName(cycle.state()) + ": " +
-                               cycle.lastFault().text.data());
+    noteStop(cycle, t, clear, observed.add(t, cycle, hw.truth()));
     const hw::ArmReading& rd = cycle.reading();
     model::forwardKinematics(arm, rd.angles_rad, rd.feed_m, pose);
     runtime::captureCycle(*record, t, cycle, pose, static_cast<std::uint64_t>(k0 + c));
@@ -429,9 +431,7 @@ ExperimentResult runExperimentOn(const Experiment& e, const model::ArmModel& arm
     if (exec && exec->phase() != planning::PathPhase::kIdle)
       path_figures.add(*exec, rd.angles_rad, hw.truth() ? &hw.truth()->angles_rad : nullptr, rd.feed_m, t);
     if (steer) steer->add(rd.angles_rad, hw.truth() ? &hw.truth()->angles_rad : nullptr, rd.feed_m);
-    if (csv)
-      csv->write((record::telemetryLine(row, cycle.capabilities().ground_truth) + (clear ? "," + clear->csvCells() : "") + "," +
-                  observed.csvCells() + "\n").c_str());
+    if (csv) csv->write(csvLine(row, cycle.capabilities().ground_truth, clear, observed).c_str());
     result.rows.push_back(std::move(row));
     if (setup.after_cycle) setup.after_cycle();
     c = pacer.next(k0 + c) - k0;  // after an overrun: the first slot that has not begun
@@ -444,12 +444,7 @@ ExperimentResult runExperimentOn(const Experiment& e, const model::ArmModel& arm
   if (exec) out["path"] = path_figures.toJson(*exec, *e.path);
   if (steer) out["steer"] = steer->toJson();
   if (clear) out["clearance"] = clear->toJson();
-  out["observer"] = observed.observerJson();
-  if (hw.truth()) {
-    QJsonObject truth = out["truth"].toObject();
-    truth["contacts"] = observed.truthContacts();
-    out["truth"] = truth;
-  }
+  observed.addTo(out);
   if (setup.annotate) setup.annotate(out);
   result.summary = out;
   mcap.close(out, rows);

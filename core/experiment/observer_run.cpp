@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/env/environment.h"
+
 namespace cdhm::experiment {
 namespace {
 constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
@@ -20,9 +22,21 @@ void cell(std::string& out, double v, const char* format = "%.4g") {
 }
 }  // namespace
 
-ObserverRun::ObserverRun(const model::ArmModel& arm, bool has_truth, std::vector<std::string> solid_names)
-    : m_arm(arm), m_truth(has_truth), m_solid_names(std::move(solid_names)), m_link_truth(static_cast<std::size_t>(arm.joints() + 1)) {
+ObserverRun::ObserverRun(const Experiment& e, const model::ArmModel& arm, const hw::Arm& hw, runtime::ControlCycle& cycle)
+    : m_arm(arm), m_truth(hw.truth() != nullptr), m_link_truth(static_cast<std::size_t>(arm.joints() + 1)) {
+  if (const auto world = e.physicsEnvironment())
+    for (const env::Solid& s : world->solids) m_solid_names.push_back(s.name);
   m_pose.resize(arm.joints());
+  cycle.setEnvironment(e.environment);
+  cycle.setObserverParams(e.observer);
+}
+
+void ObserverRun::addTo(QJsonObject& summary) const {
+  summary["observer"] = observerJson();
+  if (!m_truth) return;
+  QJsonObject truth = summary["truth"].toObject();
+  truth["contacts"] = truthContacts();
+  summary["truth"] = truth;
 }
 
 std::string ObserverRun::csvHeader() const {
@@ -74,8 +88,12 @@ std::string ObserverRun::csvCells() const {
   return out.empty() ? out : out.substr(1);
 }
 
-void ObserverRun::add(double t, const observer::Observer& obs, const hw::ArmReading& reading, const hw::ArmTruth* truth,
-                      double cost_us, double /*exp_clock_offset_s*/) {
+bool ObserverRun::add(double t, const runtime::ControlCycle& cycle, const hw::ArmTruth* truth) {
+  const observer::Observer& obs = cycle.observer();
+  const hw::ArmReading& reading = cycle.reading();
+  const double cost_us = cycle.observerCostUs();
+  const bool stopped = cycle.observerStops() > 0;
+  if (stopped && m_held_at < 0) m_held_at = t;
   m_est = &obs.estimate();
   m_last_truth = truth;
   observer::ObserverEvent ev;
@@ -90,7 +108,7 @@ void ObserverRun::add(double t, const observer::Observer& obs, const hw::ArmRead
   }
   m_true_link = 0;
   m_true_force = 0;
-  if (!truth) return;
+  if (!truth) return stopped;
   // The truth's contacts: the link with the largest force this cycle, and per link its history.
   for (int l = 0; l < truth->link_contact_force_N.size(); ++l) {
     const double f = truth->link_contact_force_N[l];
@@ -106,7 +124,7 @@ void ObserverRun::add(double t, const observer::Observer& obs, const hw::ArmRead
       lt.solid = truth->link_contact_solid[static_cast<std::size_t>(l)];
     }
   }
-  if (!m_est->valid) return;
+  if (!m_est->valid) return stopped;
   const double tip = (m_est->tip_m - truth->tip_m).squaredNorm();
   model::forwardKinematics(m_arm, reading.angles_rad, reading.feed_m, m_pose);
   m_tip_sq += tip;
@@ -119,6 +137,7 @@ void ObserverRun::add(double t, const observer::Observer& obs, const hw::ArmRead
     m_tension_max = std::max(m_tension_max, std::abs(d));
     ++m_tension_samples;
   }
+  return stopped;
 }
 
 QJsonObject ObserverRun::observerJson() const {

@@ -8,10 +8,12 @@
 #include <string>
 #include <vector>
 
+#include "core/experiment/experiment.h"
 #include "core/hw/arm.h"
 #include "core/model/arm_model.h"
 #include "core/model/kinematics.h"
 #include "core/observer/observer.h"
+#include "core/runtime/control_cycle.h"
 
 namespace cdhm::env {
 struct Environment;
@@ -21,9 +23,10 @@ namespace cdhm::experiment {
 
 class ObserverRun {
  public:
-  /// `solid_names`: the simulated arm's solids in its truth's order (the environment's, then the
-  /// hidden obstacles), for the truth's contacts.
-  ObserverRun(const model::ArmModel& arm, bool has_truth, std::vector<std::string> solid_names);
+  /// For `e` on `hw`: the truth's contacts name the simulated arm's solids in its order (the
+  /// environment's, then the hidden obstacles). Gives `cycle` the experiment's observer settings
+  /// and known solids.
+  ObserverRun(const Experiment& e, const model::ArmModel& arm, const hw::Arm& hw, runtime::ControlCycle& cycle);
 
   /// telemetry.csv's observer columns (design/observer.md), after the recording's own.
   std::string csvHeader() const;
@@ -31,17 +34,11 @@ class ObserverRun {
   std::string csvCells() const;
 
   /// After each cycle of the experiment (t: its clock): the estimate, the events decided, the
-  /// truth. `cost_us` the observer's update's wall time. `estimating`: the observer is latched.
-  void add(double t, const observer::Observer& obs, const hw::ArmReading& reading, const hw::ArmTruth* truth,
-           double cost_us, double exp_clock_offset_s);
-  /// The cycle the arm was held for an observer event (the experiment's clock), or −1.
-  void noteHold(double t) {
-    if (m_held_at < 0) m_held_at = t;
-  }
+  /// truth, the observer's cost. Whether the observer has stopped the arm (a result: the run goes on).
+  bool add(double t, const runtime::ControlCycle& cycle, const hw::ArmTruth* truth);
 
-  QJsonObject observerJson() const;
-  /// The truth's contacts per link (empty without truth).
-  QJsonArray truthContacts() const;
+  /// summary.json's `observer`, and `truth.contacts` where the arm has truth.
+  void addTo(QJsonObject& summary) const;
 
  private:
   const model::ArmModel& m_arm;
@@ -49,7 +46,7 @@ class ObserverRun {
   std::vector<std::string> m_solid_names;
   std::uint64_t m_seen = 0;
   std::vector<observer::ObserverEvent> m_events;
-  double m_held_at = -1;
+  double m_held_at = -1;  // the experiment's time the observer stopped the arm, or −1
   // The estimate against the truth (sums of squares).
   double m_tip_sq = 0, m_sensor_tip_sq = 0, m_angle_sq = 0, m_tension_sq = 0, m_tension_max = 0;
   long m_samples = 0, m_tension_samples = 0;
@@ -63,6 +60,8 @@ class ObserverRun {
   };
   std::vector<LinkTruth> m_link_truth;
   // This cycle, for csvCells.
+  QJsonObject observerJson() const;
+  QJsonArray truthContacts() const;
   const observer::ObserverEstimate* m_est = nullptr;
   const hw::ArmTruth* m_last_truth = nullptr;
   int m_true_link = 0;

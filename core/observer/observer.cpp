@@ -20,8 +20,6 @@ constexpr int kClearCycles = 20;
 // Cycles after a cable event in which nothing else is decided: the momentum observer's residual
 // of the lost tension decays over ~3 of its time constants once the model carries it.
 constexpr int kSettleCycles = 12;
-// Least lost tension that names a cable (N): below it the friction bound absorbs it anyway.
-constexpr double kMinCableLossN = 8.0;
 }  // namespace
 
 const char* eventKindName(ObserverEvent::Kind kind) {
@@ -101,12 +99,24 @@ void Observer::setEnvironment(std::shared_ptr<const env::Environment> environmen
 
 void Observer::latch(const Eigen::Ref<const Eigen::VectorXd>& angles_rad, const Eigen::Ref<const Eigen::VectorXd>& motor_m,
                      const Eigen::Ref<const Eigen::VectorXd>& tension_N) {
+  m_tension0 = tension_N.cwiseMax(0.0);
+  m_balance_latch = false;
+  latchAt(angles_rad, motor_m);
+}
+
+void Observer::latch(const Eigen::Ref<const Eigen::VectorXd>& angles_rad, const Eigen::Ref<const Eigen::VectorXd>& motor_m,
+                     double tension_N) {
+  m_tension0.setConstant(std::max(0.0, tension_N));
+  m_balance_latch = true;  // the first update makes them balance the arm as it rests
+  latchAt(angles_rad, motor_m);
+}
+
+void Observer::latchAt(const Eigen::Ref<const Eigen::VectorXd>& angles_rad, const Eigen::Ref<const Eigen::VectorXd>& motor_m) {
   // The sensors' mean where it has settled (update() before the latch), else this reading.
-  const bool averaged = m_avg_samples * 0.01 >= 2 * m_tuning.fusion_time_constant_s && (m_avg - angles_rad).cwiseAbs().maxCoeff() < 0.005;
+  const bool averaged = m_avg_time_s >= 2 * m_tuning.fusion_time_constant_s && (m_avg - angles_rad).cwiseAbs().maxCoeff() < 0.005;
   if (averaged) m_theta0 = m_avg;
   else m_theta0 = angles_rad;
   m_motor0 = motor_m;
-  m_tension0 = tension_N.cwiseMax(0.0);
   model::cablePathLengths(m_arm, m_theta0, m_path0);
   m_slip_N.setZero();
   std::fill(m_broken.begin(), m_broken.end(), false);
@@ -114,10 +124,10 @@ void Observer::latch(const Eigen::Ref<const Eigen::VectorXd>& angles_rad, const 
   m_est.angles_rad = m_theta0;
   m_motor_prev = motor_m;
   m_latched = true;
-  m_avg_samples = 0;
+  m_avg_time_s = -1;
   m_first = true;
   m_candidate_kind = m_candidate_index = -1;
-  m_candidate_cycles = 0;
+  m_candidate_cycles = m_quiet_cycles = m_settle_cycles = 0;
   m_accepted_link = m_reported_link = 0;
   m_accepted_force = m_reported_force = 0;
   m_est.contact_link = 0;
@@ -125,10 +135,17 @@ void Observer::latch(const Eigen::Ref<const Eigen::VectorXd>& angles_rad, const 
   m_est.valid = false;
 }
 
-void Observer::latch(const Eigen::Ref<const Eigen::VectorXd>& angles_rad, const Eigen::Ref<const Eigen::VectorXd>& motor_m,
-                     double tension_N) {
-  m_slip_N.setConstant(tension_N);  // as scratch: latch() sets it to zero again
-  latch(angles_rad, motor_m, m_slip_N);
+void Observer::balanceLatchTensions() {
+  // Tensions assumed, not measured: the least change ΔT (in the cables' stiffness metric, the
+  // stretch an elastic arm would take) that makes them hold the resting arm against gravity,
+  // Jᵀ·(T + ΔT) = Q_g: ΔT = K·J·(JᵀKJ)⁻¹·(Q_g − Jᵀ·T). What stays unexplained later is then the
+  // change since the latch, not the guess. Kinematics at θ_0 are this cycle's (the first).
+  m_dtheta.noalias() = m_jac.transpose() * m_tension0;
+  m_dtheta = m_gravity - m_dtheta;
+  m_ldlt.solveInPlace(m_dtheta);
+  m_tension0.noalias() += m_kj * m_dtheta;
+  m_tension0 = m_tension0.cwiseMax(0.0);
+  m_balance_latch = false;
 }
 
 void Observer::acceptPresentContact() {
@@ -285,13 +302,7 @@ bool Observer::expectedAt(int link) {
          m_clear_result->part_distance_m[static_cast<std::size_t>(link)] <= m_tuning.expected_distance_m;
 }
 
-void Observer::raise(const ObserverEvent& e) {
-  m_events[m_event_count % m_events.size()] = e;
-  ++m_event_count;
-}
-
-void Observer::isolate(double t_s) {
-  const int n = m_arm.angles(), N = m_arm.joints(), C = m_arm.cables();
+double Observer::whiten() {
   // The residual's noise is that of the fused angles through the cables' joint stiffness (an
   // angle error δ makes the tensions err by K·J·δ and the residual by JᵀKJ·δ: strongly correlated
   // across the axes), plus the dry friction the model bounds but cannot know (uniform within
@@ -300,34 +311,21 @@ void Observer::isolate(double t_s) {
   const double s2 = m_tuning.angle_noise_rad * m_tuning.angle_noise_rad;
   m_sigma.noalias() = m_normal * m_normal;
   m_sigma *= s2;
-  for (int k = 0; k < n; ++k)
+  for (int k = 0; k < m_arm.angles(); ++k)
     m_sigma(k, k) += m_est.friction_Nm[k] * m_est.friction_Nm[k] / 3.0 + m_tuning.noise_floor_Nm * m_tuning.noise_floor_Nm;
   m_llt.compute(m_sigma);
   m_e = m_r;
   m_llt.matrixL().solveInPlace(m_e);
-  const double total = m_e.squaredNorm();
-  m_est.chi2 = total;
-  if (total < n + m_tuning.detect_chi2) {
-    if (m_candidate_cycles > -kClearCycles) m_candidate_cycles = std::min(0, m_candidate_cycles) - 1;
-    if (m_candidate_cycles <= -kClearCycles) {
-      m_reported_link = 0;
-      m_reported_force = 0;
-      m_accepted_link = 0;
-      m_accepted_force = 0;
-    }
-    m_est.contact_link = 0;
-    m_est.contact_force_N = 0;
-    m_candidate_kind = -1;
-    return;
-  }
+  return m_e.squaredNorm();
+}
+
+Observer::Hypothesis Observer::bestHypothesis(double total) {
   const Eigen::VectorXd& e = m_e;
-  double best_cost = total;
-  int best_kind = -1, best_index = -1;
-  Eigen::Vector3d best_force = Eigen::Vector3d::Zero();
-  double best_scalar = 0;
-  // Hypothesis 0: one force on link l at its tube's middle, normal to the tube (a contact on its
-  // side: 2 unknowns), whitened: L⁻¹·J_cᵀ·B.
-  for (int l = 1; l <= N; ++l) {
+  Hypothesis best;
+  best.cost = total;
+  // A force on link l at its tube's middle, normal to the tube (a contact on its side: 2
+  // unknowns), whitened: L⁻¹·J_cᵀ·B.
+  for (int l = 1; l <= m_arm.joints(); ++l) {
     contactJacobian(l, m_com.col(l - 1), m_cj);
     const Eigen::Vector3d b1 = m_pose.link_rotation[l].col(1), b2 = m_pose.link_rotation[l].col(2);
     m_cj2.col(0).noalias() = m_cj * b1;
@@ -337,104 +335,125 @@ void Observer::isolate(double t_s) {
     const Eigen::Vector2d rhs = m_cj2.transpose() * e;
     const Eigen::Vector2d f = A.ldlt().solve(rhs);
     const double cost = total - f.dot(rhs) + 2 * kParameterCost;
-    if (cost < best_cost) {
-      best_cost = cost;
-      best_kind = 0;
-      best_index = l;
-      best_force = f[0] * b1 + f[1] * b2;
-    }
+    if (cost < best.cost) best = {Hypothesis::kContact, l, cost, f[0] * b1 + f[1] * b2, 0.0};
   }
   // One unknown along a whitened column: its least-squares size and what it leaves.
-  auto along = [&](const auto& column, int kind, int index, bool positive_only) {
+  auto along = [&](const auto& column, Hypothesis::Kind kind, int index, bool positive_only) {
     const double aa = column.squaredNorm();
     if (aa <= 0) return;
     const double x = column.dot(e) / aa;
     if (positive_only && x <= 0) return;
     const double cost = total - x * x * aa + kParameterCost;
-    if (cost < best_cost) {
-      best_cost = cost;
-      best_kind = kind;
-      best_index = index;
-      best_scalar = x;
-    }
+    if (cost < best.cost) best = {kind, index, cost, Eigen::Vector3d::Zero(), x};
   };
-  // Hypothesis 1: cable j carries ΔT > 0 less than its estimate: residual = J_jᵀ·ΔT.
+  // Cable j carries ΔT > 0 less than its estimate: residual = J_jᵀ·ΔT.
   m_wj = m_jac.transpose();
   m_llt.matrixL().solveInPlace(m_wj);
-  for (int j = 0; j < C; ++j)
-    if (!m_broken[static_cast<std::size_t>(j)]) along(m_wj.col(j), 1, j, true);
-  // Hypothesis 2: sensor k reads off by δ: the residual is JᵀKJ·δ along its column.
+  for (int j = 0; j < m_arm.cables(); ++j)
+    if (!m_broken[static_cast<std::size_t>(j)]) along(m_wj.col(j), Hypothesis::kCable, j, true);
+  // Sensor k reads off by δ: the residual is JᵀKJ·δ along its column.
   m_ws = m_normal;
   m_llt.matrixL().solveInPlace(m_ws);
-  for (int k = 0; k < n; ++k) along(m_ws.col(k), 2, k, false);
-  // The best hypothesis must explain the residual: what is left of it no more than noise.
-  const bool explained = best_kind >= 0 && best_cost < n + m_tuning.detect_chi2 && total - best_cost >= m_tuning.detect_chi2;
-  const double force = best_force.norm();
-  bool decidable = explained;
-  if (best_kind == 0) decidable &= force >= m_params.contact_threshold_N;
-  if (best_kind == 1) decidable &= best_scalar >= kMinCableLossN;
-  m_est.contact_link = best_kind == 0 && decidable ? best_index : 0;
-  m_est.contact_force_N = best_kind == 0 && decidable ? force : 0.0;
-  m_est.contact_direction = best_kind == 0 && decidable && force > 0 ? Eigen::Vector3d(best_force / force) : Eigen::Vector3d::Zero();
+  for (int k = 0; k < m_arm.angles(); ++k) along(m_ws.col(k), Hypothesis::kSensor, k, false);
+  return best;
+}
+
+void Observer::isolate(double t_s) {
+  const int n = m_arm.angles();
+  const double total = whiten();
+  m_est.chi2 = total;
+  m_est.contact_link = 0;
+  m_est.contact_force_N = 0;
+  m_est.contact_direction.setZero();
+  if (total < n + m_tuning.detect_chi2) {
+    // Nothing to explain; a contact quiet this long is over (a new one is decided anew).
+    m_candidate_kind = -1;
+    m_candidate_cycles = 0;
+    if (++m_quiet_cycles >= kClearCycles) {
+      m_reported_link = m_accepted_link = 0;
+      m_reported_force = m_accepted_force = 0;
+    }
+    return;
+  }
+  m_quiet_cycles = 0;
+  const Hypothesis h = bestHypothesis(total);
+  // It must explain the residual (what it leaves no more than noise), and be large enough: a
+  // contact's force the threshold, a cable's loss what a 1 mm slip of that cable loses or, for a
+  // break, break_fraction of its tension.
+  bool decidable = h.kind != Hypothesis::kNone && h.cost < n + m_tuning.detect_chi2 && total - h.cost >= m_tuning.detect_chi2;
+  const double force = h.force.norm();
+  if (h.kind == Hypothesis::kContact) decidable &= force >= m_params.contact_threshold_N;
+  if (h.kind == Hypothesis::kCable)
+    decidable &= h.scalar >= std::min(m_tuning.min_slip_m * m_arm.cable_stiffness_N_m[h.index],
+                                      m_tuning.break_fraction * m_est.tension_N[h.index]);
   if (!decidable) {
     m_candidate_kind = -1;
     m_candidate_cycles = 0;
     return;
   }
+  if (h.kind == Hypothesis::kContact) {
+    m_est.contact_link = h.index;
+    m_est.contact_force_N = force;
+    if (force > 0) m_est.contact_direction = h.force / force;
+  }
   // The same hypothesis (a contact's link within ±1) for persist_cycles in a row.
-  const bool same = m_candidate_kind == best_kind &&
-                    (best_kind == 0 ? std::abs(m_candidate_index - best_index) <= 1 : m_candidate_index == best_index);
-  m_candidate_cycles = same ? std::max(1, m_candidate_cycles + 1) : 1;
-  m_candidate_kind = best_kind;
-  m_candidate_index = best_index;
-  if (m_candidate_cycles < m_tuning.persist_cycles) return;
+  const bool same = m_candidate_kind == h.kind &&
+                    (h.kind == Hypothesis::kContact ? std::abs(m_candidate_index - h.index) <= 1 : m_candidate_index == h.index);
+  m_candidate_cycles = same ? m_candidate_cycles + 1 : 1;
+  m_candidate_kind = h.kind;
+  m_candidate_index = h.index;
+  if (m_candidate_cycles >= (h.kind == Hypothesis::kSensor ? m_tuning.sensor_persist_cycles : m_tuning.persist_cycles))
+    decide(t_s, h);
+}
 
+void Observer::decide(double t_s, const Hypothesis& h) {
   ObserverEvent ev;
   ev.t_s = t_s;
-  if (best_kind == 0) {
+  if (h.kind == Hypothesis::kContact) {
     // A new contact: another link than the one reported (or accepted), or threshold more force.
+    const double force = m_est.contact_force_N;
     const int ref_link = m_reported_link ? m_reported_link : m_accepted_link;
     const double ref_force = m_reported_link ? m_reported_force : m_accepted_force;
-    if (ref_link && std::abs(ref_link - best_index) <= 1 && force < ref_force + m_params.contact_threshold_N) return;
+    if (ref_link && std::abs(ref_link - h.index) <= 1 && force < ref_force + m_params.contact_threshold_N) return;
     ev.kind = ObserverEvent::Kind::kContact;
-    ev.link = best_index;
+    ev.link = h.index;
     ev.force_N = force;
     ev.direction = m_est.contact_direction;
-    ev.expected = expectedAt(best_index);
+    ev.expected = expectedAt(h.index);
     ev.holds = !ev.expected && m_params.on_contact == model::ObserverParams::OnContact::kHold;
     std::snprintf(ev.text.data(), ev.text.size(), "%s contact on link %d: %.1f N (observer)",
-                  ev.expected ? "expected" : "unexpected", best_index, force);
-    m_reported_link = best_index;
+                  ev.expected ? "expected" : "unexpected", h.index, force);
+    m_reported_link = h.index;
     m_reported_force = force;
-  } else if (best_kind == 1) {
-    const int j = best_index;
-    const double T = m_est.tension_N[j];
+  } else if (h.kind == Hypothesis::kCable) {
+    const int j = h.index;
     ev.cable = j;
-    ev.force_N = best_scalar;
+    ev.force_N = h.scalar;
     ev.holds = true;
-    if (best_scalar >= m_tuning.break_fraction * T) {
+    if (h.scalar >= m_tuning.break_fraction * m_est.tension_N[j]) {
       ev.kind = ObserverEvent::Kind::kCableBreak;
       m_broken[static_cast<std::size_t>(j)] = true;
-      std::snprintf(ev.text.data(), ev.text.size(), "cable %d broke: %.0f N of tension lost (observer)", j + 1, best_scalar);
+      std::snprintf(ev.text.data(), ev.text.size(), "cable %d broke: %.0f N of tension lost (observer)", j + 1, h.scalar);
     } else {
       ev.kind = ObserverEvent::Kind::kCableSlip;
-      m_slip_N[j] += best_scalar;
-      ev.slip_mm = 1e3 * best_scalar / m_arm.cable_stiffness_N_m[j];
+      m_slip_N[j] += h.scalar;
+      ev.slip_mm = 1e3 * h.scalar / m_arm.cable_stiffness_N_m[j];
       std::snprintf(ev.text.data(), ev.text.size(), "cable %d slipped %.1f mm: %.0f N of tension lost (observer)", j + 1,
-                    ev.slip_mm, best_scalar);
+                    ev.slip_mm, h.scalar);
     }
-    m_candidate_cycles = -kSettleCycles - kClearCycles;  // settle before deciding again
+    m_settle_cycles = kSettleCycles;  // settle before deciding again
+    m_candidate_cycles = 0;
   } else {
-    // A sensor the tensions disagree with: reported once per sensor until it clears; the
-    // consistency monitor judges sensors (a stuck one holds the arm there).
-    if (m_candidate_cycles != m_tuning.persist_cycles) return;
+    // A sensor the tensions disagree with: reported once each time the hypothesis has held
+    // sensor_persist_cycles; the consistency monitor judges sensors (a stuck one holds the arm there).
+    if (m_candidate_cycles != m_tuning.sensor_persist_cycles) return;
     ev.kind = ObserverEvent::Kind::kSensor;
-    ev.sensor = best_index;
+    ev.sensor = h.index;
     ev.holds = false;
     std::snprintf(ev.text.data(), ev.text.size(), "joint %d %s sensor disagrees with the cables by %.2f deg (observer)",
-                  best_index / 2 + 1, best_index % 2 ? "beta" : "alpha", best_scalar * 180.0 / 3.14159265358979323846);
+                  h.index / 2 + 1, h.index % 2 ? "beta" : "alpha", h.scalar * 180.0 / 3.14159265358979323846);
   }
-  raise(ev);
+  m_events.push(ev);
 }
 
 void Observer::update(double t_s, double dt_s, const Eigen::Ref<const Eigen::VectorXd>& sensor_angles_rad,
@@ -444,21 +463,21 @@ void Observer::update(double t_s, double dt_s, const Eigen::Ref<const Eigen::Vec
     // Before the latch (the pretension's rest): the sensors' mean over the fusion's time
     // constant, the latch's angles (one sample errs by the sensors' noise, and through the cables'
     // stiffness every tension after it).
-    const double g = m_avg_samples == 0 ? 1.0 : std::min(1.0, dt_s / m_tuning.fusion_time_constant_s);
+    const double g = m_avg_time_s < 0 ? 1.0 : std::min(1.0, dt_s / m_tuning.fusion_time_constant_s);
     m_avg += g * (sensor_angles_rad - m_avg);
-    ++m_avg_samples;
+    m_avg_time_s = std::max(0.0, m_avg_time_s) + dt_s;
     return;
   }
   if (m_first) {
     m_motor_prev = motor_m;
     kinematics(feed_m);  // J and JᵀKJ for the first fusion
+    if (m_balance_latch) balanceLatchTensions();
   }
   fuse(dt_s, sensor_angles_rad, motor_m);
   kinematics(feed_m);
   tensions();
   residual(dt_s);
-  const bool settling = m_candidate_cycles < -kClearCycles;
-  if (settling) ++m_candidate_cycles;
+  if (m_settle_cycles > 0) --m_settle_cycles;
   else if (!m_first) isolate(t_s);
   m_first = false;
   m_est.valid = true;
@@ -477,16 +496,8 @@ void Observer::update(double t_s, double dt_s, const Eigen::Ref<const Eigen::Vec
     ev.holds = true;
     std::snprintf(ev.text.data(), ev.text.size(), "cable %d at %.0f N %s, beyond its %.0f N (observer)", j + 1, worst,
                   meas >= est ? "measured" : "estimated", m_arm.cable.max_tension_N);
-    raise(ev);
+    m_events.push(ev);
   }
-}
-
-bool Observer::takeEvent(std::uint64_t& next, ObserverEvent& out) const {
-  if (next >= m_event_count) return false;
-  if (m_event_count - next > m_events.size()) next = m_event_count - m_events.size();
-  out = m_events[next % m_events.size()];
-  ++next;
-  return true;
 }
 
 }  // namespace cdhm::observer

@@ -16,8 +16,8 @@
 //    tension (break or slip: 1 unknown along that cable's path Jacobian), or by one sensor's offset
 //    (1 unknown along that axis's column of the cables' joint stiffness JᵀKJ). The hypothesis that
 //    explains it best names the event; a sensor is left to the consistency monitor.
-// Namespace-level Eigen + std (and core/env for the known solids); real-time safe once
-// constructed: update() allocates nothing.
+// Eigen + std, and core/env for the known solids; real-time safe once constructed: update()
+// allocates nothing (observer_test), but for the clearance query of a contact once decided.
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "core/model/arm_model.h"
+#include "core/model/event_ring.h"
 #include "core/model/kinematics.h"
 
 namespace cdhm::env {
@@ -47,8 +48,10 @@ struct ObserverTuning {
   double angle_noise_rad = 1.0e-4;       ///< the fused angles' noise (the residual's through JᵀKJ)
   double detect_chi2 = 30.0;             ///< whitened residual beyond the axes' count by this: something to explain
   int persist_cycles = 2;                ///< a hypothesis must hold this many cycles in a row
+  int sensor_persist_cycles = 30;        ///< a sensor's, only reported, this many (the motions' own transients are shorter)
   double expected_distance_m = 0.002;    ///< a known solid within this of the link: an expected contact
   double break_fraction = 0.6;           ///< a cable's lost tension beyond this share of its estimate: a break
+  double min_slip_m = 0.001;             ///< a cable is named for no less loss than this slip's (half the issue's 2 mm)
   bool dynamics = true;                  ///< the links' inertia in the residual (the momentum observer)
 };
 
@@ -103,7 +106,9 @@ class Observer {
   /// fault and contact. @note real-time safe.
   void latch(const Eigen::Ref<const Eigen::VectorXd>& angles_rad, const Eigen::Ref<const Eigen::VectorXd>& motor_m,
              const Eigen::Ref<const Eigen::VectorXd>& tension_N);
-  /// The same with every cable at `tension_N` (an arm that measures none: the pretension's target).
+  /// The same for an arm that measures no tension: every cable at `tension_N` (the pretension's
+  /// target), changed by the first update as little as makes them hold the resting arm against
+  /// gravity (the guess would otherwise stand in the residual as an external torque).
   void latch(const Eigen::Ref<const Eigen::VectorXd>& angles_rad, const Eigen::Ref<const Eigen::VectorXd>& motor_m,
              double tension_N);
   bool latched() const { return m_latched; }
@@ -118,26 +123,42 @@ class Observer {
 
   const ObserverEstimate& estimate() const { return m_est; }
   /// The event numbered `next` (from 0), if there is one; advances `next` (64-entry ring).
-  bool takeEvent(std::uint64_t& next, ObserverEvent& out) const;
-  std::uint64_t eventCount() const { return m_event_count; }
+  bool takeEvent(std::uint64_t& next, ObserverEvent& out) const { return m_events.take(next, out); }
+  std::uint64_t eventCount() const { return m_events.count(); }
   /// Whether cable `cable` is known broken (its tension estimate is 0 from then on).
   bool cableBroken(int cable) const { return m_broken[static_cast<std::size_t>(cable)]; }
-  /// The world axis and centre of every joint axis at the last update (for tests).
+  /// The world direction of every joint axis at the last update (for tests).
   const Eigen::Matrix3Xd& axes() const { return m_axis; }
 
-  /// The contact Jacobian row of axis k for a point p on a link beyond it: ∂(w_k × (p − o_k))…
-  /// i.e. the torque on axis k of a unit force is row(k)·F. Into `out` (2·link × 3). For tests.
+  /// The contact Jacobian of a point p on link `link` (1-based): row k is w_k × (p − o_k), so the
+  /// torque on axis k of a force F at p is row(k)·F (and p's velocity is Σ row(k)·θ̇_k). Rows of
+  /// the axes beyond the link are zero. Into `out` (2N × 3).
   void contactJacobian(int link, const Eigen::Vector3d& point, Eigen::Ref<Eigen::MatrixXd> out) const;
   /// The generalized gravity force Q_g at the last update's angles (for tests).
   const Eigen::VectorXd& gravityTorque() const { return m_gravity; }
 
  private:
+  void latchAt(const Eigen::Ref<const Eigen::VectorXd>& angles_rad, const Eigen::Ref<const Eigen::VectorXd>& motor_m);
+  void balanceLatchTensions();
   void fuse(double dt_s, const Eigen::Ref<const Eigen::VectorXd>& sensor_angles_rad, const Eigen::Ref<const Eigen::VectorXd>& motor_m);
   void kinematics(double feed_m);
   void tensions();
   void residual(double dt_s);
+  /// One hypothesis for the residual: what, which link/cable/sensor, the whitened squared residual
+  /// it leaves (with its unknowns' cost), a contact's force, a cable's lost tension or a sensor's offset.
+  struct Hypothesis {
+    enum Kind { kNone = -1, kContact = 0, kCable = 1, kSensor = 2 };
+    Kind kind = kNone;
+    int index = -1;
+    double cost = 0;
+    Eigen::Vector3d force = Eigen::Vector3d::Zero();
+    double scalar = 0;
+  };
+  /// Σ's factor and the whitened residual into m_e; its squared norm.
+  double whiten();
+  Hypothesis bestHypothesis(double total);
   void isolate(double t_s);
-  void raise(const ObserverEvent& e);
+  void decide(double t_s, const Hypothesis& h);
   bool expectedAt(int link);
 
   const model::ArmModel& m_arm;
@@ -153,7 +174,8 @@ class Observer {
   ObserverEstimate m_est;
   // Latch.
   Eigen::VectorXd m_avg;  // the sensors' mean before the latch
-  long m_avg_samples = 0;
+  double m_avg_time_s = -1;  // how long m_avg has averaged (< 0: nothing yet)
+  bool m_balance_latch = false;
   double m_sensor_noise_rad = 0;
   Eigen::VectorXd m_theta0, m_motor0, m_tension0, m_path0, m_slip_N;
   std::vector<bool> m_broken;
@@ -174,15 +196,17 @@ class Observer {
   Eigen::MatrixXd m_sigma, m_cj2, m_wj, m_ws;
   Eigen::LLT<Eigen::MatrixXd> m_llt;
   Eigen::MatrixXd m_cj;          // one link's contact Jacobian (2N × 3)
-  int m_candidate_kind = -1, m_candidate_index = -1, m_candidate_cycles = 0;
+  int m_candidate_kind = -1, m_candidate_index = -1;
+  int m_candidate_cycles = 0;  // the same hypothesis decidable this many cycles in a row
+  int m_quiet_cycles = 0;      // nothing to explain this many cycles in a row (a contact is then over)
+  int m_settle_cycles = 0;     // cycles left after a cable event in which nothing is decided
   // The contact accepted by the operator (acceptPresentContact) and the one last reported.
   int m_accepted_link = 0;
   double m_accepted_force = 0;
   int m_reported_link = 0;
   double m_reported_force = 0;
   std::vector<bool> m_over_reported;
-  std::array<ObserverEvent, 64> m_events{};
-  std::uint64_t m_event_count = 0;
+  model::EventRing<ObserverEvent, 64> m_events;
 };
 
 }  // namespace cdhm::observer

@@ -118,22 +118,13 @@ void ControlCycle::setFeedSetpoint(double feed_m) {
 
 void ControlCycle::transition(State to, const char* cause) {
   // Kept for the control thread to hand over (no allocation: a fixed ring, oldest dropped).
-  Transition& t = m_transitions[m_transition_count % m_transitions.size()];
+  Transition& t = m_transitions.push();
   t.from = m_state;
   t.to = to;
   t.t_s = m_reading.t_s;
   std::snprintf(t.cause.data(), t.cause.size(), "%s", cause);
-  ++m_transition_count;
   if (to == State::kHolding || to == State::kFault || to == State::kEStopped) ++m_stops;
   m_state = to;
-}
-
-bool ControlCycle::takeTransition(std::uint64_t& next, Transition& out) const {
-  if (next >= m_transition_count) return false;
-  if (m_transition_count - next > m_transitions.size()) next = m_transition_count - m_transitions.size();
-  out = m_transitions[next % m_transitions.size()];
-  ++next;
-  return true;
 }
 
 void ControlCycle::noteCall(char call) {

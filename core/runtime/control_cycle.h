@@ -9,6 +9,7 @@
 
 #include "core/control/cable_controller.h"
 #include "core/model/arm_model.h"
+#include "core/model/event_ring.h"
 #include "core/hw/arm.h"
 #include "core/control/sensor_consistency.h"
 #include "core/observer/observer.h"
@@ -104,7 +105,7 @@ class ControlCycle {
   const hw::ArmCapabilities& capabilities() const { return m_capabilities; }
   /// The transition numbered `next` (counting from 0), if there is one; advances `next`. Skips
   /// ahead past transitions overwritten in the 32-entry ring.
-  bool takeTransition(std::uint64_t& next, Transition& out) const;
+  bool takeTransition(std::uint64_t& next, Transition& out) const { return m_transitions.take(next, out); }
   /// The sensor-model consistency monitor, evaluated while Running (every 10 ms of control time).
   /// A drift is a warning; a sensor found stuck holds the arm (Fault, kind kSensor): the angle loop,
   /// blind on that axis, would drive the joint on past its limit.
@@ -151,8 +152,7 @@ class ControlCycle {
   control::SensorConsistency m_consistency;
   Eigen::VectorXd m_eps_model, m_theta0;  // θ_0: the angles of the last latch
   std::uint64_t m_consistency_seen = 0;  // sensor warnings looked at (a stuck one holds the arm)
-  std::array<Transition, 32> m_transitions{};
-  std::uint64_t m_transition_count = 0;
+  model::EventRing<Transition, 32> m_transitions;
   std::uint64_t m_stops = 0;
   observer::Observer m_observer;
   std::uint64_t m_observer_seen = 0, m_observer_stops = 0;

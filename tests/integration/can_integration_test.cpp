@@ -223,7 +223,18 @@ TEST(CdhmRunHardware, WritesTheSameSummaryAndTelemetryAsTheLockstepRun) {
   const QJsonObject a = readJson(dir.path() + "/lockstep/summary.json"),
                     b = readJson(dir.path() + "/hw/summary.json");
   // Every key of the lockstep summary, plus the bus figures; the printed summary is the file's.
-  for (const QString& key : a.keys()) EXPECT_TRUE(b.contains(key)) << key.toStdString();
+  // `truth` is the simulator's own (design/observer.md): an arm without truth has none.
+  for (const QString& key : a.keys()) {
+    if (key == "truth") continue;
+    EXPECT_TRUE(b.contains(key)) << key.toStdString();
+  }
+  EXPECT_FALSE(b.contains("truth"));
+  // The observer on the CAN arm (tensions assumed, not measured) decides nothing on this step.
+  const QJsonObject obs = b["observer"].toObject();
+  EXPECT_FALSE(obs.contains("estimate"));
+  EXPECT_TRUE(obs["contacts"].toArray().isEmpty()) << QJsonDocument(obs).toJson().toStdString();
+  EXPECT_TRUE(obs["cable_faults"].toArray().isEmpty()) << QJsonDocument(obs).toJson().toStdString();
+  EXPECT_TRUE(obs["held_at_s"].isNull());
   EXPECT_EQ(QJsonDocument::fromJson(hw.out.toUtf8()).object(), b);
   EXPECT_EQ(b["loop"].toObject()["pacing"].toString(), "real-time");
   EXPECT_TRUE(b["pretension"].toObject().contains("skipped"));
@@ -243,9 +254,13 @@ TEST(CdhmRunHardware, WritesTheSameSummaryAndTelemetryAsTheLockstepRun) {
     EXPECT_LE(f["p50"].toDouble(), f["p99"].toDouble());
     EXPECT_LE(f["p99"].toDouble(), f["max"].toDouble());
   }
-  // The same telemetry columns; the tension columns are empty (no tension over CAN).
-  EXPECT_EQ(firstLine(dir.path() + "/lockstep/telemetry.csv"),
-            firstLine(dir.path() + "/hw/telemetry.csv"));
+  // The same telemetry columns but the truth's, which only the simulated arm has and which come
+  // last (design/observer.md); the tension columns are empty (no tension over CAN).
+  const QString lock_header = firstLine(dir.path() + "/lockstep/telemetry.csv"),
+                hw_header = firstLine(dir.path() + "/hw/telemetry.csv");
+  ASSERT_TRUE(lock_header.startsWith(hw_header + ",")) << hw_header.toStdString();
+  for (const QString& column : lock_header.mid(hw_header.size() + 1).split(','))
+    EXPECT_TRUE(column.contains("_true")) << column.toStdString();
   const auto rows = record::readTelemetryCsv((dir.path() + "/hw/telemetry.csv").toStdString(),
                                               shippedArm().model);
   // One row a cycle up to the end of the experiment (a late cycle skips the slots it missed).

@@ -116,6 +116,50 @@ TEST(ObserverOnTheSimulatedArm, ABrokenCableIsNamedWithin100msAndTheArmHolds) {
   EXPECT_DOUBLE_EQ(o["held_at_s"].toDouble(), f["t_s"].toDouble());
 }
 
+// The simulated arm as a CAN arm sees it: no tension measured. Latched as found (no pretension),
+// the observer assumes the pretension target on every cable and balances it against gravity at
+// the first update: the still arm's tensions then come within 3 N RMS of the truth (the guess
+// alone: 14 N, measured), and neither the still arm nor a 5° step decides anything.
+class NoTensionArm : public sim::SimulatedArm {
+ public:
+  using sim::SimulatedArm::SimulatedArm;
+  hw::ArmCapabilities capabilities() const override { return {.measures_tension = false, .ground_truth = true}; }
+};
+
+TEST(ObserverOnTheSimulatedArm, AnArmWithoutTensionMeasurementBalancesItsAssumedTensionsAndDecidesNothing) {
+  const model::ArmModel& arm = test::defaultArm();
+  NoTensionArm hw(arm);
+  runtime::ControlCycle cycle(arm, hw);
+  std::string err;
+  ASSERT_TRUE(cycle.connect(err)) << err;
+  const double dt = 1.0 / arm.controller.rate_hz;
+  long k = 0;
+  for (; k < 100; ++k) cycle.step(k * dt, dt);  // a second at rest: the sensors' mean
+  ASSERT_FALSE(cycle.beginPretension());
+  ASSERT_TRUE(cycle.latchWithoutPretension());
+  cycle.step(k * dt, dt);
+  ++k;
+  ASSERT_EQ(cycle.state(), runtime::State::kReady);
+  ASSERT_TRUE(cycle.start());
+  Eigen::VectorXd desired = Eigen::VectorXd::Zero(arm.angles());
+  double still_sq = 0;
+  long still_n = 0;
+  for (int c = 0; c < 400; ++c, ++k) {
+    if (c == 100) {
+      desired[0] = 5.0 * 3.14159265358979323846 / 180.0;
+      cycle.setDesired(desired);
+    }
+    cycle.step(k * dt, dt);
+    if (c < 100) {  // still: the balanced guess against the truth
+      still_sq += (cycle.observer().estimate().tension_N - hw.truth()->tension_N).squaredNorm();
+      still_n += arm.cables();
+    }
+  }
+  EXPECT_EQ(cycle.observer().eventCount(), 0u);
+  EXPECT_EQ(cycle.state(), runtime::State::kRunning);
+  EXPECT_LE(std::sqrt(still_sq / still_n), 3.0);
+}
+
 // Bad entries are refused naming the file, the field and the reason.
 TEST(ObserverEntries, BadObserverAndSimEntriesAreRefusedNamingTheField) {
   struct Case {
@@ -143,6 +187,17 @@ TEST(ObserverEntries, BadObserverAndSimEntriesAreRefusedNamingTheField) {
       EXPECT_EQ(e.field().rfind(c.field, 0), 0u) << e.field() << " for " << c.body << ": " << e.reason();
       EXPECT_FALSE(e.reason().empty());
     }
+  }
+  // A hidden obstacle named like one of the environment's solids (one world for the physics).
+  const std::string file = test::resourcePath("experiments/clash.json");
+  try {
+    experiment::loadExperimentFromBytes(file, R"({"name": "x", "duration_s": 5, "environment": "../environments/pipe-elbow.json",
+        "sim": {"hidden_obstacles": [{"name": "elbow", "sphere": {"center_m": [1, 0, 0], "radius_m": 0.01}}]}})",
+                                        test::defaultArm());
+    ADD_FAILURE() << "a hidden obstacle named like the environment's elbow was accepted";
+  } catch (const io::InputError& e) {
+    EXPECT_EQ(e.field(), "sim.hidden_obstacles");
+    EXPECT_NE(e.reason().find("elbow"), std::string::npos) << e.reason();
   }
 }
 

@@ -25,6 +25,9 @@ add_test(NAME bench.table_smoke
 set_tests_properties(bench.table_smoke PROPERTIES TIMEOUT 60 LABELS bench)
 # The sensor-model consistency monitor: one evaluation (docs/sensor-consistency.md).
 target_sources(cdhm-bench PRIVATE consistency_bench.cpp)
+# The state observer: one update, typical and deciding (docs/observer.md).
+target_sources(cdhm-bench PRIVATE observer_bench.cpp)
+target_link_libraries(cdhm-bench PRIVATE cdhm::observer)
 # One clearance cycle against each shipped environment (core/env, FCL).
 target_sources(cdhm-bench PRIVATE clearance_bench.cpp)
 # One frame of the simulated tip camera (widgets, OpenGL on Xvfb in a child process).

@@ -63,6 +63,16 @@ std::string chart(const Run& r) {
          integer(counter(r, "samples")) + " samples; " + integer(counter(r, "timed")) +
          " painted refreshes timed (" + integer(counter(r, "skipped")) + " that painted nothing, not timed)";
 }
+// An observer update: its time against issue 30's 50 µs, with the share of cycles that compared
+// the hypotheses.
+Figure observerFigure(std::string name, std::string what) {
+  return {std::move(name), std::move(what), "≤ 50 µs (issue 30)",
+          [](const Run& r) {
+            return duration(seconds(r)) + " (" + integer(100 * counter(r, "deciding_share")) + " % of cycles deciding)";
+          },
+          [](const Run& r) { return check(seconds(r) <= 50e-6); }};
+}
+
 int chartMet(const Run& r) { return check(counter(r, "refresh_ms") <= 10 && counter(r, "timed") > 0); }
 
 }  // namespace
@@ -229,6 +239,12 @@ const std::vector<Figure>& figures() {
                  "sensor-model consistency monitor: one evaluation (gravity stretch, Gauss-Newton "
                  "for the 24 implied angles, moving mean, drift / stuck judgement)",
                  "≤ 30 µs (issue 34; 1 % of the 10 ms at which it runs is 100 µs)", 30e-6),
+      // The state observer (tests/bench/observer_bench.cpp, docs/observer.md).
+      observerFigure("BM_ObserverUpdate",
+                     "state observer: one update on the simulated arm's recorded 5° step (fusion, kinematics, "
+                     "tensions, momentum residual; the hypotheses where it is beyond its noise)"),
+      observerFigure("BM_ObserverUpdateDeciding",
+                     "the same where every cycle's residual is beyond its noise (every hypothesis compared)"),
       {"BM_SensorConsistencyEstimate",
        "the same, Gauss-Newton alone, from the straight arm to angles up to ±11°", "—",
        [](const Run& r) {

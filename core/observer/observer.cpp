@@ -34,7 +34,7 @@ const char* eventKindName(ObserverEvent::Kind kind) {
 }
 
 Observer::Observer(const model::ArmModel& arm, const model::ObserverParams& params, const ObserverTuning& tuning)
-    : m_arm(arm), m_params(params), m_tuning(tuning) {
+    : m_arm(arm), m_params(params), m_tuning(tuning), m_ldlt(arm.angles()), m_llt(arm.angles()) {
   const int n = arm.angles(), c = arm.cables(), N = arm.joints();
   m_est.angles_rad.setZero(n);
   m_est.tension_N.setZero(c);
@@ -60,7 +60,6 @@ Observer::Observer(const model::ArmModel& arm, const model::ObserverParams& para
   m_rates.setZero(n);
   m_kj.setZero(c, n);
   m_normal.setZero(n, n);
-  m_ldlt = Eigen::LDLT<Eigen::MatrixXd>(n);
   m_pose.resize(N);
   m_clear_pose.resize(N);
   m_path.setZero(c);
@@ -77,7 +76,6 @@ Observer::Observer(const model::ArmModel& arm, const model::ObserverParams& para
   m_r.setZero(n);
   m_excess.setZero(n);
   m_sigma.setZero(n, n);
-  m_llt = Eigen::LLT<Eigen::MatrixXd>(n);
   m_cj2.setZero(n, 2);
   m_wj.setZero(n, c);
   m_ws.setZero(n, n);

@@ -54,6 +54,7 @@ void Session::setEnvironment(std::shared_ptr<const env::Environment> environment
 
 void Session::attachEnvironment() {
   m_cycle->setFixture(m_fixture.get());
+  m_cycle->setEnvironment(m_env);  // the observer's known solids: a contact with one is expected
   m_loop->setEnvironment(m_clearance.get(), m_fixture.get());
 }
 

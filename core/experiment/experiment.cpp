@@ -174,6 +174,7 @@ void readSim(const io::JsonReader& root, const std::string& path, const model::A
     if (!hidden->solids.empty()) e.hidden_obstacles = hidden;
   }
   if (s.has("faults")) e.sim.faults = io::readCableFaults(s, "faults", arm.cables(), e.duration_s);
+  if (s.has("pushes")) e.sim.pushes = io::readPushes(s, "pushes", arm.joints(), e.duration_s);
   s.finish();
 }
 

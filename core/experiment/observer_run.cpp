@@ -185,7 +185,8 @@ QJsonArray ObserverRun::truthContacts() const {
   for (std::size_t l = 0; l < m_link_truth.size(); ++l) {
     const LinkTruth& lt = m_link_truth[l];
     if (lt.t_first < 0) continue;
-    const QString solid = lt.solid >= 0 && lt.solid < static_cast<int>(m_solid_names.size())
+    const QString solid = lt.solid == hw::ArmTruth::kPushed ? QStringLiteral("push")
+                          : lt.solid >= 0 && lt.solid < static_cast<int>(m_solid_names.size())
                               ? QString::fromStdString(m_solid_names[static_cast<std::size_t>(lt.solid)])
                               : QString();
     out.append(QJsonObject{{"link", static_cast<int>(l)},

@@ -84,9 +84,10 @@ struct ArmTruth {
   double contact_force_N = 0;   ///< the sum of those contacts' normal forces
   /// Per link (0: the base tube, i: link i; N + 1 entries) the normal force of its contacts (N),
   /// and the solid pressing it hardest (index into the simulated arm's solids: the environment's,
-  /// then the hidden obstacles), −1 for none.
+  /// then the hidden obstacles), −1 for none, kPushed where a push (sim.pushes) is the largest.
   Eigen::VectorXd link_contact_force_N;
   std::vector<int> link_contact_solid;
+  static constexpr int kPushed = -2;
   double feed_m = 0;                      ///< the feed's true position
   Eigen::Vector3d tip_m = Eigen::Vector3d::Zero();  ///< the true tip (forward kinematics of the true angles and feed)
 };

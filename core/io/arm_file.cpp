@@ -380,6 +380,28 @@ std::vector<model::CableFaultSpec> readCableFaults(const JsonReader& r, const ch
   return out;
 }
 
+std::vector<model::PushSpec> readPushes(const JsonReader& r, const char* key, int joints, double duration_s) {
+  std::vector<model::PushSpec> out;
+  for (const JsonReader& f : r.objects(key)) {
+    model::PushSpec s;
+    s.t_s = f.number("t_s");
+    if (s.t_s < 0 || s.t_s > duration_s) f.fail("t_s", "must be within [0, duration_s] (" + std::to_string(duration_s) + " s)");
+    s.link = f.integer("link");
+    if (s.link < 1 || s.link > joints)
+      f.fail("link", "link " + std::to_string(s.link) + " does not exist (the arm has links 1.." + std::to_string(joints) + ")");
+    const std::vector<double> v = f.numbers("force_N", 3);
+    s.force_N = Eigen::Vector3d(v[0], v[1], v[2]);
+    if (!(s.force_N.norm() <= 200.0)) f.fail("force_N", "must be at most 200 N, got " + std::to_string(s.force_N.norm()) + " N");
+    s.ramp_s = f.number("ramp_s", 0.1);
+    if (!(s.ramp_s > 0.0) || s.ramp_s > 60.0) f.fail("ramp_s", "must be > 0 and at most 60 s");
+    s.hold_s = f.number("hold_s", 1.0);
+    if (!(s.hold_s >= 0.0) || s.hold_s > 3600.0) f.fail("hold_s", "must be >= 0 and at most 3600 s");
+    f.finish();
+    out.push_back(s);
+  }
+  return out;
+}
+
 model::ArmModel loadArmFile(const std::string& path) {
   return loadArm(path, readJsonObjectFile(path), nullptr);
 }

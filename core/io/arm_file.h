@@ -66,4 +66,8 @@ void readObserverParams(const JsonReader& r, model::ObserverParams& params);
 /// (1-based), kind "break" | "slip", slip_mm (slip only, > 0 and at most 50)}, in time order,
 /// t_s within [0, duration_s].
 std::vector<model::CableFaultSpec> readCableFaults(const JsonReader& r, const char* key, int cables, double duration_s);
+/// Reads `sim.pushes` (design/observer.md) of an arm with `joints` links: each {t_s within [0,
+/// duration_s], link (1-based), force_N [x, y, z] (at most 200 N), ramp_s (> 0, default 0.1),
+/// hold_s (≥ 0, default 1)}.
+std::vector<model::PushSpec> readPushes(const JsonReader& r, const char* key, int joints, double duration_s);
 }  // namespace cdhm::io

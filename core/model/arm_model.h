@@ -213,6 +213,17 @@ struct CableFaultSpec {
   double slip_m = 0;
 };
 
+/// A push the simulated arm feels (experiment `sim.pushes`, design/observer.md): a force in the
+/// base frame on link `link`'s centre of mass, ramped up over ramp_s from t_s and held for
+/// hold_s (a hand leaning on the arm, or a tool catching it: an unmodelled contact anywhere).
+struct PushSpec {
+  double t_s = 0;
+  int link = 1;  ///< 1-based
+  Eigen::Vector3d force_N = Eigen::Vector3d::Zero();
+  double ramp_s = 0.1;
+  double hold_s = 1.0;
+};
+
 /// The state observer's settings (arm file and experiment section `observer`, design/observer.md).
 struct ObserverParams {
   enum class OnContact { kHold, kReport };
@@ -228,6 +239,7 @@ struct SimParams {
   double sensor_gain_spread = 0;    ///< relative spread of the simulated sensors' true gains
   double sensor_offset_spread_counts = 0;
   std::vector<CableFaultSpec> faults;  ///< experiments only (`sim.faults`), in time order
+  std::vector<PushSpec> pushes;        ///< experiments only (`sim.pushes`)
 };
 
 /// Everything the program knows about one arm. Built by the loader, then `finalize()`d.

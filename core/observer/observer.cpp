@@ -58,6 +58,7 @@ Observer::Observer(const model::ArmModel& arm, const model::ObserverParams& para
   m_dmotor.setZero(c);
   m_dtheta.setZero(n);
   m_rates.setZero(n);
+  m_rate_angle.setZero(n);
   m_kj.setZero(c, n);
   m_normal.setZero(n, n);
   m_pose.resize(N);
@@ -69,7 +70,6 @@ Observer::Observer(const model::ArmModel& arm, const model::ObserverParams& para
   m_axis.setZero(3, n);
   m_origin.setZero(3, n);
   m_com.setZero(3, N);
-  m_com_prev.setZero(3, N);
   m_momentum.setZero(n);
   m_momentum0.setZero(n);
   m_integral.setZero(n);
@@ -81,6 +81,9 @@ Observer::Observer(const model::ArmModel& arm, const model::ObserverParams& para
   m_ws.setZero(n, n);
   m_e.setZero(n);
   m_cj.setZero(n, 3);
+  m_inertia.setZero(n, n);
+  m_jv.setZero(3, n);
+  m_jw.setZero(3, n);
 }
 
 Observer::~Observer() = default;
@@ -120,6 +123,8 @@ void Observer::latchAt(const Eigen::Ref<const Eigen::VectorXd>& angles_rad, cons
   std::fill(m_broken.begin(), m_broken.end(), false);
   std::fill(m_over_reported.begin(), m_over_reported.end(), false);
   m_est.angles_rad = m_theta0;
+  m_rate_angle = m_theta0;
+  m_rates.setZero();
   m_motor_prev = motor_m;
   m_latched = true;
   m_avg_time_s = -1;
@@ -166,9 +171,27 @@ void Observer::fuse(double dt_s, const Eigen::Ref<const Eigen::VectorXd>& sensor
   Eigen::VectorXd& q = m_est.angles_rad;
   for (int k = 0; k < q.size(); ++k) {
     const double predicted = q[k] + m_dtheta[k];
-    const double next = sensor[k] - std::clamp(sensor[k] - (predicted + g * (sensor[k] - predicted)), -bound, bound);
-    m_rates[k] = (next - q[k]) / dt_s;
-    q[k] = next;
+    q[k] = sensor[k] - std::clamp(sensor[k] - (predicted + g * (sensor[k] - predicted)), -bound, bound);
+  }
+  rates(dt_s, sensor);
+}
+
+void Observer::rates(double dt_s, const Eigen::Ref<const Eigen::VectorXd>& sensor) {
+  // A steady-state α-β (Kalman) filter per axis on the sensors, its gains from the tracking index
+  // λ = σ_a·dt²/σ_n (Kalata, 1984): the rates' noise is then σ_n·√β/dt-ish instead of a count per
+  // cycle, for about dt/√β of lag (~10 ms at 1 kHz with the shipped arm's one-count noise).
+  if (dt_s != m_rate_dt_s) {
+    const double lambda = m_tuning.rate_acceleration_rad_s2 * dt_s * dt_s / m_sensor_noise_rad;
+    const double r = (4.0 + lambda - std::sqrt(8.0 * lambda + lambda * lambda)) / 4.0;
+    m_rate_alpha = 1.0 - r * r;
+    m_rate_beta = 2.0 * (2.0 - m_rate_alpha) - 4.0 * std::sqrt(1.0 - m_rate_alpha);
+    m_rate_dt_s = dt_s;
+  }
+  for (int k = 0; k < m_rates.size(); ++k) {
+    const double predicted = m_rate_angle[k] + m_rates[k] * dt_s;
+    const double innovation = sensor[k] - predicted;
+    m_rate_angle[k] = predicted + m_rate_alpha * innovation;
+    m_rates[k] += m_rate_beta / dt_s * innovation;
   }
 }
 
@@ -243,8 +266,17 @@ void Observer::residual(double dt_s) {
       omega_out += m_axis.col(2 * (i - 1)) * m_rates[2 * (i - 1)] + m_axis.col(2 * (i - 1) + 1) * m_rates[2 * (i - 1) + 1];
       omega[static_cast<std::size_t>(i - 1)] = omega_out;
     }
+    // v_l = Σ_{i ≤ l} Δω_i × (c_l − o_i) = ω_l × c_l − Σ_{i ≤ l} Δω_i × o_i (the joints' rates).
+    std::array<Eigen::Vector3d, 64> velocity{};
+    Eigen::Vector3d moment = Eigen::Vector3d::Zero(), previous = Eigen::Vector3d::Zero();
+    for (int i = 1; i <= N; ++i) {
+      const Eigen::Vector3d& w = omega[static_cast<std::size_t>(i - 1)];
+      moment += (w - previous).cross(m_pose.joint_center[i - 1]);
+      previous = w;
+      velocity[static_cast<std::size_t>(i - 1)] = w.cross(m_com.col(i - 1)) - moment;
+    }
     for (int i = N; i >= 1; --i) {
-      const Eigen::Vector3d v = m_first ? Eigen::Vector3d::Zero() : Eigen::Vector3d((m_com.col(i - 1) - m_com_prev.col(i - 1)) / dt_s);
+      const Eigen::Vector3d& v = velocity[static_cast<std::size_t>(i - 1)];
       const Eigen::Matrix3d& R = m_pose.link_rotation[i];
       spin_sum += R * I.cwiseProduct(R.transpose() * omega[static_cast<std::size_t>(i - 1)]);
       cross_sum += m_com.col(i - 1).cross(m * v);
@@ -254,7 +286,7 @@ void Observer::residual(double dt_s) {
         m_momentum[k] = m_axis.col(k).dot(cross_sum - m_origin.col(k).cross(mv_sum) + spin_sum);
       }
     }
-    m_com_prev = m_com;
+    inertia();
     if (m_first) {
       m_momentum0 = m_momentum;
       m_integral.setZero();
@@ -287,6 +319,25 @@ void Observer::residual(double dt_s) {
   m_est.ext_torque_Nm = m_excess;
 }
 
+void Observer::inertia() {
+  // M = Σ_l m·J_v,lᵀ·J_v,l + J_ω,lᵀ·R_l·I·R_lᵀ·J_ω,l: the momentum's p = M·q̇, for the noise the
+  // rates' own noise puts in the residual (whiten()).
+  const int N = m_arm.joints();
+  const double m = m_arm.links.mass_kg;
+  m_inertia.setZero();
+  for (int l = 1; l <= N; ++l) {
+    const int cols = 2 * l;
+    const Eigen::Matrix3d& R = m_pose.link_rotation[l];
+    const Eigen::Matrix3d Iw = R * m_arm.links.inertia_kg_m2.asDiagonal() * R.transpose();
+    for (int k = 0; k < cols; ++k) {
+      m_jv.col(k) = m_axis.col(k).cross(m_com.col(l - 1) - m_origin.col(k));
+      m_jw.col(k) = Iw * m_axis.col(k);
+    }
+    m_inertia.topLeftCorner(cols, cols).noalias() += m * m_jv.leftCols(cols).transpose() * m_jv.leftCols(cols);
+    m_inertia.topLeftCorner(cols, cols).noalias() += m_axis.leftCols(cols).transpose() * m_jw.leftCols(cols);
+  }
+}
+
 void Observer::contactJacobian(int link, const Eigen::Vector3d& point, Eigen::Ref<Eigen::MatrixXd> out) const {
   // The torque on axis k of a force F at `point`: w_k · ((p − o_k) × F) = (w_k × (p − o_k)) · F.
   out.setZero();
@@ -309,6 +360,13 @@ double Observer::whiten() {
   const double s2 = m_tuning.angle_noise_rad * m_tuning.angle_noise_rad;
   m_sigma.noalias() = m_normal * m_normal;
   m_sigma *= s2;
+  if (m_tuning.dynamics && m_rate_alpha > 0) {
+    // The momentum's noise, K·M·δq̇, with the α-β filter's steady rate variance per axis
+    // σ_n²·2β²/(α(4 − 2α − β)·dt²) (Kalata, 1984).
+    const double a = m_rate_alpha, b = m_rate_beta, K = 1.0 / m_tuning.residual_time_constant_s;
+    const double var = m_sensor_noise_rad * m_sensor_noise_rad * 2 * b * b / (a * (4 - 2 * a - b) * m_rate_dt_s * m_rate_dt_s);
+    m_sigma.noalias() += (K * K * var) * (m_inertia * m_inertia);
+  }
   for (int k = 0; k < m_arm.angles(); ++k)
     m_sigma(k, k) += m_est.friction_Nm[k] * m_est.friction_Nm[k] / 3.0 + m_tuning.noise_floor_Nm * m_tuning.noise_floor_Nm;
   m_llt.compute(m_sigma);
@@ -375,10 +433,13 @@ void Observer::isolate(double t_s) {
   }
   m_quiet_cycles = 0;
   const Hypothesis h = bestHypothesis(total);
-  // It must explain the residual (what it leaves no more than noise), and be large enough: a
+  // It must explain the residual (what it leaves no more than noise, or no more than
+  // 1 − explained_fraction of it: a contact's force off the tube's middle or while the links
+  // swing leaves more than the noise where it explains nearly all), and be large enough: a
   // contact's force the threshold, a cable's loss what a 1 mm slip of that cable loses or, for a
   // break, break_fraction of its tension.
-  bool decidable = h.kind != Hypothesis::kNone && h.cost < n + m_tuning.detect_chi2 && total - h.cost >= m_tuning.detect_chi2;
+  const bool explains = h.cost < n + m_tuning.detect_chi2 || h.cost <= (1.0 - m_tuning.explained_fraction) * total;
+  bool decidable = h.kind != Hypothesis::kNone && explains && total - h.cost >= m_tuning.detect_chi2;
   const double force = h.force.norm();
   if (h.kind == Hypothesis::kContact) decidable &= force >= m_params.contact_threshold_N;
   if (h.kind == Hypothesis::kCable)

@@ -9,10 +9,12 @@
 //    T̂_j = T_j(latch) + k_j·(Δl_j − (L_j(θ_0) − L_j(θ̂))), never below 0.
 //  - The external generalized force: what the cables (−Jᵀ·T̂), gravity, the joints' viscous
 //    damping and the links' inertia (a generalized-momentum observer, De Luca's: no acceleration
-//    is differentiated) do not explain, less the dry friction the model bounds it by (each axis:
-//    joint_friction + μ_pin·r_pin·Σ T̂ of the cables passing that joint).
-//  - Isolation: that residual is explained, weighted by each axis's noise, by one force on one
-//    link (3 unknowns, the link's contact Jacobian at its tube's middle), by one cable's lost
+//    is differentiated; the rates an α-β filter's on the sensors) do not explain, less the dry
+//    friction the model bounds it by (each axis: joint_friction + μ_pin·r_pin·Σ T̂ of the cables
+//    passing that joint).
+//  - Isolation: that residual is explained, weighted by its noise (the fused angles' through
+//    JᵀKJ, the rates' through the inertia M, the friction), by one force normal to one link (2
+//    unknowns, the link's contact Jacobian at its tube's middle), by one cable's lost
 //    tension (break or slip: 1 unknown along that cable's path Jacobian), or by one sensor's offset
 //    (1 unknown along that axis's column of the cables' joint stiffness JᵀKJ). The hypothesis that
 //    explains it best names the event; a sensor is left to the consistency monitor.
@@ -47,12 +49,14 @@ struct ObserverTuning {
   double noise_floor_Nm = 0.005;         ///< each axis's residual noise at least this
   double angle_noise_rad = 1.0e-4;       ///< the fused angles' noise (the residual's through JᵀKJ)
   double detect_chi2 = 30.0;             ///< whitened residual beyond the axes' count by this: something to explain
+  double explained_fraction = 0.9;        ///< or a hypothesis explains this share of the whitened residual
   int persist_cycles = 2;                ///< a hypothesis must hold this many cycles in a row
   int sensor_persist_cycles = 30;        ///< a sensor's, only reported, this many (the motions' own transients are shorter)
   double expected_distance_m = 0.002;    ///< a known solid within this of the link: an expected contact
   double break_fraction = 0.6;           ///< a cable's lost tension beyond this share of its estimate: a break
   double min_slip_m = 0.001;             ///< a cable is named for no less loss than this slip's (half the issue's 2 mm)
   bool dynamics = true;                  ///< the links' inertia in the residual (the momentum observer)
+  double rate_acceleration_rad_s2 = 1.0;   ///< the joints' acceleration the rate filter tracks (its α-β gains)
 };
 
 /// One thing the observer decided (fixed size: queued without allocation).
@@ -141,9 +145,11 @@ class Observer {
   void latchAt(const Eigen::Ref<const Eigen::VectorXd>& angles_rad, const Eigen::Ref<const Eigen::VectorXd>& motor_m);
   void balanceLatchTensions();
   void fuse(double dt_s, const Eigen::Ref<const Eigen::VectorXd>& sensor_angles_rad, const Eigen::Ref<const Eigen::VectorXd>& motor_m);
+  void rates(double dt_s, const Eigen::Ref<const Eigen::VectorXd>& sensor_angles_rad);
   void kinematics(double feed_m);
   void tensions();
   void residual(double dt_s);
+  void inertia();
   /// One hypothesis for the residual: what, which link/cable/sensor, the whitened squared residual
   /// it leaves (with its unknowns' cost), a contact's force, a cable's lost tension or a sensor's offset.
   struct Hypothesis {
@@ -180,7 +186,11 @@ class Observer {
   Eigen::VectorXd m_theta0, m_motor0, m_tension0, m_path0, m_slip_N;
   std::vector<bool> m_broken;
   // Fusion.
-  Eigen::VectorXd m_motor_prev, m_dmotor, m_dtheta, m_rates;
+  Eigen::VectorXd m_motor_prev, m_dmotor, m_dtheta;
+  // The joints' rates: an α-β filter on the sensors (the fused angles follow the sensors' counts
+  // where the motors' prediction runs off; their differences are too noisy for the momentum).
+  Eigen::VectorXd m_rate_angle, m_rates;
+  double m_rate_alpha = 0, m_rate_beta = 0, m_rate_dt_s = 0;
   Eigen::MatrixXd m_kj, m_normal;
   Eigen::LDLT<Eigen::MatrixXd> m_ldlt;
   // Kinematics at the fused angles.
@@ -188,9 +198,10 @@ class Observer {
   Eigen::VectorXd m_path, m_gravity, m_cable_torque;
   Eigen::MatrixXd m_jac;         // ∂L/∂θ at θ̂
   Eigen::Matrix3Xd m_axis, m_origin, m_com;  // per axis; m_com per link (1..N at index i−1)
-  Eigen::Matrix3Xd m_com_prev;
   // Momentum observer.
   Eigen::VectorXd m_momentum, m_momentum0, m_integral, m_r;
+  Eigen::MatrixXd m_inertia;      // M(θ̂), 2N × 2N
+  Eigen::Matrix3Xd m_jv, m_jw;    // one link's velocity Jacobian and I·J_ω (3 × 2N)
   // Residual, noise, isolation.
   Eigen::VectorXd m_excess, m_e;
   Eigen::MatrixXd m_sigma, m_cj2, m_wj, m_ws;

@@ -48,6 +48,10 @@ ArmPhysics::ArmPhysics(const model::ArmModel& model, const env::Environment* env
   }
   m_broken.assign(static_cast<std::size_t>(c), false);
   m_slip.setZero(c);
+  m_push.setZero(3, model.joints() + 1);
+  m_link_body.resize(static_cast<std::size_t>(model.joints() + 1));
+  for (int i = 0; i <= model.joints(); ++i)
+    m_link_body[static_cast<std::size_t>(i)] = mj_name2id(mm, mjOBJ_BODY, ("link" + std::to_string(i)).c_str());
   for (int g = 0; g < mm->ngeom; ++g) {
     if (mm->geom_group[g] == 2) {
       m_env_geoms.push_back(g);
@@ -153,6 +157,12 @@ void ArmPhysics::linkContactForces(Eigen::Ref<Eigen::VectorXd> force_N, std::vec
     }
     force_N[link] += f[0];
   }
+  for (int l = 0; l < force_N.size() && l < m_push.cols(); ++l) {
+    const double push = m_push.col(l).norm();
+    if (push <= 0) continue;
+    if (push > m_link_best[l]) solid[static_cast<std::size_t>(l)] = kPushSolid;
+    force_N[l] += push;
+  }
 }
 
 void ArmPhysics::readState() {
@@ -199,6 +209,11 @@ void ArmPhysics::step(const Eigen::Ref<const Eigen::VectorXd>& pull_m,
     m->dof_frictionloss[m_dof[2 * i + 1]] = friction;
   }
   for (int k = 0; k < m_arm.angles(); ++k) d->qfrc_applied[m_dof[k]] = m_torque[k];
+  for (int l = 0; l < m_push.cols(); ++l) {  // at the body's centre of mass (xfrc_applied: force, then torque)
+    const int body = m_link_body[static_cast<std::size_t>(l)];
+    if (body >= 0)
+      for (int a = 0; a < 3; ++a) d->xfrc_applied[6 * body + a] = m_push(a, l);
+  }
   // The leadscrew feed is not back-drivable: it is placed, not pushed.
   d->qpos[m_feed_qpos] = feed_m;
   d->qvel[m_feed_dof] = feed_rate_m_s;

@@ -52,11 +52,17 @@ class ArmPhysics {
   /// for each link the solid (index into the environment's solids) pressing it hardest, −1 for
   /// none. Sized once for the arm; allocation-free.
   void linkContactForces(Eigen::Ref<Eigen::VectorXd> force_N, std::vector<int>& solid) const;
+  /// linkContactForces' `solid` of a link whose largest force is a push (sim.pushes): ArmTruth's.
+  static constexpr int kPushSolid = -2;
 
   /// Faults (design/observer.md `sim.faults`): from now on cable `cable` (0-based) carries no
   /// force, or its anchor has moved by `slip_m` more, lengthening it.
   void breakCable(int cable) { m_broken[static_cast<std::size_t>(cable)] = true; }
   void slipCable(int cable, double slip_m) { m_slip[cable] += slip_m; }
+  /// Forces (base frame, N) on the links' centres of mass from the next step on (sim.pushes),
+  /// counted with the links' contact forces: cleared, then added.
+  void clearPushes() { m_push.setZero(); }
+  void addPush(int link, const Eigen::Vector3d& force_N) { m_push.col(link) += force_N; }
   bool cableBroken(int cable) const { return m_broken[static_cast<std::size_t>(cable)]; }
   const MujocoModel& mujoco() const { return m_mj; }
   /// The environment's pieces (geoms) the links may touch now: the rest are set aside (below).
@@ -82,6 +88,8 @@ class ArmPhysics {
   std::vector<int> m_geom_solid, m_geom_link;  // per geom: its solid (environment index) or link, else −1
   std::vector<bool> m_broken;
   Eigen::VectorXd m_slip;
+  Eigen::Matrix3Xd m_push;      // per link (0: the base tube)
+  std::vector<int> m_link_body;  // per link, its MuJoCo body
   mutable Eigen::VectorXd m_link_best;  // linkContactForces' largest single contact per link (sized once)
   std::vector<int> m_env_conaffinity;
   int m_steps_since_cull = 0, m_active_env_geoms = 0;

@@ -88,6 +88,14 @@ void ArmSimulator::advanceTo(double t_s) {
       if (f.kind == model::CableFaultSpec::Kind::kBreak) m_physics.breakCable(f.cable);
       else m_physics.slipCable(f.cable, f.slip_m);
     }
+    if (m_fault_origin >= 0 && !m_arm.sim.pushes.empty()) {  // sim.pushes: ramped up, held, released
+      const double t = m_steps * dt - m_fault_origin;
+      m_physics.clearPushes();
+      for (const model::PushSpec& p : m_arm.sim.pushes) {
+        const double since = t - p.t_s;
+        if (since > 0 && since <= p.ramp_s + p.hold_s) m_physics.addPush(p.link, std::min(1.0, since / p.ramp_s) * p.force_N);
+      }
+    }
     m_physics.step(m_pull, m_pull_rate, m_feed.position(), m_feed.velocity());
     const Eigen::VectorXd& q = m_physics.angles();
     for (int k = 0; k < m_arm.angles(); ++k) m_pots[k].track(q[k], dt);

@@ -3,6 +3,8 @@
 #include "core/model/kinematics.h"
 #include "core/sim/simulated_arm_factory.h"
 
+static_assert(cdhm::sim::ArmPhysics::kPushSolid == cdhm::hw::ArmTruth::kPushed, "one mark for a pushed link");
+
 namespace cdhm::sim {
 
 hw::ArmFactory simulatedArmFactory(std::shared_ptr<const env::Environment> environment) {

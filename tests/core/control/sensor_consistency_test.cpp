@@ -297,6 +297,20 @@ const control::SensorWarning* first(const std::vector<control::SensorWarning>& w
   return nullptr;
 }
 
+/// The observer's decisions of a run (core/observer): a faulty sensor is the consistency
+/// monitor's to judge; the observer may report that a sensor disagrees, never a contact or a
+/// cable (issue 30: "a stuck or drifting sensor is still reported as a sensor fault").
+void expectObserverBlamesNoContactOrCable(const ControlCycle& cycle) {
+  std::uint64_t next = 0;
+  observer::ObserverEvent ev;
+  int events = 0;
+  while (cycle.observer().takeEvent(next, ev)) {
+    ++events;
+    EXPECT_EQ(ev.kind, observer::ObserverEvent::Kind::kSensor) << ev.text.data();
+  }
+  std::printf("[figures] observer events beside the sensor fault: %d (sensor disagreements only)\n", events);
+}
+
 /// Runs `rig` to `until_s`, recording the largest |filtered residual| of every sensor but `faulty`.
 Figures runWatchingHealthy(Rig& rig, double until_s, int faulty, double& healthy_max_deg) {
   const control::SensorConsistency& sc = rig.cycle().sensorConsistency();
@@ -325,6 +339,7 @@ TEST(SensorConsistency, ASensorStuckMidMotionIsNamedWithinHalfASecondHoldsTheArm
     for (int s = 1; s < rig.model().angles(); ++s) healthy = std::max(healthy, std::abs(sc.filteredResidual()[s]) * kRadToDeg);
   });
   ASSERT_GE(raised_at, 0) << names(f.warnings);
+  expectObserverBlamesNoContactOrCable(rig.cycle());
   std::printf("[figures] stuck joint 1 alpha: raised %ld cycles (%.2f s) after the freeze; healthy max |filtered| %.3f deg\n",
               raised_at - frozen_at, (raised_at - frozen_at) * rig.dt(), healthy);
   EXPECT_LE(raised_at - frozen_at, 50) << "cycles from the freeze to the warning";
@@ -402,6 +417,7 @@ TEST(SensorConsistency, AnOffsetRampIsNamedAsDriftWhileTheHealthySensorsStayBelo
   EXPECT_EQ(f.warnings.size(), 1u) << "raised once: " << names(f.warnings);
   EXPECT_LT(healthy, rig.cycle().sensorConsistency().config().drift_threshold_deg)
       << "a healthy sensor's residual while joint 3 β drifts";
+  expectObserverBlamesNoContactOrCable(rig.cycle());
 }
 
 TEST(SensorConsistency, AGainErrorIsNamedAsDrift) {

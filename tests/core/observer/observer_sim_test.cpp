@@ -5,8 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <QJsonArray>
+#include <QJsonDocument>
 #include <QJsonObject>
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "core/experiment/experiment.h"
@@ -74,13 +77,47 @@ TEST(ObserverOnTheSimulatedArm, AHiddenObstacleOnAMiddleLinkIsNamedWithItsForceA
   EXPECT_FALSE(c["expected"].toBool());
   // The force within 50 % of the largest the truth saw (the arm held at once, so about the one then).
   EXPECT_NEAR(c["force_N"].toDouble(), t["max_force_N"].toDouble(), 0.5 * t["max_force_N"].toDouble());
-  // Decided after the true force reached 5 N; within 0.2 s of it. The issue's 50 ms is not met
-  // yet (measured 120 ms, docs/observer.md).
+  // Decided after the true force reached 5 N; within 0.1 s of it (measured 50 ms: the issue's bar,
+  // docs/observer.md, is not asserted here: met by some links and not by others).
   const double delay = c["t_s"].toDouble() - t["t_5N_s"].toDouble();
   EXPECT_GE(delay, 0.0);
-  EXPECT_LE(delay, 0.2);
+  EXPECT_LE(delay, 0.1);
   EXPECT_DOUBLE_EQ(o["held_at_s"].toDouble(), c["t_s"].toDouble());
   EXPECT_TRUE(o["cable_faults"].toArray().isEmpty());
+}
+
+// The arm holding still, a 10 N push (sim.pushes, ramped over 0.1 s) on a proximal, a middle and a
+// distal link, sideways and downward: the link named within ±1, the force within 50 %, decided
+// within 0.1 s of the truth's 5 N (measured 40-90 ms, docs/observer.md), the arm held then.
+TEST(ObserverOnTheSimulatedArm, HoldingStillAPushOnAProximalMiddleOrDistalLinkIsNamedAndHeld) {
+  for (int link : {2, 6, 11}) {
+    for (const char* force : {"[0, 10, 0]", "[0, 0, -10]"}) {
+      const QJsonObject s = runBytes(std::string(R"({"name": "push", "duration_s": 2.5, "sim": {"seed": 1, "pushes": [{"t_s": 1.5, "link": )") +
+                                     std::to_string(link) + R"(, "force_N": )" + force + R"(, "ramp_s": 0.1}]}})");
+      SCOPED_TRACE("link " + std::to_string(link) + " force " + force);
+      const QJsonArray truth = s["truth"].toObject()["contacts"].toArray();
+      ASSERT_EQ(truth.size(), 1);
+      const QJsonObject t = truth[0].toObject();
+      EXPECT_EQ(t["link"].toInt(), link);
+      EXPECT_EQ(t["solid"].toString(), "push");
+      const QJsonObject o = s["observer"].toObject();
+      const QJsonArray contacts = o["contacts"].toArray();
+      ASSERT_GE(contacts.size(), 1);
+      const QJsonObject c = contacts[0].toObject();
+      EXPECT_NEAR(c["link"].toInt(), link, 1);
+      EXPECT_FALSE(c["expected"].toBool());
+      // The force at the decision: the push's ramp then (the truth's 5 N at 1.55 s, 10 N at 1.6 s).
+      const double delay = c["t_s"].toDouble() - t["t_5N_s"].toDouble();
+      const double true_then = 10.0 * std::min(1.0, (c["t_s"].toDouble() - 1.5) / 0.1);
+      EXPECT_NEAR(c["force_N"].toDouble(), true_then, 0.5 * true_then);
+      EXPECT_GE(delay, 0.0);
+      EXPECT_LE(delay, 0.1);
+      std::printf("[figures] push on link %d %s: named link %d, %.1f N, %.0f ms after the truth's 5 N\n", link, force,
+                  c["link"].toInt(), c["force_N"].toDouble(), 1e3 * delay);
+      EXPECT_DOUBLE_EQ(o["held_at_s"].toDouble(), c["t_s"].toDouble());
+      EXPECT_TRUE(o["cable_faults"].toArray().isEmpty());
+    }
+  }
 }
 
 // With "report" the arm goes on pressing: the closed loop pulls harder to hold its angles, until a
@@ -114,6 +151,71 @@ TEST(ObserverOnTheSimulatedArm, ABrokenCableIsNamedWithin100msAndTheArmHolds) {
   EXPECT_GE(f["t_s"].toDouble(), 2.0);
   EXPECT_LE(f["t_s"].toDouble(), 2.1 + 1e-9);
   EXPECT_DOUBLE_EQ(o["held_at_s"].toDouble(), f["t_s"].toDouble());
+}
+
+// A 2 mm slip (its anchor moving: the cable lengthened) of a distal and of a proximal cable 1 s into
+// a hold at 5°: the cable named within 100 ms and the arm held. Whether it is named a slip or a
+// break depends on the share of its tension lost (cable 14 loses 90 N of ~130: "break"; measured).
+TEST(ObserverOnTheSimulatedArm, ACableSlipping2mmIsNamedWithin100msAndTheArmHolds) {
+  for (int cable : {14, 30}) {
+    const QJsonObject s = runBytes(R"({"name": "slip", "duration_s": 2.5,
+        "sim": {"seed": 1, "faults": [{"t_s": 2.0, "cable": )" + std::to_string(cable) + R"(, "kind": "slip", "slip_mm": 2}]},
+        "targets": [{"t_s": 1.0, "joint": 1, "alpha_deg": 5}]})");
+    SCOPED_TRACE("cable " + std::to_string(cable));
+    const QJsonObject o = s["observer"].toObject();
+    const QJsonArray faults = o["cable_faults"].toArray();
+    ASSERT_GE(faults.size(), 1);
+    const QJsonObject f = faults[0].toObject();
+    EXPECT_EQ(f["cable"].toInt(), cable);
+    EXPECT_GE(f["t_s"].toDouble(), 2.0);
+    EXPECT_LE(f["t_s"].toDouble(), 2.1 + 1e-9);
+    EXPECT_DOUBLE_EQ(o["held_at_s"].toDouble(), f["t_s"].toDouble());
+    EXPECT_TRUE(o["contacts"].toArray().isEmpty());
+  }
+}
+
+// No false alarm: 10 simulated minutes, 5 of random targets within ±15° on a random joint (a
+// new one every 2.5 s, seed-fixed) and 5 of fast sines (periods 1.5-3 s, 5-8°, on six joints at
+// once): no contact, no cable fault, nothing held.
+TEST(ObserverOnTheSimulatedArm, TenMinutesOfRandomTargetsAndFastSinesDecideNothing) {
+  std::string targets, waves;
+  unsigned state = 12345;
+  auto next = [&state](int n) {
+    state = state * 1103515245u + 12345u;
+    return static_cast<int>((state >> 16) % static_cast<unsigned>(n));
+  };
+  // One joint bent at a time (the one before it straightened in the same instant): many joints
+  // bent 15° at once pass the cables' 300 N, which the observer rightly reports (max_tension_N).
+  for (int i = 0, previous = 0; i < 120; ++i) {
+    const std::string t = std::to_string(1.0 + 2.5 * i);
+    const int joint = 1 + next(12);
+    if (i) targets += ",";
+    if (previous && previous != joint)
+      targets += "{\"t_s\": " + t + ", \"joint\": " + std::to_string(previous) + ", \"alpha_deg\": 0, \"beta_deg\": 0},";
+    targets += "{\"t_s\": " + t + ", \"joint\": " + std::to_string(joint) + ", \"alpha_deg\": " + std::to_string(next(31) - 15) +
+               ", \"beta_deg\": " + std::to_string(next(31) - 15) + "}";
+    previous = joint;
+  }
+  const char* axes[] = {"alpha", "beta"};
+  for (int j = 1; j <= 6; ++j) {
+    if (j > 1) waves += ",";
+    const double period = 1.5 + 0.3 * (j - 1);
+    waves += "{\"joint\": " + std::to_string(j + 6) + ", \"axis\": \"" + axes[j % 2] + "\", \"shape\": \"sine\", \"amplitude_deg\": " +
+             std::to_string(5 + (j % 4)) + ", \"period_s\": " + std::to_string(period) + ", \"start_s\": 305, \"cycles\": " +
+             std::to_string(static_cast<int>(290 / period)) + "}";
+  }
+  const QJsonObject s = runBytes(R"({"name": "no-false-alarm", "duration_s": 600, "sim": {"seed": 3}, "targets": [)" + targets +
+                                 R"(], "waveforms": [)" + waves + "]}");
+  // It moved: every target a step of the summary's (any joint's), over the whole 600 s.
+  int steps = 0;
+  for (const QJsonValue& j : s["joints"].toArray()) steps += static_cast<int>(j.toObject()["steps"].toArray().size());
+  EXPECT_GE(steps, 100);
+  EXPECT_DOUBLE_EQ(s["sim_time_s"].toDouble(), 600.0);
+  const QJsonObject o = s["observer"].toObject();
+  EXPECT_TRUE(o["contacts"].toArray().isEmpty()) << QJsonDocument(o["contacts"].toArray()).toJson().constData();
+  EXPECT_TRUE(o["cable_faults"].toArray().isEmpty()) << QJsonDocument(o["cable_faults"].toArray()).toJson().constData();
+  EXPECT_TRUE(o["held_at_s"].isNull());
+  EXPECT_TRUE(s["truth"].toObject()["contacts"].toArray().isEmpty());
 }
 
 // The simulated arm as a CAN arm sees it: no tension measured. Latched as found (no pretension),
@@ -172,6 +274,11 @@ TEST(ObserverEntries, BadObserverAndSimEntriesAreRefusedNamingTheField) {
       {R"("sim": {"faults": [{"t_s": 1, "cable": 37, "kind": "break"}]})", "sim.faults[0].cable"},
       {R"("sim": {"faults": [{"t_s": 1, "cable": 3, "kind": "snap"}]})", "sim.faults[0].kind"},
       {R"("sim": {"faults": [{"t_s": 1, "cable": 3, "kind": "slip"}]})", "sim.faults[0].slip_mm"},
+      {R"("sim": {"pushes": [{"t_s": 1, "link": 13, "force_N": [0, 5, 0]}]})", "sim.pushes[0].link"},
+      {R"("sim": {"pushes": [{"t_s": 1, "link": 3, "force_N": [0, 5]}]})", "sim.pushes[0].force_N"},
+      {R"("sim": {"pushes": [{"t_s": 1, "link": 3, "force_N": [0, 500, 0]}]})", "sim.pushes[0].force_N"},
+      {R"("sim": {"pushes": [{"t_s": 1, "link": 3, "force_N": [0, 5, 0], "ramp_s": 0}]})", "sim.pushes[0].ramp_s"},
+      {R"("sim": {"pushes": [{"t_s": 1, "link": 3, "force_N": [0, 5, 0], "hold": 2}]})", "sim.pushes[0].hold"},
       {R"("sim": {"faults": [{"t_s": 9, "cable": 3, "kind": "break"}]})", "sim.faults[0].t_s"},
       {R"("sim": {"hidden_obstacles": [{"name": "a", "sphere": {"center_m": [1, 0, 0], "radius_m": -0.1}}]})",
        "sim.hidden_obstacles[0].sphere.radius_m"},

@@ -178,6 +178,11 @@ TEST(ObserverOnTheSimulatedArm, ACableSlipping2mmIsNamedWithin100msAndTheArmHold
 // new one every 2.5 s, seed-fixed) and 5 of fast sines (periods 1.5-3 s, 5-8°, on six joints at
 // once): no contact, no cable fault, nothing held.
 TEST(ObserverOnTheSimulatedArm, TenMinutesOfRandomTargetsAndFastSinesDecideNothing) {
+#if defined(__SANITIZE_ADDRESS__)
+  // The default preset runs it (19 s there); under the sanitizers it would add a minute to CI for
+  // code the shorter runs above already take through every path.
+  GTEST_SKIP() << "run by the default preset (10 simulated minutes)";
+#endif
   std::string targets, waves;
   unsigned state = 12345;
   auto next = [&state](int n) {

@@ -286,7 +286,6 @@ void Observer::residual(double dt_s) {
         m_momentum[k] = m_axis.col(k).dot(cross_sum - m_origin.col(k).cross(mv_sum) + spin_sum);
       }
     }
-    inertia();
     if (m_first) {
       m_momentum0 = m_momentum;
       m_integral.setZero();
@@ -361,6 +360,7 @@ double Observer::whiten() {
   m_sigma.noalias() = m_normal * m_normal;
   m_sigma *= s2;
   if (m_tuning.dynamics && m_rate_alpha > 0) {
+    inertia();  // only here: whitening runs in the cycles something may be decided
     // The momentum's noise, K·M·δq̇, with the α-β filter's steady rate variance per axis
     // σ_n²·2β²/(α(4 − 2α − β)·dt²) (Kalata, 1984).
     const double a = m_rate_alpha, b = m_rate_beta, K = 1.0 / m_tuning.residual_time_constant_s;

@@ -722,6 +722,50 @@ Bus load: %2</source>
         <source>t = %1 s: virtual fixture: %2</source>
         <translation>t = %1 s：虚拟夹具：%2</translation>
     </message>
+    <message>
+        <source>expected contact on link %1: %2 N (observer)</source>
+        <translation>连杆 %1 上的预期接触：%2 N（观测器）</translation>
+    </message>
+    <message>
+        <source>unexpected contact on link %1: %2 N (observer)</source>
+        <translation>连杆 %1 上的意外接触：%2 N（观测器）</translation>
+    </message>
+    <message>
+        <source>cable %1 broke: %2 N of tension lost (observer)</source>
+        <translation>绳索 %1 断裂：失去 %2 N 张力（观测器）</translation>
+    </message>
+    <message>
+        <source>cable %1 slipped %2 mm: %3 N of tension lost (observer)</source>
+        <translation>绳索 %1 滑移 %2 mm：失去 %3 N 张力（观测器）</translation>
+    </message>
+    <message>
+        <source>; the arm holds</source>
+        <translation>；机械臂保持</translation>
+    </message>
+    <message>
+        <source>expected contact on link %1 (a known solid there): %2 N, direction (%3, %4, %5)%6</source>
+        <translation>连杆 %1 上的预期接触（该处有已知物体）：%2 N，方向（%3, %4, %5）%6</translation>
+    </message>
+    <message>
+        <source>unexpected contact on link %1: %2 N, direction (%3, %4, %5)%6</source>
+        <translation>连杆 %1 上的意外接触：%2 N，方向（%3, %4, %5）%6</translation>
+    </message>
+    <message>
+        <source>cable %1 broke: %2 N of tension lost%3</source>
+        <translation>绳索 %1 断裂：失去 %2 N 张力%3</translation>
+    </message>
+    <message>
+        <source>cable %1 slipped %2 mm: %3 N of tension lost%4</source>
+        <translation>绳索 %1 滑移 %2 mm：失去 %3 N 张力%4</translation>
+    </message>
+    <message>
+        <source>cable %1 at %2 N, beyond its safe load%3</source>
+        <translation>绳索 %1 达到 %2 N，超过其安全载荷%3</translation>
+    </message>
+    <message>
+        <source>observer: the %1 sensor disagrees with the cables (the consistency monitor judges it)</source>
+        <translation>观测器：%1 传感器与绳索不一致（由一致性监测判定）</translation>
+    </message>
 </context>
 <context>
     <name>cdhm::widgets::ArmViewWidget</name>
@@ -812,20 +856,6 @@ Bus load: %2</source>
         <translation>%1 N</translation>
     </message>
     <message>
-        <source>Cable %1 (joint %2, local #%3)
-Hole angle %4°
-ε %5 mm (ε_d %6 mm)
-Role: %7
-Tension %8
-Motor %9 mm</source>
-        <translation>绳索 %1（关节 %2，局部 #%3）
-孔位角 %4°
-ε %5 mm（ε_d %6 mm）
-角色：%7
-张力 %8
-电机 %9 mm</translation>
-    </message>
-    <message>
         <source>puller</source>
         <translation>主动绳</translation>
     </message>
@@ -860,6 +890,38 @@ Motor %9 mm</source>
     <message>
         <source>Worst: cable %1 (J%2) %3 mm from ε_d    Bars: ε − ε_d, ±%4 mm; green: the ±%5 mm band; red frame: outside it; P puller, F follower</source>
         <translation>最差：绳索 %1（J%2）偏离 ε_d %3 mm    柱：ε − ε_d，±%4 mm；绿色：±%5 mm 带；红框：超出；P 主动，F 从动</translation>
+    </message>
+    <message>
+        <source>Show elongation ε − ε_d (mm)</source>
+        <translation>显示伸长量 ε − ε_d（mm）</translation>
+    </message>
+    <message>
+        <source>Show estimated tension (N, the observer)</source>
+        <translation>显示估计张力（N，观测器）</translation>
+    </message>
+    <message>
+        <source>Estimated tension: none yet (the observer starts at the initial status: pretension or latch)</source>
+        <translation>估计张力：尚无（观测器从初始状态开始：预紧或锁存）</translation>
+    </message>
+    <message>
+        <source>Estimated tension (observer): least cable %1 %2 N, most cable %3 %4 N    Bars: 0–%5 N; line: pretension %6 N; blue under %7 N, red over %5 N</source>
+        <translation>估计张力（观测器）：最小 绳索 %1 %2 N，最大 绳索 %3 %4 N    柱：0–%5 N；横线：预紧力 %6 N；低于 %7 N 为蓝色，高于 %5 N 为红色</translation>
+    </message>
+    <message>
+        <source>Cable %1 (joint %2, local #%3)
+Hole angle %4°
+ε %5 mm (ε_d %6 mm)
+Role: %7
+Tension %8
+Motor %9 mm
+Estimated tension (observer) %10</source>
+        <translation>绳索 %1（关节 %2，局部 #%3）
+孔位角 %4°
+ε %5 mm（ε_d %6 mm）
+角色：%7
+张力 %8
+电机 %9 mm
+估计张力（观测器）%10</translation>
     </message>
 </context>
 <context>
@@ -1698,6 +1760,57 @@ Motor %9 mm</source>
     <message>
         <source>No live data since t = %1 s (%2 s ago): %3</source>
         <translation>自 t = %1 s 起无实时数据（%2 s 前）：%3</translation>
+    </message>
+</context>
+<context>
+    <name>cdhm::widgets::ObserverIndicator</name>
+    <message>
+        <source>Observer: waiting for the initial status</source>
+        <translation>观测器：等待初始状态</translation>
+    </message>
+    <message>
+        <source>unexpected contact, link %1, %2 N</source>
+        <translation>意外接触，连杆 %1，%2 N</translation>
+    </message>
+    <message>
+        <source>cable %1 broke</source>
+        <translation>绳索 %1 断裂</translation>
+    </message>
+    <message>
+        <source>cable %1 slipped %2 mm</source>
+        <translation>绳索 %1 滑移 %2 mm</translation>
+    </message>
+    <message>
+        <source>cable %1 at %2 N</source>
+        <translation>绳索 %1 达到 %2 N</translation>
+    </message>
+    <message>
+        <source>held at t = %1 s: %2</source>
+        <translation>于 t = %1 s 保持：%2</translation>
+    </message>
+    <message>
+        <source>Estimated tensions: least cable %1 %2 N, most cable %3 %4 N</source>
+        <translation>估计张力：最小 绳索 %1 %2 N，最大 绳索 %3 %4 N</translation>
+    </message>
+    <message>
+        <source>Last event: %1</source>
+        <translation>最近事件：%1</translation>
+    </message>
+    <message>
+        <source>Observer: %1</source>
+        <translation>观测器：%1</translation>
+    </message>
+    <message>
+        <source>Contact (expected): link %1, %2 N</source>
+        <translation>接触（预期）：连杆 %1，%2 N</translation>
+    </message>
+    <message>
+        <source>Contact: link %1, %2 N</source>
+        <translation>接触：连杆 %1，%2 N</translation>
+    </message>
+    <message>
+        <source>Observer: nothing unexplained</source>
+        <translation>观测器：无未解释项</translation>
     </message>
 </context>
 <context>
@@ -2573,6 +2686,10 @@ Motor %9 mm</source>
     <message>
         <source>Run on a CAN arm instead: socketcan (the arm file&apos;s interfaces), socketcan:can0,can1,..., or virtualcan:can0,can1 against cdhm-armsim. An arm that does not connect leaves the window open on no arm, with the reason (also on stderr) and the Connect dialog; with --screenshot the console exits with status 2 instead.</source>
         <translation>改为在 CAN 机械臂上运行：socketcan（机械臂文件中的接口）、socketcan:can0,can1,...，或 virtualcan:can0,can1（连接 cdhm-armsim）。机械臂未能连接时，窗口保持打开且不连接任何机械臂，并显示原因（同时输出到 stderr）和连接对话框；使用 --screenshot 时控制台则以退出状态 2 结束。</translation>
+    </message>
+    <message>
+        <source>Solids in FILE (an environment file) that only the simulated arm touches: not drawn, not in the clearance, unknown to the observer, which must find them (docs/observer.md).</source>
+        <translation>FILE（环境文件）中仅仿真机械臂会接触的物体：不绘制、不计入间隙、观测器也不知道，须由它自行发现（docs/observer.md）。</translation>
     </message>
 </context>
 </TS>

@@ -12,6 +12,7 @@ add_library(cdhm_widgets
   controller_panel.cpp
   operation_panel.cpp
   event_log_widget.cpp
+  observer_indicator.cpp
   step_readout_widget.cpp
   connection_dialog.cpp
   trajectory_panel.cpp

@@ -98,6 +98,26 @@ void ArmScene::addTube(const Eigen::Vector3d& a, const Eigen::Vector3d& b, doubl
   }
 }
 
+std::pair<Eigen::Vector3d, Eigen::Vector3d> ArmScene::contactArrow() const {
+  if (m_contact.link <= 0 || m_contact.direction.norm() < 1e-9) return {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  // The force pushes on the link: the arrow comes from outside along it and ends on the tube's side.
+  const Eigen::Vector3d u = m_contact.direction.normalized();
+  const double length = std::clamp(kArrowMPerN * m_contact.force_N, kArrowMin_m, kArrowMax_m);
+  const Eigen::Vector3d head = m_contact.point_m - u * m_arm.links.tube_outer_radius_m;
+  return {head - u * length, head};
+}
+
+void ArmScene::addContactArrow() {
+  const auto [tail, head] = contactArrow();
+  if ((head - tail).norm() < 1e-9) return;
+  const QColor c = contactColor(m_contact.expected);
+  const Eigen::Vector3d u = (head - tail).normalized();
+  const double cone = 0.04;  // the head: five tubes narrowing to the point
+  addTube(tail, head - u * cone, 0.006, c);
+  for (int k = 0; k < 5; ++k)
+    addTube(head - u * cone * (1 - k / 5.0), head - u * cone * (1 - (k + 1) / 5.0), 0.017 * (1 - k / 5.0), c);
+}
+
 void ArmScene::update(const Eigen::Ref<const Eigen::VectorXd>& angles_rad, const Eigen::Ref<const Eigen::VectorXd>& target_rad,
                       double feed_m, const Eigen::Ref<const Eigen::VectorXd>& eps_m, double band_m, int selected_joint) {
   m_triangles.clear();
@@ -123,7 +143,8 @@ void ArmScene::update(const Eigen::Ref<const Eigen::VectorXd>& angles_rad, const
   // Links: distal disk of joint i to the proximal disk of joint i+1 (or the tip).
   for (int i = 0; i < g.joints; ++i) {
     const Eigen::Vector3d end = i + 1 < g.joints ? m_pose.proximal_disk[i + 1] : m_pose.tip_m;
-    const QColor link = (i + 1 == selected_joint) ? QColor(255, 200, 60) : partColour(i + 1, QColor(185, 190, 200));
+    QColor link = (i + 1 == selected_joint) ? QColor(255, 200, 60) : partColour(i + 1, QColor(185, 190, 200));
+    if (i + 1 == m_contact.link) link = contactColor(m_contact.expected);
     addTube(m_pose.distal_disk[i], end, tube_r, link);
     // Connection block as a short fat tube, disks as circles.
     addTube(m_pose.proximal_disk[i], m_pose.joint_center[i], tube_r * 0.45, QColor(90, 90, 100));
@@ -167,6 +188,7 @@ void ArmScene::update(const Eigen::Ref<const Eigen::VectorXd>& angles_rad, const
     addLine(m_clearance.arm_point, m_clearance.solid_point, c);
     addCircle(m_clearance.solid_point, Eigen::Matrix3d::Identity(), 0.006, c);
   }
+  addContactArrow();
   // Translucent last, after the opaque triangles: the environment, then the target arm.
   m_triangles.insert(m_triangles.end(), m_env_triangles.begin(), m_env_triangles.end());
   const QColor target(80, 170, 255, 70);

@@ -7,6 +7,7 @@
 #include <QVector3D>
 #include <deque>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "core/env/clearance.h"
@@ -72,6 +73,23 @@ class ArmScene {
     m_margin_m = margin_m;
   }
 
+  /// The contact the observer shows now (design/observer.md): the link coloured (red unexpected,
+  /// amber expected) and an arrow of the force onto it, its length growing with the force
+  /// (kArrowMPerN, within kArrowMin_m..kArrowMax_m). link 0: none. Taken at the next update().
+  struct ContactMark {
+    int link = 0;
+    Eigen::Vector3d point_m = Eigen::Vector3d::Zero(), direction = Eigen::Vector3d::UnitY();
+    double force_N = 0;
+    bool expected = false;
+    bool operator==(const ContactMark&) const = default;
+  };
+  static constexpr double kArrowMPerN = 0.015, kArrowMin_m = 0.08, kArrowMax_m = 0.25;
+  void setContact(const ContactMark& contact) { m_contact = contact; }
+  const ContactMark& contact() const { return m_contact; }
+  /// The arrow's tail and head (base frame) for the present contact; {0, 0} without one.
+  std::pair<Eigen::Vector3d, Eigen::Vector3d> contactArrow() const;
+  static QColor contactColor(bool expected) { return expected ? QColor(255, 170, 40) : QColor(235, 40, 40); }
+
   const std::vector<SceneVertex>& triangles() const { return m_triangles; }  ///< opaque, then translucent
   const std::vector<SceneVertex>& lines() const { return m_lines; }
   /// Joint centres of the measured arm (for picking), base frame.
@@ -82,7 +100,9 @@ class ArmScene {
   void addTube(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius, const QColor& c);
   void addLine(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const QColor& c);
   void addCircle(const Eigen::Vector3d& centre, const Eigen::Matrix3d& R, double radius, const QColor& c);
+  void addContactArrow();
   const model::ArmModel& m_arm;
+  ContactMark m_contact;
   model::ArmPose m_pose, m_target_pose;
   std::vector<SceneVertex> m_triangles, m_lines;
   std::deque<Eigen::Vector3d> m_trail;

@@ -254,11 +254,21 @@ void ArmViewWidget::showSnapshot(const runtime::ArmSnapshot& s) {
     return a.size() != b.size() || (a - b).cwiseAbs().maxCoeff() > tol;
   };
   showClearance(s);
+  // The observer's contact (an arrow onto the link): a new link or kind, 0.5 N or 3° more is a change.
+  ArmScene::ContactMark contact;
+  if (s.observer.valid && s.observer.contact_link > 0)
+    contact = {s.observer.contact_link, s.observer.contact_point_m, s.observer.contact_direction, s.observer.contact_force_N,
+               s.observer.contact_expected};
+  const ArmScene::ContactMark& shown = m_scene.contact();
+  const bool contact_changed = contact.link != shown.link || contact.expected != shown.expected ||
+                               std::abs(contact.force_N - shown.force_N) > 0.5 ||
+                               contact.direction.dot(shown.direction) < std::cos(3.0 * 3.14159265358979323846 / 180.0);
+  if (contact_changed) m_scene.setContact(contact);
   // 2.5 mm of clearance is 5 % of the links' colour ramp; the sensors' noise moves the measured
   // clearance by ±1.5 mm at 1.3 m from joint 1, which is no information.
   const bool clearance_moved = s.clearance.valid && std::abs(s.clearance.now.distance_m - m_shown_clearance) > 2.5e-3;
   if (m_shown && !moved(s.angles_rad, m_shown_angles, kAngleRad) && !moved(s.desired_rad, m_shown_desired, kAngleRad) &&
-      !moved(s.eps_m, m_shown_eps, kEpsM) && std::abs(s.feed_m - m_shown_feed) <= kFeedM && !clearance_moved)
+      !moved(s.eps_m, m_shown_eps, kEpsM) && std::abs(s.feed_m - m_shown_feed) <= kFeedM && !clearance_moved && !contact_changed)
     return;
   if (s.clearance.valid) {
     m_shown_clearance = s.clearance.now.distance_m;

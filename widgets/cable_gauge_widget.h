@@ -1,6 +1,8 @@
 #pragma once
-// 36 cable elongation gauges grouped by joint (three each): ε in mm against ε_d and the safe band,
-// the live puller/follower role, slack and over-stretch alarms; a tooltip per gauge.
+// 36 cable gauges grouped by joint (three each): ε in mm against ε_d and the safe band, or each
+// cable's tension as the observer estimates it (N, against the pretension and the safe load; the
+// only tension a CAN arm has); the live puller/follower role, slack and over-stretch alarms; a
+// tooltip per gauge (both figures, and the simulated arm's true tension). Right-click switches.
 
 #include <QWidget>
 #include <vector>
@@ -13,7 +15,15 @@ class CableGaugeWidget : public QWidget {
   Q_OBJECT
  public:
   enum class Alarm { kNone, kSlack, kOverStretched };
+  /// What the bars show: ε − ε_d (mm), or the observer's estimated tension (N).
+  enum class Show { kElongation, kTension };
   explicit CableGaugeWidget(const model::ArmModel& model, QWidget* parent = nullptr);
+  void setShow(Show show);
+  Show show() const { return m_show; }
+  /// The observer's estimate of cable j's tension (N), NaN before its latch.
+  double estimatedTension(int j) const { return m_est_N[j]; }
+  /// A cable's tension below this reads as slack on the tension bars (blue).
+  static constexpr double kSlackTension_N = 5.0;
 
   /// Half-width of the safe band around ε_d (m); ±2 mm by default.
   void setSafeBand(double band_m);
@@ -29,7 +39,8 @@ class CableGaugeWidget : public QWidget {
   /// +1.14 mm …"), as drawn.
   int worstCable() const;
   QString summaryText() const;
-  /// The number on cable j's bar (ε − ε_d, mm, one decimal; never "-0.0") and its tooltip.
+  /// The number on cable j's bar (ε − ε_d, mm, one decimal, never "-0.0"; or the estimated
+  /// tension, N, no decimal) and its tooltip.
   QString barText(int j) const;
   QString toolTipText(int j) const;
   /// Whether the gauges show stale data (greyed: a CAN fault stopped the readings).
@@ -46,15 +57,20 @@ class CableGaugeWidget : public QWidget {
   void paintEvent(QPaintEvent*) override;
   bool event(QEvent* e) override;
   QSize sizeHint() const override { return {560, 170}; }
+  void contextMenuEvent(QContextMenuEvent* e) override;
 
  private:
+  void paintElongation(QPainter& p, int j, const QRect& r);
+  void paintTension(QPainter& p, int j, const QRect& r);
+  QString tensionSummaryText() const;
   const model::ArmModel& m_arm;
   double m_band_m = 0.002;
-  std::vector<double> m_eps_m, m_tension_N, m_motor_m;
+  Show m_show = Show::kElongation;
+  std::vector<double> m_eps_m, m_tension_N, m_motor_m, m_est_N;
   std::vector<control::CableRole> m_roles;
   std::vector<Alarm> m_alarms;  // as last told (bandChanged)
   struct Painted {
-    double eps_m, tension_N, motor_m;
+    double eps_m, tension_N, motor_m, est_N;
     control::CableRole role;
   };
   std::vector<Painted> m_painted;  // what the last repaint showed

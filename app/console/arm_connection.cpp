@@ -2,6 +2,7 @@
 
 #include <memory>
 
+#include "core/env/environment.h"
 #include "core/sim/simulated_arm_factory.h"
 
 namespace cdhm::console {
@@ -130,7 +131,7 @@ bool ArmConnection::connectCan(const QString& spec, double connect_timeout_s, QS
     return false;
   }
   std::string sim_error;
-  if (switchTo(sim::simulatedArmFactory(m_session.environment()), sim_error)) {
+  if (switchTo(sim::simulatedArmFactory(env::physicsEnvironment(m_session.environment(), m_hidden)), sim_error)) {
     emit message(tr("Back on the simulated arm"));
   } else {
     error +=
@@ -146,7 +147,7 @@ bool ArmConnection::useSimulatedArm(QString& error) {
   const bool was_can = m_can.has_value(), was_connected = m_connected;
   m_can.reset();
   std::string why;
-  const bool ok = switchTo(sim::simulatedArmFactory(m_session.environment()), why);
+  const bool ok = switchTo(sim::simulatedArmFactory(env::physicsEnvironment(m_session.environment(), m_hidden)), why);
   m_connected = ok;
   if (ok) {
     m_failure.clear();

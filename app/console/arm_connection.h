@@ -36,6 +36,9 @@ class ArmConnection : public QObject {
 
   /// Whether the arm file says where the arm's CAN nodes are (without it, simulated only).
   bool canAvailable() const { return m_bus_map.has_value(); }
+  /// Solids only the simulated arm touches (--sim-hidden; design/observer.md's hidden obstacles):
+  /// every simulated arm this connection starts has them, beside the session's environment.
+  void setHiddenObstacles(std::shared_ptr<const env::Environment> hidden) { m_hidden = std::move(hidden); }
   /// The arm file's bus map (which board and channel reads which sensor), if it has one.
   const can::BusMap* busMap() const { return m_bus_map ? &*m_bus_map : nullptr; }
   /// Qt's CAN bus plugins on this machine (can::canPlugins), for the connection dialog.
@@ -88,6 +91,7 @@ class ArmConnection : public QObject {
   void leaveOnNoArm(CanTarget target, const QString& reason);
   session::Session& m_session;
   std::optional<can::BusMap> m_bus_map;
+  std::shared_ptr<const env::Environment> m_hidden;
   std::optional<CanTarget> m_can;
   bool m_connected = true;
   QString m_failure;

@@ -2,7 +2,7 @@
 // or on a CAN arm (--can PLUGIN[:IFACES], the syntax of `cdhm run --hardware`).
 //
 //   cdhm-console [--sim | --can PLUGIN[:IFACES] [--connect-timeout S] [--can-log FILE] [--home-feed]] [--arm FILE]
-//                [--environment FILE] [--camera SOURCE] [--lang en|zh_CN] [--record DIR] [--demo]
+//                [--environment FILE] [--sim-hidden FILE] [--camera SOURCE] [--lang en|zh_CN] [--record DIR] [--demo]
 //                [--monitor [ADDR:]PORT --monitor-token-file FILE [--monitor-cert FILE --monitor-key FILE]
 //                 [--monitor-clients N]] [--screenshot FILE [--after-s S] [--preset NAME] [--path NAME]]
 
@@ -50,6 +50,7 @@ void addOptions(QCommandLineParser& parser) {
   parser.addOption({"can-log", QApplication::translate("main", "With --can: write every CAN frame sent and received to FILE, in candump format."), "FILE"});
   parser.addOption({"home-feed", QApplication::translate("main", "With --can: home the feed at connect if it has not been homed since power-on (it retracts to its stop); without it such a connect is refused.")});
   parser.addOption({"environment", QApplication::translate("main", "The place the arm works in (docs/environments.md): drawn in the 3D view, clearance every cycle, the virtual fixture keeps the margin; the simulated arm touches its solids."), "FILE"});
+  parser.addOption({"sim-hidden", QApplication::translate("main", "Solids in FILE (an environment file) that only the simulated arm touches: not drawn, not in the clearance, unknown to the observer, which must find them (docs/observer.md)."), "FILE"});
   parser.addOption({"camera", QApplication::translate("main", "The tip camera's image from SOURCE instead of the simulated one: a camera (its id, e.g. /dev/video0, its name, or default) or a video file or stream URL (docs/tip-camera.md)."), "SOURCE"});
   parser.addOption({"lang", QApplication::translate("main", "Language: en or zh_CN (default: the system's, or the last chosen)."), "LANG"});
   parser.addOption({"record", QApplication::translate("main", "Record the session to DIR (telemetry, events, header)."), "DIR"});
@@ -91,7 +92,7 @@ struct Settings {
   cdhm::io::ArmFile arm_file;
   cdhm::console::CanTarget can_target;  // on a CAN arm: its bus map placed on the interfaces
   cdhm::hw::ArmFactory factory = cdhm::sim::simulatedArmFactory();
-  std::shared_ptr<const cdhm::env::Environment> environment;
+  std::shared_ptr<const cdhm::env::Environment> environment, hidden;  // --environment, --sim-hidden
   std::unique_ptr<cdhm::widgets::CameraFeed> camera;  // --camera
   std::optional<cdhm::monitor::MonitorOptions> monitor;  // --monitor
 };
@@ -165,8 +166,19 @@ int readSettings(QCommandLineParser& parser, Settings& s) {
     } catch (const cdhm::io::InputError& e) {
       return fail("--environment: " + QString::fromStdString(e.what()));
     }
-    s.factory = cdhm::sim::simulatedArmFactory(s.environment);
   }
+  if (parser.isSet("sim-hidden")) {
+    if (s.on_can) return fail("--sim-hidden is for the simulated arm (a CAN arm touches what is really there)");
+    try {
+      s.hidden = std::make_shared<const cdhm::env::Environment>(cdhm::env::loadEnvironment(parser.value("sim-hidden").toStdString()));
+    } catch (const cdhm::io::InputError& e) {
+      return fail("--sim-hidden: " + QString::fromStdString(e.what()));
+    }
+    for (const cdhm::env::Solid& h : s.hidden->solids)
+      if (s.environment && s.environment->find(h.name) >= 0)
+        return fail("--sim-hidden: \"" + QString::fromStdString(h.name) + "\" also names a solid of --environment " + QString::fromStdString(s.environment->source));
+  }
+  if (s.environment || s.hidden) s.factory = cdhm::sim::simulatedArmFactory(cdhm::env::physicsEnvironment(s.environment, s.hidden));
   if (QString error; !readMonitorOptions(parser, s, error)) return fail(error);
   if (parser.isSet("camera")) {
     QString error;
@@ -275,6 +287,7 @@ int main(int argc, char* argv[]) {
   cdhm::session::Session session(arm, opt.factory);
   session.setEnvironment(opt.environment);
   cdhm::console::ArmConnection connection(session, arm_file.bus_map, on_can ? &can_target : nullptr);
+  connection.setHiddenObstacles(opt.hidden);
   cdhm::console::MainWindow window(session, &connection);
   window.setCurrentLanguage(language.current());
   if (opt.camera) window.setCameraFeed(std::move(opt.camera));

@@ -28,6 +28,7 @@
 #include "widgets/connection_dialog.h"
 #include "widgets/controller_panel.h"
 #include "widgets/event_log_widget.h"
+#include "widgets/observer_indicator.h"
 #include "widgets/joint_target_panel.h"
 #include "widgets/live_chart_widget.h"
 #include "widgets/operation_panel.h"
@@ -41,13 +42,11 @@
 
 namespace cdhm::console {
 namespace {
-
 // The calibration wizard's collector: each joint swept on a fresh simulated arm.
 calibration::SimCollection collectOnTheSimulator(const model::ArmModel& arm, const calibration::SimCollectionOptions& o,
                                                  const std::function<void(int joint)>& progress) {
   return calibration::collectJointByJoint(arm, sim::simulatedArmFactory(), o, progress);
 }
-
 }  // namespace
 
 MainWindow::MainWindow(session::Session& session, ArmConnection* connection, QWidget* parent)
@@ -75,7 +74,10 @@ MainWindow::MainWindow(session::Session& session, ArmConnection* connection, QWi
   m_status_loop = new QLabel;
   m_status_bus = new QLabel;
   m_status_rec = new QLabel;
-  for (QLabel* l : {m_status_state, m_steering->statusLabel(), m_status_loop, m_status_bus, m_status_rec})
+  auto* observer = new widgets::ObserverIndicator;  // what the observer sees, and what it held the arm for
+  connect(&session, &session::Session::snapshotUpdated, observer, &widgets::ObserverIndicator::showSnapshot);
+  connect(&session, &session::Session::observerEvent, observer, &widgets::ObserverIndicator::showEvent);
+  for (QLabel* l : {m_status_state, static_cast<QLabel*>(observer), m_steering->statusLabel(), m_status_loop, m_status_bus, m_status_rec})
     statusBar()->addPermanentWidget(l);
 
   connectSnapshots();
@@ -133,7 +135,6 @@ void MainWindow::buildCentral() {
   m_replay = new ReplayMode(session, this);  // its bar under the 3D view, shown while replaying
   layout->addWidget(m_replay->bar());
   setCentralWidget(central);
-
 }
 
 // Snapshots flow to every panel (in this order) and to the status bar.
@@ -253,6 +254,7 @@ void MainWindow::restoreSettings() {
   m_chart->setMode(static_cast<widgets::LiveChartWidget::Mode>(settings.value("chart/mode", 0).toInt()));
   const double band = settings.value("gauges/safe_band_mm", 2.0).toDouble() / 1000.0;
   m_gauges->setSafeBand(band);
+  m_gauges->setShow(settings.value("gauges/show_tension", false).toBool() ? widgets::CableGaugeWidget::Show::kTension : widgets::CableGaugeWidget::Show::kElongation);
   if (m_view) m_view->setSafeBand(band);
   m_camera->setUpright(settings.value("camera/upright", m_session.model().camera.upright).toBool());
 }
@@ -558,6 +560,7 @@ void MainWindow::saveSettings() const {
   settings.setValue("chart/window_s", m_chart->windowSeconds());
   settings.setValue("chart/mode", static_cast<int>(m_chart->mode()));
   settings.setValue("gauges/safe_band_mm", m_gauges->safeBand() * 1000.0);
+  settings.setValue("gauges/show_tension", m_gauges->show() == widgets::CableGaugeWidget::Show::kTension);
   settings.setValue("camera/upright", m_camera->upright());
 }
 

@@ -103,6 +103,15 @@ void box(TriangleMesh& m, const Solid& s) {
 
 }  // namespace
 
+std::shared_ptr<const Environment> physicsEnvironment(std::shared_ptr<const Environment> known,
+                                                      std::shared_ptr<const Environment> hidden) {
+  if (!hidden || hidden->solids.empty()) return known;
+  if (!known) return hidden;
+  auto both = std::make_shared<Environment>(*known);
+  both->solids.insert(both->solids.end(), hidden->solids.begin(), hidden->solids.end());
+  return both;
+}
+
 Eigen::Vector3d Solid::bendPoint(double phi) const {
   return bendCenter() + bend_radius_m * (-std::cos(phi) * turn_dir + std::sin(phi) * start_dir);
 }

@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -64,6 +65,12 @@ struct Environment {
   /// The bounding box of every solid (empty when there is none).
   Eigen::AlignedBox3d bounds() const;
 };
+
+/// What a simulated arm's physics touches: the known solids (the environment file's), then the
+/// hidden ones (an experiment's `sim.hidden_obstacles`, the console's --sim-hidden) that nothing
+/// else knows. Either may be null; null when both are.
+std::shared_ptr<const Environment> physicsEnvironment(std::shared_ptr<const Environment> known,
+                                                      std::shared_ptr<const Environment> hidden);
 
 /// The shape's name as the file gives it ("box", "tube_bend", …).
 const char* shapeName(Solid::Shape shape);

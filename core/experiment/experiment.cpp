@@ -280,11 +280,7 @@ Experiment loadExperimentJson(const std::string& path, const QJsonObject& json, 
 }  // namespace
 
 std::shared_ptr<const env::Environment> Experiment::physicsEnvironment() const {
-  if (!hidden_obstacles) return environment;
-  if (!environment) return hidden_obstacles;
-  auto both = std::make_shared<env::Environment>(*environment);
-  both->solids.insert(both->solids.end(), hidden_obstacles->solids.begin(), hidden_obstacles->solids.end());
-  return both;
+  return env::physicsEnvironment(environment, hidden_obstacles);
 }
 
 Experiment loadExperiment(const std::string& path, const model::ArmModel& arm) {

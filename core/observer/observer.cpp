@@ -421,6 +421,7 @@ void Observer::isolate(double t_s) {
   m_est.contact_link = 0;
   m_est.contact_force_N = 0;
   m_est.contact_direction.setZero();
+  m_est.contact_expected = false;
   if (total < n + m_tuning.detect_chi2) {
     // Nothing to explain; a contact quiet this long is over (a new one is decided anew).
     m_candidate_kind = -1;
@@ -454,6 +455,8 @@ void Observer::isolate(double t_s) {
     m_est.contact_link = h.index;
     m_est.contact_force_N = force;
     if (force > 0) m_est.contact_direction = h.force / force;
+    m_est.contact_point_m = m_com.col(h.index - 1);
+    m_est.contact_expected = m_reported_expected && m_reported_link && std::abs(m_reported_link - h.index) <= 1;
   }
   // The same hypothesis (a contact's link within ±1) for persist_cycles in a row.
   const bool same = m_candidate_kind == h.kind &&
@@ -484,6 +487,7 @@ void Observer::decide(double t_s, const Hypothesis& h) {
                   ev.expected ? "expected" : "unexpected", h.index, force);
     m_reported_link = h.index;
     m_reported_force = force;
+    m_reported_expected = m_est.contact_expected = ev.expected;
   } else if (h.kind == Hypothesis::kCable) {
     const int j = h.index;
     ev.cable = j;

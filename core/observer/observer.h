@@ -89,7 +89,11 @@ struct ObserverEstimate {
   double chi2 = 0;                 ///< the residual whitened by its noise, squared (about the axes' count when all is explained)
   int contact_link = 0;            ///< the link the present contact is on (0: none)
   double contact_force_N = 0;
-  Eigen::Vector3d contact_direction = Eigen::Vector3d::Zero();
+  Eigen::Vector3d contact_direction = Eigen::Vector3d::Zero();  ///< of the force on the link, base frame
+  Eigen::Vector3d contact_point_m = Eigen::Vector3d::Zero();    ///< where it is taken to act (the tube's middle)
+  /// The present contact was decided as expected (a known solid at that link, ±1): false while
+  /// it is still a candidate or was decided unexpected.
+  bool contact_expected = false;
 };
 
 class Observer {
@@ -216,6 +220,7 @@ class Observer {
   double m_accepted_force = 0;
   int m_reported_link = 0;
   double m_reported_force = 0;
+  bool m_reported_expected = false;
   std::vector<bool> m_over_reported;
   model::EventRing<ObserverEvent, 64> m_events;
 };

@@ -116,6 +116,8 @@ bool McapRecordingWriter::open(const std::string& path, const QJsonObject& heade
       m_writer.addSchema("foxglove.PoseInFrame", json, mcap_json::tipSchema()), "/arm/tip", "json");
   m_state = m_writer.addChannel(m_writer.addSchema("cdhm.ArmState", json, mcap_json::stateSchema()),
                                 "/arm/state", "json");
+  m_estimate = m_writer.addChannel(
+      m_writer.addSchema("cdhm.Estimate", json, mcap_json::estimateSchema()), "/arm/estimate", "json");
   m_scene = m_writer.addChannel(
       m_writer.addSchema("foxglove.SceneUpdate", json, mcap_json::sceneSchema()), "/arm/scene",
       "json");
@@ -172,6 +174,7 @@ void McapRecordingWriter::cycle(const runtime::CycleRecord& s) {
   writeCables(s, t);
   writeTip(s, t);
   writeState(s, t);
+  if (s.est.valid) writeEstimate(s, t);
   if (!m_params_written || !(s.params == m_last_params)) writeParams(s, t);
   if (s.t_s - m_last_scene_t >= 1.0 / kSceneHz - 1e-9) {
     writeScene(s, t);
@@ -245,6 +248,17 @@ void McapRecordingWriter::writeTip(const runtime::CycleRecord& s, std::uint64_t 
         .close('}');
     m_writer.write(m_tip, t, t, m_buf);
   }
+}
+
+void McapRecordingWriter::writeEstimate(const runtime::CycleRecord& s, std::uint64_t t) {
+  const runtime::CycleRecord::Estimate& e = s.est;
+  Out o(m_buf);
+  begin(o, s, t).key("tension_est_N").quantities(e.tension_N, s.cables).key("tip_est_m").quantities(e.tip_m, 3);
+  o.key("ext_torque_Nm").quantities(e.ext_torque_Nm, s.angles).key("contact_link").integer(static_cast<std::uint64_t>(e.contact_link));
+  o.key("contact_force_N").num(e.contact_force_N).key("contact_direction").numbers(e.contact_direction, 3);
+  o.key("contact_point_m").quantities(e.contact_point_m, 3).key("contact_expected").raw(e.contact_expected ? "true" : "false");
+  o.close('}');
+  m_writer.write(m_estimate, t, t, m_buf);
 }
 
 void McapRecordingWriter::writeState(const runtime::CycleRecord& s, std::uint64_t t) {

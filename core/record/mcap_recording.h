@@ -7,6 +7,8 @@
 //                                                 where they moved)
 //   /arm/tip                foxglove.PoseInFrame  every cycle: the tip's pose in "base"
 //   /arm/state              cdhm.ArmState         every cycle: state, controller calls and type
+//   /arm/estimate           cdhm.Estimate         every cycle once the observer has latched: the
+//                                                 estimated tensions, tip, external torques, contact
 //   /arm/scene              foxglove.SceneUpdate  at most kSceneHz: links, disks, cables
 //   /arm/events             foxglove.Log          the event log
 //   /arm/controller_params  cdhm.ControllerParams at the first cycle and every change (exact)
@@ -84,12 +86,13 @@ class McapRecordingWriter {
   void writeCables(const runtime::CycleRecord& s, std::uint64_t t);
   void writeTip(const runtime::CycleRecord& s, std::uint64_t t);
   void writeState(const runtime::CycleRecord& s, std::uint64_t t);
+  void writeEstimate(const runtime::CycleRecord& s, std::uint64_t t);
   void writeParams(const runtime::CycleRecord& s, std::uint64_t t);
   /// `{"timestamp":…,"t_s":…,"cycle":…` of the message built in m_buf (cleared).
   mcap_json::Out& begin(mcap_json::Out& o, const runtime::CycleRecord& s, std::uint64_t t);
   const model::ArmModel& m_arm;
   io::mcap::Writer m_writer;
-  std::uint16_t m_joints = 0, m_cables = 0, m_tip = 0, m_state = 0, m_scene = 0, m_events = 0,
+  std::uint16_t m_joints = 0, m_cables = 0, m_tip = 0, m_state = 0, m_estimate = 0, m_scene = 0, m_events = 0,
                 m_params = 0, m_ctl_state = 0, m_robot = 0, m_camera = 0;
   bool m_epoch_set = false, m_params_written = false;
   std::int64_t m_epoch_ns = 0;

@@ -193,6 +193,18 @@ inline std::string tipSchema() {
                           R"(,"feed_m":{"type":"number","description":"feed, m"})");
 }
 
+inline std::string estimateSchema() {
+  return objectSchema(
+      "cdhm.Estimate", "The state observer's estimate after one control cycle (design/observer.md)",
+      common() + R"("tension_est_N":)" + numberArray("each cable's estimated tension, N") +
+          R"(,"tip_est_m":)" + numberArray("the tip from the fused angles, x y z, m") +
+          R"(,"ext_torque_Nm":)" + numberArray("unexplained torque per axis beyond the friction bound, [alpha_1, beta_1, ...], N m") +
+          R"(,"contact_link":{"type":"integer","description":"the link a contact is on now, 0: none"},)"
+          R"("contact_force_N":{"type":"number"},"contact_direction":)" +
+          numberArray("of the force on the link, base frame") + R"(,"contact_point_m":)" +
+          numberArray("where it is taken to act, m") + R"(,"contact_expected":{"type":"boolean"})");
+}
+
 inline std::string stateSchema() {
   return objectSchema(
       "cdhm.ArmState", "The controller's state machine in one control cycle",

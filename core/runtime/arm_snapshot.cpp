@@ -12,6 +12,7 @@ ArmSnapshot::ArmSnapshot(const model::ArmModel& arm)
   consistency.implied_rad.setZero(arm.angles());
   consistency.residual_rad.setZero(arm.angles());
   consistency.status.assign(arm.angles(), control::SensorStatus::kOk);
+  observer.tension_N.setZero(arm.cables());
 }
 
 void ArmSnapshot::takeTelemetry(const CycleRecord& r) {
@@ -26,6 +27,16 @@ void ArmSnapshot::takeTelemetry(const CycleRecord& r) {
   for (int j = 0; j < m; ++j) roles[j] = r.role[j] == 'P' ? control::CableRole::kPuller : control::CableRole::kFollower;
   feed_m = r.feed_m;
   tip_m = Eigen::Vector3d(r.tip_m[0], r.tip_m[1], r.tip_m[2]);
+  const CycleRecord::Estimate& e = r.est;
+  observer.valid = e.valid;
+  observer.tension_N = Eigen::Map<const Eigen::VectorXd>(e.tension_N.data(), m);
+  observer.tip_m = Eigen::Vector3d(e.tip_m[0], e.tip_m[1], e.tip_m[2]);
+  observer.contact_link = e.contact_link;
+  observer.contact_force_N = e.contact_force_N;
+  observer.contact_direction = Eigen::Vector3d(e.contact_direction[0], e.contact_direction[1], e.contact_direction[2]);
+  observer.contact_point_m = Eigen::Vector3d(e.contact_point_m[0], e.contact_point_m[1], e.contact_point_m[2]);
+  observer.contact_expected = e.contact_expected;
+  observer.events = e.events;
 }
 
 }  // namespace cdhm::runtime

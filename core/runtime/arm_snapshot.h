@@ -126,6 +126,20 @@ struct ArmSnapshot {
     bool fixture_holding = false;     ///< it is refusing the targets now (the arm held at the margin)
     std::array<char, 160> fixture_text{};
   } clearance;
+  /// The state observer (core/observer, design/observer.md) after this cycle: each cable's
+  /// estimated tension (the only tension a CAN arm has), the tip from the fused angles, the contact
+  /// the residual shows now (0: none; decided or not) and how many events it has decided (their
+  /// texts come through ControlLoop::takeObserverEvent). `valid` false before its latch.
+  struct ObserverState {
+    bool valid = false;
+    Eigen::VectorXd tension_N;
+    Eigen::Vector3d tip_m = Eigen::Vector3d::Zero();
+    int contact_link = 0;
+    double contact_force_N = 0;
+    Eigen::Vector3d contact_direction = Eigen::Vector3d::Zero(), contact_point_m = Eigen::Vector3d::Zero();
+    bool contact_expected = false;
+    std::uint64_t events = 0;
+  } observer;
   /// ControlCycle::stopCount(): how many stops so far. A command sent with `expect_stops` set to
   /// this value is refused if the arm was stopped meanwhile (counted in `stale_commands`).
   std::uint64_t stops = 0;
@@ -136,8 +150,8 @@ struct ArmSnapshot {
   std::uint64_t sequence = 0;               ///< increases by one per published snapshot
 
   explicit ArmSnapshot(const model::ArmModel& arm = {});
-  /// The cycle's telemetry (time, state, angles, motors, elongations, tensions, roles, feed, tip)
-  /// from its one record (cycle_record.h): the panels show what is recorded. No allocation.
+  /// The cycle's telemetry (time, state, angles, motors, elongations, tensions, roles, feed, tip,
+  /// the observer's estimate) from its one record (cycle_record.h): the panels show what is recorded. No allocation.
   void takeTelemetry(const CycleRecord& record);
 };
 

@@ -330,6 +330,8 @@ void ControlLoop::publish(double t_s) {
   while (m_cycle.takeTransition(m_next_transition, tr)) m_transitions.push(tr);
   control::SensorWarning sw;
   while (m_cycle.sensorConsistency().takeWarning(m_next_sensor_warning, sw)) m_sensor_warnings.push(sw);
+  observer::ObserverEvent oe;
+  while (m_cycle.observer().takeEvent(m_next_observer_event, oe)) m_observer_events.push(oe);
   ArmSnapshot& s = m_box.writeSlot();
   // The cycle's one record (cycle_record.h): the snapshot takes it, and the sink below.
   const hw::ArmReading& r = m_cycle.reading();

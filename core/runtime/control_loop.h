@@ -49,6 +49,8 @@ class ControlLoop {
   bool takeTransition(Transition& out) { return m_transitions.pop(out); }
   /// One reader thread (the GUI's): the next sensor-consistency warning, in order, if there is one.
   bool takeSensorWarning(control::SensorWarning& out) { return m_sensor_warnings.pop(out); }
+  /// One reader thread (the GUI's): the next event the observer decided, in order, if there is one.
+  bool takeObserverEvent(observer::ObserverEvent& out) { return m_observer_events.pop(out); }
   /// One reader thread (the GUI's): takes the newest snapshot if there is one.
   bool updateSnapshot() { return m_box.update(); }
   const ArmSnapshot& snapshot() const { return m_box.read(); }
@@ -98,6 +100,8 @@ class ControlLoop {
   std::uint64_t m_next_transition = 0;
   SpscQueue<control::SensorWarning> m_sensor_warnings{64};
   std::uint64_t m_next_sensor_warning = 0;
+  SpscQueue<observer::ObserverEvent> m_observer_events{64};
+  std::uint64_t m_next_observer_event = 0;
   Command m_scratch;
   Eigen::VectorXd m_targets;
   LatestValueBox<ArmSnapshot> m_box;

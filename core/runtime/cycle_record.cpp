@@ -10,6 +10,27 @@ bool fitsCycleRecord(const model::ArmModel& arm) {
   return arm.angles() <= CycleRecord::kMaxAngles && arm.cables() <= CycleRecord::kMaxCables;
 }
 
+namespace {
+
+void captureEstimate(CycleRecord::Estimate& e, const observer::Observer& obs) {
+  const observer::ObserverEstimate& o = obs.estimate();
+  e.valid = o.valid;
+  e.events = obs.eventCount();
+  if (!o.valid) return;
+  for (int j = 0; j < o.tension_N.size(); ++j) e.tension_N[j] = o.tension_N[j];
+  for (int k = 0; k < o.ext_torque_Nm.size(); ++k) e.ext_torque_Nm[k] = o.ext_torque_Nm[k];
+  for (int d = 0; d < 3; ++d) {
+    e.tip_m[d] = o.tip_m[d];
+    e.contact_direction[d] = o.contact_direction[d];
+    e.contact_point_m[d] = o.contact_point_m[d];
+  }
+  e.contact_link = o.contact_link;
+  e.contact_force_N = o.contact_force_N;
+  e.contact_expected = o.contact_expected;
+}
+
+}  // namespace
+
 void captureCycle(CycleRecord& r, double t_s, const ControlCycle& control, const model::ArmPose& pose,
                   std::uint64_t cycle) {
   const control::CableController& c = control.controller();
@@ -47,6 +68,7 @@ void captureCycle(CycleRecord& r, double t_s, const ControlCycle& control, const
   std::memcpy(r.calls.data(), control.controllerCalls(), r.calls.size() - 1);
   r.calls.back() = '\0';
   r.params = c.params();
+  captureEstimate(r.est, control.observer());
 }
 
 }  // namespace cdhm::runtime

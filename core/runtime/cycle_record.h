@@ -29,6 +29,20 @@ struct CycleRecord {
   double feed_m = 0;
   std::array<double, 3> tip_m{};  ///< from the measured angles (Eq. 8)
   bool has_truth = true;          ///< the arm's capabilities: ground_truth (tension columns written)
+  /// The observer's estimate after this cycle (core/observer, design/observer.md): the MCAP
+  /// recording's /arm/estimate and the panels' estimated tensions and contact. `valid` false
+  /// before the observer's latch.
+  struct Estimate {
+    bool valid = false;
+    std::array<double, kMaxCables> tension_N{};
+    std::array<double, 3> tip_m{};
+    std::array<double, kMaxAngles> ext_torque_Nm{};
+    int contact_link = 0;  ///< 1-based, 0: none
+    double contact_force_N = 0;
+    std::array<double, 3> contact_direction{}, contact_point_m{};
+    bool contact_expected = false;
+    std::uint64_t events = 0;  ///< how many events the observer has decided since the arm was made
+  } est;
   // The control cycle's side, for the exact replay of the controller (recording.h).
   std::uint64_t cycle = 0;
   State state = State::kDisconnected;

@@ -3,6 +3,7 @@
 #include <QCoreApplication>
 #include <QEventLoop>
 #include <QJsonObject>
+#include <QRegularExpression>
 #include <cmath>
 #include <thread>
 
@@ -247,7 +248,43 @@ namespace {
 QString Session::causeText(const char* cause) {
   const QString c = QString::fromUtf8(cause);
   if (c.startsWith(QLatin1String("fault: "))) return tr("fault: %1").arg(c.mid(7));
+  // The observer's own causes (observer.cpp's texts), translated from their numbers.
+  static const QRegularExpression contact(R"(^(un)?expected contact on link (\d+): ([\d.]+) N \(observer\)$)"),
+      broke(R"(^cable (\d+) broke: (\d+) N of tension lost \(observer\)$)"),
+      slipped(R"(^cable (\d+) slipped ([\d.]+) mm: (\d+) N of tension lost \(observer\)$)");
+  if (const QRegularExpressionMatch m = contact.match(c); m.hasMatch())
+    return (m.captured(1).isEmpty() ? tr("expected contact on link %1: %2 N (observer)") : tr("unexpected contact on link %1: %2 N (observer)"))
+        .arg(m.captured(2), m.captured(3));
+  if (const QRegularExpressionMatch m = broke.match(c); m.hasMatch())
+    return tr("cable %1 broke: %2 N of tension lost (observer)").arg(m.captured(1), m.captured(2));
+  if (const QRegularExpressionMatch m = slipped.match(c); m.hasMatch())
+    return tr("cable %1 slipped %2 mm: %3 N of tension lost (observer)").arg(m.captured(1), m.captured(2), m.captured(3));
   return QCoreApplication::translate("Cause", cause);
+}
+
+QString Session::observerEventText(const observer::ObserverEvent& e) {
+  using K = observer::ObserverEvent::Kind;
+  const QString holds = e.holds ? tr("; the arm holds") : QString();
+  switch (e.kind) {
+    case K::kContact:
+      return (e.expected ? tr("expected contact on link %1 (a known solid there): %2 N, direction (%3, %4, %5)%6")
+                         : tr("unexpected contact on link %1: %2 N, direction (%3, %4, %5)%6"))
+          .arg(e.link)
+          .arg(e.force_N, 0, 'f', 1)
+          .arg(e.direction.x(), 0, 'f', 2)
+          .arg(e.direction.y(), 0, 'f', 2)
+          .arg(e.direction.z(), 0, 'f', 2)
+          .arg(holds);
+    case K::kCableBreak:
+      return tr("cable %1 broke: %2 N of tension lost%3").arg(e.cable + 1).arg(e.force_N, 0, 'f', 0).arg(holds);
+    case K::kCableSlip:
+      return tr("cable %1 slipped %2 mm: %3 N of tension lost%4").arg(e.cable + 1).arg(e.slip_mm, 0, 'f', 1).arg(e.force_N, 0, 'f', 0).arg(holds);
+    case K::kOverTension:
+      return tr("cable %1 at %2 N, beyond its safe load%3").arg(e.cable + 1).arg(e.force_N, 0, 'f', 0).arg(holds);
+    case K::kSensor:
+      return tr("observer: the %1 sensor disagrees with the cables (the consistency monitor judges it)").arg(sensorName(e.sensor));
+  }
+  return QString::fromUtf8(e.text.data());
 }
 
 QString Session::sensorWarningText(const control::SensorWarning& w) {
@@ -284,6 +321,15 @@ void Session::pull() {
     const QString text = tr("t = %1 s: %2").arg(w.t_s, 0, 'f', 2).arg(sensorWarningText(w));
     if (m_recorder) m_recorder->event(text.toStdString());
     emit eventLogged(text);
+  }
+  // What the observer decided (a contact, a cable's fault; what held the arm comes as a
+  // transition above too).
+  observer::ObserverEvent oe;
+  while (m_loop->takeObserverEvent(oe)) {
+    const QString text = tr("t = %1 s: %2").arg(oe.t_s, 0, 'f', 2).arg(observerEventText(oe));
+    if (m_recorder) m_recorder->event(text.toStdString());
+    emit eventLogged(text);
+    emit observerEvent(oe);
   }
   // A recording that failed (disk full, unwritable) says so once, and the loop goes on.
   if (m_recorder && !m_recorder->recording() && !m_recorder->error().empty()) {

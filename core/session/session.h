@@ -124,12 +124,18 @@ class Session : public QObject {
   static QString causeText(const char* cause);
   /// The event-log text of a sensor-consistency warning, translated.
   static QString sensorWarningText(const control::SensorWarning& w);
+  /// The event-log text of what the observer decided (a contact, a cable's fault), translated:
+  /// "unexpected contact on link 6: 8.6 N toward −y; the arm holds".
+  static QString observerEventText(const observer::ObserverEvent& e);
 
  signals:
   /// A newer snapshot is available (emitted at most at the refresh rate).
   void snapshotUpdated(const cdhm::runtime::ArmSnapshot& snapshot);
   /// A state transition or another event for the log, with its cause.
   void eventLogged(const QString& text);
+  /// The observer decided something (also logged, as observerEventText): the status bar's
+  /// indicator keeps the last one.
+  void observerEvent(const cdhm::observer::ObserverEvent& event);
   /// setEnvironment() changed it (the view draws the new one).
   void environmentChanged();
   /// A recording started into `dir`, or (empty) stopped: what the console adds to it follows (the

@@ -637,6 +637,10 @@ std::vector<Case> table() {
       {"cdhm-console", {"--lang", "fr"}, {}, {"--lang: unknown language \"fr\" (known: en, zh_CN)"}},
       {"cdhm-console", {"--camera", "/dev/video-none"}, {}, {"--camera: \"/dev/video-none\" is neither a file nor a camera here (cameras found: "}},
       {"cdhm-console", {"--camera"}, {}, {"cdhm-console: Missing value after '--camera'"}},
+      {"cdhm-console", {"--sim-hidden", "absent.json"}, {}, {"--sim-hidden: absent.json: cannot be read"}},
+      {"cdhm-console", {"--sim-hidden", "h.json"}, {{"h.json", "{\"format\": \"cdhm-environment\", \"version\": 1, \"name\": \"h\", \"solids\": [{\"name\": \"a\", \"sphere\": {\"center_m\": [1, 0, 0], \"radius_m\": -1}}]}"}},
+       {"--sim-hidden: h.json: solids[0].sphere.radius_m"}},
+      {"cdhm-console", {"--can", "virtualcan:can0", "--sim-hidden", "h.json"}, {}, {"--sim-hidden is for the simulated arm"}},
       // ---- cdhm-console --monitor (docs/monitor.md)
       {"cdhm-console", {"--monitor", "8765"}, {}, {"--monitor needs --monitor-token-file FILE"}},
       {"cdhm-console", {"--monitor-token-file", "t"}, {{"t", "a-long-token\n"}}, {"--monitor-token-file, --monitor-cert, --monitor-key and --monitor-clients need --monitor"}},

@@ -69,6 +69,10 @@ TEST(McapNode, TheIndexedAndTheStreamReaderReadARecordingAsTheCsvBesideIt) {
   EXPECT_TRUE(report["metadata"].toArray().contains("cdhm.recording"));
   EXPECT_TRUE(report["attachments"].toArray().contains("arm.json"));
   EXPECT_EQ(report["counts"].toObject()["/robot_description"].toInt(), 1);
+  // The observer's /arm/estimate from its latch on (after the pretension), each checked against
+  // the cycle's row by the reader (sizes, tensions ≥ 0, the tip within 5 mm of the measured one).
+  EXPECT_GT(report["estimates"].toInt(), 0) << QJsonDocument(report).toJson().toStdString();
+  EXPECT_EQ(report["estimates"].toInt(), report["counts"].toObject()["/arm/estimate"].toInt());
   // /arm/state carries the loop's timing (cdhm record paces it at the arm file's 100 Hz).
   EXPECT_GT(report["loop"].toObject()["achieved_rate_hz"].toDouble(), 50) << QJsonDocument(report).toJson().toStdString();
 }

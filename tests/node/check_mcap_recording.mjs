@@ -41,6 +41,7 @@ const expected = {
   "/arm/cables": "cdhm.CableState",
   "/arm/tip": "foxglove.PoseInFrame",
   "/arm/state": "cdhm.ArmState",
+  "/arm/estimate": "cdhm.Estimate",
   "/arm/scene": "foxglove.SceneUpdate",
   "/arm/events": "foxglove.Log",
   "/arm/controller_params": "cdhm.ControllerParams",
@@ -57,10 +58,29 @@ const near = (a, b, tol, what) => {
 const printed = (v) => Math.max(1e-9, Math.abs(v) * 1e-9);
 const num = (cells, name) => (cells[col[name]] === "" ? NaN : Number(cells[col[name]]));
 
+// The observer's estimate (design/observer.md): its arrays sized for the arm, its tip within 5 mm
+// of the tip from the measured angles (the fused angles differ from the sensors by their noise).
+let estimates = 0, worstTipGapMm = 0;
+function checkEstimate(m) {
+  const cells = rows.get(m.cycle);
+  if (!cells) return;  // past a cut
+  const where = `/arm/estimate cycle ${m.cycle}`;
+  if (m.tension_est_N.length !== cables) fail(`${where}: ${m.tension_est_N.length} tensions`);
+  if (m.ext_torque_Nm.length !== 2 * joints) fail(`${where}: ${m.ext_torque_Nm.length} torques`);
+  if (!Number.isInteger(m.contact_link) || m.contact_link < 0 || m.contact_link > joints) fail(`${where}: contact_link ${m.contact_link}`);
+  if (m.tension_est_N.some((t) => !(t >= 0))) fail(`${where}: a negative or missing tension`);
+  const gap = Math.hypot(m.tip_est_m[0] * 1000 - num(cells, "tip_x_mm"), m.tip_est_m[1] * 1000 - num(cells, "tip_y_mm"),
+                         m.tip_est_m[2] * 1000 - num(cells, "tip_z_mm"));
+  worstTipGapMm = Math.max(worstTipGapMm, gap);
+  if (!(gap < 5)) fail(`${where}: the estimated tip ${gap.toFixed(2)} mm from the measured one`);
+  ++estimates;
+}
+
 // One decoded message against its CSV row.
 let compared = 0;
 let lastLoop = null;
 function compare(topic, m) {
+  if (topic === "/arm/estimate") return checkEstimate(m);
   if (!["/arm/joints", "/arm/cables", "/arm/tip", "/arm/state"].includes(topic)) return;
   const cells = rows.get(m.cycle);
   if (!cells && cut && m.cycle > lastCsvCycle) {
@@ -159,7 +179,9 @@ for (const t of ["/arm/cables", "/arm/tip", "/arm/state"])
 const seen = cyclesOf["/arm/joints"] ?? [];
 for (let k = 1; k < seen.length; ++k) if (seen[k] !== seen[k - 1] + 1) fail(`cycle ${seen[k]} after ${seen[k - 1]}`);
 
-const report = { cycles, chunks, compared, counts: streamCounts, footer, done: stream.done(), loop: lastLoop };
+if ((counts["/arm/estimate"] ?? 0) > cycles) fail(`/arm/estimate: ${counts["/arm/estimate"]} messages, more than the cycles`);
+const report = { cycles, chunks, compared, counts: streamCounts, footer, done: stream.done(), loop: lastLoop, estimates,
+                 worst_tip_gap_mm: worstTipGapMm };
 if (cut) {
   if (footer) fail("the cut file has its footer");
   if (cycles === 0) fail("no complete chunk before the cut");

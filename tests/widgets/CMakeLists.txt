@@ -10,6 +10,7 @@ add_executable(widgets_test
   console_stop_test.cpp
   console_steer_test.cpp
   console_environment_test.cpp
+  console_observer_test.cpp
   connection_dialog_test.cpp
   demo_test.cpp
   trajectory_panel_test.cpp

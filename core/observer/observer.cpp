@@ -74,6 +74,8 @@ Observer::Observer(const model::ArmModel& arm, const model::ObserverParams& para
   m_momentum0.setZero(n);
   m_integral.setZero(n);
   m_r.setZero(n);
+  m_r_prev.setZero(n);
+  m_r_now.setZero(n);
   m_excess.setZero(n);
   m_sigma.setZero(n, n);
   m_cj2.setZero(n, 2);
@@ -252,6 +254,10 @@ void Observer::residual(double dt_s) {
   const int n = m_arm.angles(), N = m_arm.joints();
   const double damping = m_arm.links.joint_damping_N_m_s;
   const double K = 1.0 / m_tuning.residual_time_constant_s;
+  m_r_prev = m_r;
+  // The residual follows the external torque as r_k − r_(k−1) = g·(τ_ext − r_(k−1)) (a first-order
+  // lag, g = K·dt, or the filter's gain): unlagged() inverts it for a cable's loss.
+  m_lag_gain = m_tuning.dynamics ? K * dt_s : (m_first ? 1.0 : std::min(1.0, dt_s * K));
   if (m_tuning.dynamics) {
     // Generalized momentum p_k = w_k · H_i, H_i the angular momentum about joint i's centre of the
     // links beyond it: Σ (c_l − o_i) × m·v_l + I_l·ω_l (v_l by differences of the centres, ω_l
@@ -468,6 +474,16 @@ void Observer::isolate(double t_s) {
     decide(t_s, h);
 }
 
+double Observer::unlaggedLoss(int cable) {
+  // τ_ext ≈ r_(k−1) + (r_k − r_(k−1))/g: the torque now, not its lagged residual (a break's loss is
+  // then its whole tension, a slip's the part it lost, whatever the lag of the detection), whitened
+  // and fitted along the cable's column as the hypothesis was.
+  m_r_now = m_r_prev + (m_r - m_r_prev) / std::max(m_lag_gain, 1e-6);
+  m_llt.matrixL().solveInPlace(m_r_now);
+  const double aa = m_wj.col(cable).squaredNorm();
+  return aa > 0 ? m_wj.col(cable).dot(m_r_now) / aa : 0.0;
+}
+
 void Observer::decide(double t_s, const Hypothesis& h) {
   ObserverEvent ev;
   ev.t_s = t_s;
@@ -491,18 +507,21 @@ void Observer::decide(double t_s, const Hypothesis& h) {
   } else if (h.kind == Hypothesis::kCable) {
     const int j = h.index;
     ev.cable = j;
-    ev.force_N = h.scalar;
     ev.holds = true;
-    if (h.scalar >= m_tuning.break_fraction * m_est.tension_N[j]) {
+    // A break leaves the cable nothing: its loss, unlagged, is about its whole estimate; a slip
+    // leaves it the rest (the lagged h.scalar of the first cycles is a part of either).
+    const double loss = std::max(h.scalar, unlaggedLoss(j)), ratio = loss / std::max(m_est.tension_N[j], 1e-9);
+    ev.force_N = loss;
+    if (ratio >= m_tuning.break_fraction) {
       ev.kind = ObserverEvent::Kind::kCableBreak;
       m_broken[static_cast<std::size_t>(j)] = true;
-      std::snprintf(ev.text.data(), ev.text.size(), "cable %d broke: %.0f N of tension lost (observer)", j + 1, h.scalar);
+      std::snprintf(ev.text.data(), ev.text.size(), "cable %d broke: %.0f N of tension lost (observer)", j + 1, loss);
     } else {
       ev.kind = ObserverEvent::Kind::kCableSlip;
-      m_slip_N[j] += h.scalar;
-      ev.slip_mm = 1e3 * h.scalar / m_arm.cable_stiffness_N_m[j];
+      m_slip_N[j] += loss;
+      ev.slip_mm = 1e3 * loss / m_arm.cable_stiffness_N_m[j];
       std::snprintf(ev.text.data(), ev.text.size(), "cable %d slipped %.1f mm: %.0f N of tension lost (observer)", j + 1,
-                    ev.slip_mm, h.scalar);
+                    ev.slip_mm, loss);
     }
     m_settle_cycles = kSettleCycles;  // settle before deciding again
     m_candidate_cycles = 0;
@@ -550,6 +569,9 @@ void Observer::update(double t_s, double dt_s, const Eigen::Ref<const Eigen::Vec
     const double meas = measured_tension_N ? (*measured_tension_N)[j] : 0.0;
     const double worst = std::max(est, meas);
     if (worst <= m_arm.cable.max_tension_N || m_over_reported[static_cast<std::size_t>(j)]) continue;
+    // A cable decided broken or slipped has an estimate its model no longer describes (its path
+    // lengthens as the arm swings away from it): only the arm's own measurement says more.
+    if (meas < est && (m_broken[static_cast<std::size_t>(j)] || m_slip_N[j] > 0)) continue;
     m_over_reported[static_cast<std::size_t>(j)] = true;
     ObserverEvent ev;
     ev.kind = ObserverEvent::Kind::kOverTension;

@@ -53,7 +53,10 @@ struct ObserverTuning {
   int persist_cycles = 2;                ///< a hypothesis must hold this many cycles in a row
   int sensor_persist_cycles = 30;        ///< a sensor's, only reported, this many (the motions' own transients are shorter)
   double expected_distance_m = 0.002;    ///< a known solid within this of the link: an expected contact
-  double break_fraction = 0.6;           ///< a cable's lost tension beyond this share of its estimate: a break
+  /// A cable's lost tension (its residual's lag undone) beyond this share of its estimate: a break
+  /// (measured, docs/observer.md: breaks 0.78-0.97, 2 mm slips 0.58-0.62, and 0.92 for cable 14's,
+  /// whose true tension the slip took to 0 N for 40 ms).
+  double break_fraction = 0.7;
   double min_slip_m = 0.001;             ///< a cable is named for no less loss than this slip's (half the issue's 2 mm)
   bool dynamics = true;                  ///< the links' inertia in the residual (the momentum observer)
   double rate_acceleration_rad_s2 = 1.0;   ///< the joints' acceleration the rate filter tracks (its α-β gains)
@@ -169,6 +172,8 @@ class Observer {
   Hypothesis bestHypothesis(double total);
   void isolate(double t_s);
   void decide(double t_s, const Hypothesis& h);
+  /// Cable `cable`'s lost tension fitted to the residual with its lag undone (N).
+  double unlaggedLoss(int cable);
   bool expectedAt(int link);
 
   const model::ArmModel& m_arm;
@@ -204,6 +209,8 @@ class Observer {
   Eigen::Matrix3Xd m_axis, m_origin, m_com;  // per axis; m_com per link (1..N at index i−1)
   // Momentum observer.
   Eigen::VectorXd m_momentum, m_momentum0, m_integral, m_r;
+  Eigen::VectorXd m_r_prev, m_r_now;  // the last cycle's residual; unlaggedLoss's scratch
+  double m_lag_gain = 1.0;
   Eigen::MatrixXd m_inertia;      // M(θ̂), 2N × 2N
   Eigen::Matrix3Xd m_jv, m_jw;    // one link's velocity Jacobian and I·J_ω (3 × 2N)
   // Residual, noise, isolation.

@@ -138,26 +138,34 @@ TEST(ObserverOnTheSimulatedArm, WithReportTheContactIsOnlyReportedUntilACablePas
   EXPECT_DOUBLE_EQ(o["held_at_s"].toDouble(), f["t_s"].toDouble());
 }
 
-// Cable 14 (joint 2's second) breaks 1 s into a hold at 5°: named within 100 ms and the arm held.
-TEST(ObserverOnTheSimulatedArm, ABrokenCableIsNamedWithin100msAndTheArmHolds) {
-  const QJsonObject s = runBytes(R"({"name": "break", "duration_s": 3,
-      "sim": {"seed": 1, "faults": [{"t_s": 2.0, "cable": 14, "kind": "break"}]},
-      "targets": [{"t_s": 1.0, "joint": 1, "alpha_deg": 5}]})");
-  const QJsonObject o = s["observer"].toObject();
-  const QJsonArray faults = o["cable_faults"].toArray();
-  ASSERT_GE(faults.size(), 1);
-  const QJsonObject f = faults[0].toObject();
-  EXPECT_EQ(f["cable"].toInt(), 14);
-  EXPECT_GE(f["t_s"].toDouble(), 2.0);
-  EXPECT_LE(f["t_s"].toDouble(), 2.1 + 1e-9);
-  EXPECT_DOUBLE_EQ(o["held_at_s"].toDouble(), f["t_s"].toDouble());
+// A cable of joint 3, 2 and 12 breaks 1 s into a hold at 5°: named a break within 100 ms and the
+// arm held; nothing else is said of it after (its estimate, which its model no longer describes,
+// would pass the safe load as the arm swings away from it: no over_tension).
+TEST(ObserverOnTheSimulatedArm, ABrokenCableIsNamedABreakWithin100msAndTheArmHolds) {
+  for (int cable : {3, 14, 35}) {
+    const QJsonObject s = runBytes(R"({"name": "break", "duration_s": 3,
+        "sim": {"seed": 1, "faults": [{"t_s": 2.0, "cable": )" + std::to_string(cable) + R"(, "kind": "break"}]},
+        "targets": [{"t_s": 1.0, "joint": 1, "alpha_deg": 5}]})");
+    SCOPED_TRACE("cable " + std::to_string(cable));
+    const QJsonObject o = s["observer"].toObject();
+    const QJsonArray faults = o["cable_faults"].toArray();
+    ASSERT_EQ(faults.size(), 1) << QJsonDocument(faults).toJson().toStdString();
+    const QJsonObject f = faults[0].toObject();
+    EXPECT_EQ(f["cable"].toInt(), cable);
+    EXPECT_EQ(f["kind"].toString(), "break");
+    EXPECT_GE(f["t_s"].toDouble(), 2.0);
+    EXPECT_LE(f["t_s"].toDouble(), 2.1 + 1e-9);
+    EXPECT_DOUBLE_EQ(o["held_at_s"].toDouble(), f["t_s"].toDouble());
+    EXPECT_TRUE(o["contacts"].toArray().isEmpty());
+  }
 }
 
-// A 2 mm slip (its anchor moving: the cable lengthened) of a distal and of a proximal cable 1 s into
-// a hold at 5°: the cable named within 100 ms and the arm held. Whether it is named a slip or a
-// break depends on the share of its tension lost (cable 14 loses 90 N of ~130: "break"; measured).
+// A 2 mm slip (its anchor moving: the cable lengthened) of a cable of joint 3, 6 and 2, 1 s into a
+// hold at 5°: the cable named within 100 ms and the arm held. Cables 3 and 30 are named a slip of
+// 2 mm ± 0.5; cable 14's slip takes its true tension to 0 N for 40 ms (it carried 31 N) and is
+// named a break (measured, docs/observer.md).
 TEST(ObserverOnTheSimulatedArm, ACableSlipping2mmIsNamedWithin100msAndTheArmHolds) {
-  for (int cable : {14, 30}) {
+  for (int cable : {3, 14, 30}) {
     const QJsonObject s = runBytes(R"({"name": "slip", "duration_s": 2.5,
         "sim": {"seed": 1, "faults": [{"t_s": 2.0, "cable": )" + std::to_string(cable) + R"(, "kind": "slip", "slip_mm": 2}]},
         "targets": [{"t_s": 1.0, "joint": 1, "alpha_deg": 5}]})");
@@ -171,6 +179,12 @@ TEST(ObserverOnTheSimulatedArm, ACableSlipping2mmIsNamedWithin100msAndTheArmHold
     EXPECT_LE(f["t_s"].toDouble(), 2.1 + 1e-9);
     EXPECT_DOUBLE_EQ(o["held_at_s"].toDouble(), f["t_s"].toDouble());
     EXPECT_TRUE(o["contacts"].toArray().isEmpty());
+    if (cable == 14) {
+      EXPECT_EQ(f["kind"].toString(), "break");
+    } else {
+      EXPECT_EQ(f["kind"].toString(), "slip");
+      EXPECT_NEAR(f["slip_mm"].toDouble(), 2.0, 0.5);
+    }
   }
 }
 

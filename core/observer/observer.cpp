@@ -83,6 +83,7 @@ Observer::Observer(const model::ArmModel& arm, const model::ObserverParams& para
   m_ws.setZero(n, n);
   m_e.setZero(n);
   m_cj.setZero(n, 3);
+  m_cj_ends.setZero(n, 4 * N);
   m_inertia.setZero(n, n);
   m_jv.setZero(3, n);
   m_jw.setZero(3, n);
@@ -387,17 +388,35 @@ Observer::Hypothesis Observer::bestHypothesis(double total) {
   best.cost = total;
   // A force on link l at its tube's middle, normal to the tube (a contact on its side: 2
   // unknowns), whitened: L⁻¹·J_cᵀ·B.
-  for (int l = 1; l <= m_arm.joints(); ++l) {
-    contactJacobian(l, m_com.col(l - 1), m_cj);
+  // Three points along the tube (near its ends and the middle): a contact at a distal link's far
+  // end (the tip meeting an obstacle) leaves half its torque on the last joints unexplained at the
+  // middle alone. The contact Jacobian is affine in the point and L⁻¹ linear, so a point between
+  // the tube's ends has the same mix of their whitened columns: every link's ends are whitened in
+  // one solve.
+  const int N = m_arm.joints();
+  for (int l = 1; l <= N; ++l) {
     const Eigen::Vector3d b1 = m_pose.link_rotation[l].col(1), b2 = m_pose.link_rotation[l].col(2);
-    m_cj2.col(0).noalias() = m_cj * b1;
-    m_cj2.col(1).noalias() = m_cj * b2;
-    m_llt.matrixL().solveInPlace(m_cj2);
-    const Eigen::Matrix2d A = m_cj2.transpose() * m_cj2;
-    const Eigen::Vector2d rhs = m_cj2.transpose() * e;
-    const Eigen::Vector2d f = A.ldlt().solve(rhs);
-    const double cost = total - f.dot(rhs) + 2 * kParameterCost;
-    if (cost < best.cost) best = {Hypothesis::kContact, l, cost, f[0] * b1 + f[1] * b2, 0.0};
+    contactJacobian(l, m_pose.distal_disk[l - 1], m_cj);
+    m_cj_ends.col(4 * (l - 1)).noalias() = m_cj * b1;
+    m_cj_ends.col(4 * (l - 1) + 1).noalias() = m_cj * b2;
+    contactJacobian(l, l < N ? m_pose.proximal_disk[l] : m_pose.tip_m, m_cj);
+    m_cj_ends.col(4 * (l - 1) + 2).noalias() = m_cj * b1;
+    m_cj_ends.col(4 * (l - 1) + 3).noalias() = m_cj * b2;
+  }
+  m_llt.matrixL().solveInPlace(m_cj_ends);
+  for (int l = 1; l <= N; ++l) {
+    const Eigen::Vector3d b1 = m_pose.link_rotation[l].col(1), b2 = m_pose.link_rotation[l].col(2);
+    const Eigen::Vector3d start = m_pose.distal_disk[l - 1], end = l < N ? m_pose.proximal_disk[l] : m_pose.tip_m;
+    const int c = 4 * (l - 1);
+    for (const double along_tube : {0.5, 0.1, 0.9}) {
+      m_cj2.col(0).noalias() = (1 - along_tube) * m_cj_ends.col(c) + along_tube * m_cj_ends.col(c + 2);
+      m_cj2.col(1).noalias() = (1 - along_tube) * m_cj_ends.col(c + 1) + along_tube * m_cj_ends.col(c + 3);
+      const Eigen::Matrix2d A = m_cj2.transpose() * m_cj2;
+      const Eigen::Vector2d rhs = m_cj2.transpose() * e;
+      const Eigen::Vector2d f = A.ldlt().solve(rhs);
+      const double cost = total - f.dot(rhs) + 2 * kParameterCost;
+      if (cost < best.cost) best = {Hypothesis::kContact, l, cost, f[0] * b1 + f[1] * b2, 0.0, start + along_tube * (end - start)};
+    }
   }
   // One unknown along a whitened column: its least-squares size and what it leaves.
   auto along = [&](const auto& column, Hypothesis::Kind kind, int index, bool positive_only) {
@@ -406,7 +425,7 @@ Observer::Hypothesis Observer::bestHypothesis(double total) {
     const double x = column.dot(e) / aa;
     if (positive_only && x <= 0) return;
     const double cost = total - x * x * aa + kParameterCost;
-    if (cost < best.cost) best = {kind, index, cost, Eigen::Vector3d::Zero(), x};
+    if (cost < best.cost) best = {kind, index, cost, Eigen::Vector3d::Zero(), x, Eigen::Vector3d::Zero()};
   };
   // Cable j carries ΔT > 0 less than its estimate: residual = J_jᵀ·ΔT.
   m_wj = m_jac.transpose();
@@ -461,7 +480,7 @@ void Observer::isolate(double t_s) {
     m_est.contact_link = h.index;
     m_est.contact_force_N = force;
     if (force > 0) m_est.contact_direction = h.force / force;
-    m_est.contact_point_m = m_com.col(h.index - 1);
+    m_est.contact_point_m = h.point;
     m_est.contact_expected = m_reported_expected && m_reported_link && std::abs(m_reported_link - h.index) <= 1;
   }
   // The same hypothesis (a contact's link within ±1) for persist_cycles in a row.

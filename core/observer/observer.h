@@ -166,6 +166,7 @@ class Observer {
     double cost = 0;
     Eigen::Vector3d force = Eigen::Vector3d::Zero();
     double scalar = 0;
+    Eigen::Vector3d point = Eigen::Vector3d::Zero();  ///< a contact's point on its link
   };
   /// Σ's factor and the whitened residual into m_e; its squared norm.
   double whiten();
@@ -218,6 +219,7 @@ class Observer {
   Eigen::MatrixXd m_sigma, m_cj2, m_wj, m_ws;
   Eigen::LLT<Eigen::MatrixXd> m_llt;
   Eigen::MatrixXd m_cj;          // one link's contact Jacobian (2N × 3)
+  Eigen::MatrixXd m_cj_ends;     // every link's whitened contact columns at its tube's two ends (2N × 4N)
   int m_candidate_kind = -1, m_candidate_index = -1;
   int m_candidate_cycles = 0;  // the same hypothesis decidable this many cycles in a row
   int m_quiet_cycles = 0;      // nothing to explain this many cycles in a row (a contact is then over)

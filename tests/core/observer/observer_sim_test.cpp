@@ -138,6 +138,33 @@ TEST(ObserverOnTheSimulatedArm, WithReportTheContactIsOnlyReportedUntilACablePas
   EXPECT_DOUBLE_EQ(o["held_at_s"].toDouble(), f["t_s"].toDouble());
 }
 
+// While feeding: the shipped curved path (the tip following it at 20 mm/s) and a 50 mm rock nothing
+// else knows, 80 mm ahead of where the tip is at 30 s and 15 mm into its swept tube from the side:
+// the tip's link grazes it. Named on link 12 (±1) within 0.1 s of the truth's 5 N (measured 80 ms;
+// other placements 130-560 ms, where the force rises slowly past the threshold: docs/observer.md),
+// the arm held then.
+TEST(ObserverOnTheSimulatedArm, WhileFeedingARockBesideThePathIsFoundOnTheTipsLinkAndTheArmHolds) {
+  const QJsonObject s = runBytes(R"({"name": "feed-contact", "duration_s": 36,
+      "sim": {"seed": 1, "hidden_obstacles": [{"name": "rock", "sphere": {"center_m": [2.6315, 0.0812, 0.1322], "radius_m": 0.05}}]},
+      "path": {"preset": "paper-like", "origin": "tip", "feed_speed_mm_s": 20, "start_s": 1.0, "reverse": true, "dwell_s": 2.0}})");
+  const QJsonArray truth = s["truth"].toObject()["contacts"].toArray();
+  ASSERT_EQ(truth.size(), 1) << QJsonDocument(truth).toJson().toStdString();
+  const QJsonObject t = truth[0].toObject();
+  EXPECT_EQ(t["link"].toInt(), 12);
+  const QJsonArray contacts = s["observer"].toObject()["contacts"].toArray();
+  ASSERT_EQ(contacts.size(), 1);
+  const QJsonObject c = contacts[0].toObject();
+  EXPECT_NEAR(c["link"].toInt(), 12, 1);
+  EXPECT_FALSE(c["expected"].toBool());
+  EXPECT_NEAR(c["force_N"].toDouble(), t["max_force_N"].toDouble(), 0.5 * t["max_force_N"].toDouble());
+  const double delay = c["t_s"].toDouble() - t["t_5N_s"].toDouble();
+  std::printf("[figures] while feeding: named link %d, %.1f N, %.0f ms after the truth's 5 N\n", c["link"].toInt(),
+              c["force_N"].toDouble(), 1e3 * delay);
+  EXPECT_GE(delay, 0.0);
+  EXPECT_LE(delay, 0.1);
+  EXPECT_DOUBLE_EQ(s["observer"].toObject()["held_at_s"].toDouble(), c["t_s"].toDouble());
+}
+
 // A cable of joint 3, 2 and 12 breaks 1 s into a hold at 5°: named a break within 100 ms and the
 // arm held; nothing else is said of it after (its estimate, which its model no longer describes,
 // would pass the safe load as the arm swings away from it: no over_tension).

@@ -36,7 +36,12 @@ QJsonObject runBytes(const std::string& text) {
 
 // The estimates on two shipped runs (the bars): the tip within 1.0 mm RMS of the truth
 // and at most half of what the sensors alone give; no contact, no cable fault decided.
+// The two runs are 200 simulated seconds: under AddressSanitizer 77 s of CI for code the feeding
+// test below (the curved path, the observer on it) runs there too; the default preset runs them.
 TEST(ObserverOnTheSimulatedArm, ShippedCurvedTrajectoryEstimatesTheTipBetterThanTheSensors) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "run by the default preset (200 simulated seconds)";
+#endif
   for (const char* name : {"curved-trajectory", "pipe-elbow"}) {
     const QJsonObject s = run(experiment::loadExperiment(test::resourcePath(std::string("experiments/") + name + ".json"),
                                                          test::defaultArm()));

@@ -227,8 +227,8 @@
         <translation>控制器</translation>
     </message>
     <message>
-        <source>Cable elongations</source>
-        <translation>绳索伸长量</translation>
+        <source>Cables</source>
+        <translation>绳索</translation>
     </message>
     <message>
         <source>Live charts</source>

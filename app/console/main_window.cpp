@@ -343,7 +343,7 @@ void MainWindow::retranslate() {
   setWindowTitle(tr("CDHM operator console — %1").arg(QString::fromStdString(m_session.model().name)));
   const std::pair<const char*, QString> titles[] = {
       {"dockOperation", tr("Operation")},     {"dockTargets", tr("Joint targets")}, {"dockController", tr("Controller")}, {"dockTrajectory", tr("Trajectory")}, {"dockSteering", tr("Steering")},
-      {"dockGauges", tr("Cable elongations")}, {"dockCharts", tr("Live charts")},  {"dockSteps", tr("Step response")}, {"dockSensors", tr("Sensors")}, {"dockCamera", tr("Tip camera")},
+      {"dockGauges", tr("Cables")}, {"dockCharts", tr("Live charts")},  {"dockSteps", tr("Step response")}, {"dockSensors", tr("Sensors")}, {"dockCamera", tr("Tip camera")},
       {"dockLog", tr("Event log")}};
   // While replaying: the panels the recording feeds say so; the others that the live arm is held.
   const bool replay = m_replay && m_replay->active();

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Behaviour unchanged, byte for byte (issue 14): runs every experiment of resources/experiments with
 # `cdhm run` on the simulated arm (lockstep: the same bytes on every run) and compares telemetry.csv
-# and summary.json with those of an earlier build. summary.json's wall_time_s is the only field
-# that depends on the machine; it is blanked on both sides before comparing. A restructuring records
+# and summary.json with those of an earlier build. summary.json's wall_time_s and observer.cost_us
+# are the only fields that depend on the machine; they are blanked on both sides before comparing. A restructuring records
 # the figures before it starts and checks them after every step:
 #   scripts/same-results.sh record DIR    run them all with build/default and keep the files in DIR
 #   scripts/same-results.sh check DIR     run them again and compare with DIR; exit 1 on a difference
@@ -23,8 +23,8 @@ if [ "$mode" = check ] && [ ! -d "$dir" ]; then
   exit 2
 fi
 
-# summary.json without its wall-clock field, keys and layout as written.
-normalise() { sed -E 's/("wall_time_s": )[-0-9.eE+]+/\1"(wall time)"/' "$1"; }
+# summary.json without its wall-clock fields (wall_time_s, the observer's cost_us), keys and layout as written.
+normalise() { sed -E -e 's/("wall_time_s": )[-0-9.eE+]+/\1"(wall time)"/' -e '/"cost_us": \{/,/\}/ s/(": )[-0-9.eE+]+/\1"(wall time)"/' "$1"; }
 
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT

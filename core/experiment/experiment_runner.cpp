@@ -392,6 +392,7 @@ ExperimentResult runExperimentOn(const Experiment& e, const model::ArmModel& arm
   std::optional<SteerRun> steer;
   if (e.steer) steer.emplace(e, arm, theta0);
   cycle.start();
+  const std::uint64_t stops_at_start = cycle.stopCount();
   hw.startExperimentClock(k * dt);  // a simulated arm's sim.faults count from here
   if (setup.on_start) setup.on_start();
 
@@ -416,8 +417,12 @@ ExperimentResult runExperimentOn(const Experiment& e, const model::ArmModel& arm
       lateness_s.push_back(std::chrono::duration<double>(runtime::Pacer::Clock::now() - pacer.slotStart(k0 + c)).count());
     const double t = c * dt;
     e.desiredAt(t, desired);
-    if (exec) stepPath(e, *exec, cycle, t, dt, desired, path_figures, at_end_since);
-    if (steer) steer->step(t, dt, cycle, desired);
+    // A stop (the observer's contact, the fixture pinning a link, a fault) ends the path and the
+    // steering, as in the console: nothing feeds the held arm on (the cycle takes a feed setpoint
+    // in Holding, for the operator's Start).
+    const bool stopped = cycle.stopCount() != stops_at_start;
+    if (exec && !stopped) stepPath(e, *exec, cycle, t, dt, desired, path_figures, at_end_since);
+    if (steer && !stopped) steer->step(t, dt, cycle, desired);
     clamped += cycle.setDesired(desired);
     cycle.step((k0 + c) * dt, dt);
     noteStop(cycle, t, clear, observed.add(t, cycle, hw.truth()));

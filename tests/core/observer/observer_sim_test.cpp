@@ -34,6 +34,49 @@ QJsonObject runBytes(const std::string& text) {
   return run(experiment::loadExperimentFromBytes("mem.json", text, test::defaultArm()));
 }
 
+experiment::ExperimentResult runWithRows(const std::string& text) {
+  return experiment::runExperiment(experiment::loadExperimentFromBytes("mem.json", text, test::defaultArm()), test::defaultArm(),
+                                   sim::simulatedArmFactory, "");
+}
+
+// How far the feed moved from 50 ms after `held_s` on (mm): a stop ends the path and the steering.
+double feedMovedAfter(const std::vector<record::TelemetryRow>& rows, double held_s) {
+  double at_hold = -1, most = 0;
+  for (const record::TelemetryRow& row : rows) {
+    if (row.t_s < held_s + 0.05) continue;
+    if (at_hold < 0) at_hold = row.feed_mm;
+    most = std::max(most, std::abs(row.feed_mm - at_hold));
+  }
+  return at_hold < 0 ? -1 : most;
+}
+
+// A run whose tip's link met a hidden rock (while feeding or steering): one true contact, on link
+// 12; one decided, on link 12 ± 1, unexpected, its force within 50 % of the truth's largest, within
+// 0.1 s of the truth's 5 N; the arm held then, and the feed stays where the hold found it (a stop
+// ends the path and the steering: cdhm run fed them on before).
+void expectTheTipsLinkFoundAndTheFeedStopped(const experiment::ExperimentResult& r, const char* what) {
+  const QJsonObject& s = r.summary;
+  const QJsonArray truth = s["truth"].toObject()["contacts"].toArray();
+  ASSERT_EQ(truth.size(), 1) << QJsonDocument(truth).toJson().toStdString();
+  const QJsonObject t = truth[0].toObject();
+  EXPECT_EQ(t["link"].toInt(), 12);
+  const QJsonArray contacts = s["observer"].toObject()["contacts"].toArray();
+  ASSERT_EQ(contacts.size(), 1);
+  const QJsonObject c = contacts[0].toObject();
+  EXPECT_NEAR(c["link"].toInt(), 12, 1);
+  EXPECT_FALSE(c["expected"].toBool());
+  EXPECT_NEAR(c["force_N"].toDouble(), t["max_force_N"].toDouble(), 0.5 * t["max_force_N"].toDouble());
+  const double delay = c["t_s"].toDouble() - t["t_5N_s"].toDouble();
+  std::printf("[figures] while %s: named link %d, %.1f N, %.0f ms after the truth's 5 N\n", what, c["link"].toInt(),
+              c["force_N"].toDouble(), 1e3 * delay);
+  EXPECT_GE(delay, 0.0);
+  EXPECT_LE(delay, 0.1);
+  EXPECT_DOUBLE_EQ(s["observer"].toObject()["held_at_s"].toDouble(), c["t_s"].toDouble());
+  const double moved = feedMovedAfter(r.rows, c["t_s"].toDouble());
+  EXPECT_GE(moved, 0.0);
+  EXPECT_LT(moved, 0.5) << "the feed moved on after the hold";
+}
+
 // The estimates on two shipped runs (the issue's bars): the tip within 1.0 mm RMS of the truth
 // and at most half of what the sensors alone give; no contact, no cable fault decided.
 // The two runs are 200 simulated seconds: under AddressSanitizer 77 s of CI for code the feeding
@@ -145,29 +188,26 @@ TEST(ObserverOnTheSimulatedArm, WithReportTheContactIsOnlyReportedUntilACablePas
 
 // While feeding: the shipped curved path (the tip following it at 20 mm/s) and a 50 mm rock nothing
 // else knows, 80 mm ahead of where the tip is at 30 s and 15 mm into its swept tube from the side:
-// the tip's link grazes it. Named on link 12 (±1) within 0.1 s of the truth's 5 N (measured 80 ms;
-// other placements 130-560 ms, where the force rises slowly past the threshold: docs/observer.md),
-// the arm held then.
+// the tip's link grazes it: measured 80 ms (other placements 130-560 ms, where the force rises
+// slowly past the threshold: docs/observer.md).
 TEST(ObserverOnTheSimulatedArm, WhileFeedingARockBesideThePathIsFoundOnTheTipsLinkAndTheArmHolds) {
-  const QJsonObject s = runBytes(R"({"name": "feed-contact", "duration_s": 36,
+  const experiment::ExperimentResult r = runWithRows(R"({"name": "feed-contact", "duration_s": 36,
       "sim": {"seed": 1, "hidden_obstacles": [{"name": "rock", "sphere": {"center_m": [2.6315, 0.0812, 0.1322], "radius_m": 0.05}}]},
       "path": {"preset": "paper-like", "origin": "tip", "feed_speed_mm_s": 20, "start_s": 1.0, "reverse": true, "dwell_s": 2.0}})");
-  const QJsonArray truth = s["truth"].toObject()["contacts"].toArray();
-  ASSERT_EQ(truth.size(), 1) << QJsonDocument(truth).toJson().toStdString();
-  const QJsonObject t = truth[0].toObject();
-  EXPECT_EQ(t["link"].toInt(), 12);
-  const QJsonArray contacts = s["observer"].toObject()["contacts"].toArray();
-  ASSERT_EQ(contacts.size(), 1);
-  const QJsonObject c = contacts[0].toObject();
-  EXPECT_NEAR(c["link"].toInt(), 12, 1);
-  EXPECT_FALSE(c["expected"].toBool());
-  EXPECT_NEAR(c["force_N"].toDouble(), t["max_force_N"].toDouble(), 0.5 * t["max_force_N"].toDouble());
-  const double delay = c["t_s"].toDouble() - t["t_5N_s"].toDouble();
-  std::printf("[figures] while feeding: named link %d, %.1f N, %.0f ms after the truth's 5 N\n", c["link"].toInt(),
-              c["force_N"].toDouble(), 1e3 * delay);
-  EXPECT_GE(delay, 0.0);
-  EXPECT_LE(delay, 0.1);
-  EXPECT_DOUBLE_EQ(s["observer"].toObject()["held_at_s"].toDouble(), c["t_s"].toDouble());
+  expectTheTipsLinkFoundAndTheFeedStopped(r, "feeding");
+}
+
+// While steering: the shipped dog-leg script's first 36 s (90°/m, 20 mm/s) and a 50 mm rock 80 mm
+// ahead of the tip's track at 30 s, 15 mm into its swept tube: measured 70 ms (other placements
+// 70-560 ms, docs/observer.md).
+TEST(ObserverOnTheSimulatedArm, WhileSteeringARockAheadIsFoundOnTheTipsLinkAndTheFeedStops) {
+  // The shipped script's first 36 s (resources/experiments/steer-dog-leg.json).
+  const std::string text = R"({"name": "steer-contact", "duration_s": 36,
+      "sim": {"seed": 1, "hidden_obstacles": [{"name": "rock", "sphere": {"center_m": [2.6429, 0.1133, -0.0001], "radius_m": 0.05}}]},
+      "steer": {"commands": [{"t_s": 1.0, "feed_mm_s": 20, "yaw_deg_per_m": 0, "pitch_deg_per_m": 0},
+                             {"t_s": 3.5, "feed_mm_s": 20, "yaw_deg_per_m": 90, "pitch_deg_per_m": 0},
+                             {"t_s": 21.0, "feed_mm_s": 20, "yaw_deg_per_m": -90, "pitch_deg_per_m": 0}]}})";
+  expectTheTipsLinkFoundAndTheFeedStopped(runWithRows(text), "steering");
 }
 
 // A cable of joint 3, 2 and 12 breaks 1 s into a hold at 5°: named a break within 100 ms and the

@@ -417,9 +417,7 @@ ExperimentResult runExperimentOn(const Experiment& e, const model::ArmModel& arm
       lateness_s.push_back(std::chrono::duration<double>(runtime::Pacer::Clock::now() - pacer.slotStart(k0 + c)).count());
     const double t = c * dt;
     e.desiredAt(t, desired);
-    // A stop (the observer's contact, the fixture pinning a link, a fault) ends the path and the
-    // steering, as in the console: nothing feeds the held arm on (the cycle takes a feed setpoint
-    // in Holding, for the operator's Start).
+    // A stop ends the path and the steering, as in the console (Holding takes feed setpoints).
     const bool stopped = cycle.stopCount() != stops_at_start;
     if (exec && !stopped) stepPath(e, *exec, cycle, t, dt, desired, path_figures, at_end_since);
     if (steer && !stopped) steer->step(t, dt, cycle, desired);

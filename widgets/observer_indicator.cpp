@@ -45,8 +45,9 @@ void ObserverIndicator::showEvent(const observer::ObserverEvent& e) {
 void ObserverIndicator::showSnapshot(const runtime::ArmSnapshot& s) {
   using runtime::State;
   const runtime::ArmSnapshot::ObserverState& o = s.observer;
-  // What held the arm stays in view while the arm is held; Start (Running again) clears it.
-  if (m_held && s.t_s > m_held_t_s && s.state == State::kRunning) m_held = false;
+  // What held the arm stays in view while the arm is held; Start (Running again) clears it, and so
+  // does another arm (its control time starts again from 0).
+  if (m_held && (s.t_s < m_held_t_s || (s.t_s > m_held_t_s && s.state == State::kRunning))) m_held = false;
   QString tip;
   if (o.valid) {
     int least = 0, most = 0;

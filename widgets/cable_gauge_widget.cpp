@@ -73,7 +73,7 @@ void CableGaugeWidget::showSnapshot(const runtime::ArmSnapshot& s) {
     const double est = s.observer.valid ? s.observer.tension_N[j] : std::nan("");
     changed = changed || differs(s.eps_m[j], m_painted[j].eps_m, 1e-4) || s.roles[j] != m_painted[j].role ||
               differs(s.tension_N[j], m_painted[j].tension_N, 1.0) || differs(s.motor_m[j], m_painted[j].motor_m, 1e-4) ||
-              differs(est, m_painted[j].est_N, 1.0);
+              (m_show == Show::kTension && differs(est, m_painted[j].est_N, 1.0));  // shown only then
     m_est_N[j] = est;
     m_eps_m[j] = s.eps_m[j];
     m_tension_N[j] = s.tension_N[j];

@@ -3,7 +3,6 @@
 #include <cmath>
 
 #include "core/session/session.h"
-#include "widgets/number_text.h"
 
 namespace cdhm::widgets {
 
@@ -55,11 +54,12 @@ void ObserverIndicator::showSnapshot(const runtime::ArmSnapshot& s) {
       if (o.tension_N[j] < o.tension_N[least]) least = j;
       if (o.tension_N[j] > o.tension_N[most]) most = j;
     }
+    // Whole newtons: the tooltip changes (and is rebuilt) only when a figure does.
     tip = tr("Estimated tensions: least cable %1 %2 N, most cable %3 %4 N")
               .arg(least + 1)
-              .arg(oneDecimal(o.tension_N[least]))
+              .arg(std::lround(o.tension_N[least]))
               .arg(most + 1)
-              .arg(oneDecimal(o.tension_N[most]));
+              .arg(std::lround(o.tension_N[most]));
   }
   if (!m_last_text.isEmpty()) tip += (tip.isEmpty() ? QString() : QStringLiteral("\n")) + tr("Last event: %1").arg(m_last_text);
   if (tip != toolTip()) setToolTip(tip);

@@ -12,9 +12,12 @@ ObserverIndicator::ObserverIndicator(QWidget* parent) : QLabel(parent) {
 }
 
 void ObserverIndicator::setLook(Level level, const QString& text) {
-  if (level == m_level && text == this->text()) return;
+  if (text != this->text()) setText(text);
+  // The style only when the level changes: a style sheet re-polishes the label (the force's
+  // figure changes at the refresh rate during a contact).
+  if (level == m_level && m_styled) return;
   m_level = level;
-  setText(text);
+  m_styled = true;
   switch (level) {
     case Level::kWaiting: setStyleSheet("QLabel { color: #9e9e9e; }"); break;
     case Level::kQuiet: setStyleSheet(QString()); break;
@@ -23,7 +26,7 @@ void ObserverIndicator::setLook(Level level, const QString& text) {
   }
 }
 
-void ObserverIndicator::showEvent(const observer::ObserverEvent& e) {
+void ObserverIndicator::showObserverEvent(const observer::ObserverEvent& e) {
   const QString text = session::Session::observerEventText(e);
   m_last_text = text;
   if (!e.holds) return;

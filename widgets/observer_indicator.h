@@ -22,11 +22,12 @@ class ObserverIndicator : public QLabel {
  public slots:
   void showSnapshot(const cdhm::runtime::ArmSnapshot& snapshot);
   /// An event the observer decided (Session::observerEvent).
-  void showEvent(const cdhm::observer::ObserverEvent& event);
+  void showObserverEvent(const cdhm::observer::ObserverEvent& event);
 
  private:
   void setLook(Level level, const QString& text);
   Level m_level = Level::kWaiting;
+  bool m_styled = false;
   // The last event that held the arm, shown while it is held (Holding or Fault) after it.
   bool m_held = false;
   double m_held_t_s = 0;

@@ -76,7 +76,7 @@ MainWindow::MainWindow(session::Session& session, ArmConnection* connection, QWi
   m_status_rec = new QLabel;
   auto* observer = new widgets::ObserverIndicator;  // what the observer sees, and what it held the arm for
   connect(&session, &session::Session::snapshotUpdated, observer, &widgets::ObserverIndicator::showSnapshot);
-  connect(&session, &session::Session::observerEvent, observer, &widgets::ObserverIndicator::showEvent);
+  connect(&session, &session::Session::observerEvent, observer, &widgets::ObserverIndicator::showObserverEvent);
   for (QLabel* l : {m_status_state, static_cast<QLabel*>(observer), m_steering->statusLabel(), m_status_loop, m_status_bus, m_status_rec})
     statusBar()->addPermanentWidget(l);
 

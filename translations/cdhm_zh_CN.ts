@@ -679,8 +679,8 @@ Bus load: %2</source>
         </translation>
     </message>
     <message>
-        <source>t = %1 s: pretension refused: this arm reports no cable tension (CAN carries none); pretension it beforehand, and enabling latches it as found</source>
-        <translation>t = %1 s：拒绝预紧：此机械臂不报告缆绳张力（CAN 不传输张力）；请事先预紧，使能时按当前状态锁定</translation>
+        <source>t = %1 s: pretension refused: this arm reports no cable tension (its arm file has no motors.current); pretension it beforehand, and enabling latches it as found</source>
+        <translation>t = %1 s：拒绝预紧：此机械臂不报告缆绳张力（其机械臂文件没有 motors.current）；请事先预紧，使能时按当前状态锁定</translation>
     </message>
     <message>
         <source>t = %1 s: steering began at feed %2 mm (curvature limit %3 deg/m)</source>
@@ -1860,8 +1860,8 @@ Estimated tension (observer) %10</source>
         <translation>急停 — 所有电机保持不动；确认后方可继续。</translation>
     </message>
     <message>
-        <source>This arm reports no cable tension (the CAN protocol carries none): pretension it beforehand, then use Enable without pretension.</source>
-        <translation>该机械臂不报告绳索张力（CAN 协议不传输张力）：请事先完成预紧，然后使用“不预紧直接使能”。</translation>
+        <source>This arm reports no cable tension (its arm file has no motors.current, so the drives&apos; currents say nothing of the cables): pretension it beforehand, then use Enable without pretension.</source>
+        <translation>该机械臂不报告绳索张力（其机械臂文件没有 motors.current，驱动器的电流无法反映绳索受力）：请事先完成预紧，然后使用“不预紧直接使能”。</translation>
     </message>
     <message>
         <source>This fault needs the arm connected anew: Arm → Connect to CAN arm…</source>

@@ -62,8 +62,9 @@ void OperationPanel::retranslate() {
   m_ack->setText(tr("Acknowledge"));
   m_estop->setText(tr("E-STOP  (Esc)"));
   m_pretension->setToolTip(m_pretension_available ? QString()
-                                                  : tr("This arm reports no cable tension (the CAN protocol carries none): pretension it "
-                                                       "beforehand, then use Enable without pretension."));
+                                                  : tr("This arm reports no cable tension (its arm file has no motors.current, so the drives' "
+                                                       "currents say nothing of the cables): pretension it beforehand, then use Enable "
+                                                       "without pretension."));
   showSnapshot(m_last);
 }
 

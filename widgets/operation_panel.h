@@ -19,8 +19,9 @@ class OperationPanel : public QWidget {
   QPushButton* button(const QString& object_name) const;
   /// The banner's text (empty when hidden).
   QString bannerText() const;
-  /// Whether the arm measures cable tension, which the pretension step needs (not over CAN: the
-  /// protocol carries none). Without it Pretension stays disabled and says why.
+  /// Whether the arm measures cable tension, which the pretension step needs (a CAN arm reads it
+  /// from its drives' currents where its file has motors.current). Without it Pretension stays
+  /// disabled and says why.
   void setPretensionAvailable(bool available);
   /// While a recording replays: every button but E-STOP is disabled (the live arm is held).
   void setReplay(bool replay);

@@ -1,4 +1,4 @@
-// cdhm-armsim --can <plugin>:<interfaces> [--arm FILE] [--rate HZ] [--log FILE] [--fault SPEC]...
+// cdhm-armsim --can <plugin>:<interfaces> [--arm FILE] [--rate HZ] [--log FILE] [--truth FILE] [--fault SPEC]...
 // The simulated arm as CAN nodes: 36 cable drives and the feed drive (EPOS2-like), six sensor
 // boards, on the buses of the arm file placed on the given interfaces (the console's --can syntax).
 // The physics advances one control period per SYNC of the console, so it runs in real time when the
@@ -16,7 +16,11 @@
 #include <atomic>
 #include <chrono>
 #include <csignal>
+#include <cerrno>
+#include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <memory>
 #include <string>
 
 #include "app/armsim/simulator_plant.h"
@@ -92,6 +96,10 @@ void addOptions(QCommandLineParser& parser) {
                     "SYNCs each enabling step and fault reset of an emulated EPOS2 takes, through its "
                     "transient states (default 5; 0: at once).",
                     "N"});
+  parser.addOption({"truth",
+                    "Write the simulated arm's truth to FILE, a CSV row per SYNC: true tensions and angles, "
+                    "the drives' currents (tests check the console's figures against it).",
+                    "FILE"});
   parser.addOption(
       {"exit-with-parent",
        "Stop when the process that started this one ends (tests: no orphan if the test crashes)."});
@@ -203,6 +211,19 @@ bool addFaults(const QStringList& specs, cdhm::can::emulation::NodeSet& nodes, s
   return true;
 }
 
+// --truth FILE: the simulated arm's truth, a CSV row per SYNC (SimulatorPlant::writeTruthTo).
+using TruthFile = std::unique_ptr<std::FILE, int (*)(std::FILE*)>;
+bool openTruth(const QCommandLineParser& parser, cdhm::armsim::SimulatorPlant& plant, TruthFile& truth, std::string& error) {
+  if (!parser.isSet("truth")) return true;
+  truth.reset(std::fopen(parser.value("truth").toLocal8Bit().constData(), "w"));
+  if (!truth) {
+    error = "--truth " + parser.value("truth").toStdString() + ": cannot write: " + std::strerror(errno);
+    return false;
+  }
+  plant.writeTruthTo(truth.get());
+  return true;
+}
+
 // The line tests and scripts wait for.
 void printReady(cdhm::can::emulation::NodeSet& nodes, const cdhm::can::BusLayout& layout, double rate_hz,
                 const std::string& scheduling) {
@@ -252,6 +273,8 @@ int main(int argc, char* argv[]) {
   can::CandumpLog log;
   if (parser.isSet("log") && !log.open(parser.value("log").toStdString(), error))
     return badInput("--log " + error);
+  TruthFile truth(nullptr, &std::fclose);
+  if (!openTruth(parser, plant, truth, error)) return badInput(error);
 
   // This thread answers every SYNC and relays the virtual bus: real-time priority, like the
   // console's CAN I/O thread (realtime.h), where the process may have it.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace cdhm::armsim {
 
@@ -11,6 +12,7 @@ SimulatorPlant::SimulatorPlant(const model::ArmModel& arm, const can::BusMap& ma
   m_sim.motorPositions(m_position);
   m_setpoint = m_position;
   m_sensors.setZero(arm.angles());
+  m_current_A.setZero(arm.cables());
   m_feed_setpoint = m_sim.feedPosition();
 }
 
@@ -30,6 +32,15 @@ void SimulatorPlant::advanceAndSample(double t_s, std::vector<std::int32_t>& dri
     const double m = d.isFeed() ? m_sim.feedPosition() : m_position[d.cable];
     drive_counts[i] =
         static_cast<std::int32_t>(std::llround(m * countsPerMetre(static_cast<int>(i))));
+  }
+  m_sim.motorCurrents(m_current_A);
+  if (m_truth) {
+    std::fprintf(m_truth, "%.4f", t_s);
+    for (int j = 0; j < m_arm.cables(); ++j) std::fprintf(m_truth, ",%.3f", m_sim.physics().tensions()[j]);
+    for (int k = 0; k < m_arm.angles(); ++k) std::fprintf(m_truth, ",%.4f", m_sim.physics().angles()[k] * 180.0 / std::numbers::pi);
+    for (int j = 0; j < m_arm.cables(); ++j) std::fprintf(m_truth, ",%.0f", 1e3 * m_current_A[j]);
+    std::fputc('\n', m_truth);
+    if (++m_truth_rows % 10 == 0) std::fflush(m_truth);
   }
   m_sim.sampleSensors(m_sensors);
   for (std::size_t k = 0;
@@ -54,6 +65,23 @@ void SimulatorPlant::actuate(int drive, bool enabled, std::int32_t demand_counts
       m_setpoint[d.cable] = m_position[d.cable];
     }
   }
+}
+
+void SimulatorPlant::writeTruthTo(std::FILE* file) {
+  m_truth = file;
+  if (!m_truth) return;
+  std::fputs("t_s", m_truth);
+  for (int j = 1; j <= m_arm.cables(); ++j) std::fprintf(m_truth, ",tension_N_%d", j);
+  for (int i = 1; i <= m_arm.joints(); ++i) std::fprintf(m_truth, ",alpha_deg_%d,beta_deg_%d", i, i);
+  for (int j = 1; j <= m_arm.cables(); ++j) std::fprintf(m_truth, ",current_mA_%d", j);
+  std::fputc('\n', m_truth);
+  std::fflush(m_truth);
+}
+
+std::int16_t SimulatorPlant::motorCurrent_mA(int drive) const {
+  const can::DriveSpec& d = m_map.drives[static_cast<std::size_t>(drive)];
+  if (d.isFeed()) return 0;
+  return static_cast<std::int16_t>(std::clamp(std::lround(1e3 * m_current_A[d.cable]), -32768L, 32767L));
 }
 
 bool SimulatorPlant::blocked(int drive) const {

@@ -139,11 +139,14 @@ int runOnHardware(const QCommandLineParser& parser, const std::string& experimen
     std::fputs("cdhm run: connected; running\n", stderr);
     std::fflush(stderr);
   };
-  if (e.pretension)
+  if (e.pretension && !hw.capabilities().measures_tension)
     std::fprintf(stderr,
-                 "cdhm run: the CAN protocol carries no cable tension, so the pretension step is "
-                 "skipped: the arm "
-                 "is latched as found and must be pretensioned beforehand\n");
+                 "cdhm run: %s has no motors.current, so the drives' currents say nothing of the cables and "
+                 "the pretension step is skipped: the arm is latched as found and must be pretensioned beforehand\n",
+                 arm.source.c_str());
+  else if (e.pretension)
+    std::fprintf(stderr, "cdhm run: pretension to %.0f N, each cable's tension read from its drive's current\n",
+                 arm.cable.pretension_N);
   setup.mcap_path = parser.value("mcap").toStdString();
   const experiment::ExperimentResult r = experiment::runExperimentOn(e, arm, hw, setup, out_dir);
   hw.disconnect();  // drives disabled, nodes pre-operational, interfaces closed

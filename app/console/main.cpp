@@ -198,8 +198,8 @@ int readSettings(QCommandLineParser& parser, Settings& s) {
   return -1;
 }
 
-// --run (and --screenshot): pretension (an arm that measures no tension, CAN, is latched as
-// found: pretensioned beforehand) and start; then the preset, or the path moved to its first pose
+// --run (and --screenshot): pretension (an arm that measures no tension, a CAN arm without
+// motors.current, is latched as found: pretensioned beforehand) and start; then the preset, or the path moved to its first pose
 // and traced, once the arm runs (after the pretension), not at a guessed time.
 void startAtLaunch(cdhm::session::Session& session, cdhm::console::MainWindow& window, const QString& preset,
                    const QString& path_preset) {

@@ -435,7 +435,7 @@ void MainWindow::prepareArmSwitch() {
 void MainWindow::showArm() {
   const bool on_can = m_connection && m_connection->onCan();
   const bool no_arm = m_connection && !m_connection->connected();
-  // No pretension step on an arm that measures no tension (CAN: it would pull blind).
+  // No pretension step on an arm that measures no tension (it would pull blind).
   m_operation->setPretensionAvailable(m_session.capabilities().measures_tension);
   if (m_connection_dialog) m_connection_dialog->setArm(on_can ? m_connection->spec() : QString());
   if (m_use_simulated) m_use_simulated->setEnabled(on_can || no_arm);

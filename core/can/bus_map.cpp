@@ -11,7 +11,7 @@ CycleTraffic cycleTraffic(const BusMap& map, const std::vector<int>& buses_on_in
   for (const DriveSpec& d : map.drives) {
     if (!on.count(d.bus)) continue;
     t.add(map.drive_mode == DriveMode::kInterpolated ? 8 : 4, 1);  // RPDO1: setpoint, or PVT record
-    t.add(6, 1);  // TPDO1: statusword + position
+    t.add(8, 1);  // TPDO1: statusword + position + current
   }
   for (const BoardSpec& b : map.boards)
     if (on.count(b.bus)) t.add(8, 1);  // TPDO1: four counts

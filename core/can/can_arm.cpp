@@ -10,6 +10,7 @@
 #include "core/can/cia402.h"
 #include "core/can/cob_id.h"
 #include "core/can/drive_pdo.h"
+#include "core/model/motor_current.h"
 #include "core/can/emcy.h"
 #include "core/can/epos2_config.h"
 #include "core/can/heartbeat.h"
@@ -84,6 +85,8 @@ CanArm::CanArm(const model::ArmModel& arm, const can::BusMap& map, const can::Bu
         static_cast<std::int16_t>(i);
   m_last_sent.assign(map.drives.size(), 0);
   m_got.assign(m_nodes.size(), false);
+  m_tension.assign(static_cast<std::size_t>(arm.cables()), 0.0);
+  m_prev_motor_m.assign(static_cast<std::size_t>(arm.cables()), 0.0);
   m_booted.assign(m_nodes.size(), false);
   m_expected = static_cast<int>(m_nodes.size());
   m_events.reserve(256);
@@ -194,7 +197,8 @@ void CanArm::handleFeedback(int i, const can::Frame& f, bool in_window, std::int
   can::SensorCounts sc;
   if (s.is_drive) {
     const can::Result<can::DriveFeedback> r = can::decodeDriveFeedback(f);
-    if (!r.ok()) {
+    // TPDO1 as connect() mapped it: with the current (a 6-byte one is a drive mapped otherwise).
+    if (!r.ok() || !r->has_current) {
       ++s.rejected;
       ++m_counters.rejected;
       return;
@@ -227,6 +231,7 @@ void CanArm::handleFeedback(int i, const can::Frame& f, bool in_window, std::int
   if (s.is_drive) {
     s.statusword = fb.statusword;
     s.position_counts = fb.position_counts;
+    s.current_mA = fb.current_mA;
   } else {
     s.adc = sc.counts;
   }
@@ -398,17 +403,11 @@ void CanArm::read(double t_s, hw::ArmReading& out) {
     ++m_counters.bus_events;
     raise(hw::ArmFault::Kind::kBus, -1, e.bus, "%s", e.text.data());
   }
-  // 5. The reading: counts to metres and calibrated angles.
+  // 5. The reading: counts to metres and calibrated angles, currents to tensions.
+  readCables(out);
   for (std::size_t i = 0; i < m_nodes.size(); ++i) {
     const CanNodeStatus& s = m_nodes[i];
-    if (s.is_drive) {
-      const double m = s.position_counts / m_cpm[i];
-      if (s.cable < 0)
-        out.feed_m = m;
-      else
-        out.motor_m[s.cable] = m;
-      continue;
-    }
+    if (s.is_drive) continue;
     const can::BoardSpec& b = m_map.boards[static_cast<std::size_t>(s.board)];
     for (std::size_t c = 0; c < can::kSensorChannels; ++c) {
       const int a = b.angle[c];
@@ -418,8 +417,47 @@ void CanArm::read(double t_s, hw::ArmReading& out) {
           model::countsToAngleRad(m_arm.sensors.calibration[static_cast<std::size_t>(a)], s.adc[c]);
     }
   }
-  out.tension_N.setZero();  // not measured over this protocol
   out.fault = m_fault;
+}
+
+hw::ArmCapabilities CanArm::capabilities() const {
+  hw::ArmCapabilities c{.measures_tension = m_arm.motors.has_current, .ground_truth = false, .traffic_log = true};
+  if (c.measures_tension) {
+    // One reading's noise through the low-pass: σ·√(a / (2 − a)), a its gain per cycle.
+    c.tension_from_current = true;
+    c.tension_lag_s = kTensionFilterS;
+    const double a = 1.0 - std::exp(-m_period_s / kTensionFilterS);
+    const double per_mA = model::tensionForCurrent(m_arm.motors, 1e-3, 0.0);
+    const double sigma_mA = std::hypot(m_arm.motors.current.noise_mA, std::sqrt(1.0 / 12.0));  // and the 1 mA steps
+    c.tension_sigma_N = per_mA * sigma_mA * std::sqrt(a / (2.0 - a));
+  }
+  return c;
+}
+
+void CanArm::readCables(hw::ArmReading& out) {
+  const bool current = m_arm.motors.has_current;
+  const double a = 1.0 - std::exp(-m_period_s / kTensionFilterS);
+  for (std::size_t i = 0; i < m_map.drives.size(); ++i) {
+    const CanNodeStatus& s = m_nodes[i];
+    const double m = s.position_counts / m_cpm[i];
+    if (s.cable < 0) {
+      out.feed_m = m;
+      continue;
+    }
+    const auto j = static_cast<std::size_t>(s.cable);
+    out.motor_m[s.cable] = m;
+    out.motor_current_A[s.cable] = 1e-3 * s.current_mA;
+    if (!current) continue;
+    // The cable's force from the current at the motor's speed since the last cycle (the losses
+    // oppose the motion), then low-passed; never below 0 (a cable pushes nothing).
+    const double v = m_tension_primed ? (m - m_prev_motor_m[j]) / m_period_s : 0.0;
+    m_prev_motor_m[j] = m;
+    const double t = std::max(0.0, model::tensionForCurrent(m_arm.motors, 1e-3 * s.current_mA, v));
+    m_tension[j] = m_tension_primed ? m_tension[j] + a * (t - m_tension[j]) : t;
+    out.tension_N[s.cable] = m_tension[j];
+  }
+  if (!current) out.tension_N.setZero();  // not measured: no motors.current in the arm file
+  m_tension_primed = true;
 }
 
 void CanArm::write(double t_s, const hw::ArmCommand& command) {

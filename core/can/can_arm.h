@@ -64,6 +64,7 @@ struct CanNodeStatus {
   bool heartbeat_lost = false;
   std::uint16_t statusword = 0;
   std::int32_t position_counts = 0;
+  std::int16_t current_mA = 0;  ///< drives: current actual (0x6078) of the last feedback
   std::uint16_t last_emcy = 0;  ///< the last EMCY's error code (0: none, or reset)
   std::array<std::uint16_t, 4> adc{};
 };
@@ -113,10 +114,13 @@ class CanArm : public hw::Arm {
   void read(double t_s, hw::ArmReading& out) override;
   /// @note real-time safe.
   void write(double t_s, const hw::ArmCommand& command) override;
-  /// No tension over this protocol (protocol.md): the arm is pretensioned beforehand.
-  hw::ArmCapabilities capabilities() const override {
-    return {.measures_tension = false, .ground_truth = false, .traffic_log = true};
-  }
+  /// The cables' tension is read from the drives' currents (0x6078 in TPDO1) where the arm file
+  /// has motors.current (docs/tension-from-current.md); without it the arm measures none and is
+  /// pretensioned beforehand.
+  hw::ArmCapabilities capabilities() const override;
+  /// How long the tension read from the currents is averaged (first-order low-pass, s): the
+  /// drives' current noise down to a fraction of a newton, for a lag the pretension step can bear.
+  static constexpr double kTensionFilterS = 0.2;
   /// The transport's traffic log (FrameTransport::startTrafficLog): written by its I/O thread.
   bool startTrafficLog(const std::string& path, std::string& error) override;
   hw::TrafficLogTotals stopTrafficLog() override;
@@ -193,6 +197,8 @@ class CanArm : public hw::Arm {
   std::string stateText(int i) const;  // "Switched On (statusword 0x4123)"
   void sendHoldSetpoints();
   std::string missingList() const;
+  // Step 5 of read() for the cables: position, current, and the tension the current carries.
+  void readCables(hw::ArmReading& out);
 
   const model::ArmModel& m_arm;
   const can::BusMap m_map;        // copies: the arm owns what it needs
@@ -205,6 +211,8 @@ class CanArm : public hw::Arm {
   std::vector<std::string> m_desc;                      // describe(i), computed once
   std::vector<std::array<std::int16_t, 128>> m_lookup;  // per interface: node id → index, -1
   std::vector<double> m_cpm;                            // per node (drives): counts per metre
+  std::vector<double> m_tension, m_prev_motor_m;        // per cable: read from the current, filtered
+  bool m_tension_primed = false;                        // m_tension and m_prev_motor_m hold a reading
   int m_feed = -1;                                      // the feed's drive (index), or -1
   bool m_feed_homed = false;
   bool m_ipm = false;              // Interpolated Position Mode (the bus map's drive_mode)

@@ -430,6 +430,7 @@ bool CanArm::connect(std::string& error) {
     s.missed_in_a_row = 0;
   }
   m_running = true;
+  m_tension_primed = false;  // the first reading starts the tensions' filter
   return true;
 }
 

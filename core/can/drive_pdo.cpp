@@ -8,7 +8,7 @@ namespace cdhm::can {
 
 namespace {
 constexpr std::uint8_t kSetpointLength = 4;
-constexpr std::uint8_t kFeedbackLength = 6;
+constexpr std::uint8_t kFeedbackLength = 6, kFeedbackWithCurrentLength = 8;
 constexpr std::uint8_t kControlwordLength = 2;
 constexpr std::uint8_t kPvtLength = 8;
 constexpr std::int32_t kVelocityMax = (1 << 23) - 1;
@@ -62,8 +62,7 @@ Result<PositionSetpoint> decodePositionSetpoint(const Frame& frame) {
   return PositionSetpoint{*node, readI32(frame.data, 0)};
 }
 
-Frame encodeDriveFeedback(std::uint8_t node, std::uint16_t statusword,
-                          std::int32_t position_counts) {
+Frame encodeDriveFeedback(std::uint8_t node, std::uint16_t statusword, std::int32_t position_counts) {
   Frame frame;
   frame.id = cobId(Function::kTpdo1, node);
   frame.dlc = kFeedbackLength;
@@ -72,12 +71,29 @@ Frame encodeDriveFeedback(std::uint8_t node, std::uint16_t statusword,
   return frame;
 }
 
+Frame encodeDriveFeedbackWithCurrent(std::uint8_t node, std::uint16_t statusword, std::int32_t position_counts,
+                                     std::int16_t current_mA) {
+  Frame frame = encodeDriveFeedback(node, statusword, position_counts);
+  frame.dlc = kFeedbackWithCurrentLength;
+  writeLittleEndian(frame.data, 6, 2, static_cast<std::uint16_t>(current_mA));
+  return frame;
+}
+
 Result<DriveFeedback> decodeDriveFeedback(const Frame& frame) {
-  const Result<std::uint8_t> node = detail::checkNodeFrame(
-      frame, Function::kTpdo1, kFeedbackLength, "not a TPDO1 COB-ID (0x181..0x1FF)",
-      "drive feedback TPDO1 must have 6 data bytes");
+  // Either length: checked against 6, then (a wrong length) against 8.
+  Result<std::uint8_t> node = detail::checkNodeFrame(frame, Function::kTpdo1, kFeedbackLength,
+                                                     "not a TPDO1 COB-ID (0x181..0x1FF)",
+                                                     "drive feedback TPDO1 must have 6 or 8 data bytes");
+  const bool with_current = !node.ok() && node.error().kind == ErrorKind::kWrongLength &&
+                            frame.dlc == kFeedbackWithCurrentLength;
+  if (with_current) node = classifyCobId(frame.id)->node;  // checkNodeFrame passed all but the length
   if (!node.ok()) return node.error();
-  return DriveFeedback{*node, readU16(frame.data, 0), readI32(frame.data, 2)};
+  DriveFeedback fb{*node, readU16(frame.data, 0), readI32(frame.data, 2)};
+  if (with_current) {
+    fb.current_mA = static_cast<std::int16_t>(readU16(frame.data, 6));
+    fb.has_current = true;
+  }
+  return fb;
 }
 
 Frame encodeControlword(std::uint8_t node, std::uint16_t controlword) {

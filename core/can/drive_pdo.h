@@ -1,8 +1,10 @@
 #pragma once
 // The process data of an EPOS2 drive as the console maps it (see epos2_config.h):
 //   RPDO1 `200+n#` 4 bytes: position setpoint 0x2062 (I32, encoder counts), applied at the next
-//   SYNC; RPDO2 `300+n#` 2 bytes: controlword 0x6040 (U16), applied on receipt; TPDO1 `180+n#` 6
-//   bytes: statusword 0x6041 (U16) + position actual 0x6064 (I32, counts).
+//   SYNC; RPDO2 `300+n#` 2 bytes: controlword 0x6040 (U16), applied on receipt; TPDO1 `180+n#`
+//   6 bytes: statusword 0x6041 (U16) + position actual 0x6064 (I32, counts), protocol.md's, or 8
+//   with current actual 0x6078 (I16, mA: the cable's force, docs/tension-from-current.md) after
+//   them, as the console maps it now.
 // All little-endian. Encoders do not allocate; decoders take any bytes.
 
 #include <array>
@@ -39,6 +41,8 @@ struct DriveFeedback {
   std::uint8_t node = 0;             ///< drive node id, 1..127
   std::uint16_t statusword = 0;      ///< object 0x6041 (see cia402.h)
   std::int32_t position_counts = 0;  ///< position actual value 0x6064, encoder counts
+  std::int16_t current_mA = 0;       ///< current actual value 0x6078, mA (8-byte TPDO1)
+  bool has_current = false;          ///< the frame carried it (8 bytes)
 
   bool operator==(const DriveFeedback&) const = default;
 };
@@ -67,11 +71,15 @@ Result<PvtRecord> decodePvtRecord(const Frame& frame);
 /// The record of 8 data bytes (as a PDO carries 0x20C1), without the node.
 PvtRecord pvtRecordOf(const std::array<std::uint8_t, 8>& data);
 
-/// `180+n#` with statusword and position actual. Precondition: node 1..127 (masked to 7 bits).
-Frame encodeDriveFeedback(std::uint8_t node, std::uint16_t statusword,
-                          std::int32_t position_counts);
+/// `180+n#` with statusword and position actual (6 bytes). Precondition: node 1..127 (masked to
+/// 7 bits).
+Frame encodeDriveFeedback(std::uint8_t node, std::uint16_t statusword, std::int32_t position_counts);
+/// The same with current actual after them (8 bytes), as the console maps TPDO1.
+Frame encodeDriveFeedbackWithCurrent(std::uint8_t node, std::uint16_t statusword, std::int32_t position_counts,
+                                     std::int16_t current_mA);
 
-/// Decodes a drive TPDO1 (0x181..0x1FF, DLC 6; a sensor board's TPDO1 has 8 bytes and is refused).
+/// Decodes a drive TPDO1 (0x181..0x1FF, DLC 6, or 8 with the current). A sensor board's TPDO1
+/// has 8 bytes too: the caller tells them apart by the node (the bus map).
 /// @note real-time safe: no allocation, no blocking.
 Result<DriveFeedback> decodeDriveFeedback(const Frame& frame);
 

@@ -89,10 +89,11 @@ Result<std::vector<SdoWrite>> epos2Configuration(std::uint8_t node, const Epos2C
   writes.push_back({kRpdoCommunication + 2, 1, 4, cobId(Function::kRpdo3, node) | kPdoInvalid});
   writes.push_back({kRpdoCommunication + 3, 1, 4, cobId(Function::kRpdo4, node) | kPdoInvalid});
 
-  // TPDO1: statusword + position actual, on every SYNC.
+  // TPDO1: statusword + position actual + current actual (the cable's force), on every SYNC.
   mapPdo(writes, kTpdoCommunication, kTpdoMapping, kPdoNoRtr | cobId(Function::kTpdo1, node),
          kTransmissionSynchronous,
-         {pdoMappingEntry(kStatusword, 0, 16), pdoMappingEntry(kPositionActual, 0, 32)});
+         {pdoMappingEntry(kStatusword, 0, 16), pdoMappingEntry(kPositionActual, 0, 32),
+          pdoMappingEntry(kCurrentActual, 0, 16)});
   // TPDO2..TPDO4: off.
   writes.push_back({kTpdoCommunication + 1, 1, 4, cobId(Function::kTpdo2, node) | kPdoInvalid | kPdoNoRtr});
   writes.push_back({kTpdoCommunication + 2, 1, 4, cobId(Function::kTpdo3, node) | kPdoInvalid | kPdoNoRtr});

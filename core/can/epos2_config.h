@@ -157,7 +157,7 @@ std::uint32_t motorRpm(double m_s, double counts_per_m, double counts_per_rev);
 ///  3. RPDO2 (0x300+n) ← controlword 0x6040 (U16), type 255: applied on receipt, for enabling;
 ///  4. RPDO3, RPDO4 invalidated (valid by default: a stray frame there would command the axis);
 ///  5. TPDO1 (0x40000180+n: bit 30, no RTR, as the EDS default) ← statusword 0x6041 + position
-///     actual 0x6064, type 1: sent on every SYNC;
+///     actual 0x6064 + current actual 0x6078 (8 bytes), type 1: sent on every SYNC;
 ///  6. TPDO2..TPDO4 invalidated (their default event-driven traffic is not in the bus budget);
 ///  7. 0x6065 max following error, 0x6410 sub 1/2 current limits, 0x607D sub 1/2 software limits;
 ///  8. 0x6007 = 1: a lost heartbeat faults the drive;

@@ -477,8 +477,8 @@ double CableController::updatePretension(double dt_s, const Eigen::Ref<const Eig
   update(dt_s, angles_rad, desired_rad, motor_m);
   m_params.type = type;
   m_params.k_theta_per_s = k_theta;
-  // Common mode per triple: a tension servo at 10/s through the cables' stiffness, speed-limited.
-  constexpr double kTensionRatePerS = 10.0;
+  // Common mode per triple: a tension servo through the cables' stiffness, speed-limited.
+  const double kTensionRatePerS = m_pretension_rate_per_s;
   const double step_max = 0.5 * m_params.max_speed_m_s * dt_s;
   const model::MotorParams& mp = m_arm.motors;
   double worst = 0.0;

@@ -5,6 +5,7 @@
 // The law with its signs: docs/control.md. Eigen + std only.
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -22,6 +23,15 @@ enum LimitFlag : std::uint8_t { kLimitNone = 0, kLimitSpeed = 1, kLimitTravel = 
 
 /// One controller instance for one arm. Construct once; `update` is real-time safe: no allocation,
 /// no locks, no exceptions once constructed (sizes are checked by the caller's contract).
+/// The pretension's tension servo rate (1/s): 10/s on a tension read as it is (the simulated
+/// arm's), slower behind a reading averaged over `tension_lag_s` (a CAN arm's, from the drives'
+/// currents): 0.5 / lag, a damping ratio of 0.7 for the loop (at 10/s behind 0.2 s it cycled
+/// between pulling in and paying out, never settling).
+inline constexpr double kPretensionRatePerS = 10.0;
+inline double pretensionRatePerS(double tension_lag_s) {
+  return tension_lag_s > 0 ? std::min(kPretensionRatePerS, 0.5 / tension_lag_s) : kPretensionRatePerS;
+}
+
 class CableController {
  public:
   CableController(const model::ArmModel& model, const model::ControllerParams& params);
@@ -59,6 +69,9 @@ class CableController {
                           const Eigen::Ref<const Eigen::VectorXd>& desired_rad,
                           const Eigen::Ref<const Eigen::VectorXd>& motor_m,
                           const Eigen::Ref<const Eigen::VectorXd>& tension_N, double target_N);
+  /// The rate of the pretension's tension servo (1/s; pretensionRatePerS()).
+  void setPretensionRate(double per_s) { m_pretension_rate_per_s = per_s; }
+  double pretensionRate() const { return m_pretension_rate_per_s; }
 
   /// Absolute motor setpoints to send (m), valid after latch.
   const Eigen::VectorXd& setpoints() const { return m_setpoint; }
@@ -135,6 +148,7 @@ class CableController {
   static constexpr double kTensionSettleTimeConstantS = 0.1;
   /// Pretension: the angle-only gain that holds the pose, at most (1/s).
   static constexpr double kPretensionAngleGainPerS = 3.0;
+  double m_pretension_rate_per_s = kPretensionRatePerS;
 
   const model::ArmModel& m_arm;
   model::ControllerParams m_params;

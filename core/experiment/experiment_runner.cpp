@@ -277,8 +277,8 @@ void addPacingNotes(QJsonObject& out, bool pretension_skipped, bool real_time, c
   if (pretension_skipped) {
     QJsonObject p = out["pretension"].toObject();
     p["skipped"] =
-        "this arm reports no cable tension (the CAN protocol carries none): latched as found, "
-        "pretensioned beforehand";
+        "this arm reports no cable tension (a CAN arm whose file has no motors.current): latched as "
+        "found, pretensioned beforehand";
     out["pretension"] = p;
   }
   if (real_time) {

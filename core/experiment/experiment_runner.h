@@ -58,8 +58,8 @@ struct RunSetup {
 QJsonObject percentiles(std::vector<double> samples, double scale = 1.0);
 
 /// The same run on any Arm: `hw` is already built for `arm` (whose controller section is the
-/// experiment's), not yet connected. On an arm that measures no tension (Arm::capabilities(): CAN)
-/// the pretension step is skipped and the arm latched as found, which summary.json says under
+/// experiment's), not yet connected. On an arm that measures no tension (Arm::capabilities(): a
+/// CAN arm whose file has no motors.current) the pretension step is skipped and the arm latched as found, which summary.json says under
 /// "pretension.skipped". runExperiment() is this on a SimulatedArm in lockstep;
 /// `cdhm run --hardware` calls it on a CanArm in real time.
 ExperimentResult runExperimentOn(const Experiment& experiment, const model::ArmModel& arm, hw::Arm& hw,

@@ -40,6 +40,9 @@ struct ArmReading {
   Eigen::VectorXi sensor_counts;  ///< raw ADC counts, same order
   Eigen::VectorXd motor_m;        ///< encoder positions of the cable motors (m of pull-in)
   Eigen::VectorXd tension_N;      ///< tension estimates (simulated: true; drives: from current)
+  /// The cable drives' motor currents (A, positive pulling in): what the drives measure (0x6078),
+  /// or the simulated arm's model of it; zero where the arm has none (no motors.current).
+  Eigen::VectorXd motor_current_A;
   double feed_m = 0;              ///< linear actuator position
   ArmFault fault;                 ///< set when the arm detected a fault this cycle
 
@@ -56,9 +59,17 @@ struct ArmCommand {
 /// What an arm can do, as the loop and the panels need to know it (not how it is built): asked of
 /// the arm, never decided by its callers.
 struct ArmCapabilities {
-  /// ArmReading::tension_N carries the cables' tension, so the pretension step can run. False on
-  /// CAN (the protocol carries none): the control cycle refuses to pretension such an arm.
+  /// ArmReading::tension_N carries the cables' tension, so the pretension step can run: the
+  /// simulated arm's true tension, or a CAN arm's read from its drives' currents (where the arm
+  /// file has motors.current). Without it the control cycle refuses to pretension the arm.
   bool measures_tension = false;
+  /// The tension is read from the drives' currents, not measured by load cells: what the panels
+  /// call "estimated", with its uncertainty (N, 1σ of one reading as the arm filters it).
+  bool tension_from_current = false;
+  double tension_sigma_N = 0;
+  /// How long the arm averages its tension reading (s; 0: not at all): the pretension step's
+  /// servo runs slower behind a lag (control::pretensionRatePerS).
+  double tension_lag_s = 0;
   /// truth() returns the simulator's ground truth (it is not nullptr; ControlCycle asserts the two agree).
   bool ground_truth = false;
   /// startTrafficLog() writes the arm's bus traffic to a file (a CAN arm: every frame, candump).

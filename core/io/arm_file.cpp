@@ -74,6 +74,15 @@ void readMotors(const JsonReader& r, model::MotorParams& m) {
   m.max_speed_m_s = r.number("max_speed_m_s");
   readRange(r, "travel_m", m.travel_min_m, m.travel_max_m);
   m.servo_time_constant_s = r.number("servo_time_constant_s");
+  m.has_current = r.has("current");
+  if (m.has_current) {
+    const JsonReader c = r.object("current");
+    m.current.torque_constant_Nm_A = c.number("torque_constant_Nm_A");
+    m.current.efficiency = c.number("efficiency");
+    m.current.friction_mA = c.number("friction_mA");
+    m.current.noise_mA = c.number("noise_mA");
+    c.finish();
+  }
   r.finish();
 }
 
@@ -332,6 +341,7 @@ void readSimParams(const JsonReader& r, model::SimParams& s, bool all_required) 
   }
   num("sensor_gain_spread", s.sensor_gain_spread);
   num("sensor_offset_spread_counts", s.sensor_offset_spread_counts);
+  if (r.has("motor_spread")) s.motor_spread = r.number("motor_spread");  // optional: 0
 }
 
 void readObserverParams(const JsonReader& r, model::ObserverParams& p) {

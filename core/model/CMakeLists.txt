@@ -3,6 +3,7 @@ add_library(cdhm_model
   kinematics.cpp
   tip_jacobian.cpp
   tip_camera.cpp
+  motor_current.cpp
   bus_map.cpp
 )
 add_library(cdhm::model ALIAS cdhm_model)

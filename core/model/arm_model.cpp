@@ -146,6 +146,12 @@ std::vector<ModelError> validate(const ArmModel& m) {
   c.positive("motors.servo_time_constant_s", m.motors.servo_time_constant_s);
   if (!(m.motors.travel_min_m < 0.0 && m.motors.travel_max_m > 0.0))
     c.fail("motors.travel_m", "must be [min < 0, max > 0] around the pretensioned status");
+  if (m.motors.has_current) {
+    c.positive("motors.current.torque_constant_Nm_A", m.motors.current.torque_constant_Nm_A);
+    c.range("motors.current.efficiency", m.motors.current.efficiency, 0.05, 1.0);
+    c.nonNegative("motors.current.friction_mA", m.motors.current.friction_mA);
+    c.nonNegative("motors.current.noise_mA", m.motors.current.noise_mA);
+  }
   // sensors
   c.range("sensors.adc_bits", m.sensors.adc_bits, 8, 24);
   c.nonNegative("sensors.noise_counts", m.sensors.noise_counts);
@@ -195,6 +201,7 @@ std::vector<ModelError> validate(const ArmModel& m) {
   c.range("sim.gravity_m_s2", m.sim.gravity_m_s2, 0.0, 20.0);
   c.range("sim.sensor_gain_spread", m.sim.sensor_gain_spread, 0.0, 0.5);
   c.nonNegative("sim.sensor_offset_spread_counts", m.sim.sensor_offset_spread_counts);
+  c.range("sim.motor_spread", m.sim.motor_spread, 0.0, 0.3);
   return errors;
 }
 

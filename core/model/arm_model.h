@@ -52,6 +52,16 @@ struct LinkParams {
   double pin_radius_m = 0;        ///< radius of the cross pins
 };
 
+/// What a drive's motor current says of its cable's force (arm file `motors.current`, optional;
+/// core/model/motor_current.h): the torque constant through the gearhead and the leadscrew, their
+/// efficiency and a Coulomb friction, both against the motion.
+struct MotorCurrentParams {
+  double torque_constant_Nm_A = 0;  ///< k_t of the motor
+  double efficiency = 0;            ///< gearhead and leadscrew together, driving (0, 1]
+  double friction_mA = 0;           ///< Coulomb friction of motor, gear and screw, as current
+  double noise_mA = 0;              ///< standard deviation of the drive's current reading
+};
+
 /// Leadscrew servomotors, one per cable (arm file section `motors`).
 struct MotorParams {
   double lead_m = 0;                 ///< leadscrew lead per revolution
@@ -61,6 +71,10 @@ struct MotorParams {
   double travel_min_m = 0;           ///< travel of l_jm relative to the pretensioned status
   double travel_max_m = 0;
   double servo_time_constant_s = 0;   ///< first-order lag of the position servo
+  /// `motors.current`: without it a drive's current says nothing of its cable (a CAN arm then
+  /// measures no tension and cannot pretension).
+  bool has_current = false;
+  MotorCurrentParams current;
 
   /// Encoder counts per metre of cable: counts/rev · gear / lead.
   double countsPerMetre() const { return encoder_counts_per_rev * gear_ratio / lead_m; }
@@ -238,6 +252,9 @@ struct SimParams {
   unsigned seed = 0;
   double sensor_gain_spread = 0;    ///< relative spread of the simulated sensors' true gains
   double sensor_offset_spread_counts = 0;
+  /// Relative spread of the simulated motors' true torque constant, efficiency and friction
+  /// against motors.current (what the drives' currents carry; the tension read from them errs by it).
+  double motor_spread = 0;
   std::vector<CableFaultSpec> faults;  ///< experiments only (`sim.faults`), in time order
   std::vector<PushSpec> pushes;        ///< experiments only (`sim.pushes`)
 };

@@ -93,9 +93,9 @@ void Observer::setEnvironment(std::shared_ptr<const env::Environment> environmen
 }
 
 void Observer::latch(const Eigen::Ref<const Eigen::VectorXd>& angles_rad, const Eigen::Ref<const Eigen::VectorXd>& motor_m,
-                     const Eigen::Ref<const Eigen::VectorXd>& tension_N) {
+                     const Eigen::Ref<const Eigen::VectorXd>& tension_N, bool balance) {
   m_tension0 = tension_N.cwiseMax(0.0);
-  m_balance_latch = false;
+  m_balance_latch = balance;
   latchAt(angles_rad, motor_m);
 }
 

@@ -114,9 +114,11 @@ class Observer {
 
   /// The initial status (ControlCycle's latch): the angles, the motors and each cable's tension
   /// then (the arm's measurement where it has one, else the pretension target). Forgets every
-  /// fault and contact. @note real-time safe.
+  /// fault and contact. With `balance` (a tension read from the drives' currents, a few newtons
+  /// off each cable) the first update changes them as little as makes them hold the resting arm,
+  /// as for the guess below. @note real-time safe.
   void latch(const Eigen::Ref<const Eigen::VectorXd>& angles_rad, const Eigen::Ref<const Eigen::VectorXd>& motor_m,
-             const Eigen::Ref<const Eigen::VectorXd>& tension_N);
+             const Eigen::Ref<const Eigen::VectorXd>& tension_N, bool balance = false);
   /// The same for an arm that measures no tension: every cable at `tension_N` (the pretension's
   /// target), changed by the first update as little as makes them hold the resting arm against
   /// gravity (the guess would otherwise stand in the residual as an external torque).

@@ -85,6 +85,9 @@ bool Recorder::start(const std::string& dir, const QJsonObject& extra, std::stri
                          {"program_version", CDHM_PROGRAM_VERSION},
                          {"rate_hz", m_arm.controller.rate_hz},
                          {"arm_controller", controllerParamsToJson(m_arm.controller)},
+                         // The pretension servo's rate, as the arm's tension reading made it (replay).
+                         {"pretension_rate_per_s",
+                          control::pretensionRatePerS(traffic ? traffic->capabilities().tension_lag_s : 0.0)},
                          {"files", files},
                          {"extra", extra}};
   if (!writeHeader(dir, m_header)) {

@@ -198,6 +198,7 @@ ReplayResult replayController(const Recording& rec, const model::ArmModel& arm,
           last = call;
           break;
         case 'T':
+          controller.setPretensionRate(rec.header.value("pretension_rate_per_s").toDouble(control::kPretensionRatePerS));
           controller.updatePretension(dt, row.ctl_angles_rad, row.ctl_desired_rad, row.ctl_motor_m,
                                       row.ctl_tension_N, arm.cable.pretension_N);
           last = call;

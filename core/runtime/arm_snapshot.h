@@ -145,7 +145,8 @@ struct ArmSnapshot {
   std::uint64_t stops = 0;
   std::uint32_t stale_commands = 0;
   std::uint32_t refused_targets = 0;  ///< targets or feed setpoints refused while Fault or EStopped
-  /// Pretension commands refused because the arm measures no tension (ArmCapabilities; CAN).
+  /// Pretension commands refused because the arm measures no tension (ArmCapabilities: a CAN arm
+  /// without motors.current).
   std::uint32_t refused_pretensions = 0;
   std::uint64_t sequence = 0;               ///< increases by one per published snapshot
 

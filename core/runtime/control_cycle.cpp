@@ -30,6 +30,7 @@ ControlCycle::ControlCycle(const model::ArmModel& model, hw::Arm& arm)
       m_consistency(model), m_eps_model(Eigen::VectorXd::Zero(model.cables())),
       m_theta0(Eigen::VectorXd::Zero(model.angles())), m_observer(model, model.observer) {
   assert(m_capabilities.ground_truth == (arm.truth() != nullptr) && "Arm::capabilities() disagrees with truth()");
+  m_controller.setPretensionRate(control::pretensionRatePerS(m_capabilities.tension_lag_s));
 }
 
 bool ControlCycle::connect(std::string& error) {
@@ -232,7 +233,8 @@ void ControlCycle::latchInitialStatus(const char* cause) {
   m_controller.latch(m_reading.angles_rad, m_reading.motor_m);
   // The observer's initial status: each cable's tension measured where the arm measures it, else
   // the pretension's target (a CAN arm: an estimate until its drives' current says more).
-  if (m_capabilities.measures_tension) m_observer.latch(m_reading.angles_rad, m_reading.motor_m, m_reading.tension_N);
+  if (m_capabilities.measures_tension)
+    m_observer.latch(m_reading.angles_rad, m_reading.motor_m, m_reading.tension_N, m_capabilities.tension_from_current);
   else m_observer.latch(m_reading.angles_rad, m_reading.motor_m, m_arm.cable.pretension_N);
   m_theta0 = m_reading.angles_rad;  // for the sensor-consistency monitor
   noteCall('L');
@@ -255,7 +257,9 @@ void ControlCycle::stepPretension(double t_s, double dt_s) {
   m_controller_desired = &m_pretension_pose;
   m_command.motor_setpoint_m = m_controller.setpoints();
   // Done when every joint's mean tension is within 2 % of the target for 0.3 s.
-  if (worst < 0.02 * m_arm.cable.pretension_N) {
+  // Settled: within 2 % of the target, or (tension read from the drives' currents) within four of
+  // the reading's σ, the worst of 36 noisy cables.
+  if (worst < std::max(0.02 * m_arm.cable.pretension_N, 4.0 * m_capabilities.tension_sigma_N)) {
     if (m_pretension_ok_since < 0) m_pretension_ok_since = t_s;
     if (t_s - m_pretension_ok_since >= 0.3) {
       latchInitialStatus("pretension reached; initial status latched");

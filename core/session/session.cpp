@@ -406,8 +406,8 @@ void Session::reportSnapshotEvents(const runtime::ArmSnapshot& s) {
     m_told_steer_ends = st.ended;
   }
   if (s.refused_pretensions != m_told_pretensions) {
-    tell(tr("t = %1 s: pretension refused: this arm reports no cable tension (CAN carries none); "
-            "pretension it beforehand, and enabling latches it as found").arg(s.t_s, 0, 'f', 2));
+    tell(tr("t = %1 s: pretension refused: this arm reports no cable tension (its arm file has no "
+            "motors.current); pretension it beforehand, and enabling latches it as found").arg(s.t_s, 0, 'f', 2));
     m_told_pretensions = s.refused_pretensions;
   }
 }

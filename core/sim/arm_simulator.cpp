@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/model/motor_current.h"
+
 namespace cdhm::sim {
 namespace {
 constexpr double kTensionGainPerS = 15.0;  // integral rate of the current-mode tension servo
@@ -26,6 +28,16 @@ ArmSimulator::ArmSimulator(const model::ArmModel& model, const env::Environment*
     truth.offset_counts += m_arm.sim.sensor_offset_spread_counts * gauss(m_rng);
     m_pots.emplace_back(truth, m_arm.sensors.filter_cutoff_hz, m_arm.sensors.noise_counts, m_arm.sensors.maxCount());
   }
+  // True motors: motors.current with each figure spread by sim.motor_spread (their own stream).
+  m_current_rng.seed(m_arm.sim.seed ^ 0x6078u);
+  m_motor_truth.assign(static_cast<std::size_t>(m_arm.cables()), mp);
+  for (model::MotorParams& t : m_motor_truth) {
+    const double s = m_arm.sim.motor_spread;
+    t.current.torque_constant_Nm_A *= 1.0 + s * gauss(m_current_rng);
+    t.current.efficiency = std::clamp(t.current.efficiency * (1.0 + s * gauss(m_current_rng)), 0.05, 0.98);
+    t.current.friction_mA = std::max(0.0, t.current.friction_mA * (1.0 + s * gauss(m_current_rng)));
+  }
+  m_current_sum.setZero(m_arm.cables());
   m_setpoint.setZero(m_arm.cables());
   m_pull.setZero(m_arm.cables());
   m_pull_rate.setZero(m_arm.cables());
@@ -46,6 +58,8 @@ void ArmSimulator::reset() {
   for (auto& p : m_pots) p.reset(0.0);
   m_tension_mode = false;
   m_steps = 0;
+  m_current_sum.setZero();
+  m_current_steps = 0;
   m_physics.updateCables(m_pull, m_pull_rate);
 }
 
@@ -99,6 +113,7 @@ void ArmSimulator::advanceTo(double t_s) {
     m_physics.step(m_pull, m_pull_rate, m_feed.position(), m_feed.velocity());
     const Eigen::VectorXd& q = m_physics.angles();
     for (int k = 0; k < m_arm.angles(); ++k) m_pots[k].track(q[k], dt);
+    if (m_arm.motors.has_current) accumulateCurrents();
     ++m_steps;
   }
 }
@@ -110,6 +125,29 @@ void ArmSimulator::sampleSensors(Eigen::Ref<Eigen::VectorXi> counts) {
 void ArmSimulator::motorPositions(Eigen::Ref<Eigen::VectorXd> position_m) const {
   const double cpm = m_arm.motors.countsPerMetre();
   for (int j = 0; j < m_arm.cables(); ++j) position_m[j] = std::round(m_motors[j].position() * cpm) / cpm;
+}
+
+void ArmSimulator::motorCurrents(Eigen::Ref<Eigen::VectorXd> current_A) {
+  if (!m_arm.motors.has_current) {
+    current_A.setZero();
+    return;
+  }
+  if (m_current_steps == 0) accumulateCurrents();  // no step since the last reading: this instant
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  for (int j = 0; j < m_arm.cables(); ++j) {
+    const double mA = 1e3 * m_current_sum[j] / static_cast<double>(m_current_steps) +
+                      m_motor_truth[static_cast<std::size_t>(j)].current.noise_mA * gauss(m_current_rng);
+    current_A[j] = 1e-3 * std::round(mA);
+  }
+  m_current_sum.setZero();
+  m_current_steps = 0;
+}
+
+void ArmSimulator::accumulateCurrents() {
+  const Eigen::VectorXd& T = m_physics.tensions();
+  for (int j = 0; j < m_arm.cables(); ++j)
+    m_current_sum[j] += model::currentForTension(m_motor_truth[static_cast<std::size_t>(j)], T[j], m_motors[j].velocity());
+  ++m_current_steps;
 }
 
 double ArmSimulator::feedPosition() const {

@@ -43,6 +43,17 @@ class ArmSimulator {
   void motorPositions(Eigen::Ref<Eigen::VectorXd> position_m) const;
   /// Encoder position of the feed, quantized, in metres.
   double feedPosition() const;
+  /// What each cable drive's current sensor reads now (A, positive pulling in, quantized to the
+  /// EPOS2's 1 mA): the true tension through the truth's motors (motors.current spread by
+  /// sim.motor_spread, core/model/motor_current.h) at the servo's speed, averaged over the physics
+  /// steps since the last call (a drive's reading is its current loop's average, not one instant
+  /// of the servo's sawtooth speed), plus the reading's noise. Zero without motors.current. Draws
+  /// the noise and starts the next average: call once per reading.
+  void motorCurrents(Eigen::Ref<Eigen::VectorXd> current_A);
+  /// Cable motor `cable`'s true speed (m/s, positive pulling in).
+  double motorVelocity(int cable) const { return m_motors[static_cast<std::size_t>(cable)].velocity(); }
+  /// The truth's motors (motors.current perturbed by sim.motor_spread), for tests.
+  const model::MotorParams& motorTruth(int cable) const { return m_motor_truth[static_cast<std::size_t>(cable)]; }
 
   double time() const { return m_physics.time(); }
   /// sim.faults (design/observer.md) are played at origin + their t_s of simulated time; none
@@ -53,12 +64,18 @@ class ArmSimulator {
   const model::ArmModel& model() const { return m_arm; }
 
  private:
+  void accumulateCurrents();  // one physics step's currents into m_current_sum
+
   model::ArmModel m_arm;
   ArmPhysics m_physics;
   std::vector<LeadscrewServo> m_motors;
   LeadscrewServo m_feed;
   std::vector<Potentiometer> m_pots;
   std::mt19937 m_rng;
+  std::vector<model::MotorParams> m_motor_truth;  // per cable
+  std::mt19937 m_current_rng;  // apart from m_rng: the sensors' sequence stays what it was
+  Eigen::VectorXd m_current_sum;  // A·steps since the last motorCurrents()
+  long m_current_steps = 0;
   Eigen::VectorXd m_setpoint, m_pull, m_pull_rate;
   double m_feed_setpoint = 0;
   bool m_tension_mode = false;

@@ -93,9 +93,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const Result<DriveFeedback> feedback = decodeDriveFeedback(frame);
   checkReason(feedback, "decodeDriveFeedback");
   if (feedback.ok()) {
-    FUZZ_CHECK(encodeDriveFeedback(feedback->node, feedback->statusword,
-                                   feedback->position_counts) == frame,
-               "drive feedback does not re-encode");
+    const Frame again = feedback->has_current
+                            ? encodeDriveFeedbackWithCurrent(feedback->node, feedback->statusword,
+                                                             feedback->position_counts, feedback->current_mA)
+                            : encodeDriveFeedback(feedback->node, feedback->statusword, feedback->position_counts);
+    FUZZ_CHECK(again == frame, "drive feedback does not re-encode");
     checkName(driveStateName(driveState(feedback->statusword)), "driveStateName");
   }
 

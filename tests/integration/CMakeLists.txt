@@ -7,6 +7,7 @@ add_executable(can_integration_test
   can_integration_test.cpp
   can_fault_test.cpp
   recording_can_test.cpp
+  can_tension_test.cpp
   ${PROJECT_SOURCE_DIR}/tests/support/qt_core_test_main.cpp
 )
 target_link_libraries(can_integration_test PRIVATE cdhm::runtime cdhm::experiment cdhm::session cdhm::can_arm cdhm::sim cdhm::can_emulation Qt6::Network Qt6::Test GTest::gtest)

@@ -63,7 +63,8 @@ constexpr int kTransitionSyncs = 5;
 void sixJointSequenceOverCanLikeTheLockstepRun(can::DriveMode mode) {
   const io::ArmFile& f = shippedArm();
   // The paper's six-joint sequence, whole (16 s in real time). The arm is latched as found in both
-  // runs: the CAN protocol carries no tension for the pretension step.
+  // runs: a pretension read from the drives' currents ends a little apart from the simulated
+  // arm's (CdhmRunHardware.PretensionsFromTheDrivesCurrents... compares the two).
   experiment::Experiment e = experiment::loadExperiment(
       std::string(CDHM_RESOURCE_DIR) + "/experiments/six-joint-sequence.json", f.model);
   e.pretension = false;
@@ -217,9 +218,9 @@ TEST(CdhmRunHardware, WritesTheSameSummaryAndTelemetryAsTheLockstepRun) {
       runCdhm({"run", exp, "--out", dir.path() + "/hw", "--hardware",
                QString::fromStdString(sim.spec()), "--can-log", dir.path() + "/can.log", "--home-feed"});
   ASSERT_EQ(hw.code, 0) << hw.err.toStdString() << hw.out.toStdString();
-  EXPECT_TRUE(hw.err.contains("CAN bus load: can0 (buses can0, can1): 45.5 % at 100 Hz"))
+  EXPECT_TRUE(hw.err.contains("CAN bus load: can0 (buses can0, can1): 49.1 % at 100 Hz"))
       << hw.err.toStdString();
-  EXPECT_TRUE(hw.err.contains("the pretension step is skipped")) << hw.err.toStdString();
+  EXPECT_FALSE(hw.err.contains("the pretension step is skipped")) << hw.err.toStdString();
   const QJsonObject a = readJson(dir.path() + "/lockstep/summary.json"),
                     b = readJson(dir.path() + "/hw/summary.json");
   // Every key of the lockstep summary, plus the bus figures; the printed summary is the file's.
@@ -229,7 +230,7 @@ TEST(CdhmRunHardware, WritesTheSameSummaryAndTelemetryAsTheLockstepRun) {
     EXPECT_TRUE(b.contains(key)) << key.toStdString();
   }
   EXPECT_FALSE(b.contains("truth"));
-  // The observer on the CAN arm (tensions assumed, not measured) decides nothing on this step.
+  // The observer on the CAN arm (tensions read from the drives' currents) decides nothing on this step.
   const QJsonObject obs = b["observer"].toObject();
   EXPECT_FALSE(obs.contains("estimate"));
   EXPECT_TRUE(obs["contacts"].toArray().isEmpty()) << QJsonDocument(obs).toJson().toStdString();
@@ -237,7 +238,8 @@ TEST(CdhmRunHardware, WritesTheSameSummaryAndTelemetryAsTheLockstepRun) {
   EXPECT_TRUE(obs["held_at_s"].isNull());
   EXPECT_EQ(QJsonDocument::fromJson(hw.out.toUtf8()).object(), b);
   EXPECT_EQ(b["loop"].toObject()["pacing"].toString(), "real-time");
-  EXPECT_TRUE(b["pretension"].toObject().contains("skipped"));
+  EXPECT_FALSE(b["pretension"].toObject().contains("skipped"));  // pretensioned from the currents
+  EXPECT_GT(b["pretension"].toObject()["time_s"].toDouble(), 0.0);
   const QJsonObject c = b["can"].toObject();
   EXPECT_EQ(c["plugin"].toString(), "virtualcan");
   EXPECT_EQ(c["interfaces"].toArray().size(), 2);
@@ -255,7 +257,8 @@ TEST(CdhmRunHardware, WritesTheSameSummaryAndTelemetryAsTheLockstepRun) {
     EXPECT_LE(f["p99"].toDouble(), f["max"].toDouble());
   }
   // The same telemetry columns but the truth's, which only the simulated arm has and which come
-  // last (design/observer.md); the tension columns are empty (no tension over CAN).
+  // last (design/observer.md); the tension columns are empty (experiments.md: the simulated
+  // arm's true tension; a CAN arm's read from its currents is the observer's tension_est_N).
   const QString lock_header = firstLine(dir.path() + "/lockstep/telemetry.csv"),
                 hw_header = firstLine(dir.path() + "/hw/telemetry.csv");
   ASSERT_TRUE(lock_header.startsWith(hw_header + ",")) << hw_header.toStdString();
@@ -290,6 +293,49 @@ TEST(CdhmRunHardware, WritesTheSameSummaryAndTelemetryAsTheLockstepRun) {
   sim.stop();
 }
 
+// cdhm run --hardware pretensions a CAN arm from its drives' currents (issue 30): against
+// cdhm-armsim's truth (--truth), every joint's mean tension within 10 % of the target and every
+// cable within 10 % of the target from where the lockstep run's pretension (the simulated arm
+// reading its true tensions) leaves it; the pose's gravity load splits each joint's three.
+TEST(CdhmRunHardware, PretensionsFromTheDrivesCurrentsWithinTenPercentOfTheTruth) {
+  QTemporaryDir dir;
+  const QString exp = writeExperiment(dir, "rest.json", R"({"name": "rest", "duration_s": 1.0})");
+  const Proc lockstep = runCdhm({"run", exp, "--out", dir.path() + "/lockstep"});
+  ASSERT_EQ(lockstep.code, 0) << lockstep.err.toStdString();
+  Armsim sim;
+  const QString truth_path = dir.path() + "/truth.csv";
+  ASSERT_TRUE(sim.start({"--truth", truth_path})) << sim.output().toStdString();
+  const Proc hw = runCdhm({"run", exp, "--out", dir.path() + "/hw", "--hardware", QString::fromStdString(sim.spec()), "--home-feed"});
+  ASSERT_EQ(hw.code, 0) << hw.err.toStdString() << hw.out.toStdString();
+  sim.stop();
+  const model::ArmModel& arm = shippedArm().model;
+  const double target = arm.cable.pretension_N;
+  const QJsonObject pre = readJson(dir.path() + "/hw/summary.json")["pretension"].toObject();
+  EXPECT_FALSE(pre.contains("skipped"));
+  EXPECT_EQ(pre["target_N"].toDouble(), target);
+  // The truth's last row: the arm at rest, pretensioned, held (drives disabled on the brake).
+  QFile f(truth_path);
+  ASSERT_TRUE(f.open(QIODevice::ReadOnly | QIODevice::Text));
+  const QStringList header = QString::fromUtf8(f.readLine()).trimmed().split(',');
+  QStringList last;
+  while (!f.atEnd()) {
+    const QStringList row = QString::fromUtf8(f.readLine()).trimmed().split(',');
+    if (row.size() == header.size()) last = row;
+  }
+  ASSERT_EQ(last.size(), header.size());
+  ASSERT_EQ(header.indexOf("tension_N_1"), 1);
+  const auto rows = record::readTelemetryCsv((dir.path() + "/lockstep/telemetry.csv").toStdString(), arm);
+  ASSERT_FALSE(rows.empty());
+  const Eigen::VectorXd& reference = rows.back().tension_N;
+  for (int i = 0; i < arm.joints(); ++i) {
+    double mean = 0;
+    for (int local = 0; local < 3; ++local) mean += last[1 + arm.jointCable(i, local)].toDouble() / 3.0;
+    EXPECT_NEAR(mean, target, 0.1 * target) << "joint " << i + 1;
+  }
+  for (int j = 0; j < arm.cables(); ++j)
+    EXPECT_NEAR(last[1 + j].toDouble(), reference[j], 0.1 * target) << "cable " << j + 1;
+}
+
 TEST(CdhmRunHardware, RefusesBadInputWithExitStatus2) {
   QTemporaryDir dir;
   const QString fast = writeExperiment(dir, "fast.json", R"({"name": "fast", "duration_s": 1.0,
@@ -300,7 +346,7 @@ TEST(CdhmRunHardware, RefusesBadInputWithExitStatus2) {
       runCdhm({"run", fast, "--out", dir.path() + "/o", "--hardware", "virtualcan:can0,can1"});
   EXPECT_EQ(load.code, 2);
   EXPECT_TRUE(load.err.contains(
-      "the control rate 400 Hz would load the buses beyond 70 %: can0 (buses can0, can1): 176.8 %"))
+      "the control rate 400 Hz would load the buses beyond 70 %: can0 (buses can0, can1): 191.2 %"))
       << load.err.toStdString();
   const Proc spec = runCdhm(
       {"run", ok, "--out", dir.path() + "/o", "--hardware", "virtualcan:can0,can1,can2,can3,can4"});

@@ -134,7 +134,7 @@ TEST_F(CanRecording, CanLogHasEveryFrameTheTransportCountedInStrictCandump) {
     const auto bytes = m.captured(5).size() / 2;
     syncs += id == 0x080 && bytes == 0;
     setpoints += id > 0x200 && id <= 0x225 && bytes == 4;
-    feedback += id > 0x180 && id <= 0x1A5 && bytes == 6;
+    feedback += id > 0x180 && id <= 0x1A5 && bytes == 8;  // statusword, position, current
     boards += id >= 0x1C1 && id <= 0x1C6 && bytes == 8;
   }
   // Per recorded cycle: a SYNC on each of the two interfaces, 37 setpoints, 37 drive feedbacks, 6

@@ -104,8 +104,8 @@ TEST(ConsoleOnCan, TheDialogSwitchesToArmsimFromTheStartupStateAndBackToTheSimul
   EXPECT_TRUE(c.window.eventLog()->entries().join('\n').contains("homed: it went to its stop, now at 5.0 mm"))
       << c.window.eventLog()->entries().join('\n').toStdString();
   EXPECT_EQ(c.session.truth(), nullptr) << "a CAN arm has no simulator truth";
-  EXPECT_TRUE(c.busStatus().contains("CAN arm — bus load can0 45.5 %, can1 44.8 %")) << c.busStatus().toStdString();
-  EXPECT_TRUE(d->statusText().contains("can0 (buses can0, can1): 45.5 % at 100 Hz")) << d->statusText().toStdString();
+  EXPECT_TRUE(c.busStatus().contains("CAN arm — bus load can0 49.1 %, can1 48.6 %")) << c.busStatus().toStdString();
+  EXPECT_TRUE(d->statusText().contains("can0 (buses can0, can1): 49.1 % at 100 Hz")) << d->statusText().toStdString();
   EXPECT_TRUE(c.window.findChild<QAction*>("useSimulatedArm")->isEnabled());
 
   // Snapshots of the CAN arm: from the startup state (connected, nothing latched, no target), with
@@ -118,13 +118,16 @@ TEST(ConsoleOnCan, TheDialogSwitchesToArmsimFromTheStartupStateAndBackToTheSimul
   EXPECT_EQ(c.window.targets()->editedTargets().norm(), 0.0);
   EXPECT_LT(std::abs(c.snap().angles_rad[0]), 1 * kDeg) << "armsim's arm is straight, not the old one at 4°";
   for (int k = 0; k < c.snap().angles_rad.size(); ++k) EXPECT_TRUE(std::isfinite(c.snap().angles_rad[k]));
-  EXPECT_FALSE(c.window.operation()->button("pretension")->isEnabled()) << "no tension over CAN";
+  // The drives' currents carry the cables' tension (docs/tension-from-current.md): Pretension works.
+  EXPECT_TRUE(c.window.operation()->button("pretension")->isEnabled()) << "tension read from the drives' currents";
   ASSERT_TRUE(c.window.operation()->button("enable")->isEnabled());
 
-  // The operator's path on the CAN arm: enable without pretension, start, a target; the boards'
-  // angles follow it to within 0.5° (budget in control cycles: 8 s of the loop).
-  QTest::mouseClick(c.window.operation()->button("enable"), Qt::LeftButton);
-  ASSERT_TRUE(waitFor([&] { return c.snap().state == runtime::State::kReady; }, 10));
+  // The operator's path on the CAN arm: pretension, start, a target; the boards' angles follow it
+  // to within 0.5° (budget in control cycles: 8 s of the loop).
+  QTest::mouseClick(c.window.operation()->button("pretension"), Qt::LeftButton);
+  ASSERT_TRUE(waitFor([&] { return c.snap().state == runtime::State::kReady; }, 15)) << runtime::stateName(c.snap().state);
+  EXPECT_TRUE(c.window.eventLog()->entries().join('\n').contains("pretension reached"))
+      << c.window.eventLog()->entries().join('\n').toStdString();
   QTest::mouseClick(c.window.operation()->button("start"), Qt::LeftButton);
   ASSERT_TRUE(waitFor([&] { return c.snap().state == runtime::State::kRunning; }, 10));
   const std::uint64_t started = c.snap().loop.cycles;
@@ -397,7 +400,7 @@ TEST(ConsoleCommandLine, RunsOnArmsimWithCan) {
   }
   EXPECT_GT(lines, 37 * 300) << "3 s of 37 setpoints a cycle at 100 Hz, and the rest";
   EXPECT_TRUE(p.err.contains("connected to the CAN arm")) << p.err.toStdString();
-  EXPECT_TRUE(p.err.contains("45.5 % at 100 Hz")) << p.err.toStdString();
+  EXPECT_TRUE(p.err.contains("49.1 % at 100 Hz")) << p.err.toStdString();
   EXPECT_GT(QFileInfo(png).size(), 0);
   EXPECT_FALSE(sim.waitFor("EMCY", 600)) << "the console left the drives cleanly: " << sim.output().toStdString();
   EXPECT_TRUE(sim.stop().contains("drives: 0 enabled, 0 in fault")) << sim.output().toStdString();

@@ -295,7 +295,7 @@ TEST(ConsoleOnCanFaults, TheConsoleKilledTheDrivesStopOnTheLostHeartbeatWithEmcy
   for (const LogFrame& fr : readCandump(log)) {
     if (fr.id == 0x77F && fr.us <= killed_us + 100000) last_heartbeat_us[fr.interface] = fr.us;
     const int node = fr.id & 0x7F;
-    if ((fr.id & 0x780) == 0x180 && drive_ids.count(node) && fr.data.size() == 6 && fr.us <= killed_us)
+    if ((fr.id & 0x780) == 0x180 && drive_ids.count(node) && fr.data.size() == 8 && fr.us <= killed_us)
       last_statusword[node] = static_cast<std::uint16_t>(static_cast<std::uint8_t>(fr.data[0]) | static_cast<std::uint8_t>(fr.data[1]) << 8);
     if ((fr.id & 0x780) == 0x080 && drive_ids.count(node) && fr.data.size() >= 2 &&
         static_cast<std::uint8_t>(fr.data[0]) == 0x30 && static_cast<std::uint8_t>(fr.data[1]) == 0x81)

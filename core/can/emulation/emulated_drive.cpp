@@ -116,9 +116,11 @@ bool EmulatedDrive::motorEnabled() const {
 }
 
 std::int16_t EmulatedDrive::currentActual() const {
-  // Held against a stop, the position loop saturates the current at the output limit; moving
-  // freely, the emulated motor draws nothing worth modelling.
-  return motorEnabled() && m_blocked ? static_cast<std::int16_t>(std::min<int>(m_current_peak, 32767)) : 0;
+  // Held against a stop, the position loop saturates the current at the output limit; otherwise
+  // the motor draws what its load needs (the plant's figure), within that limit.
+  if (!motorEnabled()) return 0;
+  const int peak = std::min<int>(m_current_peak, 32767);
+  return static_cast<std::int16_t>(m_blocked ? peak : std::clamp<int>(m_load_current, -peak, peak));
 }
 
 std::uint16_t EmulatedDrive::statusword() const {

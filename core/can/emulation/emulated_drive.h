@@ -102,7 +102,11 @@ class EmulatedDrive {
   /// saturates at 0x6410 sub 2), and the limit switch inputs (bit 0 negative, bit 1 positive).
   void setMotorBlocked(bool blocked) { m_blocked = blocked; }
   void setLimitSwitches(std::uint8_t bits) { m_switches = bits; }
-  /// The current the drive measures (0x6078), mA.
+  /// The current the motor draws for its load (the plant's, mA), what 0x6078 reads while the
+  /// servo is enabled and not against a stop.
+  void setMotorCurrent(std::int16_t mA) { m_load_current = mA; }
+  /// The current the drive measures (0x6078), mA: the output limit against a stop, the load's
+  /// current (limited to the output limit) while enabled, 0 with the power stage off.
   std::int16_t currentActual() const;
   /// The time between SYNCs as the plant counts it (its motion and the drive's homing advance
   /// by this much at each SYNC). Kept across power cycles.
@@ -207,6 +211,7 @@ class EmulatedDrive {
   std::uint32_t m_max_following = 2000;                           // 0x6065
   std::int32_t m_limit_min = INT32_MIN, m_limit_max = INT32_MAX;  // 0x607D
   std::uint16_t m_current_cont = 1000, m_current_peak = 2000;     // 0x6410 sub 1, 2
+  std::int16_t m_load_current = 0;                                // the plant's, mA
   // 0x6410 sub 3 pole pairs, 4 max motor speed (rpm), 5 thermal time constant (100 ms): the EDS's
   // defaults, kept as written, not modelled.
   std::array<std::uint32_t, 3> m_motor_data_more{kMotorDataMoreDefaults};

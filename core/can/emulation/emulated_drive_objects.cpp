@@ -226,6 +226,10 @@ bool EmulatedDrive::objectBits(std::uint32_t mapping, std::uint8_t& bits) const 
                         index == obj::kPositionActual || index == obj::kModesDisplay ||
                         index == obj::kVelocityActual || index == obj::kTargetPosition ||
                         index == obj::kTargetVelocity;
+  if (index == obj::kCurrentActual && sub == 0) {  // current actual value (I16, mA), TPDOs
+    bits = 16;
+    return true;
+  }
   if (index == obj::kInterpolationRecord && sub == 0) {  // the PVT record, RPDOs only
     bits = 64;
     return true;

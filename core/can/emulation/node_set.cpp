@@ -346,6 +346,7 @@ void NodeSet::handleSync(int bus, std::int64_t now_us, std::vector<BusFrame>& ou
     d.node.setActualPosition(m_drive_counts[i]);
     d.node.setMotorBlocked(m_plant.blocked(static_cast<int>(i)));
     d.node.setLimitSwitches(m_plant.limitSwitches(static_cast<int>(i)));
+    d.node.setMotorCurrent(m_plant.motorCurrent_mA(static_cast<int>(i)));
     m_scratch.clear();
     d.node.receive(sync_frame, now_us, m_scratch);
     noteEmergencies(d.node.node(), m_scratch);

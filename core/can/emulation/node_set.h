@@ -40,6 +40,9 @@ class Plant {
   virtual bool blocked(int /*drive*/) const { return false; }
   /// Drive `drive`'s limit switches as of the last sample: bit 0 negative, bit 1 positive.
   virtual std::uint8_t limitSwitches(int /*drive*/) const { return 0; }
+  /// The current drive `drive`'s motor draws as of the last sample (mA, positive pulling in):
+  /// what its cable's force needs through screw and gear (0x6078 while enabled).
+  virtual std::int16_t motorCurrent_mA(int /*drive*/) const { return 0; }
 };
 
 /// A fault to inject, triggered at the `at_sync`-th SYNC (1-based) on the node's interface.

@@ -20,6 +20,7 @@ cdhm_add_test(can_emulation_test
 cdhm_add_test(can_arm_test SOURCES can_arm_test.cpp LIBS cdhm::can_arm cdhm::runtime cdhm::armsim_plant)
 # The same against the EPOS2's ways: transient states, 0x6007, limits and margin, the feed's homing.
 cdhm_add_test(can_arm_epos2_test SOURCES can_arm_epos2_test.cpp LIBS cdhm::can_arm cdhm::runtime cdhm::armsim_plant)
+cdhm_add_test(can_arm_tension_test SOURCES can_arm_tension_test.cpp LIBS cdhm::can_arm cdhm::runtime cdhm::armsim_plant)
 # And in Interpolated Position Mode: the lead of the drives' buffers, their underflow.
 cdhm_add_test(can_arm_ipm_test SOURCES can_arm_ipm_test.cpp LIBS cdhm::can_arm cdhm::runtime cdhm::armsim_plant)
 # The transport on QtSerialBus with fake devices, the plugins' messages, the CAN log (Qt main).

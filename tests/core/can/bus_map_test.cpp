@@ -209,16 +209,16 @@ TEST(BusLoad, ThePapersFourBusesAndTheVirtualTwo) {
   std::string error;
   ASSERT_TRUE(parseBusLayout("socketcan", m, four, error));
   ASSERT_TRUE(parseBusLayout("virtualcan:can0,can1", m, two, error));
-  // can0: SYNC + 9 × (95 + 115) + 2 × 135 = 2215 bits per cycle; heartbeats 65 × (50 + 11·10)
-  // bit/s.
+  // can0: SYNC + 9 × (95 + 135) + 2 × 135 = 2395 bits per cycle (a drive's setpoint of 4 bytes,
+  // its feedback of 8 with the current); heartbeats 65 × (50 + 11·10) bit/s.
   const auto l4 = interfaceLoads(m, four, 100.0, 0.7);
-  EXPECT_NEAR(l4[0].load_fraction, (2215.0 * 100 + 65.0 * (50 + 110)) / 1e6, 1e-9);
+  EXPECT_NEAR(l4[0].load_fraction, (2395.0 * 100 + 65.0 * (50 + 110)) / 1e6, 1e-9);
   // can3: 10 drives and one board.
-  EXPECT_NEAR(l4[3].load_fraction, ((55 + 10 * 210 + 135) * 100.0 + 65.0 * (50 + 110)) / 1e6, 1e-9);
-  EXPECT_NEAR(l4[3].max_rate_hz, (0.7e6 - 65.0 * 160) / 2290.0, 1e-6);
+  EXPECT_NEAR(l4[3].load_fraction, ((55 + 10 * 230 + 135) * 100.0 + 65.0 * (50 + 110)) / 1e6, 1e-9);
+  EXPECT_NEAR(l4[3].max_rate_hz, (0.7e6 - 65.0 * 160) / 2490.0, 1e-6);
   // Squeezed onto two interfaces: one SYNC each, twice the nodes.
   const auto l2 = interfaceLoads(m, two, 100.0, 0.7);
-  EXPECT_NEAR(l2[0].load_fraction, ((55 + 18 * 210 + 4 * 135) * 100.0 + 65.0 * (50 + 220)) / 1e6,
+  EXPECT_NEAR(l2[0].load_fraction, ((55 + 18 * 230 + 4 * 135) * 100.0 + 65.0 * (50 + 220)) / 1e6,
               1e-9);
   EXPECT_GT(l2[0].load_fraction, 0.4);
   EXPECT_LT(l2[0].load_fraction, 0.7);

@@ -74,20 +74,20 @@ TEST(CanArm, ConfiguresStartsAndEnablesEveryNodeWithoutMovingAnything) {
 }
 
 TEST(CanArm, RefusesARateBeyondSeventyPercentBusLoadAndSaysTheLoad) {
-  Rig r(true, 400);  // two virtual interfaces: 4 × 44 % at 400 Hz
+  Rig r(true, 400);  // two virtual interfaces: 4 × 48 % at 400 Hz
   r.loop->setRecording(true);
   std::string error;
   EXPECT_FALSE(r.can_arm->connect(error));
   EXPECT_NE(error.find("refused: the control rate 400 Hz exceeds 70.0 %"), std::string::npos)
       << error;
-  EXPECT_NE(error.find("can0 (buses can0, can1): 176.8 % at 400 Hz (up to 156 Hz within 70.0 %)"),
+  EXPECT_NE(error.find("can0 (buses can0, can1): 191.2 % at 400 Hz (up to 144 Hz within 70.0 %)"),
             std::string::npos)
       << error;
   EXPECT_TRUE(r.loop->sent().empty()) << "nothing may be sent at a rate the buses cannot carry";
   // The same rate on the paper's four buses is within budget.
   Rig four(true, 250, "socketcan");
   EXPECT_TRUE(four.can_arm->connect(error)) << error;
-  EXPECT_NE(four.can_arm->busLoadReport().find("can3 (bus can3): 58.3 % at 250 Hz (up to 301 Hz"),
+  EXPECT_NE(four.can_arm->busLoadReport().find("can3 (bus can3): 63.3 % at 250 Hz (up to 277 Hz"),
             std::string::npos)
       << four.can_arm->busLoadReport();
 }
@@ -242,23 +242,6 @@ TEST(CanArm, ANonFiniteCommandKeepsTheLastSetpoint) {
   }
 }
 
-// The CAN arm says it measures no tension (protocol.md: the drives report none), so the control
-// cycle refuses to pretension it: the pretension law would pull every cable blind.
-TEST(CanArm, MeasuresNoTensionSoTheCycleRefusesToPretensionIt) {
-  Rig r(true);
-  EXPECT_FALSE(r.can_arm->capabilities().measures_tension);
-  EXPECT_FALSE(r.can_arm->capabilities().ground_truth);
-  runtime::ControlCycle cycle(r.arm, *r.can_arm);
-  std::string error;
-  ASSERT_TRUE(cycle.connect(error)) << error;
-  cycle.step(0, 0.01);
-  EXPECT_FALSE(cycle.beginPretension());
-  cycle.step(0.01, 0.01);
-  EXPECT_EQ(cycle.state(), runtime::State::kConnected);
-  EXPECT_TRUE(cycle.latchWithoutPretension());
-  cycle.step(0.02, 0.01);
-  EXPECT_EQ(cycle.state(), runtime::State::kReady);
-}
 
 // Property: over ≥ 10⁵ random operator inputs, every setpoint on the bus stays within the travel
 // around the latched status and changes by at most v_max·dt from the one before.

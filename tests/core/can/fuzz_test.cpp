@@ -91,9 +91,11 @@ TEST(CanFuzz, RandomFramesIntoEveryDecoder) {
     const Result<DriveFeedback> feedback = decodeDriveFeedback(frame);
     expectReason(feedback);
     if (feedback.ok()) {
-      EXPECT_EQ(
-          encodeDriveFeedback(feedback->node, feedback->statusword, feedback->position_counts),
-          frame);
+      EXPECT_EQ(feedback->has_current
+                    ? encodeDriveFeedbackWithCurrent(feedback->node, feedback->statusword,
+                                                     feedback->position_counts, feedback->current_mA)
+                    : encodeDriveFeedback(feedback->node, feedback->statusword, feedback->position_counts),
+                frame);
     }
 
     const Result<ControlwordCommand> controlword = decodeControlword(frame);

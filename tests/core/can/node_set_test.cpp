@@ -157,7 +157,7 @@ TEST_F(NodeSetTest, DropsDuplicatesCorruptsAndDelaysTheAnswersItIsToldTo) {
   EXPECT_EQ(sync(0).size(), 1u);  // SYNC 3
   const auto c = sync(1);         // drive 2's one byte short; the board still duplicated (count=2)
   ASSERT_EQ(c.size(), 3u);
-  EXPECT_EQ(c[0].size(), std::string("182#").size() + 10);
+  EXPECT_EQ(c[0].size(), std::string("182#").size() + 14);  // 7 of its 8 bytes
   EXPECT_TRUE(sync(0).empty());  // SYNC 4: delayed 5 ms
   auto tpdos = [&] {
     int n = 0;

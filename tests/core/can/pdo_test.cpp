@@ -47,6 +47,12 @@ TEST(CanDrivePdo, FeedbackOfProtocolExample) {
   EXPECT_EQ(*feedback, (DriveFeedback{5, 0x0027, 100000}));
   EXPECT_EQ(frameText(encodeDriveFeedback(5, 0x0027, 100000)), "185#2700A0860100");
   EXPECT_EQ(frameText(encodeDriveFeedback(0x25, 0x0437, -2)), "1A5#3704FEFFFFFF");
+  // As the console maps it: the current actual (0x6078, I16 mA) after them.
+  const Result<DriveFeedback> with = decodeDriveFeedback(frameFromText("185#2700A08601005A00"));
+  ASSERT_TRUE(with.ok()) << with.reason();
+  EXPECT_EQ(*with, (DriveFeedback{5, 0x0027, 100000, 90, true}));
+  EXPECT_EQ(frameText(encodeDriveFeedbackWithCurrent(5, 0x0027, 100000, 90)), "185#2700A08601005A00");
+  EXPECT_EQ(frameText(encodeDriveFeedbackWithCurrent(5, 0x0027, 100000, -3)), "185#2700A0860100FDFF");
 }
 
 TEST(CanDrivePdo, ControlwordFrames) {
@@ -68,7 +74,7 @@ TEST(CanDrivePdo, RefusesMalformedFrames) {
       {"205#A086010000", kLen, kCob, kCob},      // 5 bytes
       {"200#A0860100", kCob, kCob, kCob},        // node 0
       {"185#2700A08601", kCob, kLen, kCob},      // 5 bytes
-      {"185#2700A086010000", kCob, kLen, kCob},  // a sensor board's 8 bytes
+      {"185#2700A086010000", kCob, kLen, kCob},  // 7 bytes (6 and 8 are a drive's)
       {"185#", kCob, kLen, kCob},
       {"305#0F", kCob, kCob, kLen},
       {"305#0F0000", kCob, kCob, kLen},
@@ -107,6 +113,9 @@ TEST(CanDrivePdo, RandomRoundTrips) {
               (PositionSetpoint{n, position}));
     EXPECT_EQ(*decodeDriveFeedback(encodeDriveFeedback(n, status, position)),
               (DriveFeedback{n, status, position}));
+    const auto current = static_cast<std::int16_t>(word(rng));
+    EXPECT_EQ(*decodeDriveFeedback(encodeDriveFeedbackWithCurrent(n, status, position, current)),
+              (DriveFeedback{n, status, position, current, true}));
     EXPECT_EQ(*decodeControlword(encodeControlword(n, status)), (ControlwordCommand{n, status}));
   }
 }

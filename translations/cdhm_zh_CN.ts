@@ -923,6 +923,18 @@ Estimated tension (observer) %10</source>
 电机 %9 mm
 估计张力（观测器）%10</translation>
     </message>
+    <message>
+        <source>n/a (not measured)</source>
+        <translation>无（未测量）</translation>
+    </message>
+    <message>
+        <source>%1 (read from the drive&apos;s current)</source>
+        <translation>%1（由驱动器电流读出）</translation>
+    </message>
+    <message>
+        <source>%1 (simulated truth)</source>
+        <translation>%1（仿真真值）</translation>
+    </message>
 </context>
 <context>
     <name>cdhm::widgets::CalibrationWizard</name>

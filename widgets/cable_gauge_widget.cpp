@@ -230,7 +230,10 @@ QString CableGaugeWidget::barText(int j) const {
 }
 
 QString CableGaugeWidget::toolTipText(int j) const {
-  const QString tension = std::isnan(m_tension_N[j]) ? tr("n/a") : tr("%1 N").arg(oneDecimal(m_tension_N[j]));
+  const QString value = std::isnan(m_tension_N[j]) ? tr("n/a") : tr("%1 N").arg(oneDecimal(m_tension_N[j]));
+  const QString tension = m_source == TensionSource::kNone      ? tr("n/a (not measured)")
+                          : m_source == TensionSource::kCurrent ? tr("%1 (read from the drive's current)").arg(value)
+                                                                : tr("%1 (simulated truth)").arg(value);
   const QString est = std::isnan(m_est_N[j]) ? tr("n/a") : tr("%1 N").arg(oneDecimal(m_est_N[j]));
   return tr("Cable %1 (joint %2, local #%3)\nHole angle %4°\nε %5 mm (ε_d %6 mm)\nRole: %7\nTension %8\nMotor %9 mm\n"
             "Estimated tension (observer) %10")

@@ -1,12 +1,14 @@
 #pragma once
 // 36 cable gauges grouped by joint (three each): ε in mm against ε_d and the safe band, or each
-// cable's tension as the observer estimates it (N, against the pretension and the safe load; the
-// only tension a CAN arm has); the live puller/follower role, slack and over-stretch alarms; a
-// tooltip per gauge (both figures, and the simulated arm's true tension). Right-click switches.
+// cable's tension as the observer estimates it (N, against the pretension and the safe load); the
+// live puller/follower role, slack and over-stretch alarms; a tooltip per gauge (both figures, and
+// the arm's own tension: the simulated arm's truth, or what a CAN arm reads from its drives'
+// currents, named as such). Right-click switches.
 
 #include <QWidget>
 #include <vector>
 
+#include "core/hw/arm.h"
 #include "core/runtime/arm_snapshot.h"
 
 namespace cdhm::widgets {
@@ -24,6 +26,12 @@ class CableGaugeWidget : public QWidget {
   double estimatedTension(int j) const { return m_est_N[j]; }
   /// A cable's tension below this reads as slack on the tension bars (blue).
   static constexpr double kSlackTension_N = 5.0;
+
+  /// Where the arm's own tension (the snapshot's) comes from, as the tooltip names it.
+  enum class TensionSource { kNone, kTruth, kCurrent };
+  void setTensionSource(const hw::ArmCapabilities& arm) {
+    m_source = !arm.measures_tension ? TensionSource::kNone : arm.tension_from_current ? TensionSource::kCurrent : TensionSource::kTruth;
+  }
 
   /// Half-width of the safe band around ε_d (m); ±2 mm by default.
   void setSafeBand(double band_m);
@@ -67,6 +75,7 @@ class CableGaugeWidget : public QWidget {
   double m_band_m = 0.002;
   Show m_show = Show::kElongation;
   std::vector<double> m_eps_m, m_tension_N, m_motor_m, m_est_N;
+  TensionSource m_source = TensionSource::kTruth;
   std::vector<control::CableRole> m_roles;
   std::vector<Alarm> m_alarms;  // as last told (bandChanged)
   struct Painted {

@@ -435,8 +435,8 @@ void MainWindow::prepareArmSwitch() {
 void MainWindow::showArm() {
   const bool on_can = m_connection && m_connection->onCan();
   const bool no_arm = m_connection && !m_connection->connected();
-  // No pretension step on an arm that measures no tension (it would pull blind).
-  m_operation->setPretensionAvailable(m_session.capabilities().measures_tension);
+  m_operation->setPretensionAvailable(m_session.capabilities().measures_tension);  // else it would pull blind
+  m_gauges->setTensionSource(m_session.capabilities());
   if (m_connection_dialog) m_connection_dialog->setArm(on_can ? m_connection->spec() : QString());
   if (m_use_simulated) m_use_simulated->setEnabled(on_can || no_arm);
   if (m_calibration_wizard) m_calibration_wizard->setSimulatedAvailable(m_session.capabilities().ground_truth);

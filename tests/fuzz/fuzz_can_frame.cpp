@@ -114,8 +114,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     FUZZ_CHECK(encodeSensorCounts(sensor->node, sensor->counts) == frame,
                "sensor counts do not re-encode");
   }
-  // A drive's feedback (6 bytes) and a board's (8 bytes) share 0x180 + n: never both.
-  FUZZ_CHECK(!(feedback.ok() && sensor.ok()), "one frame decoded as drive and sensor feedback");
+  // A drive's feedback and a board's share 0x180 + n. 6 bytes (protocol.md's drive feedback) are
+  // never a board's; 8 bytes (with the drive's current, as the console maps it) may be either,
+  // and the bus map says which node sent it (CanArm decodes by the node's role).
+  FUZZ_CHECK(!(feedback.ok() && sensor.ok()) || (frame.dlc == 8 && feedback->has_current),
+             "a 6-byte frame decoded as drive and sensor feedback");
 
   // SDO, server side.
   const Result<SdoRequest> request = decodeSdoRequest(frame);

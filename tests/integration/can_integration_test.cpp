@@ -327,13 +327,19 @@ TEST(CdhmRunHardware, PretensionsFromTheDrivesCurrentsWithinTenPercentOfTheTruth
   const auto rows = record::readTelemetryCsv((dir.path() + "/lockstep/telemetry.csv").toStdString(), arm);
   ASSERT_FALSE(rows.empty());
   const Eigen::VectorXd& reference = rows.back().tension_N;
+  double worst_mean = 0, worst_cable = 0;
   for (int i = 0; i < arm.joints(); ++i) {
     double mean = 0;
     for (int local = 0; local < 3; ++local) mean += last[1 + arm.jointCable(i, local)].toDouble() / 3.0;
     EXPECT_NEAR(mean, target, 0.1 * target) << "joint " << i + 1;
+    worst_mean = std::max(worst_mean, std::abs(mean - target));
   }
-  for (int j = 0; j < arm.cables(); ++j)
+  for (int j = 0; j < arm.cables(); ++j) {
     EXPECT_NEAR(last[1 + j].toDouble(), reference[j], 0.1 * target) << "cable " << j + 1;
+    worst_cable = std::max(worst_cable, std::abs(last[1 + j].toDouble() - reference[j]));
+  }
+  std::printf("cdhm run --hardware: pretensioned in %.2f s; worst joint mean %.2f N off %.0f N, worst cable %.2f N off the lockstep run's\n",
+              pre["time_s"].toDouble(), worst_mean, target, worst_cable);
 }
 
 TEST(CdhmRunHardware, RefusesBadInputWithExitStatus2) {

@@ -58,5 +58,20 @@ TEST(CableGaugeWidget, BarsLegendAndTooltipsNeverPrintMinusZero) {
   EXPECT_EQ(w.barText(4), "-1.2");
 }
 
+// The tooltip's "Tension" says where the arm's own figure comes from: the simulated arm's truth,
+// a CAN arm's reading of its drives' currents, or nothing (a CAN arm without motors.current).
+TEST(CableGaugeWidget, TheTooltipSaysWhereTheArmsTensionComesFrom) {
+  const auto& arm = test::defaultArm();
+  CableGaugeWidget w(arm);
+  runtime::ArmSnapshot s(arm);
+  s.tension_N.setConstant(50.04);
+  w.showSnapshot(s);
+  EXPECT_TRUE(w.toolTipText(0).contains("Tension 50.0 N (simulated truth)")) << w.toolTipText(0).toStdString();
+  w.setTensionSource(hw::ArmCapabilities{.measures_tension = true, .tension_from_current = true});
+  EXPECT_TRUE(w.toolTipText(0).contains("Tension 50.0 N (read from the drive's current)")) << w.toolTipText(0).toStdString();
+  w.setTensionSource(hw::ArmCapabilities{});
+  EXPECT_TRUE(w.toolTipText(0).contains("Tension n/a (not measured)")) << w.toolTipText(0).toStdString();
+}
+
 }  // namespace
 }  // namespace cdhm::widgets

@@ -412,6 +412,22 @@ Bus load: %2</source>
         <source>&quot;Home the feed&quot; is ticked: Connect homes it (the feed retracts to its stop).</source>
         <translation>已勾选“若进给机构上电后尚未回零，则先回零”：点击“连接”将使进给机构回零（它会退回到限位挡块）。</translation>
     </message>
+    <message>
+        <source>&lt;p&gt;&lt;b&gt;cdhm-console %1&lt;/b&gt;&lt;/p&gt;&lt;p&gt;Operator console for the cable-driven snake arm.&lt;/p&gt;&lt;p&gt;Arm: %2 (%3)&lt;br&gt;Qt %4&lt;/p&gt;</source>
+        <translation>&lt;p&gt;&lt;b&gt;cdhm-console %1&lt;/b&gt;&lt;/p&gt;&lt;p&gt;绳驱蛇形臂操作台。&lt;/p&gt;&lt;p&gt;机械臂：%2（%3）&lt;br&gt;Qt %4&lt;/p&gt;</translation>
+    </message>
+    <message>
+        <source>&amp;Help</source>
+        <translation>帮助(&amp;H)</translation>
+    </message>
+    <message>
+        <source>About cdhm-console</source>
+        <translation>关于 cdhm-console</translation>
+    </message>
+    <message>
+        <source>cdhm-console %1</source>
+        <translation>cdhm-console %1</translation>
+    </message>
 </context>
 <context>
     <name>cdhm::console::MonitorControl</name>

@@ -32,6 +32,7 @@
 #include "core/can/virtual_bus_host.h"
 #include "core/env/environment_file.h"
 #include "core/io/arm_file.h"
+#include "core/io/build_version.h"
 #include "core/io/json_reader.h"
 
 namespace {
@@ -73,6 +74,7 @@ void addOptions(QCommandLineParser& parser) {
       "interfaces, "
       "paced by the console's SYNCs.");
   parser.addHelpOption();
+  parser.addVersionOption();
   parser.addOption(
       {"can",
        "Plugin and interfaces, as the console's: socketcan[:can0,...], virtualcan:can0,can1.",
@@ -113,6 +115,10 @@ int readSettings(QCommandLineParser& parser, Settings& s) {
     return badInput(parser.errorText().toStdString());
   if (parser.isSet("help")) {
     std::fputs(qPrintable(parser.helpText()), stdout);
+    return 0;
+  }
+  if (parser.isSet("version")) {
+    std::printf("cdhm-armsim %s\n", cdhm::io::buildVersion());
     return 0;
   }
   if (!parser.positionalArguments().isEmpty())
@@ -254,6 +260,7 @@ int main(int argc, char* argv[]) {
   using namespace cdhm;
   QCoreApplication app(argc, argv);
   QCoreApplication::setApplicationName("cdhm-armsim");
+  QCoreApplication::setApplicationVersion(io::buildVersion());
   can::quietCanPluginLogging();
   QCommandLineParser parser;
   addOptions(parser);

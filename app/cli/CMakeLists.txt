@@ -11,4 +11,3 @@ qt_add_executable(cdhm
   export_urdf_command.cpp
 )
 target_link_libraries(cdhm PRIVATE cdhm::calibration_sim cdhm::experiment cdhm::record cdhm::sim cdhm::can_arm cdhm::runtime cdhm::io cdhm::model Qt6::Core)
-target_compile_definitions(cdhm PRIVATE CDHM_VERSION="${PROJECT_VERSION}")

@@ -8,6 +8,7 @@
 
 #include "cli_common.h"
 #include "commands.h"
+#include "core/io/build_version.h"
 #include "core/io/json_reader.h"
 
 namespace {
@@ -32,7 +33,7 @@ const std::map<QString, Command>& commands() {
 }
 
 void printUsage(FILE* out) {
-  std::fputs("usage: cdhm <command> [options]   (cdhm <command> --help for its options)\n\ncommands:\n", out);
+  std::fputs("usage: cdhm <command> [options]   (cdhm <command> --help for its options; cdhm --version)\n\ncommands:\n", out);
   for (const auto& [name, cmd] : commands()) std::fprintf(out, "  %-12s %s\n", qPrintable(name), cmd.summary);
 }
 
@@ -41,8 +42,12 @@ void printUsage(FILE* out) {
 int main(int argc, char* argv[]) {
   QCoreApplication app(argc, argv);
   QCoreApplication::setApplicationName("cdhm");
-  QCoreApplication::setApplicationVersion(CDHM_VERSION);
+  QCoreApplication::setApplicationVersion(cdhm::io::buildVersion());
   QStringList args = QCoreApplication::arguments();
+  if (args.size() == 2 && (args[1] == "--version" || args[1] == "-v" || args[1] == "version")) {
+    std::printf("cdhm %s\n", cdhm::io::buildVersion());
+    return cdhm::cli::kOk;
+  }
   if (args.size() < 2 || args[1] == "--help" || args[1] == "-h") {
     printUsage(args.size() < 2 ? stderr : stdout);
     return args.size() < 2 ? cdhm::cli::kBadInput : cdhm::cli::kOk;

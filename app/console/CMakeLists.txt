@@ -1,5 +1,5 @@
 # The console's window, demo and languages as a library, so that tests drive the real MainWindow.
-add_library(cdhm_console_ui STATIC main_window.cpp estop_key.cpp demo.cpp language.cpp arm_connection.cpp replay_mode.cpp
+add_library(cdhm_console_ui STATIC main_window.cpp main_window_menus.cpp estop_key.cpp demo.cpp language.cpp arm_connection.cpp replay_mode.cpp
             monitor_control.cpp)
 add_library(cdhm::console_ui ALIAS cdhm_console_ui)
 target_include_directories(cdhm_console_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

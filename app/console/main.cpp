@@ -16,6 +16,7 @@
 #include <numbers>
 #include <optional>
 
+#include "core/io/build_version.h"
 #include "arm_connection.h"
 #include "core/can/can_arm_factory.h"
 #include "core/hw/realtime.h"
@@ -43,6 +44,7 @@ namespace {
 void addOptions(QCommandLineParser& parser) {
   parser.setApplicationDescription(QApplication::translate("main", "Operator console for the cable-driven snake arm."));
   parser.addHelpOption();
+  parser.addVersionOption();  // handled in main() before the application
   parser.addOption({"sim", QApplication::translate("main", "Run on the embedded simulated arm (default).")});
   parser.addOption({"arm", QApplication::translate("main", "Arm file (default: the shipped SJTU arm)."), "FILE"});
   parser.addOption({"can", QApplication::translate("main", "Run on a CAN arm instead: socketcan (the arm file's interfaces), socketcan:can0,can1,..., or virtualcan:can0,can1 against cdhm-armsim. An arm that does not connect leaves the window open on no arm, with the reason (also on stderr) and the Connect dialog; with --screenshot the console exits with status 2 instead."), "PLUGIN[:IFACES]"});
@@ -250,6 +252,12 @@ int connectArm(cdhm::session::Session& session, cdhm::console::ArmConnection& co
 }  // namespace
 
 int main(int argc, char* argv[]) {
+  // --version without a display (issue 33): before the application, which needs one.
+  for (int i = 1; i < argc; ++i)
+    if (QByteArray(argv[i]) == "--version" || QByteArray(argv[i]) == "-v") {
+      std::printf("cdhm-console %s\n", cdhm::io::buildVersion());
+      return 0;
+    }
   if (asksForHelp(argc, argv)) {
     QCoreApplication core(argc, argv);
     QCoreApplication::setApplicationName("cdhm-console");

@@ -292,53 +292,6 @@ void MainWindow::buildDocks() {
   findChild<QDockWidget*>("dockGauges")->raise();
 }
 
-void MainWindow::buildMenus() {
-  m_file_menu = menuBar()->addMenu(QString());
-  m_record = m_file_menu->addAction(QString());
-  m_record->setObjectName("record");
-  m_record->setCheckable(true);
-  m_record->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_R));
-  connect(m_record, &QAction::toggled, this, &MainWindow::toggleRecording);
-  m_open_recording = m_file_menu->addAction(QString(), QKeySequence::Open, this, [this] { m_replay->chooseAndOpen(this); });
-  m_open_recording->setObjectName("openRecording");
-  m_open_mcap = m_file_menu->addAction(QString(), this, [this] { m_replay->chooseAndOpen(this, true); });
-  m_open_mcap->setObjectName("openMcap");
-  m_quit = m_file_menu->addAction(QString(), QKeySequence::Quit, this, &QWidget::close);
-  m_view_menu = menuBar()->addMenu(QString());
-  m_view_menu->setObjectName("viewMenu");
-  for (QDockWidget* d : findChildren<QDockWidget*>()) m_view_menu->addAction(d->toggleViewAction());
-  m_view_menu->addSeparator();
-  if (m_view) {
-    m_iso = m_view_menu->addAction(QString(), this, [this] { m_view->setPreset(widgets::ArmViewWidget::Preset::kIso); });
-    m_top = m_view_menu->addAction(QString(), this, [this] { m_view->setPreset(widgets::ArmViewWidget::Preset::kTop); });
-    m_side = m_view_menu->addAction(QString(), this, [this] { m_view->setPreset(widgets::ArmViewWidget::Preset::kSide); });
-    m_view_menu->addSeparator();
-  }
-  m_restore = m_view_menu->addAction(QString(), this, &MainWindow::restoreDefaultLayout);
-  m_restore->setObjectName("restoreDefaultLayout");
-  // Languages are named in their own language, so that anyone can find theirs.
-  m_language_menu = m_view_menu->addMenu(QString());
-  auto* languages = new QActionGroup(this);
-  for (const auto& [name, code] : {std::pair{QStringLiteral("English"), QStringLiteral("en")}, std::pair{QStringLiteral("中文 (简体)"), QStringLiteral("zh_CN")}}) {
-    QAction* a = m_language_menu->addAction(name, this, [this, code = code] { emit languageRequested(code); });
-    a->setCheckable(true);
-    a->setData(code);
-    a->setObjectName("language_" + code);
-    languages->addAction(a);
-  }
-  if (!m_connection) return;
-  m_arm_menu = menuBar()->addMenu(QString());
-  m_arm_menu->setObjectName("armMenu");
-  m_connect_can = m_arm_menu->addAction(QString(), this, &MainWindow::showConnectionDialog);
-  m_connect_can->setObjectName("connectCan");
-  m_connect_can->setEnabled(m_connection->canAvailable());
-  m_use_simulated = m_arm_menu->addAction(QString(), this, &MainWindow::useSimulatedArm);
-  m_use_simulated->setObjectName("useSimulatedArm");
-  m_arm_menu->addSeparator();
-  m_calibrate = m_arm_menu->addAction(QString(), this, &MainWindow::showCalibrationWizard);
-  m_calibrate->setObjectName("calibrateSensors");
-}
-
 void MainWindow::retranslate() {
   setWindowTitle(tr("CDHM operator console — %1").arg(QString::fromStdString(m_session.model().name)));
   const std::pair<const char*, QString> titles[] = {
@@ -356,26 +309,7 @@ void MainWindow::retranslate() {
     m_replay_banner->setText(tr("REPLAY of %1 — the 3D view, gauges and charts show the recording (recording time); the live arm is held. "
                                 "Back to live arm, in the bar below, to operate.")
                                  .arg(m_replay->recordingName()));
-  m_file_menu->setTitle(tr("&File"));
-  m_quit->setText(tr("&Quit"));
-  m_record->setText(tr("&Record"));
-  m_open_recording->setText(tr("&Open recording…"));
-  m_open_mcap->setText(tr("Open &MCAP recording…"));
-  m_view_menu->setTitle(tr("&View"));
-  if (m_iso) {
-    m_iso->setText(tr("Isometric view"));
-    m_top->setText(tr("Top view"));
-    m_side->setText(tr("Side view"));
-  }
-  m_restore->setText(tr("Restore default layout"));
-  m_language_menu->setTitle(tr("Language"));
-  if (m_arm_menu) {
-    m_arm_menu->setTitle(tr("&Arm"));
-    m_connect_can->setText(tr("Connect to CAN arm…"));
-    m_connect_can->setToolTip(m_connection->canAvailable() ? QString() : tr("The arm file has no can section: this arm runs simulated only."));
-    m_use_simulated->setText(tr("Simulated arm"));
-    m_calibrate->setText(tr("Calibrate sensors…"));
-  }
+  retranslateMenus();
   if (m_connection && !m_connection->connected()) {
     m_status_bus->setText(tr("No arm connected"));
     m_status_bus->setToolTip(m_connection->failure());

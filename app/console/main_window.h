@@ -50,6 +50,8 @@ class MainWindow : public QMainWindow {
   widgets::EventLogWidget* eventLog() const { return m_log; }
   /// File menu, for what main() composes into it (the live monitor's action).
   QMenu* fileMenu() const { return m_file_menu; }
+  /// Help → About's text: the build's version (core/io/build_version.h), the arm, Qt.
+  QString aboutText() const;
   widgets::StepReadoutWidget* stepReadout() const { return m_steps; }
   widgets::ControllerPanel* controllerPanel() const { return m_controller; }
   widgets::TrajectoryPanel* trajectoryPanel() const { return m_trajectory; }
@@ -136,6 +138,11 @@ class MainWindow : public QMainWindow {
   QAction* m_open_recording = nullptr;
   QAction* m_open_mcap = nullptr;
   QAction *m_quit = nullptr, *m_iso = nullptr, *m_top = nullptr, *m_side = nullptr, *m_restore = nullptr;
+  QMenu* m_help_menu = nullptr;
+  QAction* m_about = nullptr;
+  // main_window_menus.cpp: the menus, their texts, Help → About (the build's version).
+  void buildHelpMenu();
+  void retranslateMenus();
 };
 
 }  // namespace cdhm::console

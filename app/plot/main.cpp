@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/io/build_version.h"
 #include "core/record/mcap_recording.h"
 #include "mcap_columns.h"
 #include "plot_chart.h"
@@ -40,6 +41,7 @@ struct Options {
 bool parseOptions(QCommandLineParser& parser, Options& o, QString& error) {
   parser.setApplicationDescription("Plots telemetry CSV columns against t_s into a PNG.");
   parser.addHelpOption();
+  parser.addVersionOption();
   parser.addPositionalArgument("TELEMETRY.csv", "A telemetry file written by cdhm run, or an MCAP recording (with --topic).");
   parser.addOption({"topic", "With an MCAP file: the topic whose messages to plot; --columns are JSON paths (measured_rad[0]).", "TOPIC"});
   parser.addOption({"out", "PNG file to write.", "FILE"});
@@ -136,8 +138,11 @@ bool savePlot(const Options& o, const Data& d) {
 }  // namespace
 
 int main(int argc, char* argv[]) {
+  for (int i = 1; i < argc; ++i)  // --version before the application, whatever its platform
+    if (QByteArray(argv[i]) == "--version" || QByteArray(argv[i]) == "-v") return std::printf("cdhm-plot %s\n", cdhm::io::buildVersion()) < 0;
   if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
   QApplication app(argc, argv);
+  QApplication::setApplicationVersion(cdhm::io::buildVersion());
   QCommandLineParser parser;
   Options o;
   QString error;

@@ -15,6 +15,7 @@
 #include <stdexcept>
 
 #include "core/io/arm_file.h"
+#include "core/io/build_version.h"
 #include "core/io/json_reader.h"
 #include "core/model/kinematics.h"
 #include "core/model/units.h"
@@ -257,6 +258,7 @@ QJsonObject summaryOf(const Experiment& e, const model::ArmModel& arm, const std
   for (int q = 0; q < arm.angles(); ++q) theta0_deg.append(theta0[q] * kRadToDeg);
   return QJsonObject{
       {"name", QString::fromStdString(e.name)},
+      {"program_version", io::buildVersion()},  // the build that ran it (core/io/build_version.h)
       {"controller", QString::fromStdString(io::controllerTypeName(e.controller.type))},
       {"rate_hz", e.controller.rate_hz},
       {"sim_time_s", f.sim_time_s},

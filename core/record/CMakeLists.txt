@@ -16,4 +16,3 @@ add_library(cdhm_record
 )
 add_library(cdhm::record ALIAS cdhm_record)
 target_link_libraries(cdhm_record PUBLIC cdhm::runtime cdhm::control cdhm::io Qt6::Core)
-target_compile_definitions(cdhm_record PRIVATE CDHM_PROGRAM_VERSION="${PROJECT_VERSION}")

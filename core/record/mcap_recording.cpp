@@ -1,3 +1,4 @@
+#include "core/io/build_version.h"
 #include "core/record/mcap_recording.h"
 
 #include <Eigen/Geometry>
@@ -93,7 +94,7 @@ bool McapRecordingWriter::open(const std::string& path, const QJsonObject& heade
                                std::string& error, std::int64_t epoch_ns) {
   const bool wall_clock = epoch_ns == kWallClock;
   io::mcap::Writer::Options options;
-  options.library = std::string("cdhm ") + CDHM_PROGRAM_VERSION;
+  options.library = std::string("cdhm ") + io::buildVersion();
   options.chunk_bytes = SIZE_MAX;  // chunks end at cycle boundaries (flush)
   if (!m_writer.open(path, options)) {
     error = m_writer.error();

@@ -8,6 +8,7 @@
 #include <cstring>
 
 #include "core/control/cable_controller.h"
+#include "core/io/build_version.h"
 #include "core/model/units.h"
 #include "core/record/mcap_recording.h"
 #include "core/record/recording.h"
@@ -82,7 +83,7 @@ bool Recorder::start(const std::string& dir, const QJsonObject& extra, std::stri
                          {"started", QDateTime::currentDateTimeUtc().toString(Qt::ISODateWithMs)},
                          {"arm_file", QString::fromStdString(m_arm.source)},
                          {"arm", QString::fromStdString(m_arm.name)},
-                         {"program_version", CDHM_PROGRAM_VERSION},
+                         {"program_version", io::buildVersion()},
                          {"rate_hz", m_arm.controller.rate_hz},
                          {"arm_controller", controllerParamsToJson(m_arm.controller)},
                          // The pretension servo's rate, as the arm's tension reading made it (replay).

@@ -1,6 +1,7 @@
 # The cdhm command line, run as a process: output contract and exit statuses.
-cdhm_add_test(cli_test SOURCES cli_test.cpp calibrate_test.cpp replay_test.cpp LIBS Qt6::Core)
-add_dependencies(cli_test cdhm cdhm-plot)
+cdhm_add_test(cli_test SOURCES cli_test.cpp calibrate_test.cpp replay_test.cpp version_test.cpp LIBS Qt6::Core)
+add_dependencies(cli_test cdhm cdhm-plot cdhm-console cdhm-armsim)
+target_compile_definitions(cli_test PRIVATE CDHM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" CDHM_PROJECT_VERSION="${PROJECT_VERSION}")
 
 # Bad input everywhere: every file the programs read and every argument, as a process; exit status
 # 2, the message, and nothing changed on disk (tests/support/run_program.h).

@@ -219,11 +219,29 @@ TEST(Console, TheGuiNeverBlocksTheLoopAtFullRefresh) {
 }  // namespace cdhm::console
 
 #include <QMenuBar>
+#include <QLabel>
+#include <QStatusBar>
 
+#include "core/io/build_version.h"
 #include "language.h"
 
 namespace cdhm::console {
 namespace {
+
+// Help → About and the status bar's state say which build this is (issue 33).
+TEST(Console, HelpAboutAndTheStatusBarSayTheBuildsVersion) {
+  Console c;
+  const QString version = QString::fromUtf8(io::buildVersion());
+  ASSERT_TRUE(version.startsWith("0.")) << version.toStdString();
+  auto* help = c.window.findChild<QMenu*>("helpMenu");
+  ASSERT_NE(help, nullptr);
+  EXPECT_TRUE(help->actions().contains(c.window.findChild<QAction*>("about")));
+  EXPECT_TRUE(c.window.aboutText().contains("cdhm-console " + version)) << c.window.aboutText().toStdString();
+  EXPECT_TRUE(c.window.aboutText().contains(QString::fromStdString(test::defaultArm().name).toHtmlEscaped()));
+  bool tooltip = false;
+  for (QLabel* l : c.window.statusBar()->findChildren<QLabel*>()) tooltip |= l->toolTip() == "cdhm-console " + version;
+  EXPECT_TRUE(tooltip) << "the status bar's state label names the build";
+}
 
 TEST(Console, ChineseTranslationSwitchesLiveAndBack) {
   Console c;

@@ -9,5 +9,6 @@ qt_add_executable(cdhm
   replay_command.cpp
   convert_command.cpp
   export_urdf_command.cpp
+  doctor_command.cpp
 )
-target_link_libraries(cdhm PRIVATE cdhm::calibration_sim cdhm::experiment cdhm::record cdhm::sim cdhm::can_arm cdhm::runtime cdhm::io cdhm::model Qt6::Core)
+target_link_libraries(cdhm PRIVATE cdhm::calibration_sim cdhm::experiment cdhm::record cdhm::sim cdhm::can_arm cdhm::runtime cdhm::io cdhm::model Qt6::Core Qt6::SerialBus)

@@ -13,4 +13,5 @@ int calibrateCommand(const QStringList& args);
 int replayCommand(const QStringList& args);
 int exportUrdfCommand(const QStringList& args);
 int convertCommand(const QStringList& args);
+int doctorCommand(const QStringList& args);
 }  // namespace cdhm::cli

@@ -28,6 +28,7 @@ const std::map<QString, Command>& commands() {
       {"export-urdf", {cdhm::cli::exportUrdfCommand, "write the arm as URDF (RViz2, Foxglove, check_urdf)"}},
       {"convert", {cdhm::cli::convertCommand, "convert a CSV recording into an MCAP recording (Foxglove, PlotJuggler)"}},
       {"replay", {cdhm::cli::replayCommand, "replay a recording through the controller with other gains (offline tuning)"}},
+      {"doctor", {cdhm::cli::doctorCommand, "check this machine for the console or a CAN arm: real time, interfaces, display"}},
   };
   return table;
 }

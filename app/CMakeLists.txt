@@ -1,3 +1,4 @@
+add_subdirectory(doctor)
 add_subdirectory(cli)
 add_subdirectory(plot)
 add_subdirectory(console)

@@ -428,6 +428,14 @@ Bus load: %2</source>
         <source>cdhm-console %1</source>
         <translation>cdhm-console %1</translation>
     </message>
+    <message>
+        <source>What running this console needs on this machine:</source>
+        <translation>本机运行此操作台所需的条件：</translation>
+    </message>
+    <message>
+        <source>System check…</source>
+        <translation>系统检查…</translation>
+    </message>
 </context>
 <context>
     <name>cdhm::console::MonitorControl</name>

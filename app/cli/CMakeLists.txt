@@ -11,4 +11,4 @@ qt_add_executable(cdhm
   export_urdf_command.cpp
   doctor_command.cpp
 )
-target_link_libraries(cdhm PRIVATE cdhm::calibration_sim cdhm::experiment cdhm::record cdhm::sim cdhm::can_arm cdhm::runtime cdhm::io cdhm::model Qt6::Core Qt6::SerialBus)
+target_link_libraries(cdhm PRIVATE cdhm::calibration_sim cdhm::experiment cdhm::record cdhm::sim cdhm::can_arm cdhm::runtime cdhm::io cdhm::model cdhm::doctor Qt6::Core)

@@ -1,208 +1,14 @@
-// `cdhm doctor [--arm FILE] [--can PLUGIN[:IFACES]]` (issue 33): what the chosen way of running
-// needs, checked on this machine, each finding with what to do. Exit 0 when everything the mode
-// needs is there, 1 otherwise; a bad arm file or --can is a finding, not a usage error.
-//   simulated arm (no --can): the arm file; real-time, memory locking, display, CPU governor advised.
-//   --can socketcan…: also SocketCAN in the kernel, each interface present, up and at the arm
-//   file's bitrate (`ip -details link show`), and real-time priority and locked memory needed.
-//   --can virtualcan…: the plugin and the layout; real time advised.
+// `cdhm doctor [--arm FILE] [--can PLUGIN[:IFACES]]` (issue 33): app/doctor/system_check.h's
+// findings for the chosen way of running. Exit 0 when everything the mode needs is there, 1
+// otherwise; a bad arm file or --can is a finding, not a usage error.
 
-#include <sys/mman.h>
-#include <sys/resource.h>
-#include <sys/socket.h>
-#include <unistd.h>
-
-#include <QCanBus>
-#include <QDir>
-#include <QFile>
-#include <QProcess>
-#include <QRegularExpression>
 #include <cstdio>
-#include <optional>
-#include <string>
-#include <thread>
-#include <vector>
 
+#include "app/doctor/system_check.h"
 #include "cli_common.h"
 #include "commands.h"
-#include "core/can/interface_spec.h"
-#include "core/hw/realtime.h"
-#include "core/io/arm_file.h"
-#include "core/io/json_reader.h"
 
 namespace cdhm::cli {
-namespace {
-
-struct Finding {
-  enum class Level { kOk, kAdvice, kMissing };
-  std::string what;
-  Level level = Level::kOk;
-  std::string text;  ///< what was found and, where it is not ok, what to do
-};
-
-class Findings {
- public:
-  void ok(const std::string& what, const std::string& text) { m_list.push_back({what, Finding::Level::kOk, text}); }
-  /// Not there: a failure of the mode when `needed`, else advice.
-  void missing(const std::string& what, const std::string& text, bool needed) {
-    m_list.push_back({what, needed ? Finding::Level::kMissing : Finding::Level::kAdvice, text});
-  }
-  const std::vector<Finding>& list() const { return m_list; }
-  bool allNeededThere() const {
-    for (const Finding& f : m_list)
-      if (f.level == Finding::Level::kMissing) return false;
-    return true;
-  }
-
- private:
-  std::vector<Finding> m_list;
-};
-
-std::string firstLine(const QString& path) {
-  QFile f(path);
-  if (!f.open(QIODevice::ReadOnly | QIODevice::Text)) return {};
-  return QString::fromUtf8(f.readLine()).trimmed().toStdString();
-}
-
-// Real-time priority, probed on a thread of its own (this one keeps its scheduling), and locked
-// memory, probed and released.
-void checkRealtime(Findings& out, bool needed) {
-  std::string why;
-  bool allowed = false;
-  std::thread probe([&] { allowed = hw::setRealtimePriority(hw::kControlThreadPriority, &why); });
-  probe.join();
-  rlimit rt{};
-  getrlimit(RLIMIT_RTPRIO, &rt);
-  const std::string limit = rt.rlim_cur == RLIM_INFINITY ? "unlimited" : std::to_string(rt.rlim_cur);
-  if (allowed)
-    out.ok("real-time", "SCHED_FIFO allowed (priority " + std::to_string(hw::kControlThreadPriority) + "; RLIMIT_RTPRIO " + limit +
-                            (geteuid() == 0 ? ", root" : "") + ")");
-  else
-    out.missing("real-time",
-                "SCHED_FIFO not allowed: " + why + ". Fix: put the operator in a group with `@GROUP - rtprio 50` in "
-                "/etc/security/limits.d/ (log in again), or `sudo setcap cap_sys_nice+ep` on the binaries",
-                needed);
-  std::string lock_why;
-  if (hw::lockMemory(&lock_why)) {
-    munlockall();
-    out.ok("memory lock", "mlockall allowed");
-  } else {
-    out.missing("memory lock",
-                "not allowed: " + lock_why + ". Fix: `@GROUP - memlock unlimited` in /etc/security/limits.d/, or run with CAP_IPC_LOCK",
-                needed);
-  }
-}
-
-bool kernelHasSocketCan() {
-  const int s = ::socket(29 /* PF_CAN */, SOCK_RAW, 1 /* CAN_RAW */);
-  if (s < 0) return false;
-  ::close(s);
-  return true;
-}
-
-// A SocketCAN interface: present, up, at `bitrate` (from `ip -details link show`).
-void checkSocketCanInterface(Findings& out, const std::string& name, int bitrate) {
-  const QString sys = "/sys/class/net/" + QString::fromStdString(name);
-  const std::string what = "interface " + name;
-  if (!QDir(sys).exists()) {
-    out.missing(what, "not present. Fix: connect the adapter (or `sudo modprobe vcan && sudo ip link add " + name +
-                          " type vcan` for a test)", true);
-    return;
-  }
-  const std::string state = firstLine(sys + "/operstate");
-  const bool flags_up = (QString::fromStdString(firstLine(sys + "/flags")).toUInt(nullptr, 16) & 0x1) != 0;
-  if (!flags_up) {
-    out.missing(what, "present but down (operstate " + state + "). Fix: `sudo ip link set " + name + " up type can bitrate " +
-                          std::to_string(bitrate) + "` and `txqueuelen 1000`", true);
-    return;
-  }
-  QProcess ip;
-  ip.start("ip", {"-details", "link", "show", QString::fromStdString(name)});
-  if (!ip.waitForFinished(5000) || ip.exitCode() != 0) {
-    out.missing(what, "up; its bitrate not read (`ip` from iproute2 did not answer)", false);
-    return;
-  }
-  const QRegularExpressionMatch m = QRegularExpression(R"(bitrate (\d+))").match(QString::fromUtf8(ip.readAllStandardOutput()));
-  if (!m.hasMatch()) {
-    out.ok(what, "up (a virtual interface: no bitrate)");
-  } else if (m.captured(1).toInt() != bitrate) {
-    out.missing(what, "up at " + m.captured(1).toStdString() + " bit/s, the arm file says " + std::to_string(bitrate) +
-                          ". Fix: `sudo ip link set " + name + " down && sudo ip link set " + name + " up type can bitrate " +
-                          std::to_string(bitrate) + "`", true);
-  } else {
-    out.ok(what, "up at " + std::to_string(bitrate) + " bit/s");
-  }
-}
-
-void checkCan(Findings& out, const io::ArmFile* arm, const QString& spec) {
-  if (!arm) {
-    out.missing("CAN", "not checked: the arm file did not load", true);
-    return;
-  }
-  if (!arm->bus_map) {
-    out.missing("CAN", arm->model.source + " has no can section (the bus map): this arm runs simulated only", true);
-    return;
-  }
-  can::BusLayout layout;
-  std::string error;
-  if (!can::parseBusLayout(spec.toStdString(), *arm->bus_map, layout, error)) {
-    out.missing("CAN", "--can " + spec.toStdString() + ": " + error, true);
-    return;
-  }
-  const QStringList plugins = QCanBus::instance()->plugins();
-  if (!plugins.contains(QString::fromStdString(layout.plugin))) {
-    out.missing("CAN", "no Qt CAN plugin \"" + layout.plugin + "\" (here: " + plugins.join(", ").toStdString() + ")", true);
-    return;
-  }
-  out.ok("CAN", "plugin " + layout.plugin + ", " + std::to_string(layout.interfaces.size()) + " interface(s) for " +
-                    std::to_string(arm->bus_map->buses.size()) + " bus(es)");
-  if (layout.plugin != "socketcan") return;
-  if (!kernelHasSocketCan()) {
-    out.missing("SocketCAN", "this kernel has no SocketCAN (AF_CAN). Fix: `sudo modprobe can && sudo modprobe can_raw`", true);
-    return;
-  }
-  out.ok("SocketCAN", "in the kernel");
-  for (const can::InterfaceSpec& i : layout.interfaces) checkSocketCanInterface(out, i.name, static_cast<int>(i.bitrate_bit_s));
-  if (!arm->model.motors.has_current)
-    out.missing("tension", arm->model.source + " has no motors.current: the drives' currents say nothing of the cables, "
-                           "so Pretension is refused on this arm (docs/tension-from-current.md)", false);
-}
-
-void checkDisplay(Findings& out) {
-  const QByteArray x = qgetenv("DISPLAY"), wayland = qgetenv("WAYLAND_DISPLAY");
-  if (!wayland.isEmpty()) {
-    out.ok("display", "Wayland " + wayland.toStdString());
-    return;
-  }
-  const QRegularExpressionMatch m = QRegularExpression(R"(^[^:]*:(\d+))").match(QString::fromUtf8(x));
-  if (x.isEmpty() || !m.hasMatch()) {
-    out.missing("display", "none (DISPLAY unset): cdhm-console needs one; `--screenshot` runs under `xvfb-run`", false);
-  } else if (x.startsWith(':') && !QFile::exists("/tmp/.X11-unix/X" + m.captured(1))) {
-    out.missing("display", "DISPLAY=" + x.toStdString() + " but no X server listens there", false);
-  } else {
-    out.ok("display", "DISPLAY=" + x.toStdString() + " (cdhm-console draws with OpenGL 3.3: Help → About names the build)");
-  }
-}
-
-void checkGovernor(Findings& out) {
-  const QStringList cpus = QDir("/sys/devices/system/cpu").entryList({"cpu[0-9]*"}, QDir::Dirs);
-  QStringList other;
-  int found = 0;
-  for (const QString& c : cpus) {
-    const std::string g = firstLine("/sys/devices/system/cpu/" + c + "/cpufreq/scaling_governor");
-    if (g.empty()) continue;
-    ++found;
-    if (g != "performance") other << c + " " + QString::fromStdString(g);
-  }
-  if (found == 0)
-    out.ok("CPU governor", "no cpufreq here (a virtual machine: the host sets the frequency)");
-  else if (other.isEmpty())
-    out.ok("CPU governor", "performance on every CPU");
-  else
-    out.missing("CPU governor", other.join(", ").toStdString() + ": a slow clock stretches a cycle. Fix: `sudo cpupower frequency-set -g performance`",
-                false);
-}
-
-}  // namespace
 
 int doctorCommand(const QStringList& args) {
   QCommandLineParser parser;
@@ -213,33 +19,10 @@ int doctorCommand(const QStringList& args) {
   parser.addOption({"arm", "Arm file (default: the shipped SJTU arm).", "ARM.json"});
   parser.addOption({"can", "Check for a CAN arm on PLUGIN[:IFACES], as the console's --can takes it.", "PLUGIN[:IFACES]"});
   if (!parseArguments(parser, args, 0)) return kOk;
-  const QString spec = parser.value("can");
-  const bool on_can = parser.isSet("can");
-  const bool socketcan = on_can && spec.startsWith("socketcan");
-  Findings findings;
-  const std::string path = parser.isSet("arm") ? parser.value("arm").toStdString() : io::defaultArmFilePath();
-  std::optional<io::ArmFile> arm;
-  try {
-    arm = io::loadArmFileWithBusMap(path);
-    findings.ok("arm file", path + ": " + arm->model.name + ", " + std::to_string(arm->model.joints()) + " joints, " +
-                                std::to_string(arm->model.cables()) + " cables" +
-                                (arm->bus_map ? ", " + std::to_string(arm->bus_map->buses.size()) + " CAN buses" : ", no can section"));
-  } catch (const io::InputError& e) {
-    findings.missing("arm file", e.what(), true);
-  }
-  if (on_can) checkCan(findings, arm ? &*arm : nullptr, spec);
-  checkRealtime(findings, socketcan);
-  checkDisplay(findings);
-  checkGovernor(findings);
-
-  std::printf("cdhm doctor: %s\n", on_can ? ("a CAN arm on " + spec.toStdString()).c_str() : "the simulated arm (give --can for a CAN arm)");
-  for (const Finding& f : findings.list()) {
-    const char* tag = f.level == Finding::Level::kOk ? "ok    " : f.level == Finding::Level::kAdvice ? "advice" : "MISSING";
-    std::printf("  %-7s %-13s %s\n", tag, f.what.c_str(), f.text.c_str());
-  }
-  const bool ready = findings.allNeededThere();
-  std::printf("cdhm doctor: %s\n", ready ? "everything this mode needs is there" : "something this mode needs is missing (MISSING above)");
-  return ready ? kOk : kFailure;
+  const doctor::Request request{parser.value("arm").toStdString(), parser.value("can").toStdString()};
+  const doctor::Findings findings = doctor::checkSystem(request);
+  std::fputs(doctor::findingsText(request, findings).c_str(), stdout);
+  return findings.allNeededThere() ? kOk : kFailure;
 }
 
 }  // namespace cdhm::cli

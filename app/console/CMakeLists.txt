@@ -6,7 +6,7 @@ target_include_directories(cdhm_console_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # The console composes: the panels, the session and its recordings, and both arms through their
 # factories (the calibration wizard's collection on the simulator too).
 target_link_libraries(cdhm_console_ui PUBLIC cdhm::widgets cdhm::session cdhm::record cdhm::sim cdhm::can_arm
-                      cdhm::calibration_sim cdhm::io cdhm::monitor Qt6::Widgets)
+                      cdhm::calibration_sim cdhm::io cdhm::monitor cdhm::doctor Qt6::Widgets)
 
 # Translations: every user-visible string of the console, its panels and the session.
 # `cmake --build … --target update_translations` rewrites the .ts files in the source tree (by

@@ -5,6 +5,7 @@
 // connection dialog (Arm → Connect to CAN arm…) and wires it to the arm connection.
 
 #include <QMainWindow>
+#include <string>
 
 #include "core/session/session.h"
 
@@ -52,6 +53,9 @@ class MainWindow : public QMainWindow {
   QMenu* fileMenu() const { return m_file_menu; }
   /// Help → About's text: the build's version (core/io/build_version.h), the arm, Qt.
   QString aboutText() const;
+  /// Help → System check's findings (app/doctor/system_check.h, what `cdhm doctor` prints) for
+  /// this console's arm file and, on a CAN arm, its spec.
+  std::string systemCheckText() const;
   widgets::StepReadoutWidget* stepReadout() const { return m_steps; }
   widgets::ControllerPanel* controllerPanel() const { return m_controller; }
   widgets::TrajectoryPanel* trajectoryPanel() const { return m_trajectory; }
@@ -139,7 +143,7 @@ class MainWindow : public QMainWindow {
   QAction* m_open_mcap = nullptr;
   QAction *m_quit = nullptr, *m_iso = nullptr, *m_top = nullptr, *m_side = nullptr, *m_restore = nullptr;
   QMenu* m_help_menu = nullptr;
-  QAction* m_about = nullptr;
+  QAction *m_about = nullptr, *m_system_check = nullptr;
   // main_window_menus.cpp: the menus, their texts, Help → About (the build's version).
   void buildHelpMenu();
   void retranslateMenus();

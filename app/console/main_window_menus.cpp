@@ -9,6 +9,7 @@
 #include <QMenuBar>
 #include <QMessageBox>
 
+#include "app/doctor/system_check.h"
 #include "arm_connection.h"
 #include "core/io/build_version.h"
 #include "main_window.h"
@@ -51,25 +52,39 @@ void MainWindow::buildMenus() {
     a->setObjectName("language_" + code);
     languages->addAction(a);
   }
-  buildHelpMenu();
-  if (!m_connection) return;
-  m_arm_menu = menuBar()->addMenu(QString());
-  m_arm_menu->setObjectName("armMenu");
-  m_connect_can = m_arm_menu->addAction(QString(), this, &MainWindow::showConnectionDialog);
-  m_connect_can->setObjectName("connectCan");
-  m_connect_can->setEnabled(m_connection->canAvailable());
-  m_use_simulated = m_arm_menu->addAction(QString(), this, &MainWindow::useSimulatedArm);
-  m_use_simulated->setObjectName("useSimulatedArm");
-  m_arm_menu->addSeparator();
-  m_calibrate = m_arm_menu->addAction(QString(), this, &MainWindow::showCalibrationWizard);
-  m_calibrate->setObjectName("calibrateSensors");
+  if (m_connection) {
+    m_arm_menu = menuBar()->addMenu(QString());
+    m_arm_menu->setObjectName("armMenu");
+    m_connect_can = m_arm_menu->addAction(QString(), this, &MainWindow::showConnectionDialog);
+    m_connect_can->setObjectName("connectCan");
+    m_connect_can->setEnabled(m_connection->canAvailable());
+    m_use_simulated = m_arm_menu->addAction(QString(), this, &MainWindow::useSimulatedArm);
+    m_use_simulated->setObjectName("useSimulatedArm");
+    m_arm_menu->addSeparator();
+    m_calibrate = m_arm_menu->addAction(QString(), this, &MainWindow::showCalibrationWizard);
+    m_calibrate->setObjectName("calibrateSensors");
+  }
+  buildHelpMenu();  // last, as menu bars have it
 }
 
 void MainWindow::buildHelpMenu() {
   m_help_menu = menuBar()->addMenu(QString());
   m_help_menu->setObjectName("helpMenu");
+  m_system_check = m_help_menu->addAction(QString(), this, [this] {
+    QMessageBox box(QMessageBox::Information, m_system_check->text(), tr("What running this console needs on this machine:"),
+                    QMessageBox::Close, this);
+    box.setInformativeText("<pre>" + QString::fromStdString(systemCheckText()).toHtmlEscaped() + "</pre>");  // lines unwrapped
+    box.exec();
+  });
+  m_system_check->setObjectName("systemCheck");
   m_about = m_help_menu->addAction(QString(), this, [this] { QMessageBox::about(this, m_about->text(), aboutText()); });
   m_about->setObjectName("about");
+}
+
+std::string MainWindow::systemCheckText() const {
+  // `cdhm doctor`'s findings for the arm file this console runs and, on a CAN arm, its spec.
+  const doctor::Request request{m_session.model().source, m_connection && m_connection->onCan() ? m_connection->spec().toStdString() : ""};
+  return doctor::findingsText(request, doctor::checkSystem(request));
 }
 
 QString MainWindow::aboutText() const {
@@ -102,6 +117,7 @@ void MainWindow::retranslateMenus() {
   }
   m_help_menu->setTitle(tr("&Help"));
   m_about->setText(tr("About cdhm-console"));
+  m_system_check->setText(tr("System check…"));
   m_status_state->setToolTip(tr("cdhm-console %1").arg(QString::fromUtf8(io::buildVersion())));
 }
 

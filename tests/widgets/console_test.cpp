@@ -238,6 +238,11 @@ TEST(Console, HelpAboutAndTheStatusBarSayTheBuildsVersion) {
   EXPECT_TRUE(help->actions().contains(c.window.findChild<QAction*>("about")));
   EXPECT_TRUE(c.window.aboutText().contains("cdhm-console " + version)) << c.window.aboutText().toStdString();
   EXPECT_TRUE(c.window.aboutText().contains(QString::fromStdString(test::defaultArm().name).toHtmlEscaped()));
+  // Help → System check: cdhm doctor's findings for this console's arm file.
+  EXPECT_TRUE(help->actions().contains(c.window.findChild<QAction*>("systemCheck")));
+  const QString check = QString::fromStdString(c.window.systemCheckText());
+  EXPECT_TRUE(check.contains(QRegularExpression(R"(ok +arm file +\S+: SJTU CDHM-12)"))) << check.toStdString();
+  EXPECT_TRUE(check.contains("real-time")) << check.toStdString();
   bool tooltip = false;
   for (QLabel* l : c.window.statusBar()->findChildren<QLabel*>()) tooltip |= l->toolTip() == "cdhm-console " + version;
   EXPECT_TRUE(tooltip) << "the status bar's state label names the build";

@@ -81,6 +81,16 @@ endif()
 add_subdirectory(widgets)
 add_subdirectory(app)
 
+# Installed like any Linux application (issue 33): the programs to bin/, what they read to
+# share/cdhm/ (found there first, beside the binaries: core/io/arm_file.cpp), the console's desktop
+# entry, icon and AppStream metainfo. The translations and shaders are compiled into the programs.
+include(GNUInstallDirs)
+install(TARGETS cdhm cdhm-console cdhm-armsim cdhm-plot RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY resources/arms resources/environments resources/experiments DESTINATION ${CMAKE_INSTALL_DATADIR}/cdhm)
+install(FILES resources/desktop/cdhm-console.desktop DESTINATION ${CMAKE_INSTALL_DATADIR}/applications)
+install(FILES resources/desktop/cdhm-console.svg DESTINATION ${CMAKE_INSTALL_DATADIR}/icons/hicolor/scalable/apps)
+install(FILES resources/desktop/io.github.cdhm.console.metainfo.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/metainfo)
+
 if(CDHM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -63,6 +63,8 @@ add_test(NAME layering.check
 # docs/architecture.md is what the build draws (scripts/dependency-graph.sh --check, its own
 # configure in build/graph).
 add_test(NAME sizes.files_and_functions COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-sizes.sh)
+# cmake --install into an empty prefix, the programs run from there (issue 33).
+add_test(NAME install.runs_from_a_fresh_prefix COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_check.sh ${PROJECT_BINARY_DIR})
 add_test(NAME docs.dependency_graph_is_current COMMAND ${PROJECT_SOURCE_DIR}/scripts/dependency-graph.sh --check)
 set_tests_properties(docs.dependency_graph_is_current PROPERTIES RESOURCE_LOCK cdhm_graph_build TIMEOUT 300)
 add_test(NAME layering.fails_on_planted_violations

@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# install_check.sh BUILD_DIR: installs the build into an empty prefix (cmake --install) and runs the
+# installed programs from there (issue 33): each answers --version; cdhm finds the installed
+# share/cdhm before the source tree's resources (cdhm doctor names the arm file it read) and runs a
+# shipped experiment of the installed tree; the desktop entry and the AppStream metainfo validate.
+set -euo pipefail
+build=$1
+prefix=$(mktemp -d)
+trap 'rm -rf "$prefix"' EXIT
+fail() { echo "install_check: $*" >&2; exit 1; }
+cmake --install "$build" --prefix "$prefix/usr" >/dev/null
+bin=$prefix/usr/bin
+share=$prefix/usr/share
+for p in cdhm cdhm-console cdhm-armsim cdhm-plot; do
+  [ -x "$bin/$p" ] || fail "$bin/$p was not installed"
+  v=$(env -u DISPLAY QT_QPA_PLATFORM=xcb "$bin/$p" --version) || fail "$p --version failed"
+  [[ "$v" =~ ^$p\ [0-9]+\.[0-9]+\.[0-9]+ ]] || fail "$p --version said \"$v\""
+done
+doctor=$("$bin/cdhm" doctor) || true
+grep -Eq "ok +arm file +$share/cdhm/arms/sjtu-cdhm12.json" <<<"$doctor" ||
+  fail "the installed cdhm did not read the installed arm file: $doctor"
+"$bin/cdhm" run "$share/cdhm/experiments/single-joint-alpha-step.json" --out "$prefix/out" >/dev/null ||
+  fail "cdhm run on the installed experiment failed"
+[ -s "$prefix/out/summary.json" ] || fail "no summary.json"
+[ -f "$share/icons/hicolor/scalable/apps/cdhm-console.svg" ] || fail "no icon"
+desktop-file-validate "$share/applications/cdhm-console.desktop" || fail "desktop-file-validate"
+appstreamcli validate --no-net --pedantic "$share/metainfo/io.github.cdhm.console.metainfo.xml" >/dev/null ||
+  fail "appstreamcli validate: $(appstreamcli validate --no-net "$share/metainfo/io.github.cdhm.console.metainfo.xml")"
+echo "install_check: installed into a fresh prefix; the programs ran from there on its share/cdhm"

@@ -58,8 +58,17 @@ const near = (a, b, tol, what) => {
 const printed = (v) => Math.max(1e-9, Math.abs(v) * 1e-9);
 const num = (cells, name) => (cells[col[name]] === "" ? NaN : Number(cells[col[name]]));
 
-// The observer's estimate (design/observer.md): its arrays sized for the arm, its tip within 5 mm
-// of the tip from the measured angles (the fused angles differ from the sensors by their noise).
+// The observer's estimate (design/observer.md): its arrays sized for the arm, its tip near the tip
+// from the measured angles. The fused angles stay within 3 sensor σ of the sensors
+// (Observer::Tuning::max_deviation_sigma); through every axis's lever arm to the tip that is at
+// most Σ_i 2·3σ·(N − i + 1)·pitch (24.5 mm on the shipped arm; 4.9 mm was seen in a 3 s record),
+// the arm file's figures from the recording's header.
+const header = JSON.parse(fs.readFileSync(dir + "/header.json", "utf8"));
+const armFile = JSON.parse(fs.readFileSync(header.arm_file, "utf8"));
+const pitch = 2 * armFile.geometry.disk_height_m + armFile.geometry.tube_length_m;
+const sigmaRad = (armFile.sensors.noise_counts / armFile.sensors.nominal.gain_counts_per_deg) * Math.PI / 180;
+let tipBoundMm = 0;
+for (let i = 1; i <= armFile.geometry.joints; ++i) tipBoundMm += 2 * 3 * sigmaRad * (armFile.geometry.joints - i + 1) * pitch * 1000;
 let estimates = 0, worstTipGapMm = 0;
 function checkEstimate(m) {
   const cells = rows.get(m.cycle);
@@ -72,7 +81,7 @@ function checkEstimate(m) {
   const gap = Math.hypot(m.tip_est_m[0] * 1000 - num(cells, "tip_x_mm"), m.tip_est_m[1] * 1000 - num(cells, "tip_y_mm"),
                          m.tip_est_m[2] * 1000 - num(cells, "tip_z_mm"));
   worstTipGapMm = Math.max(worstTipGapMm, gap);
-  if (!(gap < 5)) fail(`${where}: the estimated tip ${gap.toFixed(2)} mm from the measured one`);
+  if (!(gap < tipBoundMm)) fail(`${where}: the estimated tip ${gap.toFixed(2)} mm from the measured one (at most ${tipBoundMm.toFixed(1)} mm)`);
   ++estimates;
 }
 
@@ -181,7 +190,7 @@ for (let k = 1; k < seen.length; ++k) if (seen[k] !== seen[k - 1] + 1) fail(`cyc
 
 if ((counts["/arm/estimate"] ?? 0) > cycles) fail(`/arm/estimate: ${counts["/arm/estimate"]} messages, more than the cycles`);
 const report = { cycles, chunks, compared, counts: streamCounts, footer, done: stream.done(), loop: lastLoop, estimates,
-                 worst_tip_gap_mm: worstTipGapMm };
+                 worst_tip_gap_mm: worstTipGapMm, tip_gap_bound_mm: tipBoundMm };
 if (cut) {
   if (footer) fail("the cut file has its footer");
   if (cycles === 0) fail("no complete chunk before the cut");

@@ -90,6 +90,7 @@ install(DIRECTORY resources/arms resources/environments resources/experiments DE
 install(FILES resources/desktop/cdhm-console.desktop DESTINATION ${CMAKE_INSTALL_DATADIR}/applications)
 install(FILES resources/desktop/cdhm-console.svg DESTINATION ${CMAKE_INSTALL_DATADIR}/icons/hicolor/scalable/apps)
 install(FILES resources/desktop/io.github.cdhm.console.metainfo.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/metainfo)
+install(FILES resources/desktop/cdhm.bash-completion DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions RENAME cdhm)
 
 if(CDHM_BUILD_TESTS)
   enable_testing()

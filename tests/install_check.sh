@@ -2,7 +2,8 @@
 # install_check.sh BUILD_DIR: installs the build into an empty prefix (cmake --install) and runs the
 # installed programs from there (issue 33): each answers --version; cdhm finds the installed
 # share/cdhm before the source tree's resources (cdhm doctor names the arm file it read) and runs a
-# shipped experiment of the installed tree; the desktop entry and the AppStream metainfo validate.
+# shipped experiment of the installed tree; the desktop entry and the AppStream metainfo validate;
+# the bash completion completes cdhm's commands and their options.
 set -euo pipefail
 build=$1
 prefix=$(mktemp -d)
@@ -26,4 +27,10 @@ grep -Eq "ok +arm file +$share/cdhm/arms/sjtu-cdhm12.json" <<<"$doctor" ||
 desktop-file-validate "$share/applications/cdhm-console.desktop" || fail "desktop-file-validate"
 appstreamcli validate --no-net --pedantic "$share/metainfo/io.github.cdhm.console.metainfo.xml" >/dev/null ||
   fail "appstreamcli validate: $(appstreamcli validate --no-net "$share/metainfo/io.github.cdhm.console.metainfo.xml")"
+# bash completion: the command, then its options from its --help.
+completion=$share/bash-completion/completions/cdhm
+[ -f "$completion" ] || fail "no bash completion"
+got=$(PATH="$bin:$PATH" bash -c "source '$completion'; COMP_WORDS=(cdhm do); COMP_CWORD=1; _cdhm; echo \${COMPREPLY[*]};
+                                  COMP_WORDS=(cdhm run --ha); COMP_CWORD=2; _cdhm; echo \${COMPREPLY[*]}")
+[ "$got" = $'doctor\n--hardware' ] || fail "bash completion gave \"$got\""
 echo "install_check: installed into a fresh prefix; the programs ran from there on its share/cdhm"

@@ -91,6 +91,24 @@ install(FILES resources/desktop/cdhm-console.desktop DESTINATION ${CMAKE_INSTALL
 install(FILES resources/desktop/cdhm-console.svg DESTINATION ${CMAKE_INSTALL_DATADIR}/icons/hicolor/scalable/apps)
 install(FILES resources/desktop/io.github.cdhm.console.metainfo.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/metainfo)
 install(FILES resources/desktop/cdhm.bash-completion DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions RENAME cdhm)
+# Man pages from the installed programs' --help and --version (help2man, Debian's), at install time.
+find_program(CDHM_HELP2MAN help2man REQUIRED)
+foreach(entry "cdhm|headless tools for the cable-driven snake arm" "cdhm-console|operator console for the cable-driven snake arm"
+              "cdhm-armsim|the simulated snake arm as CANopen nodes on CAN interfaces" "cdhm-plot|plot telemetry columns into a PNG")
+  string(REPLACE "|" ";" entry "${entry}")
+  list(GET entry 0 program)
+  list(GET entry 1 name)
+  install(CODE "
+    set(man \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_MANDIR}/man1\")
+    file(MAKE_DIRECTORY \"\${man}\")
+    execute_process(COMMAND ${CMAKE_COMMAND} -E env QT_QPA_PLATFORM=offscreen
+                            ${CDHM_HELP2MAN} --no-info \"--name=${name}\" --output=\${man}/${program}.1
+                            \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}/${program}\"
+                    RESULT_VARIABLE rc)
+    if(rc)
+      message(FATAL_ERROR \"help2man ${program}: \${rc}\")
+    endif()")
+endforeach()
 
 if(CDHM_BUILD_TESTS)
   enable_testing()

@@ -15,6 +15,7 @@ packages=(
   qt6-tools-dev qt6-tools-dev-tools qt6-l10n-tools  # Qt Linguist (translations)
   libeigen3-dev                    # linear algebra
   appstream desktop-file-utils     # validating the installed desktop entry and metainfo (tests/install_check.sh)
+  help2man man-db                  # the man pages, from each program's --help (cmake --install)
   libsdl2-dev                      # gamepads for steering (SDL2's game-controller API)
   libmujoco-dev                    # physics of the simulated arm (MuJoCo 2.2.2)
   libassimp-dev libfcl-dev         # environments: meshes (Assimp), clearance every cycle (FCL)

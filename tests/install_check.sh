@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # install_check.sh BUILD_DIR: installs the build into an empty prefix (cmake --install) and runs the
-# installed programs from there (issue 33): each answers --version; cdhm finds the installed
+# installed programs from there (issue 33): each answers --version and has its man page; cdhm finds the installed
 # share/cdhm before the source tree's resources (cdhm doctor names the arm file it read) and runs a
 # shipped experiment of the installed tree; the desktop entry and the AppStream metainfo validate;
 # the bash completion completes cdhm's commands and their options.
@@ -16,6 +16,8 @@ for p in cdhm cdhm-console cdhm-armsim cdhm-plot; do
   [ -x "$bin/$p" ] || fail "$bin/$p was not installed"
   v=$(env -u DISPLAY QT_QPA_PLATFORM=xcb "$bin/$p" --version) || fail "$p --version failed"
   [[ "$v" =~ ^$p\ [0-9]+\.[0-9]+\.[0-9]+ ]] || fail "$p --version said \"$v\""
+  page=$(MANWIDTH=100 man -l "$share/man/man1/$p.1" 2>/dev/null) || fail "man -l $p.1"
+  grep -q "$p" <<<"$page" && grep -q -- "--version" <<<"$page" || fail "the man page of $p says nothing of it: $page"
 done
 doctor=$("$bin/cdhm" doctor) || true
 grep -Eq "ok +arm file +$share/cdhm/arms/sjtu-cdhm12.json" <<<"$doctor" ||

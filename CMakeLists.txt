@@ -107,8 +107,51 @@ foreach(entry "cdhm|headless tools for the cable-driven snake arm" "cdhm-console
                     RESULT_VARIABLE rc)
     if(rc)
       message(FATAL_ERROR \"help2man ${program}: \${rc}\")
+    endif()
+    execute_process(COMMAND gzip -9nf \${man}/${program}.1 RESULT_VARIABLE rc)
+    if(rc)
+      message(FATAL_ERROR \"gzip ${program}.1: \${rc}\")
     endif()")
 endforeach()
+# share/doc/cdhm: the copyright file and a Debian changelog of this version (gzip -9n, as Debian
+# packages have them).
+install(FILES resources/desktop/copyright DESTINATION ${CMAKE_INSTALL_DOCDIR})
+string(TIMESTAMP cdhm_changelog_date "%a, %d %b %Y %H:%M:%S +0000" UTC)
+install(CODE "
+  set(doc \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DOCDIR}\")
+  file(MAKE_DIRECTORY \"\${doc}\")
+  file(WRITE \"\${doc}/changelog\" \"cdhm (${PROJECT_VERSION}) unstable; urgency=medium\n\n  * Built from the project's CMake install rules (see README and docs).\n\n -- cdhm maintainers <cdhm-maintainers@example.org>  ${cdhm_changelog_date}\n\")
+  execute_process(COMMAND gzip -9nf \"\${doc}/changelog\")")
+
+# The Debian package (issue 33): cpack -G DEB in the build directory writes cdhm_<version>_amd64.deb,
+# stripped, its dependencies from the binaries (dpkg-shlibdeps), with the real-time group set up
+# by its postinst (resources/desktop/postinst).
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME cdhm)
+set(CPACK_PACKAGE_VENDOR "cdhm")
+set(CPACK_PACKAGE_CONTACT "cdhm maintainers <cdhm-maintainers@example.org>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "Operator console for a cable-driven snake arm")
+set(CPACK_DEBIAN_PACKAGE_DESCRIPTION "The operator workstation of a cable-driven hyper-redundant
+manipulator: the puller-follower controller and the CANopen master of its
+EPOS2 drives, a 3D view with per-cable gauges and live charts, joint targets,
+trajectories and live steering, and a simulated arm (cdhm-armsim on
+virtualcan) for tests and demonstrations.
+.
+Real time: the package makes a group cdhm whose members may run the control
+and CAN threads under SCHED_FIFO and lock memory
+(/etc/security/limits.d/cdhm.conf). Add the operator with
+'sudo adduser USER cdhm' and log in again; 'cdhm doctor' says what is still
+missing.")
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "adduser")
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_STRIP_FILES ON)
+set(CPACK_DEBIAN_COMPRESSION_TYPE gzip)
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA "${PROJECT_SOURCE_DIR}/resources/desktop/postinst;${PROJECT_SOURCE_DIR}/resources/desktop/postrm")
+set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION ON)
+include(CPack)
 
 if(CDHM_BUILD_TESTS)
   enable_testing()

@@ -16,6 +16,7 @@ packages=(
   libeigen3-dev                    # linear algebra
   appstream desktop-file-utils     # validating the installed desktop entry and metainfo (tests/install_check.sh)
   help2man man-db                  # the man pages, from each program's --help (cmake --install)
+  lintian                          # the Debian package checked (tests/package_check.sh)
   libsdl2-dev                      # gamepads for steering (SDL2's game-controller API)
   libmujoco-dev                    # physics of the simulated arm (MuJoCo 2.2.2)
   libassimp-dev libfcl-dev         # environments: meshes (Assimp), clearance every cycle (FCL)

@@ -65,6 +65,10 @@ add_test(NAME layering.check
 add_test(NAME sizes.files_and_functions COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-sizes.sh)
 # cmake --install into an empty prefix, the programs run from there (issue 33).
 add_test(NAME install.runs_from_a_fresh_prefix COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_check.sh ${PROJECT_BINARY_DIR})
+# The Debian package built, unpacked and run (issue 33); not under the sanitizers (no_sanitize: a
+# package of instrumented binaries says nothing more, and cpack costs a minute there).
+add_test(NAME install.the_debian_package_unpacked_runs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package_check.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(install.the_debian_package_unpacked_runs PROPERTIES LABELS no_sanitize TIMEOUT 300 RUN_SERIAL TRUE)
 add_test(NAME docs.dependency_graph_is_current COMMAND ${PROJECT_SOURCE_DIR}/scripts/dependency-graph.sh --check)
 set_tests_properties(docs.dependency_graph_is_current PROPERTIES RESOURCE_LOCK cdhm_graph_build TIMEOUT 300)
 add_test(NAME layering.fails_on_planted_violations

@@ -16,7 +16,7 @@ for p in cdhm cdhm-console cdhm-armsim cdhm-plot; do
   [ -x "$bin/$p" ] || fail "$bin/$p was not installed"
   v=$(env -u DISPLAY QT_QPA_PLATFORM=xcb "$bin/$p" --version) || fail "$p --version failed"
   [[ "$v" =~ ^$p\ [0-9]+\.[0-9]+\.[0-9]+ ]] || fail "$p --version said \"$v\""
-  page=$(MANWIDTH=100 man -l "$share/man/man1/$p.1" 2>/dev/null) || fail "man -l $p.1"
+  page=$(MANWIDTH=100 man -l "$share/man/man1/$p.1.gz" 2>/dev/null) || fail "man -l $p.1.gz"
   grep -q "$p" <<<"$page" && grep -q -- "--version" <<<"$page" || fail "the man page of $p says nothing of it: $page"
 done
 doctor=$("$bin/cdhm" doctor) || true

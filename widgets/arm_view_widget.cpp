@@ -203,6 +203,8 @@ void ArmViewWidget::initializeGL() {
   m_vao.create();
   m_vbo.create();
   m_vbo.setUsagePattern(QOpenGLBuffer::DynamicDraw);
+  m_gl_info = QString("%1, %2").arg(reinterpret_cast<const char*>(glGetString(GL_RENDERER)),
+                                    reinterpret_cast<const char*>(glGetString(GL_VERSION)));
   m_gl_ready = true;
 }
 

@@ -69,6 +69,8 @@ class ArmViewWidget : public QWidget, protected QOpenGLFunctions_3_3_Core {
 
   /// Why OpenGL cannot be used here, or an empty string when it can (checked without a widget).
   static QString unavailableReason();
+  /// The OpenGL the view draws with, "renderer, version" (empty before its first frame).
+  QString glInfo() const { return m_gl_info; }
   /// The GL view, or a placeholder label naming the reason when GL is unavailable.
   static QWidget* create(const model::ArmModel& model, QWidget* parent, ArmViewWidget** view_out);
 
@@ -137,6 +139,7 @@ class ArmViewWidget : public QWidget, protected QOpenGLFunctions_3_3_Core {
   QOpenGLVertexArrayObject m_vao;
   QOpenGLBuffer m_vbo{QOpenGLBuffer::VertexBuffer};
   bool m_gl_ready = false;
+  QString m_gl_info;  // GL_RENDERER, GL_VERSION once initialised
   std::uint64_t m_frames = 0;
   double m_band_m = 0.002;
   int m_selected = 0;

@@ -84,7 +84,13 @@ void MainWindow::buildHelpMenu() {
 std::string MainWindow::systemCheckText() const {
   // `cdhm doctor`'s findings for the arm file this console runs and, on a CAN arm, its spec.
   const doctor::Request request{m_session.model().source, m_connection && m_connection->onCan() ? m_connection->spec().toStdString() : ""};
-  return doctor::findingsText(request, doctor::checkSystem(request));
+  doctor::Findings findings = doctor::checkSystem(request);
+  // OpenGL, which only a process with a display can see: the 3D view's own.
+  const QString why = widgets::ArmViewWidget::unavailableReason();
+  if (!why.isEmpty()) findings.missing("OpenGL", why.toStdString(), false);
+  else if (m_view && !m_view->glInfo().isEmpty()) findings.ok("OpenGL", m_view->glInfo().toStdString());
+  else findings.ok("OpenGL", "3.3 core available (the 3D view has not drawn yet)");
+  return doctor::findingsText(request, findings);
 }
 
 QString MainWindow::aboutText() const {

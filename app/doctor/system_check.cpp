@@ -10,6 +10,8 @@
 #include <QFile>
 #include <QProcess>
 #include <QRegularExpression>
+#include <algorithm>
+#include <cstdio>
 #include <optional>
 #include <string>
 #include <thread>
@@ -120,6 +122,18 @@ void checkCan(Findings& out, const io::ArmFile* arm, const QString& spec) {
   }
   out.ok("CAN", "plugin " + layout.plugin + ", " + std::to_string(layout.interfaces.size()) + " interface(s) for " +
                     std::to_string(arm->bus_map->buses.size()) + " bus(es)");
+  // Feasible: the worst-case load of every interface at the arm file's rate within the console's 70 %.
+  const double rate = arm->model.controller.rate_hz;
+  const std::vector<can::InterfaceLoad> loads = can::interfaceLoads(*arm->bus_map, layout, rate, 0.7);
+  double worst = 0, max_rate = 1e9;
+  for (const can::InterfaceLoad& l : loads) {
+    worst = std::max(worst, l.load_fraction);
+    max_rate = std::min(max_rate, l.max_rate_hz);
+  }
+  char load[160];
+  std::snprintf(load, sizeof load, "worst-case %.1f %% at %.0f Hz (up to %.0f Hz within 70 %%)", 100 * worst, rate, max_rate);
+  if (worst > 0.7) out.missing("bus load", std::string(load) + ". Fix: lower controller.rate_hz or spread the buses over more interfaces", true);
+  else out.ok("bus load", load);
   if (layout.plugin != "socketcan") return;
   if (!kernelHasSocketCan()) {
     out.missing("SocketCAN", "this kernel has no SocketCAN (AF_CAN). Fix: `sudo modprobe can && sudo modprobe can_raw`", true);
@@ -144,7 +158,7 @@ void checkDisplay(Findings& out) {
   } else if (x.startsWith(':') && !QFile::exists("/tmp/.X11-unix/X" + m.captured(1))) {
     out.missing("display", "DISPLAY=" + x.toStdString() + " but no X server listens there", false);
   } else {
-    out.ok("display", "DISPLAY=" + x.toStdString() + " (cdhm-console draws with OpenGL 3.3: Help → About names the build)");
+    out.ok("display", "DISPLAY=" + x.toStdString() + " (cdhm-console needs OpenGL 3.3 core there: its Help → System check tries it)");
   }
 }
 

@@ -8,6 +8,9 @@
 
 #include <gtest/gtest.h>
 
+#include <QFile>
+#include <QJsonDocument>
+#include <QJsonObject>
 #include <QRegularExpression>
 #include <QTemporaryDir>
 #include <thread>
@@ -84,6 +87,28 @@ TEST(CdhmDoctor, BadCanSpecsAndArmFilesAreFindingsNotCrashes) {
   EXPECT_TRUE(out.contains(QRegularExpression(R"(MISSING +CAN +not checked: the arm file did not load)"))) << out.toStdString();
   const auto bad_option = doctor({"--nonsense"});
   EXPECT_EQ(bad_option.code, 2) << "an unknown option is a usage error";
+}
+
+// Feasible: the buses' worst-case load at the arm file's rate within 70 % (two virtualcan channels
+// carry the four buses: 49 % at 100 Hz, 98 % at 200 Hz).
+TEST(CdhmDoctor, ARateTheBusesCannotCarryIsMissing) {
+  QTemporaryDir dir;
+  QFile in(QStringLiteral(CDHM_SOURCE_DIR "/resources/arms/sjtu-cdhm12.json"));
+  ASSERT_TRUE(in.open(QIODevice::ReadOnly));
+  QJsonObject arm = QJsonDocument::fromJson(in.readAll()).object();
+  QJsonObject controller = arm["controller"].toObject();
+  controller["rate_hz"] = 200;
+  arm["controller"] = controller;
+  const QString path = dir.path() + "/fast.json";
+  QFile out(path);
+  ASSERT_TRUE(out.open(QIODevice::WriteOnly));
+  out.write(QJsonDocument(arm).toJson());
+  out.close();
+  const auto ok = doctor({"--can", "virtualcan:can0,can1"});
+  EXPECT_TRUE(QString::fromUtf8(ok.out).contains(QRegularExpression(R"(ok +bus load +worst-case 49\.1 % at 100 Hz)"))) << ok.out.toStdString();
+  const auto fast = doctor({"--arm", path, "--can", "virtualcan:can0,can1"});
+  EXPECT_EQ(fast.code, 1) << fast.describe("cdhm doctor");
+  EXPECT_TRUE(QString::fromUtf8(fast.out).contains(QRegularExpression(R"(MISSING +bus load +worst-case 9\d\.\d % at 200 Hz)"))) << fast.out.toStdString();
 }
 
 TEST(CdhmDoctor, ADisplayNobodyServesIsSaid) {

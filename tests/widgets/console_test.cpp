@@ -243,6 +243,8 @@ TEST(Console, HelpAboutAndTheStatusBarSayTheBuildsVersion) {
   const QString check = QString::fromStdString(c.window.systemCheckText());
   EXPECT_TRUE(check.contains(QRegularExpression(R"(ok +arm file +\S+: SJTU CDHM-12)"))) << check.toStdString();
   EXPECT_TRUE(check.contains("real-time")) << check.toStdString();
+  // OpenGL, from the console's own process: offscreen here, so unavailable and said why.
+  EXPECT_TRUE(check.contains(QRegularExpression(R"((advice +OpenGL +3D view unavailable)|(ok +OpenGL))"))) << check.toStdString();
   bool tooltip = false;
   for (QLabel* l : c.window.statusBar()->findChildren<QLabel*>()) tooltip |= l->toolTip() == "cdhm-console " + version;
   EXPECT_TRUE(tooltip) << "the status bar's state label names the build";

@@ -90,6 +90,7 @@ install(DIRECTORY resources/arms resources/environments resources/experiments DE
 install(FILES resources/desktop/cdhm-console.desktop DESTINATION ${CMAKE_INSTALL_DATADIR}/applications)
 install(FILES resources/desktop/cdhm-console.svg DESTINATION ${CMAKE_INSTALL_DATADIR}/icons/hicolor/scalable/apps)
 install(FILES resources/desktop/io.github.cdhm.console.metainfo.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/metainfo)
+install(FILES ${PROJECT_BINARY_DIR}/app/console/cdhm_zh_CN.qm DESTINATION ${CMAKE_INSTALL_DATADIR}/cdhm/translations)
 install(FILES resources/desktop/cdhm.bash-completion DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions RENAME cdhm)
 # Man pages from the installed programs' --help and --version (help2man, Debian's), at install time.
 find_program(CDHM_HELP2MAN help2man REQUIRED)

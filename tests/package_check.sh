@@ -20,13 +20,14 @@ grep -q '^ Depends: .*libmujoco' <<<"$info" || fail "no MuJoCo in Depends: $info
 grep -q 'postinst' <<<"$info" || fail "no postinst"
 dpkg-deb -x "$deb" "$work/root"
 # The programs run with the source tree's resources out of reach: an empty tmpfs over them in a
-# mount namespace of their own (root, as CI is); without the privilege the check says so.
+# mount namespace of their own (root, as CI is); without the privilege the check is skipped (77).
 src=$(sed -n 's/^CMAKE_HOME_DIRECTORY:INTERNAL=//p' "$build/CMakeCache.txt")
 hide=()
 if unshare -m --propagation private true 2>/dev/null; then
   hide=(unshare -m --propagation private)
 else
-  echo "package_check: not allowed a mount namespace: the source tree's resources stay reachable" >&2
+  echo "package_check: skipped: no mount namespace allowed here (root, as CI is), so the source tree's resources cannot be hidden" >&2
+  exit 77
 fi
 run() {  # run COMMAND...: with $src/resources hidden where allowed
   if [ ${#hide[@]} -gt 0 ]; then
@@ -55,6 +56,8 @@ else
     fail "cdhm-console --screenshot: $(tail -5 "$work/console.log")"
 fi
 [ -s "$shot" ] || fail "no screenshot"
+grep -q "zh_CN from $work/root/usr/share/cdhm/translations/cdhm_zh_CN.qm" "$work/console.log" ||
+  fail "the console did not take the packaged translations: $(cat "$work/console.log")"
 # The postinst's real-time set-up, in the package's control archive.
 dpkg-deb -e "$deb" "$work/control"
 grep -q 'addgroup --system --quiet cdhm' "$work/control/postinst" && grep -q 'rtprio 50' "$work/control/postinst" ||

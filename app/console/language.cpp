@@ -1,6 +1,7 @@
 #include "language.h"
 
 #include <QCoreApplication>
+#include <QFileInfo>
 #include <QLocale>
 
 namespace cdhm::console {
@@ -16,8 +17,15 @@ bool Language::set(const QString& language) {
     QCoreApplication::removeTranslator(&m_translator);
     m_installed = false;
   }
+  m_source.clear();
   if (language != "en") {
-    if (!m_translator.load(":/i18n/cdhm_" + language + ".qm")) return false;
+    // Installed beside the binaries (share/cdhm/translations, cmake --install), else the copy
+    // compiled into the program.
+    const QString file = "cdhm_" + language + ".qm";
+    const QString installed = QCoreApplication::applicationDirPath() + "/../share/cdhm/translations/" + file;
+    if (QFileInfo::exists(installed) && m_translator.load(installed)) m_source = QFileInfo(installed).canonicalFilePath();
+    else if (m_translator.load(":/i18n/" + file)) m_source = ":/i18n/" + file;
+    else return false;
     QCoreApplication::installTranslator(&m_translator);
     m_installed = true;
   }

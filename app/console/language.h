@@ -1,5 +1,6 @@
 #pragma once
-// The console's language: English (the source strings) or a translation from the resources
+// The console's language: English (the source strings) or a translation, installed
+// (share/cdhm/translations/cdhm_<lang>.qm beside the binaries) or else compiled in
 // (:/i18n/cdhm_<lang>.qm), switchable at run time (every panel retranslates on LanguageChange).
 
 #include <QObject>
@@ -16,6 +17,9 @@ class Language : public QObject {
   /// language without a translation.
   bool set(const QString& language);
   QString current() const { return m_current; }
+  /// Where the translation came from: an installed file's path, the compiled-in ":/i18n/…", or
+  /// empty for English.
+  QString source() const { return m_source; }
   /// The language for this system's locale: "zh_CN" for Chinese locales, else "en".
   static QString fromSystemLocale();
   static QStringList available();
@@ -24,6 +28,7 @@ class Language : public QObject {
   QTranslator m_translator;
   bool m_installed = false;
   QString m_current = "en";
+  QString m_source;
 };
 
 }  // namespace cdhm::console

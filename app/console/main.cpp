@@ -292,6 +292,8 @@ int main(int argc, char* argv[]) {
     if (parser.isSet("lang")) return fail("--lang: unknown language \"" + lang + "\" (known: " + cdhm::console::Language::available().join(", ") + ")");
     language.set("en");
   }
+  if (!language.source().isEmpty() && !language.source().startsWith(':'))
+    std::fprintf(stderr, "cdhm-console: %s from %s\n", qPrintable(language.current()), qPrintable(language.source()));
   cdhm::session::Session session(arm, opt.factory);
   session.setEnvironment(opt.environment);
   cdhm::console::ArmConnection connection(session, arm_file.bus_map, on_can ? &can_target : nullptr);

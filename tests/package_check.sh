@@ -20,11 +20,14 @@ grep -q '^ Depends: .*libmujoco' <<<"$info" || fail "no MuJoCo in Depends: $info
 grep -q 'postinst' <<<"$info" || fail "no postinst"
 dpkg-deb -x "$deb" "$work/root"
 # The programs run with the source tree's resources out of reach: an empty tmpfs over them in a
-# mount namespace of their own (root, as CI is); without the privilege the check is skipped (77).
+# mount namespace of their own (as root, or in a user namespace); where neither is allowed the
+# check is skipped (77), not passed.
 src=$(sed -n 's/^CMAKE_HOME_DIRECTORY:INTERNAL=//p' "$build/CMakeCache.txt")
 hide=()
 if unshare -m --propagation private true 2>/dev/null; then
   hide=(unshare -m --propagation private)
+elif unshare -r -m --propagation private true 2>/dev/null; then  # a user namespace, unprivileged
+  hide=(unshare -r -m --propagation private)
 else
   echo "package_check: skipped: no mount namespace allowed here (root, as CI is), so the source tree's resources cannot be hidden" >&2
   exit 77

@@ -93,13 +93,16 @@ install(FILES resources/desktop/io.github.cdhm.console.metainfo.xml DESTINATION 
 install(FILES ${PROJECT_BINARY_DIR}/app/console/cdhm_zh_CN.qm DESTINATION ${CMAKE_INSTALL_DATADIR}/cdhm/translations)
 install(FILES resources/desktop/cdhm.bash-completion DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions RENAME cdhm)
 # Man pages from the installed programs' --help and --version (help2man, Debian's), at install time.
-find_program(CDHM_HELP2MAN help2man REQUIRED)
+find_program(CDHM_HELP2MAN help2man)  # scripts/setup.sh installs it; without it the build works, the install says so
 foreach(entry "cdhm|headless tools for the cable-driven snake arm" "cdhm-console|operator console for the cable-driven snake arm"
               "cdhm-armsim|the simulated snake arm as CANopen nodes on CAN interfaces" "cdhm-plot|plot telemetry columns into a PNG")
   string(REPLACE "|" ";" entry "${entry}")
   list(GET entry 0 program)
   list(GET entry 1 name)
   install(CODE "
+    if(NOT EXISTS \"${CDHM_HELP2MAN}\")
+      message(FATAL_ERROR \"the man pages need help2man (sudo apt-get install help2man), then configure again\")
+    endif()
     set(man \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_MANDIR}/man1\")
     file(MAKE_DIRECTORY \"\${man}\")
     execute_process(COMMAND ${CMAKE_COMMAND} -E env QT_QPA_PLATFORM=offscreen

@@ -78,6 +78,16 @@ bool asksForHelp(int argc, char* argv[]) {
   return false;
 }
 
+// --version without a display (issue 33): answered before the application, which needs one.
+bool printedVersion(int argc, char* argv[]) {
+  for (int i = 1; i < argc; ++i)
+    if (QByteArray(argv[i]) == "--version" || QByteArray(argv[i]) == "-v") {
+      std::printf("cdhm-console %s\n", cdhm::io::buildVersion());
+      return true;
+    }
+  return false;
+}
+
 int fail(const QString& message) {
   std::fprintf(stderr, "cdhm-console: %s\n", qPrintable(message));
   return 2;
@@ -252,12 +262,7 @@ int connectArm(cdhm::session::Session& session, cdhm::console::ArmConnection& co
 }  // namespace
 
 int main(int argc, char* argv[]) {
-  // --version without a display (issue 33): before the application, which needs one.
-  for (int i = 1; i < argc; ++i)
-    if (QByteArray(argv[i]) == "--version" || QByteArray(argv[i]) == "-v") {
-      std::printf("cdhm-console %s\n", cdhm::io::buildVersion());
-      return 0;
-    }
+  if (printedVersion(argc, argv)) return 0;
   if (asksForHelp(argc, argv)) {
     QCoreApplication core(argc, argv);
     QCoreApplication::setApplicationName("cdhm-console");

@@ -10,13 +10,13 @@
 #include "core/can/cia402.h"
 #include "core/can/cob_id.h"
 #include "core/can/drive_pdo.h"
-#include "core/model/motor_current.h"
 #include "core/can/emcy.h"
 #include "core/can/epos2_config.h"
 #include "core/can/heartbeat.h"
 #include "core/can/nmt.h"
 #include "core/can/sdo_abort.h"
 #include "core/can/sensor_pdo.h"
+#include "core/model/motor_current.h"
 
 namespace cdhm::can {
 

@@ -40,8 +40,9 @@ struct ArmReading {
   Eigen::VectorXi sensor_counts;  ///< raw ADC counts, same order
   Eigen::VectorXd motor_m;        ///< encoder positions of the cable motors (m of pull-in)
   Eigen::VectorXd tension_N;      ///< tension estimates (simulated: true; drives: from current)
-  /// The cable drives' motor currents (A, positive pulling in): what the drives measure (0x6078),
-  /// or the simulated arm's model of it; zero where the arm has none (no motors.current).
+  /// The cable drives' motor currents (A, positive pulling in): what a CAN arm's drives measure
+  /// (0x6078); zero where the arm has none (no motors.current, or the in-process simulated arm,
+  /// which reads its true tension: cdhm-armsim's drives carry the simulated current).
   Eigen::VectorXd motor_current_A;
   double feed_m = 0;              ///< linear actuator position
   ArmFault fault;                 ///< set when the arm detected a fault this cycle

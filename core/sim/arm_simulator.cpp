@@ -113,7 +113,7 @@ void ArmSimulator::advanceTo(double t_s) {
     m_physics.step(m_pull, m_pull_rate, m_feed.position(), m_feed.velocity());
     const Eigen::VectorXd& q = m_physics.angles();
     for (int k = 0; k < m_arm.angles(); ++k) m_pots[k].track(q[k], dt);
-    if (m_arm.motors.has_current) accumulateCurrents();
+    if (m_currents_on) accumulateCurrents();
     ++m_steps;
   }
 }
@@ -132,6 +132,7 @@ void ArmSimulator::motorCurrents(Eigen::Ref<Eigen::VectorXd> current_A) {
     current_A.setZero();
     return;
   }
+  m_currents_on = true;  // from now on each physics step adds to the next reading's average
   if (m_current_steps == 0) accumulateCurrents();  // no step since the last reading: this instant
   std::normal_distribution<double> gauss(0.0, 1.0);
   for (int j = 0; j < m_arm.cables(); ++j) {

@@ -48,7 +48,9 @@ class ArmSimulator {
   /// sim.motor_spread, core/model/motor_current.h) at the servo's speed, averaged over the physics
   /// steps since the last call (a drive's reading is its current loop's average, not one instant
   /// of the servo's sawtooth speed), plus the reading's noise. Zero without motors.current. Draws
-  /// the noise and starts the next average: call once per reading.
+  /// the noise and starts the next average: call once per reading. The physics steps average
+  /// nothing until the first call (the in-process simulated arm, reading its true tension, never
+  /// asks).
   void motorCurrents(Eigen::Ref<Eigen::VectorXd> current_A);
   /// Cable motor `cable`'s true speed (m/s, positive pulling in).
   double motorVelocity(int cable) const { return m_motors[static_cast<std::size_t>(cable)].velocity(); }
@@ -76,6 +78,7 @@ class ArmSimulator {
   std::mt19937 m_current_rng;  // apart from m_rng: the sensors' sequence stays what it was
   Eigen::VectorXd m_current_sum;  // A·steps since the last motorCurrents()
   long m_current_steps = 0;
+  bool m_currents_on = false;  // asked for once (cdhm-armsim's drives): the steps average them
   Eigen::VectorXd m_setpoint, m_pull, m_pull_rate;
   double m_feed_setpoint = 0;
   bool m_tension_mode = false;

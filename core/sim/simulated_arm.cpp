@@ -37,7 +37,6 @@ void SimulatedArm::read(double t_s, hw::ArmReading& out) {
   m_sim.motorPositions(out.motor_m);
   out.feed_m = m_sim.feedPosition();
   out.tension_N = m_sim.physics().tensions();
-  m_sim.motorCurrents(out.motor_current_A);
   out.fault = {};
   m_truth.angles_rad = m_sim.physics().angles();
   m_truth.tension_N = m_sim.physics().tensions();

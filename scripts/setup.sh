@@ -69,5 +69,13 @@ if [ "$preset" != fuzz ] && { [ ! -f tests/node/node_modules/.package-lock.json 
 fi
 
 cmake --preset "$preset" >/dev/null
+# A fresh build's ctest starts with the longest tests (ctest runs them in descending order of the
+# cost it has measured): tests/costs/<preset>.txt is what each test over 2 s took on the 2-core
+# development machine (lines as ctest writes them: name, runs, seconds). Without it ctest knows
+# nothing yet and a 100 s test may start last while the other core idles.
+costs="build/$preset/Testing/Temporary/CTestCostData.txt"
+if [ -f "tests/costs/$preset.txt" ] && [ ! -f "$costs" ]; then
+  mkdir -p "$(dirname "$costs")" && cp "tests/costs/$preset.txt" "$costs"
+fi
 # CDHM_JOBS=N builds with N jobs (default: one per core).
 cmake --build --preset "$preset" -j "${CDHM_JOBS:-$(nproc)}"

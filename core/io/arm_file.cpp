@@ -7,6 +7,7 @@
 
 #include "core/io/calibration_file.h"
 #include "core/io/json_reader.h"
+#include "core/model/feasibility.h"
 #include "core/model/tip_camera.h"
 #include "core/model/units.h"
 
@@ -483,6 +484,16 @@ model::ArmModel loadArm(const std::string& path, const QJsonObject& json,
   root.finish();
   throwFirst(path, model::validate(m));
   m.finalize();
+  // Whether it can work at all: stable under its pretension, held against gravity, its joints'
+  // soft limits within the motors' travel (core/model/feasibility.h, docs/arms.md).
+  // Every reason, each with its numbers: the fixes pull against each other (pretension).
+  const std::vector<model::ModelError> infeasible = model::checkFeasible(m, model::analyzeFeasibility(m));
+  if (!infeasible.empty()) {
+    std::string reason = infeasible.front().reason;
+    for (std::size_t k = 1; k < infeasible.size(); ++k)
+      reason += "; also " + infeasible[k].field + ": " + infeasible[k].reason;
+    throw InputError(path, infeasible.front().field, reason);
+  }
   if (bus_map) *bus_map = std::move(bus);
   return m;
 }

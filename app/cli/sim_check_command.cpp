@@ -39,7 +39,9 @@ int simCheckCommand(const QStringList& args) {
   cycle.beginPretension();
   while (cycle.state() == runtime::State::kPretensioning) cycle.step(k++ * dt, dt);
   if (cycle.state() != runtime::State::kReady)
-    throw std::runtime_error(std::string("pretension failed: ") + cycle.lastFault().text.data());
+    // An arm that must be connected anew (a simulation that blew up) says so in its own words.
+    throw std::runtime_error(std::string(cycle.lastFault().reconnect ? "the arm faulted during the pretension: " : "pretension failed: ") +
+                             cycle.lastFault().text.data());
   const double pretension_s = k * dt;
   // Ready holds every motor where the pretension left it; let gravity settle the arm.
   const long settle_cycles = std::lround(settle_s / dt);

@@ -183,7 +183,9 @@ double bringToReady(runtime::ControlCycle& cycle, runtime::Pacer& pacer, bool pr
       k = pacer.next(k);
     }
     if (cycle.state() != runtime::State::kReady)
-      throw std::runtime_error(std::string("pretension failed: ") + cycle.lastFault().text.data());
+      // An arm that must be connected anew (a simulation that blew up) says so in its own words.
+      throw std::runtime_error(std::string(cycle.lastFault().reconnect ? "the arm faulted during the pretension: " : "pretension failed: ") +
+                               cycle.lastFault().text.data());
     return k * dt;
   }
   cycle.latchWithoutPretension();

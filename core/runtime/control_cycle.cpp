@@ -270,8 +270,9 @@ void ControlCycle::stepPretension(double t_s, double dt_s) {
   }
   if (m_state == State::kPretensioning && t_s - m_pretension_started > kPretensionTimeoutS) {
     m_fault.kind = hw::ArmFault::Kind::kOther;
-    std::snprintf(m_fault.text.data(), m_fault.text.size(), "pretension did not reach %.0f N within %.0f s",
-                  m_arm.cable.pretension_N, kPretensionTimeoutS);
+    // With the tensions then: a chain that buckles under its pretension swings them apart.
+    std::snprintf(m_fault.text.data(), m_fault.text.size(), "pretension did not reach %.0f N within %.0f s (the cables at %.0f-%.0f N)",
+                  m_arm.cable.pretension_N, kPretensionTimeoutS, m_reading.tension_N.minCoeff(), m_reading.tension_N.maxCoeff());
     transition(State::kFault, m_fault.text.data());
     m_start_pending = false;
     holdMotors();

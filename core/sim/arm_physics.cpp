@@ -119,6 +119,8 @@ void ArmPhysics::reset(const Eigen::Ref<const Eigen::VectorXd>& angles_rad, doub
   mjModel* m = m_mj.model();
   mjData* d = m_mj.data();
   mj_resetData(m, d);
+  m_unstable_at_s = -1.0;
+  m_unstable_dof = -1;
   for (int k = 0; k < m_arm.angles(); ++k) d->qpos[m_qpos[k]] = angles_rad[k];
   d->qpos[m_feed_qpos] = feed_m;
   mj_forward(m, d);
@@ -217,8 +219,16 @@ void ArmPhysics::step(const Eigen::Ref<const Eigen::VectorXd>& pull_m,
   // The leadscrew feed is not back-drivable: it is placed, not pushed.
   d->qpos[m_feed_qpos] = feed_m;
   d->qvel[m_feed_dof] = feed_rate_m_s;
+  if (m_unstable_at_s >= 0.0) return;  // stopped where it blew up
   if (++m_steps_since_cull >= kCullSteps) cullEnvironment();  // geom_xpos of the last step
+  const double t_before = d->time;
+  const int bad_before = d->warning[mjWARN_BADQACC].number;
   mj_step(m, d);
+  if (d->warning[mjWARN_BADQACC].number != bad_before) {
+    m_unstable_at_s = t_before;
+    m_unstable_dof = d->warning[mjWARN_BADQACC].lastinfo;
+    return;  // MuJoCo has reset the data: keep the last good state
+  }
   readState();
 }
 

@@ -36,6 +36,13 @@ class ArmPhysics {
   void updateCables(const Eigen::Ref<const Eigen::VectorXd>& pull_m,
                     const Eigen::Ref<const Eigen::VectorXd>& pull_rate_m_s);
 
+  /// Where MuJoCo found the state blowing up ("Nan, Inf or huge value in QACC": it then resets its
+  /// data by itself, and the arm would start again straight and at rest as if nothing happened):
+  /// the time of the step that did (s) and MuJoCo's DOF index, else a time < 0. The physics stops
+  /// there, at the last good state: a run on it reports the instability, not what followed.
+  double unstableAt() const { return m_unstable_at_s; }
+  int unstableDof() const { return m_unstable_dof; }
+
   double time() const { return m_mj.data()->time; }
   double timestep() const { return m_mj.model()->opt.timestep; }
   const Eigen::VectorXd& angles() const { return m_angles; }       ///< true [α1, β1, …] rad
@@ -93,6 +100,8 @@ class ArmPhysics {
   mutable Eigen::VectorXd m_link_best;  // linkContactForces' largest single contact per link (sized once)
   std::vector<int> m_env_conaffinity;
   int m_steps_since_cull = 0, m_active_env_geoms = 0;
+  double m_unstable_at_s = -1.0;
+  int m_unstable_dof = -1;
   const model::ArmModel& m_arm;
   MujocoModel m_mj;
   std::vector<int> m_qpos, m_dof;  // per angle index [α1, β1, …]

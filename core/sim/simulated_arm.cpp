@@ -1,5 +1,7 @@
 #include "core/sim/simulated_arm.h"
 
+#include <cstdio>
+
 #include "core/model/kinematics.h"
 #include "core/sim/simulated_arm_factory.h"
 
@@ -38,6 +40,14 @@ void SimulatedArm::read(double t_s, hw::ArmReading& out) {
   out.feed_m = m_sim.feedPosition();
   out.tension_N = m_sim.physics().tensions();
   out.fault = {};
+  if (m_sim.physics().unstableAt() >= 0.0) {
+    // Latched: a simulation that blew up is not an arm any more (connect anew).
+    out.fault.kind = hw::ArmFault::Kind::kOther;
+    out.fault.reconnect = true;
+    std::snprintf(out.fault.text.data(), out.fault.text.size(),
+                  "simulation unstable at %.3f s (MuJoCo: bad acceleration, DOF %d): sim.timestep_s %g s too large for this arm",
+                  m_sim.physics().unstableAt(), m_sim.physics().unstableDof(), m_arm.sim.timestep_s);
+  }
   m_truth.angles_rad = m_sim.physics().angles();
   m_truth.tension_N = m_sim.physics().tensions();
   m_truth.stretch_m = m_sim.physics().stretches();

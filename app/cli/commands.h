@@ -14,4 +14,5 @@ int replayCommand(const QStringList& args);
 int exportUrdfCommand(const QStringList& args);
 int convertCommand(const QStringList& args);
 int doctorCommand(const QStringList& args);
+int canMapCommand(const QStringList& args);
 }  // namespace cdhm::cli

@@ -26,6 +26,7 @@ const std::map<QString, Command>& commands() {
       {"run", {cdhm::cli::runCommand, "run an experiment file on the simulated arm (summary.json, telemetry.csv)"}},
       {"calibrate", {cdhm::cli::calibrateCommand, "fit the joint sensors' ADC mappings and write the calibration file"}},
       {"export-urdf", {cdhm::cli::exportUrdfCommand, "write the arm as URDF (RViz2, Foxglove, check_urdf)"}},
+      {"can-map", {cdhm::cli::canMapCommand, "print an arm file's can section: its drives and boards over K buses"}},
       {"convert", {cdhm::cli::convertCommand, "convert a CSV recording into an MCAP recording (Foxglove, PlotJuggler)"}},
       {"replay", {cdhm::cli::replayCommand, "replay a recording through the controller with other gains (offline tuning)"}},
       {"doctor", {cdhm::cli::doctorCommand, "check this machine for the console or a CAN arm: real time, interfaces, display"}},

@@ -1,5 +1,6 @@
 #include "core/model/bus_map.h"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
@@ -161,6 +162,42 @@ const DriveType* findDriveType(const std::string& name) {
   for (const DriveType& t : knownDriveTypes())
     if (name == t.name) return &t;
   return nullptr;
+}
+
+BusMap planBusMap(int joints, int buses, std::uint32_t bitrate_bit_s) {
+  BusMap map;
+  const int cables = 3 * joints, angles = 2 * joints;
+  const int boards = (angles + static_cast<int>(kBoardChannels) - 1) / static_cast<int>(kBoardChannels);
+  for (int b = 0; b < buses; ++b) map.buses.push_back({"can" + std::to_string(b), bitrate_bit_s});
+  // Block b of `count` things split over the buses: [first, first + size).
+  auto block = [buses](int count, int b, int& first, int& size) {
+    const int base = count / buses, extra = count % buses;
+    size = base + (b < extra ? 1 : 0);
+    first = b * base + std::min(b, extra);
+  };
+  const bool by_cable = cables + 1 < kFirstBoardNode;
+  for (int b = 0; b < buses; ++b) {
+    int first = 0, size = 0;
+    block(cables, b, first, size);
+    for (int k = 0; k < size; ++k) {
+      const int cable = first + k;
+      map.drives.push_back({cable, static_cast<std::uint8_t>(by_cable ? cable + 1 : k + 1), b});
+    }
+    if (b == buses - 1)
+      map.drives.push_back({DriveSpec::kFeed, static_cast<std::uint8_t>(by_cable ? cables + 1 : size + 1), b});
+    block(boards, b, first, size);
+    for (int k = 0; k < size; ++k) {
+      BoardSpec board;
+      board.node = static_cast<std::uint8_t>(kFirstBoardNode + first + k);
+      board.bus = b;
+      for (std::size_t c = 0; c < kBoardChannels; ++c) {
+        const int angle = static_cast<int>(kBoardChannels) * (first + k) + static_cast<int>(c);
+        board.angle[c] = angle < angles ? angle : -1;
+      }
+      map.boards.push_back(board);
+    }
+  }
+  return map;
 }
 
 int BusMap::driveIndex(int cable) const {

@@ -110,4 +110,16 @@ struct BusMapError {
 /// sensor read by exactly one board channel; the drive settings in range. Returns every problem.
 std::vector<BusMapError> validateBusMap(const BusMap& map, int cables, int angles);
 
+/// The first board's node id when the drives leave room below it (the paper's 0x41..).
+inline constexpr std::uint8_t kFirstBoardNode = 0x41;
+
+/// A bus map for an arm of `joints` joints over `buses` buses named can0.. at `bitrate_bit_s`
+/// (`cdhm can-map`): the cables in contiguous blocks, the first buses one more where they do not
+/// divide evenly; the feed drive on the last bus; the boards (two joints each) likewise in
+/// blocks. Node ids: each drive its cable's number and the feed 3N + 1 where that stays below
+/// kFirstBoardNode (up to 21 joints: the paper's arm), else numbered 1.. on each bus in cable
+/// order, the feed after them; the boards kFirstBoardNode.. in order. Drive settings left default.
+/// Precondition: joints ≥ 1, buses ≥ 1.
+BusMap planBusMap(int joints, int buses, std::uint32_t bitrate_bit_s);
+
 }  // namespace cdhm::model

@@ -1,10 +1,13 @@
 #include "core/sim/arm_physics.h"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <string>
+#include <vector>
 
 #include "core/model/kinematics.h"
 #include "core/sim/mjcf_builder.h"
@@ -35,6 +38,7 @@ ArmPhysics::ArmPhysics(const model::ArmModel& model, const env::Environment* env
   m_damping.resize(c);
   for (int j = 0; j < c; ++j) m_damping[j] = model.cable_stiffness_N_m[j] * model.cable.damping_time_s;
   m_jacobian.setZero(c, n);
+  chooseTimestep();
   // The environment's pieces (group 2, mjcf_builder.cpp) and the geoms that touch them.
   const mjModel* mm = m_mj.model();
   m_geom_solid.assign(static_cast<std::size_t>(mm->ngeom), -1);
@@ -113,6 +117,65 @@ void ArmPhysics::cullEnvironment() {
     m->geom_conaffinity[g] = near ? m_env_conaffinity[k] : 0;
     m_active_env_geoms += near;
   }
+}
+
+namespace {
+
+// The largest |eigenvalue| of one physics step's map of (x, v) about the straight pose: MuJoCo's
+// Euler, v⁺ = v + h·(M + h·D)⁻¹·(−K·x − (C + D)·v), x⁺ = x + h·v⁺ (the joints' damping D implicit,
+// the cables' C explicit: ArmPhysics applies it as a force).
+double stepGrowth(const Eigen::MatrixXd& M, const Eigen::MatrixXd& K, const Eigen::MatrixXd& C, const Eigen::MatrixXd& D,
+                  double h) {
+  const int n = static_cast<int>(M.rows());
+  const Eigen::MatrixXd A = (M + h * D).inverse() * h;
+  Eigen::MatrixXd step(2 * n, 2 * n);
+  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n, n);
+  const Eigen::MatrixXd dv_dx = -A * K, dv_dv = I - A * (C + D);
+  step.topLeftCorner(n, n) = I + h * dv_dx;
+  step.topRightCorner(n, n) = h * dv_dv;
+  step.bottomLeftCorner(n, n) = dv_dx;
+  step.bottomRightCorner(n, n) = dv_dv;
+  return Eigen::EigenSolver<Eigen::MatrixXd>(step, false).eigenvalues().cwiseAbs().maxCoeff();
+}
+
+}  // namespace
+
+void ArmPhysics::chooseTimestep() {
+  mjModel* m = m_mj.model();
+  mjData* d = m_mj.data();
+  const int n = m_arm.angles(), nv = m->nv;
+  mj_resetData(m, d);
+  mj_forward(m, d);
+  std::vector<mjtNum> full(static_cast<std::size_t>(nv) * static_cast<std::size_t>(nv));
+  mj_fullM(m, full.data(), d->qM);
+  Eigen::MatrixXd M(n, n);
+  for (int a = 0; a < n; ++a)
+    for (int b = 0; b < n; ++b) M(a, b) = full[static_cast<std::size_t>(m_dof[a]) * static_cast<std::size_t>(nv) + static_cast<std::size_t>(m_dof[b])];
+  Eigen::VectorXd length(m_arm.cables());
+  Eigen::MatrixXd J(m_arm.cables(), n);
+  model::cablePathJacobian(m_arm, Eigen::VectorXd::Zero(n), length, J);
+  const Eigen::VectorXd k = Eigen::Map<const Eigen::VectorXd>(m_arm.cable_stiffness_N_m.data(), m_arm.cables());
+  const Eigen::MatrixXd K = J.transpose() * k.asDiagonal() * J;
+  const Eigen::MatrixXd C = m_arm.cable.damping_time_s * K;
+  const Eigen::MatrixXd D = Eigen::MatrixXd::Identity(n, n) * m_arm.links.joint_damping_N_m_s;
+  const double h = m_arm.sim.timestep_s;
+  m_growth = stepGrowth(M, K, C, D, h);
+  m_substeps = 1;
+  double growth = m_growth;
+  while (growth > kMaxGrowth) {
+    m_substeps *= 2;
+    if (m_substeps > kMostSubsteps) {
+      char why[240];
+      std::snprintf(why, sizeof why,
+                    "sim.timestep_s: even %g s (%g s in %d steps) grows the stiffest cable-link mode %.2f-fold a step, "
+                    "above %.0f: the cables are too stiff or the links too light to simulate",
+                    h / kMostSubsteps, h, kMostSubsteps, growth, kMaxGrowth);
+      throw std::invalid_argument(why);
+    }
+    growth = stepGrowth(M, K, C, D, h / m_substeps);
+  }
+  m->opt.timestep = h / m_substeps;
+  mj_resetData(m, d);  // as MuJoCo made it: the run starts from reset() alone
 }
 
 void ArmPhysics::reset(const Eigen::Ref<const Eigen::VectorXd>& angles_rad, double feed_m) {

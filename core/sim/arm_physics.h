@@ -26,7 +26,7 @@ class ArmPhysics {
   /// Puts the arm at rest at `angles_rad` and `feed_m`, time 0.
   void reset(const Eigen::Ref<const Eigen::VectorXd>& angles_rad, double feed_m);
 
-  /// One step of sim.timestep_s with motor pull-ins `pull_m` and their rates, and the feed position
+  /// One physics step (timestep()) with motor pull-ins `pull_m` and their rates, and the feed position
   /// and velocity (the slide is moved kinematically). Allocation-free.
   void step(const Eigen::Ref<const Eigen::VectorXd>& pull_m,
             const Eigen::Ref<const Eigen::VectorXd>& pull_rate_m_s, double feed_m,
@@ -42,6 +42,20 @@ class ArmPhysics {
   /// there, at the last good state: a run on it reports the instability, not what followed.
   double unstableAt() const { return m_unstable_at_s; }
   int unstableDof() const { return m_unstable_dof; }
+
+  /// The physics step: sim.timestep_s cut into substeps() equal steps (1, 2, 4, …) until one
+  /// step grows no mode about the straight pose more than kMaxGrowth-fold. The growth is the
+  /// spectral radius of one step's linear map of (θ, θ̇): MuJoCo's Euler with the joints' damping
+  /// implicit, the cables' stiffness Jᵀ diag(k) J and their Kelvin–Voigt damping explicit (as
+  /// step() applies them), M from MuJoCo. The pins' dry friction and the one-way cables, which
+  /// the linear map leaves out, absorb a mild growth: measured (docs/arms.md) the shipped arm
+  /// (1.10 at 1 ms) and arms at 1.77 and 1.98 gave the results of a 0.25 ms step to 0.02°, one at
+  /// 2.87 too; at 4.1 and 17 the runs went wrong without MuJoCo noticing.
+  int substeps() const { return m_substeps; }
+  double growthPerStep() const { return m_growth; }  ///< at sim.timestep_s itself
+  static constexpr double kMaxGrowth = 2.0;
+  /// More substeps than this and the arm is refused (std::invalid_argument, both steps named).
+  static constexpr int kMostSubsteps = 64;
 
   double time() const { return m_mj.data()->time; }
   double timestep() const { return m_mj.model()->opt.timestep; }
@@ -76,12 +90,13 @@ class ArmPhysics {
   int activeEnvironmentGeoms() const { return m_active_env_geoms; }
 
   /// How often the pieces near the links are chosen again (steps), and the room they are chosen
-  /// with (m): 10 steps of 1 ms, 20 mm.
+  /// with (m): 10 steps (of 1 ms on the shipped arm: fewer ms where the step is cut), 20 mm.
   static constexpr int kCullSteps = 10;
   static constexpr double kCullMarginM = 0.02;
 
  private:
   void readState();
+  void chooseTimestep();
   // MuJoCo 2.2 has no midphase: every step it tests each link against each of the environment's
   // pieces (pipe-elbow's wall is 432) by their bounding spheres and, where those meet (a link in a
   // pipe meets every long stave round it), by the exact box–capsule test; that cost the control
@@ -101,6 +116,8 @@ class ArmPhysics {
   std::vector<int> m_env_conaffinity;
   int m_steps_since_cull = 0, m_active_env_geoms = 0;
   double m_unstable_at_s = -1.0;
+  double m_growth = 0.0;
+  int m_substeps = 1;
   int m_unstable_dof = -1;
   const model::ArmModel& m_arm;
   MujocoModel m_mj;

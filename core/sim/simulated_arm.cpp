@@ -45,8 +45,8 @@ void SimulatedArm::read(double t_s, hw::ArmReading& out) {
     out.fault.kind = hw::ArmFault::Kind::kOther;
     out.fault.reconnect = true;
     std::snprintf(out.fault.text.data(), out.fault.text.size(),
-                  "simulation unstable at %.3f s (MuJoCo: bad acceleration, DOF %d): sim.timestep_s %g s too large for this arm",
-                  m_sim.physics().unstableAt(), m_sim.physics().unstableDof(), m_arm.sim.timestep_s);
+                  "simulation unstable at %.3f s (MuJoCo: bad acceleration, DOF %d) on a %g s physics step",
+                  m_sim.physics().unstableAt(), m_sim.physics().unstableDof(), m_sim.physics().timestep());
   }
   m_truth.angles_rad = m_sim.physics().angles();
   m_truth.tension_N = m_sim.physics().tensions();

@@ -5,7 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <numbers>
+#include <stdexcept>
+#include <string>
 
+#include "core/io/arm_file.h"
 #include "core/model/kinematics.h"
 #include "core/sim/arm_simulator.h"
 #include "tests/support/test_arm.h"
@@ -148,6 +151,55 @@ TEST(ArmPhysics, OnlyTheEnvironmentsPiecesNearALinkAreTested) {
   EXPECT_EQ(touching.activeEnvironmentGeoms(), 1);
   hold(touching, assembledPull(arm), 0.02);
   EXPECT_GT(touching.contacts(), 0);
+}
+
+// The physics step (ArmPhysics::substeps, docs/arms.md): the shipped arm keeps its 1 ms (a growth
+// of 1.10 per step, which the pins' friction absorbs: the same results as 0.25 ms); the light
+// 24-joint arm, whose 1 ms run went wrong without MuJoCo noticing (growth 4.1), runs in 4 steps of
+// 0.25 ms; cables a thousand times as stiff are refused naming both steps.
+TEST(ArmPhysics, ThePhysicsStepIsCutWhereTheStiffestModeWouldGrowAndKeptWhereItWouldNot) {
+  const ArmPhysics shipped(test::defaultArm());
+  EXPECT_EQ(shipped.substeps(), 1);
+  EXPECT_DOUBLE_EQ(shipped.timestep(), test::defaultArm().sim.timestep_s);
+  EXPECT_NEAR(shipped.growthPerStep(), 1.10, 0.01);
+  const model::ArmModel light = io::loadArmFile(test::resourcePath("arms/light-cdhm24.json"));
+  const ArmPhysics light_physics(light);
+  EXPECT_NEAR(light_physics.growthPerStep(), 4.13, 0.01);
+  EXPECT_EQ(light_physics.substeps(), 4);
+  EXPECT_DOUBLE_EQ(light_physics.timestep(), 0.00025);
+  model::ArmModel stiff = test::defaultArm();
+  stiff.cable.ea_N *= 1000;
+  stiff.finalize();
+  try {
+    ArmPhysics p(stiff);
+    ADD_FAILURE() << "accepted with " << p.substeps() << " substeps";
+  } catch (const std::invalid_argument& e) {
+    const std::string why = e.what();
+    EXPECT_NE(why.find("sim.timestep_s: even 1.5625e-05 s (0.001 s in 64 steps)"), std::string::npos) << why;
+    EXPECT_NE(why.find("above 2"), std::string::npos) << why;
+  }
+}
+
+// MuJoCo's "Nan, Inf or huge value in QACC" (here from a cable pulled in by 100 km, some 10⁹ N,
+// which no controller would command and whose acceleration passes MuJoCo's 1e10): the physics stops at the
+// last good state instead of restarting straight as MuJoCo's own reset would have it.
+TEST(ArmPhysics, ABlowUpIsLatchedWithItsTimeAndTheStateKept) {
+  ArmPhysics p(test::defaultArm());
+  const model::ArmModel& arm = test::defaultArm();
+  p.reset(Eigen::VectorXd::Zero(arm.angles()), 0.0);
+  const Eigen::VectorXd pull = Eigen::VectorXd::Zero(arm.cables()), rate = Eigen::VectorXd::Zero(arm.cables());
+  for (int k = 0; k < 20; ++k) p.step(pull, rate, 0.0, 0.0);
+  EXPECT_LT(p.unstableAt(), 0.0);
+  const Eigen::VectorXd before = p.angles();
+  Eigen::VectorXd bad = pull;
+  bad[3] = 1e5;
+  p.step(bad, rate, 0.0, 0.0);
+  EXPECT_NEAR(p.unstableAt(), 0.020, 1e-9);
+  EXPECT_GE(p.unstableDof(), 0);
+  EXPECT_EQ(p.angles(), before);
+  for (int k = 0; k < 5; ++k) p.step(pull, rate, 0.0, 0.0);  // stopped: nothing moves
+  EXPECT_EQ(p.angles(), before);
+  EXPECT_NEAR(p.unstableAt(), 0.020, 1e-9);
 }
 
 }  // namespace

@@ -2,7 +2,8 @@
 # Behaviour unchanged, byte for byte (issue 14): runs every experiment of resources/experiments with
 # `cdhm run` on the simulated arm (lockstep: the same bytes on every run) and compares telemetry.csv
 # and summary.json with those of an earlier build. summary.json's wall_time_s and observer.cost_us
-# are the only fields that depend on the machine; they are blanked on both sides before comparing. A restructuring records
+# are the only fields that depend on the machine, program_version the only one that depends on the
+# build; they are blanked on both sides before comparing. A restructuring records
 # the figures before it starts and checks them after every step:
 #   scripts/same-results.sh record DIR    run them all with build/default and keep the files in DIR
 #   scripts/same-results.sh check DIR     run them again and compare with DIR; exit 1 on a difference
@@ -23,8 +24,9 @@ if [ "$mode" = check ] && [ ! -d "$dir" ]; then
   exit 2
 fi
 
-# summary.json without its wall-clock fields (wall_time_s, the observer's cost_us), keys and layout as written.
-normalise() { sed -E -e 's/("wall_time_s": )[-0-9.eE+]+/\1"(wall time)"/' -e '/"cost_us": \{/,/\}/ s/(": )[-0-9.eE+]+/\1"(wall time)"/' "$1"; }
+# summary.json without its wall-clock fields (wall_time_s, the observer's cost_us) and the build's
+# version (program_version: the commit, -dirty), keys and layout as written.
+normalise() { sed -E -e 's/("wall_time_s": )[-0-9.eE+]+/\1"(wall time)"/' -e 's/("program_version": )"[^"]*"/\1"(build)"/' -e '/"cost_us": \{/,/\}/ s/(": )[-0-9.eE+]+/\1"(wall time)"/' "$1"; }
 
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT

@@ -5,7 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <QJsonObject>
+#include <QJsonArray>
 #include <algorithm>
+#include <cctype>
+#include <cstdio>
 #include <string>
 
 #include "core/experiment/experiment.h"
@@ -67,24 +70,98 @@ TEST(ArmFamily, TheSameArmAtThePretensionTheLoaderRefusesBucklesOnTheSimulatedAr
   }
 }
 
-// Cables ten times as stiff on a 5 ms physics step: MuJoCo finds the state blowing up 30 ms in
-// and resets it by itself; the run says so, and neither goes on nor blames the pretension.
-TEST(ArmFamily, AnUnstableSimulationIsReportedAsSuchNotAsAPretensionFailure) {
-  const model::ArmModel arm = test::editedArm([](QJsonObject& root) {
-    test::setArmField(root, "cables", "ea_N", 450000);
-    test::setArmField(root, "sim", "timestep_s", 0.005);
-  });
+// Cables a thousand times as stiff: no physics step down to 1/64 of sim.timestep_s simulates
+// them (core/sim/arm_physics.h); the run is refused naming both steps, before any pretension.
+TEST(ArmFamily, AnArmNoPhysicsStepCanSimulateIsRefusedNamingTheStepsNotThePretension) {
+  const model::ArmModel arm = test::editedArm([](QJsonObject& root) { test::setArmField(root, "cables", "ea_N", 45e6); });
   try {
     stepOn(arm);
     ADD_FAILURE() << "the run ended normally";
-  } catch (const std::runtime_error& e) {
+  } catch (const std::exception& e) {
     const std::string why = e.what();
-    EXPECT_NE(why.find("simulation unstable at 0.030 s"), std::string::npos) << why;
-    EXPECT_NE(why.find("sim.timestep_s 0.005 s too large"), std::string::npos) << why;
-    EXPECT_EQ(why.find("did not reach"), std::string::npos) << why;
-    EXPECT_EQ(why.find("pretension failed"), std::string::npos) << why;
+    EXPECT_NE(why.find("sim.timestep_s: even 1.5625e-05 s (0.001 s in 64 steps) grows the stiffest cable-link mode"),
+              std::string::npos) << why;
+    EXPECT_EQ(why.find("pretension"), std::string::npos) << why;
   }
 }
+
+// The light 24-joint arm's 1 ms run went wrong without MuJoCo noticing (joint 1 at −41°/+41° on
+// its saturated sensors after a 10° step); cut into 4 physics steps it settles like the others.
+TEST(ArmFamily, TheLightTwentyFourJointArmsStepIsRightWithItsPhysicsStepCut) {
+  const model::ArmModel arm = io::loadArmFile(test::resourcePath("arms/light-cdhm24.json"));
+  const experiment::ExperimentResult r = experiment::runExperiment(
+      experiment::loadExperiment(test::resourcePath("experiments/single-joint-alpha-step.json"), arm), arm,
+      sim::simulatedArmFactory, "");
+  const QJsonObject j1 = r.summary["joints"].toArray()[0].toObject();
+  EXPECT_NEAR(j1["final_alpha_deg"].toDouble(), 10.0, 0.1);
+  EXPECT_NEAR(j1["final_beta_deg"].toDouble(), 0.0, 0.1);
+  EXPECT_LT(j1["settling_time_s"].toDouble(), 1.0);
+}
+
+// The shipped arms of the family (resources/arms; docs/arms.md has their figures): each
+// pretensions and runs a single-joint step, the six-joint sequence and a curved path that fits it
+// with no fault, no contact decided and every cable tensioned. (The paper's arm runs the same
+// experiments in experiment_bars_test.cpp and path_execution_test.cpp.)
+struct ShippedRun {
+  const char* arm;
+  const char* experiment;
+};
+
+class ShippedArm : public ::testing::TestWithParam<ShippedRun> {};
+
+TEST_P(ShippedArm, RunsWithNoFaultAndEveryCableTensioned) {
+  const ShippedRun run = GetParam();
+  const bool path = std::string(run.experiment).find("curved") != std::string::npos;
+#if defined(__SANITIZE_ADDRESS__)
+  // 24 joints on 4 physics steps a cycle: its curved path takes 23 s of the default build, its
+  // six-joint sequence 6 s (some 6× that sanitized); the same code runs sanitized on the 6-joint
+  // arm and in the 24-joint arm's single step.
+  if (std::string(run.arm).find("24") != std::string::npos && std::string(run.experiment).find("single") == std::string::npos)
+    GTEST_SKIP() << "run by the default preset";
+#endif
+  const model::ArmModel arm = io::loadArmFile(test::resourcePath(std::string("arms/") + run.arm));
+  const experiment::ExperimentResult r = experiment::runExperiment(
+      experiment::loadExperiment(test::resourcePath(std::string("experiments/") + run.experiment), arm), arm,
+      sim::simulatedArmFactory, "");
+  ASSERT_FALSE(r.rows.empty());
+  const QJsonObject o = r.summary["observer"].toObject();
+  EXPECT_TRUE(o["cable_faults"].toArray().isEmpty());
+  EXPECT_TRUE(o["contacts"].toArray().isEmpty());
+  EXPECT_TRUE(o["held_at_s"].isNull());
+  double least = 1e9, most = 0;
+  for (const auto& row : r.rows) {
+    least = std::min(least, row.tension_N.minCoeff());
+    most = std::max(most, row.tension_N.maxCoeff());
+  }
+  EXPECT_GT(least, 1.0);
+  EXPECT_LT(most, arm.cable.max_tension_N);
+  if (path) {
+    EXPECT_TRUE(r.summary["path"].toObject()["completed"].toBool());
+  } else {
+    // Every joint the experiment moves ends within 0.2° of its last target (10° α).
+    for (const QJsonValue& v : r.summary["joints"].toArray()) {
+      const QJsonObject j = v.toObject();
+      EXPECT_NEAR(j["final_alpha_deg"].toDouble(), 10.0, 0.2) << "joint " << j["joint"].toInt();
+      EXPECT_NEAR(j["final_beta_deg"].toDouble(), 0.0, 0.2) << "joint " << j["joint"].toInt();
+    }
+  }
+  std::printf("[figures] %s, %s: cables %.1f-%.1f N\n", run.arm, run.experiment, least, most);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Arms, ShippedArm,
+    ::testing::Values(ShippedRun{"short-cdhm6.json", "single-joint-alpha-step.json"},
+                      ShippedRun{"short-cdhm6.json", "six-joint-sequence.json"},
+                      ShippedRun{"short-cdhm6.json", "short-cdhm6/curved-path.json"},
+                      ShippedRun{"light-cdhm24.json", "single-joint-alpha-step.json"},
+                      ShippedRun{"light-cdhm24.json", "six-joint-sequence.json"},
+                      ShippedRun{"light-cdhm24.json", "light-cdhm24/curved-path.json"}),
+    [](const ::testing::TestParamInfo<ShippedRun>& info) {
+      std::string name = std::string(info.param.arm) + "_" + info.param.experiment;
+      for (char& c : name)
+        if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+      return name;
+    });
 
 }  // namespace
 }  // namespace cdhm

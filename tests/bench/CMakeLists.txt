@@ -27,6 +27,8 @@ set_tests_properties(bench.table_smoke PROPERTIES TIMEOUT 60 LABELS bench)
 target_sources(cdhm-bench PRIVATE consistency_bench.cpp)
 # The state observer: one update, typical and deciding (docs/observer.md).
 target_sources(cdhm-bench PRIVATE observer_bench.cpp)
+# Cost against N (issue 31): arms of 6, 12, 24 and 36 joints; scripts/scaling.sh fits the exponents.
+target_sources(cdhm-bench PRIVATE scaling_bench.cpp)
 target_link_libraries(cdhm-bench PRIVATE cdhm::observer)
 # One clearance cycle against each shipped environment (core/env, FCL).
 target_sources(cdhm-bench PRIVATE clearance_bench.cpp)

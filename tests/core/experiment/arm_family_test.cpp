@@ -7,7 +7,6 @@
 #include <QJsonObject>
 #include <QJsonArray>
 #include <algorithm>
-#include <cctype>
 #include <cstdio>
 #include <string>
 
@@ -102,27 +101,11 @@ TEST(ArmFamily, TheLightTwentyFourJointArmsStepIsRightWithItsPhysicsStepCut) {
 // pretensions and runs a single-joint step, the six-joint sequence and a curved path that fits it
 // with no fault, no contact decided and every cable tensioned. (The paper's arm runs the same
 // experiments in experiment_bars_test.cpp and path_execution_test.cpp.)
-struct ShippedRun {
-  const char* arm;
-  const char* experiment;
-};
-
-class ShippedArm : public ::testing::TestWithParam<ShippedRun> {};
-
-TEST_P(ShippedArm, RunsWithNoFaultAndEveryCableTensioned) {
-  const ShippedRun run = GetParam();
-  const bool path = std::string(run.experiment).find("curved") != std::string::npos;
-#if defined(__SANITIZE_ADDRESS__)
-  // 24 joints on 4 physics steps a cycle: its curved path takes 23 s of the default build, its
-  // six-joint sequence 6 s (some 6× that sanitized); the same code runs sanitized on the 6-joint
-  // arm and in the 24-joint arm's single step.
-  if (std::string(run.arm).find("24") != std::string::npos && std::string(run.experiment).find("single") == std::string::npos)
-    GTEST_SKIP() << "run by the default preset";
-#endif
-  const model::ArmModel arm = io::loadArmFile(test::resourcePath(std::string("arms/") + run.arm));
+void runShipped(const std::string& arm_file, const std::string& experiment_file) {
+  const bool path = experiment_file.find("curved") != std::string::npos;
+  const model::ArmModel arm = io::loadArmFile(test::resourcePath("arms/" + arm_file));
   const experiment::ExperimentResult r = experiment::runExperiment(
-      experiment::loadExperiment(test::resourcePath(std::string("experiments/") + run.experiment), arm), arm,
-      sim::simulatedArmFactory, "");
+      experiment::loadExperiment(test::resourcePath("experiments/" + experiment_file), arm), arm, sim::simulatedArmFactory, "");
   ASSERT_FALSE(r.rows.empty());
   const QJsonObject o = r.summary["observer"].toObject();
   EXPECT_TRUE(o["cable_faults"].toArray().isEmpty());
@@ -145,23 +128,38 @@ TEST_P(ShippedArm, RunsWithNoFaultAndEveryCableTensioned) {
       EXPECT_NEAR(j["final_beta_deg"].toDouble(), 0.0, 0.2) << "joint " << j["joint"].toInt();
     }
   }
-  std::printf("[figures] %s, %s: cables %.1f-%.1f N\n", run.arm, run.experiment, least, most);
+  std::printf("[figures] %s, %s: cables %.1f-%.1f N\n", arm_file.c_str(), experiment_file.c_str(), least, most);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Arms, ShippedArm,
-    ::testing::Values(ShippedRun{"short-cdhm6.json", "single-joint-alpha-step.json"},
-                      ShippedRun{"short-cdhm6.json", "six-joint-sequence.json"},
-                      ShippedRun{"short-cdhm6.json", "short-cdhm6/curved-path.json"},
-                      ShippedRun{"light-cdhm24.json", "single-joint-alpha-step.json"},
-                      ShippedRun{"light-cdhm24.json", "six-joint-sequence.json"},
-                      ShippedRun{"light-cdhm24.json", "light-cdhm24/curved-path.json"}),
-    [](const ::testing::TestParamInfo<ShippedRun>& info) {
-      std::string name = std::string(info.param.arm) + "_" + info.param.experiment;
-      for (char& c : name)
-        if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-      return name;
-    });
+// Under the sanitizers the 24-joint arm's longer runs are left to the default preset (its curved
+// path takes 23 s there, its six-joint sequence 6 s, some 6× that sanitized): the same code runs
+// sanitized on the 6-joint arm and in the 24-joint arm's single step.
+#if defined(__SANITIZE_ADDRESS__)
+#define CDHM_DEFAULT_PRESET_ONLY() GTEST_SKIP() << "run by the default preset"
+#else
+#define CDHM_DEFAULT_PRESET_ONLY() (void)0
+#endif
+
+TEST(ShippedArm, ShortSixJointsRunsTheStepWithNoFaultAndEveryCableTensioned) {
+  runShipped("short-cdhm6.json", "single-joint-alpha-step.json");
+}
+TEST(ShippedArm, ShortSixJointsRunsTheSixJointSequenceWithNoFaultAndEveryCableTensioned) {
+  runShipped("short-cdhm6.json", "six-joint-sequence.json");
+}
+TEST(ShippedArm, ShortSixJointsRunsItsCurvedPathWithNoFaultAndEveryCableTensioned) {
+  runShipped("short-cdhm6.json", "short-cdhm6/curved-path.json");
+}
+TEST(ShippedArm, LightTwentyFourJointsRunsTheStepWithNoFaultAndEveryCableTensioned) {
+  runShipped("light-cdhm24.json", "single-joint-alpha-step.json");
+}
+TEST(ShippedArm, LightTwentyFourJointsRunsTheSixJointSequenceWithNoFaultAndEveryCableTensioned) {
+  CDHM_DEFAULT_PRESET_ONLY();
+  runShipped("light-cdhm24.json", "six-joint-sequence.json");
+}
+TEST(ShippedArm, LightTwentyFourJointsRunsItsCurvedPathWithNoFaultAndEveryCableTensioned) {
+  CDHM_DEFAULT_PRESET_ONLY();
+  runShipped("light-cdhm24.json", "light-cdhm24/curved-path.json");
+}
 
 }  // namespace
 }  // namespace cdhm

@@ -11,6 +11,7 @@
 #include "core/io/json_reader.h"
 #include "core/record/recording.h"
 #include "core/record/recording_loader.h"
+#include "core/sim/simulated_arm_factory.h"
 
 namespace cdhm::cli {
 
@@ -32,6 +33,12 @@ model::ArmModel loadArm(const QCommandLineParser& parser) {
   const std::string path =
       parser.isSet("arm") ? parser.value("arm").toStdString() : io::defaultArmFilePath();
   return io::loadArmFile(path);
+}
+
+model::ArmModel loadSimulatedArm(const QCommandLineParser& parser) {
+  model::ArmModel arm = loadArm(parser);
+  if (const std::string why = sim::simulationRefusal(arm); !why.empty()) throw io::InputError(arm.source, "", why);
+  return arm;
 }
 
 model::ArmModel loadRecordingArm(const QCommandLineParser& parser, const std::string& recording) {

@@ -26,6 +26,10 @@ bool parseArguments(QCommandLineParser& parser, const QStringList& args, int max
 /// Loads the arm given by --arm, or the default arm file.
 model::ArmModel loadArm(const QCommandLineParser& parser);
 
+/// loadArm for a command that simulates it: also throws io::InputError naming the file where no
+/// physics step can simulate the arm (sim::simulationRefusal).
+model::ArmModel loadSimulatedArm(const QCommandLineParser& parser);
+
 /// The arm a recording (a directory or an MCAP file, `recording`) was made with: --arm, or the
 /// arm file its header names; throws io::InputError naming the header when that is missing here.
 model::ArmModel loadRecordingArm(const QCommandLineParser& parser, const std::string& recording);

@@ -51,7 +51,7 @@ int recordCommand(const QStringList& args) {
     for (const QString& f : list)
       if (f != "csv" && f != "mcap") throw UsageError{"--formats: unknown format \"" + f.toStdString() + "\" (csv, mcap)"};
   }
-  const model::ArmModel arm = loadArm(parser);
+  const model::ArmModel arm = loadSimulatedArm(parser);
   sim::SimulatedArm hw(arm);
   runtime::ControlCycle cycle(arm, hw);
   runtime::ControlLoop loop(arm, cycle, arm.controller.rate_hz);

@@ -212,7 +212,7 @@ int runCommand(const QStringList& args) {
     checkOutputFile(parser.value("mcap"), "mcap");
 
   if (!parser.isSet("hardware")) {
-    const model::ArmModel arm = loadArm(parser);
+    const model::ArmModel arm = loadSimulatedArm(parser);
     experiment::Experiment e = experiment::loadExperiment(experiment_path, arm);
     if (parser.isSet("environment"))
       e.environment = std::make_shared<const env::Environment>(env::loadEnvironment(parser.value("environment").toStdString()));

@@ -21,7 +21,7 @@ int simCheckCommand(const QStringList& args) {
   parser.addOption({"arm", "Arm file (default: the shipped SJTU arm).", "ARM.json"});
   parser.addOption({"settle-s", "Seconds to settle with the motors held after pretension (default 3).", "S"});
   if (!parseArguments(parser, args, 0)) return kOk;
-  const model::ArmModel arm = loadArm(parser);
+  const model::ArmModel arm = loadSimulatedArm(parser);
   double settle_s = 3.0;
   if (parser.isSet("settle-s")) {
     const auto v = parseNumberList(parser.value("settle-s"), "settle-s");

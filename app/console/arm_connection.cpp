@@ -74,7 +74,12 @@ void ArmConnection::leaveOnNoArm(CanTarget target, const QString& reason) {
   emit switched();
 }
 
-bool ArmConnection::switchTo(const hw::ArmFactory& factory, std::string& error) {
+bool ArmConnection::switchTo(const hw::ArmFactory& factory, std::string& error, bool simulated) {
+  // An arm no physics step can simulate would throw from the factory: refused before the switch.
+  if (simulated) {
+    error = sim::simulationRefusal(m_session.model());
+    if (!error.empty()) return false;
+  }
   emit aboutToSwitch();
   m_session.replaceArm(factory);
   // The connect on a thread of its own: the window goes on drawing and taking input (E-STOP
@@ -131,7 +136,7 @@ bool ArmConnection::connectCan(const QString& spec, double connect_timeout_s, QS
     return false;
   }
   std::string sim_error;
-  if (switchTo(sim::simulatedArmFactory(env::physicsEnvironment(m_session.environment(), m_hidden)), sim_error)) {
+  if (switchTo(sim::simulatedArmFactory(env::physicsEnvironment(m_session.environment(), m_hidden)), sim_error, true)) {
     emit message(tr("Back on the simulated arm"));
   } else {
     error +=
@@ -147,7 +152,7 @@ bool ArmConnection::useSimulatedArm(QString& error) {
   const bool was_can = m_can.has_value(), was_connected = m_connected;
   m_can.reset();
   std::string why;
-  const bool ok = switchTo(sim::simulatedArmFactory(env::physicsEnvironment(m_session.environment(), m_hidden)), why);
+  const bool ok = switchTo(sim::simulatedArmFactory(env::physicsEnvironment(m_session.environment(), m_hidden)), why, true);
   m_connected = ok;
   if (ok) {
     m_failure.clear();

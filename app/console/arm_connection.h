@@ -86,7 +86,8 @@ class ArmConnection : public QObject {
   void message(const QString& text);
 
  private:
-  bool switchTo(const hw::ArmFactory& factory, std::string& error);
+  /// `simulated`: the factory makes the simulated arm, which `m_session.model()` may be unable to be.
+  bool switchTo(const hw::ArmFactory& factory, std::string& error, bool simulated = false);
   bool refuseWhileConnecting(QString& error);  // true (and the reason) while a connect runs
   void leaveOnNoArm(CanTarget target, const QString& reason);
   session::Session& m_session;

@@ -172,6 +172,10 @@ int readSettings(QCommandLineParser& parser, Settings& s) {
   } catch (const cdhm::io::InputError& e) {
     return fail(QString::fromStdString(e.what()));
   }
+  if (!s.on_can) {
+    if (const std::string why = cdhm::sim::simulationRefusal(s.arm_file.model); !why.empty())
+      return fail(QString::fromStdString(s.arm_file.model.source + ": " + why));
+  }
   if (parser.isSet("environment")) {
     try {
       s.environment = std::make_shared<const cdhm::env::Environment>(cdhm::env::loadEnvironment(parser.value("environment").toStdString()));

@@ -1,6 +1,7 @@
 #include "core/sim/simulated_arm.h"
 
 #include <cstdio>
+#include <stdexcept>
 
 #include "core/model/kinematics.h"
 #include "core/sim/simulated_arm_factory.h"
@@ -13,6 +14,15 @@ hw::ArmFactory simulatedArmFactory(std::shared_ptr<const env::Environment> envir
   return [environment](const model::ArmModel& m) -> std::unique_ptr<hw::Arm> {
     return std::make_unique<SimulatedArm>(m, environment);
   };
+}
+
+std::string simulationRefusal(const model::ArmModel& arm) {
+  try {
+    const ArmPhysics physics(arm);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
 }
 
 SimulatedArm::SimulatedArm(const model::ArmModel& model, std::shared_ptr<const env::Environment> environment)

@@ -302,6 +302,16 @@ std::vector<Case> table() {
        {{arm, armWith([](QJsonObject& a) { setAt(a, "sensors.calibration_file", "cal.json"); })}, {"cal.json", json(made().calibration)}},
        {"arm.json: sensors.calibration_file: cannot be combined with sensors.calibration"}},
       {"cdhm-console", {"--arm", arm}, {{arm, armSet("can.bogus", 1)}}, {"arm.json: can.bogus: is not a known field"}},
+      // An arm of the family that cannot work (docs/arms.md): refused at load, or before the
+      // simulated arm is made, naming the file and the numbers.
+      {"cdhm", {"kinematics", "--arm", arm}, {{arm, armSet("cables.pretension_N", 30)}},
+       {"arm.json: cables.pretension_N: 30.0 N is too little", "it takes at least 35.6 N"}},
+      {"cdhm-console", {"--arm", arm}, {{arm, armSet("cables.pretension_N", 95)}},
+       {"arm.json: cables.pretension_N: 95.0 N is too much", "buckles at 89.8 N"}},
+      {"cdhm", {"run", "exp.json", "--arm", arm, "--out", "out"}, {{arm, armSet("cables.ea_N", 45e6)}, {"exp.json", kOkExperiment}},
+       {"arm.json: sim.timestep_s: even 1.5625e-05 s (0.001 s in 64 steps) grows the stiffest cable-link mode"}},
+      {"cdhm-console", {"--arm", arm}, {{arm, armSet("cables.ea_N", 45e6)}},
+       {"arm.json: sim.timestep_s: even 1.5625e-05 s (0.001 s in 64 steps)"}},
       {"cdhm-armsim", {"--can", "virtualcan:can0,can1", "--arm", arm}, {{arm, armSet("can.buses", "can0")}}, {"arm.json: can.buses: "}},
 
       // ---- the calibration file (the arm file's sensors.calibration_file)

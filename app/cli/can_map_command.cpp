@@ -20,14 +20,7 @@ namespace {
 
 constexpr int kMostBuses = 16;
 
-// Each bus's worst-case load at `rate_hz` (fraction of its bitrate).
-std::vector<double> loads(const model::BusMap& map, double rate_hz) {
-  std::vector<double> out;
-  for (int b = 0; b < static_cast<int>(map.buses.size()); ++b)
-    out.push_back(can::busLoadFraction(can::cycleTraffic(map, {b}), rate_hz, map.buses[static_cast<std::size_t>(b)].bitrate_bit_s,
-                                       can::heartbeatBitsPerSecond(map, {b})));
-  return out;
-}
+std::vector<double> loads(const model::BusMap& map, double rate_hz) { return model::busLoads(map, rate_hz); }
 
 double worst(const std::vector<double>& l) {
   double w = 0.0;

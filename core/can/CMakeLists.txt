@@ -13,8 +13,6 @@ add_library(cdhm_can_codec
   cia402.cpp
   epos2_config.cpp
   candump.cpp
-  bus_load.cpp
-  bus_map.cpp
   interface_spec.cpp
 )
 add_library(cdhm::can_codec ALIAS cdhm_can_codec)

@@ -13,8 +13,9 @@
 namespace cdhm::can {
 
 /// The highest worst-case load of any interface a CAN arm is run at (protocol.md, bus budget): the
-/// rest is for retransmissions, emergencies and SDO traffic. The console and cdhm run both use it.
-inline constexpr double kMaxBusLoad = 0.70;
+/// rest is for retransmissions, emergencies and SDO traffic. The console and cdhm run both use it,
+/// and the arm-file loader on the file's own buses (core/model/bus_load.h).
+inline constexpr double kMaxBusLoad = model::kMaxBusLoad;
 
 /// A CAN arm to connect (`cdhm-console --can`, Arm → Connect to CAN arm…, `cdhm run --hardware`):
 /// the spec, where its buses go and what that loads them with.

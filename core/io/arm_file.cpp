@@ -4,9 +4,11 @@
 #include <QDir>
 #include <QFileInfo>
 #include <cmath>
+#include <cstdio>
 
 #include "core/io/calibration_file.h"
 #include "core/io/json_reader.h"
+#include "core/model/bus_load.h"
 #include "core/model/feasibility.h"
 #include "core/model/tip_camera.h"
 #include "core/model/units.h"
@@ -291,6 +293,23 @@ model::BusMap readCan(const JsonReader& r, int joints) {
   return map;
 }
 
+// Each bus on an interface of its own at the file's (validated) control rate: what CanArm counts
+// at connect (a command line that squeezes the buses onto fewer interfaces is checked there).
+void checkBusLoads(const std::string& path, const model::ArmModel& m, const model::BusMap& bus) {
+  std::vector<model::ModelError> errors;
+  const std::vector<double> loads = model::busLoads(bus, m.controller.rate_hz);
+  for (std::size_t b = 0; b < loads.size(); ++b) {
+    if (loads[b] <= model::kMaxBusLoad) continue;
+    char why[200];
+    std::snprintf(why, sizeof why,
+                  "carries %.1f %% of its %u bit/s at controller.rate_hz %.0f Hz, above the %.0f %% limit "
+                  "(`cdhm can-map --arm FILE` spreads the drives over enough buses)",
+                  100.0 * loads[b], bus.buses[b].bitrate_bit_s, m.controller.rate_hz, 100.0 * model::kMaxBusLoad);
+    errors.push_back({"can.buses[" + std::to_string(b) + "]", why});
+  }
+  throwFirst(path, errors);
+}
+
 // The whole file (`json`, read from `path`); the bus map goes to `bus_map` when asked for.
 model::ArmModel loadArm(const std::string& path, const QJsonObject& json,
                         std::optional<model::BusMap>* bus_map);
@@ -483,6 +502,7 @@ model::ArmModel loadArm(const std::string& path, const QJsonObject& json,
   }
   root.finish();
   throwFirst(path, model::validate(m));
+  if (bus) checkBusLoads(path, m, *bus);
   m.finalize();
   // Whether it can work at all: stable under its pretension, held against gravity, its joints'
   // soft limits within the motors' travel (core/model/feasibility.h, docs/arms.md).

@@ -5,6 +5,7 @@ add_library(cdhm_model
   tip_camera.cpp
   motor_current.cpp
   bus_map.cpp
+  bus_load.cpp
   feasibility.cpp
 )
 add_library(cdhm::model ALIAS cdhm_model)

@@ -114,5 +114,16 @@ TEST(Feasibility, TooLittlePretensionTooWeakCablesAndTooShortATravelAreRefused) 
   EXPECT_NE(why.find("beyond the motors' +-20.0 mm"), std::string::npos) << why;
 }
 
+// A bus map whose traffic does not fit its buses at the file's control rate is refused at load, as
+// CanArm refuses it at connect: the shipped map carries 24-26 % per bus at 100 Hz, so 300 Hz is
+// beyond the 70 % (core/model/bus_load.h).
+TEST(Feasibility, ABusMapBeyondTheBusLoadBudgetIsRefusedNamingTheBusAndTheLoad) {
+  const std::string why = refusal(test::editedArmBytes([](QJsonObject& r) { test::setArmField(r, "controller", "rate_hz", 300); }));
+  EXPECT_NE(why.find("can.buses[0]: carries 72.9 % of its 1000000 bit/s at controller.rate_hz 300 Hz, above the 70 % limit"),
+            std::string::npos) << why;
+  EXPECT_NE(why.find("(and 2 more problems)"), std::string::npos) << why;  // can1 and can3 as well
+  EXPECT_EQ(refusal(test::editedArmBytes([](QJsonObject& r) { test::setArmField(r, "controller", "rate_hz", 270); })), "");
+}
+
 }  // namespace
 }  // namespace cdhm

@@ -20,8 +20,6 @@ namespace {
 
 constexpr int kMostBuses = 16;
 
-std::vector<double> loads(const model::BusMap& map, double rate_hz) { return model::busLoads(map, rate_hz); }
-
 double worst(const std::vector<double>& l) {
   double w = 0.0;
   for (double x : l) w = std::max(w, x);
@@ -80,26 +78,33 @@ int canMapCommand(const QStringList& args) {
   if (!ok || bitrate < 10000 || bitrate > 1000000)
     throw UsageError{"--bitrate: must be a whole number of bit/s from 10000 to 1000000, not '" + parser.value("bitrate").toStdString() + "'"};
   const double rate = arm.controller.rate_hz;
+  // The drive settings: this arm file's, else the shipped arm's (its drive mode sizes the setpoints).
+  const QJsonObject can_in = own.contains("can") ? own["can"].toObject() : io::readJsonObjectFile(io::defaultArmFilePath())["can"].toObject();
+  QJsonObject section{{"drive", can_in["drive"]}};
+  if (can_in.contains("drive_mode")) section["drive_mode"] = can_in["drive_mode"];
+  auto plan = [&](int k) {
+    model::BusMap m = model::planBusMap(arm.joints(), k, static_cast<std::uint32_t>(bitrate));
+    if (can_in["drive_mode"].toString() == "interpolated") m.drive_mode = model::DriveMode::kInterpolated;
+    return m;
+  };
+  // The fewest buses from `from` on that carry it within the budget; 0 for none up to kMostBuses.
+  auto fewest = [&](int from) {
+    for (int k = from; k <= kMostBuses; ++k)
+      if (worst(model::busLoads(plan(k), rate)) <= can::kMaxBusLoad) return k;
+    return 0;
+  };
   int buses = 0;
   if (parser.isSet("buses")) {
     buses = parser.value("buses").toInt(&ok);
     if (!ok || buses < 1 || buses > kMostBuses)
       throw UsageError{"--buses: must be a whole number from 1 to " + std::to_string(kMostBuses) + ", not '" +
                        parser.value("buses").toStdString() + "'"};
-  } else {
-    for (int k = 1; k <= kMostBuses && buses == 0; ++k)
-      if (worst(loads(model::planBusMap(arm.joints(), k, static_cast<std::uint32_t>(bitrate)), rate)) <= can::kMaxBusLoad) buses = k;
-    if (buses == 0)
-      throw UsageError{"no number of buses up to " + std::to_string(kMostBuses) + " carries " + std::to_string(arm.cables()) +
-                       " drives at " + std::to_string(static_cast<int>(rate)) + " Hz within 70 %"};
+  } else if ((buses = fewest(1)) == 0) {
+    throw UsageError{"no number of buses up to " + std::to_string(kMostBuses) + " carries " + std::to_string(arm.cables()) +
+                     " drives at " + std::to_string(static_cast<int>(rate)) + " Hz within 70 %"};
   }
-  model::BusMap map = model::planBusMap(arm.joints(), buses, static_cast<std::uint32_t>(bitrate));
-  // The drive settings: this arm file's, else the shipped arm's.
-  const QJsonObject can_in = own.contains("can") ? own["can"].toObject() : io::readJsonObjectFile(io::defaultArmFilePath())["can"].toObject();
-  QJsonObject section{{"drive", can_in["drive"]}};
-  if (can_in.contains("drive_mode")) section["drive_mode"] = can_in["drive_mode"];
-  if (can_in["drive_mode"].toString() == "interpolated") map.drive_mode = model::DriveMode::kInterpolated;
-  const std::vector<double> load = loads(map, rate);
+  const model::BusMap map = plan(buses);
+  const std::vector<double> load = model::busLoads(map, rate);
   char line[160];
   for (int b = 0; b < buses; ++b) {
     int drives = 0, boards = 0;
@@ -110,9 +115,7 @@ int canMapCommand(const QStringList& args) {
     std::fputs(line, stderr);
   }
   if (worst(load) > can::kMaxBusLoad) {
-    int least = 0;
-    for (int k = buses + 1; k <= kMostBuses && least == 0; ++k)
-      if (worst(loads(model::planBusMap(arm.joints(), k, static_cast<std::uint32_t>(bitrate)), rate)) <= can::kMaxBusLoad) least = k;
+    const int least = fewest(buses + 1);
     std::snprintf(line, sizeof line, "--buses: %d buses carry up to %.1f %% at %.0f Hz, above the 70 %% limit", buses,
                   100.0 * worst(load), rate);
     throw UsageError{std::string(line) + (least > 0 ? ": it takes " + std::to_string(least) + " buses" : "")};

@@ -15,6 +15,7 @@
 #include "core/model/kinematics.h"
 #include "core/observer/observer.h"
 #include "core/sim/arm_simulator.h"
+#include "tests/bench/simulated_second.h"
 #include "tests/support/edited_arm.h"
 
 namespace {
@@ -101,20 +102,8 @@ BENCHMARK(BM_ScalingObserver)->Arg(6)->Arg(12)->Arg(24)->Arg(36);
 void BM_ScalingSimulatedSecond(benchmark::State& state) {
   const auto& arm = familyArm(static_cast<int>(state.range(0)));
   cdhm::sim::ArmSimulator sim(arm);
-  Eigen::VectorXd sp(arm.cables());
-  Eigen::VectorXi counts(arm.angles());
-  sim.motorPositions(sp);
-  double t = 0;
-  for (auto _ : state) {
-    for (int cycle = 0; cycle < 100; ++cycle) {
-      sp[0] += 1e-6;
-      sim.setMotorSetpoints(sp);
-      t += 0.01;
-      sim.advanceTo(t);
-      sim.sampleSensors(counts);
-    }
-    benchmark::DoNotOptimize(counts.data());
-  }
+  cdhm::bench::SimulatedSecond second(sim);
+  for (auto _ : state) second.run();
   state.counters["physics_steps_per_ms"] = sim.physics().substeps();
 }
 BENCHMARK(BM_ScalingSimulatedSecond)->Arg(6)->Arg(12)->Arg(24)->Arg(36)->Unit(benchmark::kMillisecond);

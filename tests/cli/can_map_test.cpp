@@ -39,26 +39,23 @@ TEST(CanMap, TwelveJointsOnFourBusesIsTheShippedArmsOwnSection) {
 TEST(CanMap, ATwentyFourJointArmGetsASectionThatLoadsWithEveryCableOnceWithinTheBudget) {
   QTemporaryDir dir;
   const QString path = dir.filePath("light-24.json");
-  const std::string bytes = cdhm::test::editedArmBytes([](QJsonObject& root) {
+  auto light24 = [](QJsonObject& root) {
     const QJsonValue can = root["can"];
     cdhm::test::makeFamilyArm(root, 24, 0.045, 0.04);
     cdhm::test::setArmField(root, "cables", "pretension_N", 30);
     root["can"] = can;
-  });
-  QFile f(path);
-  ASSERT_TRUE(f.open(QIODevice::WriteOnly));
-  f.write(bytes.data(), static_cast<qint64>(bytes.size()));
-  f.close();
+  };
+  ASSERT_TRUE(cdhm::test::writeEditedArm(path, light24));
   EXPECT_THROW(cdhm::io::loadArmFileWithBusMap(path.toStdString()), cdhm::io::InputError);
   const auto r = runProgram("cdhm", {"can-map", "--arm", path});
   ASSERT_EQ(r.code, 0) << r.describe();
   // 72 cable drives and the feed over 3 buses: 24 + 4 boards, 24 + 4, 25 + 4, the worst 65.7 %.
   EXPECT_NE(r.err.indexOf("can2: 25 drives, 4 boards: 65.7 % at 100 Hz"), -1) << r.describe();
-  QJsonObject root = QJsonDocument::fromJson(QByteArray(bytes.data(), static_cast<qsizetype>(bytes.size()))).object();
-  root["can"] = QJsonDocument::fromJson(r.out).object();
-  ASSERT_TRUE(f.open(QIODevice::WriteOnly | QIODevice::Truncate));
-  f.write(QJsonDocument(root).toJson());
-  f.close();
+  const QJsonObject printed = QJsonDocument::fromJson(r.out).object();
+  ASSERT_TRUE(cdhm::test::writeEditedArm(path, [&](QJsonObject& root) {
+    light24(root);
+    root["can"] = printed;
+  }));
   const cdhm::io::ArmFile loaded = cdhm::io::loadArmFileWithBusMap(path.toStdString());
   ASSERT_TRUE(loaded.bus_map.has_value());
   const cdhm::model::BusMap& map = *loaded.bus_map;
@@ -72,15 +69,11 @@ TEST(CanMap, ATwentyFourJointArmGetsASectionThatLoadsWithEveryCableOnceWithinThe
 TEST(CanMap, TooFewBusesIsRefusedSayingHowManyItTakes) {
   QTemporaryDir dir;
   const QString path = dir.filePath("thirty-six.json");
-  const std::string bytes = cdhm::test::editedArmBytes([](QJsonObject& root) {
+  ASSERT_TRUE(cdhm::test::writeEditedArm(path, [](QJsonObject& root) {
     cdhm::test::makeFamilyArm(root, 36, 0.02, 0.04);
     cdhm::test::setArmField(root, "cables", "pretension_N", 20);
     cdhm::test::setArmField(root, "controller", "ff_min_tension_N", 6);
-  });
-  QFile f(path);
-  ASSERT_TRUE(f.open(QIODevice::WriteOnly));
-  f.write(bytes.data(), static_cast<qint64>(bytes.size()));
-  f.close();
+  }));
   const auto r = runProgram("cdhm", {"can-map", "--arm", path, "--buses", "3"});
   EXPECT_EQ(r.code, 2) << r.describe();
   EXPECT_TRUE(r.out.isEmpty()) << r.describe();

@@ -15,6 +15,7 @@
 #include <QTemporaryDir>
 #include <thread>
 
+#include "tests/support/edited_arm.h"
 #include "tests/support/run_program.h"
 
 namespace {
@@ -93,17 +94,8 @@ TEST(CdhmDoctor, BadCanSpecsAndArmFilesAreFindingsNotCrashes) {
 // carry the four buses: 49 % at 100 Hz, 98 % at 200 Hz).
 TEST(CdhmDoctor, ARateTheBusesCannotCarryIsMissing) {
   QTemporaryDir dir;
-  QFile in(QStringLiteral(CDHM_SOURCE_DIR "/resources/arms/sjtu-cdhm12.json"));
-  ASSERT_TRUE(in.open(QIODevice::ReadOnly));
-  QJsonObject arm = QJsonDocument::fromJson(in.readAll()).object();
-  QJsonObject controller = arm["controller"].toObject();
-  controller["rate_hz"] = 200;
-  arm["controller"] = controller;
   const QString path = dir.path() + "/fast.json";
-  QFile out(path);
-  ASSERT_TRUE(out.open(QIODevice::WriteOnly));
-  out.write(QJsonDocument(arm).toJson());
-  out.close();
+  ASSERT_TRUE(cdhm::test::writeEditedArm(path, [](QJsonObject& arm) { cdhm::test::setArmField(arm, "controller", "rate_hz", 200); }));
   const auto ok = doctor({"--can", "virtualcan:can0,can1"});
   EXPECT_TRUE(QString::fromUtf8(ok.out).contains(QRegularExpression(R"(ok +bus load +worst-case 49\.1 % at 100 Hz)"))) << ok.out.toStdString();
   const auto fast = doctor({"--arm", path, "--can", "virtualcan:can0,can1"});

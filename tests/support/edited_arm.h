@@ -24,6 +24,14 @@ inline std::string editedArmBytes(const std::function<void(QJsonObject&)>& edit)
   return QJsonDocument(root).toJson().toStdString();
 }
 
+/// Writes the edited arm file to `path`; false where it cannot.
+inline bool writeEditedArm(const QString& path, const std::function<void(QJsonObject&)>& edit) {
+  const std::string bytes = editedArmBytes(edit);
+  QFile f(path);
+  return !bytes.empty() && f.open(QIODevice::WriteOnly | QIODevice::Truncate) &&
+         f.write(bytes.data(), static_cast<qint64>(bytes.size())) == static_cast<qint64>(bytes.size());
+}
+
 /// root[section][key] = v.
 inline void setArmField(QJsonObject& root, const char* section, const char* key, const QJsonValue& v) {
   QJsonObject s = root[section].toObject();

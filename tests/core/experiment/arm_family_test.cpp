@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <string>
+#include <utility>
 
 #include "core/experiment/experiment.h"
 #include "core/experiment/experiment_runner.h"
@@ -29,6 +30,16 @@ model::ArmModel lightArm24(double pretension_N) {
   });
 }
 
+// The least and the largest tension any cable carried in the run's rows (N).
+std::pair<double, double> tensionRange(const experiment::ExperimentResult& r) {
+  double least = 1e9, most = 0;
+  for (const auto& row : r.rows) {
+    least = std::min(least, row.tension_N.minCoeff());
+    most = std::max(most, row.tension_N.maxCoeff());
+  }
+  return {least, most};
+}
+
 experiment::ExperimentResult stepOn(const model::ArmModel& arm) {
   const std::string text = R"({"name": "step", "duration_s": 4, "targets": [{"t_s": 1.0, "joint": 3, "alpha_deg": 5}]})";
   return experiment::runExperiment(experiment::loadExperimentFromBytes("step.json", text, arm), arm, sim::simulatedArmFactory, "");
@@ -40,11 +51,7 @@ TEST(ArmFamily, AnAcceptedLightTwentyFourJointArmPretensionsAndHoldsAStepWithEve
   ASSERT_GT(f.critical_pretension_N, model::kBucklingMargin * 30.0);
   const experiment::ExperimentResult r = stepOn(arm);
   ASSERT_FALSE(r.rows.empty());
-  double least = 1e9, most = 0;
-  for (const auto& row : r.rows) {
-    least = std::min(least, row.tension_N.minCoeff());
-    most = std::max(most, row.tension_N.maxCoeff());
-  }
+  const auto [least, most] = tensionRange(r);
   EXPECT_GT(least, 5.0);
   EXPECT_LT(most, arm.cable.max_tension_N);
   // The step reached: joint 3's α within 0.5° of 5° at the end.
@@ -111,11 +118,7 @@ void runShipped(const std::string& arm_file, const std::string& experiment_file)
   EXPECT_TRUE(o["cable_faults"].toArray().isEmpty());
   EXPECT_TRUE(o["contacts"].toArray().isEmpty());
   EXPECT_TRUE(o["held_at_s"].isNull());
-  double least = 1e9, most = 0;
-  for (const auto& row : r.rows) {
-    least = std::min(least, row.tension_N.minCoeff());
-    most = std::max(most, row.tension_N.maxCoeff());
-  }
+  const auto [least, most] = tensionRange(r);
   EXPECT_GT(least, 1.0);
   EXPECT_LT(most, arm.cable.max_tension_N);
   if (path) {

@@ -22,6 +22,7 @@
 #include "core/io/arm_file.h"
 #include "core/runtime/control_cycle.h"
 #include "tests/support/ideal_plant.h"
+#include "tests/support/sanitizers.h"
 #include "tests/support/test_arm.h"
 #include "tests/core/can/can_arm_rig.h"
 
@@ -243,7 +244,8 @@ TEST(CanArm, ANonFiniteCommandKeepsTheLastSetpoint) {
 }
 
 
-// Property: over ≥ 10⁵ random operator inputs, every setpoint on the bus stays within the travel
+// Property: over ≥ 10⁵ random operator inputs (10⁴ under the sanitizers: 104 s there, the longest
+// test of CI's sanitize stage, for the same code), every setpoint on the bus stays within the travel
 // around the latched status and changes by at most v_max·dt from the one before.
 TEST(CanArmProperty, EverySetpointSentStaysWithinTravelAndSpeed) {
   Rig r(true);
@@ -271,7 +273,7 @@ TEST(CanArmProperty, EverySetpointSentStaysWithinTravelAndSpeed) {
   long checked = 0, moving = 0;
   Eigen::VectorXd desired(arm.angles());
   r.loop->setRecording(true);
-  const long kInputs = 100000;
+  const long kInputs = ::cdhm::test::sanitizedCount(100000);
   for (long input = 0; input < kInputs; ++input) {
     // One random operator input, then a cycle.
     const double p = u(rng);

@@ -8,6 +8,7 @@
 #include "core/env/environment_file.h"
 #include "tests/core/env/independent_distance.h"
 #include "tests/support/malloc_counter.h"
+#include "tests/support/sanitizers.h"
 #include "tests/support/test_arm.h"
 
 namespace cdhm::env {
@@ -72,9 +73,11 @@ void checkAgainstReference(const char* name, int configurations, double feed_max
   std::printf("%s: %d configurations compared, largest difference %.3f mm\n", name, compared, worst * 1e3);
 }
 
-TEST(Clearance, AgreesWithTheIndependentComputationInThePipeElbow) { checkAgainstReference("pipe-elbow", 200, 0.3, 0.6); }
-TEST(Clearance, AgreesWithTheIndependentComputationInTheClutteredCell) { checkAgainstReference("cluttered-cell", 200, 0.6, 6.0); }
-TEST(Clearance, AgreesWithTheIndependentComputationInTheEngineAnnulus) { checkAgainstReference("engine-annulus", 200, 0.2, 0.6); }
+// 200 random configurations each (50 under the sanitizers: the annulus alone took 26 s there).
+constexpr int kConfigurations = static_cast<int>(::cdhm::test::sanitizedCount(200, 4));
+TEST(Clearance, AgreesWithTheIndependentComputationInThePipeElbow) { checkAgainstReference("pipe-elbow", kConfigurations, 0.3, 0.6); }
+TEST(Clearance, AgreesWithTheIndependentComputationInTheClutteredCell) { checkAgainstReference("cluttered-cell", kConfigurations, 0.6, 6.0); }
+TEST(Clearance, AgreesWithTheIndependentComputationInTheEngineAnnulus) { checkAgainstReference("engine-annulus", kConfigurations, 0.2, 0.6); }
 
 TEST(Clearance, TheStraightArmInThePipeHasItsBoreLessItsRadiusRound) {
   const Environment env = shipped("pipe-elbow");

@@ -17,6 +17,7 @@
 #include "core/model/feasibility.h"
 #include "core/sim/simulated_arm_factory.h"
 #include "tests/support/edited_arm.h"
+#include "tests/support/sanitizers.h"
 
 namespace cdhm {
 namespace {
@@ -137,11 +138,6 @@ void runShipped(const std::string& arm_file, const std::string& experiment_file)
 // Under the sanitizers the 24-joint arm's longer runs are left to the default preset (its curved
 // path takes 23 s there, its six-joint sequence 6 s, some 6× that sanitized): the same code runs
 // sanitized on the 6-joint arm and in the 24-joint arm's single step.
-#if defined(__SANITIZE_ADDRESS__)
-#define CDHM_DEFAULT_PRESET_ONLY() GTEST_SKIP() << "run by the default preset"
-#else
-#define CDHM_DEFAULT_PRESET_ONLY() (void)0
-#endif
 
 TEST(ShippedArm, ShortSixJointsRunsTheStepWithNoFaultAndEveryCableTensioned) {
   runShipped("short-cdhm6.json", "single-joint-alpha-step.json");

@@ -21,6 +21,7 @@
 #include "core/experiment/experiment.h"
 #include "core/experiment/experiment_runner.h"
 #include "core/sim/simulated_arm_factory.h"
+#include "tests/support/sanitizers.h"
 #include "tests/support/test_arm.h"
 
 namespace cdhm::experiment {
@@ -77,6 +78,10 @@ void expectBars(const SteerResult& r, double feed_in_mm) {
 }
 
 TEST(SteerRun, TheDogLegIsFollowedInAndOutAndTracedAgainFromItsPathFile) {
+  // Two runs of 44 simulated seconds (42 s of CI under the sanitizers): the steering runs sanitized
+  // in the climbing turn below, a path file's reading in path_file_test, a path traced on the
+  // simulated arm in ControlLoop.TracesAPath….
+  CDHM_DEFAULT_PRESET_ONLY();
   QTemporaryDir dir;
   const SteerResult r = runShipped("steer-dog-leg", dir);
   expectBars(r, 800.0);

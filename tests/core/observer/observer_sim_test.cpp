@@ -19,6 +19,7 @@
 #include "core/runtime/control_cycle.h"
 #include "core/sim/simulated_arm.h"
 #include "core/sim/simulated_arm_factory.h"
+#include "tests/support/sanitizers.h"
 #include "tests/support/test_arm.h"
 
 namespace cdhm::observer {
@@ -82,9 +83,7 @@ void expectTheTipsLinkFoundAndTheFeedStopped(const experiment::ExperimentResult&
 // The two runs are 200 simulated seconds: under AddressSanitizer 77 s of CI for code the feeding
 // test below (the curved path, the observer on it) runs there too; the default preset runs them.
 TEST(ObserverOnTheSimulatedArm, ShippedCurvedTrajectoryEstimatesTheTipBetterThanTheSensors) {
-#if defined(__SANITIZE_ADDRESS__)
-  GTEST_SKIP() << "run by the default preset (200 simulated seconds)";
-#endif
+  CDHM_DEFAULT_PRESET_ONLY();  // 200 simulated seconds
   for (const char* name : {"curved-trajectory", "pipe-elbow"}) {
     const QJsonObject s = run(experiment::loadExperiment(test::resourcePath(std::string("experiments/") + name + ".json"),
                                                          test::defaultArm()));
@@ -264,11 +263,9 @@ TEST(ObserverOnTheSimulatedArm, ACableSlipping2mmIsNamedWithin100msAndTheArmHold
 // new one every 2.5 s, seed-fixed) and 5 of fast sines (periods 1.5-3 s, 5-8°, on six joints at
 // once): no contact, no cable fault, nothing held.
 TEST(ObserverOnTheSimulatedArm, TenMinutesOfRandomTargetsAndFastSinesDecideNothing) {
-#if defined(__SANITIZE_ADDRESS__)
   // The default preset runs it (19 s there); under the sanitizers it would add a minute to CI for
   // code the shorter runs above already take through every path.
-  GTEST_SKIP() << "run by the default preset (10 simulated minutes)";
-#endif
+  CDHM_DEFAULT_PRESET_ONLY();
   std::string targets, waves;
   unsigned state = 12345;
   auto next = [&state](int n) {

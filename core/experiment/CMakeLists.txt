@@ -9,6 +9,8 @@ add_library(cdhm_experiment
   steer_run.cpp
   clearance_run.cpp
   observer_run.cpp
+  sweep.cpp
+  sweep_results.cpp
 )
 add_library(cdhm::experiment ALIAS cdhm_experiment)
 target_link_libraries(cdhm_experiment PUBLIC cdhm::record cdhm::runtime cdhm::io cdhm::planning cdhm::env Qt6::Core)

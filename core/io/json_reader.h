@@ -5,6 +5,7 @@
 #include <QJsonObject>
 #include <QJsonValue>
 #include <QString>
+#include <QStringList>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -52,6 +53,9 @@ class JsonReader {
   JsonReader object(const char* key) const;
   std::vector<JsonReader> objects(const char* key) const;  ///< an array of objects
   QJsonArray array(const char* key) const;
+  /// Every key of the object, sorted (for objects whose keys are names the caller reads, such as a
+  /// sweep's fields); marks none of them read.
+  QStringList keys() const { return m_object.keys(); }
 
   /// Throws for any key that was not read: the caller lists what it understood.
   void finish() const;

@@ -29,6 +29,7 @@ packages=(
   openssl                          # the monitor's TLS test makes its certificate with it
   nodejs                           # the tests' independent MCAP reader (@mcap/core, tests/node)
   libgtest-dev libgmock-dev        # tests
+  slurm-wlm munge                  # cdhm sweep --engine slurm: the one-node cluster of its test (tests/slurm_check.sh)
   libbenchmark-dev                 # cdhm-bench
   xvfb xauth libgl-dev             # OpenGL tests and screenshots under Xvfb
   fonts-wqy-microhei               # the console in 中文 (a fresh machine has no CJK font)

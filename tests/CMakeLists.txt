@@ -69,6 +69,11 @@ add_test(NAME install.runs_from_a_fresh_prefix COMMAND ${CMAKE_CURRENT_SOURCE_DI
 # package of instrumented binaries says nothing more, and cpack costs a minute there).
 add_test(NAME install.the_debian_package_unpacked_runs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package_check.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(install.the_debian_package_unpacked_runs PROPERTIES LABELS no_sanitize TIMEOUT 300 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
+# `cdhm sweep --engine slurm` on a one-node Slurm cluster started by the test (issue 32); not under
+# the sanitizers (no_sanitize: the sweep's code runs sanitized in Sweep.* and SweepPlan.*, and the
+# daemons and sbatch are Debian's).
+add_test(NAME sweep.slurm_one_node_cluster COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_check.sh $<TARGET_FILE:cdhm>)
+set_tests_properties(sweep.slurm_one_node_cluster PROPERTIES LABELS no_sanitize TIMEOUT 600)
 add_test(NAME docs.dependency_graph_is_current COMMAND ${PROJECT_SOURCE_DIR}/scripts/dependency-graph.sh --check)
 set_tests_properties(docs.dependency_graph_is_current PROPERTIES RESOURCE_LOCK cdhm_graph_build TIMEOUT 300)
 add_test(NAME layering.fails_on_planted_violations

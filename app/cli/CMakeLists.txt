@@ -11,5 +11,8 @@ qt_add_executable(cdhm
   export_urdf_command.cpp
   doctor_command.cpp
   can_map_command.cpp
+  sweep_command.cpp
+  sweep_dir.cpp
+  sweep_slurm.cpp
 )
 target_link_libraries(cdhm PRIVATE cdhm::calibration_sim cdhm::experiment cdhm::record cdhm::sim cdhm::can_arm cdhm::runtime cdhm::io cdhm::model cdhm::doctor Qt6::Core)

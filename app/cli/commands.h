@@ -15,4 +15,5 @@ int exportUrdfCommand(const QStringList& args);
 int convertCommand(const QStringList& args);
 int doctorCommand(const QStringList& args);
 int canMapCommand(const QStringList& args);
+int sweepCommand(const QStringList& args);
 }  // namespace cdhm::cli

@@ -29,6 +29,7 @@ const std::map<QString, Command>& commands() {
       {"can-map", {cdhm::cli::canMapCommand, "print an arm file's can section: its drives and boards over K buses"}},
       {"convert", {cdhm::cli::convertCommand, "convert a CSV recording into an MCAP recording (Foxglove, PlotJuggler)"}},
       {"replay", {cdhm::cli::replayCommand, "replay a recording through the controller with other gains (offline tuning)"}},
+      {"sweep", {cdhm::cli::sweepCommand, "run an experiment many times with fields varied (grid, Latin hypercube), then results.csv"}},
       {"doctor", {cdhm::cli::doctorCommand, "check this machine for the console or a CAN arm: real time, interfaces, display"}},
   };
   return table;

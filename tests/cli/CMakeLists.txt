@@ -1,5 +1,5 @@
 # The cdhm command line, run as a process: output contract and exit statuses.
-cdhm_add_test(cli_test SOURCES cli_test.cpp calibrate_test.cpp replay_test.cpp version_test.cpp doctor_test.cpp can_map_test.cpp LIBS Qt6::Core cdhm::io)
+cdhm_add_test(cli_test SOURCES cli_test.cpp calibrate_test.cpp replay_test.cpp version_test.cpp doctor_test.cpp can_map_test.cpp sweep_test.cpp LIBS Qt6::Core cdhm::io)
 add_dependencies(cli_test cdhm cdhm-plot cdhm-console cdhm-armsim)
 target_compile_definitions(cli_test PRIVATE CDHM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" CDHM_PROJECT_VERSION="${PROJECT_VERSION}")
 

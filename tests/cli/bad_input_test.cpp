@@ -243,6 +243,11 @@ const QByteArray kPathHeader = "x_m,y_m,z_m\n";
 const QByteArray kEnvExperiment = R"({"name": "e", "duration_s": 0.1, "environment": "env.json"})";
 const QByteArray kEnvHead = R"({"format": "cdhm-environment", "version": 1, "name": "t", "solids": [)";
 
+// A sweep of e.json with `rest` (its grid, sample, …) after the name.
+QByteArray sweepWith(const QByteArray& rest) {
+  return R"({"format": "cdhm-sweep", "version": 1, "name": "s", "experiment": "e.json")" + (rest.isEmpty() ? QByteArray() : ", " + rest) + "}";
+}
+
 QByteArray experimentWithPath(const QByteArray& path_section) {
   return R"({"name": "p", "duration_s": 1, "path": )" + path_section + "}";
 }
@@ -264,6 +269,7 @@ std::vector<Case> table() {
   const File telemetry{"t.csv", kOkTelemetry};
   const QStringList plot_ok{"t.csv", "--out", "p.png", "--columns", "a"};
   const QStringList can2 = {"--can", "virtualcan:can0,can1"};
+  const QStringList sweep_ok{"sweep", "s.json", "--out", out};
   // A file where a directory would have to be: nothing can be created below it.
   const File blocker{"blocker", "a file, not a directory\n"};
   std::vector<Case> t = {
@@ -698,6 +704,40 @@ std::vector<Case> table() {
        {{exp, R"({"name": "p", "duration_s": 20, "environment": "env.json", "path": {"waypoints_m": [[0, 0, 0], [0.5, 0, 0]], "feed_speed_mm_s": 40}})"},
         {"env.json", kEnvHead + R"({"name": "post", "cylinder": {"from_m": [2.4, 0, -0.3], "to_m": [2.4, 0, 0.3], "radius_m": 0.05}}]})"}},
        {"e.json: path: its body enters the margin of t at s = 0.2", "link 12 comes within", "of post (margin 20 mm"}},
+
+      // ---- sweeps (docs/sweeps.md): refused before anything runs, naming the sweep file and the field
+      {"cdhm", {"sweep"}, {}, {"missing SWEEP.json"}},
+      {"cdhm", {"sweep", "s.json"}, {ok_experiment, {"s.json", sweepWith(R"("grid": {"sim.seed": [1, 2]})")}}, {"missing --out DIR"}},
+      {"cdhm", sweep_ok, {{"s.json", kNotJson}}, {"s.json: malformed JSON at line 1"}},
+      {"cdhm", sweep_ok, {ok_experiment, {"s.json", R"({"format": "cdhm-swept", "version": 1, "name": "s", "experiment": "e.json", "grid": {"sim.seed": [1]}})"}},
+       {"s.json: format: must be \"cdhm-sweep\""}},
+      {"cdhm", sweep_ok, {ok_experiment, {"s.json", sweepWith(R"("grid": {"sim.seed": [1]}, "grd": {})")}}, {"s.json: grd: is not a known field"}},
+      {"cdhm", sweep_ok, {{"s.json", sweepWith(R"("grid": {"sim.seed": [1]})")}}, {"s.json: experiment: ", "e.json: cannot be read"}},
+      {"cdhm", sweep_ok, {ok_experiment, {"s.json", sweepWith(R"("grid": {"sim.seed": []})")}}, {"s.json: grid.sim.seed: an empty list of values"}},
+      {"cdhm", sweep_ok, {ok_experiment, {"s.json", sweepWith("")}}, {"s.json: a sweep needs a grid, a sample or both"}},
+      {"cdhm", sweep_ok, {ok_experiment, {"s.json", sweepWith(R"("grid": {"controller.k_thta_per_s": [2, 3]})")}},
+       {"s.json: grid.controller.k_thta_per_s: run 0 (controller.k_thta_per_s = 2) is refused: ", "e.json: controller.k_thta_per_s: is not a known field"}},
+      {"cdhm", sweep_ok, {ok_experiment, {"s.json", sweepWith(R"("grid": {"arm.cables.ea_N": [45000, -5]})")}},
+       {"s.json: grid.arm.cables.ea_N: run 1 (arm.cables.ea_N = -5) is refused: ", "sjtu-cdhm12.json: cables.ea_N"}},
+      {"cdhm", sweep_ok, {ok_experiment, {"s.json", sweepWith(R"("grid": {"targets.0.alpha_deg": [5]})")}},
+       {"s.json: grid.targets.0.alpha_deg: no such field in ", "e.json: targets does not exist: \"0\" indexes a list"}},
+      {"cdhm", sweep_ok, {ok_experiment, {"s.json", sweepWith(R"("sample": {"runs": 0, "vary": {"sim.seed": {"integers": [1, 9]}}})")}},
+       {"s.json: sample.runs: must be in [1, 1000000]"}},
+      {"cdhm", sweep_ok, {ok_experiment, {"s.json", sweepWith(R"("sample": {"runs": 4, "vary": {"controller.k_theta_per_s": {"uniform": [4, 2]}}})")}},
+       {"s.json: sample.vary.controller.k_theta_per_s.uniform: [low, high] with low < high"}},
+      {"cdhm", sweep_ok, {ok_experiment, {"s.json", sweepWith(R"("sample": {"runs": 4, "vary": {"sim.seed": {"uniform": [1, 2], "normal": [1, 2]}}})")}},
+       {"s.json: sample.vary.sim.seed: one of uniform, normal, log_uniform, integers (found 2)"}},
+      {"cdhm", sweep_ok, {ok_experiment, {"s.json", sweepWith(R"("grid": {"sim.seed": [1]}, "sample": {"runs": 2, "vary": {"sim.seed": {"integers": [1, 9]}}})")}},
+       {"s.json: sample.vary.sim.seed: is varied by the grid too"}},
+      {"cdhm", sweep_ok, {ok_experiment, {"s.json", sweepWith(R"("grid": {"arm.controller.soft_limit_deg": [20, 40]})")}},
+       {"s.json: grid.arm.controller.soft_limit_deg: run 1 (arm.controller.soft_limit_deg = 40) is refused: "}},
+      {"cdhm", sweep_ok + QStringList{"--jobs", "0"}, {ok_experiment, {"s.json", sweepWith(R"("grid": {"sim.seed": [1, 2]})")}},
+       {"--jobs must be an integer in [1, 256], got \"0\""}},
+      {"cdhm", sweep_ok + QStringList{"--only", "2"}, {ok_experiment, {"s.json", sweepWith(R"("grid": {"sim.seed": [1, 2]})")}},
+       {"--only: \"2\" is not a run or a range of runs within 0-1"}},
+      {"cdhm", sweep_ok, {ok_experiment, {"s.json", sweepWith(R"("grid": {"sim.seed": [1, 2]})")}, {"out/sweep.json", R"({"sweep": "other.json", "plan_sha256": "0"})"}},
+       {"--out out holds the runs of another sweep (other.json"}},
+      {"cdhm", {"sweep", "--collect", "nodir"}, {}, {"nodir/sweep.json: cannot be read"}},
   };
   return t;
 }

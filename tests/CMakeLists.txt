@@ -15,6 +15,33 @@ endif()
 # 11.6, 10.1, 8.1 s).
 add_compile_options(-O1 -g1)
 
+# One precompiled header for the tests' own sources (measured: parsing is half of a test source's
+# time at -O1 -g1; six of widgets_test's sources 32.0 s one by one, 16.8 s with a precompiled
+# header). Only what every test target sees alike: the standard library, gtest, Eigen and QtCore
+# (a header of the project in it would rebuild every test on each change of that header). The
+# targets reuse the one header (REUSE_FROM), so it is built once per preset; the definitions a
+# target adds (QT_WIDGETS_LIB, CDHM_BIN_DIR) appear in none of these headers, which gcc requires,
+# and -Winvalid-pch under -Werror makes a header that cannot be used an error, not a slow build.
+option(CDHM_TEST_PCH "The tests' sources with one precompiled header" ON)
+if(CDHM_TEST_PCH)
+  add_library(cdhm_test_pch OBJECT ${PROJECT_SOURCE_DIR}/tests/support/test_pch.cpp)
+  target_link_libraries(cdhm_test_pch PRIVATE Qt6::Core Eigen3::Eigen GTest::gtest)
+  target_precompile_headers(cdhm_test_pch PRIVATE
+    <algorithm> <array> <cmath> <cstdint> <cstdio> <functional> <limits> <map> <memory> <numbers>
+    <optional> <random> <set> <string> <vector>
+    <gtest/gtest.h> <Eigen/Core> <Eigen/Dense>
+    <QByteArray> <QDir> <QFile> <QFileInfo> <QJsonArray> <QJsonDocument> <QJsonObject> <QProcess>
+    <QString> <QStringList> <QTemporaryDir>)
+endif()
+# A target that reuses it sees the header's libraries too: QtCore's headers and its -fPIC, which
+# gcc requires to match (a test of pure C++ code links QtCore for it, and calls none of it).
+function(cdhm_reuse_test_pch target)
+  if(CDHM_TEST_PCH)
+    target_link_libraries(${target} PRIVATE Qt6::Core Eigen3::Eigen)
+    target_precompile_headers(${target} REUSE_FROM cdhm_test_pch)
+  endif()
+endfunction()
+
 # A test binary per source folder of the tree, linking the real libraries.
 function(cdhm_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
@@ -23,6 +50,7 @@ function(cdhm_add_test name)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE CDHM_RESOURCE_DIR="${CDHM_RESOURCE_DIR}"
                                              CDHM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  cdhm_reuse_test_pch(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 600)
 endfunction()
 

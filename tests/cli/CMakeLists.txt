@@ -23,6 +23,7 @@ target_include_directories(monitor_node_test PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(monitor_node_test PRIVATE CDHM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
                                                      CDHM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(monitor_node_test cdhm-console)
+cdhm_reuse_test_pch(monitor_node_test)
 gtest_discover_tests(monitor_node_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300 TEST_FILTER "-*LeaveTheLoop*")
 add_test(NAME MonitorNode.TwentyClientsOneNeverReadingLeaveTheLoopAndMemoryAlone
          COMMAND monitor_node_test --gtest_filter=MonitorNode.TwentyClientsOneNeverReadingLeaveTheLoopAndMemoryAlone)

@@ -15,6 +15,7 @@ target_include_directories(can_integration_test PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(can_integration_test PRIVATE CDHM_RESOURCE_DIR="${CDHM_RESOURCE_DIR}"
                                                         CDHM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 add_dependencies(can_integration_test cdhm cdhm-armsim cdhm_fake_socketcan)
+cdhm_reuse_test_pch(can_integration_test)
 
 # canplayer (can-utils) on a kernel without SocketCAN: a preloaded shim fakes the kernel's socket
 # calls only (tests/support/fake_socketcan.c), never sanitized (canplayer is not).

@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "core/can/can_transport.h"
+#include "tests/support/test_arm.h"
 #include "core/can/interface_spec.h"
 #include "core/io/arm_file.h"
 #include "core/can/can_arm.h"
@@ -32,7 +33,7 @@ inline int freePort() {
 
 inline const io::ArmFile& shippedArm() {
   static const io::ArmFile f =
-      io::loadArmFileWithBusMap(std::string(CDHM_RESOURCE_DIR) + "/arms/sjtu-cdhm12.json");
+      io::loadArmFileWithBusMap(resourcePath("arms/sjtu-cdhm12.json"));
   return f;
 }
 

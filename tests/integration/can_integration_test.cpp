@@ -66,7 +66,7 @@ void sixJointSequenceOverCanLikeTheLockstepRun(can::DriveMode mode) {
   // runs: a pretension read from the drives' currents ends a little apart from the simulated
   // arm's (CdhmRunHardware.PretensionsFromTheDrivesCurrents... compares the two).
   experiment::Experiment e = experiment::loadExperiment(
-      std::string(CDHM_RESOURCE_DIR) + "/experiments/six-joint-sequence.json", f.model);
+      test::resourcePath("experiments/six-joint-sequence.json"), f.model);
   e.pretension = false;
   const experiment::ExperimentResult lockstep = experiment::runExperiment(e, f.model, sim::simulatedArmFactory, "");
 

@@ -24,6 +24,7 @@ find_package(SDL2 REQUIRED)  # the virtual gamepad of console_steer_test.cpp
 target_link_libraries(widgets_test PRIVATE cdhm::console_ui cdhm::widgets cdhm::plot_chart GTest::gtest Qt6::Test SDL2::SDL2)
 target_include_directories(widgets_test PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(widgets_test PRIVATE CDHM_RESOURCE_DIR="${CDHM_RESOURCE_DIR}")
+cdhm_reuse_test_pch(widgets_test)
 gtest_discover_tests(widgets_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 300
                      TEST_FILTER "-*OnDisplay*:*NeverBlocks*")
 
@@ -62,6 +63,7 @@ if(NOT CDHM_SANITIZE)
   target_compile_definitions(console_can_test PRIVATE CDHM_RESOURCE_DIR="${CDHM_RESOURCE_DIR}"
                                                       CDHM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
   add_dependencies(console_can_test cdhm-console cdhm-armsim)
+  cdhm_reuse_test_pch(console_can_test)
   gtest_discover_tests(console_can_test DISCOVERY_TIMEOUT 30
                        PROPERTIES TIMEOUT 180 RESOURCE_LOCK cdhm_virtualcan PROCESSORS 2 LABELS can)
 endif()
@@ -73,4 +75,5 @@ add_executable(sensor_consistency_widget_test
 target_link_libraries(sensor_consistency_widget_test PRIVATE cdhm::widgets GTest::gtest Qt6::Test)
 target_include_directories(sensor_consistency_widget_test PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(sensor_consistency_widget_test PRIVATE CDHM_RESOURCE_DIR="${CDHM_RESOURCE_DIR}")
+cdhm_reuse_test_pch(sensor_consistency_widget_test)
 gtest_discover_tests(sensor_consistency_widget_test DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)

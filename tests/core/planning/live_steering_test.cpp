@@ -15,7 +15,6 @@
 
 #include "core/model/kinematics.h"
 #include "tests/support/malloc_counter.h"
-#include "tests/support/sanitizers.h"
 #include "tests/support/test_arm.h"
 
 namespace cdhm::planning {
@@ -293,9 +292,7 @@ TEST(LiveSteering, NoSetpointBeyondTheLimitsOverTenThousandRandomCommandSequence
   double heading_yaw = 0, heading_pitch = 0, bias = 0;
   // Episodes of 40 sequences share a heading and a feed bias (so growth at one curvature lasts long
   // enough to reach the cable travel); some begin again from a random shape at a random feed.
-  // A quarter of them under the sanitizers (48 s there for all of them).
-  const long kSequences = ::cdhm::test::sanitizedCount(10000, 4);
-  while (sequences < kSequences) {
+  while (sequences < 10000) {
     if (sequences % 40 == 0) {
       heading_yaw = 250 * u(rng) * kDeg;
       heading_pitch = 250 * u(rng) * kDeg;

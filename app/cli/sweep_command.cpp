@@ -55,6 +55,7 @@ class LocalEngine {
     for (int r = 0; r < m_sweep.runs(); ++r) {
       QDir(runDir(m_out, r) + ".partial").removeRecursively();  // what an interrupt left
       if (!finished(m_out, r)) m_pending.push_back(r);
+      else QFile::remove(runDir(m_out, r) + ".log");
     }
     m_total_left = static_cast<int>(m_pending.size());
     std::fprintf(stderr, "sweep: %d runs, %d finished before, %d to run with %d job%s\n", m_sweep.runs(),
@@ -90,9 +91,9 @@ class LocalEngine {
       p->setArguments(args);
       p->setStandardOutputFile(QProcess::nullDevice());
       p->setStandardErrorFile(runDir(m_out, r) + ".log");
-      QObject::connect(p, &QProcess::finished, [this, p, r](int code, QProcess::ExitStatus status) { done(p, r, code, status); });
+      QObject::connect(p, &QProcess::finished, [this, p, r](int, QProcess::ExitStatus) { done(p, r); });
       QObject::connect(p, &QProcess::errorOccurred, [this, p, r](QProcess::ProcessError e) {
-        if (e == QProcess::FailedToStart) done(p, r, -1, QProcess::CrashExit);
+        if (e == QProcess::FailedToStart) done(p, r);
       });
       m_running[r] = p;
       p->start();
@@ -100,15 +101,16 @@ class LocalEngine {
     if (m_running.empty()) QCoreApplication::quit();
   }
 
-  void done(QProcess* p, int r, int code, QProcess::ExitStatus status) {
+  void done(QProcess* p, int r) {
     // A Ctrl-C reaches the children too, and their end may be seen before the signal: not failures.
     interrupt();
     m_running.erase(r);
     p->deleteLater();
-    if (status == QProcess::NormalExit && code == 0 && finished(m_out, r)) {
+    if (finished(m_out, r)) {
+      // Whole, whatever its process did after (an interrupt may end it while it exits).
       QFile::remove(runDir(m_out, r) + ".log");
       ++m_done;
-    } else if (!m_interrupted) {
+    } else if (!m_interrupted) {  // killed, or it exited without its figures
       m_failed.push_back(r);
     }
     progress(false);

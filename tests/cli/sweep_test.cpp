@@ -1,6 +1,6 @@
 // `cdhm sweep` (issue 32): a sweep of 16 runs gives the same results.csv with 1 job and with 2; an
-// interrupted sweep keeps every finished run whole, says how to resume, and the second call runs
-// only what was missing; --collect writes the same file again. Bad sweep files and arguments:
+// interrupted sweep (Ctrl-C's SIGINT, or SIGKILL) keeps every finished run whole, and the second
+// call runs only what was missing; --collect writes the same file again. Bad sweep files and arguments:
 // tests/cli/bad_input_test.cpp.
 
 #include <gtest/gtest.h>
@@ -146,10 +146,37 @@ TEST(Sweep, AnInterruptKeepsTheFinishedRunsWholeAndTheSecondCallRunsOnlyTheOther
   QDirIterator partial(out + "/runs", {"*.partial", "*.log"}, QDir::AllEntries);
   EXPECT_FALSE(partial.hasNext()) << partial.next().toStdString();
 
+  // Killed outright (SIGKILL, the sweep and its running child: no handler runs): the finished runs
+  // are still whole, and the next call runs only the others.
+  const QString killed = dir.path() + "/killed";
+  QProcess k;
+  k.setProcessEnvironment(programEnvironment(home.path()));
+  k.start(programPath("cdhm"), {"sweep", sweep, "--out", killed, "--jobs", "1"});
+  ASSERT_TRUE(k.waitForStarted(10000));
+  for (int i = 0; i < 6000 && finishedRuns(killed) < 1; ++i) QThread::msleep(20);
+  ASSERT_GE(finishedRuns(killed), 1);
+  // Stopped first, so that it starts no run while its child is found and killed.
+  ::kill(static_cast<pid_t>(k.processId()), SIGSTOP);
+  QProcess children;
+  children.start("pgrep", {"-P", QString::number(k.processId())});
+  children.waitForFinished(10000);
+  for (const QByteArray& pid : children.readAllStandardOutput().split('\n'))
+    if (!pid.trimmed().isEmpty()) ::kill(static_cast<pid_t>(pid.trimmed().toInt()), SIGKILL);
+  ::kill(static_cast<pid_t>(k.processId()), SIGKILL);
+  ASSERT_TRUE(k.waitForFinished(10000));
+  QThread::msleep(200);  // the killed child's end (a rename is atomic: its run is whole or absent)
+  const int survived = finishedRuns(killed);
+  ASSERT_LT(survived, kRuns);
+  const auto after_kill = runProgram("cdhm", {"sweep", sweep, "--out", killed, "--jobs", "2"}, longer());
+  ASSERT_EQ(after_kill.code, 0) << after_kill.describe();
+  EXPECT_NE(after_kill.err.indexOf(QStringLiteral("%1 finished before, %2 to run").arg(survived).arg(kRuns - survived).toUtf8()), -1)
+      << after_kill.describe();
+
   // The same results as a sweep never interrupted.
   const auto whole = runProgram("cdhm", {"sweep", sweep, "--out", dir.path() + "/whole", "--jobs", "2"}, longer());
   ASSERT_EQ(whole.code, 0) << whole.describe();
   EXPECT_EQ(readAll(out + "/results.csv"), readAll(dir.path() + "/whole/results.csv"));
+  EXPECT_EQ(readAll(killed + "/results.csv"), readAll(dir.path() + "/whole/results.csv"));
 }
 
 }  // namespace

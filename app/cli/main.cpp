@@ -1,6 +1,7 @@
 // cdhm: headless tools for the cable-driven hyper-redundant manipulator (docs/cli.md).
 
 #include <QCoreApplication>
+#include <clocale>
 #include <cstdio>
 #include <exception>
 #include <functional>
@@ -44,6 +45,9 @@ void printUsage(FILE* out) {
 
 int main(int argc, char* argv[]) {
   QCoreApplication app(argc, argv);
+  // QCoreApplication sets the locale from the environment: numbers in CSV and JSON stay "1.25"
+  // under a decimal-comma locale (results.csv, telemetry.csv are the same bytes on every host).
+  std::setlocale(LC_NUMERIC, "C");
   QCoreApplication::setApplicationName("cdhm");
   QCoreApplication::setApplicationVersion(cdhm::io::buildVersion());
   QStringList args = QCoreApplication::arguments();

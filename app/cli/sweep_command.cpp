@@ -13,6 +13,7 @@
 #include <QFileInfo>
 #include <QJsonArray>
 #include <QJsonDocument>
+#include <QLockFile>
 #include <QProcess>
 #include <QSocketNotifier>
 #include <QThread>
@@ -21,6 +22,7 @@
 #include <cstdio>
 #include <deque>
 #include <map>
+#include <sys/prctl.h>
 #include <unistd.h>
 
 #include "cli_common.h"
@@ -91,6 +93,8 @@ class LocalEngine {
       p->setArguments(args);
       p->setStandardOutputFile(QProcess::nullDevice());
       p->setStandardErrorFile(runDir(m_out, r) + ".log");
+      // A sweep killed outright takes its runs with it: none goes on writing into DIR unwatched.
+      p->setChildProcessModifier([] { ::prctl(PR_SET_PDEATHSIG, SIGKILL); });
       QObject::connect(p, &QProcess::finished, [this, p, r](int, QProcess::ExitStatus) { done(p, r); });
       QObject::connect(p, &QProcess::errorOccurred, [this, p, r](QProcess::ProcessError e) {
         if (e == QProcess::FailedToStart) done(p, r);
@@ -228,7 +232,9 @@ int sweepCommand(const QStringList& args) {
       throw UsageError{"--runs-per-task must be a positive integer, got \"" + parser.value("runs-per-task").toStdString() + "\""};
   }
   if (parser.positionalArguments().isEmpty()) throw UsageError{"missing SWEEP.json"};
-  if (!parser.isSet("out") && !parser.isSet("dry-run")) throw UsageError{"missing --out DIR"};
+  if (parser.isSet("dry-run") && (parser.isSet("only") || parser.isSet("out")))
+    throw UsageError{"--dry-run runs nothing: it takes no --only and no --out"};
+  if (!parser.isSet("dry-run") && parser.value("out").isEmpty()) throw UsageError{"missing --out DIR"};
   int jobs = QThread::idealThreadCount();
   if (parser.isSet("jobs")) {
     bool ok = false;
@@ -246,13 +252,24 @@ int sweepCommand(const QStringList& args) {
   }
   experiment::checkRuns(s, sim::simulationRefusal);
   if (parser.isSet("dry-run")) {
-    std::printf("%s: %d runs of %s on %s; fields: %s\n", qPrintable(sweep_path), s.runs(), s.experiment_path.c_str(),
+    const std::string experiments = s.experiment_files.empty() ? s.experiment_path : std::to_string(s.experiment_files.size()) + " experiments";
+    std::printf("%s: %d runs of %s on %s; fields: %s\n", qPrintable(sweep_path), s.runs(), experiments.c_str(),
                 s.arm_path.c_str(), qPrintable(s.fields().join(", ")));
     return kOk;
   }
   checkOutputDirectory(out, "out");
   prepareDirectory(s, out);
+  // One engine at a time in DIR (each removes the partial runs it finds); the --only children do not lock.
+  QLockFile lock(out + "/sweep.lock");
+  lock.setStaleLockTime(0);
+  if (!lock.tryLock(0)) {
+    qint64 pid = 0;
+    QString host, app;
+    lock.getLockInfo(&pid, &host, &app);
+    throw UsageError{"--out " + out.toStdString() + ": another cdhm sweep (pid " + std::to_string(pid) + ") is running in it"};
+  }
   if (engine == "slurm") return submitSlurm(s, sweep_path, out, slurm);
+  refuseWhileQueued(out);  // a Slurm job's tasks write into DIR too
   return LocalEngine(s, sweep_path, out, jobs, parser.isSet("keep-telemetry")).run();
 }
 

@@ -45,6 +45,7 @@ QJsonObject identity(const Sweep& s) {
   }
   h.addData(QJsonDocument(QJsonObject{{"fields", QJsonArray::fromStringList(s.fields())}, {"plan", plan}}).toJson(QJsonDocument::Compact));
   h.addData(s.experiment_bytes);
+  for (const auto& [name, file] : s.experiment_files) h.addData(file.bytes);
   h.addData(s.arm_bytes);
   return QJsonObject{{"format", "cdhm-sweep-dir"}, {"version", 1},
                      {"sweep", QFileInfo(QString::fromStdString(s.source)).absoluteFilePath()},
@@ -76,13 +77,11 @@ void runOne(const Sweep& s, const QString& out, int run, bool keep_telemetry) {
   if (!QDir().mkpath(partial)) throw std::runtime_error(partial.toStdString() + ": cannot be created");
   const model::ArmModel arm = io::loadArmFileFromBytes(s.arm_path, s.armBytes(run).toStdString()).model;
   if (const std::string why = sim::simulationRefusal(arm); !why.empty()) throw io::InputError(s.arm_path, "", why);
-  const experiment::Experiment e = experiment::loadExperimentFromBytes(s.experiment_path, s.experimentBytes(run).toStdString(), arm);
+  const experiment::Experiment e = experiment::loadExperimentFromBytes(s.experimentPath(run), s.experimentBytes(run).toStdString(), arm);
   QJsonObject figures;
   try {
     figures = experiment::runFigures(experiment::runExperiment(e, arm, sim::simulatedArmFactory, partial.toStdString()), e);
-  } catch (const io::InputError&) {
-    throw;
-  } catch (const std::runtime_error& fault) {
+  } catch (const experiment::RunFault& fault) {  // the arm's: a result (a full disk is not)
     figures = experiment::faultFigures(fault.what());
   }
   if (!keep_telemetry) QFile::remove(partial + "/telemetry.csv");

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <optional>
 #include <set>
 #include <sys/resource.h>
 
@@ -77,6 +78,13 @@ QString taskFile(const QString& out, int submission, const QString& task, const 
   return slurmDir(out) + "/task-" + QString::number(submission) + "-" + task + ext;
 }
 
+// A line of the script's comment: no control character can end it (and the #SBATCH block).
+QString commentSafe(QString text) {
+  for (QChar& c : text)
+    if (c.unicode() < 0x20 || c.unicode() == 0x7f) c = ' ';
+  return text;
+}
+
 // The batch script: task i runs line i+1 of the tasks file with --only, then writes its exit status.
 QByteArray batchScript(const Sweep& s, const QString& sweep_path, const QString& out, int k, int tasks,
                        int minutes, int memory_mb, bool keep) {
@@ -84,13 +92,13 @@ QByteArray batchScript(const Sweep& s, const QString& sweep_path, const QString&
   const QString tasks_file = slurmDir(abs_out) + "/tasks-" + QString::number(k) + ".txt";
   QString sh;
   sh += "#!/bin/sh\n";
-  sh += "# cdhm sweep --engine slurm: " + s.name + " (" + QString::number(s.runs()) + " runs), submission " + QString::number(k) + "\n";
+  sh += "# cdhm sweep --engine slurm: " + commentSafe(s.name) + " (" + QString::number(s.runs()) + " runs), submission " +
+        QString::number(k) + "; its output file is sbatch's --output (a path is not quoted in #SBATCH)\n";
   sh += "#SBATCH --job-name=cdhm-sweep\n";
   sh += "#SBATCH --array=0-" + QString::number(tasks - 1) + "\n";
   sh += "#SBATCH --ntasks=1\n#SBATCH --cpus-per-task=1\n";
   sh += "#SBATCH --mem=" + QString::number(memory_mb) + "M\n";
   sh += "#SBATCH --time=" + QString::number(minutes) + "\n";
-  sh += "#SBATCH --output=" + taskFile(abs_out, k, "%a", ".log") + "\n";
   sh += "exit_file=" + shellQuoted(slurmDir(abs_out) + "/task-" + QString::number(k) + "-") + "\"$SLURM_ARRAY_TASK_ID.exit\"\n";
   sh += "rm -f \"$exit_file\"\n";
   sh += "runs=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" " + shellQuoted(tasks_file) + ")\n";
@@ -101,10 +109,11 @@ QByteArray batchScript(const Sweep& s, const QString& sweep_path, const QString&
 }
 
 // Runs one run here as the tasks will, for its wall time and the largest child's memory.
-std::pair<double, double> measureRun(const QString& sweep_path, const QString& out, int run) {
+std::pair<double, double> measureRun(const QString& sweep_path, const QString& out, int run, bool keep) {
   QProcess p;
   p.setProgram(QCoreApplication::applicationFilePath());
-  p.setArguments({"sweep", sweep_path, "--out", out, "--only", QString::number(run)});
+  p.setArguments(QStringList{"sweep", sweep_path, "--out", out, "--only", QString::number(run)} +
+                 (keep ? QStringList{"--keep-telemetry"} : QStringList{}));
   p.setStandardErrorFile(runDir(out, run) + ".log");
   QElapsedTimer clock;
   clock.start();
@@ -118,18 +127,31 @@ std::pair<double, double> measureRun(const QString& sweep_path, const QString& o
   return {clock.elapsed() / 1000.0, usage.ru_maxrss / 1024.0};
 }
 
+// A task's exit status from its file: nullopt where there is none or it does not hold a number.
+std::optional<int> taskExit(const QString& out, int submission, int task) {
+  QFile f(taskFile(out, submission, QString::number(task), ".exit"));
+  if (!f.open(QIODevice::ReadOnly)) return std::nullopt;
+  bool ok = false;
+  const int code = f.readAll().trimmed().toInt(&ok);
+  return ok ? std::optional<int>(code) : std::nullopt;
+}
+
 }  // namespace
 
+void refuseWhileQueued(const QString& out) {
+  const QJsonArray submissions = readJob(out)["submissions"].toArray();
+  if (submissions.isEmpty()) return;
+  const QJsonObject last = submissions.last().toObject();
+  if (const auto active = activeTasks(last); !active.empty())
+    throw UsageError{"--out " + out.toStdString() + ": job " + last["job"].toString().toStdString() + " still has " +
+                     std::to_string(active.size()) + " tasks queued or running (cdhm sweep --status " + out.toStdString() +
+                     "): wait for them, or scancel " + last["job"].toString().toStdString()};
+}
+
 int submitSlurm(const Sweep& s, const QString& sweep_path, const QString& out, const SlurmOptions& o) {
+  refuseWhileQueued(out);
   QJsonObject job = readJob(out);
   QJsonArray submissions = job["submissions"].toArray();
-  if (!submissions.isEmpty()) {
-    const QJsonObject last = submissions.last().toObject();
-    if (const auto active = activeTasks(last); !active.empty())
-      throw UsageError{"--out " + out.toStdString() + ": job " + last["job"].toString().toStdString() + " still has " +
-                       std::to_string(active.size()) + " tasks queued or running (cdhm sweep --status " + out.toStdString() +
-                       "): wait for them, or scancel " + last["job"].toString().toStdString()};
-  }
   std::vector<int> pending;
   for (int r = 0; r < s.runs(); ++r) {
     QDir(runDir(out, r) + ".partial").removeRecursively();
@@ -140,7 +162,7 @@ int submitSlurm(const Sweep& s, const QString& sweep_path, const QString& out, c
     std::fprintf(stderr, "sweep: every run is finished; %s/results.csv\n", qPrintable(out));
     return kOk;
   }
-  const auto [seconds, memory_mb] = measureRun(sweep_path, out, pending.front());
+  const auto [seconds, memory_mb] = measureRun(sweep_path, out, pending.front(), o.keep_telemetry);
   std::fprintf(stderr, "sweep: run %d here, to measure the cost: %.2f s, %.0f MB\n", pending.front(), seconds, memory_mb);
   pending.erase(pending.begin());
   if (pending.empty()) return submitSlurm(s, sweep_path, out, o);
@@ -160,11 +182,16 @@ int submitSlurm(const Sweep& s, const QString& sweep_path, const QString& out, c
   writeWhole(slurmDir(out) + "/tasks-" + QString::number(k) + ".txt", lines);
   const QString script = slurmDir(out) + "/sweep-" + QString::number(k) + ".sbatch";
   writeWhole(script, batchScript(s, sweep_path, out, k, tasks, minutes, mem, o.keep_telemetry));
-  const QString id = QString::fromUtf8(slurmClient("sbatch", QStringList{"--parsable"} + o.sbatch_args + QStringList{script})).trimmed().section(';', 0, 0);
+  // Each task's output; % doubled where the path has one (sbatch expands %a, %A, …).
+  QString log = QFileInfo(taskFile(out, k, "", "")).absoluteFilePath();
+  log.replace("%", "%%");
+  const QStringList args = QStringList{"--output=" + log + "%a.log"} + o.sbatch_args;
+  const QString id = QString::fromUtf8(slurmClient("sbatch", QStringList{"--parsable"} + args + QStringList{script})).trimmed().section(';', 0, 0);
   submissions.append(QJsonObject{{"job", id}, {"script", QFileInfo(script).fileName()}, {"tasks", tasks},
                                  {"runs_per_task", per_task}, {"runs", static_cast<int>(pending.size())},
                                  {"measured_run_s", seconds}, {"measured_memory_mb", memory_mb},
-                                 {"time_limit_min", minutes}, {"memory_mb", mem}});
+                                 {"time_limit_min", minutes}, {"memory_mb", mem},
+                                 {"sbatch_args", QJsonArray::fromStringList(args)}});
   job["submissions"] = submissions;
   writeWhole(jobFile(out), QJsonDocument(job).toJson(QJsonDocument::Indented));
   std::fprintf(stderr,
@@ -194,10 +221,10 @@ int slurmStatus(const QString& out) {
       ++states[it->second.toLower()];
       continue;
     }
-    QFile exit_file(taskFile(out, k, tid, ".exit"));
+    const std::optional<int> exit_code = taskExit(out, k, t);
     const QString log = taskFile(out, k, tid, ".log");
-    if (exit_file.open(QIODevice::ReadOnly)) {
-      const int code = exit_file.readAll().trimmed().toInt();
+    if (exit_code) {
+      const int code = *exit_code;
       if (code == 0) {
         ++states["done"];
         continue;
@@ -227,15 +254,16 @@ int slurmResubmit(const QString& out) {
   std::vector<int> again;
   for (int t = 0; t < last["tasks"].toInt(); ++t) {
     if (active.count(t)) continue;
-    QFile exit_file(taskFile(out, k, QString::number(t), ".exit"));
-    if (!exit_file.open(QIODevice::ReadOnly) || exit_file.readAll().trimmed().toInt() != 0) again.push_back(t);
+    if (taskExit(out, k, t).value_or(1) != 0) again.push_back(t);
   }
   if (again.empty()) {
     std::fprintf(stderr, "sweep: no task of job %s failed: nothing to resubmit\n", qPrintable(last["job"].toString()));
     return kOk;
   }
   const QString script = slurmDir(out) + "/" + last["script"].toString();
-  const QString id = QString::fromUtf8(slurmClient("sbatch", {"--parsable", "--array=" + runRanges(again), script})).trimmed().section(';', 0, 0);
+  QStringList args{"--parsable", "--array=" + runRanges(again)};
+  for (const QJsonValue& a : last["sbatch_args"].toArray()) args << a.toString();  // its --output, partition, account
+  const QString id = QString::fromUtf8(slurmClient("sbatch", args + QStringList{script})).trimmed().section(';', 0, 0);
   QJsonArray re = last["resubmitted"].toArray();
   QJsonArray tasks;
   for (int t : again) tasks.append(t);

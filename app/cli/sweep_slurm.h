@@ -21,6 +21,10 @@ struct SlurmOptions {
 /// one job array (DIR/slurm/). Refused while an earlier job of DIR still has tasks in the queue.
 int submitSlurm(const experiment::Sweep& sweep, const QString& sweep_path, const QString& out, const SlurmOptions& options);
 
+/// Throws UsageError where DIR's last Slurm job still has tasks in the queue (nothing to check,
+/// and no squeue called, where DIR has no job).
+void refuseWhileQueued(const QString& out);
+
 /// What the sweep's last job array is doing (squeue) and what its tasks left (their exit files):
 /// 0 when nothing failed, 1 when a task failed or vanished (each is listed with its log).
 int slurmStatus(const QString& out);

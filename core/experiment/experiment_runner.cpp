@@ -184,7 +184,7 @@ double bringToReady(runtime::ControlCycle& cycle, runtime::Pacer& pacer, bool pr
     }
     if (cycle.state() != runtime::State::kReady)
       // An arm that must be connected anew (a simulation that blew up) says so in its own words.
-      throw std::runtime_error(std::string(cycle.lastFault().reconnect ? "the arm faulted during the pretension: " : "pretension failed: ") +
+      throw RunFault(std::string(cycle.lastFault().reconnect ? "the arm faulted during the pretension: " : "pretension failed: ") +
                                cycle.lastFault().text.data());
     return k * dt;
   }
@@ -193,7 +193,7 @@ double bringToReady(runtime::ControlCycle& cycle, runtime::Pacer& pacer, bool pr
   cycle.step(k * dt, dt);  // the latch takes this cycle's measurements
   k = pacer.next(k);
   if (cycle.state() != runtime::State::kReady)
-    throw std::runtime_error(std::string("the arm is not ready (state ") + runtime::stateName(cycle.state()) +
+    throw RunFault(std::string("the arm is not ready (state ") + runtime::stateName(cycle.state()) +
                              "): " + cycle.lastFault().text.data());
   return 0;
 }
@@ -353,7 +353,7 @@ void noteStop(const runtime::ControlCycle& cycle, double t, std::optional<Cleara
   if (cycle.state() == runtime::State::kRunning) return;
   if (clear) clear->noteStop(t, runtime::stateName(cycle.state()), cycle.lastFault().text.data());
   else if (!observer_stop)
-    throw std::runtime_error(std::string("the run stopped in state ") + runtime::stateName(cycle.state()) + ": " +
+    throw RunFault(std::string("the run stopped in state ") + runtime::stateName(cycle.state()) + ": " +
                              cycle.lastFault().text.data());
 }
 
@@ -380,8 +380,7 @@ ExperimentResult runExperimentOn(const Experiment& e, const model::ArmModel& arm
   // leaves nothing on disk: the output directory is created once it has.
   std::string error;
   if (!cycle.connect(error))
-    throw std::runtime_error(std::string(hw.truth() ? "the simulated arm" : "the arm") +
-                             " did not connect: " + error);
+    throw RunFault(std::string(hw.truth() ? "the simulated arm" : "the arm") + " did not connect: " + error);
   const std::unique_ptr<QFile> csv = openTelemetry(out_dir, arm, clear.has_value(), observed);
   // The console's pacer (pacer.h): lockstep, or real time at the control thread's priority. Its
   // clock starts once connected.

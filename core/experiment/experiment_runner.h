@@ -4,6 +4,7 @@
 
 #include <QJsonObject>
 #include <functional>
+#include <stdexcept>
 #include <memory>
 #include <string>
 #include <vector>
@@ -14,6 +15,12 @@
 #include "core/record/telemetry.h"
 
 namespace cdhm::experiment {
+
+/// The arm ended the run (a failed pretension, a fault, a stop, no connection): a result of the
+/// run, where any other std::runtime_error (an unwritable directory) is a failure of the program.
+struct RunFault : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 
 struct ExperimentResult {
   QJsonObject summary;             ///< summary.json

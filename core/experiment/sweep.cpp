@@ -52,7 +52,7 @@ void readGrid(const io::JsonReader& top, Sweep& s) {
     const QJsonArray values = grid.array(k.c_str());
     if (values.isEmpty()) grid.fail(k.c_str(), "an empty list of values");
     for (const QJsonValue& v : values)
-      if (v.isNull() || v.isUndefined()) grid.fail(k.c_str(), "null is not a value");
+      if (!v.isDouble() && !v.isString() && !v.isBool()) grid.fail(k.c_str(), "values are numbers, strings or booleans");
     SweepField f;
     f.name = key;
     f.values = values;
@@ -104,13 +104,40 @@ void readSample(const io::JsonReader& top, Sweep& s) {
   sample.finish();
 }
 
+// `experiment`, or the grid's list of them (then not beside it): resolved, read and parsed.
+void readExperiments(const io::JsonReader& top, Sweep& s) {
+  for (const SweepField& f : s.sample)
+    if (f.name == "experiment") top.fail("sample.vary.experiment", "the experiment is varied by the grid only (a list of files)");
+  const SweepField* varied = nullptr;
+  for (const SweepField& f : s.grid)
+    if (f.name == "experiment") varied = &f;
+  if (!varied) {
+    s.experiment_path = resolve(s.source, top.string("experiment"));
+    s.experiment_bytes = readFile(s.source, "experiment", s.experiment_path);
+    io::parseJsonObject(s.experiment_path, s.experiment_bytes);
+    return;
+  }
+  if (top.has("experiment")) top.fail("experiment", "the grid varies the experiment: name the files there only");
+  for (const QJsonValue& v : varied->values) {
+    if (!v.isString()) top.fail("grid.experiment", "a list of experiment files (strings)");
+    const std::string p = resolve(s.source, v.toString().toStdString());
+    ExperimentFile f{p, readFile(s.source, "grid.experiment", p)};
+    io::parseJsonObject(p, f.bytes);
+    s.experiment_files[v.toString()] = f;
+  }
+  s.experiment_path = s.experiment_files.at(varied->values[0].toString()).path;
+  s.experiment_bytes = s.experiment_files.at(varied->values[0].toString()).bytes;
+}
+
 void readBars(const io::JsonReader& top, Sweep& s) {
   if (!top.has("bars")) return;
   const io::JsonReader bars = top.object("bars");
   s.bars.eps_worst_mm = bars.number("eps_worst_mm", s.bars.eps_worst_mm);
   s.bars.tension_min_N = bars.number("tension_min_N", s.bars.tension_min_N);
   s.bars.settling_max_s = bars.number("settling_max_s", s.bars.settling_max_s);
-  for (const char* k : {"eps_worst_mm", "tension_min_N", "settling_max_s"})
+  s.bars.path_joint_center_max_mm = bars.number("path_joint_center_max_mm", s.bars.path_joint_center_max_mm);
+  s.bars.path_tip_rms_mm = bars.number("path_tip_rms_mm", s.bars.path_tip_rms_mm);
+  for (const char* k : {"eps_worst_mm", "tension_min_N", "settling_max_s", "path_joint_center_max_mm", "path_tip_rms_mm"})
     if (bars.number(k, 1.0) <= 0) bars.fail(k, "must be > 0");
   bars.finish();
 }
@@ -163,7 +190,7 @@ QByteArray applied(const Sweep& s, const QByteArray& base, const std::string& ba
                    const std::vector<std::pair<const SweepField*, QJsonValue>>& set) {
   QJsonObject root = io::parseJsonObject(base_path, base);
   for (const auto& [field, value] : set) {
-    if (field->arm() != arm_fields) continue;
+    if (field->arm() != arm_fields || field->name == "experiment") continue;
     std::string error;
     const QString dotted = arm_fields ? field->name.mid(4) : field->name;
     if (!setDottedField(root, dotted, value, error))
@@ -171,6 +198,13 @@ QByteArray applied(const Sweep& s, const QByteArray& base, const std::string& ba
                            "no such field in " + base_path + ": " + error);
   }
   return QJsonDocument(root).toJson(QJsonDocument::Indented);
+}
+
+// The experiment file a combination of fields starts from: the grid's `experiment`, or the sweep's.
+ExperimentFile baseExperiment(const Sweep& s, const std::vector<std::pair<const SweepField*, QJsonValue>>& set) {
+  for (const auto& [field, value] : set)
+    if (field->name == "experiment") return s.experiment_files.at(value.toString());
+  return {s.experiment_path, s.experiment_bytes};
 }
 
 std::vector<std::pair<const SweepField*, QJsonValue>> runFields(const Sweep& s, int run) {
@@ -200,7 +234,8 @@ std::string loadError(const Sweep& s, const std::vector<std::pair<const SweepFie
       it = arms.insert(arm_bytes, arm);
     }
     if (!it->refusal.empty()) return s.arm_path + ": " + it->refusal;
-    loadExperimentFromBytes(s.experiment_path, applied(s, s.experiment_bytes, s.experiment_path, false, set).toStdString(), it->model);
+    const ExperimentFile e = baseExperiment(s, set);
+    loadExperimentFromBytes(e.path, applied(s, e.bytes, e.path, false, set).toStdString(), it->model);
     return {};
   } catch (const io::InputError& e) {
     if (e.file() == s.source) throw;  // a field that does not exist: already names the sweep
@@ -218,8 +253,11 @@ QStringList Sweep::fields() const {
 }
 
 QByteArray Sweep::experimentBytes(int run) const {
-  return applied(*this, experiment_bytes, experiment_path, false, runFields(*this, run));
+  const auto set = runFields(*this, run);
+  const ExperimentFile e = baseExperiment(*this, set);
+  return applied(*this, e.bytes, e.path, false, set);
 }
+std::string Sweep::experimentPath(int run) const { return baseExperiment(*this, runFields(*this, run)).path; }
 QByteArray Sweep::armBytes(int run) const { return applied(*this, arm_bytes, arm_path, true, runFields(*this, run)); }
 
 std::string Sweep::describe(int run) const {
@@ -236,25 +274,31 @@ Sweep loadSweep(const std::string& path) {
   if (top.string("format") != "cdhm-sweep") top.fail("format", "must be \"cdhm-sweep\"");
   if (top.integer("version") != 1) top.fail("version", "must be 1");
   s.name = QString::fromStdString(top.string("name"));
-  s.experiment_path = resolve(path, top.string("experiment"));
   s.arm_path = top.has("arm") ? resolve(path, top.string("arm")) : io::defaultArmFilePath();
   readGrid(top, s);
   readSample(top, s);
   readBars(top, s);
+  readExperiments(top, s);
   top.finish();
   if (s.grid.empty() && s.sample.empty()) top.fail("a sweep needs a grid, a sample or both");
   for (const SweepField& g : s.grid)
     for (const SweepField& v : s.sample)
       if (g.name == v.name) top.fail(("sample.vary." + v.name).toStdString().c_str(), "is varied by the grid too");
-  s.experiment_bytes = readFile(path, "experiment", s.experiment_path);
   s.arm_bytes = readFile(path, "arm", s.arm_path);
-  io::parseJsonObject(s.experiment_path, s.experiment_bytes);
   io::parseJsonObject(s.arm_path, s.arm_bytes);
   plan(s);
   return s;
 }
 
 void checkRuns(const Sweep& s, const ArmRefusal& refuse_arm) {
+  // The base files first, as they are: their own errors are no field's.
+  {
+    const model::ArmModel arm = io::loadArmFileFromBytes(s.arm_path, s.arm_bytes.toStdString()).model;
+    if (refuse_arm)
+      if (const std::string why = refuse_arm(arm); !why.empty()) throw io::InputError(s.arm_path, "", why);
+    if (s.experiment_files.empty()) loadExperimentFromBytes(s.experiment_path, s.experiment_bytes.toStdString(), arm);
+    for (const auto& [name, file] : s.experiment_files) loadExperimentFromBytes(file.path, file.bytes.toStdString(), arm);
+  }
   QHash<QByteArray, CheckedArm> arms;
   for (int run = 0; run < s.runs(); ++run) {
     const auto set = runFields(s, run);
@@ -288,7 +332,8 @@ std::vector<std::vector<double>> latinHypercube(int runs, int dimensions, std::u
     std::iota(strata.begin(), strata.end(), 0);
     for (std::size_t i = strata.size(); i > 1; --i) std::swap(strata[i - 1], strata[below(i)]);  // Fisher-Yates
     for (std::size_t r = 0; r < draws.size(); ++r)
-      draws[r][static_cast<std::size_t>(d)] = (strata[r] + unit()) / static_cast<double>(runs);
+      // (The last stratum's sum may round to 1: kept inside (0, 1), where the quantiles are finite.)
+      draws[r][static_cast<std::size_t>(d)] = std::min((strata[r] + unit()) / static_cast<double>(runs), std::nextafter(1.0, 0.0));
   }
   return draws;
 }

@@ -12,6 +12,7 @@
 #include <QStringList>
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -35,14 +36,25 @@ struct SweepBars {
   double eps_worst_mm = 1.5;    ///< every cable within ±this of ε_d
   double tension_min_N = 10.0;  ///< no cable below this
   double settling_max_s = 1.0;  ///< every step settled within this
+  double path_joint_center_max_mm = 5.0;  ///< a path's joint centres truly within this of it
+  double path_tip_rms_mm = 3.0;           ///< a path's tip RMS error from the sensors
+};
+
+/// An experiment file a sweep runs, and its bytes as read.
+struct ExperimentFile {
+  std::string path;  ///< absolute
+  QByteArray bytes;
 };
 
 struct Sweep {
   std::string source;           ///< the sweep file
   QString name;
-  std::string experiment_path;  ///< absolute
+  std::string experiment_path;  ///< absolute: the sweep's `experiment` (the grid's first where it varies it)
   std::string arm_path;         ///< absolute
   QByteArray experiment_bytes, arm_bytes;
+  /// Where the grid varies `experiment` (a list of experiment files relative to the sweep file, the
+  /// one field that is not a dotted field): each value as written → its file; empty otherwise.
+  std::map<QString, ExperimentFile> experiment_files;
   std::vector<SweepField> grid;    ///< in the order of their names
   std::vector<SweepField> sample;  ///< in the order of their names
   int sample_runs = 0;             ///< 0: no `sample` section
@@ -56,6 +68,7 @@ struct Sweep {
   /// The experiment and arm file of a run, as bytes: the base files with the run's fields set.
   /// Throws io::InputError naming the sweep file and the field that does not exist.
   QByteArray experimentBytes(int run) const;
+  std::string experimentPath(int run) const;  ///< the experiment file a run's bytes start from
   QByteArray armBytes(int run) const;
   /// "field = value, field = value" of a run, for messages.
   std::string describe(int run) const;

@@ -96,7 +96,7 @@ std::string resultsCsv(const Sweep& sweep, std::vector<QJsonObject> records) {
   for (const QString& f : fields) csv += "," + csvField(f);
   csv += ",ok,fault";
   for (const char* k : kFigures) csv += std::string(",") + k;
-  csv += ",eps_bar,tension_bar,settling_bar,bars\n";
+  csv += ",eps_bar,tension_bar,settling_bar,path_bar,bars\n";
   for (const QJsonObject& rec : records) {
     const QJsonObject values = rec["values"].toObject(), f = rec["figures"].toObject();
     if (values.size() != fields.size())
@@ -108,9 +108,13 @@ std::string resultsCsv(const Sweep& sweep, std::vector<QJsonObject> records) {
     }
     csv += "," + csvField(f["ok"]) + "," + csvField(f["fault"]);
     for (const char* k : kFigures) csv += "," + csvField(f[k]);
+    // The path's bar: both of its figures within theirs (null without a path).
+    const QJsonValue joints = bar(f["path_joint_center_max_mm"], sweep.bars.path_joint_center_max_mm, false),
+                     tip = bar(f["path_tip_rms_mm"], sweep.bars.path_tip_rms_mm, false);
+    const QJsonValue path = joints.isBool() && tip.isBool() ? QJsonValue(joints.toBool() && tip.toBool()) : QJsonValue(QJsonValue::Null);
     const QJsonValue bars[] = {bar(f["eps_worst_mm"], sweep.bars.eps_worst_mm, false),
                                bar(f["tension_min_N"], sweep.bars.tension_min_N, true),
-                               bar(f["settling_max_s"], sweep.bars.settling_max_s, false)};
+                               bar(f["settling_max_s"], sweep.bars.settling_max_s, false), path};
     bool all = f["ok"].toBool();
     for (const QJsonValue& b : bars) {
       csv += "," + csvField(b);

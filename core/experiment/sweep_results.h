@@ -27,8 +27,9 @@ QJsonObject faultFigures(const std::string& reason);
 QJsonObject runRecord(const Sweep& sweep, int run, const QJsonObject& figures);
 
 /// results.csv: a header, then one row per record in `records` (runRecord objects, sorted here by
-/// run): run, each field, then ok, fault, the figures and each bar (1 held, 0 not, empty where the
-/// figure is), `bars` (every bar that applies held). Throws std::invalid_argument for a record whose
+/// run): run, each field, then ok, fault, the figures and each bar (1 held, 0 not, empty where there
+/// is no figure; path_bar: the joint centres and the tip RMS both within theirs), `bars` (ok, and
+/// every bar that applies held). Throws std::invalid_argument for a record whose
 /// fields are not the sweep's.
 std::string resultsCsv(const Sweep& sweep, std::vector<QJsonObject> records);
 

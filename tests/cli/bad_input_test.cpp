@@ -738,6 +738,10 @@ std::vector<Case> table() {
       {"cdhm", sweep_ok, {ok_experiment, {"s.json", sweepWith(R"("grid": {"sim.seed": [1, 2]})")}, {"out/sweep.json", R"({"sweep": "other.json", "plan_sha256": "0"})"}},
        {"--out out holds the runs of another sweep (other.json"}},
       {"cdhm", {"sweep", "--collect", "nodir"}, {}, {"nodir/sweep.json: cannot be read"}},
+      {"cdhm", sweep_ok, {ok_experiment, {"s.json", R"({"format": "cdhm-sweep", "version": 1, "name": "s", "grid": {"experiment": ["e.json", 3]}})"}},
+       {"s.json: grid.experiment: a list of experiment files (strings)"}},
+      {"cdhm", sweep_ok, {ok_experiment, {"s.json", R"({"format": "cdhm-sweep", "version": 1, "name": "s", "grid": {"experiment": ["e.json", "x.json"]}})"}},
+       {"s.json: grid.experiment: ", "x.json: cannot be read"}},
   };
   return t;
 }

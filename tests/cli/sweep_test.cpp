@@ -77,12 +77,12 @@ TEST(Sweep, TheResultsAreTheSameWithOneJobAndWithTwo) {
   ASSERT_EQ(lines.size(), kRuns + 1) << csv.toStdString();
   EXPECT_EQ(lines[0], "run,controller.k_theta_per_s,arm.cables.ea_N,sim.seed,ok,fault,eps_worst_mm,tension_min_N,"
                       "settling_max_s,unsettled_steps,path_tip_rms_mm,path_joint_center_max_mm,observer_held_s,"
-                      "eps_bar,tension_bar,settling_bar,bars");
+                      "eps_bar,tension_bar,settling_bar,path_bar,bars");
   // Every run finished, its gain the grid's; the seeds differ, so the figures do.
   std::map<QByteArray, int> eps;
   for (int r = 0; r < kRuns; ++r) {
     const QList<QByteArray> cells = lines[r + 1].split(',');
-    ASSERT_EQ(cells.size(), 17) << lines[r + 1].toStdString();
+    ASSERT_EQ(cells.size(), 18) << lines[r + 1].toStdString();
     EXPECT_EQ(cells[0].toInt(), r);
     EXPECT_EQ(cells[1], r < kRuns / 2 ? "2" : "4");
     EXPECT_EQ(cells[4], "1") << lines[r + 1].toStdString();
@@ -155,16 +155,18 @@ TEST(Sweep, AnInterruptKeepsTheFinishedRunsWholeAndTheSecondCallRunsOnlyTheOther
   ASSERT_TRUE(k.waitForStarted(10000));
   for (int i = 0; i < 6000 && finishedRuns(killed) < 1; ++i) QThread::msleep(20);
   ASSERT_GE(finishedRuns(killed), 1);
-  // Stopped first, so that it starts no run while its child is found and killed.
-  ::kill(static_cast<pid_t>(k.processId()), SIGSTOP);
-  QProcess children;
-  children.start("pgrep", {"-P", QString::number(k.processId())});
-  children.waitForFinished(10000);
-  for (const QByteArray& pid : children.readAllStandardOutput().split('\n'))
-    if (!pid.trimmed().isEmpty()) ::kill(static_cast<pid_t>(pid.trimmed().toInt()), SIGKILL);
+  // Its running child dies with it (PR_SET_PDEATHSIG): wait until no process runs in `killed`.
   ::kill(static_cast<pid_t>(k.processId()), SIGKILL);
   ASSERT_TRUE(k.waitForFinished(10000));
-  QThread::msleep(200);  // the killed child's end (a rename is atomic: its run is whole or absent)
+  bool gone = false;
+  for (int i = 0; i < 500 && !gone; ++i) {
+    QProcess pgrep;
+    pgrep.start("pgrep", {"-f", "sweep .* --out " + killed + " --only"});
+    ASSERT_TRUE(pgrep.waitForFinished(10000));
+    gone = pgrep.exitCode() == 1;  // pgrep: 1 = nothing matched
+    if (!gone) QThread::msleep(20);
+  }
+  ASSERT_TRUE(gone) << "a run of the killed sweep is still running";
   const int survived = finishedRuns(killed);
   ASSERT_LT(survived, kRuns);
   const auto after_kill = runProgram("cdhm", {"sweep", sweep, "--out", killed, "--jobs", "2"}, longer());

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <QDir>
+#include <QFileInfo>
 #include <QFile>
 #include <QJsonDocument>
 #include <QTemporaryDir>
@@ -126,6 +127,37 @@ TEST(SweepPlan, TheGridTimesTheSamplesTheFirstFieldSlowestTheSameDrawsAtEveryPoi
       << s.describe(17);
 }
 
+// The grid may vary the experiment itself (a list of files): each run starts from its file, the
+// other fields set in it; the files are refused beside a top-level experiment.
+TEST(SweepPlan, TheGridMayVaryTheExperimentFile) {
+  SweepDir d;
+  const std::string path = d.write(R"({"format": "cdhm-sweep", "version": 1, "name": "t",
+      "grid": {"experiment": ["e.json", "f.json"], "controller.type": ["puller-follower", "angle-only"]}})");
+  QFile f(d.dir.path() + "/f.json");
+  ASSERT_TRUE(f.open(QIODevice::WriteOnly));
+  f.write(R"({"name": "f", "duration_s": 2, "targets": [{"t_s": 0.5, "joint": 3, "alpha_deg": 4}]})");
+  f.close();
+  const Sweep s = loadSweep(path);
+  ASSERT_EQ(s.runs(), 4);
+  EXPECT_EQ(s.fields(), (QStringList{"controller.type", "experiment"}));
+  for (int r = 0; r < 4; ++r) {
+    const QJsonObject e = QJsonDocument::fromJson(s.experimentBytes(r)).object();
+    const bool second = r % 2 == 1;  // the last field changes fastest
+    EXPECT_EQ(e["name"].toString(), second ? "f" : "e") << r;
+    EXPECT_EQ(QFileInfo(QString::fromStdString(s.experimentPath(r))).fileName(), second ? "f.json" : "e.json");
+    EXPECT_EQ(e["controller"].toObject()["type"].toString(), r < 2 ? "puller-follower" : "angle-only");
+    EXPECT_FALSE(e.contains("experiment"));
+  }
+  EXPECT_NO_THROW(checkRuns(s));
+  try {
+    loadSweep(d.write(R"({"format": "cdhm-sweep", "version": 1, "name": "t", "experiment": "e.json",
+        "grid": {"experiment": ["e.json"]}})"));
+    ADD_FAILURE() << "an experiment beside the grid's list was accepted";
+  } catch (const io::InputError& e) {
+    EXPECT_EQ(e.field(), "experiment");
+  }
+}
+
 TEST(SweepResults, TheCsvHasTheValuesTheFiguresAndTheBarsQuotedWhereTextMustBe) {
   SweepDir d;
   const Sweep s = loadSweep(d.write(R"({"format": "cdhm-sweep", "version": 1, "name": "t", "experiment": "e.json",
@@ -136,11 +168,18 @@ TEST(SweepResults, TheCsvHasTheValuesTheFiguresAndTheBarsQuotedWhereTextMustBe) 
   const std::string csv = resultsCsv(s, {runRecord(s, 1, faultFigures("the arm faulted: cable 3 \"slack\", then 2")), runRecord(s, 0, good)});
   EXPECT_EQ(csv,
             "run,controller.type,ok,fault,eps_worst_mm,tension_min_N,settling_max_s,unsettled_steps,path_tip_rms_mm,"
-            "path_joint_center_max_mm,observer_held_s,eps_bar,tension_bar,settling_bar,bars\n"
-            "0,puller-follower,1,,1.25,9.5,0.75,0,,,,1,1,1,1\n"
-            "1,angle-only,0,\"the arm faulted: cable 3 \"\"slack\"\", then 2\",,,,,,,,,,,0\n");
+            "path_joint_center_max_mm,observer_held_s,eps_bar,tension_bar,settling_bar,path_bar,bars\n"
+            "0,puller-follower,1,,1.25,9.5,0.75,0,,,,1,1,1,,1\n"
+            "1,angle-only,0,\"the arm faulted: cable 3 \"\"slack\"\", then 2\",,,,,,,,,,,,0\n");
   good["tension_min_N"] = 7.5;
-  EXPECT_NE(resultsCsv(s, {runRecord(s, 0, good)}).find(",1,0,1,0\n"), std::string::npos);
+  EXPECT_NE(resultsCsv(s, {runRecord(s, 0, good)}).find(",1,0,1,,0\n"), std::string::npos);
+  // A path: its bar is the joint centres' and the tip's together.
+  good["tension_min_N"] = 9.5;
+  good["path_tip_rms_mm"] = 2.5;
+  good["path_joint_center_max_mm"] = 4.0;
+  EXPECT_NE(resultsCsv(s, {runRecord(s, 0, good)}).find(",1,1,1,1,1\n"), std::string::npos);
+  good["path_joint_center_max_mm"] = 6.5;
+  EXPECT_NE(resultsCsv(s, {runRecord(s, 0, good)}).find(",1,1,1,0,0\n"), std::string::npos);
 }
 
 }  // namespace

@@ -105,6 +105,14 @@ TEST(Sweep, TheResultsAreTheSameWithOneJobAndWithTwo) {
   EXPECT_EQ(readAll(dir.path() + "/two/results.csv"), csv);
 }
 
+// The shipped study (docs/robustness.md) is a sweep every run of which loads: 120 runs, its fields.
+TEST(Sweep, TheShippedStudyIsChecked) {
+  const auto r = runProgram("cdhm", {"sweep", QStringLiteral(CDHM_RESOURCE_DIR "/studies/robustness.json"), "--dry-run"});
+  ASSERT_EQ(r.code, 0) << r.describe();
+  EXPECT_NE(r.out.indexOf("120 runs of 2 experiments"), -1) << r.describe();
+  EXPECT_NE(r.out.indexOf("fields: controller.type, experiment, sim.sensor_gain_spread, arm.cables.ea_N"), -1) << r.describe();
+}
+
 TEST(Sweep, AnInterruptKeepsTheFinishedRunsWholeAndTheSecondCallRunsOnlyTheOthers) {
   QTemporaryDir dir;
   const QString sweep = writeSweep(dir), out = dir.path() + "/out";

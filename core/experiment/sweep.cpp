@@ -1,7 +1,6 @@
 #include "core/experiment/sweep.h"
 
 #include <QDir>
-#include <QFile>
 #include <QFileInfo>
 #include <QHash>
 #include <QJsonDocument>
@@ -21,12 +20,13 @@ namespace {
 // more often than a study, and the plan is held in memory.
 constexpr long kMaxRuns = 1'000'000;
 
+// A base file's bytes, its refusal naming the sweep's field too.
 QByteArray readFile(const std::string& sweep, const char* field, const std::string& path) {
-  QFile f(QString::fromStdString(path));
-  if (!f.open(QIODevice::ReadOnly)) throw io::InputError(sweep, field, path + ": cannot be read: " + f.errorString().toStdString());
-  const QByteArray bytes = f.read(io::kMaxJsonFileBytes + 1);
-  if (bytes.size() > io::kMaxJsonFileBytes) throw io::InputError(sweep, field, path + ": larger than 16 MiB");
-  return bytes;
+  try {
+    return io::readJsonFileBytes(path);
+  } catch (const io::InputError& e) {
+    throw io::InputError(sweep, field, e.what());
+  }
 }
 
 std::string resolve(const std::string& sweep, const std::string& relative) {

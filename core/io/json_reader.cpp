@@ -14,7 +14,9 @@ InputError::InputError(std::string file, std::string field, std::string reason)
       m_field(std::move(field)),
       m_reason(std::move(reason)) {}
 
-QJsonObject readJsonObjectFile(const std::string& path) {
+QJsonObject readJsonObjectFile(const std::string& path) { return parseJsonObject(path, readJsonFileBytes(path)); }
+
+QByteArray readJsonFileBytes(const std::string& path) {
   QFile f(QString::fromStdString(path));
   if (!f.open(QIODevice::ReadOnly))
     throw InputError(path, "", "cannot be read: " + f.errorString().toStdString());
@@ -25,7 +27,7 @@ QJsonObject readJsonObjectFile(const std::string& path) {
   if (bytes.size() > kMaxJsonFileBytes)
     throw InputError(path, "", "is larger than " + std::to_string(kMaxJsonFileBytes >> 20) +
                                    " MiB: not a file this program writes");
-  return parseJsonObject(path, bytes);
+  return bytes;
 }
 
 QJsonObject parseJsonObject(const std::string& path, const QByteArray& bytes) {

@@ -31,6 +31,10 @@ inline constexpr qint64 kMaxJsonFileBytes = qint64{16} << 20;
 /// for files larger than kMaxJsonFileBytes (an endless device such as /dev/zero included).
 QJsonObject readJsonObjectFile(const std::string& path);
 
+/// The bytes readJsonObjectFile parses: the same refusals (unreadable, over kMaxJsonFileBytes), for a
+/// caller that keeps the bytes (a sweep hashes and edits its base files).
+QByteArray readJsonFileBytes(const std::string& path);
+
 /// Parses JSON text into an object; `name` (a file name) is what errors name. Throws InputError for
 /// malformed JSON (with its line and column) or a top level that is not an object. What
 /// readJsonObjectFile does with the bytes it read; also the in-memory loaders' (and fuzzers') entry.
